@@ -1,0 +1,52 @@
+# vismo: in-situ ray-casting visualization of scalar fields on Cartesian grids.
+cmake_minimum_required(VERSION 3.21)
+project(vismo VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "In-situ ray-casting of isosurfaces, slices and volumes")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(VISMO_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(VISMO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(VISMO_BUILD_APPS "Build apps/synthetic_spheres" ${PROJECT_IS_TOP_LEVEL})
+option(VISMO_WITH_HIGHWAY "Compile the Highway SIMD backend" ON)
+option(VISMO_WITH_MPI "Compile the MPI renderer" ON)
+option(VISMO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+set(VISMO_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+set(VISMO_BACKEND "scalar" CACHE STRING "Default backend: scalar, highway or ve")
+set_property(CACHE VISMO_BACKEND PROPERTY STRINGS scalar highway ve)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_SHARED_LIBS "Build vismo as a shared library" ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(GNUInstallDirs)
+include(VismoWarnings)
+include(VismoDependencies)
+
+if(VISMO_SANITIZE)
+  add_compile_options(-fsanitize=${VISMO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${VISMO_SANITIZE})
+endif()
+
+configure_file(include/vismo/version.hpp.in
+               "${PROJECT_BINARY_DIR}/include/vismo/version.hpp" @ONLY)
+
+add_subdirectory(src)
+
+if(VISMO_BUILD_APPS OR VISMO_BUILD_TESTS OR VISMO_BUILD_BENCHMARKS)
+  add_subdirectory(apps/synthetic_spheres)
+endif()
+if(VISMO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VISMO_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+include(VismoInstall)

@@ -1,0 +1,252 @@
+// synthetic_spheres: renders the paper's sphere scenes (section 3) and
+// reports per-stage times, the average live lanes and, on request, the
+// errors against the analytic spheres. Flags and --json keys are a contract.
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spheres.hpp"
+#include "vismo/vismo.hpp"
+
+namespace {
+
+constexpr const char* kHelp = R"(synthetic_spheres: render the VISMO paper's synthetic sphere scenes.
+
+Dataset (../shared/specs/synthetic-spheres.md):
+  --P N           subdomains along x, one block each (default 2)
+  --n N           grid points per axis per subdomain (default 240)
+  --K N           spheres per axis per subdomain: 1, 2, 3, 4 give the paper's
+                  2, 16, 54, 128 spheres for P = 2 (default 1)
+  --s X           radius factor, radius = s * 0.4 / K (default 1; paper: 1, 0.5, 0.25)
+  --level X       isosurface level (default 1.0, the sphere surfaces)
+
+View:
+  --view NAME     front | oblique | inside (default front)
+  --eye x,y,z     custom camera position (with --target; overrides --view)
+  --target x,y,z  custom camera target
+  --fov DEG       vertical field of view for a custom camera (default 30)
+  --width N       image width in pixels (default 2048)
+  --height N      image height in pixels (default 1024)
+
+Rendering:
+  --backend NAME  auto | scalar | highway | ve (default auto: the build's default)
+  --threads N     worker threads, 0 = every core this process may use (default 0)
+  --batch N       rays per batch: 1, 3, 16, 64, 255, 256, 1024 (default 256)
+  --step X        sampling step in voxels (default 1)
+  --refine N      hit refinement iterations (default 3)
+
+Output and reporting:
+  --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
+  --repeat N      render N times after one warm-up render; report the median (default 1)
+  --accuracy      measure coverage, depth, normal and PSNR errors against the analytic spheres
+  --json          print one JSON object on stdout instead of the table
+  --help          this text
+)";
+
+struct Options {
+  vismo::spheres::Params data;
+  double level = 1.0;
+  std::string view = "front";
+  std::optional<vismo::Vec3d> eye, target;
+  double fov = 30.0;
+  int width = 2048, height = 1024;
+  vismo::RenderOptions render;
+  std::string out;
+  int repeat = 1;
+  bool accuracy = false;
+  bool json = false;
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <class T>
+T parse_number(std::string_view flag, std::string_view text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end)
+    throw UsageError(std::string(flag) + ": '" + std::string(text) + "' is not a valid number");
+  return value;
+}
+
+vismo::Vec3d parse_vec3(std::string_view flag, std::string_view text) {
+  double v[3];
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = text.find(',');
+    if ((i < 2) != (comma != std::string_view::npos))
+      throw UsageError(std::string(flag) + ": expected x,y,z, got '" + std::string(text) + "'");
+    v[i] = parse_number<double>(flag, text.substr(0, comma));
+    text = comma == std::string_view::npos ? std::string_view{} : text.substr(comma + 1);
+  }
+  return {v[0], v[1], v[2]};
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << kHelp;
+      std::exit(0);
+    }
+    if (flag == "--json") { o.json = true; continue; }
+    if (flag == "--accuracy") { o.accuracy = true; continue; }
+    if (i + 1 >= argc) throw UsageError(std::string(flag) + ": missing value (or unknown flag)");
+    const std::string_view value = argv[++i];
+    if (flag == "--P") o.data.P = parse_number<int>(flag, value);
+    else if (flag == "--n") o.data.n = parse_number<int>(flag, value);
+    else if (flag == "--K") o.data.K = parse_number<int>(flag, value);
+    else if (flag == "--s") o.data.s = parse_number<double>(flag, value);
+    else if (flag == "--level") o.level = parse_number<double>(flag, value);
+    else if (flag == "--view") o.view = value;
+    else if (flag == "--eye") o.eye = parse_vec3(flag, value);
+    else if (flag == "--target") o.target = parse_vec3(flag, value);
+    else if (flag == "--fov") o.fov = parse_number<double>(flag, value);
+    else if (flag == "--width") o.width = parse_number<int>(flag, value);
+    else if (flag == "--height") o.height = parse_number<int>(flag, value);
+    else if (flag == "--backend") o.render.backend = vismo::parse_backend(std::string(value));
+    else if (flag == "--threads") o.render.threads = parse_number<int>(flag, value);
+    else if (flag == "--batch") o.render.batch_size = parse_number<int>(flag, value);
+    else if (flag == "--step") o.render.step = parse_number<float>(flag, value);
+    else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
+    else if (flag == "--out") o.out = value;
+    else if (flag == "--repeat") o.repeat = parse_number<int>(flag, value);
+    else throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
+  }
+  if (o.eye.has_value() != o.target.has_value()) throw UsageError("--eye and --target go together");
+  if (o.repeat < 1) throw UsageError("--repeat: need at least 1");
+  if (o.width <= 0 || o.height <= 0) throw UsageError("--width/--height: must be positive");
+  return o;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
+                const std::optional<vismo::spheres::Accuracy>& acc) {
+  std::ostringstream j;
+  j.precision(9);
+  const auto& s = st.stages;
+  j << "{\"stages_s\": {\"block_survey\": " << s.block_survey << ", \"ray_queue\": " << s.ray_queue
+    << ", \"ray_casting\": " << s.ray_casting << ", \"compaction\": " << s.compaction
+    << ", \"compositing\": " << s.compositing << ", \"output\": " << s.output << "}"
+    << ", \"total_s\": " << st.total << ", \"avg_live_lanes\": " << st.avg_live_lanes()
+    << ", \"batch_size\": " << st.batch_size << ", \"backend\": " << json_string(st.backend)
+    << ", \"simd_target\": " << json_string(st.simd_target) << ", \"threads\": " << st.threads
+    << ", \"ranks\": " << st.ranks << ", \"width\": " << o.width << ", \"height\": " << o.height
+    << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K << ", \"s\": " << o.data.s
+    << ", \"spheres\": " << o.data.sphere_count() << ", \"view\": " << json_string(o.eye ? "custom" : o.view)
+    << ", \"step\": " << o.render.step << ", \"refine\": " << o.render.refine_iterations
+    << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
+    << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
+    << ", \"repeat\": " << o.repeat << ", \"data_generation_s\": " << data_s
+    << ", \"out\": " << json_string(o.out);
+  if (acc) {
+    j << ", \"accuracy\": {\"true_hit_pixels\": " << acc->true_hit_pixels
+      << ", \"mismatched_pixels\": " << acc->mismatched_pixels << ", \"coverage_mismatch\": " << acc->coverage_mismatch
+      << ", \"depth_rms_h\": " << acc->depth_rms_h << ", \"depth_p99_h\": " << acc->depth_p99_h
+      << ", \"depth_max_h\": " << acc->depth_max_h << ", \"normal_rms_deg\": " << acc->normal_rms_deg
+      << ", \"normal_p99_deg\": " << acc->normal_p99_deg << ", \"normal_max_deg\": " << acc->normal_max_deg
+      << ", \"psnr_db\": " << acc->psnr_db << "}";
+  }
+  j << "}\n";
+  std::cout << j.str();
+}
+
+void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
+                 const std::optional<vismo::spheres::Accuracy>& acc) {
+  const auto& s = st.stages;
+  std::printf("synthetic spheres: P=%d n=%d K=%d s=%g (%d spheres), %s view, %dx%d\n", o.data.P, o.data.n,
+              o.data.K, o.data.s, o.data.sphere_count(), o.eye ? "custom" : o.view.c_str(), o.width, o.height);
+  std::printf("backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels, refine %d\n",
+              st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step,
+              o.render.refine_iterations);
+  std::printf("data generation (not counted): %.3f s\n\n", data_s);
+  std::printf("  %-14s %10s\n", "stage", "seconds");
+  const std::pair<const char*, double> rows[] = {{"block survey", s.block_survey}, {"ray queue", s.ray_queue},
+                                                 {"ray casting", s.ray_casting},   {"compaction", s.compaction},
+                                                 {"compositing", s.compositing},   {"output", s.output}};
+  for (const auto& [name, sec] : rows) std::printf("  %-14s %10.4f\n", name, sec);
+  std::printf("  %-14s %10.4f%s\n\n", "total", st.total, o.repeat > 1 ? "  (median of repeats)" : "");
+  std::printf("rays queued %llu of %llu pixels x %d blocks; avg live lanes %.1f of %d; %llu samples, %llu hits\n",
+              static_cast<unsigned long long>(st.rays_queued), static_cast<unsigned long long>(st.pixels),
+              st.blocks, st.avg_live_lanes(), st.batch_size, static_cast<unsigned long long>(st.samples),
+              static_cast<unsigned long long>(st.hits));
+  if (acc) {
+    std::printf("\naccuracy against the analytic spheres:\n");
+    std::printf("  coverage mismatch %.5f%% (%lld of %lld hit pixels)\n", 100.0 * acc->coverage_mismatch,
+                static_cast<long long>(acc->mismatched_pixels), static_cast<long long>(acc->true_hit_pixels));
+    std::printf("  depth error (h): rms %.4f  p99 %.4f  max %.3f\n", acc->depth_rms_h, acc->depth_p99_h,
+                acc->depth_max_h);
+    std::printf("  normal error (deg): rms %.4f  p99 %.4f  max %.3f\n", acc->normal_rms_deg, acc->normal_p99_deg,
+                acc->normal_max_deg);
+    std::printf("  PSNR %.2f dB\n", acc->psnr_db);
+  }
+  if (!o.out.empty()) std::printf("\nwrote %s\n", o.out.c_str());
+}
+
+int run(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  vismo::spheres::validate(o.data);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<float> values = vismo::spheres::make_subdomain(o.data);
+  std::vector<vismo::AnyField> blocks;
+  for (int r = 0; r < o.data.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, o.data, r));
+  const double data_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  vismo::Scene scene;
+  scene.isosurfaces.push_back(vismo::Isosurface{o.level});
+  scene.width = o.width;
+  scene.height = o.height;
+  scene.camera = o.eye ? vismo::Camera::perspective(*o.eye, *o.target, {0, 1, 0}, o.fov)
+                       : vismo::spheres::view_camera(o.view, o.data);
+  scene.options = o.render;
+  scene.options.store_normals = o.accuracy;
+  scene.output = o.out;
+
+  std::vector<vismo::RenderResult> runs;
+  const int renders = o.repeat > 1 ? o.repeat + 1 : 1;  // one warm-up when repeating
+  for (int i = 0; i < renders; ++i) runs.push_back(vismo::render_blocks(blocks, scene));
+  if (renders > 1) runs.erase(runs.begin());
+  std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.stats.total < b.stats.total; });
+  const vismo::RenderResult& median = runs[runs.size() / 2];
+
+  std::optional<vismo::spheres::Accuracy> acc;
+  if (o.accuracy) acc = vismo::spheres::measure_accuracy(median.image, *scene.camera, o.data, scene);
+  if (o.json) print_json(o, median.stats, data_s, acc);
+  else print_table(o, median.stats, data_s, acc);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "synthetic_spheres: " << e.what() << "\n";
+    return 2;
+  } catch (const vismo::InvalidArgument& e) {
+    std::cerr << "synthetic_spheres: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "synthetic_spheres: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,159 @@
+// The synthetic-spheres dataset, views and analytic ground truth.
+#include "spheres.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "vismo/error.hpp"
+
+namespace vismo::spheres {
+
+void validate(const Params& p) {
+  if (p.P < 1) throw InvalidArgument("--P: need at least one subdomain, got " + std::to_string(p.P));
+  if (p.n < 2) throw InvalidArgument("--n: need at least 2 points per axis, got " + std::to_string(p.n));
+  if (p.n > 2048) throw InvalidArgument("--n: at most 2048 points per axis, got " + std::to_string(p.n));
+  if (p.K < 1) throw InvalidArgument("--K: need at least one sphere per axis, got " + std::to_string(p.K));
+  if (!(p.s > 0.0) || !std::isfinite(p.s)) throw InvalidArgument("--s: the radius factor must be positive");
+}
+
+std::vector<float> make_subdomain(const Params& p) {
+  validate(p);
+  const std::size_t n = static_cast<std::size_t>(p.n);
+  std::vector<float> values(n * n * n);
+  const double h = p.spacing(), rho = p.radius();
+  const int K = p.K;
+  // Per axis: the lattice-cell centre of each node coordinate.
+  std::vector<double> coord(n), centre(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double q = static_cast<double>(i) * h;
+    const int a = std::clamp(static_cast<int>(std::floor(q * K)), 0, K - 1);
+    coord[i] = q;
+    centre[i] = (a + 0.5) / K;
+  }
+  auto fill = [&](std::size_t k_begin, std::size_t k_end) {
+    for (std::size_t k = k_begin; k < k_end; ++k) {
+      const double dz = coord[k] - centre[k];
+      for (std::size_t j = 0; j < n; ++j) {
+        const double dy = coord[j] - centre[j];
+        float* row = values.data() + n * (j + n * k);
+        for (std::size_t i = 0; i < n; ++i) {
+          const double dx = coord[i] - centre[i];
+          row[i] = static_cast<float>(std::sqrt(dx * dx + dy * dy + dz * dz) / rho);
+        }
+      }
+    }
+  };
+  const std::size_t workers = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(fill, n * w / workers, n * (w + 1) / workers);
+  for (auto& t : pool) t.join();
+  return values;
+}
+
+FieldView<float> subdomain_view(const std::vector<float>& values, const Params& p, int r) {
+  const double h = p.spacing();
+  return FieldView<float>(values.data(), {p.n, p.n, p.n}, {static_cast<double>(r), 0.0, 0.0}, {h, h, h}, {},
+                          "spheres[" + std::to_string(r) + "]");
+}
+
+Camera view_camera(const std::string& view, const Params& p) {
+  const Vec3d c{p.P / 2.0, 0.5, 0.5};
+  const Vec3d up{0, 1, 0};
+  if (view == "front") return Camera::perspective(c + Vec3d{0, 0, 2.4}, c, up, 30.0);
+  if (view == "oblique") return Camera::perspective(c + normalize(Vec3d{0.6, 0.45, 0.66}) * 2.6, c, up, 30.0);
+  if (view == "inside") return Camera::perspective({0.37, 0.41, 0.52}, c, up, 30.0);
+  throw InvalidArgument("--view: unknown view '" + view + "' (expected front, oblique or inside)");
+}
+
+Hit first_hit(const Ray& ray, const Params& p) {
+  Hit best;
+  best.t = std::numeric_limits<double>::infinity();
+  const double rho = p.radius();
+  for (int r = 0; r < p.P; ++r)
+    for (int a = 0; a < p.K; ++a)
+      for (int b = 0; b < p.K; ++b)
+        for (int c = 0; c < p.K; ++c) {
+          const Vec3d centre{r + (a + 0.5) / p.K, (b + 0.5) / p.K, (c + 0.5) / p.K};
+          const Vec3d oc = ray.origin - centre;
+          const double half_b = dot(oc, ray.direction);
+          const double disc = half_b * half_b - (dot(oc, oc) - rho * rho);
+          if (disc < 0) continue;
+          const double root = std::sqrt(disc);
+          double t = -half_b - root;
+          if (t < 0) t = -half_b + root;  // eye inside this sphere
+          if (t < 0 || t >= best.t) continue;
+          best.hit = true;
+          best.t = t;
+          best.normal = (ray.origin + ray.direction * t - centre) / rho;
+        }
+  return best;
+}
+
+namespace {
+
+double percentile(std::vector<double>& v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * v.size())) - 1);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+double rms(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x * x;
+  return v.empty() ? 0.0 : std::sqrt(s / v.size());
+}
+
+}  // namespace
+
+Accuracy measure_accuracy(const Image& image, const Camera& camera, const Params& p, const Scene& scene) {
+  if (!image.has_normals()) throw InvalidArgument("measure_accuracy: the image holds no normals");
+  const Color surface = scene.isosurfaces.empty() ? Color{1.0f, 0.8f, 0.3f} : scene.isosurfaces.front().color;
+  const Vec3d light = camera.forward();
+  const double h = p.spacing();
+  Accuracy acc;
+  std::vector<double> depth_err, normal_err;
+  double sq_err = 0;
+  const int w = image.width(), hgt = image.height();
+  for (int y = 0; y < hgt; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t px = image.index(x, y);
+      const Ray ray = camera.ray(x + 0.5, y + 0.5, w, hgt);
+      const Hit truth = first_hit(ray, p);
+      const bool rendered_hit = std::isfinite(image.depth()[px]);
+      double expected[3] = {scene.background.r, scene.background.g, scene.background.b};
+      if (truth.hit) {
+        ++acc.true_hit_pixels;
+        const double shade = scene.lighting.ambient + scene.lighting.diffuse * std::fabs(dot(truth.normal, light));
+        expected[0] = surface.r * shade;
+        expected[1] = surface.g * shade;
+        expected[2] = surface.b * shade;
+      }
+      if (truth.hit != rendered_hit) ++acc.mismatched_pixels;
+      if (truth.hit && rendered_hit) {
+        depth_err.push_back(std::fabs(image.depth()[px] - truth.t) / h);
+        const Vec3d n{image.normals()[3 * px], image.normals()[3 * px + 1], image.normals()[3 * px + 2]};
+        const double c = std::clamp(dot(normalize(n), truth.normal), -1.0, 1.0);
+        normal_err.push_back(std::acos(c) * 180.0 / 3.14159265358979323846);
+      }
+      for (int ch = 0; ch < 3; ++ch) {
+        const double d = std::clamp(static_cast<double>(image.rgba()[4 * px + ch]), 0.0, 1.0) - expected[ch];
+        sq_err += d * d;
+      }
+    }
+  acc.coverage_mismatch =
+      acc.true_hit_pixels == 0 ? 0.0 : static_cast<double>(acc.mismatched_pixels) / acc.true_hit_pixels;
+  acc.both_hit_pixels = static_cast<std::int64_t>(depth_err.size());
+  acc.depth_rms_h = rms(depth_err);
+  acc.normal_rms_deg = rms(normal_err);
+  acc.depth_max_h = depth_err.empty() ? 0.0 : *std::max_element(depth_err.begin(), depth_err.end());
+  acc.normal_max_deg = normal_err.empty() ? 0.0 : *std::max_element(normal_err.begin(), normal_err.end());
+  acc.depth_p99_h = percentile(depth_err, 0.99);
+  acc.normal_p99_deg = percentile(normal_err, 0.99);
+  const double mse = sq_err / (3.0 * static_cast<double>(w) * hgt);
+  acc.psnr_db = mse > 0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity();
+  return acc;
+}
+
+}  // namespace vismo::spheres

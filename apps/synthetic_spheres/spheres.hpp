@@ -1,0 +1,64 @@
+// The synthetic-spheres benchmark dataset of the paper's section 3 (exactly
+// as ../shared/specs/synthetic-spheres.md defines it), its views, and the
+// analytic ground truth that renders are measured against.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vismo/camera.hpp"
+#include "vismo/field.hpp"
+#include "vismo/image.hpp"
+#include "vismo/scene.hpp"
+
+namespace vismo::spheres {
+
+inline constexpr double kReferenceRadius = 0.4;  // R
+
+struct Params {
+  int P = 2;       ///< subdomains along x, subdomain r covers [r, r+1] x [0,1]^2
+  int n = 240;     ///< nodes per axis per subdomain
+  int K = 1;       ///< spheres per axis per subdomain
+  double s = 1.0;  ///< radius factor: rho = s * R / K
+
+  double spacing() const { return 1.0 / (n - 1); }
+  double radius() const { return s * kReferenceRadius / K; }
+  int sphere_count() const { return P * K * K * K; }
+};
+
+/// Throws InvalidArgument naming the flag for P < 1, n < 2, K < 1, s <= 0.
+void validate(const Params& params);
+
+/// The n^3 float values of one subdomain (identical for every r), x fastest.
+std::vector<float> make_subdomain(const Params& params);
+
+/// The view of subdomain r's values, at origin (r, 0, 0) with spacing h.
+FieldView<float> subdomain_view(const std::vector<float>& values, const Params& params, int r);
+
+/// The paper's views: "front", "oblique", "inside" (spec: Views).
+Camera view_camera(const std::string& view, const Params& params);
+
+/// The exact first hit of a ray with the union of all spheres.
+struct Hit {
+  bool hit = false;
+  double t = 0;
+  Vec3d normal{};
+};
+Hit first_hit(const Ray& ray, const Params& params);
+
+/// Errors of a render against the analytic truth (spec: Ground truth).
+struct Accuracy {
+  std::int64_t true_hit_pixels = 0;
+  std::int64_t mismatched_pixels = 0;  ///< hit/miss disagrees
+  double coverage_mismatch = 0;        ///< mismatched / true hit pixels
+  std::int64_t both_hit_pixels = 0;
+  double depth_rms_h = 0, depth_p99_h = 0, depth_max_h = 0;  ///< |t - t_true| / h
+  double normal_rms_deg = 0, normal_p99_deg = 0, normal_max_deg = 0;
+  double psnr_db = 0;  ///< shaded image against the shaded truth, float RGB in [0, 1]
+};
+
+/// `image` must hold first-hit normals (RenderOptions::store_normals).
+Accuracy measure_accuracy(const Image& image, const Camera& camera, const Params& params, const Scene& scene);
+
+}  // namespace vismo::spheres

@@ -1,0 +1,26 @@
+# Installs the library, its headers and a CMake package so that consumers can
+# find_package(vismo) and link vismo::vismo.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(VISMO_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/vismo")
+
+install(TARGETS vismo EXPORT vismoTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/vismo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(FILES "${PROJECT_BINARY_DIR}/include/vismo/version.hpp"
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vismo)
+install(EXPORT vismoTargets NAMESPACE vismo:: DESTINATION ${VISMO_INSTALL_CMAKEDIR})
+
+configure_package_config_file(cmake/vismoConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/vismoConfig.cmake"
+  INSTALL_DESTINATION ${VISMO_INSTALL_CMAKEDIR})
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/vismoConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/vismoConfig.cmake"
+              "${PROJECT_BINARY_DIR}/vismoConfigVersion.cmake"
+        DESTINATION ${VISMO_INSTALL_CMAKEDIR})

@@ -1,0 +1,107 @@
+// A pinhole (perspective) or orthographic camera in world coordinates.
+#pragma once
+
+#include <cmath>
+
+#include "vismo/error.hpp"
+#include "vismo/vec3.hpp"
+
+namespace vismo {
+
+enum class Projection { perspective, orthographic };
+
+/// A world-space ray: origin plus unit direction; t is world distance.
+struct Ray {
+  Vec3d origin;
+  Vec3d direction;
+};
+
+/// Maps image pixels to world-space rays. Pixel (x, y): x to the right,
+/// y downwards; its ray passes through the pixel centre (x + 0.5, y + 0.5).
+class Camera {
+ public:
+  /// Vertical field of view `fov_y_deg` in degrees, 0 < fov < 180.
+  /// Throws InvalidArgument when eye == target, up is parallel to the view
+  /// direction, or any input is non-finite.
+  static Camera perspective(Vec3d eye, Vec3d target, Vec3d up, double fov_y_deg) {
+    if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0))
+      throw InvalidArgument("camera: fov must lie in (0, 180) degrees, got " + std::to_string(fov_y_deg));
+    Camera c = look_at(Projection::perspective, eye, target, up);
+    c.fov_y_deg_ = fov_y_deg;
+    c.half_height_ = std::tan(fov_y_deg * 0.5 * kPi / 180.0);
+    return c;
+  }
+
+  /// `view_height` is the world-space height the image spans.
+  static Camera orthographic(Vec3d eye, Vec3d target, Vec3d up, double view_height) {
+    if (!(view_height > 0.0) || !std::isfinite(view_height))
+      throw InvalidArgument("camera: orthographic view height must be positive and finite");
+    Camera c = look_at(Projection::orthographic, eye, target, up);
+    c.half_height_ = 0.5 * view_height;
+    return c;
+  }
+
+  /// An explicit basis: `forward` is the view direction; right and up span
+  /// the image plane. The three are orthonormalised (forward kept, up
+  /// adjusted, right recomputed). `size` is the fov (perspective, degrees)
+  /// or the view height (orthographic).
+  static Camera from_basis(Projection projection, Vec3d eye, Vec3d forward, Vec3d up, double size) {
+    Vec3d target = eye + forward;
+    return projection == Projection::perspective ? perspective(eye, target, up, size)
+                                                 : orthographic(eye, target, up, size);
+  }
+
+  Projection projection() const { return projection_; }
+  Vec3d eye() const { return eye_; }
+  Vec3d forward() const { return forward_; }
+  Vec3d right() const { return right_; }
+  Vec3d up() const { return up_; }
+  double fov_y_deg() const { return fov_y_deg_; }
+  double half_height() const { return half_height_; }
+
+  /// The ray through pixel centre (px, py) given in continuous pixel units
+  /// (pass x + 0.5, y + 0.5 for pixel (x, y)) of a width x height image.
+  Ray ray(double px, double py, int width, int height) const {
+    const double aspect = static_cast<double>(width) / static_cast<double>(height);
+    const double u = (2.0 * px / width - 1.0) * half_height_ * aspect;
+    const double v = (1.0 - 2.0 * py / height) * half_height_;
+    if (projection_ == Projection::perspective) {
+      return {eye_, normalize(forward_ + right_ * u + up_ * v)};
+    }
+    return {eye_ + right_ * u + up_ * v, forward_};
+  }
+
+ private:
+  static constexpr double kPi = 3.14159265358979323846;
+
+  static Camera look_at(Projection projection, Vec3d eye, Vec3d target, Vec3d up) {
+    if (!is_finite(eye) || !is_finite(target) || !is_finite(up))
+      throw InvalidArgument("camera: eye, target and up must be finite");
+    const Vec3d view = target - eye;
+    const double view_len = length(view);
+    if (!(view_len > 0.0)) throw InvalidArgument("camera: eye equals target");
+    const double up_len = length(up);
+    if (!(up_len > 0.0)) throw InvalidArgument("camera: up vector is zero");
+    Camera c;
+    c.projection_ = projection;
+    c.eye_ = eye;
+    c.forward_ = view / view_len;
+    const Vec3d r = cross(c.forward_, up / up_len);
+    const double r_len = length(r);
+    // sin of the angle between up and the view direction; 1e-9 rad is parallel.
+    if (!(r_len > 1e-9)) throw InvalidArgument("camera: up is parallel to the view direction");
+    c.right_ = r / r_len;
+    c.up_ = cross(c.right_, c.forward_);
+    return c;
+  }
+
+  Projection projection_ = Projection::perspective;
+  Vec3d eye_{0, 0, 1};
+  Vec3d forward_{0, 0, -1};
+  Vec3d right_{1, 0, 0};
+  Vec3d up_{0, 1, 0};
+  double fov_y_deg_ = 30.0;
+  double half_height_ = 0.2679491924311227;  // tan(15 deg)
+};
+
+}  // namespace vismo

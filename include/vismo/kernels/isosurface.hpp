@@ -1,0 +1,259 @@
+// The isosurface kernel, written once over a lane-ops policy O and a batch
+// size N: fixed-step marching, crossing detection, hit refinement, gradient
+// normals and headlight shading (the paper's section 2.1; per-target header:
+// see kernel_namespace.hpp).
+#if defined(VISMO_KERNELS_ISOSURFACE_HPP_) == defined(VISMO_TARGET_TOGGLE)
+#ifdef VISMO_KERNELS_ISOSURFACE_HPP_
+#undef VISMO_KERNELS_ISOSURFACE_HPP_
+#else
+#define VISMO_KERNELS_ISOSURFACE_HPP_
+#endif
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "vismo/grid_access.hpp"
+#include "vismo/kernels/kernel_namespace.hpp"
+#include "vismo/kernels/march_types.hpp"
+#include "vismo/kernels/trilinear.hpp"
+#include "vismo/lane_ops_scalar.hpp"
+#include "vismo/macros.hpp"
+#include "vismo/ray_batch.hpp"
+#include "vismo/ticks.hpp"
+
+VISMO_KERNEL_BEGIN
+
+/// True where the field passes `level` between two samples: below -> at or
+/// above, above -> at or below. A sample exactly at the level counts once,
+/// as the ray reaches it, not again as it leaves.
+template <class O>
+VISMO_INLINE typename O::M crosses(typename O::F f0, typename O::F f1, typename O::F level) {
+  const typename O::F d0 = f0 - level, d1 = f1 - level;
+  const typename O::F zero = O::set(0.0f);
+  return O::mask_or(O::mask_and(O::lt(d0, zero), O::ge(d1, zero)),
+                    O::mask_and(O::gt(d0, zero), O::le(d1, zero)));
+}
+
+/// Advances every lane of the batch one step: samples the field at the new
+/// t (clamped to the exit, so the last sample sits on the block face) and
+/// flags lanes with a crossing or at the exit. Returns the flagged count.
+/// Lanes past b.size are padding: computed, never flagged.
+template <class O, class T, std::size_t N>
+VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoParams& iso,
+                                  ::vismo::RayBatch<N>& b) noexcept {
+  using F = typename O::F;
+  using M = typename O::M;
+  const std::size_t n = b.size;
+  const F zero = O::set(0.0f);
+  std::size_t events = 0;
+  VISMO_IVDEP
+  for (std::size_t i = 0; i < n; i += O::kLanes) {
+    const F t_old = O::load(b.t + i);
+    const F t_end = O::load(b.t_end + i);
+    const F t_next = t_old + O::load(b.dt + i);
+    const M last = O::ge(t_next, t_end);
+    const F t = O::min(t_next, t_end);
+    const F x = O::mul_add(t, O::load(b.dx + i), O::load(b.ox + i));
+    const F y = O::mul_add(t, O::load(b.dy + i), O::load(b.oy + i));
+    const F z = O::mul_add(t, O::load(b.dz + i), O::load(b.oz + i));
+    const F f = trilinear<O>(grid, x, y, z);
+    const F f_old = O::load(b.f + i);
+    M cross = O::mask_false();
+    for (int k = 0; k < iso.count; ++k) cross = O::mask_or(cross, crosses<O>(f_old, f, O::set(iso.level[k])));
+    // t_old < 0 marks a fresh lane whose first sample has no predecessor.
+    cross = O::mask_and(cross, O::ge(t_old, zero));
+    const M flagged = O::mask_and(O::mask_or(cross, last), O::first_n(n - i));
+    O::store(t_old, b.t_prev + i);
+    O::store(t, b.t + i);
+    O::store(f_old, b.f_prev + i);
+    O::store(f, b.f + i);
+    O::store_mask(flagged, b.event + i);
+    events += O::count_true(flagged);
+  }
+  return events;
+}
+
+/// The field at t along lane i's ray (one lane, scalar ops).
+template <class T, std::size_t N>
+inline float sample_lane(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
+                         float t) {
+  using S = ::vismo::ScalarLaneOps;
+  return trilinear<S>(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
+                      S::mul_add(t, b.dz[i], b.oz[i]));
+}
+
+/// The crossing of `level` in [t0, t1] (f - level changes sign there):
+/// Illinois-modified regula falsi, then the secant of the final bracket.
+template <class T, std::size_t N>
+inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
+                             float level, float t0, float f0, float t1, float f1, int iterations,
+                             std::uint64_t& samples) {
+  float d0 = f0 - level, d1 = f1 - level;
+  int kept_side = 0;  // which end survived the last iteration (for Illinois)
+  for (int it = 0; it < iterations; ++it) {
+    if (d0 == d1) break;
+    const float tm = t0 + (t1 - t0) * (d0 / (d0 - d1));
+    if (!(tm > t0 && tm < t1)) break;  // bracket at float resolution
+    const float dm = sample_lane(g, b, i, tm) - level;
+    ++samples;
+    if (dm == 0.0f) return tm;
+    if ((dm < 0.0f) == (d0 < 0.0f)) {
+      t0 = tm;
+      d0 = dm;
+      if (kept_side == 1) d1 *= 0.5f;
+      kept_side = 1;
+    } else {
+      t1 = tm;
+      d1 = dm;
+      if (kept_side == -1) d0 *= 0.5f;
+      kept_side = -1;
+    }
+  }
+  if (d0 == d1) return 0.5f * (t0 + t1);
+  const float t = t0 + (t1 - t0) * (d0 / (d0 - d1));
+  return t < t0 ? t0 : (t > t1 ? t1 : t);
+}
+
+/// World-space unit normal from central differences of the trilinear field
+/// one voxel either side (equal to trilinearly interpolated node central
+/// differences); a zero gradient (plateau, constant field) faces the light.
+template <class T, std::size_t N>
+inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b,
+                                      std::size_t i, float t, ::vismo::Vec3f light, std::uint64_t& samples) {
+  using S = ::vismo::ScalarLaneOps;
+  const float x = S::mul_add(t, b.dx[i], b.ox[i]);
+  const float y = S::mul_add(t, b.dy[i], b.oy[i]);
+  const float z = S::mul_add(t, b.dz[i], b.oz[i]);
+  const float gx = trilinear<S>(g, x + 1.0f, y, z) - trilinear<S>(g, x - 1.0f, y, z);
+  const float gy = trilinear<S>(g, x, y + 1.0f, z) - trilinear<S>(g, x, y - 1.0f, z);
+  const float gz = trilinear<S>(g, x, y, z + 1.0f) - trilinear<S>(g, x, y, z - 1.0f);
+  samples += 6;
+  const ::vismo::Vec3f w{gx * g.inv_spacing[0], gy * g.inv_spacing[1], gz * g.inv_spacing[2]};
+  const float len = std::sqrt(::vismo::dot(w, w));
+  if (!(len > 0.0f) || !std::isfinite(len)) return -light;
+  return w / len;
+}
+
+/// Blends a finished lane "under" its pixel (blocks arrive front to back).
+template <std::size_t N>
+inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vismo::PixelSink& sink) {
+  if (!(b.a[i] > 0.0f)) return;
+  const std::size_t p = static_cast<std::size_t>(b.pixel[i]);
+  float* dst = sink.rgba + 4 * p;
+  const float keep = 1.0f - dst[3];
+  dst[0] += keep * b.r[i];
+  dst[1] += keep * b.g[i];
+  dst[2] += keep * b.b[i];
+  dst[3] += keep * b.a[i];
+  if (sink.depth[p] == ::std::numeric_limits<float>::infinity()) {
+    sink.depth[p] = b.depth[i];
+    if (sink.normals != nullptr) {
+      sink.normals[3 * p] = b.nx[i];
+      sink.normals[3 * p + 1] = b.ny[i];
+      sink.normals[3 * p + 2] = b.nz[i];
+    }
+  }
+}
+
+/// Handles the flagged lanes of a step one lane at a time (they are few):
+/// refines and shades each crossing in ray order, accumulates it front to
+/// back, and finishes lanes that turned opaque or reached the exit.
+/// Returns how many lanes finished.
+template <class T, std::size_t N>
+inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
+                                  ::vismo::RayBatch<N>& b, const ::vismo::PixelSink& sink,
+                                  ::vismo::MarchCounters& counters) noexcept {
+  std::size_t finished = 0;
+  for (std::size_t i = 0; i < b.size; ++i) {
+    if (b.event[i] == 0 || b.state[i] != ::vismo::kLaneLive) continue;
+    if (b.t_prev[i] >= 0.0f) {
+      float hit_t[::vismo::kMaxIsosurfaces];
+      int hit_k[::vismo::kMaxIsosurfaces];
+      int hits = 0;
+      for (int k = 0; k < iso.count; ++k) {
+        if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
+        const float t = refine_crossing(g, b, i, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
+                                        iso.refine_iterations, counters.samples);
+        int j = hits++;
+        for (; j > 0 && hit_t[j - 1] > t; --j) {  // keep hits in ray order
+          hit_t[j] = hit_t[j - 1];
+          hit_k[j] = hit_k[j - 1];
+        }
+        hit_t[j] = t;
+        hit_k[j] = k;
+      }
+      for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h) {
+        const int k = hit_k[h];
+        const ::vismo::Vec3f normal = gradient_normal(g, b, i, hit_t[h], iso.light, counters.samples);
+        const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
+        const float weight = (1.0f - b.a[i]) * iso.opacity[k];
+        b.r[i] += weight * iso.red[k] * shade;
+        b.g[i] += weight * iso.green[k] * shade;
+        b.b[i] += weight * iso.blue[k] * shade;
+        b.a[i] += weight;
+        if (b.depth[i] == ::std::numeric_limits<float>::infinity()) {
+          b.depth[i] = b.t_base[i] + hit_t[h];
+          b.nx[i] = normal.x;
+          b.ny[i] = normal.y;
+          b.nz[i] = normal.z;
+        }
+        ++counters.hits;
+      }
+    }
+    if (b.a[i] >= iso.opaque_threshold || b.t[i] >= b.t_end[i]) {
+      write_lane(b, i, sink);
+      b.state[i] = ::vismo::kLaneFinished;
+      ++finished;
+    }
+  }
+  return finished;
+}
+
+/// Marches the rays of `queue` from `next` on through one block with batch
+/// `b` (which may still hold live lanes from the previous queue of this
+/// block). Without `drain`, returns as soon as the queue is used up and the
+/// batch has room, handing back only live lanes for the caller's next queue; with
+/// `drain`, returns when every ray has finished. Compaction (the paper's
+/// dynamic loop reconstruction) runs once at least N/16 lanes finished.
+template <class O, class T, std::size_t N>
+void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoParams& iso,
+                       const ::vismo::RayQueue& queue, std::size_t& next, ::vismo::RayBatch<N>& b,
+                       const ::vismo::PixelSink& sink, bool drain, ::vismo::MarchCounters& counters) noexcept {
+  constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
+  {
+    const std::uint64_t t0 = ::vismo::detail::ticks();
+    b.refill(queue, next);
+    counters.compaction_ticks += ::vismo::detail::ticks() - t0;
+  }
+  std::size_t finished = 0;  // finished lanes still occupying the batch
+  while (b.size > 0) {
+    if (!drain && next == queue.size() && (b.size < N || finished > 0)) {
+      // Hand the lanes back for the caller's next queue, finished ones removed.
+      if (finished > 0) {
+        const std::uint64_t t0 = ::vismo::detail::ticks();
+        b.remove_finished();
+        counters.compaction_ticks += ::vismo::detail::ticks() - t0;
+        ++counters.compactions;
+      }
+      return;
+    }
+    const std::size_t events = iso_step<O>(grid, iso, b);
+    ++counters.batch_steps;
+    counters.lane_steps += b.size - finished;
+    counters.samples += b.size - finished;
+    if (events > 0) finished += resolve_events(grid, iso, b, sink, counters);
+    if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
+      const std::uint64_t t0 = ::vismo::detail::ticks();
+      b.compact(queue, next);
+      counters.compaction_ticks += ::vismo::detail::ticks() - t0;
+      ++counters.compactions;
+      finished = 0;
+    }
+  }
+}
+
+VISMO_KERNEL_END
+
+#endif  // per-target include guard

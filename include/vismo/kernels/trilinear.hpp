@@ -1,0 +1,41 @@
+// Trilinear sampling of a block at index-space points, written once over a
+// lane-ops policy (per-target header: see kernel_namespace.hpp).
+#if defined(VISMO_KERNELS_TRILINEAR_HPP_) == defined(VISMO_TARGET_TOGGLE)
+#ifdef VISMO_KERNELS_TRILINEAR_HPP_
+#undef VISMO_KERNELS_TRILINEAR_HPP_
+#else
+#define VISMO_KERNELS_TRILINEAR_HPP_
+#endif
+
+#include "vismo/grid_access.hpp"
+#include "vismo/kernels/kernel_namespace.hpp"
+#include "vismo/macros.hpp"
+
+VISMO_KERNEL_BEGIN
+
+/// The trilinear interpolant at index-space (x, y, z), one value per lane.
+/// Points outside the grid extrapolate the nearest (clamped) cell.
+template <class O, class T>
+VISMO_INLINE typename O::F trilinear(const ::vismo::GridAccess<T>& g, typename O::F x, typename O::F y,
+                                     typename O::F z) {
+  using F = typename O::F;
+  using I = typename O::I;
+  const F cx = O::min(O::max(O::floor(x), O::set(g.cell_lo[0])), O::set(g.cell_hi[0]));
+  const F cy = O::min(O::max(O::floor(y), O::set(g.cell_lo[1])), O::set(g.cell_hi[1]));
+  const F cz = O::min(O::max(O::floor(z), O::set(g.cell_lo[2])), O::set(g.cell_hi[2]));
+  const F wx = x - cx, wy = y - cy, wz = z - cz;
+  const I index = O::to_int(cx) * O::set_int(g.sx) + O::to_int(cy) * O::set_int(g.sy) +
+                  O::to_int(cz) * O::set_int(g.sz);
+  const F v000 = O::gather(g.corner[0], index), v100 = O::gather(g.corner[1], index);
+  const F v010 = O::gather(g.corner[2], index), v110 = O::gather(g.corner[3], index);
+  const F v001 = O::gather(g.corner[4], index), v101 = O::gather(g.corner[5], index);
+  const F v011 = O::gather(g.corner[6], index), v111 = O::gather(g.corner[7], index);
+  const F c00 = O::mul_add(wx, v100 - v000, v000), c10 = O::mul_add(wx, v110 - v010, v010);
+  const F c01 = O::mul_add(wx, v101 - v001, v001), c11 = O::mul_add(wx, v111 - v011, v011);
+  const F c0 = O::mul_add(wy, c10 - c00, c00), c1 = O::mul_add(wy, c11 - c01, c01);
+  return O::mul_add(wz, c1 - c0, c0);
+}
+
+VISMO_KERNEL_END
+
+#endif  // per-target include guard

@@ -1,0 +1,57 @@
+// The scalar lane-ops policy: one lane, plain C++ arithmetic. It is the
+// reference every other backend is tested against, and, with long batches
+// and VISMO_IVDEP loops, the shape the NEC compiler vectorises (backends/ve/).
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "vismo/macros.hpp"
+
+namespace vismo {
+
+/// The operations a kernel may use on lanes. A backend supplies the same
+/// names over its own vector types (see backends/highway/lane_ops-inl.h).
+struct ScalarLaneOps {
+  static constexpr std::size_t kLanes = 1;
+  using F = float;         ///< a vector of floats
+  using I = std::int32_t;  ///< a vector of int32
+  using M = bool;          ///< a lane mask
+
+  static VISMO_INLINE F load(const float* p) { return *p; }
+  static VISMO_INLINE I load(const std::int32_t* p) { return *p; }
+  static VISMO_INLINE void store(F v, float* p) { *p = v; }
+  static VISMO_INLINE void store(I v, std::int32_t* p) { *p = v; }
+  static VISMO_INLINE F set(float v) { return v; }
+  static VISMO_INLINE I set_int(std::int32_t v) { return v; }
+
+  static VISMO_INLINE F mul_add(F a, F b, F c) { return a * b + c; }
+  static VISMO_INLINE F min(F a, F b) { return b < a ? b : a; }
+  static VISMO_INLINE F max(F a, F b) { return a < b ? b : a; }
+  static VISMO_INLINE F floor(F a) { return std::floor(a); }
+  /// Exact for the integral values in int32 range that kernels pass.
+  static VISMO_INLINE I to_int(F a) { return static_cast<I>(a); }
+
+  static VISMO_INLINE M lt(F a, F b) { return a < b; }
+  static VISMO_INLINE M le(F a, F b) { return a <= b; }
+  static VISMO_INLINE M gt(F a, F b) { return a > b; }
+  static VISMO_INLINE M ge(F a, F b) { return a >= b; }
+  static VISMO_INLINE M ne(F a, F b) { return a != b; }
+  static VISMO_INLINE M mask_and(M a, M b) { return a && b; }
+  static VISMO_INLINE M mask_or(M a, M b) { return a || b; }
+  static VISMO_INLINE M mask_false() { return false; }
+  /// Lanes [0, n) of the vector starting at lane 0.
+  static VISMO_INLINE M first_n(std::size_t n) { return n > 0; }
+  static VISMO_INLINE std::size_t count_true(M m) { return m ? 1 : 0; }
+  static VISMO_INLINE void store_mask(M m, std::int32_t* p) { *p = m ? 1 : 0; }
+  static VISMO_INLINE F select(M m, F yes, F no) { return m ? yes : no; }
+
+  /// base[index] converted to float (fields may be double).
+  template <class T>
+  static VISMO_INLINE F gather(const T* base, I index) {
+    return static_cast<F>(base[index]);
+  }
+};
+
+}  // namespace vismo

@@ -1,0 +1,141 @@
+// RayBatch<N>: N rays in structure-of-arrays layout, compacted as rays finish
+// (the paper's "dynamic loop reconstruction", section 2.1.2 step 3).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "vismo/ray_queue.hpp"
+
+namespace vismo {
+
+/// Widest SIMD register in floats that any backend uses (AVX-512: 16).
+/// Batches are padded to a multiple of it so kernels never need remainder
+/// loops (lanes past size() hold harmless, in-bounds stale rays).
+inline constexpr std::size_t kMaxSimdLanes = 16;
+
+/// Lane state flag: a finished ray is removed by the next compaction.
+enum LaneState : std::int32_t { kLaneLive = 0, kLaneFinished = 1 };
+
+/// A batch of at most N rays being marched through one block.
+/// Positions and directions are in the block's index space (voxels); t is
+/// world distance from the ray's entry into the block.
+template <std::size_t N>
+struct RayBatch {
+  static_assert(N >= 1, "a batch holds at least one ray");
+  static constexpr std::size_t kCapacity = N;
+  static constexpr std::size_t kPadded = (N + kMaxSimdLanes - 1) / kMaxSimdLanes * kMaxSimdLanes;
+
+  // --- the ray, copied from the queue on refill ---
+  alignas(64) std::int32_t pixel[kPadded];  ///< image pixel index
+  alignas(64) float ox[kPadded];            ///< entry point, index space
+  alignas(64) float oy[kPadded];
+  alignas(64) float oz[kPadded];
+  alignas(64) float dx[kPadded];  ///< index-space displacement per unit world t
+  alignas(64) float dy[kPadded];
+  alignas(64) float dz[kPadded];
+  alignas(64) float t_end[kPadded];   ///< world length of the ray inside the block
+  alignas(64) float dt[kPadded];      ///< world step = step in voxels / |d|
+  alignas(64) float t_base[kPadded];  ///< world distance from the eye to the entry
+  // --- marching state ---
+  alignas(64) float t[kPadded];       ///< t of the latest sample
+  alignas(64) float t_prev[kPadded];  ///< t of the sample before it
+  alignas(64) float f[kPadded];       ///< field value at t
+  alignas(64) float f_prev[kPadded];  ///< field value at t_prev
+  alignas(64) std::int32_t state[kPadded];
+  alignas(64) std::int32_t event[kPadded];  ///< set by a step: crossing or exit
+  // --- what the ray has gathered: premultiplied colour, first hit ---
+  alignas(64) float r[kPadded];
+  alignas(64) float g[kPadded];
+  alignas(64) float b[kPadded];
+  alignas(64) float a[kPadded];
+  alignas(64) float depth[kPadded];  ///< world distance eye -> first hit, +inf if none
+  alignas(64) float nx[kPadded];     ///< world normal at the first hit
+  alignas(64) float ny[kPadded];
+  alignas(64) float nz[kPadded];
+
+  std::size_t size = 0;  ///< live lanes are [0, size)
+
+  RayBatch() { clear(); }
+
+  /// Zeroes every lane, padding included, so that any lane is a valid ray.
+  void clear() {
+    for_each_field([](auto* field) { std::fill(field, field + kPadded, 0); });
+    std::fill(depth, depth + kPadded, std::numeric_limits<float>::infinity());
+    size = 0;
+  }
+
+  /// Calls f(array) for every per-lane array: compaction, refill, copy and
+  /// equality all go through it, so no field can be forgotten.
+  template <class Visit>
+  void for_each_field(Visit&& visit) {
+    visit(pixel); visit(ox); visit(oy); visit(oz); visit(dx); visit(dy); visit(dz);
+    visit(t_end); visit(dt); visit(t_base); visit(t); visit(t_prev); visit(f); visit(f_prev);
+    visit(state); visit(event); visit(r); visit(g); visit(b); visit(a); visit(depth);
+    visit(nx); visit(ny); visit(nz);
+  }
+
+  /// Removes the finished lanes, keeping the order of the others; returns
+  /// how many were removed.
+  std::size_t remove_finished() {
+    std::int32_t keep[kPadded];
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < size; ++i) {
+      keep[kept] = static_cast<std::int32_t>(i);
+      kept += state[i] == kLaneLive ? 1 : 0;
+    }
+    const std::size_t removed = size - kept;
+    if (removed == 0) return 0;
+    // keep[j] >= j and increases, so moving forward in place is safe.
+    for_each_field([&](auto* field) {
+      for (std::size_t j = 0; j < kept; ++j) field[j] = field[keep[j]];
+    });
+    size = kept;
+    return removed;
+  }
+
+  /// Fills lanes [size, N) with the next rays of the queue, starting at
+  /// `next` (advanced past the rays taken); returns how many were added.
+  std::size_t refill(const RayQueue& queue, std::size_t& next) {
+    const std::size_t take = std::min(N - size, queue.size() - next);
+    if (take == 0) return 0;
+    const std::size_t s = size, q = next;
+    std::copy_n(queue.pixel.data() + q, take, pixel + s);
+    std::copy_n(queue.ox.data() + q, take, ox + s);
+    std::copy_n(queue.oy.data() + q, take, oy + s);
+    std::copy_n(queue.oz.data() + q, take, oz + s);
+    std::copy_n(queue.dx.data() + q, take, dx + s);
+    std::copy_n(queue.dy.data() + q, take, dy + s);
+    std::copy_n(queue.dz.data() + q, take, dz + s);
+    std::copy_n(queue.t_end.data() + q, take, t_end + s);
+    std::copy_n(queue.dt.data() + q, take, dt + s);
+    std::copy_n(queue.t_base.data() + q, take, t_base + s);
+    for (std::size_t i = s; i < s + take; ++i) {
+      // The first step lands exactly on t = 0 (the entry point); t_prev < 0
+      // then tells the kernel that there is no earlier sample to compare.
+      t[i] = -dt[i];
+      t_prev[i] = -dt[i];
+      f[i] = 0.0f;
+      f_prev[i] = 0.0f;
+      state[i] = kLaneLive;
+      event[i] = 0;
+      r[i] = g[i] = b[i] = a[i] = 0.0f;
+      depth[i] = std::numeric_limits<float>::infinity();
+      nx[i] = ny[i] = nz[i] = 0.0f;
+    }
+    size += take;
+    next += take;
+    return take;
+  }
+
+  /// remove_finished() then refill(): one dynamic loop reconstruction.
+  std::size_t compact(const RayQueue& queue, std::size_t& next) {
+    remove_finished();
+    return refill(queue, next);
+  }
+};
+
+}  // namespace vismo

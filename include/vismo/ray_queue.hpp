@@ -1,0 +1,149 @@
+// The ray queue: only rays that meet a block's box (the paper's section 2.1.2
+// step 1), set up in the block's index space so far-away origins keep precision.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "vismo/camera.hpp"
+#include "vismo/vec3.hpp"
+
+namespace vismo {
+
+/// Rays in structure-of-arrays layout, in the order they will be marched.
+/// Index-space fields as in RayBatch.
+struct RayQueue {
+  std::vector<std::int32_t> pixel;
+  std::vector<float> ox, oy, oz, dx, dy, dz, t_end, dt, t_base;
+
+  std::size_t size() const { return pixel.size(); }
+  void clear() {
+    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_end, &dt, &t_base}) v->clear();
+    pixel.clear();
+  }
+  void reserve(std::size_t n) {
+    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_end, &dt, &t_base}) v->reserve(n);
+    pixel.reserve(n);
+  }
+};
+
+/// Where a block sits: world p maps to index space (p - origin) / spacing,
+/// and the block covers `box` (world).
+struct BlockFrame {
+  Box3 box;
+  Vec3d origin;
+  Vec3d spacing;
+};
+
+/// Intersects a ray with the closed box: on a hit, [t_enter, t_exit] is the
+/// world-t interval inside it, with t_enter >= 0 (a camera inside the box
+/// enters at 0). Robust to zero direction components (handled as "inside the
+/// slab or not"), rays in the plane of a face, and rays through edges or
+/// corners (a zero-length interval counts as a hit).
+inline bool intersect_box(const Ray& ray, const Box3& box, double& t_enter, double& t_exit) {
+  double t_near = 0.0;
+  double t_far = std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 3; ++axis) {
+    const double o = ray.origin[axis], d = ray.direction[axis];
+    const double lo = box.lo[axis], hi = box.hi[axis];
+    if (d == 0.0) {
+      if (o < lo || o > hi) return false;
+      continue;
+    }
+    // Division rather than a reciprocal: (lo - o) * (1/d) is NaN when d is
+    // subnormal and lo == o; (lo - o) / d is then 0.
+    double ta = (lo - o) / d, tb = (hi - o) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t_near = std::max(t_near, ta);
+    t_far = std::min(t_far, tb);
+  }
+  if (!(t_near <= t_far)) return false;
+  t_enter = t_near;
+  t_exit = t_far;
+  return true;
+}
+
+/// A half-open rectangle of pixels [x0, x1) x [y0, y1).
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+  std::int64_t area() const { return empty() ? 0 : std::int64_t{x1 - x0} * (y1 - y0); }
+};
+
+inline PixelRect intersect(PixelRect a, PixelRect b) {
+  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+}
+
+/// A conservative pixel rectangle containing every pixel whose ray can meet
+/// the box; the whole image when the box reaches behind the eye.
+inline PixelRect screen_footprint(const Camera& camera, int width, int height, const Box3& box) {
+  const PixelRect full{0, 0, width, height};
+  const double aspect = static_cast<double>(width) / height;
+  double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
+  double y_min = x_min, y_max = -x_min;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3d p{(corner & 1) ? box.hi.x : box.lo.x, (corner & 2) ? box.hi.y : box.lo.y,
+                  (corner & 4) ? box.hi.z : box.lo.z};
+    const Vec3d q = p - camera.eye();
+    double u = dot(q, camera.right()), v = dot(q, camera.up());
+    if (camera.projection() == Projection::perspective) {
+      const double z = dot(q, camera.forward());
+      if (!(z > 1e-12 * (1.0 + length(q)))) return full;
+      u /= z;
+      v /= z;
+    }
+    const double px = (u / (camera.half_height() * aspect) + 1.0) * 0.5 * width;
+    const double py = (1.0 - v / camera.half_height()) * 0.5 * height;
+    x_min = std::min(x_min, px);
+    x_max = std::max(x_max, px);
+    y_min = std::min(y_min, py);
+    y_max = std::max(y_max, py);
+  }
+  // One pixel of margin absorbs rounding; the slab test decides exactly.
+  const auto clamp_to = [](double v, int hi) {
+    return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi) + 1.0));
+  };
+  PixelRect r{clamp_to(std::floor(x_min) - 1, width), clamp_to(std::floor(y_min) - 1, height),
+              clamp_to(std::ceil(x_max) + 1, width), clamp_to(std::ceil(y_max) + 1, height)};
+  return intersect(r, full);
+}
+
+/// Appends to `queue` the rays of the pixels in `rect` that meet the block,
+/// skipping pixels whose alpha (from blocks in front) already reaches
+/// `opaque_threshold` when `rgba` is given. `step_voxels` sets each ray's
+/// world step so that one step advances that many voxels in index space.
+inline void build_ray_queue(const Camera& camera, int width, int height, PixelRect rect,
+                            const BlockFrame& block, float step_voxels, const float* rgba,
+                            float opaque_threshold, RayQueue& queue) {
+  const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    for (int x = rect.x0; x < rect.x1; ++x) {
+      const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                            static_cast<std::size_t>(x);
+      if (rgba != nullptr && rgba[4 * p + 3] >= opaque_threshold) continue;
+      const Ray ray = camera.ray(x + 0.5, y + 0.5, width, height);
+      double t0, t1;
+      if (!intersect_box(ray, block.box, t0, t1)) continue;
+      // The entry point in double, then index space: far-away cameras and
+      // origins lose nothing before the float conversion.
+      const Vec3d entry = mul(ray.origin + ray.direction * t0 - block.origin, inv_spacing);
+      const Vec3d d = mul(ray.direction, inv_spacing);
+      queue.pixel.push_back(static_cast<std::int32_t>(p));
+      queue.ox.push_back(static_cast<float>(entry.x));
+      queue.oy.push_back(static_cast<float>(entry.y));
+      queue.oz.push_back(static_cast<float>(entry.z));
+      queue.dx.push_back(static_cast<float>(d.x));
+      queue.dy.push_back(static_cast<float>(d.y));
+      queue.dz.push_back(static_cast<float>(d.z));
+      queue.t_end.push_back(static_cast<float>(t1 - t0));
+      queue.dt.push_back(static_cast<float>(step_voxels / length(d)));
+      queue.t_base.push_back(static_cast<float>(t0));
+    }
+  }
+}
+
+}  // namespace vismo

@@ -1,0 +1,52 @@
+// The public calls that turn field blocks and a scene into an image.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vismo/field.hpp"
+#include "vismo/image.hpp"
+#include "vismo/scene.hpp"
+#include "vismo/stats.hpp"
+
+namespace vismo {
+
+/// An image and how it was made.
+struct RenderResult {
+  Image image;
+  RenderStats stats;
+};
+
+/// Renders every block of this rank (disjoint boxes, e.g. the subdomains of a
+/// Cartesian decomposition) into one image, blocks composited in visibility
+/// order. Writes scene.output when it is set. Throws vismo::Error (naming the
+/// field or key) on bad input; never renders garbage silently.
+RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& scene);
+
+/// One block with a scene.
+template <class T>
+Image render(const FieldView<T>& field, const Scene& scene) {
+  return render_blocks({AnyField{field}}, scene).image;
+}
+
+/// One block with a useful default: an isosurface halfway through the
+/// field's value range, seen from +z with the whole box in view.
+Scene default_scene(const AnyField& field);
+
+template <class T>
+Image render(const FieldView<T>& field) {
+  return render(field, default_scene(AnyField{field}));
+}
+
+/// A camera looking along -z at the centre of `box` from far enough that the
+/// box fills most of a width x height image (30 degree vertical fov).
+Camera default_camera(const Box3& box, int width, int height);
+
+/// Names as used by the apps' --backend flag and in RenderStats::backend.
+const char* backend_name(Backend backend);
+/// Throws InvalidArgument for an unknown name.
+Backend parse_backend(const std::string& name);
+/// Backends compiled into this build, the default first.
+std::vector<Backend> available_backends();
+
+}  // namespace vismo

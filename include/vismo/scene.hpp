@@ -1,0 +1,71 @@
+// What to draw: isosurfaces, lighting, camera, image size and render options.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vismo/camera.hpp"
+
+namespace vismo {
+
+/// Linear RGB in [0, 1].
+struct Color {
+  float r = 0, g = 0, b = 0;
+};
+
+/// The surface where the field equals `level` (field units).
+struct Isosurface {
+  double level = 0.0;
+  Color color{1.0f, 0.8f, 0.3f};
+  /// 1 is opaque (rays stop at the first hit); below 1 rays continue and
+  /// later hits are blended front to back.
+  float opacity = 1.0f;
+};
+
+/// One directional light along the camera's view axis (a headlight, the same
+/// direction for every pixel): colour * (ambient + diffuse * |dot(N, L)|).
+struct Lighting {
+  float ambient = 0.2f;
+  float diffuse = 0.8f;
+};
+
+/// Lane-ops backend that runs the kernels (see docs/backends.md).
+enum class Backend { automatic, scalar, highway, ve };
+
+/// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
+struct RenderOptions {
+  /// Distance between samples along a ray, in voxels (index-space units).
+  /// Smaller finds thinner features and costs proportionally more. (0, 8].
+  float step = 1.0f;
+  /// Illinois (modified regula falsi) iterations that refine a crossing
+  /// bracketed by two samples; 0 takes the linear interpolation of the two. [0, 16].
+  int refine_iterations = 3;
+  /// A ray stops once its accumulated opacity reaches this. (0, 1].
+  float opaque_threshold = 0.998f;
+  /// Rays per batch (the paper's vector length). 0 lets the backend choose
+  /// (256 for every backend today). [0, 4096].
+  int batch_size = 0;
+  /// Worker threads of this rank; 0 uses every core the process may run on.
+  int threads = 0;
+  Backend backend = Backend::automatic;
+  /// Also store first-hit world normals in the image (for accuracy studies).
+  bool store_normals = false;
+};
+
+/// A complete description of one image.
+struct Scene {
+  std::vector<Isosurface> isosurfaces;
+  Lighting lighting;
+  Color background{0, 0, 0};
+  /// Absent: a default view of the field's bounding box.
+  std::optional<Camera> camera;
+  int width = 1024;
+  int height = 512;
+  RenderOptions options;
+  /// Where render() writes the image (any format OpenImageIO writes); empty
+  /// means it only returns it.
+  std::string output;
+};
+
+}  // namespace vismo

@@ -1,0 +1,43 @@
+// Per-image counters and stage timings, as the paper reports them (section 3.2).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace vismo {
+
+/// Wall-clock seconds of each stage of one image. Stages that run on worker
+/// threads (ray queue, ray casting, compaction) are the per-thread busy time
+/// averaged over the threads, so that the stages add up to about the total.
+struct StageTimes {
+  double block_survey = 0;  ///< per-block value ranges (block tables)
+  double ray_queue = 0;     ///< rays meeting each block: camera rays and slab tests
+  double ray_casting = 0;   ///< marching, sampling, hit refinement, shading (excludes compaction)
+  double compaction = 0;    ///< removing finished rays from batches and refilling them
+  double compositing = 0;   ///< blending blocks and ranks, and the background
+  double output = 0;        ///< image encoding and writing
+};
+
+struct RenderStats {
+  StageTimes stages;
+  double total = 0;               ///< seconds for the whole image
+  std::uint64_t pixels = 0;       ///< pixels of the image
+  std::uint64_t rays_queued = 0;  ///< rays that met a block (summed over blocks)
+  std::uint64_t batch_steps = 0;  ///< kernel steps over a batch
+  std::uint64_t lane_steps = 0;   ///< live lanes summed over batch steps
+  std::uint64_t samples = 0;      ///< trilinear samples taken while marching
+  std::uint64_t hits = 0;         ///< isosurface crossings resolved
+  int batch_size = 0;
+  int threads = 0;
+  int ranks = 1;
+  int blocks = 0;
+  std::string backend;
+  std::string simd_target;
+
+  /// The paper's "average vector length": live lanes per batch step.
+  double avg_live_lanes() const {
+    return batch_steps == 0 ? 0.0 : static_cast<double>(lane_steps) / static_cast<double>(batch_steps);
+  }
+};
+
+}  // namespace vismo

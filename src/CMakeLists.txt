@@ -1,0 +1,19 @@
+# The vismo library: header-mostly kernels plus the compiled pipeline,
+# backends and image output.
+add_library(vismo
+  backends.cpp
+  backend_scalar.cpp
+  image_io.cpp
+  render.cpp
+  thread_count.cpp)
+add_library(vismo::vismo ALIAS vismo)
+target_compile_features(vismo PUBLIC cxx_std_17)
+target_include_directories(vismo
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vismo PRIVATE PkgConfig::OIIO Threads::Threads)
+target_compile_definitions(vismo PRIVATE VISMO_DEFAULT_BACKEND=${VISMO_BACKEND})
+set_target_properties(vismo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+vismo_set_warnings(vismo)

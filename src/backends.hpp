@@ -1,0 +1,33 @@
+// The table of compiled backends the renderer chooses from at run time.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "vismo/iso_marcher.hpp"
+#include "vismo/scene.hpp"
+
+namespace vismo::detail {
+
+struct BackendEntry {
+  Backend id;
+  const char* name;
+  /// A marcher at the given batch size (one of kBatchSizes).
+  std::unique_ptr<IsoMarcher> (*make_iso_marcher)(int batch_size);
+  /// The instruction set the backend runs on this CPU.
+  std::string (*simd_target)();
+};
+
+/// nullptr when `backend` is not compiled into this build.
+const BackendEntry* find_backend(Backend backend);
+
+// Each compiled backend defines its entry.
+const BackendEntry& scalar_backend();
+#if defined(VISMO_HAVE_HIGHWAY)
+const BackendEntry& highway_backend();
+#endif
+#if defined(VISMO_HAVE_VE)
+const BackendEntry& ve_backend();
+#endif
+
+}  // namespace vismo::detail

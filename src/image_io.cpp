@@ -1,0 +1,61 @@
+// Image output through OpenImageIO: 8-bit for PNG/JPEG/BMP/..., float RGBAZ
+// for formats that hold floats (EXR, and TIFF when asked by extension .tif32).
+#include "vismo/image_io.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "vismo/error.hpp"
+
+namespace vismo {
+
+namespace {
+
+std::uint8_t to_byte(float v) {
+  const float c = std::clamp(v, 0.0f, 1.0f);
+  return static_cast<std::uint8_t>(std::lround(c * 255.0f));
+}
+
+}  // namespace
+
+void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options) {
+  if (image.pixel_count() == 0) throw InvalidArgument("write_image: the image is empty ('" + path + "')");
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw IoError("write_image: no writer for '" + path + "': " + OIIO::geterror());
+  const bool float_format = out->format_name() == std::string("openexr");
+  const int w = image.width(), h = image.height();
+  const std::size_t n = image.pixel_count();
+
+  if (float_format) {
+    OIIO::ImageSpec spec(w, h, 5, OIIO::TypeDesc::FLOAT);
+    spec.channelnames = {"R", "G", "B", "A", "Z"};
+    spec.alpha_channel = 3;
+    spec.z_channel = 4;
+    std::vector<float> px(5 * n);
+    for (std::size_t p = 0; p < n; ++p) {
+      std::copy_n(image.rgba() + 4 * p, 4, px.data() + 5 * p);
+      px[5 * p + 4] = image.depth()[p];
+    }
+    if (!out->open(path, spec)) throw IoError("write_image: cannot open '" + path + "': " + out->geterror());
+    if (!out->write_image(OIIO::TypeDesc::FLOAT, px.data()))
+      throw IoError("write_image: writing '" + path + "' failed: " + out->geterror());
+  } else {
+    const int channels = options.alpha ? 4 : 3;
+    OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::UINT8);
+    spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
+    std::vector<std::uint8_t> px(static_cast<std::size_t>(channels) * n);
+    const float* rgba = image.rgba();
+    for (std::size_t p = 0; p < n; ++p)
+      for (int c = 0; c < channels; ++c) px[channels * p + c] = to_byte(rgba[4 * p + c]);
+    if (!out->open(path, spec)) throw IoError("write_image: cannot open '" + path + "': " + out->geterror());
+    if (!out->write_image(OIIO::TypeDesc::UINT8, px.data()))
+      throw IoError("write_image: writing '" + path + "' failed: " + out->geterror());
+  }
+  if (!out->close()) throw IoError("write_image: closing '" + path + "' failed: " + out->geterror());
+}
+
+}  // namespace vismo
