@@ -155,7 +155,7 @@ Scene default_scene(const AnyField& field) {
   return scene;
 }
 
-RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& scene) {
+RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scene) {
   const Clock::time_point t_start = Clock::now();
   validate_scene(scene);
   require(!blocks.empty(), "render: no blocks to render");
@@ -243,23 +243,6 @@ RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& sce
     if (failure) std::rethrow_exception(failure);
   }
 
-  // Local compositing: blocks were blended front to back into the image as
-  // their rays finished; what remains is the background behind everything.
-  const Clock::time_point t_comp = Clock::now();
-  {
-    float* rgba = image.rgba();
-    const float bg[3] = {scene.background.r, scene.background.g, scene.background.b};
-    const std::size_t n = image.pixel_count();
-    for (std::size_t p = 0; p < n; ++p) {
-      float* px = rgba + 4 * p;
-      const float keep = 1.0f - px[3];
-      px[0] += keep * bg[0];
-      px[1] += keep * bg[1];
-      px[2] += keep * bg[2];
-      px[3] = 1.0f;
-    }
-  }
-  stats.stages.compositing = seconds_between(t_comp, Clock::now());
 
   for (const WorkerTimes& w : worker_times) {
     stats.stages.ray_queue += w.ray_queue / threads;
@@ -276,12 +259,6 @@ RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& sce
     stats.rays_queued += w.rays_queued;
   }
 
-  if (!scene.output.empty()) {
-    const Clock::time_point t_out = Clock::now();
-    write_image(image, scene.output);
-    stats.stages.output = seconds_between(t_out, Clock::now());
-  }
-
   stats.pixels = image.pixel_count();
   stats.batch_size = batch_size;
   stats.threads = threads;
@@ -289,6 +266,38 @@ RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& sce
   stats.blocks = static_cast<int>(blocks.size());
   stats.backend = backend->name;
   stats.simd_target = backend->simd_target();
+  stats.total = seconds_between(t_start, Clock::now());
+  return result;
+}
+
+void flatten_onto_background(Image& image, Color background) {
+  float* rgba = image.rgba();
+  const float bg[3] = {background.r, background.g, background.b};
+  const std::size_t n = image.pixel_count();
+  for (std::size_t p = 0; p < n; ++p) {
+    float* px = rgba + 4 * p;
+    const float keep = 1.0f - px[3];
+    px[0] += keep * bg[0];
+    px[1] += keep * bg[1];
+    px[2] += keep * bg[2];
+    px[3] = 1.0f;
+  }
+}
+
+RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& scene) {
+  const Clock::time_point t_start = Clock::now();
+  RenderResult result = render_local(blocks, scene);
+  RenderStats& stats = result.stats;
+  // Blocks were blended front to back into the layer as their rays
+  // finished; what remains is the background behind everything.
+  const Clock::time_point t_comp = Clock::now();
+  flatten_onto_background(result.image, scene.background);
+  stats.stages.compositing += seconds_between(t_comp, Clock::now());
+  if (!scene.output.empty()) {
+    const Clock::time_point t_out = Clock::now();
+    write_image(result.image, scene.output);
+    stats.stages.output = seconds_between(t_out, Clock::now());
+  }
   stats.total = seconds_between(t_start, Clock::now());
   return result;
 }

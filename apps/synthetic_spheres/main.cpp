@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -197,7 +198,7 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
                 acc->normal_max_deg);
     std::printf("  PSNR %.2f dB\n", acc->psnr_db);
   }
-  if (!o.out.empty()) std::printf("\nwrote %s\n", o.out.c_str());
+  if (!o.out.empty()) std::printf("\nwrote %s\n", std::filesystem::absolute(o.out).c_str());
 }
 
 int run(int argc, char** argv) {

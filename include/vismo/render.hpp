@@ -17,6 +17,14 @@ struct RenderResult {
   RenderStats stats;
 };
 
+/// Renders every block of this rank into a layer: premultiplied RGBA and
+/// depth, no background, nothing written. This is what compositing across
+/// ranks takes as input; render_blocks() finishes it for one process.
+RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scene);
+
+/// Blends `background` under every pixel and makes the image opaque.
+void flatten_onto_background(Image& image, Color background);
+
 /// Renders every block of this rank (disjoint boxes, e.g. the subdomains of a
 /// Cartesian decomposition) into one image, blocks composited in visibility
 /// order. Writes scene.output when it is set. Throws vismo::Error (naming the

@@ -1,0 +1,27 @@
+// The smallest end-to-end render: two spheres hit, background elsewhere.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "spheres.hpp"
+#include "vismo/vismo.hpp"
+
+TEST(Smoke, TwoSpheresFrontView) {
+  vismo::spheres::Params p;
+  p.n = 24;
+  const std::vector<float> values = vismo::spheres::make_subdomain(p);
+  std::vector<vismo::AnyField> blocks{vismo::spheres::subdomain_view(values, p, 0),
+                                      vismo::spheres::subdomain_view(values, p, 1)};
+  vismo::Scene scene;
+  scene.isosurfaces.push_back({1.0});
+  scene.width = 64;
+  scene.height = 32;
+  scene.camera = vismo::spheres::view_camera("front", p);
+  const vismo::RenderResult r = vismo::render_blocks(blocks, scene);
+  // Centre of the left sphere is hit, the image corner is background.
+  const std::size_t centre = r.image.index(16, 16), corner = r.image.index(0, 0);
+  EXPECT_TRUE(std::isfinite(r.image.depth()[centre]));
+  EXPECT_FALSE(std::isfinite(r.image.depth()[corner]));
+  EXPECT_GT(r.image.rgba()[4 * centre], 0.5f);
+  EXPECT_EQ(r.image.rgba()[4 * corner], 0.0f);
+}
