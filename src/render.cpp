@@ -15,6 +15,7 @@
 
 #include "backends.hpp"
 #include "thread_count.hpp"
+#include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/image_io.hpp"
 #include "vismo/iso_marcher.hpp"
@@ -59,6 +60,7 @@ void validate_scene(const Scene& scene) {
   require(o.refine_iterations >= 0 && o.refine_iterations <= 16, "options.refine_iterations must lie in [0, 16]");
   require(o.opaque_threshold > 0.0f && o.opaque_threshold <= 1.0f, "options.opaque_threshold must lie in (0, 1]");
   require(o.threads >= 0, "options.threads must be >= 0");
+  require(o.block_size >= 0 && o.block_size <= 1024, "options.block_size must lie in [0, 1024] cells");
   require(std::isfinite(scene.lighting.ambient) && std::isfinite(scene.lighting.diffuse),
           "scene.lighting must be finite");
 }
@@ -99,15 +101,54 @@ using AnyGrid = std::variant<GridAccess<float>, GridAccess<double>>;
 struct PreparedBlock {
   AnyGrid grid;
   BlockFrame frame;
+  BlockTable table;
+  std::vector<std::uint8_t> active_cells;
+  ActiveGrid active;
+  std::int64_t active_count = 0;
 };
 
-PreparedBlock prepare_block(const AnyField& field) {
-  return std::visit(
-      [](const auto& view) {
+// The block survey: value ranges per macro cell, then the cells the
+// scene's levels can cross. block_size 0 makes one cell of the whole block.
+PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, int threads) {
+  PreparedBlock b = std::visit(
+      [&](const auto& view) {
+        const Dims3 n = view.dims();
+        const int edge = block_size > 0 ? block_size
+                                         : static_cast<int>(std::max({n.x, n.y, n.z}));
         return PreparedBlock{AnyGrid{make_grid_access(view)},
-                             BlockFrame{view.bounds(), view.origin(), view.spacing()}};
+                             BlockFrame{view.bounds(), view.origin(), view.spacing()},
+                             build_block_table(view, edge, threads), {}, {}, 0};
       },
       field);
+  b.active_cells = active_blocks(b.table, iso.level, iso.count);
+  b.active.active = b.active_cells.data();
+  for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];
+  b.active.block_size = static_cast<float>(b.table.block_size);
+  for (std::uint8_t m : b.active_cells) b.active_count += m;
+  return b;
+}
+
+// Pixels whose rays can meet an active macro cell: the union of the cells'
+// conservative screen rectangles. Rays elsewhere are never built.
+void mark_active_footprint(const PreparedBlock& b, const Camera& camera, int width, int height,
+                           std::vector<std::uint8_t>& mask) {
+  mask.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+  const double B = b.table.block_size;
+  const Vec3d lo = b.frame.box.lo, hi = b.frame.box.hi, h = b.frame.spacing;
+  for (int c = 0; c < b.table.cells[2]; ++c)
+    for (int bb = 0; bb < b.table.cells[1]; ++bb)
+      for (int a = 0; a < b.table.cells[0]; ++a) {
+        if (b.active_cells[b.table.index(a, bb, c)] == 0) continue;
+        Box3 cell;
+        const int idx[3] = {a, bb, c};
+        for (int axis = 0; axis < 3; ++axis) {
+          cell.lo[axis] = std::max(lo[axis], b.frame.origin[axis] + idx[axis] * B * h[axis]);
+          cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
+        }
+        const PixelRect r = screen_footprint(camera, width, height, cell);
+        for (int y = r.y0; y < r.y1; ++y)
+          std::fill_n(mask.data() + static_cast<std::size_t>(y) * width + r.x0, r.x1 - r.x0, std::uint8_t{1});
+      }
 }
 
 // What one worker thread spent, in seconds of its own time.
@@ -171,17 +212,17 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
   if (scene.options.store_normals) image.enable_normals();
   RenderStats& stats = result.stats;
 
-  // Block set-up. The block tables of issue "block skipping" will be built here.
+  // The block survey: block tables and active cells of every block.
   const Clock::time_point t_survey = Clock::now();
+  const IsoParams iso = make_iso_params(scene, camera);
   std::vector<PreparedBlock> prepared;
   std::vector<Box3> boxes;
   prepared.reserve(blocks.size());
   for (const AnyField& f : blocks) {
-    prepared.push_back(prepare_block(f));
+    prepared.push_back(prepare_block(f, iso, scene.options.block_size, threads));
     boxes.push_back(prepared.back().frame.box);
   }
   const std::vector<std::size_t> order = visibility_order(boxes, camera);
-  const IsoParams iso = make_iso_params(scene, camera);
   std::vector<std::unique_ptr<IsoMarcher>> marchers;
   for (int t = 0; t < threads; ++t) marchers.push_back(backend->make_iso_marcher(batch_size));
   stats.stages.block_survey = seconds_between(t_survey, Clock::now());
@@ -189,11 +230,17 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
   std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(threads));
   const PixelSink sink{image.rgba(), image.depth(), image.has_normals() ? image.normals() : nullptr};
 
+  std::vector<std::uint8_t> pixel_mask;
+  double mask_seconds = 0;
   for (std::size_t block_index : order) {
     if (iso.count == 0) break;
     const PreparedBlock& block = prepared[block_index];
+    if (block.active_count == 0) continue;
     const PixelRect footprint = screen_footprint(camera, scene.width, scene.height, block.frame.box);
     if (footprint.empty()) continue;
+    const Clock::time_point mask_start = Clock::now();
+    mark_active_footprint(block, camera, scene.width, scene.height, pixel_mask);
+    mask_seconds += seconds_between(mask_start, Clock::now());
     // Tiles of the image grid that the footprint touches.
     const int tx0 = footprint.x0 / kTileWidth, tx1 = (footprint.x1 - 1) / kTileWidth + 1;
     const int ty0 = footprint.y0 / kTileHeight, ty1 = (footprint.y1 - 1) / kTileHeight + 1;
@@ -212,8 +259,9 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
           std::size_t next = 0;
           const Clock::time_point m0 = Clock::now();
           const std::uint64_t k0 = detail::ticks();
-          std::visit([&](const auto& grid) { marcher.march(grid, iso, queue, next, sink, drain, times.counters); },
-                     block.grid);
+          std::visit(
+              [&](const auto& grid) { marcher.march(grid, block.active, iso, queue, next, sink, drain, times.counters); },
+              block.grid);
           times.marching_ticks += detail::ticks() - k0;
           times.marching += seconds_between(m0, Clock::now());
         };
@@ -223,8 +271,8 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
               footprint, PixelRect{tx * kTileWidth, ty * kTileHeight, (tx + 1) * kTileWidth, (ty + 1) * kTileHeight});
           const Clock::time_point q0 = Clock::now();
           queue.clear();
-          build_ray_queue(camera, scene.width, scene.height, rect, block.frame, scene.options.step, image.rgba(),
-                          scene.options.opaque_threshold, queue);
+          build_ray_queue(camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step,
+                          pixel_mask.data(), image.rgba(), scene.options.opaque_threshold, queue);
           times.ray_queue += seconds_between(q0, Clock::now());
           times.rays_queued += queue.size();
           march(false);
@@ -244,6 +292,7 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
   }
 
 
+  stats.stages.ray_queue = mask_seconds;
   for (const WorkerTimes& w : worker_times) {
     stats.stages.ray_queue += w.ray_queue / threads;
     const double compaction =

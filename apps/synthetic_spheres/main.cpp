@@ -42,6 +42,7 @@ Rendering:
   --batch N       rays per batch: 1, 3, 16, 64, 255, 256, 1024 (default 256)
   --step X        sampling step in voxels (default 1)
   --refine N      hit refinement iterations (default 3)
+  --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 8)
 
 Output and reporting:
   --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
@@ -119,6 +120,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--batch") o.render.batch_size = parse_number<int>(flag, value);
     else if (flag == "--step") o.render.step = parse_number<float>(flag, value);
     else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
+    else if (flag == "--block") o.render.block_size = parse_number<int>(flag, value);
     else if (flag == "--out") o.out = value;
     else if (flag == "--repeat") o.repeat = parse_number<int>(flag, value);
     else throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
@@ -152,7 +154,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"ranks\": " << st.ranks << ", \"width\": " << o.width << ", \"height\": " << o.height
     << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K << ", \"s\": " << o.data.s
     << ", \"spheres\": " << o.data.sphere_count() << ", \"view\": " << json_string(o.eye ? "custom" : o.view)
-    << ", \"step\": " << o.render.step << ", \"refine\": " << o.render.refine_iterations
+    << ", \"step\": " << o.render.step << ", \"refine\": " << o.render.refine_iterations << ", \"block_size\": " << o.render.block_size
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
     << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
     << ", \"repeat\": " << o.repeat << ", \"data_generation_s\": " << data_s
@@ -174,9 +176,9 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
   const auto& s = st.stages;
   std::printf("synthetic spheres: P=%d n=%d K=%d s=%g (%d spheres), %s view, %dx%d\n", o.data.P, o.data.n,
               o.data.K, o.data.s, o.data.sphere_count(), o.eye ? "custom" : o.view.c_str(), o.width, o.height);
-  std::printf("backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels, refine %d\n",
+  std::printf("backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels, refine %d, block %d\n",
               st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step,
-              o.render.refine_iterations);
+              o.render.refine_iterations, o.render.block_size);
   std::printf("data generation (not counted): %.3f s\n\n", data_s);
   std::printf("  %-14s %10s\n", "stage", "seconds");
   const std::pair<const char*, double> rows[] = {{"block survey", s.block_survey}, {"ray queue", s.ray_queue},

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <memory>
 
+#include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/kernels/march_types.hpp"
 #include "vismo/ray_queue.hpp"
@@ -19,9 +20,9 @@ class IsoMarcher {
  public:
   virtual ~IsoMarcher() = default;
   /// Marches `queue` from `next` on through the block (see march_isosurfaces).
-  virtual void march(const GridAccess<float>& grid, const IsoParams& iso, const RayQueue& queue,
+  virtual void march(const GridAccess<float>& grid, const ActiveGrid& active, const IsoParams& iso, const RayQueue& queue,
                      std::size_t& next, const PixelSink& sink, bool drain, MarchCounters& counters) = 0;
-  virtual void march(const GridAccess<double>& grid, const IsoParams& iso, const RayQueue& queue,
+  virtual void march(const GridAccess<double>& grid, const ActiveGrid& active, const IsoParams& iso, const RayQueue& queue,
                      std::size_t& next, const PixelSink& sink, bool drain, MarchCounters& counters) = 0;
   /// Live lanes still in the batch.
   virtual std::size_t live() const = 0;

@@ -37,7 +37,8 @@ struct RayBatch {
   alignas(64) float dx[kPadded];  ///< index-space displacement per unit world t
   alignas(64) float dy[kPadded];
   alignas(64) float dz[kPadded];
-  alignas(64) float t_end[kPadded];   ///< world length of the ray inside the block
+  alignas(64) float t_end[kPadded];   ///< end of the run of active blocks being marched
+  alignas(64) float t_exit[kPadded];  ///< world length of the ray inside the block
   alignas(64) float dt[kPadded];      ///< world step = step in voxels / |d|
   alignas(64) float t_base[kPadded];  ///< world distance from the eye to the entry
   // --- marching state ---
@@ -73,7 +74,7 @@ struct RayBatch {
   template <class Visit>
   void for_each_field(Visit&& visit) {
     visit(pixel); visit(ox); visit(oy); visit(oz); visit(dx); visit(dy); visit(dz);
-    visit(t_end); visit(dt); visit(t_base); visit(t); visit(t_prev); visit(f); visit(f_prev);
+    visit(t_end); visit(t_exit); visit(dt); visit(t_base); visit(t); visit(t_prev); visit(f); visit(f_prev);
     visit(state); visit(event); visit(r); visit(g); visit(b); visit(a); visit(depth);
     visit(nx); visit(ny); visit(nz);
   }
@@ -111,15 +112,16 @@ struct RayBatch {
     std::copy_n(queue.dy.data() + q, take, dy + s);
     std::copy_n(queue.dz.data() + q, take, dz + s);
     std::copy_n(queue.t_end.data() + q, take, t_end + s);
+    std::copy_n(queue.t_exit.data() + q, take, t_exit + s);
     std::copy_n(queue.dt.data() + q, take, dt + s);
     std::copy_n(queue.t_base.data() + q, take, t_base + s);
     for (std::size_t i = s; i < s + take; ++i) {
-      // The first step lands exactly on t = 0 (the entry point); t_prev < 0
-      // then tells the kernel that there is no earlier sample to compare.
-      t[i] = -dt[i];
-      t_prev[i] = -dt[i];
-      f[i] = 0.0f;
-      f_prev[i] = 0.0f;
+      // The first step lands on the start of the first active run; a NaN
+      // "previous value" makes every crossing test of that step false.
+      t[i] = queue.t_start[q + (i - s)] - dt[i];
+      t_prev[i] = t[i];
+      f[i] = std::numeric_limits<float>::quiet_NaN();
+      f_prev[i] = std::numeric_limits<float>::quiet_NaN();
       state[i] = kLaneLive;
       event[i] = 0;
       r[i] = g[i] = b[i] = a[i] = 0.0f;

@@ -9,24 +9,26 @@
 #include <limits>
 #include <vector>
 
+#include "vismo/block_table.hpp"
 #include "vismo/camera.hpp"
 #include "vismo/vec3.hpp"
 
 namespace vismo {
 
 /// Rays in structure-of-arrays layout, in the order they will be marched.
-/// Index-space fields as in RayBatch.
+/// Index-space fields as in RayBatch; [t_start, t_end] is the first run of
+/// blocks the ray must march, t_exit where it leaves the block's box.
 struct RayQueue {
   std::vector<std::int32_t> pixel;
-  std::vector<float> ox, oy, oz, dx, dy, dz, t_end, dt, t_base;
+  std::vector<float> ox, oy, oz, dx, dy, dz, t_start, t_end, t_exit, dt, t_base;
 
   std::size_t size() const { return pixel.size(); }
   void clear() {
-    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_end, &dt, &t_base}) v->clear();
+    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_start, &t_end, &t_exit, &dt, &t_base}) v->clear();
     pixel.clear();
   }
   void reserve(std::size_t n) {
-    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_end, &dt, &t_base}) v->reserve(n);
+    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_start, &t_end, &t_exit, &dt, &t_base}) v->reserve(n);
     pixel.reserve(n);
   }
 };
@@ -112,18 +114,23 @@ inline PixelRect screen_footprint(const Camera& camera, int width, int height, c
   return intersect(r, full);
 }
 
-/// Appends to `queue` the rays of the pixels in `rect` that meet the block,
-/// skipping pixels whose alpha (from blocks in front) already reaches
+/// Appends to `queue` the rays of the pixels in `rect` that meet an active
+/// macro cell of the block (`active`; the whole box counts when it has one
+/// cell), skipping pixels whose `pixel_mask` entry is 0 (when given: the
+/// screen footprint of the active cells, row-major over the image) and
+/// pixels whose alpha (from blocks in front) already reaches
 /// `opaque_threshold` when `rgba` is given. `step_voxels` sets each ray's
 /// world step so that one step advances that many voxels in index space.
 inline void build_ray_queue(const Camera& camera, int width, int height, PixelRect rect,
-                            const BlockFrame& block, float step_voxels, const float* rgba,
-                            float opaque_threshold, RayQueue& queue) {
+                            const BlockFrame& block, const ActiveGrid& active, float step_voxels,
+                            const std::uint8_t* pixel_mask, const float* rgba, float opaque_threshold,
+                            RayQueue& queue) {
   const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
   for (int y = rect.y0; y < rect.y1; ++y) {
     for (int x = rect.x0; x < rect.x1; ++x) {
       const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
                             static_cast<std::size_t>(x);
+      if (pixel_mask != nullptr && pixel_mask[p] == 0) continue;
       if (rgba != nullptr && rgba[4 * p + 3] >= opaque_threshold) continue;
       const Ray ray = camera.ray(x + 0.5, y + 0.5, width, height);
       double t0, t1;
@@ -132,14 +139,20 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       // origins lose nothing before the float conversion.
       const Vec3d entry = mul(ray.origin + ray.direction * t0 - block.origin, inv_spacing);
       const Vec3d d = mul(ray.direction, inv_spacing);
+      const Vec3f of = vec_cast<float>(entry), df = vec_cast<float>(d);
+      const float t_exit = static_cast<float>(t1 - t0);
+      float run_start = 0.0f, run_end = 0.0f;
+      if (!next_active_run(active, of, df, 0.0f, t_exit, run_start, run_end)) continue;
       queue.pixel.push_back(static_cast<std::int32_t>(p));
-      queue.ox.push_back(static_cast<float>(entry.x));
-      queue.oy.push_back(static_cast<float>(entry.y));
-      queue.oz.push_back(static_cast<float>(entry.z));
-      queue.dx.push_back(static_cast<float>(d.x));
-      queue.dy.push_back(static_cast<float>(d.y));
-      queue.dz.push_back(static_cast<float>(d.z));
-      queue.t_end.push_back(static_cast<float>(t1 - t0));
+      queue.ox.push_back(of.x);
+      queue.oy.push_back(of.y);
+      queue.oz.push_back(of.z);
+      queue.dx.push_back(df.x);
+      queue.dy.push_back(df.y);
+      queue.dz.push_back(df.z);
+      queue.t_start.push_back(run_start);
+      queue.t_end.push_back(run_end);
+      queue.t_exit.push_back(t_exit);
       queue.dt.push_back(static_cast<float>(step_voxels / length(d)));
       queue.t_base.push_back(static_cast<float>(t0));
     }

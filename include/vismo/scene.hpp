@@ -41,6 +41,9 @@ struct RenderOptions {
   /// Illinois (modified regula falsi) iterations that refine a crossing
   /// bracketed by two samples; 0 takes the linear interpolation of the two. [0, 16].
   int refine_iterations = 3;
+  /// Edge of the macro cells, in grid cells, whose value ranges decide where
+  /// rays march (block skipping); 0 turns skipping off. [0, 1024].
+  int block_size = 8;
   /// A ray stops once its accumulated opacity reaches this. (0, 1].
   float opaque_threshold = 0.998f;
   /// Rays per batch (the paper's vector length). 0 lets the backend choose

@@ -20,15 +20,17 @@ VISMO_KERNEL_BEGIN
 template <class O, std::size_t N>
 class IsoMarcherOf final : public ::vismo::IsoMarcher {
  public:
-  void march(const ::vismo::GridAccess<float>& grid, const ::vismo::IsoParams& iso,
+  void march(const ::vismo::GridAccess<float>& grid, const ::vismo::ActiveGrid& active,
+             const ::vismo::IsoParams& iso,
              const ::vismo::RayQueue& queue, std::size_t& next, const ::vismo::PixelSink& sink, bool drain,
              ::vismo::MarchCounters& counters) override {
-    march_isosurfaces<O>(grid, iso, queue, next, batch_, sink, drain, counters);
+    march_isosurfaces<O>(grid, active, iso, queue, next, batch_, sink, drain, counters);
   }
-  void march(const ::vismo::GridAccess<double>& grid, const ::vismo::IsoParams& iso,
+  void march(const ::vismo::GridAccess<double>& grid, const ::vismo::ActiveGrid& active,
+             const ::vismo::IsoParams& iso,
              const ::vismo::RayQueue& queue, std::size_t& next, const ::vismo::PixelSink& sink, bool drain,
              ::vismo::MarchCounters& counters) override {
-    march_isosurfaces<O>(grid, iso, queue, next, batch_, sink, drain, counters);
+    march_isosurfaces<O>(grid, active, iso, queue, next, batch_, sink, drain, counters);
   }
   std::size_t live() const override { return batch_.size; }
   int batch_size() const override { return static_cast<int>(N); }

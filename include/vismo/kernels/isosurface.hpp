@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/kernels/kernel_namespace.hpp"
 #include "vismo/kernels/march_types.hpp"
@@ -46,7 +47,6 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
   using F = typename O::F;
   using M = typename O::M;
   const std::size_t n = b.size;
-  const F zero = O::set(0.0f);
   std::size_t events = 0;
   VISMO_IVDEP
   for (std::size_t i = 0; i < n; i += O::kLanes) {
@@ -60,10 +60,10 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
     const F z = O::mul_add(t, O::load(b.dz + i), O::load(b.oz + i));
     const F f = trilinear<O>(grid, x, y, z);
     const F f_old = O::load(b.f + i);
+    // A fresh lane's f_old is NaN: its first sample has no predecessor and
+    // every comparison with NaN is false, so it flags no crossing.
     M cross = O::mask_false();
     for (int k = 0; k < iso.count; ++k) cross = O::mask_or(cross, crosses<O>(f_old, f, O::set(iso.level[k])));
-    // t_old < 0 marks a fresh lane whose first sample has no predecessor.
-    cross = O::mask_and(cross, O::ge(t_old, zero));
     const M flagged = O::mask_and(O::mask_or(cross, last), O::first_n(n - i));
     O::store(t_old, b.t_prev + i);
     O::store(t, b.t + i);
@@ -159,16 +159,17 @@ inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vis
 
 /// Handles the flagged lanes of a step one lane at a time (they are few):
 /// refines and shades each crossing in ray order, accumulates it front to
-/// back, and finishes lanes that turned opaque or reached the exit.
+/// back, moves lanes at the end of an active run on to the next run (block
+/// skipping), and finishes lanes that turned opaque or left the block.
 /// Returns how many lanes finished.
 template <class T, std::size_t N>
-inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
-                                  ::vismo::RayBatch<N>& b, const ::vismo::PixelSink& sink,
-                                  ::vismo::MarchCounters& counters) noexcept {
+inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
+                                  const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
+                                  const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
   std::size_t finished = 0;
   for (std::size_t i = 0; i < b.size; ++i) {
     if (b.event[i] == 0 || b.state[i] != ::vismo::kLaneLive) continue;
-    if (b.t_prev[i] >= 0.0f) {
+    {
       float hit_t[::vismo::kMaxIsosurfaces];
       int hit_k[::vismo::kMaxIsosurfaces];
       int hits = 0;
@@ -202,7 +203,21 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
         ++counters.hits;
       }
     }
-    if (b.a[i] >= iso.opaque_threshold || b.t[i] >= b.t_end[i]) {
+    bool done = b.a[i] >= iso.opaque_threshold;
+    if (!done && b.t[i] >= b.t_end[i]) {
+      // The skipped cells between runs hold no level, so the field keeps
+      // the side of every level it had at the end of this run: f carries
+      // over and the next run's first sample compares against it.
+      float run_start = 0.0f, run_end = 0.0f;
+      done = !(b.t_end[i] < b.t_exit[i] &&
+               ::vismo::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},
+                                        b.t_end[i], b.t_exit[i], run_start, run_end));
+      if (!done) {
+        b.t[i] = run_start - b.dt[i];
+        b.t_end[i] = run_end;
+      }
+    }
+    if (done) {
       write_lane(b, i, sink);
       b.state[i] = ::vismo::kLaneFinished;
       ++finished;
@@ -218,7 +233,8 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
 /// `drain`, returns when every ray has finished. Compaction (the paper's
 /// dynamic loop reconstruction) runs once at least N/16 lanes finished.
 template <class O, class T, std::size_t N>
-void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoParams& iso,
+void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::ActiveGrid& active,
+                       const ::vismo::IsoParams& iso,
                        const ::vismo::RayQueue& queue, std::size_t& next, ::vismo::RayBatch<N>& b,
                        const ::vismo::PixelSink& sink, bool drain, ::vismo::MarchCounters& counters) noexcept {
   constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
@@ -243,7 +259,7 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoPar
     ++counters.batch_steps;
     counters.lane_steps += b.size - finished;
     counters.samples += b.size - finished;
-    if (events > 0) finished += resolve_events(grid, iso, b, sink, counters);
+    if (events > 0) finished += resolve_events(grid, active, iso, b, sink, counters);
     if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
       const std::uint64_t t0 = ::vismo::detail::ticks();
       b.compact(queue, next);

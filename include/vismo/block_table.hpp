@@ -1,0 +1,163 @@
+// Block tables: per-block value ranges of a field (the paper's "block
+// survey", section 3), the blocks a scene's levels can cross, and the ray
+// traversal that skips all other blocks.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <thread>
+#include <vector>
+
+#include "vismo/field.hpp"
+
+namespace vismo {
+
+/// Value ranges of a field over macro cells of `block_size`^3 grid cells.
+/// Macro cell (a, b, c) spans index-space [a*B, (a+1)*B] x ... and its range
+/// covers every node of that span, so neighbouring macro cells overlap by one
+/// node (the shared face) and no cell is missed. Values are taken as the
+/// kernels see them (converted to float).
+struct BlockTable {
+  int block_size = 0;
+  int cells[3] = {0, 0, 0};  ///< macro cells per axis
+  std::vector<float> min, max;
+
+  std::size_t index(int a, int b, int c) const {
+    return static_cast<std::size_t>(a) +
+           static_cast<std::size_t>(cells[0]) * (static_cast<std::size_t>(b) + static_cast<std::size_t>(cells[1]) * c);
+  }
+  std::size_t size() const { return min.size(); }
+};
+
+/// Macro cells of `block_size` cells along each axis; a block size at least
+/// as large as the field makes a single macro cell (no skipping).
+template <class T>
+BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1) {
+  BlockTable table;
+  const Dims3 n = field.dims();
+  table.block_size = std::max(1, block_size);
+  const std::int64_t B = table.block_size;
+  for (int axis = 0; axis < 3; ++axis)
+    table.cells[axis] = static_cast<int>(std::max<std::int64_t>(1, (n[axis] - 2) / B + 1));
+  const std::size_t count = static_cast<std::size_t>(table.cells[0]) * table.cells[1] * table.cells[2];
+  table.min.assign(count, std::numeric_limits<float>::infinity());
+  table.max.assign(count, -std::numeric_limits<float>::infinity());
+  const int mz = table.cells[2];
+  auto survey = [&](int c_begin, int c_end) {
+    for (int c = c_begin; c < c_end; ++c)
+      for (int b = 0; b < table.cells[1]; ++b)
+        for (int a = 0; a < table.cells[0]; ++a) {
+          const std::int64_t i0 = a * B, j0 = b * B, k0 = c * B;
+          const std::int64_t i1 = std::min(i0 + B, n.x - 1), j1 = std::min(j0 + B, n.y - 1),
+                             k1 = std::min(k0 + B, n.z - 1);
+          float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+          for (std::int64_t k = k0; k <= k1; ++k)
+            for (std::int64_t j = j0; j <= j1; ++j) {
+              const T* row = field.first_node() + field.offset(0, j, k);
+              const std::ptrdiff_t sx = field.strides().x;
+              for (std::int64_t i = i0; i <= i1; ++i) {
+                const float v = static_cast<float>(row[i * sx]);
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+              }
+            }
+          table.min[table.index(a, b, c)] = lo;
+          table.max[table.index(a, b, c)] = hi;
+        }
+  };
+  const int workers = std::max(1, std::min(threads, mz));
+  if (workers == 1) {
+    survey(0, mz);
+  } else {
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w) pool.emplace_back(survey, mz * w / workers, mz * (w + 1) / workers);
+    for (auto& t : pool) t.join();
+  }
+  return table;
+}
+
+/// Which macro cells a ray must march: 1 where some level lies in [min, max]
+/// (the trilinear interpolant never leaves its corners' range, so no other
+/// cell can hold a crossing).
+inline std::vector<std::uint8_t> active_blocks(const BlockTable& table, const float* levels, int level_count) {
+  std::vector<std::uint8_t> active(table.size(), 0);
+  for (std::size_t m = 0; m < table.size(); ++m)
+    for (int k = 0; k < level_count; ++k)
+      if (levels[k] >= table.min[m] && levels[k] <= table.max[m]) {
+        active[m] = 1;
+        break;
+      }
+  return active;
+}
+
+/// The marks a ray traversal reads: macro cells of `block_size` cells, 1 =
+/// march inside. Index space (voxels) of one block.
+struct ActiveGrid {
+  const std::uint8_t* active = nullptr;
+  int cells[3] = {0, 0, 0};
+  float block_size = 1;
+};
+
+/// Finds the first run of consecutive active macro cells that the ray
+/// o + t d (index space, t world) meets in [t_from, t_exit]: returns false if
+/// none, else its interval [t_start, t_end]. A 3D DDA over the macro grid;
+/// adjacent active cells merge into one run, so marching is continuous
+/// across them.
+inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_from, float t_exit, float& t_start,
+                            float& t_end) {
+  if (!(t_from <= t_exit)) return false;
+  const float B = grid.block_size;
+  int cell[3], step[3];
+  float t_next[3], t_delta[3];
+  for (int a = 0; a < 3; ++a) {
+    const float p = o[a] + t_from * d[a];
+    cell[a] = std::clamp(static_cast<int>(std::floor(p / B)), 0, grid.cells[a] - 1);
+    if (d[a] > 0.0f) {
+      step[a] = 1;
+      t_next[a] = ((cell[a] + 1) * B - o[a]) / d[a];
+      t_delta[a] = B / d[a];
+    } else if (d[a] < 0.0f) {
+      step[a] = -1;
+      t_next[a] = (cell[a] * B - o[a]) / d[a];
+      t_delta[a] = -B / d[a];
+    } else {
+      step[a] = 0;
+      t_next[a] = std::numeric_limits<float>::infinity();
+      t_delta[a] = std::numeric_limits<float>::infinity();
+    }
+  }
+  float t = t_from;
+  bool in_run = false;
+  for (;;) {
+    const int axis = t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2) : (t_next[1] <= t_next[2] ? 1 : 2);
+    const float t_leave = std::min(t_next[axis], t_exit);
+    // Only cells the ray spends positive length in count: a restart on a
+    // face must not reopen the run it just left (that would never progress).
+    if (t_leave > t) {
+      const std::size_t m = static_cast<std::size_t>(cell[0]) +
+                            static_cast<std::size_t>(grid.cells[0]) *
+                                (static_cast<std::size_t>(cell[1]) + static_cast<std::size_t>(grid.cells[1]) * cell[2]);
+      const bool active = grid.active[m] != 0;
+      if (active && !in_run) {
+        t_start = t;
+        in_run = true;
+      } else if (!active && in_run) {
+        t_end = t;
+        return true;
+      }
+    }
+    if (t_next[axis] >= t_exit) break;
+    cell[axis] += step[axis];
+    if (cell[axis] < 0 || cell[axis] >= grid.cells[axis]) break;
+    t = std::max(t, t_next[axis]);
+    t_next[axis] += t_delta[axis];
+  }
+  if (!in_run) return false;
+  t_end = t_exit;
+  return true;
+}
+
+}  // namespace vismo
