@@ -92,6 +92,8 @@ IsoParams make_iso_params(const Scene& scene, const Camera& camera) {
   p.diffuse = scene.lighting.diffuse;
   p.light = vec_cast<float>(camera.forward());
   p.refine_iterations = scene.options.refine_iterations;
+  p.refinement = static_cast<int>(scene.options.refinement);
+  p.normals = static_cast<int>(scene.options.normals);
   p.opaque_threshold = scene.options.opaque_threshold;
   return p;
 }
@@ -131,7 +133,7 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
 // Pixels whose rays can meet an active macro cell: the union of the cells'
 // conservative screen rectangles. Rays elsewhere are never built.
 void mark_active_footprint(const PreparedBlock& b, const Camera& camera, int width, int height,
-                           std::vector<std::uint8_t>& mask) {
+                           std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>>& mask) {
   mask.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
   const double B = b.table.block_size;
   const Vec3d lo = b.frame.box.lo, hi = b.frame.box.hi, h = b.frame.spacing;
@@ -230,7 +232,7 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
   std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(threads));
   const PixelSink sink{image.rgba(), image.depth(), image.has_normals() ? image.normals() : nullptr};
 
-  std::vector<std::uint8_t> pixel_mask;
+  std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> pixel_mask;
   double mask_seconds = 0;
   for (std::size_t block_index : order) {
     if (iso.count == 0) break;

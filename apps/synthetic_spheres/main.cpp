@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "spheres.hpp"
+#include "sweep.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -43,11 +44,17 @@ Rendering:
   --step X        sampling step in voxels (default 1)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 8)
+  --refinement M  hit refinement: linear | illinois | bisection (default illinois)
+  --normals M     central | forward | none (default central)
 
 Output and reporting:
   --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
   --repeat N      render N times after one warm-up render; report the median (default 1)
   --accuracy      measure coverage, depth, normal and PSNR errors against the analytic spheres
+  --sweep         render over a grid of step, refinement, normals and block size
+                  settings (one varied at a time around the given ones) and print
+                  time and accuracy per setting as a Markdown table, with the
+                  Pareto front; --repeat sets renders per setting (default 1)
   --json          print one JSON object on stdout instead of the table
   --help          this text
 )";
@@ -64,6 +71,7 @@ struct Options {
   int repeat = 1;
   bool accuracy = false;
   bool json = false;
+  bool sweep = false;
 };
 
 struct UsageError : std::runtime_error {
@@ -92,6 +100,20 @@ vismo::Vec3d parse_vec3(std::string_view flag, std::string_view text) {
   return {v[0], v[1], v[2]};
 }
 
+vismo::HitRefinement parse_refinement(std::string_view v) {
+  if (v == "linear") return vismo::HitRefinement::linear;
+  if (v == "illinois") return vismo::HitRefinement::illinois;
+  if (v == "bisection") return vismo::HitRefinement::bisection;
+  throw UsageError("--refinement: expected linear, illinois or bisection, got '" + std::string(v) + "'");
+}
+
+vismo::NormalMode parse_normals(std::string_view v) {
+  if (v == "central") return vismo::NormalMode::central;
+  if (v == "forward") return vismo::NormalMode::forward;
+  if (v == "none") return vismo::NormalMode::none;
+  throw UsageError("--normals: expected central, forward or none, got '" + std::string(v) + "'");
+}
+
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
@@ -102,6 +124,7 @@ Options parse(int argc, char** argv) {
     }
     if (flag == "--json") { o.json = true; continue; }
     if (flag == "--accuracy") { o.accuracy = true; continue; }
+    if (flag == "--sweep") { o.sweep = true; continue; }
     if (i + 1 >= argc) throw UsageError(std::string(flag) + ": missing value (or unknown flag)");
     const std::string_view value = argv[++i];
     if (flag == "--P") o.data.P = parse_number<int>(flag, value);
@@ -121,6 +144,8 @@ Options parse(int argc, char** argv) {
     else if (flag == "--step") o.render.step = parse_number<float>(flag, value);
     else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
     else if (flag == "--block") o.render.block_size = parse_number<int>(flag, value);
+    else if (flag == "--refinement") o.render.refinement = parse_refinement(value);
+    else if (flag == "--normals") o.render.normals = parse_normals(value);
     else if (flag == "--out") o.out = value;
     else if (flag == "--repeat") o.repeat = parse_number<int>(flag, value);
     else throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
@@ -222,6 +247,11 @@ int run(int argc, char** argv) {
   scene.options = o.render;
   scene.options.store_normals = o.accuracy;
   scene.output = o.out;
+
+  if (o.sweep) {
+    vismo::spheres::run_sweep(blocks, scene, o.data, o.repeat);
+    return 0;
+  }
 
   std::vector<vismo::RenderResult> runs;
   const int renders = o.repeat > 1 ? o.repeat + 1 : 1;  // one warm-up when repeating

@@ -4,13 +4,16 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <thread>
+#include <string>
 #include <vector>
 
+#include "vismo/error.hpp"
 #include "vismo/field.hpp"
 
 namespace vismo {
@@ -32,8 +35,27 @@ struct BlockTable {
   std::size_t size() const { return min.size(); }
 };
 
+/// Throws InvalidArgument naming the field and its first interior node
+/// (x fastest) whose value is NaN or infinite, or whose float conversion
+/// overflows; does nothing when every value is finite.
+template <class T>
+void throw_first_non_finite(const FieldView<T>& field) {
+  const Dims3 n = field.dims();
+  for (std::int64_t k = 0; k < n.z; ++k)
+    for (std::int64_t j = 0; j < n.y; ++j)
+      for (std::int64_t i = 0; i < n.x; ++i) {
+        const T v = field(i, j, k);
+        if (!std::isfinite(static_cast<float>(v)))
+          throw InvalidArgument("field '" + field.name() + "' has a non-finite value (" + std::to_string(v) +
+                                ") at node (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
+                                std::to_string(k) + ")");
+      }
+}
+
 /// Macro cells of `block_size` cells along each axis; a block size at least
-/// as large as the field makes a single macro cell (no skipping).
+/// as large as the field makes a single macro cell (no skipping). Throws
+/// InvalidArgument (see throw_first_non_finite) if the field holds a
+/// non-finite value: rendering it would be silent garbage.
 template <class T>
 BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1) {
   BlockTable table;
@@ -46,6 +68,7 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
   table.min.assign(count, std::numeric_limits<float>::infinity());
   table.max.assign(count, -std::numeric_limits<float>::infinity());
   const int mz = table.cells[2];
+  std::atomic<bool> bad{false};
   auto survey = [&](int c_begin, int c_end) {
     for (int c = c_begin; c < c_end; ++c)
       for (int b = 0; b < table.cells[1]; ++b)
@@ -54,6 +77,7 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
           const std::int64_t i1 = std::min(i0 + B, n.x - 1), j1 = std::min(j0 + B, n.y - 1),
                              k1 = std::min(k0 + B, n.z - 1);
           float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+          float poison = 0.0f;  // becomes NaN if any value is NaN or infinite
           for (std::int64_t k = k0; k <= k1; ++k)
             for (std::int64_t j = j0; j <= j1; ++j) {
               const T* row = field.first_node() + field.offset(0, j, k);
@@ -62,10 +86,12 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
                 const float v = static_cast<float>(row[i * sx]);
                 lo = std::min(lo, v);
                 hi = std::max(hi, v);
+                poison += v - v;
               }
             }
           table.min[table.index(a, b, c)] = lo;
           table.max[table.index(a, b, c)] = hi;
+          if (poison != 0.0f) bad.store(true, std::memory_order_relaxed);
         }
   };
   const int workers = std::max(1, std::min(threads, mz));
@@ -76,6 +102,7 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
     for (int w = 0; w < workers; ++w) pool.emplace_back(survey, mz * w / workers, mz * (w + 1) / workers);
     for (auto& t : pool) t.join();
   }
+  if (bad.load()) throw_first_non_finite(field);
   return table;
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "vismo/detail/huge_page_allocator.hpp"
 #include "vismo/error.hpp"
 #include "vismo/vec3.hpp"
 
@@ -53,9 +54,10 @@ class Image {
 
  private:
   int width_ = 0, height_ = 0;
-  std::vector<float> rgba_;
-  std::vector<float> depth_;
-  std::vector<float> normals_;
+  using Buffer = std::vector<float, detail::HugePageAllocator<float>>;
+  Buffer rgba_;
+  Buffer depth_;
+  Buffer normals_;
 };
 
 }  // namespace vismo

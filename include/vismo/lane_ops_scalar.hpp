@@ -44,7 +44,12 @@ struct ScalarLaneOps {
   /// Lanes [0, n) of the vector starting at lane 0.
   static VISMO_INLINE M first_n(std::size_t n) { return n > 0; }
   static VISMO_INLINE std::size_t count_true(M m) { return m ? 1 : 0; }
-  static VISMO_INLINE void store_mask(M m, std::int32_t* p) { *p = m ? 1 : 0; }
+  /// Writes the indices first_index + k of the lanes k set in m, ascending,
+  /// to out; returns how many. May write up to kLanes entries.
+  static VISMO_INLINE std::size_t store_lane_indices(M m, std::int32_t first_index, std::int32_t* out) {
+    *out = first_index;
+    return m ? 1 : 0;
+  }
   static VISMO_INLINE F select(M m, F yes, F no) { return m ? yes : no; }
 
   /// base[index] converted to float (fields may be double).

@@ -42,12 +42,9 @@ struct RayBatch {
   alignas(64) float dt[kPadded];      ///< world step = step in voxels / |d|
   alignas(64) float t_base[kPadded];  ///< world distance from the eye to the entry
   // --- marching state ---
-  alignas(64) float t[kPadded];       ///< t of the latest sample
-  alignas(64) float t_prev[kPadded];  ///< t of the sample before it
-  alignas(64) float f[kPadded];       ///< field value at t
-  alignas(64) float f_prev[kPadded];  ///< field value at t_prev
+  alignas(64) float t[kPadded];  ///< t of the latest sample
+  alignas(64) float f[kPadded];  ///< field value at t
   alignas(64) std::int32_t state[kPadded];
-  alignas(64) std::int32_t event[kPadded];  ///< set by a step: crossing or exit
   // --- what the ray has gathered: premultiplied colour, first hit ---
   alignas(64) float r[kPadded];
   alignas(64) float g[kPadded];
@@ -58,6 +55,13 @@ struct RayBatch {
   alignas(64) float ny[kPadded];
   alignas(64) float nz[kPadded];
 
+  // --- transient: written by a kernel step, read by the resolve that
+  // follows it, dead afterwards; compaction does not move them ---
+  alignas(64) float t_prev[kPadded];           ///< t of the sample before t
+  alignas(64) float f_prev[kPadded];           ///< field value at t_prev
+  alignas(64) std::int32_t event_lane[kPadded];  ///< lanes flagged by the step, ascending
+  std::size_t event_count = 0;
+
   std::size_t size = 0;  ///< live lanes are [0, size)
 
   RayBatch() { clear(); }
@@ -66,17 +70,21 @@ struct RayBatch {
   void clear() {
     for_each_field([](auto* field) { std::fill(field, field + kPadded, 0); });
     std::fill(depth, depth + kPadded, std::numeric_limits<float>::infinity());
+    std::fill(t_prev, t_prev + kPadded, 0.0f);
+    std::fill(f_prev, f_prev + kPadded, 0.0f);
+    std::fill(event_lane, event_lane + kPadded, 0);
+    event_count = 0;
     size = 0;
   }
 
-  /// Calls f(array) for every per-lane array: compaction, refill, copy and
-  /// equality all go through it, so no field can be forgotten.
+  /// Calls visit(array) for every per-lane array that lives across steps:
+  /// compaction, refill, copy and equality all go through it, so no field
+  /// can be forgotten. (The transient arrays are rewritten every step.)
   template <class Visit>
   void for_each_field(Visit&& visit) {
     visit(pixel); visit(ox); visit(oy); visit(oz); visit(dx); visit(dy); visit(dz);
-    visit(t_end); visit(t_exit); visit(dt); visit(t_base); visit(t); visit(t_prev); visit(f); visit(f_prev);
-    visit(state); visit(event); visit(r); visit(g); visit(b); visit(a); visit(depth);
-    visit(nx); visit(ny); visit(nz);
+    visit(t_end); visit(t_exit); visit(dt); visit(t_base); visit(t); visit(f); visit(state);
+    visit(r); visit(g); visit(b); visit(a); visit(depth); visit(nx); visit(ny); visit(nz);
   }
 
   /// Removes the finished lanes, keeping the order of the others; returns
@@ -119,11 +127,8 @@ struct RayBatch {
       // The first step lands on the start of the first active run; a NaN
       // "previous value" makes every crossing test of that step false.
       t[i] = queue.t_start[q + (i - s)] - dt[i];
-      t_prev[i] = t[i];
       f[i] = std::numeric_limits<float>::quiet_NaN();
-      f_prev[i] = std::numeric_limits<float>::quiet_NaN();
       state[i] = kLaneLive;
-      event[i] = 0;
       r[i] = g[i] = b[i] = a[i] = 0.0f;
       depth[i] = std::numeric_limits<float>::infinity();
       nx[i] = ny[i] = nz[i] = 0.0f;

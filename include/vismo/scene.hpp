@@ -33,14 +33,29 @@ struct Lighting {
 /// Lane-ops backend that runs the kernels (see docs/backends.md).
 enum class Backend { automatic, scalar, highway, ve };
 
+/// How a crossing bracketed by two samples is located.
+enum class HitRefinement {
+  linear,     ///< the secant of the two samples: no extra samples
+  illinois,   ///< Illinois-modified regula falsi, refine_iterations samples
+  bisection,  ///< refine_iterations halvings, then the secant of the last bracket
+};
+
+/// How surface normals are computed at a hit.
+enum class NormalMode {
+  central,  ///< central differences one voxel either side: 6 samples
+  forward,  ///< forward differences from the hit (whose value is the level): 3 samples
+  none,     ///< no normals: every hit faces the light (flat shading)
+};
+
 /// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
 struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
   /// Smaller finds thinner features and costs proportionally more. (0, 8].
   float step = 1.0f;
-  /// Illinois (modified regula falsi) iterations that refine a crossing
-  /// bracketed by two samples; 0 takes the linear interpolation of the two. [0, 16].
+  HitRefinement refinement = HitRefinement::illinois;
+  /// Samples spent refining each crossing (illinois, bisection). [0, 16].
   int refine_iterations = 3;
+  NormalMode normals = NormalMode::central;
   /// Edge of the macro cells, in grid cells, whose value ranges decide where
   /// rays march (block skipping); 0 turns skipping off. [0, 1024].
   int block_size = 8;

@@ -39,8 +39,9 @@ VISMO_INLINE typename O::M crosses(typename O::F f0, typename O::F f1, typename 
 
 /// Advances every lane of the batch one step: samples the field at the new
 /// t (clamped to the exit, so the last sample sits on the block face) and
-/// flags lanes with a crossing or at the exit. Returns the flagged count.
-/// Lanes past b.size are padding: computed, never flagged.
+/// lists the lanes with a crossing or at the end of their run in
+/// b.event_lane. Returns their count. Lanes past b.size are padding:
+/// computed, never listed.
 template <class O, class T, std::size_t N>
 VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoParams& iso,
                                   ::vismo::RayBatch<N>& b) noexcept {
@@ -69,9 +70,9 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
     O::store(t, b.t + i);
     O::store(f_old, b.f_prev + i);
     O::store(f, b.f + i);
-    O::store_mask(flagged, b.event + i);
-    events += O::count_true(flagged);
+    events += O::store_lane_indices(flagged, static_cast<std::int32_t>(i), b.event_lane + events);
   }
+  b.event_count = events;
   return events;
 }
 
@@ -84,15 +85,33 @@ inline float sample_lane(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatc
                       S::mul_add(t, b.dz[i], b.oz[i]));
 }
 
-/// The crossing of `level` in [t0, t1] (f - level changes sign there):
-/// Illinois-modified regula falsi, then the secant of the final bracket.
+/// The crossing of `level` in [t0, t1] (f - level changes sign there),
+/// refined as iso.refinement says, ending with the secant of the final
+/// bracket.
 template <class T, std::size_t N>
 inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
-                             float level, float t0, float f0, float t1, float f1, int iterations,
+                             const ::vismo::IsoParams& iso, float level, float t0, float f0, float t1, float f1,
                              std::uint64_t& samples) {
   float d0 = f0 - level, d1 = f1 - level;
+  const int iterations = iso.refinement == 0 ? 0 : iso.refine_iterations;
+  if (iso.refinement == 2) {
+    for (int it = 0; it < iterations; ++it) {
+      const float tm = 0.5f * (t0 + t1);
+      if (!(tm > t0 && tm < t1)) break;
+      const float dm = sample_lane(g, b, i, tm) - level;
+      ++samples;
+      if (dm == 0.0f) return tm;
+      if ((dm < 0.0f) == (d0 < 0.0f)) {
+        t0 = tm;
+        d0 = dm;
+      } else {
+        t1 = tm;
+        d1 = dm;
+      }
+    }
+  }
   int kept_side = 0;  // which end survived the last iteration (for Illinois)
-  for (int it = 0; it < iterations; ++it) {
+  for (int it = 0; iso.refinement == 1 && it < iterations; ++it) {
     if (d0 == d1) break;
     const float tm = t0 + (t1 - t0) * (d0 / (d0 - d1));
     if (!(tm > t0 && tm < t1)) break;  // bracket at float resolution
@@ -119,17 +138,30 @@ inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::Ray
 /// World-space unit normal from central differences of the trilinear field
 /// one voxel either side (equal to trilinearly interpolated node central
 /// differences); a zero gradient (plateau, constant field) faces the light.
+/// With iso.normals: central (above), forward differences from the hit
+/// (whose value is the level: 3 samples), or none (facing the light).
 template <class T, std::size_t N>
 inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b,
-                                      std::size_t i, float t, ::vismo::Vec3f light, std::uint64_t& samples) {
+                                      std::size_t i, float t, const ::vismo::IsoParams& iso, float level,
+                                      std::uint64_t& samples) {
   using S = ::vismo::ScalarLaneOps;
+  const ::vismo::Vec3f light = iso.light;
+  if (iso.normals == 2) return -light;
   const float x = S::mul_add(t, b.dx[i], b.ox[i]);
   const float y = S::mul_add(t, b.dy[i], b.oy[i]);
   const float z = S::mul_add(t, b.dz[i], b.oz[i]);
-  const float gx = trilinear<S>(g, x + 1.0f, y, z) - trilinear<S>(g, x - 1.0f, y, z);
-  const float gy = trilinear<S>(g, x, y + 1.0f, z) - trilinear<S>(g, x, y - 1.0f, z);
-  const float gz = trilinear<S>(g, x, y, z + 1.0f) - trilinear<S>(g, x, y, z - 1.0f);
-  samples += 6;
+  float gx, gy, gz;
+  if (iso.normals == 1) {
+    gx = trilinear<S>(g, x + 1.0f, y, z) - level;
+    gy = trilinear<S>(g, x, y + 1.0f, z) - level;
+    gz = trilinear<S>(g, x, y, z + 1.0f) - level;
+    samples += 3;
+  } else {
+    gx = trilinear<S>(g, x + 1.0f, y, z) - trilinear<S>(g, x - 1.0f, y, z);
+    gy = trilinear<S>(g, x, y + 1.0f, z) - trilinear<S>(g, x, y - 1.0f, z);
+    gz = trilinear<S>(g, x, y, z + 1.0f) - trilinear<S>(g, x, y, z - 1.0f);
+    samples += 6;
+  }
   const ::vismo::Vec3f w{gx * g.inv_spacing[0], gy * g.inv_spacing[1], gz * g.inv_spacing[2]};
   const float len = std::sqrt(::vismo::dot(w, w));
   if (!(len > 0.0f) || !std::isfinite(len)) return -light;
@@ -167,16 +199,17 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
                                   const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
                                   const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
   std::size_t finished = 0;
-  for (std::size_t i = 0; i < b.size; ++i) {
-    if (b.event[i] == 0 || b.state[i] != ::vismo::kLaneLive) continue;
+  for (std::size_t e = 0; e < b.event_count; ++e) {
+    const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
+    if (b.state[i] != ::vismo::kLaneLive) continue;
     {
       float hit_t[::vismo::kMaxIsosurfaces];
       int hit_k[::vismo::kMaxIsosurfaces];
       int hits = 0;
       for (int k = 0; k < iso.count; ++k) {
         if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
-        const float t = refine_crossing(g, b, i, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
-                                        iso.refine_iterations, counters.samples);
+        const float t = refine_crossing(g, b, i, iso, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
+                                        counters.samples);
         int j = hits++;
         for (; j > 0 && hit_t[j - 1] > t; --j) {  // keep hits in ray order
           hit_t[j] = hit_t[j - 1];
@@ -187,7 +220,7 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
       }
       for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h) {
         const int k = hit_k[h];
-        const ::vismo::Vec3f normal = gradient_normal(g, b, i, hit_t[h], iso.light, counters.samples);
+        const ::vismo::Vec3f normal = gradient_normal(g, b, i, hit_t[h], iso, iso.level[k], counters.samples);
         const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
         const float weight = (1.0f - b.a[i]) * iso.opacity[k];
         b.r[i] += weight * iso.red[k] * shade;

@@ -23,6 +23,8 @@ struct IsoParams {
   float diffuse = 0.8f;
   Vec3f light{0, 0, -1};  ///< world direction of the headlight (the view axis)
   int refine_iterations = 3;
+  int refinement = 1;  ///< 0 linear, 1 illinois, 2 bisection (HitRefinement)
+  int normals = 0;     ///< 0 central, 1 forward, 2 none (NormalMode)
   float opaque_threshold = 0.998f;
 };
 
