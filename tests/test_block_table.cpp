@@ -1,0 +1,177 @@
+// Block tables and the active-run traversal that block skipping rests on.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "spheres.hpp"
+#include "vismo/block_table.hpp"
+#include "vismo/vismo.hpp"
+
+namespace {
+
+std::vector<float> random_values(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> v(n);
+  for (float& x : v) x = u(rng);
+  return v;
+}
+
+}  // namespace
+
+TEST(BlockTable, RangesCoverEveryNodeOfTheCellAndItsUpperFaces) {
+  const vismo::Dims3 d{13, 9, 17};
+  const std::vector<float> v = random_values(static_cast<std::size_t>(d.x * d.y * d.z), 1);
+  const vismo::FieldView<float> f(v.data(), d);
+  for (int block : {1, 3, 4, 8, 100}) {
+    const vismo::BlockTable t = vismo::build_block_table(f, block, 2);
+    for (int c = 0; c < t.cells[2]; ++c)
+      for (int b = 0; b < t.cells[1]; ++b)
+        for (int a = 0; a < t.cells[0]; ++a) {
+          float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+          for (std::int64_t k = c * block; k <= std::min<std::int64_t>((c + 1) * block, d.z - 1); ++k)
+            for (std::int64_t j = b * block; j <= std::min<std::int64_t>((b + 1) * block, d.y - 1); ++j)
+              for (std::int64_t i = a * block; i <= std::min<std::int64_t>((a + 1) * block, d.x - 1); ++i) {
+                lo = std::min(lo, f(i, j, k));
+                hi = std::max(hi, f(i, j, k));
+              }
+          EXPECT_EQ(t.min[t.index(a, b, c)], lo) << "block " << block;
+          EXPECT_EQ(t.max[t.index(a, b, c)], hi) << "block " << block;
+        }
+    // Every cell of the grid lies inside some macro cell.
+    for (int axis = 0; axis < 3; ++axis) EXPECT_GE(t.cells[axis] * block, d[axis] - 1);
+  }
+}
+
+TEST(BlockTable, NonFiniteValueNamesFieldAndNode) {
+  const vismo::Dims3 d{6, 5, 4};
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity()}) {
+    std::vector<float> v(static_cast<std::size_t>(d.x * d.y * d.z), 0.5f);
+    v[static_cast<std::size_t>(2 + 6 * (3 + 5 * 1))] = bad;
+    const vismo::FieldView<float> f(v.data(), d, {0, 0, 0}, {1, 1, 1}, {}, "density");
+    try {
+      vismo::build_block_table(f, 2);
+      FAIL() << "no error for " << bad;
+    } catch (const vismo::InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("density"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("(2, 3, 1)"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(BlockTable, DoubleBeyondFloatRangeIsAnErrorNotGarbage) {
+  const vismo::Dims3 d{3, 3, 3};
+  std::vector<double> v(27, 1.0);
+  v[13] = 1e300;
+  const vismo::FieldView<double> f(v.data(), d, {0, 0, 0}, {1, 1, 1}, {}, "pressure");
+  EXPECT_THROW(vismo::build_block_table(f, 2), vismo::InvalidArgument);
+}
+
+// The runs next_active_run returns, followed from entry to exit, must cover
+// exactly the points of the ray that lie in active cells (checked by dense
+// sampling away from cell faces).
+TEST(ActiveRuns, MatchDenseSamplingOfActiveCells) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int cells[3] = {1 + static_cast<int>(u(rng) * 6), 1 + static_cast<int>(u(rng) * 6),
+                          1 + static_cast<int>(u(rng) * 6)};
+    const float B = 4.0f;
+    std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+    const float density = u(rng);
+    for (auto& a : active) a = u(rng) < density ? 1 : 0;
+    const vismo::ActiveGrid grid{active.data(), {cells[0], cells[1], cells[2]}, B};
+    const vismo::Vec3f size{cells[0] * B, cells[1] * B, cells[2] * B};
+    // A chord of the grid box between two random boundary-ish points; some
+    // rays get an exactly zero direction component.
+    vismo::Vec3f p0{u(rng) * size.x, u(rng) * size.y, u(rng) * size.z};
+    vismo::Vec3f p1{u(rng) * size.x, u(rng) * size.y, u(rng) * size.z};
+    if (trial % 5 == 0) p1.y = p0.y;
+    if (trial % 7 == 0) p1.z = p0.z;
+    const vismo::Vec3f d = (p1 - p0) * 0.5f;  // t in [0, 2] spans p0 -> p1
+    const float t_exit = 2.0f;
+    std::vector<std::pair<float, float>> runs;
+    float from = 0.0f, start, end;
+    while (vismo::next_active_run(grid, p0, d, from, t_exit, start, end)) {
+      ASSERT_LE(start, end);
+      ASSERT_GE(start, from);
+      runs.push_back({start, end});
+      if (end >= t_exit) break;
+      from = end;
+      ASSERT_LT(runs.size(), 1000u) << "traversal does not progress";
+    }
+    for (int s = 0; s <= 2000; ++s) {
+      const float t = t_exit * s / 2000.0f;
+      const vismo::Vec3f p = p0 + d * t;
+      bool near_face = false;
+      int c[3];
+      for (int a = 0; a < 3; ++a) {
+        const float q = p[a] / B;
+        near_face |= std::fabs(q - std::round(q)) < 1e-3f;
+        c[a] = std::clamp(static_cast<int>(std::floor(q)), 0, cells[a] - 1);
+      }
+      if (near_face) continue;
+      const bool is_active = active[static_cast<std::size_t>(c[0] + cells[0] * (c[1] + cells[1] * c[2]))] != 0;
+      bool in_run = false;
+      for (auto [a, b] : runs) in_run |= t >= a && t <= b;
+      ASSERT_EQ(is_active, in_run) << "trial " << trial << " t " << t;
+    }
+  }
+}
+
+// Skipping must not change what is seen. It does move the sample positions
+// (each run starts its own steps), so a ray that grazes a sphere within a
+// fraction of a step may see it in one render and not the other: such flips
+// (hit/miss, or a hit on another sphere) must stay rare, and every other
+// pixel must agree to far below a voxel.
+TEST(BlockSkipping, SameHitsAsMarchingEverything) {
+  vismo::spheres::Params p;
+  p.n = 64;
+  p.K = 2;
+  p.s = 0.5;
+  const std::vector<float> values = vismo::spheres::make_subdomain(p);
+  std::vector<vismo::AnyField> blocks;
+  for (int r = 0; r < p.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, p, r));
+  const double h = p.spacing();
+  for (const char* view : {"front", "oblique", "inside"}) {
+    vismo::Scene scene;
+    scene.isosurfaces.push_back({1.0});
+    scene.width = 200;
+    scene.height = 100;
+    scene.camera = vismo::spheres::view_camera(view, p);
+    scene.options.step = 0.5f;
+    scene.options.block_size = 0;
+    const vismo::Image all = vismo::render_blocks(blocks, scene).image;
+    for (int block : {1, 2, 5, 8}) {
+      scene.options.block_size = block;
+      const vismo::RenderResult skipped = vismo::render_blocks(blocks, scene);
+      int flips = 0, agreeing = 0;
+      double sum_sq = 0;
+      for (std::size_t px = 0; px < all.pixel_count(); ++px) {
+        const bool a = std::isfinite(all.depth()[px]), b = std::isfinite(skipped.image.depth()[px]);
+        if (!a && !b) continue;
+        const double dd = a && b ? std::fabs(double(all.depth()[px]) - skipped.image.depth()[px]) : 1e9;
+        if (dd > h) {
+          ++flips;
+        } else {
+          ++agreeing;
+          sum_sq += dd * dd;
+        }
+      }
+      // Measured: at most 6 flips of ~2700 hit pixels (0.22%, oblique view).
+      EXPECT_LE(flips, agreeing / 200) << view << " block " << block;
+      // Measured RMS at most 0.0023 h: float rounding of the shifted positions.
+      EXPECT_LT(std::sqrt(sum_sq / agreeing), 0.01 * h) << view << " block " << block;
+      EXPECT_LT(skipped.stats.samples, 0.6 * vismo::render_blocks(blocks, [&] {
+                  vismo::Scene s = scene;
+                  s.options.block_size = 0;
+                  return s;
+                }()).stats.samples)
+          << "skipping should save samples";
+    }
+  }
+}
