@@ -105,6 +105,7 @@ struct PreparedBlock {
   BlockFrame frame;
   BlockTable table;
   std::vector<std::uint8_t> active_cells;
+  std::vector<std::uint8_t> skip;
   ActiveGrid active;
   std::int64_t active_count = 0;
 };
@@ -119,11 +120,13 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
                                          : static_cast<int>(std::max({n.x, n.y, n.z}));
         return PreparedBlock{AnyGrid{make_grid_access(view)},
                              BlockFrame{view.bounds(), view.origin(), view.spacing()},
-                             build_block_table(view, edge, threads), {}, {}, 0};
+                             build_block_table(view, edge, threads), {}, {}, {}, 0};
       },
       field);
   b.active_cells = active_blocks(b.table, iso.level, iso.count);
+  b.skip = skip_distances(b.active_cells, b.table.cells, 16);
   b.active.active = b.active_cells.data();
+  b.active.skip = b.skip.data();
   for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];
   b.active.block_size = static_cast<float>(b.table.block_size);
   for (std::uint8_t m : b.active_cells) b.active_count += m;

@@ -71,6 +71,32 @@ TEST(BlockTable, DoubleBeyondFloatRangeIsAnErrorNotGarbage) {
   EXPECT_THROW(vismo::build_block_table(f, 2), vismo::InvalidArgument);
 }
 
+TEST(ActiveRuns, SkipDistancesAreChessboardDistancesToActiveCells) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int cells[3] = {1 + static_cast<int>(u(rng) * 12), 1 + static_cast<int>(u(rng) * 12),
+                          1 + static_cast<int>(u(rng) * 12)};
+    std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+    const float density = 0.05f * u(rng);
+    for (auto& a : active) a = u(rng) < density ? 1 : 0;
+    const int cap = 5;
+    const std::vector<std::uint8_t> dist = vismo::skip_distances(active, cells, cap);
+    for (int c = 0; c < cells[2]; ++c)
+      for (int b = 0; b < cells[1]; ++b)
+        for (int a = 0; a < cells[0]; ++a) {
+          int best = cap;
+          for (int z = 0; z < cells[2]; ++z)
+            for (int y = 0; y < cells[1]; ++y)
+              for (int x = 0; x < cells[0]; ++x)
+                if (active[static_cast<std::size_t>(x + cells[0] * (y + cells[1] * z))])
+                  best = std::min(best, std::max({std::abs(x - a), std::abs(y - b), std::abs(z - c)}));
+          ASSERT_EQ(dist[static_cast<std::size_t>(a + cells[0] * (b + cells[1] * c))], best)
+              << "trial " << trial << " cell " << a << "," << b << "," << c;
+        }
+  }
+}
+
 // The runs next_active_run returns, followed from entry to exit, must cover
 // exactly the points of the ray that lie in active cells (checked by dense
 // sampling away from cell faces).
@@ -84,7 +110,9 @@ TEST(ActiveRuns, MatchDenseSamplingOfActiveCells) {
     std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
     const float density = u(rng);
     for (auto& a : active) a = u(rng) < density ? 1 : 0;
-    const vismo::ActiveGrid grid{active.data(), {cells[0], cells[1], cells[2]}, B};
+    const std::vector<std::uint8_t> skip = vismo::skip_distances(active, cells, 16);
+    // Half the trials leap over empty cells with the distance map.
+    const vismo::ActiveGrid grid{active.data(), trial % 2 ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, B};
     const vismo::Vec3f size{cells[0] * B, cells[1] * B, cells[2] * B};
     // A chord of the grid box between two random boundary-ish points; some
     // rays get an exactly zero direction component.

@@ -124,6 +124,8 @@ inline std::vector<std::uint8_t> active_blocks(const BlockTable& table, const fl
 /// march inside. Index space (voxels) of one block.
 struct ActiveGrid {
   const std::uint8_t* active = nullptr;
+  /// Optional (may be null): skip_distances() of `active`.
+  const std::uint8_t* skip = nullptr;
   int cells[3] = {0, 0, 0};
   float block_size = 1;
 };
@@ -136,55 +138,119 @@ struct ActiveGrid {
 inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_from, float t_exit, float& t_start,
                             float& t_end) {
   if (!(t_from <= t_exit)) return false;
-  const float B = grid.block_size;
-  int cell[3], step[3];
-  float t_next[3], t_delta[3];
+  const float B = grid.block_size, inv_B = 1.0f / grid.block_size;
+  const std::ptrdiff_t stride[3] = {1, grid.cells[0], static_cast<std::ptrdiff_t>(grid.cells[0]) * grid.cells[1]};
+  int step[3];
+  float inv_d[3], t_delta[3];
   for (int a = 0; a < 3; ++a) {
-    const float p = o[a] + t_from * d[a];
-    cell[a] = std::clamp(static_cast<int>(std::floor(p / B)), 0, grid.cells[a] - 1);
-    if (d[a] > 0.0f) {
-      step[a] = 1;
-      t_next[a] = ((cell[a] + 1) * B - o[a]) / d[a];
-      t_delta[a] = B / d[a];
-    } else if (d[a] < 0.0f) {
-      step[a] = -1;
-      t_next[a] = (cell[a] * B - o[a]) / d[a];
-      t_delta[a] = -B / d[a];
-    } else {
-      step[a] = 0;
-      t_next[a] = std::numeric_limits<float>::infinity();
-      t_delta[a] = std::numeric_limits<float>::infinity();
-    }
+    step[a] = d[a] > 0.0f ? 1 : (d[a] < 0.0f ? -1 : 0);
+    inv_d[a] = step[a] != 0 ? 1.0f / d[a] : 0.0f;
+    t_delta[a] = step[a] != 0 ? B * std::fabs(inv_d[a]) : std::numeric_limits<float>::infinity();
   }
+  const float max_d = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
   float t = t_from;
   bool in_run = false;
-  for (;;) {
-    const int axis = t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2) : (t_next[1] <= t_next[2] ? 1 : 2);
-    const float t_leave = std::min(t_next[axis], t_exit);
-    // Only cells the ray spends positive length in count: a restart on a
-    // face must not reopen the run it just left (that would never progress).
-    if (t_leave > t) {
-      const std::size_t m = static_cast<std::size_t>(cell[0]) +
-                            static_cast<std::size_t>(grid.cells[0]) *
-                                (static_cast<std::size_t>(cell[1]) + static_cast<std::size_t>(grid.cells[1]) * cell[2]);
-      const bool active = grid.active[m] != 0;
-      if (active && !in_run) {
-        t_start = t;
-        in_run = true;
-      } else if (!active && in_run) {
-        t_end = t;
-        return true;
-      }
+  for (;;) {  // (re)starts the DDA at t: at t_from, and after each leap
+    int cell[3];
+    float t_next[3];
+    std::ptrdiff_t m = 0;
+    for (int a = 0; a < 3; ++a) {
+      // Truncation is floor for p >= 0; a p slightly below 0 clamps to 0 either way.
+      const float p = o[a] + t * d[a];
+      cell[a] = std::clamp(static_cast<int>(std::min(p * inv_B, 1e9f)), 0, grid.cells[a] - 1);
+      t_next[a] = step[a] > 0   ? ((cell[a] + 1) * B - o[a]) * inv_d[a]
+                  : step[a] < 0 ? (cell[a] * B - o[a]) * inv_d[a]
+                                : std::numeric_limits<float>::infinity();
+      m += cell[a] * stride[a];
     }
-    if (t_next[axis] >= t_exit) break;
-    cell[axis] += step[axis];
-    if (cell[axis] < 0 || cell[axis] >= grid.cells[axis]) break;
-    t = std::max(t, t_next[axis]);
-    t_next[axis] += t_delta[axis];
+    bool leapt = false;
+    for (;;) {
+      const int axis = t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2) : (t_next[1] <= t_next[2] ? 1 : 2);
+      const float t_leave = std::min(t_next[axis], t_exit);
+      // Only cells the ray spends positive length in count: a restart on a
+      // face must not reopen the run it just left (that would never progress).
+      if (t_leave > t) {
+        if (grid.active[m] != 0) {
+          if (!in_run) {
+            t_start = t;
+            in_run = true;
+          }
+        } else if (in_run) {
+          t_end = t;
+          return true;
+        } else if (grid.skip != nullptr && grid.skip[m] >= 3) {
+          // Every cell within chessboard distance skip - 1 is inactive, and
+          // moving at most (skip - 1) * B voxels along every axis stays
+          // among them: leap over them in one go.
+          const float t_leap = t + static_cast<float>(grid.skip[m] - 1) * B / max_d;
+          if (t_leap > t_leave) {
+            if (t_leap >= t_exit) return false;
+            t = t_leap;
+            leapt = true;
+            break;
+          }
+        }
+      }
+      if (t_next[axis] >= t_exit) break;
+      cell[axis] += step[axis];
+      if (cell[axis] < 0 || cell[axis] >= grid.cells[axis]) break;
+      m += step[axis] * stride[axis];
+      t = std::max(t, t_next[axis]);
+      t_next[axis] += t_delta[axis];
+    }
+    if (!leapt) break;
   }
   if (!in_run) return false;
   t_end = t_exit;
   return true;
+}
+
+/// Chessboard (L-infinity) distance, in macro cells, from every macro cell
+/// to the nearest active one, capped at `cap` (<= 255); the traversal leaps
+/// over that many empty cells at once.
+inline std::vector<std::uint8_t> skip_distances(const std::vector<std::uint8_t>& active, const int cells[3],
+                                                int cap = 16) {
+  const int nx = cells[0], ny = cells[1], nz = cells[2];
+  const auto at = [&](int a, int b, int c) {
+    return static_cast<std::size_t>(a) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(b) +
+                                                                         static_cast<std::size_t>(ny) * c);
+  };
+  std::vector<std::uint8_t> dist(active.size());
+  // Along x: two sweeps of distance to the nearest active cell in the row.
+  for (int c = 0; c < nz; ++c)
+    for (int b = 0; b < ny; ++b) {
+      int run = cap;
+      for (int a = 0; a < nx; ++a) {
+        run = active[at(a, b, c)] ? 0 : std::min(run + 1, cap);
+        dist[at(a, b, c)] = static_cast<std::uint8_t>(run);
+      }
+      run = cap;
+      for (int a = nx - 1; a >= 0; --a) {
+        run = active[at(a, b, c)] ? 0 : std::min(run + 1, cap);
+        dist[at(a, b, c)] = static_cast<std::uint8_t>(std::min<int>(dist[at(a, b, c)], run));
+      }
+    }
+  // Along y, then z: d(p) = min over offsets k of max(|k|, d(p + k e)).
+  std::vector<std::uint8_t> next(dist.size());
+  for (int axis = 1; axis < 3; ++axis) {
+    const int n = axis == 1 ? ny : nz;
+    for (int c = 0; c < nz; ++c)
+      for (int b = 0; b < ny; ++b)
+        for (int a = 0; a < nx; ++a) {
+          const int here = axis == 1 ? b : c;
+          int best = dist[at(a, b, c)];
+          for (int k = 1; k < best && k <= cap; ++k) {
+            for (int q : {here - k, here + k}) {
+              if (q < 0 || q >= n) continue;
+              const int dq = axis == 1 ? dist[at(a, q, c)] : dist[at(a, b, q)];
+              best = std::min(best, std::max(k, dq));
+            }
+          }
+          next[at(a, b, c)] = static_cast<std::uint8_t>(best);
+        }
+    dist.swap(next);
+  }
+  return dist;
 }
 
 }  // namespace vismo

@@ -1,0 +1,71 @@
+// Cost of building the ray queue of one block of the paper's scene (front
+// view, 2048x1024): slab tests, index-space set-up and the active-run DDA.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "spheres.hpp"
+#include "vismo/block_table.hpp"
+#include "vismo/ray_queue.hpp"
+
+namespace {
+
+struct QueueCase {
+  vismo::spheres::Params params;
+  std::vector<float> values;
+  vismo::BlockTable table;
+  std::vector<std::uint8_t> active, skip;
+  vismo::ActiveGrid grid;
+  vismo::BlockFrame frame;
+  vismo::Camera camera;
+
+  QueueCase(int K, double s, int block_size, bool leap) {
+    params.K = K;
+    params.s = s;
+    values = vismo::spheres::make_subdomain(params);
+    const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
+    table = vismo::build_block_table(view, block_size, 1);
+    const float level = 1.0f;
+    active = vismo::active_blocks(table, &level, 1);
+    skip = vismo::skip_distances(active, table.cells, 16);
+    grid = vismo::ActiveGrid{active.data(), leap ? skip.data() : nullptr,
+                             {table.cells[0], table.cells[1], table.cells[2]}, static_cast<float>(block_size)};
+    frame = vismo::BlockFrame{view.bounds(), view.origin(), view.spacing()};
+    camera = vismo::spheres::view_camera("front", params);
+  }
+};
+
+void BM_RayQueue(benchmark::State& state) {
+  const QueueCase c(static_cast<int>(state.range(0)), 1.0 / state.range(1), static_cast<int>(state.range(2)),
+                    state.range(3) != 0);
+  const int w = 2048, h = 1024;
+  const vismo::PixelRect rect = vismo::screen_footprint(c.camera, w, h, c.frame.box);
+  vismo::RayQueue queue;
+  for (auto _ : state) {
+    queue.clear();
+    vismo::build_ray_queue(c.camera, w, h, rect, c.frame, c.grid, 1.0f, nullptr, nullptr, 1.0f, queue);
+    benchmark::DoNotOptimize(queue.pixel.data());
+  }
+  state.counters["pixels"] = static_cast<double>(rect.area());
+  state.counters["queued"] = static_cast<double>(queue.size());
+  state.counters["ns_per_pixel"] =
+      benchmark::Counter(static_cast<double>(rect.area()) * state.iterations() * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+// Args: K, 1/s, block size, leap over empty cells (0/1). Block size 1024
+// makes one macro cell: the cost of slab tests and set-up alone.
+BENCHMARK(BM_RayQueue)
+    ->ArgNames({"K", "inv_s", "block", "leap"})
+    ->Args({1, 1, 1024, 0})
+    ->Args({1, 1, 8, 0})
+    ->Args({1, 1, 8, 1})
+    ->Args({1, 4, 8, 0})
+    ->Args({1, 4, 8, 1})
+    ->Args({4, 4, 8, 0})
+    ->Args({4, 4, 8, 1})
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
