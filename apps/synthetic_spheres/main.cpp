@@ -44,7 +44,8 @@ Rendering:
   --step X        sampling step in voxels (default 1)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 8)
-  --refinement M  hit refinement: linear | illinois | bisection (default illinois)
+  --refinement M  hit refinement: linear | illinois | bisection | exact (default
+                  illinois; exact solves the interpolant's cubic per cell, ignoring --step)
   --normals M     central | forward | none (default central)
 
 Output and reporting:
@@ -104,7 +105,8 @@ vismo::HitRefinement parse_refinement(std::string_view v) {
   if (v == "linear") return vismo::HitRefinement::linear;
   if (v == "illinois") return vismo::HitRefinement::illinois;
   if (v == "bisection") return vismo::HitRefinement::bisection;
-  throw UsageError("--refinement: expected linear, illinois or bisection, got '" + std::string(v) + "'");
+  if (v == "exact") return vismo::HitRefinement::exact;
+  throw UsageError("--refinement: expected linear, illinois, bisection or exact, got '" + std::string(v) + "'");
 }
 
 vismo::NormalMode parse_normals(std::string_view v) {

@@ -20,6 +20,7 @@ const char* refinement_name(HitRefinement r) {
     case HitRefinement::linear: return "linear";
     case HitRefinement::illinois: return "illinois";
     case HitRefinement::bisection: return "bisection";
+    case HitRefinement::exact: return "exact";
   }
   return "?";
 }
@@ -43,7 +44,8 @@ std::vector<Setting> settings_around(const RenderOptions& base) {
   }
   const std::pair<HitRefinement, int> refinements[] = {
       {HitRefinement::linear, 0},    {HitRefinement::illinois, 1},  {HitRefinement::illinois, 2},
-      {HitRefinement::illinois, 5},  {HitRefinement::bisection, 4}, {HitRefinement::bisection, 8}};
+      {HitRefinement::illinois, 5},  {HitRefinement::bisection, 4}, {HitRefinement::bisection, 8},
+      {HitRefinement::exact, 0}};
   for (auto [mode, iterations] : refinements) {
     RenderOptions o = base;
     o.refinement = mode;

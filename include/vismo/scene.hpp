@@ -38,6 +38,10 @@ enum class HitRefinement {
   linear,     ///< the secant of the two samples: no extra samples
   illinois,   ///< Illinois-modified regula falsi, refine_iterations samples
   bisection,  ///< refine_iterations halvings, then the secant of the last bracket
+  /// March cell by cell and solve the cubic that the trilinear interpolant
+  /// is along the ray in each cell: no crossing is missed, not even two
+  /// within one step or a shell thinner than a voxel. Ignores `step`.
+  exact,
 };
 
 /// How surface normals are computed at a hit.

@@ -18,6 +18,7 @@
 #include "vismo/grid_access.hpp"
 #include "vismo/kernels/kernel_namespace.hpp"
 #include "vismo/kernels/march_types.hpp"
+#include "vismo/kernels/exact_cell.hpp"
 #include "vismo/kernels/trilinear.hpp"
 #include "vismo/lane_ops_scalar.hpp"
 #include "vismo/macros.hpp"
@@ -189,11 +190,60 @@ inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vis
   }
 }
 
-/// Handles the flagged lanes of a step one lane at a time (they are few):
-/// refines and shades each crossing in ray order, accumulates it front to
-/// back, moves lanes at the end of an active run on to the next run (block
-/// skipping), and finishes lanes that turned opaque or left the block.
-/// Returns how many lanes finished.
+/// Shades the crossing of isosurface k at t and accumulates it front to
+/// back into lane i (premultiplied); records the first hit's depth and normal.
+template <class T, std::size_t N>
+inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
+                      std::size_t i, float t, int k, ::vismo::MarchCounters& counters) {
+  const ::vismo::Vec3f normal = gradient_normal(g, b, i, t, iso, iso.level[k], counters.samples);
+  const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
+  const float weight = (1.0f - b.a[i]) * iso.opacity[k];
+  b.r[i] += weight * iso.red[k] * shade;
+  b.g[i] += weight * iso.green[k] * shade;
+  b.b[i] += weight * iso.blue[k] * shade;
+  b.a[i] += weight;
+  if (b.depth[i] == ::std::numeric_limits<float>::infinity()) {
+    b.depth[i] = b.t_base[i] + t;
+    b.nx[i] = normal.x;
+    b.ny[i] = normal.y;
+    b.nz[i] = normal.z;
+  }
+  ++counters.hits;
+}
+
+/// After lane i's hits: finishes it if opaque or past its last run (writing
+/// it under its pixel), or moves it on to the next active run (block
+/// skipping). `restart` is how far before the run start the lane's t goes
+/// (one step for fixed stepping: the next step lands on the run start).
+/// Returns true if the lane finished.
+template <std::size_t N>
+inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::IsoParams& iso,
+                              ::vismo::RayBatch<N>& b, std::size_t i, float restart,
+                              const ::vismo::PixelSink& sink) {
+  bool done = b.a[i] >= iso.opaque_threshold;
+  if (!done && b.t[i] >= b.t_end[i]) {
+    float run_start = 0.0f, run_end = 0.0f;
+    done = !(b.t_end[i] < b.t_exit[i] &&
+             ::vismo::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},
+                                      b.t_end[i], b.t_exit[i], run_start, run_end));
+    if (!done) {
+      b.t[i] = run_start - restart;
+      b.t_end[i] = run_end;
+    }
+  }
+  if (done) {
+    write_lane(b, i, sink);
+    b.state[i] = ::vismo::kLaneFinished;
+  }
+  return done;
+}
+
+/// Handles the flagged lanes of a fixed-step march one lane at a time (they
+/// are few): refines and shades each crossing in ray order, then finishes
+/// the lane or moves it to its next run. Returns how many lanes finished.
+/// Between runs the skipped cells hold no level, so the field keeps the side
+/// of every level it had at the end of a run: f carries over and the next
+/// run's first sample compares against it.
 template <class T, std::size_t N>
 inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
                                   const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
@@ -202,58 +252,75 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::kLaneLive) continue;
-    {
-      float hit_t[::vismo::kMaxIsosurfaces];
-      int hit_k[::vismo::kMaxIsosurfaces];
-      int hits = 0;
-      for (int k = 0; k < iso.count; ++k) {
-        if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
-        const float t = refine_crossing(g, b, i, iso, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
-                                        counters.samples);
-        int j = hits++;
-        for (; j > 0 && hit_t[j - 1] > t; --j) {  // keep hits in ray order
-          hit_t[j] = hit_t[j - 1];
-          hit_k[j] = hit_k[j - 1];
-        }
-        hit_t[j] = t;
-        hit_k[j] = k;
+    float hit_t[::vismo::kMaxIsosurfaces];
+    int hit_k[::vismo::kMaxIsosurfaces];
+    int hits = 0;
+    for (int k = 0; k < iso.count; ++k) {
+      if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
+      const float t = refine_crossing(g, b, i, iso, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
+                                      counters.samples);
+      int j = hits++;
+      for (; j > 0 && hit_t[j - 1] > t; --j) {  // keep hits in ray order
+        hit_t[j] = hit_t[j - 1];
+        hit_k[j] = hit_k[j - 1];
       }
-      for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h) {
-        const int k = hit_k[h];
-        const ::vismo::Vec3f normal = gradient_normal(g, b, i, hit_t[h], iso, iso.level[k], counters.samples);
-        const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
-        const float weight = (1.0f - b.a[i]) * iso.opacity[k];
-        b.r[i] += weight * iso.red[k] * shade;
-        b.g[i] += weight * iso.green[k] * shade;
-        b.b[i] += weight * iso.blue[k] * shade;
-        b.a[i] += weight;
-        if (b.depth[i] == ::std::numeric_limits<float>::infinity()) {
-          b.depth[i] = b.t_base[i] + hit_t[h];
-          b.nx[i] = normal.x;
-          b.ny[i] = normal.y;
-          b.nz[i] = normal.z;
-        }
-        ++counters.hits;
-      }
+      hit_t[j] = t;
+      hit_k[j] = k;
     }
-    bool done = b.a[i] >= iso.opaque_threshold;
-    if (!done && b.t[i] >= b.t_end[i]) {
-      // The skipped cells between runs hold no level, so the field keeps
-      // the side of every level it had at the end of this run: f carries
-      // over and the next run's first sample compares against it.
-      float run_start = 0.0f, run_end = 0.0f;
-      done = !(b.t_end[i] < b.t_exit[i] &&
-               ::vismo::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},
-                                        b.t_end[i], b.t_exit[i], run_start, run_end));
-      if (!done) {
-        b.t[i] = run_start - b.dt[i];
-        b.t_end[i] = run_end;
+    for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h) shade_hit(g, iso, b, i, hit_t[h], hit_k[h], counters);
+    finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
+  }
+  return finished;
+}
+
+/// The exact mode's step: every live lane crosses one grid cell, finding
+/// the crossings of every level inside it from the cubic that the
+/// trilinear interpolant is along the ray (exact_cell.hpp), so no crossing
+/// of the interpolant is missed, however thin. Returns lanes finished.
+/// The lane's f holds the t up to which crossings are already taken (NaN:
+/// fresh lane, a crossing exactly at its entry counts).
+template <class T, std::size_t N>
+inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
+                              const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
+                              const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
+  std::size_t finished = 0;
+  for (std::size_t i = 0; i < b.size; ++i) {
+    if (b.state[i] != ::vismo::kLaneLive) continue;
+    // A fresh lane starts one step before its run (fixed-step convention).
+    if (b.f[i] != b.f[i]) b.t[i] = ::std::min(b.t[i] + b.dt[i], b.t_end[i]);
+    const float t0 = ::std::max(b.t[i], 0.0f);
+    const ::vismo::CellSpan cell =
+        ::vismo::cell_span(g, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, t0, b.t_end[i]);
+    const bool fresh = b.f[i] != b.f[i];
+    const float taken = fresh ? -::std::numeric_limits<float>::infinity() : b.f[i];
+    float hits_t[::vismo::kMaxIsosurfaces];
+    int hits_k[::vismo::kMaxIsosurfaces];
+    int hits = 0;
+    for (int k = 0; k < iso.count; ++k) {
+      float t_hit;
+      if (!::vismo::first_cell_crossing(g, cell, iso.level[k], fresh, taken, t_hit)) continue;
+      int j = hits++;
+      for (; j > 0 && hits_t[j - 1] > t_hit; --j) {
+        hits_t[j] = hits_t[j - 1];
+        hits_k[j] = hits_k[j - 1];
       }
+      hits_t[j] = t_hit;
+      hits_k[j] = k;
     }
-    if (done) {
-      write_lane(b, i, sink);
-      b.state[i] = ::vismo::kLaneFinished;
-      ++finished;
+    if (hits > 0 && b.a[i] < iso.opaque_threshold) {
+      // Take the nearest crossing; the lane looks for later ones in this
+      // same cell next step (translucent surfaces).
+      shade_hit(g, iso, b, i, hits_t[0], hits_k[0], counters);
+      b.t[i] = hits_t[0];
+      b.f[i] = ::vismo::crossing_guard(cell, hits_t[0]);
+    } else {
+      b.t[i] = cell.t1;
+      b.f[i] = -::std::numeric_limits<float>::infinity();
+    }
+    if (b.a[i] >= iso.opaque_threshold || b.t[i] >= b.t_end[i]) {
+      const bool done = finish_or_advance(active, iso, b, i, 0.0f, sink);
+      finished += done ? 1 : 0;
+      if (!done) b.f[i] = -::std::numeric_limits<float>::infinity();
     }
   }
   return finished;
@@ -288,11 +355,15 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
       }
       return;
     }
-    const std::size_t events = iso_step<O>(grid, iso, b);
     ++counters.batch_steps;
     counters.lane_steps += b.size - finished;
     counters.samples += b.size - finished;
-    if (events > 0) finished += resolve_events(grid, active, iso, b, sink, counters);
+    if (iso.refinement == ::vismo::kExactRefinement) {
+      finished += exact_step(grid, active, iso, b, sink, counters);
+    } else {
+      const std::size_t events = iso_step<O>(grid, iso, b);
+      if (events > 0) finished += resolve_events(grid, active, iso, b, sink, counters);
+    }
     if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
       const std::uint64_t t0 = ::vismo::detail::ticks();
       b.compact(queue, next);

@@ -8,6 +8,9 @@
 
 namespace vismo {
 
+/// IsoParams::refinement value of HitRefinement::exact.
+inline constexpr int kExactRefinement = 3;
+
 /// Isosurfaces a scene may hold at once.
 inline constexpr int kMaxIsosurfaces = 8;
 
@@ -23,7 +26,7 @@ struct IsoParams {
   float diffuse = 0.8f;
   Vec3f light{0, 0, -1};  ///< world direction of the headlight (the view axis)
   int refine_iterations = 3;
-  int refinement = 1;  ///< 0 linear, 1 illinois, 2 bisection (HitRefinement)
+  int refinement = 1;  ///< 0 linear, 1 illinois, 2 bisection, 3 exact (HitRefinement)
   int normals = 0;     ///< 0 central, 1 forward, 2 none (NormalMode)
   float opaque_threshold = 0.998f;
 };

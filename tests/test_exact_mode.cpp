@@ -1,0 +1,122 @@
+// The exact refinement mode: crossings of the trilinear interpolant found
+// from its cubic per cell, against fixed stepping and dense sampling.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "spheres.hpp"
+#include "vismo/vismo.hpp"
+
+namespace {
+
+// A spherical shell thinner than a voxel: f = ||q - c| - r0| / h sampled at
+// the nodes; the level 0.25 keeps only about half a voxel around r0.
+struct ThinShell {
+  int n = 48;
+  double h = 1.0 / (n - 1);
+  std::vector<float> values;
+  ThinShell() {
+    values.resize(static_cast<std::size_t>(n) * n * n);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const double x = i * h - 0.5, y = j * h - 0.5, z = k * h - 0.5;
+          values[static_cast<std::size_t>(i + n * (j + n * k))] =
+              static_cast<float>(std::fabs(std::sqrt(x * x + y * y + z * z) - 0.37) / h);
+        }
+  }
+  vismo::FieldView<float> view() const { return vismo::FieldView<float>(values.data(), {n, n, n}, {0, 0, 0}, {h, h, h}); }
+};
+
+int hit_pixels(const vismo::Image& img) {
+  int hits = 0;
+  for (std::size_t p = 0; p < img.pixel_count(); ++p) hits += std::isfinite(img.depth()[p]) ? 1 : 0;
+  return hits;
+}
+
+vismo::Scene shell_scene(vismo::HitRefinement refinement, float step) {
+  vismo::Scene scene;
+  scene.isosurfaces.push_back({0.25});
+  scene.width = 160;
+  scene.height = 120;
+  scene.camera = vismo::Camera::perspective({0.5, 0.6, 2.3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 30.0);
+  scene.options.refinement = refinement;
+  scene.options.step = step;
+  return scene;
+}
+
+}  // namespace
+
+TEST(ExactMode, FindsThinShellThatFixedSteppingMisses) {
+  const ThinShell shell;
+  const vismo::FieldView<float> f = shell.view();
+  const vismo::Image exact = vismo::render(f, shell_scene(vismo::HitRefinement::exact, 1.0f));
+  const vismo::Image stepped = vismo::render(f, shell_scene(vismo::HitRefinement::illinois, 1.0f));
+  const vismo::Image dense = vismo::render(f, shell_scene(vismo::HitRefinement::illinois, 0.01f));
+  const int n_exact = hit_pixels(exact), n_stepped = hit_pixels(stepped), n_dense = hit_pixels(dense);
+  // Whatever dense sampling (100 samples per voxel) finds, the exact mode
+  // finds; it finds a little more (crossings thinner than 0.01 voxel:
+  // measured 23 more pixels of about 4200).
+  for (std::size_t p = 0; p < exact.pixel_count(); ++p)
+    if (std::isfinite(dense.depth()[p])) {
+      EXPECT_TRUE(std::isfinite(exact.depth()[p])) << "pixel " << p;
+    }
+  EXPECT_LE(n_exact, n_dense + n_dense / 100);
+  // Stepping one voxel through a shell about half a voxel thick misses much
+  // of it (measured: 3045 of 4244 pixels hit).
+  EXPECT_LT(n_stepped, 0.9 * n_exact) << "stepped " << n_stepped << " exact " << n_exact;
+  std::printf("thin shell: exact %d, dense %d, stepped %d hit pixels\n", n_exact, n_dense, n_stepped);
+  // Where both hit, the exact mode agrees with dense sampling to a small
+  // fraction of the dense step (0.01 voxel) .
+  int compared = 0;
+  double worst = 0;
+  for (std::size_t p = 0; p < exact.pixel_count(); ++p) {
+    if (!std::isfinite(exact.depth()[p]) || !std::isfinite(dense.depth()[p])) continue;
+    const double dd = std::fabs(double(exact.depth()[p]) - dense.depth()[p]) / shell.h;
+    if (dd < 0.5) {
+      ++compared;
+      worst = std::max(worst, dd);
+    }
+  }
+  EXPECT_GT(compared, n_dense * 9 / 10);
+  EXPECT_LT(worst, 0.02);
+}
+
+TEST(ExactMode, TwoCrossingsWithinOneStepBothFound) {
+  // A translucent surface crossed twice within one voxel (the ray grazes
+  // the shell's inner level set): the exact mode accumulates both.
+  const ThinShell shell;
+  vismo::Scene scene = shell_scene(vismo::HitRefinement::exact, 1.0f);
+  scene.isosurfaces[0].opacity = 0.5f;
+  const vismo::RenderResult r = vismo::render_blocks({vismo::AnyField{shell.view()}}, scene);
+  // Every ray through the shell crosses the level at least twice (in and
+  // out of the thin layer): at least two hits per hit pixel on average.
+  EXPECT_GE(r.stats.hits, 2 * static_cast<std::uint64_t>(hit_pixels(r.image)));
+}
+
+TEST(ExactMode, SpheresAtLeastAsAccurateAsStepping) {
+  vismo::spheres::Params p;
+  p.n = 64;
+  p.K = 2;
+  p.s = 0.5;
+  const std::vector<float> values = vismo::spheres::make_subdomain(p);
+  std::vector<vismo::AnyField> blocks;
+  for (int r = 0; r < p.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, p, r));
+  vismo::Scene scene;
+  scene.isosurfaces.push_back({1.0});
+  scene.width = 400;
+  scene.height = 200;
+  scene.camera = vismo::spheres::view_camera("front", p);
+  scene.options.store_normals = true;
+  const vismo::spheres::Accuracy stepped =
+      vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
+  scene.options.refinement = vismo::HitRefinement::exact;
+  const vismo::spheres::Accuracy exact =
+      vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
+  EXPECT_LE(exact.mismatched_pixels, stepped.mismatched_pixels);
+  // The remaining error is the interpolant's, not the search's: depth p99
+  // no worse than stepping's by more than rounding.
+  EXPECT_LE(exact.depth_p99_h, stepped.depth_p99_h * 1.05 + 1e-3);
+}
