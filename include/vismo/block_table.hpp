@@ -39,7 +39,7 @@ struct BlockTable {
 /// (x fastest) whose value is NaN or infinite, or whose float conversion
 /// overflows; does nothing when every value is finite.
 template <class T>
-void throw_first_non_finite(const FieldView<T>& field) {
+void throw_if_non_finite_nodes(const FieldView<T>& field) {
   const Dims3 n = field.dims();
   for (std::int64_t k = 0; k < n.z; ++k)
     for (std::int64_t j = 0; j < n.y; ++j)
@@ -50,6 +50,15 @@ void throw_first_non_finite(const FieldView<T>& field) {
                                 ") at node (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
                                 std::to_string(k) + ")");
       }
+}
+
+/// The survey found a value the kernels cannot use: names the first
+/// non-finite node, or else the overflow of float differences.
+template <class T>
+[[noreturn]] void throw_first_non_finite(const FieldView<T>& field) {
+  throw_if_non_finite_nodes(field);
+  throw InvalidArgument("field '" + field.name() +
+                        "' has neighbouring values whose difference overflows float arithmetic; rescale it");
 }
 
 /// Macro cells of `block_size` cells along each axis; a block size at least
@@ -91,7 +100,9 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
             }
           table.min[table.index(a, b, c)] = lo;
           table.max[table.index(a, b, c)] = hi;
-          if (poison != 0.0f) bad.store(true, std::memory_order_relaxed);
+          // Kernels interpolate differences of neighbouring values in float:
+          // a range wider than float holds would turn them into inf - inf.
+          if (poison != 0.0f || !std::isfinite(hi - lo)) bad.store(true, std::memory_order_relaxed);
         }
   };
   const int workers = std::max(1, std::min(threads, mz));
