@@ -47,6 +47,7 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
     const int channels = options.alpha ? 4 : 3;
     OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::UINT8);
     spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
+    if (options.png_filter != 0) spec.attribute("png:filter", options.png_filter);
     std::vector<std::uint8_t> px(static_cast<std::size_t>(channels) * n);
     const float* rgba = image.rgba();
     for (std::size_t p = 0; p < n; ++p)

@@ -9,9 +9,14 @@
 namespace vismo {
 
 struct ImageWriteOptions {
-  /// zlib level for PNG, 0 (none, fastest) to 9 (smallest). Level 1 is about
-  /// as small as the default level 6 on rendered images and faster to write.
+  /// zlib level for PNG, 0 (none) to 9 (smallest).
   int png_compression = 1;
+  /// PNG row filters libpng may choose from (its PNG_FILTER_* bits: 8 none,
+  /// 16 sub, 32 up, 64 average, 128 Paeth); 0 leaves libpng's default
+  /// (adaptive over all five). Rendered images are mostly flat background:
+  /// "none" at level 1 wrote the 2048x1024 sphere image in 32 ms (410 kB)
+  /// against 79 ms (376 kB) for the default filters (docs/performance.md).
+  int png_filter = 8;
   /// Write the alpha channel too (8-bit formats); float formats such as EXR
   /// always get R, G, B, A and Z (depth).
   bool alpha = false;
