@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -22,15 +23,43 @@ struct RayQueue {
   std::vector<std::int32_t> pixel;
   std::vector<float> ox, oy, oz, dx, dy, dz, t_start, t_end, t_exit, dt, t_base;
 
-  std::size_t size() const { return pixel.size(); }
-  void clear() {
-    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_start, &t_end, &t_exit, &dt, &t_base}) v->clear();
-    pixel.clear();
-  }
+  /// Rays in the queue: entries [0, size()) of every array are valid (the
+  /// arrays may be longer; they keep their capacity across clear()).
+  std::size_t size() const { return count_; }
+  void clear() { count_ = 0; }
+  /// Makes room for `n` rays in total without reallocating while appending.
   void reserve(std::size_t n) {
-    for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t_start, &t_end, &t_exit, &dt, &t_base}) v->reserve(n);
-    pixel.reserve(n);
+    if (pixel.size() >= n) return;
+    for (auto* v : float_fields()) v->resize(n);
+    pixel.resize(n);
   }
+  /// Appends one ray; reserve() must have made room.
+  void append(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base) {
+    const std::size_t i = count_++;
+    pixel[i] = p;
+    ox[i] = o.x;
+    oy[i] = o.y;
+    oz[i] = o.z;
+    dx[i] = d.x;
+    dy[i] = d.y;
+    dz[i] = d.z;
+    t_start[i] = start;
+    t_end[i] = end;
+    t_exit[i] = exit;
+    dt[i] = step;
+    t_base[i] = base;
+  }
+  /// reserve(size() + 1) then append(): for callers that do not know the count.
+  void push_back(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base) {
+    if (count_ == pixel.size()) reserve(2 * count_ + 16);
+    append(p, o, d, start, end, exit, step, base);
+  }
+
+ private:
+  std::array<std::vector<float>*, 11> float_fields() {
+    return {&ox, &oy, &oz, &dx, &dy, &dz, &t_start, &t_end, &t_exit, &dt, &t_base};
+  }
+  std::size_t count_ = 0;
 };
 
 /// Where a block sits: world p maps to index space (p - origin) / spacing,
@@ -126,6 +155,7 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
                             const std::uint8_t* pixel_mask, const float* rgba, float opaque_threshold,
                             RayQueue& queue) {
   const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
+  queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
   for (int y = rect.y0; y < rect.y1; ++y) {
     for (int x = rect.x0; x < rect.x1; ++x) {
       const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
@@ -143,18 +173,8 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       const float t_exit = static_cast<float>(t1 - t0);
       float run_start = 0.0f, run_end = 0.0f;
       if (!next_active_run(active, of, df, 0.0f, t_exit, run_start, run_end)) continue;
-      queue.pixel.push_back(static_cast<std::int32_t>(p));
-      queue.ox.push_back(of.x);
-      queue.oy.push_back(of.y);
-      queue.oz.push_back(of.z);
-      queue.dx.push_back(df.x);
-      queue.dy.push_back(df.y);
-      queue.dz.push_back(df.z);
-      queue.t_start.push_back(run_start);
-      queue.t_end.push_back(run_end);
-      queue.t_exit.push_back(t_exit);
-      queue.dt.push_back(static_cast<float>(step_voxels / length(d)));
-      queue.t_base.push_back(static_cast<float>(t0));
+      queue.append(static_cast<std::int32_t>(p), of, df, run_start, run_end, t_exit,
+                   static_cast<float>(step_voxels / length(d)), static_cast<float>(t0));
     }
   }
 }
