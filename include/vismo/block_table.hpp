@@ -15,6 +15,7 @@
 
 #include "vismo/error.hpp"
 #include "vismo/field.hpp"
+#include "vismo/macros.hpp"
 
 namespace vismo {
 
@@ -78,32 +79,58 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
   table.max.assign(count, -std::numeric_limits<float>::infinity());
   const int mz = table.cells[2];
   std::atomic<bool> bad{false};
+  // For each row of macro cells (b, c): first reduce the rows of nodes it
+  // spans element by element into per-column min / max (independent
+  // lanes: this loop vectorises), then each macro cell's x-range of columns.
   auto survey = [&](int c_begin, int c_end) {
+    const std::size_t nx = static_cast<std::size_t>(n.x);
+    std::vector<float> col_lo(nx), col_hi(nx), col_poison(nx);
+    const std::ptrdiff_t sx = field.strides().x;
     for (int c = c_begin; c < c_end; ++c)
-      for (int b = 0; b < table.cells[1]; ++b)
-        for (int a = 0; a < table.cells[0]; ++a) {
-          const std::int64_t i0 = a * B, j0 = b * B, k0 = c * B;
-          const std::int64_t i1 = std::min(i0 + B, n.x - 1), j1 = std::min(j0 + B, n.y - 1),
-                             k1 = std::min(k0 + B, n.z - 1);
-          float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-          float poison = 0.0f;  // becomes NaN if any value is NaN or infinite
-          for (std::int64_t k = k0; k <= k1; ++k)
-            for (std::int64_t j = j0; j <= j1; ++j) {
-              const T* row = field.first_node() + field.offset(0, j, k);
-              const std::ptrdiff_t sx = field.strides().x;
-              for (std::int64_t i = i0; i <= i1; ++i) {
-                const float v = static_cast<float>(row[i * sx]);
-                lo = std::min(lo, v);
-                hi = std::max(hi, v);
-                poison += v - v;
+      for (int b = 0; b < table.cells[1]; ++b) {
+        const std::int64_t j0 = b * B, k0 = c * B;
+        const std::int64_t j1 = std::min(j0 + B, n.y - 1), k1 = std::min(k0 + B, n.z - 1);
+        std::fill(col_lo.begin(), col_lo.end(), std::numeric_limits<float>::infinity());
+        std::fill(col_hi.begin(), col_hi.end(), -std::numeric_limits<float>::infinity());
+        std::fill(col_poison.begin(), col_poison.end(), 0.0f);
+        float* VISMO_RESTRICT lo = col_lo.data();
+        float* VISMO_RESTRICT hi = col_hi.data();
+        float* VISMO_RESTRICT poison = col_poison.data();  // NaN where a value is NaN or infinite
+        for (std::int64_t k = k0; k <= k1; ++k)
+          for (std::int64_t j = j0; j <= j1; ++j) {
+            const T* row = field.first_node() + field.offset(0, j, k);
+            if (sx == 1) {
+              for (std::size_t i = 0; i < nx; ++i) {
+                const float v = static_cast<float>(row[i]);
+                lo[i] = v < lo[i] ? v : lo[i];
+                hi[i] = v > hi[i] ? v : hi[i];
+                poison[i] += v - v;
+              }
+            } else {
+              for (std::size_t i = 0; i < nx; ++i) {
+                const float v = static_cast<float>(row[static_cast<std::ptrdiff_t>(i) * sx]);
+                lo[i] = v < lo[i] ? v : lo[i];
+                hi[i] = v > hi[i] ? v : hi[i];
+                poison[i] += v - v;
               }
             }
-          table.min[table.index(a, b, c)] = lo;
-          table.max[table.index(a, b, c)] = hi;
+          }
+        for (int a = 0; a < table.cells[0]; ++a) {
+          const std::size_t i0 = static_cast<std::size_t>(a * B);
+          const std::size_t i1 = std::min(i0 + static_cast<std::size_t>(B), nx - 1);
+          float cell_lo = lo[i0], cell_hi = hi[i0], cell_poison = poison[i0];
+          for (std::size_t i = i0 + 1; i <= i1; ++i) {
+            cell_lo = std::min(cell_lo, lo[i]);
+            cell_hi = std::max(cell_hi, hi[i]);
+            cell_poison += poison[i];
+          }
+          table.min[table.index(a, b, c)] = cell_lo;
+          table.max[table.index(a, b, c)] = cell_hi;
           // Kernels interpolate differences of neighbouring values in float:
           // a range wider than float holds would turn them into inf - inf.
-          if (poison != 0.0f || !std::isfinite(hi - lo)) bad.store(true, std::memory_order_relaxed);
+          if (cell_poison != 0.0f || !std::isfinite(cell_hi - cell_lo)) bad.store(true, std::memory_order_relaxed);
         }
+      }
   };
   const int workers = std::max(1, std::min(threads, mz));
   if (workers == 1) {
