@@ -1,7 +1,9 @@
 // A pinhole (perspective) or orthographic camera in world coordinates.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "vismo/error.hpp"
 #include "vismo/vec3.hpp"
@@ -24,21 +26,14 @@ class Camera {
   /// Throws InvalidArgument when eye == target, up is parallel to the view
   /// direction, or any input is non-finite.
   static Camera perspective(Vec3d eye, Vec3d target, Vec3d up, double fov_y_deg) {
-    if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0))
-      throw InvalidArgument("camera: fov must lie in (0, 180) degrees, got " + std::to_string(fov_y_deg));
-    Camera c = look_at(Projection::perspective, eye, target, up);
-    c.fov_y_deg_ = fov_y_deg;
-    c.half_height_ = std::tan(fov_y_deg * 0.5 * kPi / 180.0);
-    return c;
+    require_finite(eye, target, up, "eye, target and up");
+    return perspective_along(eye, target - eye, up, fov_y_deg, "camera: eye equals target");
   }
 
   /// `view_height` is the world-space height the image spans.
   static Camera orthographic(Vec3d eye, Vec3d target, Vec3d up, double view_height) {
-    if (!(view_height > 0.0) || !std::isfinite(view_height))
-      throw InvalidArgument("camera: orthographic view height must be positive and finite");
-    Camera c = look_at(Projection::orthographic, eye, target, up);
-    c.half_height_ = 0.5 * view_height;
-    return c;
+    require_finite(eye, target, up, "eye, target and up");
+    return orthographic_along(eye, target - eye, up, view_height, "camera: eye equals target");
   }
 
   /// An explicit basis: `forward` is the view direction; right and up span
@@ -46,9 +41,12 @@ class Camera {
   /// adjusted, right recomputed). `size` is the fov (perspective, degrees)
   /// or the view height (orthographic).
   static Camera from_basis(Projection projection, Vec3d eye, Vec3d forward, Vec3d up, double size) {
-    Vec3d target = eye + forward;
-    return projection == Projection::perspective ? perspective(eye, target, up, size)
-                                                 : orthographic(eye, target, up, size);
+    require_finite(eye, forward, up, "eye, forward and up");
+    // forward is used as given: recovering it as (eye + forward) - eye would
+    // lose it to rounding when the eye sits at large coordinates.
+    constexpr const char* kZeroForward = "camera: forward vector is zero";
+    return projection == Projection::perspective ? perspective_along(eye, forward, up, size, kZeroForward)
+                                                 : orthographic_along(eye, forward, up, size, kZeroForward);
   }
 
   Projection projection() const { return projection_; }
@@ -74,19 +72,50 @@ class Camera {
  private:
   static constexpr double kPi = 3.14159265358979323846;
 
-  static Camera look_at(Projection projection, Vec3d eye, Vec3d target, Vec3d up) {
-    if (!is_finite(eye) || !is_finite(target) || !is_finite(up))
-      throw InvalidArgument("camera: eye, target and up must be finite");
-    const Vec3d view = target - eye;
-    const double view_len = length(view);
-    if (!(view_len > 0.0)) throw InvalidArgument("camera: eye equals target");
-    const double up_len = length(up);
+  static void require_finite(Vec3d a, Vec3d b, Vec3d c, const char* names) {
+    if (!is_finite(a) || !is_finite(b) || !is_finite(c))
+      throw InvalidArgument(std::string("camera: ") + names + " must be finite");
+  }
+
+  static Camera perspective_along(Vec3d eye, Vec3d view, Vec3d up, double fov_y_deg, const char* zero_view) {
+    if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0))
+      throw InvalidArgument("camera: fov must lie in (0, 180) degrees, got " + std::to_string(fov_y_deg));
+    Camera c = look_along(Projection::perspective, eye, view, up, zero_view);
+    c.fov_y_deg_ = fov_y_deg;
+    c.half_height_ = std::tan(fov_y_deg * 0.5 * kPi / 180.0);
+    return c;
+  }
+
+  static Camera orthographic_along(Vec3d eye, Vec3d view, Vec3d up, double view_height,
+                                   const char* zero_view) {
+    if (!(view_height > 0.0) || !std::isfinite(view_height))
+      throw InvalidArgument("camera: orthographic view height must be positive and finite");
+    Camera c = look_along(Projection::orthographic, eye, view, up, zero_view);
+    c.half_height_ = 0.5 * view_height;
+    return c;
+  }
+
+  /// `v` divided by its largest component magnitude: its length then cannot
+  /// overflow or underflow. Zero stays zero.
+  static Vec3d rescaled(Vec3d v) {
+    const double m = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+    return m > 0.0 ? v / m : v;
+  }
+
+  static Camera look_along(Projection projection, Vec3d eye, Vec3d view, Vec3d up, const char* zero_view) {
+    // eye and target are finite; their difference overflows only when they are ~1e308 apart.
+    if (!is_finite(view)) throw InvalidArgument("camera: eye and target are too far apart to be finite");
+    const Vec3d v = rescaled(view);
+    const double view_len = length(v);
+    if (!(view_len > 0.0)) throw InvalidArgument(zero_view);
+    const Vec3d u = rescaled(up);
+    const double up_len = length(u);
     if (!(up_len > 0.0)) throw InvalidArgument("camera: up vector is zero");
     Camera c;
     c.projection_ = projection;
     c.eye_ = eye;
-    c.forward_ = view / view_len;
-    const Vec3d r = cross(c.forward_, up / up_len);
+    c.forward_ = v / view_len;
+    const Vec3d r = cross(c.forward_, u / up_len);
     const double r_len = length(r);
     // sin of the angle between up and the view direction; 1e-9 rad is parallel.
     if (!(r_len > 1e-9)) throw InvalidArgument("camera: up is parallel to the view direction");
