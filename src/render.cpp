@@ -134,6 +134,8 @@ Scene default_scene(const AnyField& field) {
   Scene scene;
   const auto [lo, hi] = std::visit(
       [](const auto& v) {
+        if (v.first_node() == nullptr)
+          throw InvalidArgument("field '" + v.name() + "' has no data (a default-constructed view)");
         double mn = std::numeric_limits<double>::infinity(), mx = -mn;
         const Dims3 d = v.dims();
         for (std::int64_t k = 0; k < d.z; ++k)

@@ -24,10 +24,13 @@ struct GridAccess {
   float inv_spacing[3] = {1, 1, 1};  ///< index-space gradient -> world gradient
 };
 
-/// Throws InvalidArgument naming the field when its offsets do not fit the
-/// int32 indices that SIMD gathers take (blocks above ~2^31 elements).
+/// Throws InvalidArgument naming the field when it has no data (a
+/// default-constructed view) or its offsets do not fit the int32 indices
+/// that SIMD gathers take (blocks above ~2^31 elements).
 template <class T>
 GridAccess<T> make_grid_access(const FieldView<T>& field) {
+  if (field.first_node() == nullptr)
+    throw InvalidArgument("field '" + field.name() + "' has no data (a default-constructed view)");
   const Dims3 n = field.dims();
   const Strides3 s = field.strides();
   const std::int64_t g = field.ghost();
