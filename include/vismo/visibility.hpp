@@ -10,10 +10,19 @@
 
 namespace vismo {
 
-/// -1 if box a is in front of box b for this camera, +1 if behind, 0 if no
-/// face plane separates them (overlapping boxes) or the order does not matter.
-/// Boxes that touch on a face are separated by that face's plane.
+/// -1 if box a may hide part of box b for this camera (so a must be drawn
+/// first), +1 if b may hide part of a, 0 if neither can hide the other or no
+/// face plane separates them (overlapping boxes). Boxes that touch on a face
+/// are separated by that face's plane.
+///
+/// A ray runs monotonically along every axis, so it can meet a before b only
+/// if the viewer is on a's side of every plane that separates them. Boxes
+/// separated along two or three axes with the viewer on a's side of one and
+/// b's side of another cannot hide each other: answering -1 or +1 for them
+/// (as the first separating plane alone would) can contradict the order of
+/// other pairs and make the sort cycle.
 inline int box_order(const Box3& a, const Box3& b, const Camera& camera) {
+  bool a_first = false, b_first = false;
   for (int axis = 0; axis < 3; ++axis) {
     // a lies below b along axis: the plane x_axis = a.hi separates them.
     int sign = 0;
@@ -34,15 +43,21 @@ inline int box_order(const Box3& a, const Box3& b, const Camera& camera) {
     } else {
       viewer = -camera.forward()[axis];
     }
-    if (viewer == 0.0) continue;  // the eye lies in the plane: try another axis
-    return (viewer < 0.0) == (sign > 0) ? -1 : 1;
+    if (viewer == 0.0) continue;  // the eye lies in the plane: this plane decides nothing
+    if ((viewer < 0.0) == (sign > 0)) {
+      a_first = true;
+    } else {
+      b_first = true;
+    }
   }
-  return 0;
+  if (a_first == b_first) return 0;  // no separating plane decides, or they disagree: no ray meets both
+  return a_first ? -1 : 1;
 }
 
 /// Indices of `boxes` front to back. Uses a topological sort of the pairwise
-/// separating-plane order, which is exact for the blocks of any Cartesian
-/// decomposition; boxes no plane separates keep their given order.
+/// separating-plane order, which is exact and acyclic for the blocks of any
+/// Cartesian decomposition (a before b implies a is nearer the viewer along
+/// every axis where they differ); unordered boxes keep their given order.
 inline std::vector<std::size_t> visibility_order(const std::vector<Box3>& boxes, const Camera& camera) {
   const std::size_t n = boxes.size();
   std::vector<std::vector<std::size_t>> behind(n);  // behind[i]: boxes that i occludes
