@@ -1,0 +1,90 @@
+# Run by the install_consumer test (cmake -P): installs the build tree into a staging prefix, checks
+# that the installed headers stay free of the optional dependencies, then configures, builds and runs
+# tests/install/consumer against that prefix with the same generator and compiler.
+foreach(var VISMO_BUILD_DIR VISMO_VERSION STAGING_DIR CONSUMER_SOURCE_DIR CONSUMER_BINARY_DIR GENERATOR CXX_COMPILER)
+  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
+    message(FATAL_ERROR "run_consumer.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+
+# Runs a command, failing the test with its output when it fails.
+function(run_step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "install_consumer: ${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "install_consumer: ${what}: ok")
+endfunction()
+
+file(REMOVE_RECURSE "${STAGING_DIR}" "${CONSUMER_BINARY_DIR}")
+
+set(config_args)
+if(BUILD_TYPE)
+  set(config_args --config ${BUILD_TYPE})
+endif()
+run_step("cmake --install into ${STAGING_DIR}"
+         ${CMAKE_COMMAND} --install "${VISMO_BUILD_DIR}" --prefix "${STAGING_DIR}" ${config_args})
+
+# The public headers promise to know nothing of Highway, MPI, yaml-cpp or OpenImageIO (those live in
+# backends/ and src/), so that a user needs none of them to compile against vismo.
+foreach(required vismo/vismo.hpp vismo/version.hpp vismo/field.hpp)
+  if(NOT EXISTS "${STAGING_DIR}/include/${required}")
+    message(FATAL_ERROR "install_consumer: ${required} was not installed")
+  endif()
+endforeach()
+file(GLOB_RECURSE installed_headers "${STAGING_DIR}/include/*")
+set(forbidden_include "^[ \t]*#[ \t]*include[ \t]*[<\"](hwy/|mpi\\.h|mpi/|mpi\\+\\+|openmpi/|yaml-cpp/|OpenImageIO/)")
+set(offenders "")
+foreach(header ${installed_headers})
+  file(STRINGS "${header}" hits REGEX "${forbidden_include}")
+  if(hits)
+    string(APPEND offenders "\n  ${header}: ${hits}")
+  endif()
+endforeach()
+if(offenders)
+  message(FATAL_ERROR "install_consumer: installed headers include optional dependencies:${offenders}")
+endif()
+list(LENGTH installed_headers header_count)
+message(STATUS "install_consumer: ${header_count} installed headers free of Highway, MPI, yaml-cpp, OpenImageIO")
+
+# A sanitized libvismo needs the sanitizer runtime in the executable that loads it, so the consumer is
+# compiled and linked with the same -fsanitize flags as the build under test.
+set(consumer_flags "")
+if(SANITIZE)
+  set(consumer_flags "-fsanitize=${SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all")
+endif()
+set(make_program_arg)
+if(MAKE_PROGRAM)
+  set(make_program_arg "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}")
+endif()
+run_step("configure the consumer"
+         ${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "${CONSUMER_BINARY_DIR}" -G "${GENERATOR}"
+         ${make_program_arg}
+         "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
+         "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}"
+         "-DCMAKE_PREFIX_PATH=${STAGING_DIR}"
+         "-DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF"
+         "-DCMAKE_CXX_FLAGS=${consumer_flags}"
+         "-DCMAKE_EXE_LINKER_FLAGS=${consumer_flags}"
+         "-DCONSUMER_WARNINGS_AS_ERRORS=${WARNINGS_AS_ERRORS}"
+         "-DEXPECTED_VISMO_VERSION=${VISMO_VERSION}")
+
+# The package must have come from the staging prefix, not from a system-wide install.
+file(STRINGS "${CONSUMER_BINARY_DIR}/CMakeCache.txt" vismo_dir_line REGEX "^vismo_DIR:")
+string(REGEX REPLACE "^vismo_DIR:[A-Z]+=" "" vismo_dir "${vismo_dir_line}")
+file(REAL_PATH "${STAGING_DIR}" staging_real)
+file(REAL_PATH "${vismo_dir}" vismo_dir_real)
+string(FIND "${vismo_dir_real}" "${staging_real}/" at)
+if(NOT at EQUAL 0)
+  message(FATAL_ERROR "install_consumer: found vismo at '${vismo_dir}', not in the staging prefix ${STAGING_DIR}")
+endif()
+
+run_step("build the consumer" ${CMAKE_COMMAND} --build "${CONSUMER_BINARY_DIR}" ${config_args})
+
+file(GLOB_RECURSE consumer_exe "${CONSUMER_BINARY_DIR}/vismo_consumer" "${CONSUMER_BINARY_DIR}/*/vismo_consumer")
+list(GET consumer_exe 0 consumer_exe)
+execute_process(COMMAND "${consumer_exe}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "install_consumer: ${out}")
+if(NOT rc EQUAL 0 OR NOT out MATCHES "vismo consumer: ok")
+  message(FATAL_ERROR "install_consumer: the consumer failed (${rc}):\n${out}\n${err}")
+endif()
