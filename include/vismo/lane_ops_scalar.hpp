@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "vismo/grid_access.hpp"
 #include "vismo/macros.hpp"
 
 namespace vismo {
@@ -51,6 +52,19 @@ struct ScalarLaneOps {
   template <class T>
   static VISMO_INLINE F gather(const T* base, I index) {
     return static_cast<F>(base[index]);
+  }
+  /// The field at the 8 corners of each lane's cell (x bit 0, y bit 1, z bit
+  /// 2 of the corner number); `index` is the offset of corner 0.
+  template <class T>
+  static VISMO_INLINE void gather_corners(const GridAccess<T>& g, I index, F (&corner)[8]) {
+    for (int c = 0; c < 8; ++c) corner[c] = gather(g.corner[c], index);
+  }
+
+  /// Removes a batch's finished lanes, keeping the order of the others
+  /// (dynamic loop reconstruction); returns how many were removed.
+  template <class Batch>
+  static std::size_t remove_finished(Batch& b) {
+    return b.remove_finished();
   }
 };
 

@@ -233,7 +233,7 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoPar
       // Hand the lanes back for the caller's next queue, finished ones removed.
       if (finished > 0) {
         const std::uint64_t t0 = ::vismo::detail::ticks();
-        b.remove_finished();
+        O::remove_finished(b);
         counters.compaction_ticks += ::vismo::detail::ticks() - t0;
         ++counters.compactions;
       }
@@ -246,7 +246,8 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoPar
     if (events > 0) finished += resolve_events(grid, iso, b, sink, counters);
     if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
       const std::uint64_t t0 = ::vismo::detail::ticks();
-      b.compact(queue, next);
+      O::remove_finished(b);
+      b.refill(queue, next);
       counters.compaction_ticks += ::vismo::detail::ticks() - t0;
       ++counters.compactions;
       finished = 0;

@@ -26,10 +26,10 @@ VISMO_INLINE typename O::F trilinear(const ::vismo::GridAccess<T>& g, typename O
   const F wx = x - cx, wy = y - cy, wz = z - cz;
   const I index = O::to_int(cx) * O::set_int(g.sx) + O::to_int(cy) * O::set_int(g.sy) +
                   O::to_int(cz) * O::set_int(g.sz);
-  const F v000 = O::gather(g.corner[0], index), v100 = O::gather(g.corner[1], index);
-  const F v010 = O::gather(g.corner[2], index), v110 = O::gather(g.corner[3], index);
-  const F v001 = O::gather(g.corner[4], index), v101 = O::gather(g.corner[5], index);
-  const F v011 = O::gather(g.corner[6], index), v111 = O::gather(g.corner[7], index);
+  F corner[8];  // the backend may fetch x-neighbours together (Highway: pair gathers)
+  O::gather_corners(g, index, corner);
+  const F v000 = corner[0], v100 = corner[1], v010 = corner[2], v110 = corner[3];
+  const F v001 = corner[4], v101 = corner[5], v011 = corner[6], v111 = corner[7];
   const F c00 = O::mul_add(wx, v100 - v000, v000), c10 = O::mul_add(wx, v110 - v010, v010);
   const F c01 = O::mul_add(wx, v101 - v001, v001), c11 = O::mul_add(wx, v111 - v011, v011);
   const F c0 = O::mul_add(wy, c10 - c00, c00), c1 = O::mul_add(wy, c11 - c01, c01);
