@@ -12,7 +12,7 @@ option(VISMO_WITH_HIGHWAY "Compile the Highway SIMD backend" ON)
 option(VISMO_WITH_MPI "Compile the MPI renderer" ON)
 option(VISMO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(VISMO_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
-set(VISMO_BACKEND "scalar" CACHE STRING "Default backend: scalar, highway or ve")
+set(VISMO_BACKEND "highway" CACHE STRING "Default backend: scalar, highway or ve")
 set_property(CACHE VISMO_BACKEND PROPERTY STRINGS scalar highway ve)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

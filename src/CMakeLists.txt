@@ -17,3 +17,12 @@ target_link_libraries(vismo PRIVATE PkgConfig::OIIO Threads::Threads)
 target_compile_definitions(vismo PRIVATE VISMO_DEFAULT_BACKEND=${VISMO_BACKEND})
 set_target_properties(vismo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 vismo_set_warnings(vismo)
+
+# Backends beyond scalar: object libraries whose code goes into libvismo, so
+# the installed target needs none of their dependencies (Highway) in consumers.
+if(VISMO_WITH_HIGHWAY)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/backends/highway ${PROJECT_BINARY_DIR}/backends/highway)
+  target_sources(vismo PRIVATE $<TARGET_OBJECTS:vismo_backend_highway>)
+  target_link_libraries(vismo PRIVATE hwy::hwy)
+  target_compile_definitions(vismo PRIVATE VISMO_HAVE_HIGHWAY)
+endif()

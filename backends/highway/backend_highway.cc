@@ -1,0 +1,53 @@
+// The Highway backend: the isosurface kernels over HighwayLaneOps, compiled
+// once per x86 target and dispatched at run time to the best one this CPU has.
+#include <memory>
+#include <string>
+
+#include "backends.hpp"
+#include "vismo/iso_marcher.hpp"
+
+// Re-includes this file once per target in HWY_TARGETS (foreach_target.h).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "backends/highway/backend_highway.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+#include "backends/highway/kernel_toggle.h"
+
+#include "backends/highway/lane_ops-inl.h"
+#include "vismo/kernels/iso_marcher_impl.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace vismo {
+namespace HWY_NAMESPACE {
+
+std::unique_ptr<IsoMarcher> make_highway_iso_marcher(int batch_size) {
+  return make_iso_marcher<HighwayLaneOps>(batch_size);
+}
+
+const char* highway_target_name() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace vismo
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace vismo {
+
+HWY_EXPORT(make_highway_iso_marcher);
+HWY_EXPORT(highway_target_name);
+
+namespace detail {
+
+const BackendEntry& highway_backend() {
+  // Dispatch on every call, not once: tests switch targets in between
+  // (hwy::SetSupportedTargetsForTest) and the cost is one indirect call.
+  static const BackendEntry entry{
+      Backend::highway, "highway",
+      [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size); },
+      [] { return std::string(HWY_DYNAMIC_DISPATCH(highway_target_name)()); }};
+  return entry;
+}
+
+}  // namespace detail
+}  // namespace vismo
+#endif  // HWY_ONCE

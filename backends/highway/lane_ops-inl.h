@@ -1,0 +1,141 @@
+// HighwayLaneOps: the kernels' lane operations (the names of ScalarLaneOps)
+// over one Highway vector of the current target, re-included per target.
+#if defined(VISMO_BACKENDS_HIGHWAY_LANE_OPS_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef VISMO_BACKENDS_HIGHWAY_LANE_OPS_INL_H_
+#undef VISMO_BACKENDS_HIGHWAY_LANE_OPS_INL_H_
+#else
+#define VISMO_BACKENDS_HIGHWAY_LANE_OPS_INL_H_
+#endif
+
+#include <cstddef>
+#include <cstdint>
+
+#include "backends/highway/compaction-inl.h"
+#include "hwy/highway.h"
+#include "vismo/grid_access.hpp"
+#include "vismo/ray_batch.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace vismo {
+namespace HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Pair gathers fetch a cell's two x-neighbours with one 64-bit gather lane;
+// they pay off only where gathers are instructions (AVX2 and AVX-512), not
+// where Highway emulates them lane by lane.
+#undef VISMO_HWY_PAIR_GATHER
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
+#define VISMO_HWY_PAIR_GATHER 1
+#else
+#define VISMO_HWY_PAIR_GATHER 0
+#endif
+
+struct HighwayLaneOps {
+  using DF = hn::ScalableTag<float>;
+  using DI = hn::RebindToSigned<DF>;
+  static constexpr std::size_t kLanes = hn::MaxLanes(DF());
+  static_assert(::vismo::kMaxSimdLanes % kLanes == 0, "batch padding must hold whole vectors");
+
+  using F = hn::Vec<DF>;
+  using I = hn::Vec<DI>;
+  using M = hn::Mask<DF>;
+
+  /// Whether mul_add rounds once (x86: AVX2 and AVX-512 have FMA), which
+  /// tests must know to reproduce it bit for bit with scalar code.
+  static constexpr bool kFusedMulAdd = HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2;
+
+  // Unaligned loads and stores: batch arrays are aligned, but callers such
+  // as tests need not be, and on current x86 they cost the same.
+  static HWY_INLINE F load(const float* p) { return hn::LoadU(DF(), p); }
+  static HWY_INLINE I load(const std::int32_t* p) { return hn::LoadU(DI(), p); }
+  static HWY_INLINE void store(F v, float* p) { hn::StoreU(v, DF(), p); }
+  static HWY_INLINE void store(I v, std::int32_t* p) { hn::StoreU(v, DI(), p); }
+  static HWY_INLINE F set(float v) { return hn::Set(DF(), v); }
+  static HWY_INLINE I set_int(std::int32_t v) { return hn::Set(DI(), v); }
+
+  static HWY_INLINE F mul_add(F a, F b, F c) { return hn::MulAdd(a, b, c); }
+  static HWY_INLINE F min(F a, F b) { return hn::Min(a, b); }
+  static HWY_INLINE F max(F a, F b) { return hn::Max(a, b); }
+  static HWY_INLINE F floor(F a) { return hn::Floor(a); }
+  static HWY_INLINE I to_int(F a) { return hn::ConvertTo(DI(), a); }
+
+  static HWY_INLINE M lt(F a, F b) { return a < b; }
+  static HWY_INLINE M le(F a, F b) { return a <= b; }
+  static HWY_INLINE M gt(F a, F b) { return a > b; }
+  static HWY_INLINE M ge(F a, F b) { return a >= b; }
+  static HWY_INLINE M ne(F a, F b) { return a != b; }
+  static HWY_INLINE M mask_and(M a, M b) { return hn::And(a, b); }
+  static HWY_INLINE M mask_or(M a, M b) { return hn::Or(a, b); }
+  static HWY_INLINE M mask_false() { return hn::FirstN(DF(), 0); }
+  static HWY_INLINE M first_n(std::size_t n) { return hn::FirstN(DF(), n); }
+  static HWY_INLINE std::size_t count_true(M m) { return hn::CountTrue(DF(), m); }
+  /// 1 where set, 0 elsewhere: the same flags the scalar backend stores.
+  static HWY_INLINE void store_mask(M m, std::int32_t* p) {
+    hn::StoreU(hn::IfThenElseZero(hn::RebindMask(DI(), m), hn::Set(DI(), 1)), DI(), p);
+  }
+  static HWY_INLINE F select(M m, F yes, F no) { return hn::IfThenElse(m, yes, no); }
+
+  static HWY_INLINE F gather(const float* base, I index) { return hn::GatherIndex(DF(), base, index); }
+
+  /// Doubles are gathered half a vector at a time (a vector holds half as
+  /// many) and rounded to float, as the scalar backend's static_cast does.
+  static HWY_INLINE F gather(const double* base, I index) {
+#if HWY_TARGET == HWY_SCALAR
+    const hn::Rebind<double, DF> dd;
+    const hn::Rebind<std::int64_t, DF> di64;
+    return hn::DemoteTo(DF(), hn::GatherIndex(dd, base, hn::PromoteTo(di64, index)));
+#else
+    const hn::Half<DF> dfh;
+    const hn::Half<DI> dih;
+    const hn::Rebind<double, decltype(dfh)> dd;
+    const hn::Rebind<std::int64_t, decltype(dfh)> di64;
+    const auto lo = hn::GatherIndex(dd, base, hn::PromoteTo(di64, hn::LowerHalf(dih, index)));
+    const auto hi = hn::GatherIndex(dd, base, hn::PromoteTo(di64, hn::UpperHalf(dih, index)));
+    return hn::Combine(DF(), hn::DemoteTo(dfh, hi), hn::DemoteTo(dfh, lo));
+#endif
+  }
+
+  template <class T>
+  static HWY_INLINE void gather_corners(const ::vismo::GridAccess<T>& g, I index, F (&corner)[8]) {
+    for (int c = 0; c < 8; ++c) corner[c] = gather(g.corner[c], index);
+  }
+
+#if VISMO_HWY_PAIR_GATHER
+  /// Float fields with x contiguous (corner 1 right after corner 0): each
+  /// 64-bit gather lane fetches an x-neighbour pair, halving the gathered
+  /// elements' count of instructions (measured faster: docs/performance.md).
+  static HWY_INLINE void gather_corners(const ::vismo::GridAccess<float>& g, I index, F (&corner)[8]) {
+    if (g.sx != 1) {
+      for (int c = 0; c < 8; ++c) corner[c] = gather(g.corner[c], index);
+      return;
+    }
+    const DF df;
+    const hn::Half<DI> dih;
+    const hn::Repartition<std::int64_t, DF> di64;
+    // Byte offsets of each lane's pair, lanes [0, kLanes/2) and the rest.
+    const auto offset_lo = hn::ShiftLeft<2>(hn::PromoteTo(di64, hn::LowerHalf(dih, index)));
+    const auto offset_hi = hn::ShiftLeft<2>(hn::PromoteTo(di64, hn::UpperHalf(dih, index)));
+    for (int c = 0; c < 8; c += 2) {
+      // Memory access only through the gather intrinsic, which reads bytes.
+      const auto* base = reinterpret_cast<const std::int64_t*>(g.corner[c]);
+      const F lo = hn::BitCast(df, hn::GatherOffset(di64, base, offset_lo));
+      const F hi = hn::BitCast(df, hn::GatherOffset(di64, base, offset_hi));
+      // Little endian: the even float of a pair is corner c, the odd one c + 1.
+      corner[c] = hn::ConcatEven(df, hi, lo);
+      corner[c + 1] = hn::ConcatOdd(df, hi, lo);
+    }
+  }
+#endif
+
+  template <std::size_t N>
+  static HWY_INLINE std::size_t remove_finished(::vismo::RayBatch<N>& b) {
+    return ::vismo::HWY_NAMESPACE::remove_finished_lanes(b);
+  }
+};
+
+}  // namespace HWY_NAMESPACE
+}  // namespace vismo
+HWY_AFTER_NAMESPACE();
+
+#endif  // per-target include guard
