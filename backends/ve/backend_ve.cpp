@@ -1,0 +1,25 @@
+// The VE backend: the isosurface kernels over VeLaneOps in plain long loops
+// (C++17, for NEC's compiler on SX-Aurora; on x86 whatever g++ makes of them).
+#include <memory>
+#include <string>
+
+#include "backends.hpp"
+#include "backends/ve/lane_ops_ve.hpp"
+#include "vismo/kernels/iso_marcher_impl.hpp"
+
+namespace vismo::detail {
+
+const BackendEntry& ve_backend() {
+  static const BackendEntry entry{
+      Backend::ve, "ve", [](int batch_size) { return kernels::make_iso_marcher<ve::VeLaneOps>(batch_size); },
+      [] {
+#if defined(__ve__) || defined(__NEC__)
+        return std::string("VE");
+#else
+        return std::string("host auto-vectorisation");
+#endif
+      }};
+  return entry;
+}
+
+}  // namespace vismo::detail

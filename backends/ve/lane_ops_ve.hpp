@@ -1,0 +1,39 @@
+// VeLaneOps: one lane per loop iteration, like ScalarLaneOps, with masks as
+// 0/1 integers so that the batch loops (N = 256) have branch-free bodies the
+// NEC compiler vectorises as long vector loops (the paper's section 2.1.2).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "backends/ve/compaction_ve.hpp"
+#include "vismo/lane_ops_scalar.hpp"
+#include "vismo/macros.hpp"
+
+namespace vismo::ve {
+
+/// Arithmetic, loads and gathers as ScalarLaneOps; masks and compaction
+/// in the vectoriser's preferred form.
+struct VeLaneOps : ScalarLaneOps {
+  using M = std::int32_t;  ///< 0 or 1; combined with & and |, not && and ||
+
+  static VISMO_INLINE M lt(F a, F b) { return a < b; }
+  static VISMO_INLINE M le(F a, F b) { return a <= b; }
+  static VISMO_INLINE M gt(F a, F b) { return a > b; }
+  static VISMO_INLINE M ge(F a, F b) { return a >= b; }
+  static VISMO_INLINE M ne(F a, F b) { return a != b; }
+  static VISMO_INLINE M mask_and(M a, M b) { return a & b; }
+  static VISMO_INLINE M mask_or(M a, M b) { return a | b; }
+  static VISMO_INLINE M mask_false() { return 0; }
+  static VISMO_INLINE M first_n(std::size_t n) { return n > 0; }
+  static VISMO_INLINE std::size_t count_true(M m) { return static_cast<std::size_t>(m); }
+  static VISMO_INLINE void store_mask(M m, std::int32_t* p) { *p = m; }
+  static VISMO_INLINE F select(M m, F yes, F no) { return m != 0 ? yes : no; }
+
+  template <std::size_t N>
+  static std::size_t remove_finished(RayBatch<N>& b) {
+    return remove_finished_long_loops(b);
+  }
+};
+
+}  // namespace vismo::ve
