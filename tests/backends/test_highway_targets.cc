@@ -1,0 +1,199 @@
+// The Highway backend once per SIMD target this machine can run (compiled
+// with HWY_IS_TEST, one CTest case per target): every lane of a trilinear
+// sample equals the scalar one, compaction equals RayBatch::remove_finished,
+// and the library's dispatched marcher matches the scalar backend.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <type_traits>
+#include <vector>
+
+#include "march_cases.hpp"
+#include "sphere_renders.hpp"
+#include "vismo/field.hpp"
+#include "vismo/grid_access.hpp"
+#include "vismo/lane_ops_scalar.hpp"
+#include "vismo/ray_batch.hpp"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "tests/backends/test_highway_targets.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+#include "backends/highway/kernel_toggle.h"
+
+#include "backends/highway/lane_ops-inl.h"
+#include "hwy/tests/hwy_gtest.h"
+#include "vismo/kernels/trilinear.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace vismo {
+namespace HWY_NAMESPACE {
+namespace {
+
+// ScalarLaneOps with one rounding per multiply-add, as a hardware FMA does.
+struct FusedScalarLaneOps : ScalarLaneOps {
+  static F mul_add(F a, F b, F c) { return std::fma(a, b, c); }
+};
+
+// The scalar code that must give the same bits as this target's vectors.
+using ReferenceOps = std::conditional_t<HighwayLaneOps::kFusedMulAdd, FusedScalarLaneOps, ScalarLaneOps>;
+
+template <class T>
+void expect_every_lane_equal(const FieldView<T>& field, std::mt19937& rng) {
+  using O = HighwayLaneOps;
+  const GridAccess<T> grid = make_grid_access(field);
+  const Dims3 n = field.dims();
+  const double ghost = field.ghost();
+  alignas(64) float p[3][O::kLanes];
+  alignas(64) float got[O::kLanes];
+  for (int round = 0; round < 400; ++round) {
+    for (int axis = 0; axis < 3; ++axis) {
+      // Beyond the grid too (clamped cells extrapolate), and on integer
+      // positions, where floor() and the clamp decide the cell.
+      std::uniform_real_distribution<float> coordinate(static_cast<float>(-ghost - 2.0),
+                                                       static_cast<float>(n[axis] - 1 + ghost + 2.0));
+      for (std::size_t l = 0; l < O::kLanes; ++l) {
+        const float x = coordinate(rng);
+        p[axis][l] = round % 4 == 0 ? std::round(x) : x;
+      }
+    }
+    O::store(trilinear<O>(grid, O::load(p[0]), O::load(p[1]), O::load(p[2])), got);
+    for (std::size_t l = 0; l < O::kLanes; ++l) {
+      const float want = trilinear<ReferenceOps>(grid, p[0][l], p[1][l], p[2][l]);
+      ASSERT_EQ(got[l], want) << "lane " << l << " of " << O::kLanes << " at (" << p[0][l] << ", " << p[1][l]
+                              << ", " << p[2][l] << ") in " << field.name();
+    }
+  }
+}
+
+void TrilinearEqualsScalarOnEveryLane() {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> value(-3.0, 3.0);
+  const Dims3 dims{9, 7, 6};
+  constexpr int kGhost = 1;
+  const std::int64_t ax = dims.x + 2, ay = dims.y + 2, az = dims.z + 2;
+  std::vector<double> doubles(static_cast<std::size_t>(ax * ay * az));
+  for (double& v : doubles) v = value(rng);
+  const std::vector<float> floats(doubles.begin(), doubles.end());
+  // x contiguous (pair gathers on AVX2/AVX-512), z fastest (one gather per
+  // corner), and doubles (gathered in halves, rounded to float).
+  expect_every_lane_equal(FieldView<float>(floats.data(), dims, {0, 0, 0}, {1, 1, 1}, {kGhost, {}}, "x-fastest"),
+                          rng);
+  expect_every_lane_equal(
+      FieldView<float>(floats.data(), dims, {0, 0, 0}, {1, 1, 1}, {kGhost, {az * ay, az, 1}}, "z-fastest"), rng);
+  expect_every_lane_equal(FieldView<double>(doubles.data(), dims, {0, 0, 0}, {1, 1, 1}, {kGhost, {}}, "double"),
+                          rng);
+}
+
+// Every lane of every field, padding included, gets a random bit pattern
+// that is a finite float; states are live with probability `live`.
+template <std::size_t N>
+void randomise(RayBatch<N>& b, double live, std::mt19937& rng) {
+  std::uniform_real_distribution<float> any(-100.0f, 100.0f);
+  b.for_each_field([&](auto* field) {
+    for (std::size_t i = 0; i < RayBatch<N>::kPadded; ++i)
+      field[i] = static_cast<std::remove_pointer_t<decltype(field)>>(any(rng));
+  });
+  std::bernoulli_distribution is_live(live);
+  for (std::size_t i = 0; i < RayBatch<N>::kPadded; ++i) b.state[i] = is_live(rng) ? kLaneLive : kLaneFinished;
+  b.size = std::uniform_int_distribution<std::size_t>(0, N)(rng);
+}
+
+template <std::size_t N>
+void expect_same_compaction(std::mt19937& rng) {
+  for (double live : {0.0, 0.1, 0.5, 0.94, 1.0}) {
+    for (int round = 0; round < 20; ++round) {
+      RayBatch<N> expected;
+      randomise(expected, live, rng);
+      RayBatch<N> got = expected;
+      const std::size_t removed_expected = expected.remove_finished();
+      const std::size_t removed = HighwayLaneOps::remove_finished(got);
+      ASSERT_EQ(removed, removed_expected) << "N = " << N;
+      ASSERT_EQ(got.size, expected.size);
+      std::vector<const void*> want_fields;
+      expected.for_each_field([&](auto* field) { want_fields.push_back(field); });
+      std::size_t f = 0;
+      got.for_each_field([&](auto* field) {
+        EXPECT_EQ(std::memcmp(field, want_fields[f], got.size * sizeof(*field)), 0)
+            << "field " << f << " differs, N = " << N << ", size " << got.size;
+        ++f;
+      });
+    }
+  }
+}
+
+void RemoveFinishedEqualsScalar() {
+  std::mt19937 rng(3);
+  expect_same_compaction<1>(rng);
+  expect_same_compaction<3>(rng);
+  expect_same_compaction<16>(rng);
+  expect_same_compaction<255>(rng);
+  expect_same_compaction<256>(rng);
+}
+
+}  // namespace
+}  // namespace HWY_NAMESPACE
+}  // namespace vismo
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace vismo {
+namespace {
+
+class HighwayTargets : public hwy::TestWithParamTarget {};
+HWY_TARGET_INSTANTIATE_TEST_SUITE_P(HighwayTargets);
+HWY_EXPORT_AND_TEST_P(HighwayTargets, TrilinearEqualsScalarOnEveryLane);
+HWY_EXPORT_AND_TEST_P(HighwayTargets, RemoveFinishedEqualsScalar);
+
+// Targets whose MulAdd is a fused multiply-add; the others must reproduce
+// the scalar backend bit for bit.
+bool fused(std::int64_t target) { return (target & (HWY_AVX2 | HWY_AVX3 | HWY_AVX3_DL)) != 0; }
+
+const detail::BackendEntry& highway() { return *detail::find_backend(Backend::highway); }
+
+// The library's own dispatch follows the target under test
+// (SetSupportedTargetsForTest), so this runs the shipped code per target.
+TEST_P(HighwayTargets, LibraryDispatchesToTargetUnderTest) {
+  EXPECT_EQ(highway().simd_target(), hwy::TargetName(GetParam()));
+}
+
+TEST_P(HighwayTargets, MarchMatchesScalarAtEveryBatchSize) {
+  const detail::BackendEntry& scalar = *detail::find_backend(Backend::scalar);
+  for (const vismo_test::CaseSpec& spec : vismo_test::all_case_specs()) {
+    SCOPED_TRACE(vismo_test::case_name(spec));
+    const vismo_test::MarchCase problem = vismo_test::make_case(spec);
+    const vismo_test::MarchResult ref = vismo_test::march(scalar, 1, problem);
+    for (int batch : vismo_test::kTestBatchSizes) {
+      SCOPED_TRACE("N = " + std::to_string(batch));
+      const vismo_test::MarchResult got = vismo_test::march(highway(), batch, problem);
+      if (fused(GetParam())) {
+        vismo_test::expect_close_to_reference(problem, ref, got);
+      } else {
+        EXPECT_EQ(got.depth, ref.depth);
+        EXPECT_EQ(got.rgba, ref.rgba);
+        EXPECT_EQ(got.normals, ref.normals);
+      }
+      vismo_test::expect_consistent_counters(got.counters, batch, problem.rays);
+    }
+  }
+}
+
+TEST_P(HighwayTargets, SpheresAccurateAndThreadCountInvariant) {
+  const vismo_test::SphereScene data;
+  for (const char* view : {"front", "oblique"}) {
+    SCOPED_TRACE(view);
+    const Scene one = data.scene(view, Backend::highway, 1, 256);
+    const RenderResult r1 = render_blocks(data.blocks, one);
+    const RenderResult r2 = render_blocks(data.blocks, data.scene(view, Backend::highway, 2, 256));
+    EXPECT_EQ(r1.stats.simd_target, hwy::TargetName(GetParam()));
+    vismo_test::expect_identical(r1.image, r2.image);
+    vismo_test::expect_accurate(r1, data, one);
+  }
+}
+
+}  // namespace
+}  // namespace vismo
+#endif  // HWY_ONCE
