@@ -47,6 +47,9 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
   using M = typename O::M;
   const std::size_t n = b.size;
   const F zero = O::set(0.0f);
+  // A local copy: the batch stores below cannot alias it, so the compiler
+  // keeps corner pointers, strides and clamp bounds in registers.
+  const ::vismo::GridAccess<T> g = grid;
   std::size_t events = 0;
   VISMO_IVDEP
   for (std::size_t i = 0; i < n; i += O::kLanes) {
@@ -58,7 +61,7 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
     const F x = O::mul_add(t, O::load(b.dx + i), O::load(b.ox + i));
     const F y = O::mul_add(t, O::load(b.dy + i), O::load(b.oy + i));
     const F z = O::mul_add(t, O::load(b.dz + i), O::load(b.oz + i));
-    const F f = trilinear<O>(grid, x, y, z);
+    const F f = trilinear<O>(g, x, y, z);
     const F f_old = O::load(b.f + i);
     M cross = O::mask_false();
     for (int k = 0; k < iso.count; ++k) cross = O::mask_or(cross, crosses<O>(f_old, f, O::set(iso.level[k])));
