@@ -74,6 +74,9 @@ struct HighwayLaneOps {
   static HWY_INLINE void store_mask(M m, std::int32_t* p) {
     hn::StoreU(hn::IfThenElseZero(hn::RebindMask(DI(), m), hn::Set(DI(), 1)), DI(), p);
   }
+  static HWY_INLINE bool any_flagged(const std::int32_t* p) {
+    return !hn::AllFalse(DI(), hn::LoadU(DI(), p) != hn::Zero(DI()));
+  }
   static HWY_INLINE F select(M m, F yes, F no) { return hn::IfThenElse(m, yes, no); }
 
   static HWY_INLINE F gather(const float* base, I index) { return hn::GatherIndex(DF(), base, index); }

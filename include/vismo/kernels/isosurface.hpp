@@ -122,16 +122,27 @@ inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::Ray
 /// World-space unit normal from central differences of the trilinear field
 /// one voxel either side (equal to trilinearly interpolated node central
 /// differences); a zero gradient (plateau, constant field) faces the light.
-template <class T, std::size_t N>
+template <class O, class T, std::size_t N>
 inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b,
                                       std::size_t i, float t, ::vismo::Vec3f light, std::uint64_t& samples) {
   using S = ::vismo::ScalarLaneOps;
   const float x = S::mul_add(t, b.dx[i], b.ox[i]);
   const float y = S::mul_add(t, b.dy[i], b.oy[i]);
   const float z = S::mul_add(t, b.dz[i], b.oz[i]);
-  const float gx = trilinear<S>(g, x + 1.0f, y, z) - trilinear<S>(g, x - 1.0f, y, z);
-  const float gy = trilinear<S>(g, x, y + 1.0f, z) - trilinear<S>(g, x, y - 1.0f, z);
-  const float gz = trilinear<S>(g, x, y, z + 1.0f) - trilinear<S>(g, x, y, z - 1.0f);
+  // The six samples go through O's lanes: one vector on SIMD backends, six
+  // iterations on one-lane ones; slots past the six repeat the hit point.
+  // (Offsets are constants, not stored lane by lane: a vector load right
+  // after scalar stores to the same bytes stalls store forwarding.)
+  alignas(64) static constexpr float kOffset[3][16] = {{1, -1, 0, 0, 0, 0},  // zero-filled
+                                                       {0, 0, 1, -1, 0, 0},
+                                                       {0, 0, 0, 0, 1, -1}};
+  static_assert(O::kLanes <= 16, "kOffset holds one vector of at most 16 lanes");
+  alignas(64) float f[16];
+  for (std::size_t s = 0; s < 6; s += O::kLanes)
+    O::store(trilinear<O>(g, O::set(x) + O::load(kOffset[0] + s), O::set(y) + O::load(kOffset[1] + s),
+                          O::set(z) + O::load(kOffset[2] + s)),
+             f + s);
+  const float gx = f[0] - f[1], gy = f[2] - f[3], gz = f[4] - f[5];
   samples += 6;
   const ::vismo::Vec3f w{gx * g.inv_spacing[0], gy * g.inv_spacing[1], gz * g.inv_spacing[2]};
   const float len = std::sqrt(::vismo::dot(w, w));
@@ -164,12 +175,17 @@ inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vis
 /// refines and shades each crossing in ray order, accumulates it front to
 /// back, and finishes lanes that turned opaque or reached the exit.
 /// Returns how many lanes finished.
-template <class T, std::size_t N>
+template <class O, class T, std::size_t N>
 inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
                                   ::vismo::RayBatch<N>& b, const ::vismo::PixelSink& sink,
                                   ::vismo::MarchCounters& counters) noexcept {
   std::size_t finished = 0;
   for (std::size_t i = 0; i < b.size; ++i) {
+    // A step flags a few of N lanes: skip whole vectors of unflagged ones.
+    if (i % O::kLanes == 0 && !O::any_flagged(b.event + i)) {
+      i += O::kLanes - 1;
+      continue;
+    }
     if (b.event[i] == 0 || b.state[i] != ::vismo::kLaneLive) continue;
     if (b.t_prev[i] >= 0.0f) {
       float hit_t[::vismo::kMaxIsosurfaces];
@@ -189,7 +205,7 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
       }
       for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h) {
         const int k = hit_k[h];
-        const ::vismo::Vec3f normal = gradient_normal(g, b, i, hit_t[h], iso.light, counters.samples);
+        const ::vismo::Vec3f normal = gradient_normal<O>(g, b, i, hit_t[h], iso.light, counters.samples);
         const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
         const float weight = (1.0f - b.a[i]) * iso.opacity[k];
         b.r[i] += weight * iso.red[k] * shade;
@@ -246,7 +262,7 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoPar
     ++counters.batch_steps;
     counters.lane_steps += b.size - finished;
     counters.samples += b.size - finished;
-    if (events > 0) finished += resolve_events(grid, iso, b, sink, counters);
+    if (events > 0) finished += resolve_events<O>(grid, iso, b, sink, counters);
     if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
       const std::uint64_t t0 = ::vismo::detail::ticks();
       O::remove_finished(b);
