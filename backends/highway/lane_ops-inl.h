@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "backends/highway/compaction-inl.h"
 #include "hwy/highway.h"
@@ -21,14 +22,28 @@ namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Pair gathers fetch a cell's two x-neighbours with one 64-bit gather lane;
-// they pay off only where gathers are instructions (AVX2 and AVX-512), not
-// where Highway emulates them lane by lane.
-#undef VISMO_HWY_PAIR_GATHER
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
-#define VISMO_HWY_PAIR_GATHER 1
+// How float fields with contiguous x fetch a cell's 8 corners. Corners 2p
+// and 2p + 1 are x-neighbours, adjacent in memory: one 64-bit element per
+// pair and lane instead of two floats. The default per target is the
+// fastest measured (docs/performance.md, "Corner fetch"); defining
+// VISMO_HWY_CORNER_FETCH overrides it for such measurements.
+#ifndef VISMO_HWY_CORNER_GATHERS
+#define VISMO_HWY_CORNER_GATHERS 1  // one GatherIndex per corner
+#define VISMO_HWY_PAIR_GATHERS 2    // one 64-bit GatherOffset per pair
+#define VISMO_HWY_PAIR_LOADS 3      // one scalar 64-bit load per pair and lane
+#endif
+#undef VISMO_HWY_FLOAT_CORNERS
+#if HWY_TARGET == HWY_SCALAR  // one lane: nothing to pair up across lanes
+#define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_CORNER_GATHERS
+#elif defined(VISMO_HWY_CORNER_FETCH)
+#define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_CORNER_FETCH
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+// AVX-512 gathers are microcoded loops here: plain loads issue faster.
+#define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_PAIR_LOADS
+#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
+#define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_PAIR_GATHERS
 #else
-#define VISMO_HWY_PAIR_GATHER 0
+#define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_CORNER_GATHERS
 #endif
 
 struct HighwayLaneOps {
@@ -74,8 +89,12 @@ struct HighwayLaneOps {
   static HWY_INLINE void store_mask(M m, std::int32_t* p) {
     hn::StoreU(hn::IfThenElseZero(hn::RebindMask(DI(), m), hn::Set(DI(), 1)), DI(), p);
   }
-  static HWY_INLINE bool any_flagged(const std::int32_t* p) {
-    return !hn::AllFalse(DI(), hn::LoadU(DI(), p) != hn::Zero(DI()));
+  /// Writes first_index + k for each lane k set in m, ascending, to out and
+  /// returns how many: the event list of the block-skipping kernel. May
+  /// write all kLanes entries (CompressStore), which the padded list absorbs.
+  static HWY_INLINE std::size_t store_lane_indices(M m, std::int32_t first_index, std::int32_t* out) {
+    const DI di;
+    return hn::CompressStore(hn::Iota(di, first_index), hn::RebindMask(di, m), di, out);
   }
   static HWY_INLINE F select(M m, F yes, F no) { return hn::IfThenElse(m, yes, no); }
 
@@ -104,29 +123,53 @@ struct HighwayLaneOps {
     for (int c = 0; c < 8; ++c) corner[c] = gather(g.corner[c], index);
   }
 
-#if VISMO_HWY_PAIR_GATHER
-  /// Float fields with x contiguous (corner 1 right after corner 0): each
-  /// 64-bit gather lane fetches an x-neighbour pair, halving the gathered
-  /// elements' count of instructions (measured faster: docs/performance.md).
+#if VISMO_HWY_FLOAT_CORNERS != VISMO_HWY_CORNER_GATHERS
+  /// Float fields with x contiguous (corner 1 right after corner 0) fetch
+  /// x-neighbour pairs; other layouts gather corner by corner.
   static HWY_INLINE void gather_corners(const ::vismo::GridAccess<float>& g, I index, F (&corner)[8]) {
     if (g.sx != 1) {
       for (int c = 0; c < 8; ++c) corner[c] = gather(g.corner[c], index);
       return;
     }
     const DF df;
+    F lo[4], hi[4];  // pair p of lanes [0, kLanes/2) and of the others, as 64-bit lanes
+    fetch_pairs(g, index, lo, hi);
+    for (int p = 0; p < 4; ++p) {
+      // Little endian: the even float of a pair is corner 2p, the odd one 2p + 1.
+      corner[2 * p] = hn::ConcatEven(df, hi[p], lo[p]);
+      corner[2 * p + 1] = hn::ConcatOdd(df, hi[p], lo[p]);
+    }
+  }
+#endif
+
+#if VISMO_HWY_FLOAT_CORNERS == VISMO_HWY_PAIR_GATHERS
+  static HWY_INLINE void fetch_pairs(const ::vismo::GridAccess<float>& g, I index, F (&lo)[4], F (&hi)[4]) {
+    const DF df;
     const hn::Half<DI> dih;
     const hn::Repartition<std::int64_t, DF> di64;
     // Byte offsets of each lane's pair, lanes [0, kLanes/2) and the rest.
     const auto offset_lo = hn::ShiftLeft<2>(hn::PromoteTo(di64, hn::LowerHalf(dih, index)));
     const auto offset_hi = hn::ShiftLeft<2>(hn::PromoteTo(di64, hn::UpperHalf(dih, index)));
-    for (int c = 0; c < 8; c += 2) {
-      // Memory access only through the gather intrinsic, which reads bytes.
-      const auto* base = reinterpret_cast<const std::int64_t*>(g.corner[c]);
-      const F lo = hn::BitCast(df, hn::GatherOffset(di64, base, offset_lo));
-      const F hi = hn::BitCast(df, hn::GatherOffset(di64, base, offset_hi));
-      // Little endian: the even float of a pair is corner c, the odd one c + 1.
-      corner[c] = hn::ConcatEven(df, hi, lo);
-      corner[c + 1] = hn::ConcatOdd(df, hi, lo);
+    for (int p = 0; p < 4; ++p) {
+      // Memory is read only by the gather, which addresses bytes.
+      const auto* base = reinterpret_cast<const std::int64_t*>(g.corner[2 * p]);
+      lo[p] = hn::BitCast(df, hn::GatherOffset(di64, base, offset_lo));
+      hi[p] = hn::BitCast(df, hn::GatherOffset(di64, base, offset_hi));
+    }
+  }
+#elif VISMO_HWY_FLOAT_CORNERS == VISMO_HWY_PAIR_LOADS
+  static HWY_INLINE void fetch_pairs(const ::vismo::GridAccess<float>& g, I index, F (&lo)[4], F (&hi)[4]) {
+    const DF df;
+    const hn::Repartition<std::uint64_t, DF> du64;
+    alignas(64) std::int32_t offset[kLanes];
+    hn::Store(index, DI(), offset);
+    // Transposed through the stack: 4 x kLanes loads, then 8 vector loads.
+    alignas(64) std::uint64_t pairs[4][kLanes];
+    for (int p = 0; p < 4; ++p)
+      for (std::size_t l = 0; l < kLanes; ++l) std::memcpy(&pairs[p][l], g.corner[2 * p] + offset[l], 8);
+    for (int p = 0; p < 4; ++p) {
+      lo[p] = hn::BitCast(df, hn::Load(du64, pairs[p]));
+      hi[p] = hn::BitCast(df, hn::Load(du64, pairs[p] + kLanes / 2));
     }
   }
 #endif

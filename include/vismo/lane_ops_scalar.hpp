@@ -46,8 +46,6 @@ struct ScalarLaneOps {
   static VISMO_INLINE M first_n(std::size_t n) { return n > 0; }
   static VISMO_INLINE std::size_t count_true(M m) { return m ? 1 : 0; }
   static VISMO_INLINE void store_mask(M m, std::int32_t* p) { *p = m ? 1 : 0; }
-  /// Whether any of the kLanes flags from p on (as store_mask wrote them) is set.
-  static VISMO_INLINE bool any_flagged(const std::int32_t* p) { return *p != 0; }
   static VISMO_INLINE F select(M m, F yes, F no) { return m ? yes : no; }
 
   /// base[index] converted to float (fields may be double).

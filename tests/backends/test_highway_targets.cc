@@ -134,6 +134,28 @@ void RemoveFinishedEqualsScalar() {
   expect_same_compaction<256>(rng);
 }
 
+// The lane list that the block-skipping kernel builds with the same policy op.
+void StoreLaneIndicesListsSetLanes() {
+  using O = HighwayLaneOps;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> any(-1.0f, 1.0f);
+  alignas(64) float a[O::kLanes], b[O::kLanes];
+  for (int round = 0; round < 200; ++round) {
+    for (std::size_t l = 0; l < O::kLanes; ++l) {
+      a[l] = any(rng);
+      b[l] = round % 3 == 0 ? -2.0f : any(rng);  // also masks with no lane set
+    }
+    const std::int32_t first = static_cast<std::int32_t>(round * O::kLanes);
+    std::int32_t got[O::kLanes];
+    const std::size_t count = O::store_lane_indices(O::lt(O::load(b), O::load(a)), first, got);
+    std::vector<std::int32_t> want;
+    for (std::size_t l = 0; l < O::kLanes; ++l)
+      if (b[l] < a[l]) want.push_back(first + static_cast<std::int32_t>(l));
+    ASSERT_EQ(count, want.size());
+    for (std::size_t k = 0; k < count; ++k) EXPECT_EQ(got[k], want[k]);
+  }
+}
+
 }  // namespace
 }  // namespace HWY_NAMESPACE
 }  // namespace vismo
@@ -147,6 +169,7 @@ class HighwayTargets : public hwy::TestWithParamTarget {};
 HWY_TARGET_INSTANTIATE_TEST_SUITE_P(HighwayTargets);
 HWY_EXPORT_AND_TEST_P(HighwayTargets, TrilinearEqualsScalarOnEveryLane);
 HWY_EXPORT_AND_TEST_P(HighwayTargets, RemoveFinishedEqualsScalar);
+HWY_EXPORT_AND_TEST_P(HighwayTargets, StoreLaneIndicesListsSetLanes);
 
 // Targets whose MulAdd is a fused multiply-add; the others must reproduce
 // the scalar backend bit for bit.

@@ -181,11 +181,6 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
                                   ::vismo::MarchCounters& counters) noexcept {
   std::size_t finished = 0;
   for (std::size_t i = 0; i < b.size; ++i) {
-    // A step flags a few of N lanes: skip whole vectors of unflagged ones.
-    if (i % O::kLanes == 0 && !O::any_flagged(b.event + i)) {
-      i += O::kLanes - 1;
-      continue;
-    }
     if (b.event[i] == 0 || b.state[i] != ::vismo::kLaneLive) continue;
     if (b.t_prev[i] >= 0.0f) {
       float hit_t[::vismo::kMaxIsosurfaces];
