@@ -16,6 +16,12 @@ install(FILES "${PROJECT_BINARY_DIR}/include/vismo/version.hpp"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vismo)
 install(EXPORT vismoTargets NAMESPACE vismo:: DESTINATION ${VISMO_INSTALL_CMAKEDIR})
 
+# Shared: libvismo links Highway privately (consumers need no Highway package).
+if(VISMO_WITH_HIGHWAY AND NOT BUILD_SHARED_LIBS)
+  set(VISMO_EXPORT_NEEDS_HWY TRUE)
+else()
+  set(VISMO_EXPORT_NEEDS_HWY FALSE)
+endif()
 configure_package_config_file(cmake/vismoConfig.cmake.in
   "${PROJECT_BINARY_DIR}/vismoConfig.cmake"
   INSTALL_DESTINATION ${VISMO_INSTALL_CMAKEDIR})
