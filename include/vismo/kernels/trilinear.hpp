@@ -26,7 +26,7 @@ VISMO_INLINE typename O::F trilinear(const ::vismo::GridAccess<T>& g, typename O
   const F wx = x - cx, wy = y - cy, wz = z - cz;
   const I index = O::to_int(cx) * O::set_int(g.sx) + O::to_int(cy) * O::set_int(g.sy) +
                   O::to_int(cz) * O::set_int(g.sz);
-  F corner[8];  // the backend may fetch x-neighbours together (Highway: pair gathers)
+  F corner[8];  // the backend may fetch x-neighbours together (Highway: 64-bit pairs)
   O::gather_corners(g, index, corner);
   const F v000 = corner[0], v100 = corner[1], v010 = corner[2], v110 = corner[3];
   const F v001 = corner[4], v101 = corner[5], v011 = corner[6], v111 = corner[7];
