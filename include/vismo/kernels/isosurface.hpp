@@ -49,6 +49,9 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
   using F = typename O::F;
   using M = typename O::M;
   const std::size_t n = b.size;
+  // A local copy: the batch stores below cannot alias it, so the compiler
+  // keeps corner pointers, strides and clamp bounds in registers.
+  const ::vismo::GridAccess<T> g = grid;
   std::size_t events = 0;
   VISMO_IVDEP
   for (std::size_t i = 0; i < n; i += O::kLanes) {
@@ -60,7 +63,7 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
     const F x = O::mul_add(t, O::load(b.dx + i), O::load(b.ox + i));
     const F y = O::mul_add(t, O::load(b.dy + i), O::load(b.oy + i));
     const F z = O::mul_add(t, O::load(b.dz + i), O::load(b.oz + i));
-    const F f = trilinear<O>(grid, x, y, z);
+    const F f = trilinear<O>(g, x, y, z);
     const F f_old = O::load(b.f + i);
     // A fresh lane's f_old is NaN: its first sample has no predecessor and
     // every comparison with NaN is false, so it flags no crossing.
@@ -141,7 +144,7 @@ inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::Ray
 /// differences); a zero gradient (plateau, constant field) faces the light.
 /// With iso.normals: central (above), forward differences from the hit
 /// (whose value is the level: 3 samples), or none (facing the light).
-template <class T, std::size_t N>
+template <class O, class T, std::size_t N>
 inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b,
                                       std::size_t i, float t, const ::vismo::IsoParams& iso, float level,
                                       std::uint64_t& samples) {
@@ -158,9 +161,22 @@ inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::v
     gz = trilinear<S>(g, x, y, z + 1.0f) - level;
     samples += 3;
   } else {
-    gx = trilinear<S>(g, x + 1.0f, y, z) - trilinear<S>(g, x - 1.0f, y, z);
-    gy = trilinear<S>(g, x, y + 1.0f, z) - trilinear<S>(g, x, y - 1.0f, z);
-    gz = trilinear<S>(g, x, y, z + 1.0f) - trilinear<S>(g, x, y, z - 1.0f);
+    // The six samples go through O's lanes: one vector on SIMD backends, six
+    // iterations on one-lane ones; slots past the six repeat the hit point.
+    // (Offsets are constants, not stored lane by lane: a vector load right
+    // after scalar stores to the same bytes stalls store forwarding.)
+    alignas(64) static constexpr float kOffset[3][16] = {{1, -1, 0, 0, 0, 0},  // zero-filled
+                                                         {0, 0, 1, -1, 0, 0},
+                                                         {0, 0, 0, 0, 1, -1}};
+    static_assert(O::kLanes <= 16, "kOffset holds one vector of at most 16 lanes");
+    alignas(64) float f[16];
+    for (std::size_t s = 0; s < 6; s += O::kLanes)
+      O::store(trilinear<O>(g, O::set(x) + O::load(kOffset[0] + s), O::set(y) + O::load(kOffset[1] + s),
+                            O::set(z) + O::load(kOffset[2] + s)),
+               f + s);
+    gx = f[0] - f[1];
+    gy = f[2] - f[3];
+    gz = f[4] - f[5];
     samples += 6;
   }
   const ::vismo::Vec3f w{gx * g.inv_spacing[0], gy * g.inv_spacing[1], gz * g.inv_spacing[2]};
@@ -192,10 +208,10 @@ inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vis
 
 /// Shades the crossing of isosurface k at t and accumulates it front to
 /// back into lane i (premultiplied); records the first hit's depth and normal.
-template <class T, std::size_t N>
+template <class O, class T, std::size_t N>
 inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
                       std::size_t i, float t, int k, ::vismo::MarchCounters& counters) {
-  const ::vismo::Vec3f normal = gradient_normal(g, b, i, t, iso, iso.level[k], counters.samples);
+  const ::vismo::Vec3f normal = gradient_normal<O>(g, b, i, t, iso, iso.level[k], counters.samples);
   const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
   const float weight = (1.0f - b.a[i]) * iso.opacity[k];
   b.r[i] += weight * iso.red[k] * shade;
@@ -244,7 +260,7 @@ inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::
 /// Between runs the skipped cells hold no level, so the field keeps the side
 /// of every level it had at the end of a run: f carries over and the next
 /// run's first sample compares against it.
-template <class T, std::size_t N>
+template <class O, class T, std::size_t N>
 inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
                                   const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
                                   const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
@@ -267,7 +283,7 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
       hit_t[j] = t;
       hit_k[j] = k;
     }
-    for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h) shade_hit(g, iso, b, i, hit_t[h], hit_k[h], counters);
+    for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h) shade_hit<O>(g, iso, b, i, hit_t[h], hit_k[h], counters);
     finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
   }
   return finished;
@@ -279,7 +295,7 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
 /// of the interpolant is missed, however thin. Returns lanes finished.
 /// The lane's f holds the t up to which crossings are already taken (NaN:
 /// fresh lane, a crossing exactly at its entry counts).
-template <class T, std::size_t N>
+template <class O, class T, std::size_t N>
 inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
                               const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
                               const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
@@ -310,7 +326,7 @@ inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::Ac
     if (hits > 0 && b.a[i] < iso.opaque_threshold) {
       // Take the nearest crossing; the lane looks for later ones in this
       // same cell next step (translucent surfaces).
-      shade_hit(g, iso, b, i, hits_t[0], hits_k[0], counters);
+      shade_hit<O>(g, iso, b, i, hits_t[0], hits_k[0], counters);
       b.t[i] = hits_t[0];
       b.f[i] = ::vismo::crossing_guard(cell, hits_t[0]);
     } else {
@@ -349,7 +365,7 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
       // Hand the lanes back for the caller's next queue, finished ones removed.
       if (finished > 0) {
         const std::uint64_t t0 = ::vismo::detail::ticks();
-        b.remove_finished();
+        O::remove_finished(b);
         counters.compaction_ticks += ::vismo::detail::ticks() - t0;
         ++counters.compactions;
       }
@@ -359,14 +375,15 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
     counters.lane_steps += b.size - finished;
     counters.samples += b.size - finished;
     if (iso.refinement == ::vismo::kExactRefinement) {
-      finished += exact_step(grid, active, iso, b, sink, counters);
+      finished += exact_step<O>(grid, active, iso, b, sink, counters);
     } else {
       const std::size_t events = iso_step<O>(grid, iso, b);
-      if (events > 0) finished += resolve_events(grid, active, iso, b, sink, counters);
+      if (events > 0) finished += resolve_events<O>(grid, active, iso, b, sink, counters);
     }
     if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
       const std::uint64_t t0 = ::vismo::detail::ticks();
-      b.compact(queue, next);
+      O::remove_finished(b);
+      b.refill(queue, next);
       counters.compaction_ticks += ::vismo::detail::ticks() - t0;
       ++counters.compactions;
       finished = 0;
