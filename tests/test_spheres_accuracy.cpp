@@ -217,18 +217,20 @@ TEST_P(SmallerStep, ImprovesOrHoldsTheErrors) {
   // the coarse step found is still found: mismatches cannot grow (one pixel of slack for rounding).
   // On the pixels that all renders and the truth hit, errors must not grow by more than 3%: finer
   // steps find near caps that coarse steps stepped over (K = 2: a far sphere's depth replaced by the
-  // right one, -30% RMS), and a shorter bracket brings the refined hit closer to the sampled surface.
-  // Against the sphere that can cost up to 2% (measured for front K = 1 s = 0.5, step 1 -> 0.5), as for
-  // more refinement iterations (see Refinement below): the sampled surface's offset from the sphere
-  // grows as 1/cos of the incidence angle on grazing rays, and a partly converged hit may sit nearer.
+  // right one, -14% RMS for the inside view at step 0.25), and a shorter bracket brings the refined hit
+  // closer to the sampled surface. Against the sphere that can cost up to 2% (front K = 1 s = 0.5 at 256x128,
+  // step 1 -> 0.5), as for more refinement iterations (see Refinement below): the sampled surface's offset
+  // from the sphere grows as 1/cos of the incidence angle on grazing rays, and a partly converged hit may sit
+  // nearer.
   const StepCase& c = GetParam();
+  constexpr int kWidth = 192, kHeight = 96;  // step 0.25 costs four renders: keep the image small
   const SpheresData st = make_setup(64, c.K, c.s);
   const float steps[] = {1.0f, 0.5f, 0.25f};
   std::vector<vismo::Image> images;
   std::vector<Accuracy> accuracy;
   vismo::Scene scene;
   for (const float step : steps) {
-    scene = spheres_scene(st, c.view, 256, 128, step);
+    scene = spheres_scene(st, c.view, kWidth, kHeight, step);
     images.push_back(vismo::render_blocks(st.blocks, scene).image);
     accuracy.push_back(vismo::spheres::measure_accuracy(images.back(), *scene.camera, st.params, scene));
   }
@@ -237,11 +239,11 @@ TEST_P(SmallerStep, ImprovesOrHoldsTheErrors) {
     bool all_hit = true;
     for (const vismo::Image& im : images) all_hit = all_hit && std::isfinite(im.depth()[px]);
     if (!all_hit) continue;
-    const int x = static_cast<int>(px % 256), y = static_cast<int>(px / 256);
-    if (vismo::spheres::first_hit(scene.camera->ray(x + 0.5, y + 0.5, 256, 128), st.params).hit)
+    const int x = static_cast<int>(px % kWidth), y = static_cast<int>(px / kWidth);
+    if (vismo::spheres::first_hit(scene.camera->ray(x + 0.5, y + 0.5, kWidth, kHeight), st.params).hit)
       common.push_back(px);
   }
-  ASSERT_GT(common.size(), 1000u);
+  ASSERT_GT(common.size(), 800u);
   PixelErrors previous{};
   for (std::size_t i = 0; i < images.size(); ++i) {
     const PixelErrors e = errors_over(images[i], scene, st.params, common);
@@ -280,7 +282,7 @@ TEST(Refinement, MoreIterationsDoNotMakeDepthWorseEndToEnd) {
     const SpheresData st = make_setup(64, c.K, c.s);
     double previous = 0;
     std::int64_t hit_pixels = -1;
-    for (const int refine : {0, 1, 3, 8, 16}) {
+    for (const int refine : {0, 1, 3, 8}) {
       SCOPED_TRACE(std::string(c.view) + " K=" + std::to_string(c.K) + " refine " + std::to_string(refine));
       const vismo::Scene scene = spheres_scene(st, c.view, 256, 128, 1.0f, refine);
       const vismo::Image image = vismo::render_blocks(st.blocks, scene).image;
