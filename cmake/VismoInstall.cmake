@@ -16,6 +16,13 @@ install(FILES "${PROJECT_BINARY_DIR}/include/vismo/version.hpp"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vismo)
 install(EXPORT vismoTargets NAMESPACE vismo:: DESTINATION ${VISMO_INSTALL_CMAKEDIR})
 
+# The package file must recreate the private dependencies of a static library.
+get_target_property(vismo_library_type vismo TYPE)
+if(vismo_library_type STREQUAL "STATIC_LIBRARY")
+  set(VISMO_PACKAGE_IS_STATIC TRUE)
+else()
+  set(VISMO_PACKAGE_IS_STATIC FALSE)
+endif()
 configure_package_config_file(cmake/vismoConfig.cmake.in
   "${PROJECT_BINARY_DIR}/vismoConfig.cmake"
   INSTALL_DESTINATION ${VISMO_INSTALL_CMAKEDIR})
