@@ -14,5 +14,23 @@ add_test(NAME install_consumer
                  -DSANITIZE=${VISMO_SANITIZE}
                  -DWARNINGS_AS_ERRORS=${VISMO_WARNINGS_AS_ERRORS}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-# Configuring and building a project takes a while; it must not run alongside itself.
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install RESOURCE_LOCK vismo_install_staging)
+# The same with vismo built as a static library (BUILD_SHARED_LIBS=OFF), whose package must recreate
+# its private dependencies; the library alone is built for it, in its own tree.
+add_test(NAME install_consumer_static
+         COMMAND ${CMAKE_COMMAND}
+                 -DVISMO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DVISMO_BUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}/static-build
+                 -DVISMO_VERSION=${PROJECT_VERSION}
+                 -DSTAGING_DIR=${CMAKE_CURRENT_BINARY_DIR}/static-staging
+                 -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DCONSUMER_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/static-consumer-build
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DBUILD_TYPE=$<CONFIG>
+                 -DSANITIZE=${VISMO_SANITIZE}
+                 -DWARNINGS_AS_ERRORS=${VISMO_WARNINGS_AS_ERRORS}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+# Configuring and building projects takes a while: one at a time.
+set_tests_properties(install_consumer install_consumer_static PROPERTIES TIMEOUT 900 LABELS install
+                     RESOURCE_LOCK vismo_install)

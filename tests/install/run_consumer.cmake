@@ -1,4 +1,4 @@
-# Run by the install_consumer test (cmake -P): installs the build tree into a staging prefix, checks
+# Run by the install_consumer tests (cmake -P): installs a build tree into a staging prefix, checks
 # that the installed headers stay free of the optional dependencies, then configures, builds and runs
 # tests/install/consumer against that prefix with the same generator and compiler.
 foreach(var VISMO_BUILD_DIR VISMO_VERSION STAGING_DIR CONSUMER_SOURCE_DIR CONSUMER_BINARY_DIR GENERATOR CXX_COMPILER)
@@ -22,6 +22,24 @@ set(config_args)
 if(BUILD_TYPE)
   set(config_args --config ${BUILD_TYPE})
 endif()
+
+set(make_program_arg)
+if(MAKE_PROGRAM)
+  set(make_program_arg "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}")
+endif()
+
+# With VISMO_SOURCE_DIR, first build the library alone as a static library into VISMO_BUILD_DIR: a
+# static package must bring its private dependencies (OpenImageIO, Threads) to the consumer.
+if(VISMO_SOURCE_DIR)
+  file(REMOVE_RECURSE "${VISMO_BUILD_DIR}")
+  run_step("configure a static vismo"
+           ${CMAKE_COMMAND} -S "${VISMO_SOURCE_DIR}" -B "${VISMO_BUILD_DIR}" -G "${GENERATOR}" ${make_program_arg}
+           "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" -DBUILD_SHARED_LIBS=OFF
+           -DVISMO_BUILD_TESTS=OFF -DVISMO_BUILD_BENCHMARKS=OFF -DVISMO_BUILD_APPS=OFF
+           "-DVISMO_SANITIZE=${SANITIZE}" "-DVISMO_WARNINGS_AS_ERRORS=${WARNINGS_AS_ERRORS}")
+  run_step("build a static vismo" ${CMAKE_COMMAND} --build "${VISMO_BUILD_DIR}" --target vismo ${config_args})
+endif()
+
 run_step("cmake --install into ${STAGING_DIR}"
          ${CMAKE_COMMAND} --install "${VISMO_BUILD_DIR}" --prefix "${STAGING_DIR}" ${config_args})
 
@@ -52,10 +70,6 @@ message(STATUS "install_consumer: ${header_count} installed headers free of High
 set(consumer_flags "")
 if(SANITIZE)
   set(consumer_flags "-fsanitize=${SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all")
-endif()
-set(make_program_arg)
-if(MAKE_PROGRAM)
-  set(make_program_arg "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}")
 endif()
 run_step("configure the consumer"
          ${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "${CONSUMER_BINARY_DIR}" -G "${GENERATOR}"
