@@ -16,8 +16,15 @@ install(FILES "${PROJECT_BINARY_DIR}/include/vismo/version.hpp"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vismo)
 install(EXPORT vismoTargets NAMESPACE vismo:: DESTINATION ${VISMO_INSTALL_CMAKEDIR})
 
-# Shared: libvismo links Highway privately (consumers need no Highway package).
-if(VISMO_WITH_HIGHWAY AND NOT BUILD_SHARED_LIBS)
+# The package file must recreate the private dependencies of a static
+# library (a shared libvismo links OpenImageIO and Highway privately).
+get_target_property(vismo_library_type vismo TYPE)
+if(vismo_library_type STREQUAL "STATIC_LIBRARY")
+  set(VISMO_PACKAGE_IS_STATIC TRUE)
+else()
+  set(VISMO_PACKAGE_IS_STATIC FALSE)
+endif()
+if(VISMO_WITH_HIGHWAY AND VISMO_PACKAGE_IS_STATIC)
   set(VISMO_EXPORT_NEEDS_HWY TRUE)
 else()
   set(VISMO_EXPORT_NEEDS_HWY FALSE)
