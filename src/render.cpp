@@ -10,6 +10,7 @@
 #include <limits>
 #include <mutex>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <variant>
 
@@ -59,7 +60,7 @@ void validate_scene(const Scene& scene) {
   require(o.step > 0.0f && o.step <= 8.0f, "options.step must lie in (0, 8] voxels");
   require(o.refine_iterations >= 0 && o.refine_iterations <= 16, "options.refine_iterations must lie in [0, 16]");
   require(o.opaque_threshold > 0.0f && o.opaque_threshold <= 1.0f, "options.opaque_threshold must lie in (0, 1]");
-  require(o.threads >= 0, "options.threads must be >= 0");
+  require(o.threads >= 0 && o.threads <= 4096, "options.threads must lie in [0, 4096]");
   require(o.block_size >= 0 && o.block_size <= 1024, "options.block_size must lie in [0, 1024] cells");
   require(std::isfinite(scene.lighting.ambient) && std::isfinite(scene.lighting.diffuse),
           "scene.lighting must be finite");
@@ -292,7 +293,12 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
       }
     };
     std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    try {
+      for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    } catch (const std::system_error&) {
+      // No more threads to be had (a process or cgroup limit): the tiles are
+      // taken dynamically, so the threads that did start do all the work.
+    }
     work(0);
     for (auto& th : pool) th.join();
     if (failure) std::rethrow_exception(failure);
