@@ -100,17 +100,20 @@ void run_sweep(const std::vector<AnyField>& blocks, const Scene& scene, const Pa
                 acc.depth_max_h, acc.normal_rms_deg, acc.normal_p99_deg, acc.psnr_db);
     std::fflush(stdout);
   }
-  // Pareto front: settings no other setting beats in both time and depth p99.
-  std::printf("\nPareto front (time against depth p99; coverage shown):\n\n");
-  std::printf("| setting | s/image | depth p99 (h) | coverage mismatch %% |\n|---|---|---|---|\n");
+  // Pareto front: settings that no other setting beats on time, coverage
+  // mismatch and depth p99 at once (faster and at least as accurate in both).
+  std::printf("\nPareto front (no other setting is faster with coverage and depth p99 as good):\n\n");
+  std::printf("| setting | s/image | coverage mismatch %% | depth p99 (h) | normal p99 (deg) |\n|---|---|---|---|---|\n");
   std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.seconds < b.seconds; });
-  double best_p99 = 1e300;
   for (const Row& r : rows) {
-    if (r.accuracy.depth_p99_h < best_p99) {
-      best_p99 = r.accuracy.depth_p99_h;
-      std::printf("| %s %s | %.4f | %.4f | %.4f |\n", r.setting.knob.c_str(), r.setting.value.c_str(), r.seconds,
-                  r.accuracy.depth_p99_h, 100.0 * r.accuracy.coverage_mismatch);
-    }
+    bool dominated = false;
+    for (const Row& o : rows)
+      dominated |= o.seconds < r.seconds && o.accuracy.coverage_mismatch <= r.accuracy.coverage_mismatch &&
+                   o.accuracy.depth_p99_h <= r.accuracy.depth_p99_h &&
+                   o.accuracy.normal_p99_deg <= r.accuracy.normal_p99_deg;
+    if (!dominated)
+      std::printf("| %s %s | %.4f | %.4f | %.4f | %.4f |\n", r.setting.knob.c_str(), r.setting.value.c_str(),
+                  r.seconds, 100.0 * r.accuracy.coverage_mismatch, r.accuracy.depth_p99_h, r.accuracy.normal_p99_deg);
   }
 }
 
