@@ -2,6 +2,8 @@
 // decomposition) as seen from a camera: exact, not a distance guess.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -10,18 +12,34 @@
 
 namespace vismo {
 
-/// -1 if box a is in front of box b for this camera, +1 if behind, 0 if no
-/// face plane separates them (overlapping boxes) or the order does not matter.
-/// Boxes that touch on a face are separated by that face's plane.
+/// -1 if box a is in front of box b for this camera, +1 if behind, 0 if
+/// neither can occlude the other or no face plane separates them
+/// (overlapping boxes). Boxes that touch on a face are separated by that
+/// face's plane. A ray that meets b before a crosses every plane separating
+/// them from b's side, so the eye lies on b's side of all of them; when the
+/// separating planes disagree no ray meets both, and claiming an order
+/// anyway could close a cycle with other pairs (diagonal neighbours of a
+/// k-d or Cartesian decomposition).
+/// Whether box a ends where box b begins along `axis`, or before. Neighbouring
+/// blocks meet where origin + (n - 1) * spacing of one is the origin of the
+/// next, which rounding can put a few ulps apart: an overlap below 1e-9 of
+/// the boxes' extent (plus coordinate ulps) counts as touching.
+inline bool ends_before(const Box3& a, const Box3& b, int axis) {
+  const double extent = std::max(a.hi[axis] - a.lo[axis], b.hi[axis] - b.lo[axis]);
+  const double tolerance = 1e-9 * extent + 1e-14 * std::max(std::fabs(a.hi[axis]), std::fabs(b.lo[axis]));
+  return a.hi[axis] <= b.lo[axis] + tolerance;
+}
+
 inline int box_order(const Box3& a, const Box3& b, const Camera& camera) {
+  int order = 0;
   for (int axis = 0; axis < 3; ++axis) {
     // a lies below b along axis: the plane x_axis = a.hi separates them.
     int sign = 0;
     double plane = 0;
-    if (a.hi[axis] <= b.lo[axis]) {
+    if (ends_before(a, b, axis)) {
       sign = 1;
       plane = a.hi[axis];
-    } else if (b.hi[axis] <= a.lo[axis]) {
+    } else if (ends_before(b, a, axis)) {
       sign = -1;
       plane = a.lo[axis];
     } else {
@@ -34,10 +52,12 @@ inline int box_order(const Box3& a, const Box3& b, const Camera& camera) {
     } else {
       viewer = -camera.forward()[axis];
     }
-    if (viewer == 0.0) continue;  // the eye lies in the plane: try another axis
-    return (viewer < 0.0) == (sign > 0) ? -1 : 1;
+    if (viewer == 0.0) continue;  // the eye lies in the plane: no ray crosses it from one box to the other
+    const int here = (viewer < 0.0) == (sign > 0) ? -1 : 1;
+    if (order != 0 && here != order) return 0;
+    order = here;
   }
-  return 0;
+  return order;
 }
 
 /// Indices of `boxes` front to back. Uses a topological sort of the pairwise
