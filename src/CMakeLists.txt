@@ -17,3 +17,11 @@ target_link_libraries(vismo PRIVATE PkgConfig::OIIO Threads::Threads)
 target_compile_definitions(vismo PRIVATE VISMO_DEFAULT_BACKEND=${VISMO_BACKEND})
 set_target_properties(vismo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 vismo_set_warnings(vismo)
+
+# Level statistics and distributed rendering (MPI-free: any vismo::Communicator),
+# and the MPI transport as its own target vismo::mpi.
+target_sources(vismo PRIVATE statistics.cpp)
+add_subdirectory(composite)
+if(VISMO_WITH_MPI)
+  add_subdirectory(mpi)
+endif()

@@ -19,6 +19,7 @@
 #include "vismo/image_io.hpp"
 #include "vismo/iso_marcher.hpp"
 #include "vismo/ray_queue.hpp"
+#include "vismo/statistics.hpp"
 #include "vismo/ticks.hpp"
 #include "vismo/visibility.hpp"
 
@@ -156,6 +157,8 @@ Scene default_scene(const AnyField& field) {
 }
 
 RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scene) {
+  // Levels given as statistics: over these blocks (render_distributed resolves them over all ranks first).
+  if (has_level_statistics(scene)) return render_local(blocks, resolve_level_statistics(scene, blocks));
   const Clock::time_point t_start = Clock::now();
   validate_scene(scene);
   require(!blocks.empty(), "render: no blocks to render");

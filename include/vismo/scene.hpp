@@ -14,6 +14,13 @@ struct Color {
   float r = 0, g = 0, b = 0;
 };
 
+/// A level given by the field's statistics: mean + sigmas * standard
+/// deviation over every interior node of every block of every rank (the
+/// paper's Hall MHD images use mean + 4 sigma). See docs/compositing.md.
+struct LevelStatistic {
+  double sigmas = 0.0;
+};
+
 /// The surface where the field equals `level` (field units).
 struct Isosurface {
   double level = 0.0;
@@ -21,6 +28,9 @@ struct Isosurface {
   /// 1 is opaque (rays stop at the first hit); below 1 rays continue and
   /// later hits are blended front to back.
   float opacity = 1.0f;
+  /// When set, `level` is computed from the field before rendering
+  /// (resolve_level_statistics in vismo/statistics.hpp) and replaces this.
+  std::optional<LevelStatistic> statistic = std::nullopt;
 };
 
 /// One directional light along the camera's view axis (a headlight, the same

@@ -1,0 +1,279 @@
+// render_distributed(): set-up agreement (scene, camera, level statistics),
+// the local render, its agreement, compositing, and output on rank 0 —
+// every step that can fail on one rank is followed by an agreement, so an
+// error anywhere reaches every rank instead of leaving some in a collective.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "vismo/composite.hpp"
+#include "vismo/image_io.hpp"
+#include "vismo/statistics.hpp"
+#include "wire.hpp"
+
+namespace vismo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string what_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return x.what()[0] != '\0' ? x.what() : "unnamed error";
+  } catch (...) {
+    return "an exception that is not a std::exception";
+  }
+}
+
+// The scene and option values every rank must pass alike, each with the key
+// that names it in an error.
+struct Fingerprint {
+  std::vector<std::string> keys;
+  std::vector<double> values;
+  void add(std::string key, double value) {
+    keys.push_back(std::move(key));
+    values.push_back(value);
+  }
+};
+
+Fingerprint fingerprint(const Scene& scene, const CompositeOptions& options) {
+  Fingerprint f;
+  f.add("scene.width", scene.width);
+  f.add("scene.height", scene.height);
+  f.add("scene.isosurfaces (count)", static_cast<double>(scene.isosurfaces.size()));
+  for (std::size_t k = 0; k < scene.isosurfaces.size(); ++k) {
+    const Isosurface& s = scene.isosurfaces[k];
+    const std::string key = "scene.isosurfaces[" + std::to_string(k) + "]";
+    f.add(key + ".level", s.statistic ? 0.0 : s.level);
+    f.add(key + ".opacity", s.opacity);
+    f.add(key + ".statistic", s.statistic ? 1.0 : 0.0);
+    f.add(key + ".statistic.sigmas", s.statistic ? s.statistic->sigmas : 0.0);
+  }
+  f.add("scene.camera (set)", scene.camera ? 1.0 : 0.0);
+  if (scene.camera) {
+    const Camera& c = *scene.camera;
+    for (int a = 0; a < 3; ++a) f.add("scene.camera.eye", c.eye()[a]);
+    for (int a = 0; a < 3; ++a) f.add("scene.camera.forward", c.forward()[a]);
+    for (int a = 0; a < 3; ++a) f.add("scene.camera.up", c.up()[a]);
+    f.add("scene.camera.projection", static_cast<double>(c.projection()));
+    f.add("scene.camera.size", c.half_height());
+  }
+  f.add("composite options.strategy", static_cast<double>(options.strategy));
+  f.add("composite options.mode", static_cast<double>(options.mode));
+  f.add("composite options.radix_k", options.radix_k);
+  f.add("composite options.image_on_every_rank", options.image_on_every_rank ? 1.0 : 0.0);
+  return f;
+}
+
+// Compares bit patterns so that NaN equals NaN and -0 differs from 0.
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Throws, on every rank alike, naming the ranks whose value of the first
+// disagreeing key differs from the one most ranks have.
+void require_same_scene(const Fingerprint& mine, const std::vector<std::vector<double>>& all) {
+  std::size_t length = 0;
+  for (const auto& f : all) length = std::max(length, f.size());
+  const auto at = [](const std::vector<double>& v, std::size_t i) -> std::optional<double> {
+    if (i < v.size()) return v[i];
+    return std::nullopt;
+  };
+  const auto same = [](std::optional<double> a, std::optional<double> b) {
+    return a.has_value() == b.has_value() && (!a || same_bits(*a, *b));
+  };
+  const auto text = [](std::optional<double> v) {
+    if (!v) return std::string("(absent)");
+    std::ostringstream out;
+    out.precision(17);
+    out << *v;
+    return out.str();
+  };
+  for (std::size_t i = 0; i < length; ++i) {
+    std::size_t majority = 0, majority_count = 0;
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      std::size_t count = 0;
+      for (const auto& f : all) count += same(at(f, i), at(all[r], i)) ? 1 : 0;
+      if (count > majority_count) {
+        majority = r;
+        majority_count = count;
+      }
+    }
+    if (majority_count == all.size()) continue;
+    const std::optional<double> expected = at(all[majority], i);
+    std::string odd;
+    std::size_t first_odd = 0, odd_count = 0;
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      if (same(at(all[r], i), expected)) continue;
+      if (odd.empty()) first_odd = r;
+      odd += (odd.empty() ? "" : ", ") + std::to_string(r);
+      ++odd_count;
+    }
+    const std::string key = i < mine.keys.size() ? mine.keys[i] : "the scene";
+    throw InvalidArgument("render_distributed: " + std::string(odd_count > 1 ? "ranks " : "rank ") + odd + " of " +
+                          std::to_string(all.size()) + " has " + key +
+                          " = " + text(at(all[first_odd], i)) + " where rank " + std::to_string(majority) +
+                          " has " + text(expected) + "; every rank must pass the same scene and composite options");
+  }
+}
+
+Box3 union_box(const Box3& a, const Box3& b) {
+  Box3 out = a;
+  for (int axis = 0; axis < 3; ++axis) {
+    out.lo[axis] = std::min(a.lo[axis], b.lo[axis]);
+    out.hi[axis] = std::max(a.hi[axis], b.hi[axis]);
+  }
+  return out;
+}
+
+PixelRect union_rect(PixelRect a, PixelRect b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
+// Per-rank render statistics as they travel.
+struct WireStats {
+  double block_survey, ray_queue, ray_casting, compaction;
+  std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits;
+  std::int32_t blocks, threads, batch_size;
+};
+
+}  // namespace
+
+DistributedRenderResult render_distributed(Communicator& comm, const std::vector<AnyField>& blocks,
+                                           const Scene& scene, const CompositeOptions& options) {
+  const Clock::time_point t_start = Clock::now();
+  const int ranks = comm.size();
+
+  // 1. Set-up: what every rank must agree on, this rank's box and, for
+  //    levels given as statistics, the moments of each of its blocks.
+  const Fingerprint mine = fingerprint(scene, options);
+  std::optional<Box3> box;
+  std::vector<Moments> block_moments;
+  std::string error;
+  try {
+    for (const AnyField& b : blocks) box = box ? union_box(*box, field_bounds(b)) : field_bounds(b);
+    if (has_level_statistics(scene))
+      for (const AnyField& b : blocks) block_moments.push_back(field_moments(b));
+  } catch (...) {
+    error = what_of(std::current_exception());
+  }
+  detail::ByteWriter setup;
+  setup.put_vector(mine.values);
+  setup.put<std::uint8_t>(box ? 1 : 0);
+  setup.put(box.value_or(Box3{}));
+  setup.put_vector(block_moments);
+  setup.put<std::uint8_t>(scene.output.empty() ? 0 : 1);
+  const std::vector<ByteBuffer> setups = agree_and_gather(comm, error, setup.take());
+
+  std::vector<std::vector<double>> fingerprints;
+  std::optional<Box3> global_box;
+  Moments moments;
+  bool root_writes = false;
+  for (int r = 0; r < ranks; ++r) {
+    detail::ByteReader in(setups[static_cast<std::size_t>(r)], "render_distributed set-up");
+    fingerprints.push_back(in.get_vector<double>());
+    const bool has_box = in.get<std::uint8_t>() != 0;
+    const Box3 b = in.get<Box3>();
+    if (has_box) global_box = global_box ? union_box(*global_box, b) : b;
+    // In rank order, block by block: the same merges as one process given
+    // every rank's blocks in rank order, so the same bits.
+    for (const Moments& m : in.get_vector<Moments>()) moments = merge_moments(moments, m);
+    const bool writes = in.get<std::uint8_t>() != 0;
+    if (r == 0) root_writes = writes;
+  }
+  // From here on every decision uses data every rank holds alike.
+  require_same_scene(mine, fingerprints);
+  if (!global_box) throw InvalidArgument("render_distributed: no rank has a block to render");
+  Scene resolved = has_level_statistics(scene) ? resolve_level_statistics(scene, moments) : scene;
+  if (!resolved.camera) resolved.camera = default_camera(*global_box, scene.width, scene.height);
+  const Camera camera = *resolved.camera;
+
+  // 2. This rank's layer.
+  DistributedRenderResult result;
+  RenderResult local;
+  PixelRect bounds;
+  try {
+    if (!blocks.empty()) {
+      local = render_local(blocks, resolved);
+      for (const AnyField& b : blocks)
+        bounds = union_rect(bounds, screen_footprint(camera, scene.width, scene.height, field_bounds(b)));
+    }
+  } catch (...) {
+    error = what_of(std::current_exception());
+  }
+  const RenderStats& ls = local.stats;
+  const WireStats wire{ls.stages.block_survey, ls.stages.ray_queue, ls.stages.ray_casting, ls.stages.compaction,
+                       ls.rays_queued, ls.batch_steps, ls.lane_steps, ls.samples, ls.hits,
+                       static_cast<std::int32_t>(blocks.size()), ls.threads, ls.batch_size};
+  detail::ByteWriter rendered;
+  rendered.put(wire);
+  rendered.put_string(ls.backend);
+  rendered.put_string(ls.simd_target);
+  const std::vector<ByteBuffer> renders = agree_and_gather(comm, error, rendered.take());
+
+  RenderStats& stats = result.stats;
+  for (int r = 0; r < ranks; ++r) {
+    detail::ByteReader in(renders[static_cast<std::size_t>(r)], "render_distributed statistics");
+    const WireStats s = in.get<WireStats>();
+    const std::string backend = in.get_string(), simd = in.get_string();
+    // The slowest rank sets each stage's time; work adds up.
+    stats.stages.block_survey = std::max(stats.stages.block_survey, s.block_survey);
+    stats.stages.ray_queue = std::max(stats.stages.ray_queue, s.ray_queue);
+    stats.stages.ray_casting = std::max(stats.stages.ray_casting, s.ray_casting);
+    stats.stages.compaction = std::max(stats.stages.compaction, s.compaction);
+    stats.rays_queued += s.rays_queued;
+    stats.batch_steps += s.batch_steps;
+    stats.lane_steps += s.lane_steps;
+    stats.samples += s.samples;
+    stats.hits += s.hits;
+    stats.blocks += s.blocks;
+    stats.threads = std::max(stats.threads, s.threads);
+    if (s.blocks > 0 && stats.backend.empty()) {
+      stats.backend = backend;
+      stats.simd_target = simd;
+      stats.batch_size = s.batch_size;
+    }
+  }
+  stats.ranks = ranks;
+  stats.pixels = static_cast<std::uint64_t>(scene.width) * static_cast<std::uint64_t>(scene.height);
+
+  // 3. Compositing, then the background.
+  const Clock::time_point t_comp = Clock::now();
+  CompositeOperator op = CompositeOperator::depth;
+  if (options.mode == CompositeMode::ordered_over) {
+    op = CompositeOperator::over;
+  } else if (options.mode == CompositeMode::automatic) {
+    for (const Isosurface& s : resolved.isosurfaces)
+      if (s.opacity < 1.0f) op = CompositeOperator::over;
+  }
+  LayerContribution contribution{std::move(local.image), bounds, blocks.empty() ? std::nullopt : box};
+  result.image = composite_layers(comm, std::move(contribution), camera, scene.width, scene.height, op, options,
+                                  &result.composite);
+  if (result.image.width() != 0) flatten_onto_background(result.image, scene.background);
+  stats.stages.compositing = seconds_since(t_comp);
+
+  // 4. Output on rank 0, and agreement on whether it worked.
+  if (root_writes) {
+    const Clock::time_point t_out = Clock::now();
+    error.clear();
+    if (comm.rank() == 0) {
+      try {
+        write_image(result.image, scene.output);
+      } catch (...) {
+        error = what_of(std::current_exception());
+      }
+    }
+    agree_and_gather(comm, error, {});
+    stats.stages.output = seconds_since(t_out);
+  }
+  stats.total = seconds_since(t_start);
+  return result;
+}
+
+}  // namespace vismo
