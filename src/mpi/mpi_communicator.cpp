@@ -1,0 +1,165 @@
+// The MPI implementation of vismo::Communicator: non-blocking sends kept
+// until finish_sends(), matched probes for messages of unknown size, and
+// size-then-data collectives for the byte gathers.
+#include "vismo/mpi/communicator.hpp"
+
+#include <climits>
+#include <string>
+
+namespace vismo {
+namespace {
+
+void check(int code, const char* call, int peer = -1) {
+  if (code == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  std::string message = std::string(call) + " failed";
+  if (peer >= 0) message += " (peer rank " + std::to_string(peer) + ")";
+  throw Error(message + ": " + std::string(text, static_cast<std::size_t>(length)));
+}
+
+int as_count(std::size_t bytes, const char* what) {
+  if (bytes > static_cast<std::size_t>(INT_MAX))
+    throw Error(std::string(what) + ": message of " + std::to_string(bytes) +
+                " bytes exceeds MPI's int count (2^31 - 1 bytes)");
+  return static_cast<int>(bytes);
+}
+
+// Sizes of every rank's message and their displacements in one buffer.
+struct Layout {
+  std::vector<int> counts, displacements;
+  std::size_t total = 0;
+};
+
+Layout layout_of(const std::vector<int>& counts) {
+  Layout l;
+  l.counts = counts;
+  for (int c : counts) {
+    l.displacements.push_back(as_count(l.total, "gather"));
+    l.total += static_cast<std::size_t>(c);
+  }
+  as_count(l.total, "gather");
+  return l;
+}
+
+std::vector<ByteBuffer> split(const ByteBuffer& all, const Layout& l) {
+  std::vector<ByteBuffer> out(l.counts.size());
+  for (std::size_t r = 0; r < out.size(); ++r) {
+    const auto begin = all.begin() + l.displacements[r];
+    out[r].assign(begin, begin + l.counts[r]);
+  }
+  return out;
+}
+
+}  // namespace
+
+MpiCommunicator::MpiCommunicator(MPI_Comm comm) {
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
+  MPI_Finalized(&finalized);
+  if (!initialized || finalized) throw Error("MpiCommunicator: MPI is not initialised (or already finalised)");
+  check(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
+  // Errors come back as codes that become vismo::Error, not an abort.
+  MPI_Comm_set_errhandler(comm_, MPI_ERRORS_RETURN);
+  check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+  check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
+}
+
+MpiCommunicator::~MpiCommunicator() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (finalized) return;
+  for (PendingSend& p : pending_) MPI_Wait(&p.request, MPI_STATUS_IGNORE);
+  MPI_Comm_free(&comm_);
+}
+
+void MpiCommunicator::start_send(ByteBuffer message, int destination, int tag) {
+  pending_.push_back(PendingSend{std::move(message), MPI_REQUEST_NULL});
+  PendingSend& p = pending_.back();
+  check(MPI_Isend(p.message.data(), as_count(p.message.size(), "MPI_Isend"), MPI_BYTE, destination, tag, comm_,
+                  &p.request),
+        "MPI_Isend", destination);
+}
+
+ByteBuffer MpiCommunicator::receive(int source, int tag) {
+  MPI_Message handle;
+  MPI_Status status;
+  check(MPI_Mprobe(source, tag, comm_, &handle, &status), "MPI_Mprobe", source);
+  int count = 0;
+  check(MPI_Get_count(&status, MPI_BYTE, &count), "MPI_Get_count", source);
+  ByteBuffer message(static_cast<std::size_t>(count));
+  check(MPI_Mrecv(message.data(), count, MPI_BYTE, &handle, MPI_STATUS_IGNORE), "MPI_Mrecv", source);
+  return message;
+}
+
+void MpiCommunicator::finish_sends() {
+  std::vector<MPI_Request> requests;
+  requests.reserve(pending_.size());
+  for (PendingSend& p : pending_) requests.push_back(p.request);
+  const int code = MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  pending_.clear();
+  check(code, "MPI_Waitall");
+}
+
+std::vector<ByteBuffer> MpiCommunicator::allgather(const ByteBuffer& message) {
+  int mine = as_count(message.size(), "MPI_Allgather");
+  std::vector<int> counts(static_cast<std::size_t>(size_));
+  check(MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_), "MPI_Allgather");
+  const Layout l = layout_of(counts);
+  ByteBuffer all(l.total);
+  check(MPI_Allgatherv(message.data(), mine, MPI_BYTE, all.data(), l.counts.data(), l.displacements.data(),
+                       MPI_BYTE, comm_),
+        "MPI_Allgatherv");
+  return split(all, l);
+}
+
+std::vector<ByteBuffer> MpiCommunicator::gather(const ByteBuffer& message, int root) {
+  int mine = as_count(message.size(), "MPI_Gather");
+  std::vector<int> counts(rank_ == root ? static_cast<std::size_t>(size_) : 0);
+  check(MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_), "MPI_Gather", root);
+  if (rank_ != root) {
+    check(MPI_Gatherv(message.data(), mine, MPI_BYTE, nullptr, nullptr, nullptr, MPI_BYTE, root, comm_),
+          "MPI_Gatherv", root);
+    return {};
+  }
+  const Layout l = layout_of(counts);
+  ByteBuffer all(l.total);
+  check(MPI_Gatherv(message.data(), mine, MPI_BYTE, all.data(), l.counts.data(), l.displacements.data(), MPI_BYTE,
+                    root, comm_),
+        "MPI_Gatherv", root);
+  return split(all, l);
+}
+
+void MpiCommunicator::broadcast(ByteBuffer& message, int root) {
+  unsigned long long size = message.size();
+  check(MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, root, comm_), "MPI_Bcast", root);
+  message.resize(static_cast<std::size_t>(size));
+  check(MPI_Bcast(message.data(), as_count(message.size(), "MPI_Bcast"), MPI_BYTE, root, comm_), "MPI_Bcast", root);
+}
+
+void MpiCommunicator::allreduce(double* values, std::size_t count, ReduceOp op) {
+  const MPI_Op mpi_op = op == ReduceOp::sum ? MPI_SUM : (op == ReduceOp::min ? MPI_MIN : MPI_MAX);
+  check(MPI_Allreduce(MPI_IN_PLACE, values, as_count(count, "MPI_Allreduce"), MPI_DOUBLE, mpi_op, comm_),
+        "MPI_Allreduce");
+}
+
+void MpiCommunicator::barrier() { check(MPI_Barrier(comm_), "MPI_Barrier"); }
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (initialized) return;
+  int provided = 0;
+  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+  owns_ = true;
+}
+
+MpiSession::~MpiSession() {
+  if (!owns_) return;
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+}  // namespace vismo
