@@ -1,0 +1,286 @@
+// Distributed rendering under mpirun: composited images equal one process
+// rendering every block (bitwise for depth compositing, within 1/255 for
+// ordered "over"), for every strategy, decompositions along one, two and
+// three axes, odd image sizes, ranks that show nothing or hold nothing; global
+// statistics; and errors that reach every rank instead of hanging.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <limits>
+#include <memory>
+
+#include "distributed_fixture.hpp"
+#include "vismo/composite.hpp"
+#include "vismo/mpi/communicator.hpp"
+#include "vismo/statistics.hpp"
+
+namespace {
+
+using namespace vismo;
+using vismo::testing::compare_images;
+using vismo::testing::Deal;
+using vismo::testing::decompose;
+using vismo::testing::GlobalField;
+
+MpiCommunicator* g_comm = nullptr;
+Communicator& comm() { return *g_comm; }
+int rank() { return g_comm->rank(); }
+int ranks() { return g_comm->size(); }
+
+const char* deal_name(Deal d) {
+  switch (d) {
+    case Deal::one_box_per_rank: return "one box per rank";
+    case Deal::two_blocks_per_rank: return "two blocks per rank";
+    case Deal::root_without_data: return "rank 0 without data";
+    case Deal::scattered: return "scattered blocks";
+  }
+  return "?";
+}
+
+// Renders distributed and, on the ranks that get the image, compares it
+// with one process rendering every block.
+void expect_matches_single_process(const GlobalField& field, int axes, Deal deal, const Scene& scene,
+                                   CompositeStrategy strategy, bool on_every_rank = false) {
+  const auto d = decompose(field, ranks(), axes, deal);
+  CompositeOptions options;
+  options.strategy = strategy;
+  options.image_on_every_rank = on_every_rank;
+  const DistributedRenderResult got =
+      render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene, options);
+  const bool translucent = got.composite.op == CompositeOperator::over;
+  if (rank() != 0 && !on_every_rank) {
+    EXPECT_EQ(got.image.width(), 0);
+    return;
+  }
+  const RenderResult want = render_blocks(vismo::testing::all_blocks(field, d), scene);
+  const auto diff = compare_images(got.image, want.image);
+  const std::string what = std::string(composite_strategy_name(strategy)) + ", " + std::to_string(axes) +
+                           " axes, " + deal_name(deal) + ", " + std::to_string(scene.width) + "x" +
+                           std::to_string(scene.height) + ", rank " + std::to_string(rank());
+  if (translucent) {
+    EXPECT_LE(diff.max_rgba, 1.0f / 255.0f) << what;
+    EXPECT_EQ(diff.depth_mismatches, 0u) << what;
+  } else {
+    EXPECT_TRUE(diff.bitwise()) << what << ": " << diff.rgba_mismatches << " rgba and " << diff.depth_mismatches
+                                << " depth values differ";
+  }
+  EXPECT_EQ(got.stats.ranks, ranks());
+}
+
+// Every rank's `text`, so that rank 0 can check they agree.
+std::vector<std::string> gather_strings(const std::string& text) {
+  ByteBuffer mine(text.size());
+  std::memcpy(mine.data(), text.data(), text.size());
+  std::vector<std::string> out;
+  for (const ByteBuffer& b : comm().allgather(mine)) out.emplace_back(reinterpret_cast<const char*>(b.data()), b.size());
+  return out;
+}
+
+double max_over_ranks(double v) {
+  comm().allreduce(&v, 1, ReduceOp::max);
+  return v;
+}
+
+TEST(DepthCompositing, MatchesSingleProcessBitwise) {
+  const GlobalField field(41, 23, 19);
+  const Scene scene = vismo::testing::test_scene(false, 61, 29);
+  for (int axes : {1, 2, 3})
+    for (Deal deal : {Deal::one_box_per_rank, Deal::two_blocks_per_rank, Deal::scattered})
+      for (CompositeStrategy s : vismo::testing::every_strategy())
+        expect_matches_single_process(field, axes, deal, scene, s);
+}
+
+TEST(OrderedOver, TranslucentMatchesSingleProcessWithinOneLevel) {
+  const GlobalField field(41, 23, 19);
+  const Scene scene = vismo::testing::test_scene(true, 61, 29);
+  for (int axes : {1, 2, 3})
+    for (Deal deal : {Deal::one_box_per_rank, Deal::two_blocks_per_rank})
+      for (CompositeStrategy s : vismo::testing::every_strategy())
+        expect_matches_single_process(field, axes, deal, scene, s);
+}
+
+TEST(OddImageSizes, TinyAndOddImages) {
+  // 5x3 has fewer pixels than 8 ranks have pieces; 1x1 is one pixel.
+  const GlobalField field(33, 17, 17);
+  for (auto [w, h] : {std::pair{1, 1}, std::pair{5, 3}, std::pair{67, 31}})
+    for (bool translucent : {false, true})
+      for (CompositeStrategy s : vismo::testing::every_strategy())
+        expect_matches_single_process(field, 3, Deal::one_box_per_rank, vismo::testing::test_scene(translucent, w, h),
+                                      s);
+}
+
+TEST(EmptyRanks, RankZeroAndOthersWithoutBlocks) {
+  const GlobalField field(33, 17, 17);
+  for (bool translucent : {false, true})
+    for (CompositeStrategy s : vismo::testing::every_strategy())
+      expect_matches_single_process(field, 2, Deal::root_without_data, vismo::testing::test_scene(translucent, 40, 20),
+                                    s);
+}
+
+TEST(BlankTiles, RanksWithNoVisiblePixelsSendAlmostNothing) {
+  // A close view of the left end: ranks further along x are off-screen.
+  const GlobalField field(41, 17, 17);
+  for (bool translucent : {false, true}) {
+    Scene scene = vismo::testing::test_scene(translucent, 48, 32);
+    scene.camera = Camera::perspective({0.3, 0.5, 1.3}, {0.3, 0.5, 0.5}, {0, 1, 0}, 30.0);
+    for (CompositeStrategy s : vismo::testing::every_strategy()) {
+      expect_matches_single_process(field, 1, Deal::one_box_per_rank, scene, s);
+      // Direct send: a rank whose rectangle is empty sends no piece at all.
+      const auto d = decompose(field, ranks(), 1, Deal::one_box_per_rank);
+      CompositeOptions options;
+      options.strategy = CompositeStrategy::direct_send;
+      const auto r = render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene, options);
+      if (r.composite.region.area() > 0 && rank() > 0) {
+        const double x_lo = field.node(d.boxes[static_cast<std::size_t>(rank())].lo[0], 0, 0).x;
+        if (x_lo > 1.0) {
+          EXPECT_LE(r.composite.messages_sent, 1u) << "rank " << rank();  // its share in the final gather only
+          EXPECT_EQ(r.composite.bytes_sent, r.composite.gather_bytes_sent) << "rank " << rank();
+        }
+      }
+    }
+  }
+}
+
+TEST(ImageOnEveryRank, EveryRankGetsTheSameImage) {
+  const GlobalField field(33, 17, 17);
+  for (bool translucent : {false, true})
+    for (CompositeStrategy s : vismo::testing::every_strategy())
+      expect_matches_single_process(field, 3, Deal::one_box_per_rank, vismo::testing::test_scene(translucent, 31, 15),
+                                    s, true);
+}
+
+TEST(GlobalStatistics, IdenticalOnEveryRankAndEqualToOneProcess) {
+  const GlobalField field(41, 23, 19);
+  const auto d = decompose(field, ranks(), 3, Deal::two_blocks_per_rank);
+  const auto mine = vismo::testing::blocks_of(field, d, rank());
+  const Moments m = global_field_moments(comm(), mine);
+  Moments one;
+  for (const AnyField& b : vismo::testing::all_blocks(field, d)) one = merge_moments(one, field_moments(b));
+  char bits[2 * sizeof(double)];
+  std::memcpy(bits, &m.mean, sizeof(double));
+  std::memcpy(bits + sizeof(double), &m.m2, sizeof(double));
+  const auto all = gather_strings(std::string(bits, sizeof bits));
+  for (const std::string& s : all) EXPECT_EQ(s, all[0]) << "moments differ between ranks";
+  EXPECT_EQ(m.count, one.count);
+  EXPECT_EQ(m.mean, one.mean);
+  EXPECT_EQ(m.m2, one.m2);
+
+  // A level at mean + 1.5 sigma renders as one process resolving it.
+  Scene scene = vismo::testing::test_scene(false, 40, 20);
+  scene.isosurfaces[0].statistic = LevelStatistic{-1.2};
+  for (CompositeStrategy s : vismo::testing::every_strategy())
+    expect_matches_single_process(field, 3, Deal::two_blocks_per_rank, scene, s);
+}
+
+// The rank that gets the bad input in the error tests.
+int bad_rank() { return ranks() > 2 ? 2 : ranks() - 1; }
+
+// Runs `step` (which must throw on every rank), checks every rank got the
+// same vismo::Error, naming `expected_text`, within a second.
+void expect_same_error_everywhere(const std::function<void()>& step, const std::string& expected_text) {
+  std::string message = "(no exception)";
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    step();
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto all = gather_strings(message);
+  for (std::size_t r = 0; r < all.size(); ++r) EXPECT_EQ(all[r], all[0]) << "rank " << r;
+  EXPECT_NE(message.find(expected_text), std::string::npos) << message;
+  EXPECT_LT(max_over_ranks(seconds), 1.0);
+}
+
+TEST(Errors, BadFieldViewOnOneRankReachesEveryRank) {
+  expect_same_error_everywhere(
+      [] {
+        run_collectively(comm(), [] {
+          if (rank() == bad_rank()) FieldView<float> broken(nullptr, {4, 4, 4}, {}, {1, 1, 1}, {}, "pressure");
+        });
+      },
+      "rank " + std::to_string(bad_rank()) + " of " + std::to_string(ranks()) + ": field 'pressure' has null data");
+}
+
+TEST(Errors, NonFiniteValueOnOneRankWithStatisticLevel) {
+  const GlobalField field(33, 17, 17);
+  const auto d = decompose(field, ranks(), 1, Deal::one_box_per_rank);
+  // The bad rank's block views its own copy of the data with a NaN in it.
+  GlobalField poisoned(33, 17, 17);
+  const vismo::testing::NodeBox& box = d.boxes[static_cast<std::size_t>(bad_rank())];
+  poisoned.values()[poisoned.index(box.lo[0] + 1, 2, 3)] = std::numeric_limits<float>::quiet_NaN();
+  std::vector<AnyField> blocks{(rank() == bad_rank() ? poisoned : field).view(box, "enstrophy")};
+  if (rank() != bad_rank()) blocks = vismo::testing::blocks_of(field, d, rank());
+  Scene scene = vismo::testing::test_scene(false, 32, 16);
+  scene.isosurfaces[0].statistic = LevelStatistic{4.0};
+  expect_same_error_everywhere([&] { render_distributed(comm(), blocks, scene); },
+                               "rank " + std::to_string(bad_rank()) + " of " + std::to_string(ranks()) +
+                                   ": field 'enstrophy' has a non-finite value at node (1, 2, 3)");
+}
+
+TEST(Errors, InvalidOptionOnOneRankFailsTheRenderEverywhere) {
+  const GlobalField field(33, 17, 17);
+  const auto d = decompose(field, ranks(), 2, Deal::one_box_per_rank);
+  Scene scene = vismo::testing::test_scene(false, 32, 16);
+  if (rank() == bad_rank()) scene.options.step = -1.0f;  // caught by this rank's render
+  expect_same_error_everywhere(
+      [&] { render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene); },
+      "rank " + std::to_string(bad_rank()) + " of " + std::to_string(ranks()) + ": options.step must lie in (0, 8]");
+}
+
+TEST(Errors, DifferentSceneOnOneRankIsNamed) {
+  if (ranks() < 2) GTEST_SKIP() << "needs two ranks";
+  const GlobalField field(33, 17, 17);
+  const auto d = decompose(field, ranks(), 1, Deal::one_box_per_rank);
+  Scene scene = vismo::testing::test_scene(false, 32, 16);
+  if (rank() == bad_rank()) scene.width = 33;
+  expect_same_error_everywhere([&] { render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene); },
+                               "rank " + std::to_string(bad_rank()) + " of " + std::to_string(ranks()) +
+                                   " has scene.width = 33 where rank 0 has 32");
+}
+
+TEST(Errors, UnwritableOutputOnRankZeroReachesEveryRank) {
+  const GlobalField field(33, 17, 17);
+  const auto d = decompose(field, ranks(), 1, Deal::one_box_per_rank);
+  Scene scene = vismo::testing::test_scene(false, 16, 8);
+  scene.output = "/nonexistent-vismo-dir/out.png";
+  expect_same_error_everywhere([&] { render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene); },
+                               "rank 0 of " + std::to_string(ranks()) + ": ");
+}
+
+// Prints failures of ranks other than 0 (whose output gtest would otherwise
+// interleave), prefixed with the rank.
+class RankFailurePrinter : public ::testing::EmptyTestEventListener {
+ public:
+  explicit RankFailurePrinter(int r) : rank_(r) {}
+  void OnTestPartResult(const ::testing::TestPartResult& result) override {
+    if (result.failed())
+      std::cerr << "[rank " << rank_ << "] " << (result.file_name() ? result.file_name() : "?") << ":"
+                << result.line_number() << ": " << result.summary() << "\n";
+  }
+
+ private:
+  int rank_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  vismo::MpiSession session(argc, argv);
+  int status = 0;
+  {
+    vismo::MpiCommunicator world(MPI_COMM_WORLD);
+    g_comm = &world;
+    ::testing::InitGoogleTest(&argc, argv);
+    if (world.rank() != 0) {
+      auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+      delete listeners.Release(listeners.default_result_printer());
+      listeners.Append(new RankFailurePrinter(world.rank()));
+    }
+    status = RUN_ALL_TESTS();
+    g_comm = nullptr;
+  }
+  return status;
+}
