@@ -47,7 +47,8 @@ class SparseImage {
   std::int64_t filled() const { return filled_; }
   std::size_t active_count() const { return pixels_.size(); }
   const std::vector<std::uint32_t>& runs() const { return runs_; }
-  const std::vector<LayerPixel>& pixels() const { return pixels_; }
+  using PixelVector = std::vector<LayerPixel, detail::HugePageAllocator<LayerPixel>>;
+  const PixelVector& pixels() const { return pixels_; }
 
   /// Builders: append pixels at the end of what is filled so far.
   void append_inactive(std::int64_t count);
@@ -56,6 +57,8 @@ class SparseImage {
   /// Appends `count` active pixels and returns their storage for the caller
   /// to fill (valid until the next append).
   LayerPixel* append_active_slots(std::int64_t count);
+  /// Room for this many active pixels, so that appending never reallocates.
+  void reserve_active(std::size_t count) { pixels_.reserve(count); }
   /// Marks every pixel not yet appended inactive.
   void fill_rest_inactive() { append_inactive(size_ - filled_); }
 
@@ -66,7 +69,7 @@ class SparseImage {
   friend SparseImage deserialize_sparse_image(const ByteBuffer& message);
   std::int64_t begin_ = 0, size_ = 0, filled_ = 0;
   std::vector<std::uint32_t> runs_{0};
-  std::vector<LayerPixel> pixels_;
+  PixelVector pixels_;
 };
 
 /// Encodes the pixels of `region` (image pixel rectangle) of `layer` as one

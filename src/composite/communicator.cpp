@@ -54,7 +54,7 @@ std::vector<ByteBuffer> agree_and_gather(Communicator& comm, const std::string& 
     detail::ByteReader in(all[r], "error agreement");
     const bool failed = in.get<std::uint8_t>() != 0;
     std::string error = in.get_string();
-    payloads.push_back(in.get_vector<std::byte>());
+    payloads.push_back(in.get_vector<std::byte, ByteBuffer::allocator_type>());
     if (failed) {
       if (failing_rank < 0) {
         failing_rank = static_cast<int>(r);

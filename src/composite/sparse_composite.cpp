@@ -37,6 +37,7 @@ class RunCursor {
 template <class Op>
 SparseImage merge(const SparseImage& front, const SparseImage& back, Op op) {
   SparseImage out(front.begin(), front.size());
+  out.reserve_active(front.active_count() + back.active_count());  // the union is at most this
   RunCursor f(front), b(back);
   std::int64_t done = 0;
   while (done < front.size()) {

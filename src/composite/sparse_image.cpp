@@ -85,6 +85,9 @@ SparseImage encode_layer(const Image& layer, PixelRect region, PixelRect active_
   const std::int64_t w = region.x1 - region.x0;
   const float* rgba = layer.rgba();
   const float* depth = layer.depth();
+  // Room for every pixel of the bounds: one allocation, no regrowth; huge
+  // pages make the untouched rest free.
+  out.reserve_active(static_cast<std::size_t>(b.area()));
   out.append_inactive(std::int64_t{b.y0 - region.y0} * w);
   for (int y = b.y0; y < b.y1; ++y) {
     out.append_inactive(b.x0 - region.x0);
@@ -160,6 +163,23 @@ std::vector<SparseImage> split_sparse_image(const SparseImage& image, const std:
   parts.emplace_back(previous, image.end() - previous);
 
   const std::vector<std::uint32_t>& runs = image.runs();
+  {
+    // Exact room per part first, so that filling never reallocates.
+    std::vector<std::size_t> active(parts.size(), 0);
+    std::int64_t at = image.begin();
+    std::size_t part = 0;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      std::int64_t n = runs[k];
+      while (n > 0) {
+        while (at >= parts[part].end()) ++part;
+        const std::int64_t take = std::min(n, parts[part].end() - at);
+        if (k % 2 == 1) active[part] += static_cast<std::size_t>(take);
+        at += take;
+        n -= take;
+      }
+    }
+    for (std::size_t i = 0; i < parts.size(); ++i) parts[i].reserve_active(active[i]);
+  }
   const LayerPixel* src = image.pixels().data();
   std::size_t part = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstring>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -27,8 +28,8 @@ class ByteWriter {
     put<std::uint64_t>(s.size());
     put_bytes(s.data(), s.size());
   }
-  template <class T>
-  void put_vector(const std::vector<T>& v) {
+  template <class T, class A>
+  void put_vector(const std::vector<T, A>& v) {
     static_assert(std::is_trivially_copyable_v<T>, "only plain values go on the wire");
     put<std::uint64_t>(v.size());
     put_bytes(v.data(), v.size() * sizeof(T));
@@ -64,11 +65,11 @@ class ByteReader {
     at_ += n;
     return s;
   }
-  template <class T>
-  std::vector<T> get_vector() {
+  template <class T, class A = std::allocator<T>>
+  std::vector<T, A> get_vector() {
     const std::uint64_t n = get<std::uint64_t>();
     if (n > (buffer_.size() - at_) / (sizeof(T) == 0 ? 1 : sizeof(T))) fail();
-    std::vector<T> v(n);
+    std::vector<T, A> v(n);
     get_bytes(v.data(), n * sizeof(T));
     return v;
   }
