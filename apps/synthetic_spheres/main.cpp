@@ -13,7 +13,9 @@
 #include <string_view>
 #include <vector>
 
+#include "distributed.hpp"
 #include "spheres.hpp"
+#include "table1.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -21,7 +23,8 @@ namespace {
 constexpr const char* kHelp = R"(synthetic_spheres: render the VISMO paper's synthetic sphere scenes.
 
 Dataset (../shared/specs/synthetic-spheres.md):
-  --P N           subdomains along x, one block each (default 2)
+  --P N           subdomains along x, one block each (default 2; under mpirun
+                  with more than one rank: the rank count, one subdomain per rank)
   --n N           grid points per axis per subdomain (default 240)
   --K N           spheres per axis per subdomain: 1, 2, 3, 4 give the paper's
                   2, 16, 54, 128 spheres for P = 2 (default 1)
@@ -42,12 +45,16 @@ Rendering:
   --batch N       rays per batch: 1, 3, 16, 64, 255, 256, 1024 (default 256)
   --step X        sampling step in voxels (default 1)
   --refine N      hit refinement iterations (default 3)
+  --composite S   auto | binary-swap | radix-k | direct-send: how ranks composite (default auto)
 
 Output and reporting:
   --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
   --repeat N      render N times after one warm-up render; report the median (default 1)
   --accuracy      measure coverage, depth, normal and PSNR errors against the analytic spheres
   --json          print one JSON object on stdout instead of the table
+  --table1        the paper's Table 1 (K = 1..4 x s = 1, 1/2, 1/4), stage breakdown,
+                  section 3.3 cases and compositing per strategy (median of --repeat, default 3)
+  --composite-table  only the compositing-per-strategy part of --table1
   --help          this text
 )";
 
@@ -63,6 +70,10 @@ struct Options {
   int repeat = 1;
   bool accuracy = false;
   bool json = false;
+  std::string composite = "auto";
+  bool table1 = false, composite_table = false;
+  bool P_given = false;
+  std::string composite_used = "none";  // what ran: "none" for one process
 };
 
 struct UsageError : std::runtime_error {
@@ -101,9 +112,11 @@ Options parse(int argc, char** argv) {
     }
     if (flag == "--json") { o.json = true; continue; }
     if (flag == "--accuracy") { o.accuracy = true; continue; }
+    if (flag == "--table1") { o.table1 = true; continue; }
+    if (flag == "--composite-table") { o.composite_table = true; continue; }
     if (i + 1 >= argc) throw UsageError(std::string(flag) + ": missing value (or unknown flag)");
     const std::string_view value = argv[++i];
-    if (flag == "--P") o.data.P = parse_number<int>(flag, value);
+    if (flag == "--P") { o.data.P = parse_number<int>(flag, value); o.P_given = true; }
     else if (flag == "--n") o.data.n = parse_number<int>(flag, value);
     else if (flag == "--K") o.data.K = parse_number<int>(flag, value);
     else if (flag == "--s") o.data.s = parse_number<double>(flag, value);
@@ -119,6 +132,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--batch") o.render.batch_size = parse_number<int>(flag, value);
     else if (flag == "--step") o.render.step = parse_number<float>(flag, value);
     else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
+    else if (flag == "--composite") { vismo::parse_composite_strategy(std::string(value)); o.composite = value; }
     else if (flag == "--out") o.out = value;
     else if (flag == "--repeat") o.repeat = parse_number<int>(flag, value);
     else throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
@@ -156,7 +170,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
     << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
     << ", \"repeat\": " << o.repeat << ", \"data_generation_s\": " << data_s
-    << ", \"out\": " << json_string(o.out);
+    << ", \"out\": " << json_string(o.out) << ", \"composite\": " << json_string(o.composite_used);
   if (acc) {
     j << ", \"accuracy\": {\"true_hit_pixels\": " << acc->true_hit_pixels
       << ", \"mismatched_pixels\": " << acc->mismatched_pixels << ", \"coverage_mismatch\": " << acc->coverage_mismatch
@@ -177,6 +191,7 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
   std::printf("backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels, refine %d\n",
               st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step,
               o.render.refine_iterations);
+  if (st.ranks > 1) std::printf("%d MPI ranks (%d blocks), compositing %s\n", st.ranks, st.blocks, o.composite_used.c_str());
   std::printf("data generation (not counted): %.3f s\n\n", data_s);
   std::printf("  %-14s %10s\n", "stage", "seconds");
   const std::pair<const char*, double> rows[] = {{"block survey", s.block_survey}, {"ray queue", s.ray_queue},
@@ -201,14 +216,35 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
   if (!o.out.empty()) std::printf("\nwrote %s\n", std::filesystem::absolute(o.out).c_str());
 }
 
-int run(int argc, char** argv) {
-  const Options o = parse(argc, argv);
+int run_on(vismo::spheres::ProcessGroup& group, Options o) {
+  if (group.distributed()) {
+    // One subdomain per rank unless --P says otherwise (then contiguous runs of them).
+    if (!o.P_given) o.data.P = group.size();
+    if (o.accuracy) throw UsageError("--accuracy: needs one process (normals are not composited across ranks)");
+    o.composite_used = vismo::composite_strategy_name(
+        o.composite == "auto" ? vismo::default_composite_strategy(group.size())
+                              : vismo::parse_composite_strategy(o.composite));
+  }
   vismo::spheres::validate(o.data);
+  vismo::CompositeOptions composite;
+  composite.strategy = vismo::parse_composite_strategy(o.composite);
+  if (o.table1 || o.composite_table) {
+    vismo::spheres::Table1Settings t;
+    t.base = o.data;
+    t.view = o.view;
+    t.width = o.width;
+    t.height = o.height;
+    t.render = o.render;
+    t.composite = composite;
+    t.repeat = o.repeat > 1 ? o.repeat : 3;
+    t.composite_only = o.composite_table;
+    vismo::spheres::run_table1(group, t);
+    return 0;
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<float> values = vismo::spheres::make_subdomain(o.data);
-  std::vector<vismo::AnyField> blocks;
-  for (int r = 0; r < o.data.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, o.data, r));
+  const std::vector<vismo::AnyField> blocks = vismo::spheres::rank_blocks(group, values, o.data);
   const double data_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   vismo::Scene scene;
@@ -221,18 +257,38 @@ int run(int argc, char** argv) {
   scene.options.store_normals = o.accuracy;
   scene.output = o.out;
 
-  std::vector<vismo::RenderResult> runs;
+  std::vector<vismo::spheres::Frame> runs;
   const int renders = o.repeat > 1 ? o.repeat + 1 : 1;  // one warm-up when repeating
-  for (int i = 0; i < renders; ++i) runs.push_back(vismo::render_blocks(blocks, scene));
+  for (int i = 0; i < renders; ++i) runs.push_back(vismo::spheres::render_frame(group, blocks, scene, composite));
   if (renders > 1) runs.erase(runs.begin());
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.stats.total < b.stats.total; });
-  const vismo::RenderResult& median = runs[runs.size() / 2];
+  const vismo::spheres::Frame& median = runs[runs.size() / 2];
+  if (group.rank() != 0) return 0;
 
   std::optional<vismo::spheres::Accuracy> acc;
   if (o.accuracy) acc = vismo::spheres::measure_accuracy(median.image, *scene.camera, o.data, scene);
   if (o.json) print_json(o, median.stats, data_s, acc);
   else print_table(o, median.stats, data_s, acc);
   return 0;
+}
+
+int run(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  vismo::spheres::ProcessGroup group(argc, argv);
+  // Distributed errors reach every rank alike (render_distributed agrees on
+  // them); rank 0 reports, the others only exit with the same status.
+  try {
+    return run_on(group, o);
+  } catch (const UsageError&) {
+    if (group.rank() == 0) throw;
+    return 2;
+  } catch (const vismo::InvalidArgument&) {
+    if (group.rank() == 0) throw;
+    return 2;
+  } catch (const vismo::Error&) {
+    if (group.rank() == 0) throw;
+    return 1;
+  }
 }
 
 }  // namespace
