@@ -20,9 +20,8 @@ class ByteWriter {
     put_bytes(&value, sizeof(T));
   }
   void put_bytes(const void* data, std::size_t bytes) {
-    const std::size_t at = buffer_.size();
-    buffer_.resize(at + bytes);
-    if (bytes > 0) std::memcpy(buffer_.data() + at, data, bytes);
+    const std::byte* first = static_cast<const std::byte*>(data);
+    buffer_.insert(buffer_.end(), first, first + bytes);
   }
   void put_string(const std::string& s) {
     put<std::uint64_t>(s.size());
