@@ -11,16 +11,16 @@
 #include <utility>
 #include <vector>
 
-#include "vismo/detail/huge_page_allocator.hpp"
+#include "vismo/detail/block_cache.hpp"
 #include "vismo/error.hpp"
 
 namespace vismo {
 
 /// An untyped message. Senders serialise with memcpy; every rank of a run
-/// has the same endianness and type sizes. Image-sized messages live in
-/// huge pages: first-touch page faults of fresh 4 KiB pages cost more than
-/// the compositing itself on the machines measured (docs/compositing.md).
-using ByteBuffer = std::vector<std::byte, detail::HugePageAllocator<std::byte>>;
+/// has the same endianness and type sizes. Image-sized messages reuse
+/// blocks of earlier frames (detail::CachedAllocator): faulting in fresh
+/// pages cost more than compositing on the machines measured.
+using ByteBuffer = std::vector<std::byte, detail::CachedAllocator<std::byte>>;
 
 enum class ReduceOp { sum, min, max };
 

@@ -47,7 +47,7 @@ class SparseImage {
   std::int64_t filled() const { return filled_; }
   std::size_t active_count() const { return pixels_.size(); }
   const std::vector<std::uint32_t>& runs() const { return runs_; }
-  using PixelVector = std::vector<LayerPixel, detail::HugePageAllocator<LayerPixel>>;
+  using PixelVector = std::vector<LayerPixel, detail::CachedAllocator<LayerPixel>>;
   const PixelVector& pixels() const { return pixels_; }
 
   /// Builders: append pixels at the end of what is filled so far.

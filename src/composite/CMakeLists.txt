@@ -2,6 +2,7 @@
 # because it only talks to the abstract vismo::Communicator.
 target_sources(vismo PRIVATE
   binary_swap.cpp
+  block_cache.cpp
   communicator.cpp
   composite_layers.cpp
   direct_send.cpp

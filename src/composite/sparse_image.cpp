@@ -85,8 +85,8 @@ SparseImage encode_layer(const Image& layer, PixelRect region, PixelRect active_
   const std::int64_t w = region.x1 - region.x0;
   const float* rgba = layer.rgba();
   const float* depth = layer.depth();
-  // Room for every pixel of the bounds: one allocation, no regrowth; huge
-  // pages make the untouched rest free.
+  // Room for every pixel of the bounds: one allocation, no regrowth; the
+  // untouched rest costs no page faults, and the block is reused next frame.
   out.reserve_active(static_cast<std::size_t>(b.area()));
   out.append_inactive(std::int64_t{b.y0 - region.y0} * w);
   for (int y = b.y0; y < b.y1; ++y) {

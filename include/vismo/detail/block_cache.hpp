@@ -1,0 +1,55 @@
+// An allocator for compositing's image-sized buffers that keeps freed
+// blocks for the next frame: on the machines measured, faulting in fresh
+// pages (~5 ms per MB at 4 KiB, often no better with huge-page advice under
+// memory pressure) cost several times the compositing itself.
+#pragma once
+
+#include <cstddef>
+#include <new>
+
+namespace vismo::detail {
+
+/// Process-wide cache of large blocks (thread-safe). Blocks of at least
+/// kMinBytes come from it; freed ones stay mapped, up to kMaxCachedBytes in
+/// total, and are handed out again for requests they fit (at most twice as
+/// large), so steady-state frames touch no fresh pages.
+class BlockCache {
+ public:
+  static constexpr std::size_t kMinBytes = std::size_t{1} << 20;
+  static constexpr std::size_t kMaxCachedBytes = std::size_t{512} << 20;
+  /// Throws std::bad_alloc.
+  static void* take(std::size_t bytes);
+  static void give(void* block) noexcept;
+  /// Bytes held for reuse right now.
+  static std::size_t cached_bytes() noexcept;
+};
+
+template <class T>
+struct CachedAllocator {
+  using value_type = T;
+
+  CachedAllocator() = default;
+  template <class U>
+  CachedAllocator(const CachedAllocator<U>&) {}  // NOLINT(google-explicit-constructor)
+
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < BlockCache::kMinBytes) return static_cast<T*>(::operator new(bytes));
+    return static_cast<T*>(BlockCache::take(bytes));
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < BlockCache::kMinBytes) ::operator delete(p);
+    else BlockCache::give(p);
+  }
+
+  template <class U>
+  bool operator==(const CachedAllocator<U>&) const {
+    return true;
+  }
+  template <class U>
+  bool operator!=(const CachedAllocator<U>&) const {
+    return false;
+  }
+};
+
+}  // namespace vismo::detail

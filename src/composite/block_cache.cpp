@@ -1,0 +1,89 @@
+// The block cache behind detail::CachedAllocator: a best-fit list of freed
+// blocks, in huge pages when the kernel grants them.
+#include "vismo/detail/block_cache.hpp"
+
+#include <cstdlib>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace vismo::detail {
+namespace {
+
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+struct Cache {
+  std::mutex mutex;
+  std::unordered_map<void*, std::size_t> size_of;  // every live or cached block
+  std::vector<std::pair<void*, std::size_t>> free;  // cached, oldest first
+  std::size_t free_bytes = 0;
+
+  ~Cache() {
+    for (auto& [p, bytes] : free) std::free(p);
+  }
+};
+
+Cache& cache() {
+  static Cache c;
+  return c;
+}
+
+}  // namespace
+
+void* BlockCache::take(std::size_t bytes) {
+  Cache& c = cache();
+  {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    std::size_t best = c.free.size();
+    for (std::size_t i = 0; i < c.free.size(); ++i) {
+      const std::size_t s = c.free[i].second;
+      if (s >= bytes && s <= 2 * bytes + kHugePage && (best == c.free.size() || s < c.free[best].second)) best = i;
+    }
+    if (best != c.free.size()) {
+      void* p = c.free[best].first;
+      c.free_bytes -= c.free[best].second;
+      c.free.erase(c.free.begin() + static_cast<std::ptrdiff_t>(best));
+      return p;
+    }
+  }
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  void* p = std::aligned_alloc(kHugePage, rounded);
+  if (p == nullptr) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, rounded, MADV_HUGEPAGE);  // advice only
+#endif
+  std::lock_guard<std::mutex> lock(c.mutex);
+  c.size_of[p] = rounded;
+  return p;
+}
+
+void BlockCache::give(void* block) noexcept {
+  if (block == nullptr) return;
+  Cache& c = cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  const auto it = c.size_of.find(block);
+  if (it == c.size_of.end()) return;  // not ours: cannot happen through CachedAllocator
+  const std::size_t bytes = it->second;
+  c.free.emplace_back(block, bytes);
+  c.free_bytes += bytes;
+  // Over the cap: release the oldest blocks.
+  while (c.free_bytes > kMaxCachedBytes && !c.free.empty()) {
+    auto [p, s] = c.free.front();
+    c.free.erase(c.free.begin());
+    c.free_bytes -= s;
+    c.size_of.erase(p);
+    std::free(p);
+  }
+}
+
+std::size_t BlockCache::cached_bytes() noexcept {
+  Cache& c = cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  return c.free_bytes;
+}
+
+}  // namespace vismo::detail
