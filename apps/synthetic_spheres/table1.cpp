@@ -105,7 +105,32 @@ void composite_section(ProcessGroup& group, const Table1Settings& t, double fram
     frame_seconds = median(totals);
   }
   Communicator& comm = group.comm();
+  // What a message costs here, for the cost model: ranks 0 and 1 exchange
+  // a small and an image-sized message (the others wait).
+  double message_seconds[2] = {0, 0};
+  const std::size_t message_bytes[2] = {64, std::size_t{4} << 20};
+  for (int m = 0; m < 2; ++m) {
+    std::vector<double> times;
+    for (int i = 0; i <= 4 * t.repeat; ++i) {
+      ByteBuffer out(message_bytes[m], std::byte{1});
+      comm.barrier();
+      const Clock::time_point t0 = Clock::now();
+      if (group.rank() < 2) {
+        comm.start_send(std::move(out), 1 - group.rank(), 77);
+        comm.receive(1 - group.rank(), 77);
+        comm.finish_sends();
+      }
+      double v = std::chrono::duration<double>(Clock::now() - t0).count();
+      comm.allreduce(&v, 1, ReduceOp::max);
+      if (i > 0) times.push_back(v);
+    }
+    message_seconds[m] = median(times);
+  }
   if (group.rank() == 0) {
+    std::printf("\nMessages between ranks 0 and 1 (both ways at once, median): %zu B in %.1f us, %.1f MB in %.2f ms "
+                "(%.2f GB/s each way)\n",
+                message_bytes[0], 1e6 * message_seconds[0], static_cast<double>(message_bytes[1]) / 1e6,
+                1e3 * message_seconds[1], static_cast<double>(message_bytes[1]) / message_seconds[1] / 1e9);
     std::printf("\nCompositing per strategy: 2 spheres R, %dx%d, P = %d subdomains on %d rank(s), median of %d after a "
                 "warm-up (max over ranks; includes flattening onto the background)\n\n",
                 c.width, c.height, c.data.P, group.size(), t.repeat);

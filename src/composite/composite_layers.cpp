@@ -45,7 +45,9 @@ struct LayerInfo {
 }  // namespace
 
 CompositeStrategy default_composite_strategy(int ranks) {
-  // Measured in docs/compositing.md: see "Choosing the default".
+  // Measured (docs/performance.md, "Compositing against rank count"): radix-k
+  // with k = 4 was fastest at 4 and 8 ranks and within noise of the others
+  // at 2, where all three exchange the same halves in one round.
   (void)ranks;
   return CompositeStrategy::radix_k;
 }
