@@ -180,13 +180,13 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
       options.image_on_every_rank ? comm.allgather(message) : comm.gather(message, 0);
   Image out;
   if (receives_image) {
-    // Reuse this rank's layer: it is empty outside the region, and decoding
-    // overwrites every pixel of the region.
-    const bool reuse = mine.layer.width() != 0;
-    out = reuse ? std::move(mine.layer) : Image(width, height);
+    // Reuse this rank's layer. Where the composite is inactive every layer
+    // was, this one too (compositing keeps any active pixel active), so
+    // only the active pixels need writing; outside the region it is empty.
+    out = mine.layer.width() != 0 ? std::move(mine.layer) : Image(width, height);
     for (std::size_t r = 0; r < shares.size(); ++r) {
       try {
-        decode_into(deserialize_sparse_image(shares[r]), region, out, reuse);
+        decode_into(deserialize_sparse_image(shares[r]), region, out, false);
       } catch (const Error& e) {
         throw Error("compositing: final share of rank " + std::to_string(r) + ": " + e.what());
       }
