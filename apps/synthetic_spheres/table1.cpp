@@ -134,17 +134,20 @@ void composite_section(ProcessGroup& group, const Table1Settings& t, double fram
     std::printf("\nCompositing per strategy: 2 spheres R, %dx%d, P = %d subdomains on %d rank(s), median of %d after a "
                 "warm-up (max over ranks; includes flattening onto the background)\n\n",
                 c.width, c.height, c.data.P, group.size(), t.repeat);
-    std::printf("| strategy | compositing s | exchange s | gather s | MB sent (max rank) | share of the %.3f s frame |\n",
+    std::printf("| strategy | compositing s (median) | exchange s | gather s | MB sent (max rank) | share of the %.3f s frame |\n",
                 frame_seconds);
     std::printf("|---|---|---|---|---|---|\n");
   }
-  for (CompositeStrategy strategy :
-       {CompositeStrategy::binary_swap, CompositeStrategy::radix_k, CompositeStrategy::direct_send}) {
-    CompositeOptions options = t.composite;
-    options.strategy = strategy;
-    std::vector<double> seconds, exchange, gather;
-    double mbytes = 0;
-    for (int i = 0; i <= t.repeat; ++i) {
+  // Strategies take turns within each repetition, so that drifting load
+  // on a shared machine falls on all of them alike.
+  const CompositeStrategy strategies[3] = {CompositeStrategy::binary_swap, CompositeStrategy::radix_k,
+                                           CompositeStrategy::direct_send};
+  std::vector<double> seconds[3], exchange[3], gather[3];
+  double mbytes[3] = {0, 0, 0};
+  for (int i = 0; i <= t.repeat; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      CompositeOptions options = t.composite;
+      options.strategy = strategies[k];
       LayerContribution mine{local.image.width() != 0 ? local.image : Image(), bounds, box};
       comm.barrier();
       const Clock::time_point t0 = Clock::now();
@@ -155,18 +158,19 @@ void composite_section(ProcessGroup& group, const Table1Settings& t, double fram
       double v[4] = {std::chrono::duration<double>(Clock::now() - t0).count(), cs.exchange_seconds,
                      cs.gather_seconds, static_cast<double>(cs.bytes_sent) / 1e6};
       comm.allreduce(v, 4, ReduceOp::max);
-      if (i == 0) continue;
-      seconds.push_back(v[0]);
-      exchange.push_back(v[1]);
-      gather.push_back(v[2]);
-      mbytes = std::max(mbytes, v[3]);
-    }
-    if (group.rank() == 0) {
-      const double s = median(seconds);
-      std::printf("| %s | %.4f | %.4f | %.4f | %.1f | %.1f%% |\n", composite_strategy_name(strategy), s,
-                  median(exchange), median(gather), mbytes, 100.0 * s / frame_seconds);
+      if (i == 0) continue;  // warm-up
+      seconds[k].push_back(v[0]);
+      exchange[k].push_back(v[1]);
+      gather[k].push_back(v[2]);
+      mbytes[k] = std::max(mbytes[k], v[3]);
     }
   }
+  if (group.rank() == 0)
+    for (int k = 0; k < 3; ++k) {
+      const double s = median(seconds[k]);
+      std::printf("| %s | %.4f | %.4f | %.4f | %.1f | %.1f%% |\n", composite_strategy_name(strategies[k]), s,
+                  median(exchange[k]), median(gather[k]), mbytes[k], 100.0 * s / frame_seconds);
+    }
   if (group.rank() == 0)
     std::printf("\nDefault for %d ranks: %s\n", group.size(), composite_strategy_name(default_composite_strategy(group.size())));
 }
