@@ -31,3 +31,11 @@ if(VISMO_WITH_VE)
   target_sources(vismo PRIVATE $<TARGET_OBJECTS:vismo_backend_ve>)
   target_compile_definitions(vismo PRIVATE VISMO_HAVE_VE)
 endif()
+
+# Level statistics and distributed rendering (MPI-free: any vismo::Communicator),
+# and the MPI transport as its own target vismo::mpi.
+target_sources(vismo PRIVATE statistics.cpp)
+add_subdirectory(composite)
+if(VISMO_WITH_MPI)
+  add_subdirectory(mpi)
+endif()

@@ -50,8 +50,11 @@ foreach(required vismo/vismo.hpp vismo/version.hpp vismo/field.hpp)
     message(FATAL_ERROR "install_consumer: ${required} was not installed")
   endif()
 endforeach()
+# The optional MPI component (vismo::mpi, headers under vismo/mpi/) is the one place that includes
+# mpi.h; no core header may include it.
 file(GLOB_RECURSE installed_headers "${STAGING_DIR}/include/*")
-set(forbidden_include "^[ \t]*#[ \t]*include[ \t]*[<\"](hwy/|mpi\\.h|mpi/|mpi\\+\\+|openmpi/|yaml-cpp/|OpenImageIO/)")
+list(FILTER installed_headers EXCLUDE REGEX "/include/vismo/mpi/")
+set(forbidden_include "^[ \t]*#[ \t]*include[ \t]*[<\"](hwy/|mpi\\.h|mpi/|mpi\\+\\+|openmpi/|yaml-cpp/|OpenImageIO/|vismo/mpi/)")
 set(offenders "")
 foreach(header ${installed_headers})
   file(STRINGS "${header}" hits REGEX "${forbidden_include}")
