@@ -111,6 +111,11 @@ struct DistributedRenderResult : RenderResult {
 DistributedRenderResult render_distributed(Communicator& comm, const std::vector<AnyField>& blocks,
                                            const Scene& scene, const CompositeOptions& options = {});
 
+/// Compositing keeps its image-sized buffers for the next frame (up to
+/// 512 MiB per process; faulting in fresh pages costs more than compositing).
+/// This frees them, e.g. between rarely taken images.
+void release_composite_buffers();
+
 /// Names as used by the apps' --composite flag: "auto", "binary-swap", "radix-k", "direct-send".
 const char* composite_strategy_name(CompositeStrategy strategy);
 /// Throws InvalidArgument for an unknown name.

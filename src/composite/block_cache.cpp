@@ -16,6 +16,20 @@ namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 
+// Under AddressSanitizer nothing is kept, so that a use after free inside a
+// recycled block is still caught.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kCacheLimit = 0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr std::size_t kCacheLimit = 0;
+#else
+constexpr std::size_t kCacheLimit = BlockCache::kMaxCachedBytes;
+#endif
+#else
+constexpr std::size_t kCacheLimit = BlockCache::kMaxCachedBytes;
+#endif
+
 struct Cache {
   std::mutex mutex;
   std::unordered_map<void*, std::size_t> size_of;  // every live or cached block
@@ -71,13 +85,24 @@ void BlockCache::give(void* block) noexcept {
   c.free.emplace_back(block, bytes);
   c.free_bytes += bytes;
   // Over the cap: release the oldest blocks.
-  while (c.free_bytes > kMaxCachedBytes && !c.free.empty()) {
+  while (c.free_bytes > kCacheLimit && !c.free.empty()) {
     auto [p, s] = c.free.front();
     c.free.erase(c.free.begin());
     c.free_bytes -= s;
     c.size_of.erase(p);
     std::free(p);
   }
+}
+
+void BlockCache::release() noexcept {
+  Cache& c = cache();
+  std::lock_guard<std::mutex> lock(c.mutex);
+  for (auto& [p, bytes] : c.free) {
+    c.size_of.erase(p);
+    std::free(p);
+  }
+  c.free.clear();
+  c.free_bytes = 0;
 }
 
 std::size_t BlockCache::cached_bytes() noexcept {

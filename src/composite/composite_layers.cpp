@@ -198,6 +198,8 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   return out;
 }
 
+void release_composite_buffers() { detail::BlockCache::release(); }
+
 const char* composite_strategy_name(CompositeStrategy strategy) {
   switch (strategy) {
     case CompositeStrategy::automatic: return "auto";

@@ -249,6 +249,23 @@ TEST(Statistics, LevelIsMeanPlusSigmas) {
   EXPECT_THROW(resolve_level_statistics(s, Moments{1, 0, 0}), InvalidArgument);
 }
 
+TEST(BlockCache, ReusesFreedBlocksAndReleasesThem) {
+  { ByteBuffer big(std::size_t{3} << 20); big[0] = std::byte{1}; }
+  release_composite_buffers();
+  EXPECT_EQ(detail::BlockCache::cached_bytes(), 0u);
+  const std::byte* first = nullptr;
+  {
+    ByteBuffer a(std::size_t{3} << 20);
+    first = a.data();
+  }
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_GE(detail::BlockCache::cached_bytes(), std::size_t{3} << 20);
+  ByteBuffer b(std::size_t{2} << 20);  // fits the freed block (not more than twice its size)
+  EXPECT_EQ(b.data(), first);
+#endif
+  (void)first;
+}
+
 TEST(RadixK, FactorsDivideTheRankCount) {
   EXPECT_EQ(detail::radix_k_factors(1, 4), std::vector<int>{});
   EXPECT_EQ(detail::radix_k_factors(8, 4), (std::vector<int>{4, 2}));

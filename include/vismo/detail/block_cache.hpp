@@ -22,6 +22,8 @@ class BlockCache {
   static void give(void* block) noexcept;
   /// Bytes held for reuse right now.
   static std::size_t cached_bytes() noexcept;
+  /// Frees every block held for reuse (blocks in use stay valid).
+  static void release() noexcept;
 };
 
 template <class T>
