@@ -254,6 +254,18 @@ inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::
   return done;
 }
 
+/// Adds the crossing of level k at t to the first `count` crossings of a
+/// step, kept sorted by t (several levels may cross within one step).
+inline void insert_in_ray_order(float* hit_t, int* hit_k, int& count, float t, int k) {
+  int j = count++;
+  for (; j > 0 && hit_t[j - 1] > t; --j) {
+    hit_t[j] = hit_t[j - 1];
+    hit_k[j] = hit_k[j - 1];
+  }
+  hit_t[j] = t;
+  hit_k[j] = k;
+}
+
 /// Handles the flagged lanes of a fixed-step march one lane at a time (they
 /// are few): refines and shades each crossing in ray order, then finishes
 /// the lane or moves it to its next run. Returns how many lanes finished.
@@ -275,15 +287,10 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
       if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
       const float t = refine_crossing(g, b, i, iso, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
                                       counters.samples);
-      int j = hits++;
-      for (; j > 0 && hit_t[j - 1] > t; --j) {  // keep hits in ray order
-        hit_t[j] = hit_t[j - 1];
-        hit_k[j] = hit_k[j - 1];
-      }
-      hit_t[j] = t;
-      hit_k[j] = k;
+      insert_in_ray_order(hit_t, hit_k, hits, t, k);
     }
-    for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h) shade_hit<O>(g, iso, b, i, hit_t[h], hit_k[h], counters);
+    for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h)
+      shade_hit<O>(g, iso, b, i, hit_t[h], hit_k[h], counters);
     finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
   }
   return finished;
@@ -315,13 +322,7 @@ inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::Ac
     for (int k = 0; k < iso.count; ++k) {
       float t_hit;
       if (!::vismo::first_cell_crossing(g, cell, iso.level[k], fresh, taken, t_hit)) continue;
-      int j = hits++;
-      for (; j > 0 && hits_t[j - 1] > t_hit; --j) {
-        hits_t[j] = hits_t[j - 1];
-        hits_k[j] = hits_k[j - 1];
-      }
-      hits_t[j] = t_hit;
-      hits_k[j] = k;
+      insert_in_ray_order(hits_t, hits_k, hits, t_hit, k);
     }
     if (hits > 0 && b.a[i] < iso.opaque_threshold) {
       // Take the nearest crossing; the lane looks for later ones in this
