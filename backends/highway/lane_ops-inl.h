@@ -33,15 +33,14 @@ namespace hn = hwy::HWY_NAMESPACE;
 #define VISMO_HWY_PAIR_LOADS 3      // one scalar 64-bit load per pair and lane
 #endif
 #undef VISMO_HWY_FLOAT_CORNERS
-#if HWY_TARGET == HWY_SCALAR  // one lane: nothing to pair up across lanes
+#if HWY_TARGET == HWY_SCALAR  // one float per vector: a pair does not fit
 #define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_CORNER_GATHERS
 #elif defined(VISMO_HWY_CORNER_FETCH)
 #define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_CORNER_FETCH
-#elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-// AVX-512 gathers are microcoded loops here: plain loads issue faster.
-#define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_PAIR_LOADS
 #elif HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
-#define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_PAIR_GATHERS
+// AVX2 and AVX-512 gathers issue slower here than the plain loads they
+// stand for; on SSE4 pair loads and Highway's emulated gathers tie.
+#define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_PAIR_LOADS
 #else
 #define VISMO_HWY_FLOAT_CORNERS VISMO_HWY_CORNER_GATHERS
 #endif
