@@ -1,0 +1,119 @@
+// Samples per second of the isosurface marching kernel per backend and
+// batch size N, and what compaction costs per ray, on the rays of the paper's
+// front view through one block of the 2-sphere dataset (one thread).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "backends.hpp"
+#include "spheres.hpp"
+#include "vismo/grid_access.hpp"
+#include "vismo/iso_marcher.hpp"
+#include "vismo/ray_queue.hpp"
+#include "vismo/render.hpp"
+#include "vismo/ticks.hpp"
+
+namespace {
+
+// 1024x512 keeps one iteration of the scalar backend near a second; the
+// rays and their per-ray work are those of the 2048x1024 paper scene.
+constexpr int kWidth = 2048;
+constexpr int kHeight = 1024;
+
+struct Workload {
+  vismo::spheres::Params params;
+  std::vector<float> values;
+  vismo::FieldView<float> block;
+  vismo::GridAccess<float> grid;
+  vismo::IsoParams iso;
+  std::vector<vismo::RayQueue> tiles;  // the renderer's 64x16 tiles, in its order
+  std::size_t rays = 0;
+
+  Workload() {
+    values = vismo::spheres::make_subdomain(params);
+    block = vismo::spheres::subdomain_view(values, params, 0);
+    grid = vismo::make_grid_access(block);
+    const vismo::Camera camera = vismo::spheres::view_camera("front", params);
+    iso.count = 1;
+    iso.level[0] = 1.0f;
+    iso.red[0] = iso.green[0] = iso.blue[0] = iso.opacity[0] = 1.0f;
+    iso.light = vismo::vec_cast<float>(camera.forward());
+    const vismo::BlockFrame frame{block.bounds(), block.origin(), block.spacing()};
+    for (int y = 0; y < kHeight; y += 16)
+      for (int x = 0; x < kWidth; x += 64) {
+        vismo::RayQueue q;
+        vismo::build_ray_queue(camera, kWidth, kHeight, vismo::PixelRect{x, y, x + 64, y + 16}, frame, 1.0f,
+                               nullptr, iso.opaque_threshold, q);
+        rays += q.size();
+        if (q.size() > 0) tiles.push_back(std::move(q));
+      }
+  }
+};
+
+const Workload& workload() {
+  static const Workload w;
+  return w;
+}
+
+void BM_March(benchmark::State& state, vismo::Backend id) {
+  const auto* entry = vismo::detail::find_backend(id);
+  if (entry == nullptr) {
+    state.SkipWithError("backend not compiled into this build");
+    return;
+  }
+  const Workload& w = workload();
+  const int batch = static_cast<int>(state.range(0));
+  std::unique_ptr<vismo::IsoMarcher> marcher = entry->make_iso_marcher(batch);
+  std::vector<float> rgba(4 * static_cast<std::size_t>(kWidth) * kHeight);
+  std::vector<float> depth(static_cast<std::size_t>(kWidth) * kHeight);
+  const vismo::PixelSink sink{rgba.data(), depth.data(), nullptr};
+  vismo::MarchCounters total;
+  std::uint64_t ticks = 0;
+  for (auto _ : state) {
+    std::fill(rgba.begin(), rgba.end(), 0.0f);
+    std::fill(depth.begin(), depth.end(), std::numeric_limits<float>::infinity());
+    const std::uint64_t k0 = vismo::detail::ticks();
+    vismo::MarchCounters c;
+    for (const vismo::RayQueue& q : w.tiles) {
+      std::size_t next = 0;
+      marcher->march(w.grid, w.iso, q, next, sink, false, c);
+    }
+    const vismo::RayQueue none;
+    std::size_t next = 0;
+    marcher->march(w.grid, w.iso, none, next, sink, true, c);
+    ticks += vismo::detail::ticks() - k0;
+    total.add(c);
+    benchmark::DoNotOptimize(rgba.data());
+  }
+  // Rates per CPU second (the default): the machine is shared, and one
+  // marching thread's CPU time is what the kernel costs.
+  using benchmark::Counter;
+  const double share = ticks == 0 ? 0.0 : static_cast<double>(total.compaction_ticks) / static_cast<double>(ticks);
+  const double iterations = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(static_cast<std::int64_t>(total.samples));
+  state.counters["s_per_sample"] = Counter(static_cast<double>(total.samples), Counter::kIsRate | Counter::kInvert);
+  state.counters["avg_live_lanes"] =
+      static_cast<double>(total.lane_steps) / static_cast<double>(std::max<std::uint64_t>(1, total.batch_steps));
+  state.counters["compaction_share"] = share;
+  // Compaction (removal + refill) time per ray queued, its share of the CPU time.
+  state.counters["compaction_s_per_ray"] =
+      Counter(static_cast<double>(w.rays) * iterations / share, Counter::kIsRate | Counter::kInvert);
+  state.SetLabel(std::string(entry->name) + " " + entry->simd_target());
+}
+
+void batch_sizes(benchmark::internal::Benchmark* b) {
+  for (int n : {1, 16, 64, 256, 1024}) b->Arg(n);
+  b->ArgName("N")->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_March, scalar, vismo::Backend::scalar)->Apply(batch_sizes);
+BENCHMARK_CAPTURE(BM_March, ve, vismo::Backend::ve)->Apply(batch_sizes);
+BENCHMARK_CAPTURE(BM_March, highway, vismo::Backend::highway)->Apply(batch_sizes);
+
+BENCHMARK_MAIN();
