@@ -118,8 +118,12 @@ struct HighwayLaneOps {
   }
 
   template <class T>
-  static HWY_INLINE void gather_corners(const ::vismo::GridAccess<T>& g, I index, F (&corner)[8]) {
+  static HWY_INLINE void gather_each_corner(const ::vismo::GridAccess<T>& g, I index, F (&corner)[8]) {
     for (int c = 0; c < 8; ++c) corner[c] = gather(g.corner[c], index);
+  }
+  template <class T>
+  static HWY_INLINE void gather_corners(const ::vismo::GridAccess<T>& g, I index, F (&corner)[8]) {
+    gather_each_corner(g, index, corner);
   }
 
 #if VISMO_HWY_FLOAT_CORNERS != VISMO_HWY_CORNER_GATHERS
@@ -127,7 +131,7 @@ struct HighwayLaneOps {
   /// x-neighbour pairs; other layouts gather corner by corner.
   static HWY_INLINE void gather_corners(const ::vismo::GridAccess<float>& g, I index, F (&corner)[8]) {
     if (g.sx != 1) {
-      for (int c = 0; c < 8; ++c) corner[c] = gather(g.corner[c], index);
+      gather_each_corner(g, index, corner);
       return;
     }
     const DF df;
@@ -162,7 +166,8 @@ struct HighwayLaneOps {
     const hn::Repartition<std::uint64_t, DF> du64;
     alignas(64) std::int32_t offset[kLanes];
     hn::Store(index, DI(), offset);
-    // Transposed through the stack: 4 x kLanes loads, then 8 vector loads.
+    // 4 x kLanes scalar loads into a stack buffer, read back as vectors (g++
+    // keeps it in registers: vmovq, vpinsrq, vinserti128).
     alignas(64) std::uint64_t pairs[4][kLanes];
     for (int p = 0; p < 4; ++p)
       for (std::size_t l = 0; l < kLanes; ++l) std::memcpy(&pairs[p][l], g.corner[2 * p] + offset[l], 8);
