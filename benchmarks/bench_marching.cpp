@@ -13,6 +13,7 @@
 #include "spheres.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/iso_marcher.hpp"
+#include "vismo/block_table.hpp"
 #include "vismo/ray_queue.hpp"
 #include "vismo/render.hpp"
 #include "vismo/ticks.hpp"
@@ -32,6 +33,10 @@ struct Workload {
   vismo::IsoParams iso;
   std::vector<vismo::RayQueue> tiles;  // the renderer's 64x16 tiles, in its order
   std::size_t rays = 0;
+  // No block skipping: one active macro cell spanning the block, so every
+  // ray marches its whole chord (the kernel's raw sampling rate).
+  std::uint8_t one_cell_active = 1;
+  vismo::ActiveGrid active;
 
   Workload() {
     values = vismo::spheres::make_subdomain(params);
@@ -43,11 +48,12 @@ struct Workload {
     iso.red[0] = iso.green[0] = iso.blue[0] = iso.opacity[0] = 1.0f;
     iso.light = vismo::vec_cast<float>(camera.forward());
     const vismo::BlockFrame frame{block.bounds(), block.origin(), block.spacing()};
+    active = vismo::ActiveGrid{&one_cell_active, nullptr, {1, 1, 1}, static_cast<float>(params.n)};
     for (int y = 0; y < kHeight; y += 16)
       for (int x = 0; x < kWidth; x += 64) {
         vismo::RayQueue q;
-        vismo::build_ray_queue(camera, kWidth, kHeight, vismo::PixelRect{x, y, x + 64, y + 16}, frame, 1.0f,
-                               nullptr, iso.opaque_threshold, q);
+        vismo::build_ray_queue(camera, kWidth, kHeight, vismo::PixelRect{x, y, x + 64, y + 16}, frame, active,
+                               1.0f, nullptr, nullptr, iso.opaque_threshold, q);
         rays += q.size();
         if (q.size() > 0) tiles.push_back(std::move(q));
       }
@@ -80,11 +86,11 @@ void BM_March(benchmark::State& state, vismo::Backend id) {
     vismo::MarchCounters c;
     for (const vismo::RayQueue& q : w.tiles) {
       std::size_t next = 0;
-      marcher->march(w.grid, w.iso, q, next, sink, false, c);
+      marcher->march(w.grid, w.active, w.iso, q, next, sink, false, c);
     }
     const vismo::RayQueue none;
     std::size_t next = 0;
-    marcher->march(w.grid, w.iso, none, next, sink, true, c);
+    marcher->march(w.grid, w.active, w.iso, none, next, sink, true, c);
     ticks += vismo::detail::ticks() - k0;
     total.add(c);
     benchmark::DoNotOptimize(rgba.data());

@@ -47,6 +47,9 @@ void BM_Scene(benchmark::State& state, vismo::Backend backend) {
   scene.camera = vismo::spheres::view_camera("front", data.params);
   scene.options.backend = backend;
   scene.options.threads = static_cast<int>(state.range(0));
+  // Second argument: block-skipping macro cell size, 0 = march every voxel
+  // (the kernel-bound case the backend ratio of issue 3 is measured on).
+  scene.options.block_size = static_cast<int>(state.range(1));
   vismo::StageTimes stages;
   vismo::RenderStats last;
   for (auto _ : state) {
@@ -67,7 +70,10 @@ void BM_Scene(benchmark::State& state, vismo::Backend backend) {
 }
 
 void thread_counts(benchmark::internal::Benchmark* b) {
-  b->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+  b->ArgNames({"threads", "block"})
+      ->ArgsProduct({{1, 2}, {0, 8}})
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
 }
 
 }  // namespace

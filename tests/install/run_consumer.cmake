@@ -37,7 +37,8 @@ if(VISMO_SOURCE_DIR)
            "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" -DBUILD_SHARED_LIBS=OFF
            -DVISMO_BUILD_TESTS=OFF -DVISMO_BUILD_BENCHMARKS=OFF -DVISMO_BUILD_APPS=OFF
            "-DVISMO_SANITIZE=${SANITIZE}" "-DVISMO_WARNINGS_AS_ERRORS=${WARNINGS_AS_ERRORS}")
-  run_step("build a static vismo" ${CMAKE_COMMAND} --build "${VISMO_BUILD_DIR}" --target vismo ${config_args})
+  # Everything the install step installs (the library and, with MPI, the vismo::mpi component).
+  run_step("build a static vismo" ${CMAKE_COMMAND} --build "${VISMO_BUILD_DIR}" ${config_args})
 endif()
 
 run_step("cmake --install into ${STAGING_DIR}"
