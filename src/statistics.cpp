@@ -44,9 +44,7 @@ Moments view_moments(const FieldView<T>& v) {
       for (std::int64_t i = 0; i < nx; ++i) sum += static_cast<double>(row[i * sx]);
       if (!std::isfinite(sum)) {
         for (std::int64_t i = 0; i < nx; ++i)
-          if (!std::isfinite(static_cast<double>(row[i * sx])))
-            throw InvalidArgument("field '" + v.name() + "' has a non-finite value at node (" + std::to_string(i) +
-                                  ", " + std::to_string(j) + ", " + std::to_string(k) + ")");
+          if (!std::isfinite(static_cast<double>(row[i * sx]))) throw_non_finite_node(v.name(), i, j, k);
         throw InvalidArgument("field '" + v.name() + "': the values of row (j, k) = (" + std::to_string(j) + ", " +
                               std::to_string(k) + ") overflow a double sum");
       }

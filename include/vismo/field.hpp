@@ -122,6 +122,14 @@ class FieldView {
   std::string name_ = "field";
 };
 
+/// Throws the InvalidArgument for node (i, j, k) of `field` holding a value
+/// vismo cannot use (NaN or infinite); `detail` may say more.
+[[noreturn]] inline void throw_non_finite_node(const std::string& field, std::int64_t i, std::int64_t j,
+                                               std::int64_t k, const std::string& detail = "") {
+  throw InvalidArgument("field '" + field + "' has a non-finite value at node (" + std::to_string(i) + ", " +
+                        std::to_string(j) + ", " + std::to_string(k) + ")" + detail);
+}
+
 /// One block of a rank's subdomain: a float or a double field view.
 using AnyField = std::variant<FieldView<float>, FieldView<double>>;
 
