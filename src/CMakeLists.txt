@@ -3,9 +3,11 @@
 add_library(vismo
   backends.cpp
   backend_scalar.cpp
+  colormap.cpp
   image_io.cpp
   render.cpp
-  thread_count.cpp)
+  thread_count.cpp
+  transfer_function.cpp)
 add_library(vismo::vismo ALIAS vismo)
 target_compile_features(vismo PUBLIC cxx_std_17)
 target_include_directories(vismo

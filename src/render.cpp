@@ -3,6 +3,7 @@
 #include "vismo/render.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -41,6 +42,20 @@ constexpr int kTileHeight = 16;
 
 void require(bool ok, const std::string& message) {
   if (!ok) throw InvalidArgument(message);
+}
+
+bool same_grid(const AnyField& a, const AnyField& b) {
+  const auto grid = [](const AnyField& f) {
+    return std::visit(
+        [](const auto& v) {
+          const Dims3 d = v.dims();
+          return std::array<double, 9>{static_cast<double>(d.x), static_cast<double>(d.y), static_cast<double>(d.z),
+                                       v.origin().x, v.origin().y, v.origin().z,
+                                       v.spacing().x, v.spacing().y, v.spacing().z};
+        },
+        f);
+  };
+  return grid(a) == grid(b);
 }
 
 void validate_scene(const Scene& scene) {
@@ -169,6 +184,13 @@ struct WorkerTimes {
 
 }  // namespace
 
+void require_common_grid(const FieldSet& set) {
+  for (std::size_t k = 1; k < set.size(); ++k)
+    require(same_grid(set.front(), set[k]), "field '" + field_name(set[k]) +
+                                                "': every field of a block must share its dims, origin and "
+                                                "spacing (those of '" + field_name(set.front()) + "')");
+}
+
 Camera default_camera(const Box3& box, int width, int height) {
   const Vec3d centre = (box.lo + box.hi) * 0.5;
   const Vec3d half = (box.hi - box.lo) * 0.5;
@@ -203,11 +225,23 @@ Scene default_scene(const AnyField& field) {
 }
 
 RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scene) {
+  return render_local(one_field_per_block(blocks), scene);
+}
+
+RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& scene) {
   // Levels given as statistics: over these blocks (render_distributed resolves them over all ranks first).
-  if (has_level_statistics(scene)) return render_local(blocks, resolve_level_statistics(scene, blocks));
+  if (has_level_statistics(scene)) return render_local(field_sets, resolve_level_statistics(scene, field_sets));
   const Clock::time_point t_start = Clock::now();
   validate_scene(scene);
-  require(!blocks.empty(), "render: no blocks to render");
+  require(!field_sets.empty(), "render: no blocks to render");
+  for (const FieldSet& set : field_sets) require_common_grid(set);
+  // The isosurface kernel samples one field: the one its isosurfaces name.
+  const std::string iso_field = scene.isosurfaces.empty() ? std::string() : scene.isosurfaces.front().field;
+  for (std::size_t k = 1; k < scene.isosurfaces.size(); ++k)
+    require(scene.isosurfaces[k].field == iso_field,
+            "scene.isosurfaces[" + std::to_string(k) + "].field: every isosurface of a scene must name the same "
+            "field ('" + iso_field + "' before it)");
+  const std::vector<AnyField> blocks = select_fields(field_sets, iso_field, "scene.isosurfaces[0]");
   const detail::BackendEntry* backend = detail::find_backend(scene.options.backend);
   require(backend != nullptr, std::string("options.backend: '") + backend_name(scene.options.backend) +
                                   "' is not compiled into this build");
@@ -347,6 +381,10 @@ void flatten_onto_background(Image& image, Color background) {
 }
 
 RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& scene) {
+  return render_blocks(one_field_per_block(blocks), scene);
+}
+
+RenderResult render_blocks(const std::vector<FieldSet>& blocks, const Scene& scene) {
   const Clock::time_point t_start = Clock::now();
   RenderResult result = render_local(blocks, scene);
   RenderStats& stats = result.stats;

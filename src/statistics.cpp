@@ -96,6 +96,20 @@ Scene resolve_level_statistics(const Scene& scene, const std::vector<AnyField>& 
   return resolve_level_statistics(scene, total);
 }
 
+Scene resolve_level_statistics(const Scene& scene, const std::vector<FieldSet>& blocks) {
+  Scene out = scene;
+  for (std::size_t k = 0; k < scene.isosurfaces.size(); ++k) {
+    const Isosurface& s = scene.isosurfaces[k];
+    if (!s.statistic) continue;
+    // Resolve isosurface k alone, over the blocks' copies of its field.
+    Scene one = scene;
+    one.isosurfaces = {s};
+    const std::string key = "scene.isosurfaces[" + std::to_string(k) + "]";
+    out.isosurfaces[k] = resolve_level_statistics(one, select_fields(blocks, s.field, key)).isosurfaces.front();
+  }
+  return out;
+}
+
 Moments global_field_moments(Communicator& comm, const std::vector<AnyField>& blocks) {
   std::vector<Moments> mine;
   std::string error;

@@ -174,8 +174,8 @@ TEST_F(RenderErrors, OpaqueThresholdThreadsAndLightingOutOfRangeThrow) {
 }
 
 TEST_F(RenderErrors, NoBlocksThrows) {
-  expect_error<vismo::InvalidArgument>([&] { vismo::render_blocks({}, scene_); }, "no blocks");
-  expect_error<vismo::InvalidArgument>([&] { vismo::render_local({}, scene_); }, "no blocks");
+  expect_error<vismo::InvalidArgument>([&] { vismo::render_blocks(std::vector<vismo::AnyField>{}, scene_); }, "no blocks");
+  expect_error<vismo::InvalidArgument>([&] { vismo::render_local(std::vector<vismo::AnyField>{}, scene_); }, "no blocks");
 }
 
 TEST_F(RenderErrors, DefaultConstructedFieldViewThrowsInsteadOfReadingNull) {

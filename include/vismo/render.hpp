@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "vismo/field.hpp"
+#include "vismo/field_set.hpp"
 #include "vismo/image.hpp"
 #include "vismo/scene.hpp"
 #include "vismo/stats.hpp"
@@ -21,6 +22,8 @@ struct RenderResult {
 /// depth, no background, nothing written. This is what compositing across
 /// ranks takes as input; render_blocks() finishes it for one process.
 RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scene);
+/// The same with several fields per block, which scene elements pick by name.
+RenderResult render_local(const std::vector<FieldSet>& blocks, const Scene& scene);
 
 /// Blends `background` under every pixel and makes the image opaque.
 void flatten_onto_background(Image& image, Color background);
@@ -30,6 +33,8 @@ void flatten_onto_background(Image& image, Color background);
 /// order. Writes scene.output when it is set. Throws vismo::Error (naming the
 /// field or key) on bad input; never renders garbage silently.
 RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& scene);
+/// The same with several fields per block, which scene elements pick by name.
+RenderResult render_blocks(const std::vector<FieldSet>& blocks, const Scene& scene);
 
 /// One block with a scene.
 template <class T>

@@ -6,13 +6,12 @@
 #include <vector>
 
 #include "vismo/camera.hpp"
+#include "vismo/color.hpp"
+#include "vismo/colormap.hpp"
+#include "vismo/transfer_function.hpp"
+#include "vismo/vec3.hpp"
 
 namespace vismo {
-
-/// Linear RGB in [0, 1].
-struct Color {
-  float r = 0, g = 0, b = 0;
-};
 
 /// A level given by the field's statistics: mean + sigmas * standard
 /// deviation over every interior node of every block of every rank (the
@@ -31,6 +30,44 @@ struct Isosurface {
   /// When set, `level` is computed from the field before rendering
   /// (resolve_level_statistics in vismo/statistics.hpp) and replaces this.
   std::optional<LevelStatistic> statistic = std::nullopt;
+  /// Which field of each block (FieldView::name()); empty: the first one.
+  std::string field = {};
+};
+
+/// Values [lo, hi] that a colormap spans.
+struct ValueRange {
+  double lo = 0.0;
+  double hi = 1.0;
+};
+
+/// The plane through `point` (world) with normal `normal` (any length > 0).
+struct Plane {
+  Vec3d point;
+  Vec3d normal{0, 0, 1};
+};
+
+/// A planar cut through the data, coloured by a field through a colormap.
+/// Opaque slices (opacity 1) are found by intersecting each ray with the
+/// plane, without marching; translucent ones are met while marching.
+/// Unlit: the colour is the colormap's.
+struct Slice {
+  Plane plane;
+  /// Which field of each block colours it; empty: the first one.
+  std::string field = {};
+  Colormap colormap;
+  /// Absent: the field's minimum and maximum over every block (and rank).
+  std::optional<ValueRange> range = std::nullopt;
+  float opacity = 1.0f;
+};
+
+/// Emission-absorption volume rendering of one field.
+struct Volume {
+  /// Which field of each block; empty: the first one.
+  std::string field = {};
+  TransferFunction transfer;
+  /// Lights each sample with the gradient (headlight, as isosurfaces);
+  /// costs six extra samples per step where the extinction is non-zero.
+  bool shading = false;
 };
 
 /// One directional light along the camera's view axis (a headlight, the same
@@ -83,11 +120,17 @@ struct RenderOptions {
   Backend backend = Backend::automatic;
   /// Also store first-hit world normals in the image (for accuracy studies).
   bool store_normals = false;
+  /// Volumes: offsets each ray's samples by a per-pixel pseudo-random
+  /// fraction of a step (deterministic: the same on every run, thread and
+  /// rank), trading banding for noise.
+  bool jitter = false;
 };
 
 /// A complete description of one image.
 struct Scene {
   std::vector<Isosurface> isosurfaces;
+  std::vector<Slice> slices;
+  std::optional<Volume> volume;
   Lighting lighting;
   Color background{0, 0, 0};
   /// Absent: a default view of the field's bounding box.

@@ -7,6 +7,7 @@
 
 #include "vismo/communicator.hpp"
 #include "vismo/field.hpp"
+#include "vismo/field_set.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo {
@@ -46,6 +47,9 @@ Scene resolve_level_statistics(const Scene& scene, const Moments& moments);
 /// One process: the moments of `blocks` merged in the order given (shared
 /// face nodes count once per block that holds them), then resolved.
 Scene resolve_level_statistics(const Scene& scene, const std::vector<AnyField>& blocks);
+/// The same over several fields per block: each isosurface takes the
+/// statistics of the field it names.
+Scene resolve_level_statistics(const Scene& scene, const std::vector<FieldSet>& blocks);
 
 /// Collective: the moments of every rank's `blocks`, merged block by block
 /// in rank order, so every rank gets the same bits, equal to one process
