@@ -10,6 +10,10 @@ install(TARGETS vismo EXPORT vismoTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The image writer module of a shared libvismo sits next to it (image_io_loader.cpp).
+if(TARGET vismo_image_io)
+  install(TARGETS vismo_image_io LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 install(DIRECTORY include/vismo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.hpp")
 install(FILES "${PROJECT_BINARY_DIR}/include/vismo/version.hpp"

@@ -4,7 +4,7 @@ add_library(vismo
   backends.cpp
   backend_scalar.cpp
   colormap.cpp
-  image_io.cpp
+  image_io_loader.cpp
   render.cpp
   thread_count.cpp
   transfer_function.cpp)
@@ -15,7 +15,28 @@ target_include_directories(vismo
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vismo PRIVATE PkgConfig::OIIO Threads::Threads)
+target_link_libraries(vismo PRIVATE Threads::Threads)
+# Image output: a module loaded on the first write when libvismo is shared
+# (so processes that never write images never load OpenImageIO), compiled in
+# when it is static.
+get_target_property(vismo_library_type vismo TYPE)
+if(vismo_library_type STREQUAL "STATIC_LIBRARY")
+  target_sources(vismo PRIVATE image_io.cpp)
+  target_link_libraries(vismo PRIVATE PkgConfig::OIIO)
+  target_compile_definitions(vismo PRIVATE VISMO_IMAGE_IO_BUILTIN)
+else()
+  add_library(vismo_image_io MODULE image_io.cpp)
+  # vismo's headers only: the module is loaded into processes that already
+  # hold libvismo, and must not depend on it at build time (vismo depends on it).
+  target_include_directories(vismo_image_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include
+                                                    ${PROJECT_BINARY_DIR}/include)
+  target_compile_features(vismo_image_io PRIVATE cxx_std_17)
+  target_link_libraries(vismo_image_io PRIVATE PkgConfig::OIIO)
+  vismo_set_warnings(vismo_image_io)
+  target_link_libraries(vismo PRIVATE ${CMAKE_DL_LIBS})
+  # Whatever links vismo can write images: build the module with it.
+  add_dependencies(vismo vismo_image_io)
+endif()
 target_compile_definitions(vismo PRIVATE VISMO_DEFAULT_BACKEND=${VISMO_BACKEND})
 set_target_properties(vismo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 vismo_set_warnings(vismo)

@@ -1,6 +1,8 @@
 // Image output through OpenImageIO: 8-bit for PNG/JPEG/BMP/..., float RGBAZ
 // for formats that hold floats (EXR, and TIFF when asked by extension .tif32).
-#include "vismo/image_io.hpp"
+// Built as the module libvismo_image_io, which a shared libvismo loads on the
+// first write (image_io_loader.cpp); compiled into a static libvismo.
+#include "image_io_oiio.hpp"
 
 #include <OpenImageIO/imageio.h>
 
@@ -12,7 +14,7 @@
 #include "vismo/error.hpp"
 
 namespace vismo {
-
+namespace detail {
 namespace {
 
 std::uint8_t to_byte(float v) {
@@ -22,8 +24,7 @@ std::uint8_t to_byte(float v) {
 
 }  // namespace
 
-void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options) {
-  if (image.pixel_count() == 0) throw InvalidArgument("write_image: the image is empty ('" + path + "')");
+void write_image_oiio(const Image& image, const std::string& path, const ImageWriteOptions& options) {
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw IoError("write_image: no writer for '" + path + "': " + OIIO::geterror());
   const bool float_format = out->format_name() == std::string("openexr");
@@ -59,4 +60,13 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
   if (!out->close()) throw IoError("write_image: closing '" + path + "' failed: " + out->geterror());
 }
 
+}  // namespace detail
 }  // namespace vismo
+
+#ifndef VISMO_IMAGE_IO_BUILTIN
+extern "C" __attribute__((visibility("default"))) void vismo_image_io_write(const vismo::Image& image,
+                                                                            const std::string& path,
+                                                                            const vismo::ImageWriteOptions& options) {
+  vismo::detail::write_image_oiio(image, path, options);
+}
+#endif

@@ -17,7 +17,13 @@ endfunction()
 file(GLOB VISMO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${VISMO_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
-  vismo_add_gtest(${name} SOURCES ${source} LIBS PkgConfig::OIIO)
+  # Only the image tests read files back (through OpenImageIO); the others
+  # start without it (see src/image_io_loader.cpp).
+  if(name STREQUAL "test_image_io")
+    vismo_add_gtest(${name} SOURCES ${source} LIBS PkgConfig::OIIO)
+  else()
+    vismo_add_gtest(${name} SOURCES ${source})
+  endif()
 endforeach()
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

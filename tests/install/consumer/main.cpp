@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -39,9 +40,21 @@ int main() {
     error_ok = std::string(e.what()).find("'missing'") != std::string::npos;
   }
 
-  std::printf("vismo %s: centre %s, corner %s, error %s\n", VISMO_VERSION_STRING, centre_ok ? "ok" : "WRONG",
-              corner_ok ? "ok" : "WRONG", error_ok ? "ok" : "WRONG");
-  if (!(centre_ok && corner_ok && error_ok)) return 1;
+  // Image output (a module a shared libvismo loads on first use) works from the install tree, and
+  // its errors arrive as vismo::IoError.
+  vismo::write_image(image, "consumer.png");
+  const bool png_ok = std::ifstream("consumer.png", std::ios::binary).peek() == 0x89;  // PNG signature
+  bool io_error_ok = false;
+  try {
+    vismo::write_image(image, "no-such-directory/consumer.png");
+  } catch (const vismo::IoError& e) {
+    io_error_ok = std::string(e.what()).find("no-such-directory") != std::string::npos;
+  }
+
+  std::printf("vismo %s: centre %s, corner %s, error %s, png %s, io error %s\n", VISMO_VERSION_STRING,
+              centre_ok ? "ok" : "WRONG", corner_ok ? "ok" : "WRONG", error_ok ? "ok" : "WRONG",
+              png_ok ? "ok" : "WRONG", io_error_ok ? "ok" : "WRONG");
+  if (!(centre_ok && corner_ok && error_ok && png_ok && io_error_ok)) return 1;
   std::printf("vismo consumer: ok\n");
   return 0;
 }

@@ -1,0 +1,83 @@
+// write_image(): OpenImageIO and its ~250 shared libraries (codecs, GUI and
+// video stacks among them) are loaded only when a process first writes an
+// image, from the module libvismo_image_io next to libvismo. Ranks that
+// never write (all but rank 0 of a distributed render) and every test that
+// only renders start without them: loading them took about 0.9 s per
+// process here.
+#include "vismo/image_io.hpp"
+
+#include <string>
+
+#include "vismo/error.hpp"
+
+#ifdef VISMO_IMAGE_IO_BUILTIN
+#include "image_io_oiio.hpp"
+#else
+#include <dlfcn.h>
+
+#include <mutex>
+
+#include "image_io_oiio.hpp"
+#endif
+
+namespace vismo {
+namespace {
+
+#ifndef VISMO_IMAGE_IO_BUILTIN
+constexpr const char* kModuleName = "libvismo_image_io.so";
+
+// The directory this library was loaded from, with a trailing slash ("" if unknown).
+std::string own_directory() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&own_directory), &info) == 0 || info.dli_fname == nullptr) return {};
+  const std::string file = info.dli_fname;
+  const std::size_t slash = file.rfind('/');
+  return slash == std::string::npos ? std::string() : file.substr(0, slash + 1);
+}
+
+struct LoadedWriter {
+  VismoImageIoWrite write = nullptr;
+  std::string error;
+};
+
+// Next to libvismo first (build and install trees alike), then the loader's search path.
+LoadedWriter load_writer() {
+  LoadedWriter loaded;
+  std::string tried;
+  for (const std::string& candidate : {own_directory() + kModuleName, std::string(kModuleName)}) {
+    void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      const char* why = dlerror();
+      tried += "\n  " + candidate + ": " + (why != nullptr ? why : "not loadable");
+      continue;
+    }
+    loaded.write = reinterpret_cast<VismoImageIoWrite>(dlsym(handle, "vismo_image_io_write"));
+    if (loaded.write != nullptr) return loaded;
+    tried += "\n  " + candidate + ": no entry point vismo_image_io_write";
+  }
+  loaded.error = std::string("write_image: cannot load the image writer module ") + kModuleName + tried;
+  return loaded;
+}
+
+const LoadedWriter& writer() {
+  static std::once_flag once;
+  static LoadedWriter loaded;
+  std::call_once(once, [] { loaded = load_writer(); });
+  return loaded;
+}
+#endif
+
+}  // namespace
+
+void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options) {
+  if (image.pixel_count() == 0) throw InvalidArgument("write_image: the image is empty ('" + path + "')");
+#ifdef VISMO_IMAGE_IO_BUILTIN
+  detail::write_image_oiio(image, path, options);
+#else
+  const LoadedWriter& loaded = writer();
+  if (loaded.write == nullptr) throw IoError(loaded.error + " (writing '" + path + "')");
+  loaded.write(image, path, options);
+#endif
+}
+
+}  // namespace vismo
