@@ -69,6 +69,13 @@ const LoadedWriter& writer() {
 
 }  // namespace
 
+void load_image_writer() {
+#ifndef VISMO_IMAGE_IO_BUILTIN
+  const LoadedWriter& loaded = writer();
+  if (loaded.write == nullptr) throw IoError(loaded.error);
+#endif
+}
+
 void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options) {
   if (image.pixel_count() == 0) throw InvalidArgument("write_image: the image is empty ('" + path + "')");
 #ifdef VISMO_IMAGE_IO_BUILTIN

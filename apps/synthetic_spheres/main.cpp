@@ -291,6 +291,9 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
     return 0;
   }
 
+  // The writer module loads on first use; load it before the clock starts
+  // so that a single render's output stage is the encoding alone.
+  if (!o.out.empty() && group.rank() == 0) vismo::load_image_writer();
   std::vector<vismo::spheres::Frame> runs;
   const int renders = o.repeat > 1 ? o.repeat + 1 : 1;  // one warm-up when repeating
   for (int i = 0; i < renders; ++i) runs.push_back(vismo::spheres::render_frame(group, blocks, scene, composite));

@@ -27,4 +27,10 @@ struct ImageWriteOptions {
 /// rounded. Throws IoError naming the path when it cannot be written.
 void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options = {});
 
+/// Loads the image writer (OpenImageIO) now rather than on the first
+/// write_image(), which would otherwise pay for it (about a second here):
+/// for a simulation's set-up, or a benchmark that times its writes. Throws
+/// IoError when it cannot be loaded.
+void load_image_writer();
+
 }  // namespace vismo
