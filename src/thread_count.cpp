@@ -1,7 +1,11 @@
 // Counting the cores this process may run on.
 #include "thread_count.hpp"
 
+#include <exception>
+#include <mutex>
+#include <system_error>
 #include <thread>
+#include <vector>
 
 #if defined(__linux__)
 #include <sched.h>
@@ -21,6 +25,28 @@ int resolve_thread_count(int requested) {
 #endif
   const unsigned n = std::thread::hardware_concurrency();
   return n > 0 ? static_cast<int>(n) : 1;
+}
+
+void run_workers(int threads, const std::function<void(int)>& work) {
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto guarded = [&](int index) {
+    try {
+      work(index);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  try {
+    for (int t = 1; t < threads; ++t) pool.emplace_back(guarded, t);
+  } catch (const std::system_error&) {
+    // A process or cgroup thread limit: the started threads share the work.
+  }
+  guarded(0);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace vismo::detail
