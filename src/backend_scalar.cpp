@@ -1,6 +1,7 @@
 // The scalar backend: the kernels over ScalarLaneOps, the reference for all others.
 #include "backends.hpp"
 #include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/slice.hpp"
 #include "vismo/lane_ops_scalar.hpp"
 
 namespace vismo::detail {
@@ -9,7 +10,8 @@ const BackendEntry& scalar_backend() {
   static const BackendEntry entry{
       Backend::scalar, "scalar",
       [](int batch_size) { return kernels::make_iso_marcher<ScalarLaneOps>(batch_size); },
-      [] { return std::string("none"); }};
+      [] { return std::string("none"); }, kernels::sample_points<ScalarLaneOps, float>,
+      kernels::sample_points<ScalarLaneOps, double>};
   return entry;
 }
 

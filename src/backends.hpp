@@ -1,13 +1,21 @@
 // The table of compiled backends the renderer chooses from at run time.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
+#include "vismo/grid_access.hpp"
 #include "vismo/iso_marcher.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
+
+/// The field of a block at `count` index-space points (a multiple of
+/// kMaxSimdLanes), see kernels/slice.hpp.
+template <class T>
+using SamplePoints = void (*)(const GridAccess<T>& grid, const float* x, const float* y, const float* z,
+                              std::size_t count, float* out);
 
 struct BackendEntry {
   Backend id;
@@ -16,6 +24,9 @@ struct BackendEntry {
   std::unique_ptr<IsoMarcher> (*make_iso_marcher)(int batch_size);
   /// The instruction set the backend runs on this CPU.
   std::string (*simd_target)();
+  /// Opaque slices: kernels::sample_points over the backend's lane ops.
+  SamplePoints<float> sample_points_float;
+  SamplePoints<double> sample_points_double;
 };
 
 /// nullptr when `backend` is not compiled into this build.

@@ -15,6 +15,7 @@
 
 #include "backends/highway/lane_ops-inl.h"
 #include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/slice.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace vismo {
@@ -26,6 +27,16 @@ std::unique_ptr<IsoMarcher> make_highway_iso_marcher(int batch_size) {
 
 const char* highway_target_name() { return hwy::TargetName(HWY_TARGET); }
 
+// HWY_EXPORT takes named non-template functions (Highway 1.0.3).
+void highway_sample_points_float(const GridAccess<float>& grid, const float* x, const float* y, const float* z,
+                                 std::size_t count, float* out) {
+  sample_points<HighwayLaneOps>(grid, x, y, z, count, out);
+}
+void highway_sample_points_double(const GridAccess<double>& grid, const float* x, const float* y, const float* z,
+                                  std::size_t count, float* out) {
+  sample_points<HighwayLaneOps>(grid, x, y, z, count, out);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace vismo
 HWY_AFTER_NAMESPACE();
@@ -35,6 +46,8 @@ namespace vismo {
 
 HWY_EXPORT(make_highway_iso_marcher);
 HWY_EXPORT(highway_target_name);
+HWY_EXPORT(highway_sample_points_float);
+HWY_EXPORT(highway_sample_points_double);
 
 namespace detail {
 
@@ -44,7 +57,11 @@ const BackendEntry& highway_backend() {
   static const BackendEntry entry{
       Backend::highway, "highway",
       [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size); },
-      [] { return std::string(HWY_DYNAMIC_DISPATCH(highway_target_name)()); }};
+      [] { return std::string(HWY_DYNAMIC_DISPATCH(highway_target_name)()); },
+      [](const GridAccess<float>& grid, const float* x, const float* y, const float* z, std::size_t count,
+         float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, out); },
+      [](const GridAccess<double>& grid, const float* x, const float* y, const float* z, std::size_t count,
+         float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); }};
   return entry;
 }
 

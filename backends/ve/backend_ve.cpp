@@ -6,6 +6,7 @@
 #include "backends.hpp"
 #include "backends/ve/lane_ops_ve.hpp"
 #include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/slice.hpp"
 
 namespace vismo::detail {
 
@@ -18,7 +19,8 @@ const BackendEntry& ve_backend() {
 #else
         return std::string("host auto-vectorisation");
 #endif
-      }};
+      },
+      kernels::sample_points<ve::VeLaneOps, float>, kernels::sample_points<ve::VeLaneOps, double>};
   return entry;
 }
 
