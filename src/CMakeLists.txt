@@ -6,6 +6,7 @@ add_library(vismo
   colormap.cpp
   image_io.cpp
   render.cpp
+  slice_pass.cpp
   thread_count.cpp
   transfer_function.cpp)
 add_library(vismo::vismo ALIAS vismo)

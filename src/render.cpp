@@ -16,6 +16,7 @@
 #include <variant>
 
 #include "backends.hpp"
+#include "slice_pass.hpp"
 #include "thread_count.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
@@ -80,6 +81,7 @@ void validate_scene(const Scene& scene) {
   require(o.block_size >= 0 && o.block_size <= 1024, "options.block_size must lie in [0, 1024] cells");
   require(std::isfinite(scene.lighting.ambient) && std::isfinite(scene.lighting.diffuse),
           "scene.lighting must be finite");
+  detail::validate_slices(scene);
 }
 
 Box3 union_bounds(const std::vector<AnyField>& blocks) {
@@ -229,8 +231,14 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
 }
 
 RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& scene) {
+  return detail::render_local_in_domain(field_sets, scene, nullptr);
+}
+
+RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_sets, const Scene& scene,
+                                            const SliceDomain* slice_domain) {
   // Levels given as statistics: over these blocks (render_distributed resolves them over all ranks first).
-  if (has_level_statistics(scene)) return render_local(field_sets, resolve_level_statistics(scene, field_sets));
+  if (has_level_statistics(scene))
+    return render_local_in_domain(field_sets, resolve_level_statistics(scene, field_sets), slice_domain);
   const Clock::time_point t_start = Clock::now();
   validate_scene(scene);
   require(!field_sets.empty(), "render: no blocks to render");
@@ -253,20 +261,36 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
   Image& image = result.image;
   if (scene.options.store_normals) image.enable_normals();
   RenderStats& stats = result.stats;
-
-  // The block survey: block tables and active cells of every block.
-  const Clock::time_point t_survey = Clock::now();
   const IsoParams iso = make_iso_params(scene, camera);
+  const bool marches = iso.count > 0;
+
+  // Opaque slices first: no marching, and rays march only up to them.
+  const Clock::time_point t_slices = Clock::now();
+  const bool unresolved_range = std::any_of(scene.slices.begin(), scene.slices.end(),
+                                            [](const Slice& s) { return !s.range; });
+  const detail::OpaqueSlices slices(
+      unresolved_range ? detail::with_slice_ranges(scene, detail::slice_field_extrema(scene, field_sets, threads))
+                       : scene,
+      camera, field_sets, slice_domain ? *slice_domain : detail::local_slice_domain(field_sets), *backend, threads,
+      marches);
+  const float* clip_depth = slices.clip_depth().empty() ? nullptr : slices.clip_depth().data();
+  stats.stages.slices = seconds_between(t_slices, Clock::now());
+
+  // The block survey: block tables and active cells of every block (none
+  // when nothing marches).
+  const Clock::time_point t_survey = Clock::now();
   std::vector<PreparedBlock> prepared;
   std::vector<Box3> boxes;
-  prepared.reserve(blocks.size());
-  for (const AnyField& f : blocks) {
-    prepared.push_back(prepare_block(f, iso, scene.options.block_size, threads));
-    boxes.push_back(prepared.back().frame.box);
+  std::vector<std::unique_ptr<IsoMarcher>> marchers;
+  if (marches) {
+    prepared.reserve(blocks.size());
+    for (const AnyField& f : blocks) {
+      prepared.push_back(prepare_block(f, iso, scene.options.block_size, threads));
+      boxes.push_back(prepared.back().frame.box);
+    }
+    for (int t = 0; t < threads; ++t) marchers.push_back(backend->make_iso_marcher(batch_size));
   }
   const std::vector<std::size_t> order = visibility_order(boxes, camera);
-  std::vector<std::unique_ptr<IsoMarcher>> marchers;
-  for (int t = 0; t < threads; ++t) marchers.push_back(backend->make_iso_marcher(batch_size));
   stats.stages.block_survey = seconds_between(t_survey, Clock::now());
 
   std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(threads));
@@ -314,7 +338,7 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
           const Clock::time_point q0 = Clock::now();
           queue.clear();
           build_ray_queue(camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step,
-                          pixel_mask.data(), image.rgba(), scene.options.opaque_threshold, queue);
+                          pixel_mask.data(), image.rgba(), scene.options.opaque_threshold, queue, clip_depth);
           times.ray_queue += seconds_between(q0, Clock::now());
           times.rays_queued += queue.size();
           march(false);
@@ -338,6 +362,10 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
     if (failure) std::rethrow_exception(failure);
   }
 
+  const Clock::time_point t_blend = Clock::now();
+  slices.blend_under(image, threads);
+  stats.stages.slices += seconds_between(t_blend, Clock::now());
+  stats.slice_pixels = slices.owned_pixels();
 
   stats.stages.ray_queue = mask_seconds;
   for (const WorkerTimes& w : worker_times) {

@@ -150,10 +150,13 @@ inline PixelRect screen_footprint(const Camera& camera, int width, int height, c
 /// pixels whose alpha (from blocks in front) already reaches
 /// `opaque_threshold` when `rgba` is given. `step_voxels` sets each ray's
 /// world step so that one step advances that many voxels in index space.
+/// `clip_depth` (when given: per pixel, row-major, world distance from the
+/// ray's origin, +inf for none) ends each ray there: opaque slices hide what
+/// lies behind them, and a ray clipped before it enters the block is not queued.
 inline void build_ray_queue(const Camera& camera, int width, int height, PixelRect rect,
                             const BlockFrame& block, const ActiveGrid& active, float step_voxels,
                             const std::uint8_t* pixel_mask, const float* rgba, float opaque_threshold,
-                            RayQueue& queue) {
+                            RayQueue& queue, const float* clip_depth = nullptr) {
   const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
   queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
   for (int y = rect.y0; y < rect.y1; ++y) {
@@ -165,6 +168,11 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       const Ray ray = camera.ray(x + 0.5, y + 0.5, width, height);
       double t0, t1;
       if (!intersect_box(ray, block.box, t0, t1)) continue;
+      if (clip_depth != nullptr) {
+        const double clip = clip_depth[p];
+        if (!(clip > t0)) continue;
+        t1 = std::min(t1, clip);
+      }
       // The entry point in double, then index space: far-away cameras and
       // origins lose nothing before the float conversion.
       const Vec3d entry = mul(ray.origin + ray.direction * t0 - block.origin, inv_spacing);

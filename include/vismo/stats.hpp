@@ -16,6 +16,9 @@ struct StageTimes {
   double compaction = 0;    ///< removing finished rays from batches and refilling them
   double compositing = 0;   ///< blending blocks and ranks, and the background
   double output = 0;        ///< image encoding and writing
+  /// Opaque slices: value ranges when not given, ray-plane set-up, sampling,
+  /// colouring and blending under what was marched (no marching of its own).
+  double slices = 0;
 };
 
 struct RenderStats {
@@ -27,6 +30,7 @@ struct RenderStats {
   std::uint64_t lane_steps = 0;   ///< live lanes summed over batch steps
   std::uint64_t samples = 0;      ///< trilinear samples taken while marching
   std::uint64_t hits = 0;         ///< isosurface crossings resolved
+  std::uint64_t slice_pixels = 0; ///< pixels showing an opaque slice point this rank owns
   int batch_size = 0;
   int threads = 0;
   int ranks = 1;

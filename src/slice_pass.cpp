@@ -1,0 +1,366 @@
+// Opaque slices: validation, value ranges, ray-plane set-up per pixel, the
+// owner block's samples through the backend, and the colormap.
+#include "slice_pass.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <variant>
+
+#include "thread_count.hpp"
+#include "vismo/error.hpp"
+#include "vismo/grid_access.hpp"
+#include "vismo/ray_batch.hpp"
+
+namespace vismo::detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string slice_key(std::size_t k) { return "scene.slices[" + std::to_string(k) + "]"; }
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw InvalidArgument(message);
+}
+
+// Colormap::at in constant time: each of kBins equal bins of [0, 1] knows
+// the last stop at or below its start, so a lookup passes at most the stops
+// that fall inside one bin. The interpolation is Colormap::at's.
+class ColormapLookup {
+ public:
+  explicit ColormapLookup(const Colormap& map) : stops_(map.stops()), first_(kBins + 1) {
+    std::size_t k = 0;
+    for (std::size_t bin = 0; bin <= kBins; ++bin) {
+      const double start = static_cast<double>(bin) / kBins;
+      while (k + 1 < stops_.size() && stops_[k + 1].position <= start) ++k;
+      first_[bin] = k;
+    }
+  }
+
+  Color at(double u) const {
+    if (!(u > 0.0)) u = 0.0;  // NaN too, as Colormap::at
+    if (u > 1.0) u = 1.0;
+    if (u <= stops_.front().position) return stops_.front().color;
+    if (u >= stops_.back().position) return stops_.back().color;
+    // u * kBins is exact (a power of two), so the bin starts at or below u.
+    std::size_t k = first_[static_cast<std::size_t>(u * kBins)];
+    while (stops_[k + 1].position <= u) ++k;  // ends before the last stop: u is below it
+    const ColorStop& a = stops_[k];
+    const ColorStop& b = stops_[k + 1];
+    const float w = static_cast<float>((u - a.position) / (b.position - a.position));
+    return Color{a.color.r + w * (b.color.r - a.color.r), a.color.g + w * (b.color.g - a.color.g),
+                 a.color.b + w * (b.color.b - a.color.b)};
+  }
+
+ private:
+  static constexpr std::size_t kBins = 1024;
+  std::vector<ColorStop> stops_;
+  std::vector<std::size_t> first_;
+};
+
+// Where a field value lands on its slice's colormap.
+struct SliceColoring {
+  ColormapLookup lookup;
+  double lo, inv_span;
+  bool step;  // lo == hi: values at or below lo map to 0, above to 1
+
+  Color at(float value) const {
+    const double v = value;
+    return lookup.at(step ? (v > lo ? 1.0 : 0.0) : (v - lo) * inv_span);
+  }
+};
+
+// A slice plane in set-up form: unit normal, and the axis when the normal
+// is axis-aligned (points on the plane then keep its coordinate exactly, so
+// a slice on a face of the domain is not lost to rounding).
+struct PlaneSetup {
+  Vec3d point;
+  Vec3d normal;
+  int axis = -1;
+};
+
+PlaneSetup plane_setup(const Plane& plane) {
+  PlaneSetup s;
+  s.point = plane.point;
+  // Scaled by the largest component first: the length can then neither
+  // overflow nor underflow.
+  const double m = std::max({std::fabs(plane.normal.x), std::fabs(plane.normal.y), std::fabs(plane.normal.z)});
+  const Vec3d n = plane.normal / m;
+  s.normal = n / length(n);
+  int nonzero = 0;
+  for (int a = 0; a < 3; ++a)
+    if (n[a] != 0.0) {
+      ++nonzero;
+      s.axis = a;
+    }
+  if (nonzero != 1) s.axis = -1;
+  return s;
+}
+
+bool box_contains(const Box3& box, const Vec3d& p) {
+  return p.x >= box.lo.x && p.x <= box.hi.x && p.y >= box.lo.y && p.y <= box.hi.y && p.z >= box.lo.z &&
+         p.z <= box.hi.z;
+}
+
+template <class T>
+ValueRange view_extrema(const FieldView<T>& v, int threads) {
+  const Dims3 d = v.dims();
+  const Strides3 s = v.strides();
+  std::vector<ValueRange> partial(static_cast<std::size_t>(threads), ValueRange{kInf, -kInf});
+  std::vector<std::uint8_t> non_finite(static_cast<std::size_t>(threads), 0);
+  std::atomic<std::int64_t> next_plane{0};
+  run_workers(threads, [&](int t) {
+    T lo = std::numeric_limits<T>::infinity(), hi = -lo;
+    // x * 0 is NaN exactly for NaN and infinities: one vectorisable sum
+    // finds them without a branch per node.
+    T poison = 0;
+    for (std::int64_t k = next_plane++; k < d.z; k = next_plane++)
+      for (std::int64_t j = 0; j < d.y; ++j) {
+        const T* row = v.first_node() + v.offset(0, j, k);
+        for (std::int64_t i = 0; i < d.x; ++i) {
+          const T x = row[i * s.x];
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+          poison += x * T(0);
+        }
+      }
+    partial[static_cast<std::size_t>(t)] = ValueRange{static_cast<double>(lo), static_cast<double>(hi)};
+    non_finite[static_cast<std::size_t>(t)] = poison == T(0) ? 0 : 1;
+  });
+  ValueRange out{kInf, -kInf};
+  bool bad = false;
+  for (std::size_t t = 0; t < partial.size(); ++t) {
+    out.lo = std::min(out.lo, partial[t].lo);
+    out.hi = std::max(out.hi, partial[t].hi);
+    bad = bad || non_finite[t] != 0;
+  }
+  if (bad)  // name the first bad node, whichever thread met it
+    for (std::int64_t k = 0; k < d.z; ++k)
+      for (std::int64_t j = 0; j < d.y; ++j)
+        for (std::int64_t i = 0; i < d.x; ++i)
+          if (!std::isfinite(static_cast<double>(v(i, j, k)))) throw_non_finite_node(v.name(), i, j, k);
+  return out;
+}
+
+using AnyGridAccess = std::variant<GridAccess<float>, GridAccess<double>>;
+
+// Points of one band of rows that one block's copy of one slice's field
+// colours, padded for the sampling kernel.
+struct PointList {
+  std::vector<std::int32_t> pixel;
+  std::vector<float> depth, x, y, z, value;
+  std::size_t count = 0;
+
+  void reserve(std::size_t n) {
+    for (auto* v : {&depth, &x, &y, &z, &value}) v->resize(n + kMaxSimdLanes);
+    pixel.resize(n + kMaxSimdLanes);
+  }
+  void push(std::int32_t p, float t, Vec3f q) {
+    pixel[count] = p;
+    depth[count] = t;
+    x[count] = q.x;
+    y[count] = q.y;
+    z[count] = q.z;
+    ++count;
+  }
+  std::size_t padded() {
+    const std::size_t n = (count + kMaxSimdLanes - 1) / kMaxSimdLanes * kMaxSimdLanes;
+    std::fill(x.begin() + static_cast<std::ptrdiff_t>(count), x.begin() + static_cast<std::ptrdiff_t>(n), 0.0f);
+    std::fill(y.begin() + static_cast<std::ptrdiff_t>(count), y.begin() + static_cast<std::ptrdiff_t>(n), 0.0f);
+    std::fill(z.begin() + static_cast<std::ptrdiff_t>(count), z.begin() + static_cast<std::ptrdiff_t>(n), 0.0f);
+    return n;
+  }
+};
+
+// Rows per unit of work: a band of 2048 x 8 pixels keeps its point lists in
+// cache and gives 128 bands to share out for a 1024-row image.
+constexpr int kBandRows = 8;
+
+}  // namespace
+
+SliceDomain local_slice_domain(const std::vector<FieldSet>& blocks) {
+  SliceDomain d;
+  for (const FieldSet& set : blocks) d.boxes.push_back(field_bounds(set.front()));
+  return d;
+}
+
+void validate_slices(const Scene& scene) {
+  for (std::size_t k = 0; k < scene.slices.size(); ++k) {
+    const Slice& s = scene.slices[k];
+    const std::string key = slice_key(k);
+    require(is_finite(s.plane.point), key + ".plane.point must be finite");
+    require(is_finite(s.plane.normal) && (s.plane.normal.x != 0.0 || s.plane.normal.y != 0.0 || s.plane.normal.z != 0.0),
+            key + ".plane.normal must be finite and non-zero");
+    require(s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
+    require(s.opacity == 1.0f, key + ".opacity: translucent slices (opacity below 1) are not rendered yet; use 1");
+    if (s.range)
+      require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo <= s.range->hi,
+              key + ".range must be finite with lo <= hi");
+  }
+}
+
+std::vector<ValueRange> slice_field_extrema(const Scene& scene, const std::vector<FieldSet>& blocks, int threads) {
+  std::vector<ValueRange> out;
+  for (std::size_t k = 0; k < scene.slices.size(); ++k) {
+    const Slice& s = scene.slices[k];
+    if (s.range) {
+      out.push_back(*s.range);
+      continue;
+    }
+    ValueRange r{kInf, -kInf};
+    for (const FieldSet& set : blocks) {
+      const ValueRange b =
+          std::visit([&](const auto& v) { return view_extrema(v, threads); }, select_field(set, s.field, slice_key(k)));
+      r.lo = std::min(r.lo, b.lo);
+      r.hi = std::max(r.hi, b.hi);
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extrema) {
+  Scene out = scene;
+  for (std::size_t k = 0; k < out.slices.size(); ++k) {
+    Slice& s = out.slices[k];
+    if (s.range) continue;
+    const ValueRange r = extrema.at(k);
+    require(r.lo <= r.hi, slice_key(k) + ".range: the field has no values to take the range of");
+    s.range = r;
+  }
+  return out;
+}
+
+OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
+                           const SliceDomain& domain, const BackendEntry& backend, int threads,
+                           bool with_clip_depth) {
+  const std::size_t slice_count = scene.slices.size();
+  texels_.resize(static_cast<std::size_t>(threads));
+  if (slice_count == 0) return;
+  std::vector<PlaneSetup> planes;
+  std::vector<SliceColoring> colorings;
+  for (std::size_t k = 0; k < slice_count; ++k) {
+    const Slice& s = scene.slices[k];
+    require(s.range.has_value(), slice_key(k) + ".range: unresolved (with_slice_ranges first)");
+    planes.push_back(plane_setup(s.plane));
+    const double span = s.range->hi - s.range->lo;
+    colorings.push_back(SliceColoring{ColormapLookup(s.colormap), s.range->lo, span > 0.0 ? 1.0 / span : 0.0,
+                                      !(span > 0.0)});
+  }
+  // Per local block: where its index space sits, and each slice's field in it.
+  struct BlockFrameSetup {
+    Vec3d origin, inv_spacing;
+  };
+  std::vector<BlockFrameSetup> frames;
+  std::vector<AnyGridAccess> grids;  // [block * slice_count + slice]
+  for (const FieldSet& set : blocks) {
+    std::visit(
+        [&](const auto& v) {
+          frames.push_back({v.origin(), Vec3d{1.0 / v.spacing().x, 1.0 / v.spacing().y, 1.0 / v.spacing().z}});
+        },
+        set.front());
+    for (std::size_t k = 0; k < slice_count; ++k)
+      std::visit([&](const auto& v) { grids.emplace_back(make_grid_access(v)); },
+                 select_field(set, scene.slices[k].field, slice_key(k)));
+  }
+
+  const int width = scene.width, height = scene.height;
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  if (with_clip_depth) clip_.resize(pixels);
+  const std::size_t first_local = domain.first_local, local_count = blocks.size();
+  const int band_count = (height + kBandRows - 1) / kBandRows;
+  std::atomic<int> next_band{0};
+
+  run_workers(threads, [&](int thread_index) {
+    std::vector<PointList> lists(grids.size());
+    for (PointList& l : lists) l.reserve(static_cast<std::size_t>(width) * kBandRows);
+    std::vector<Texel>& out = texels_[static_cast<std::size_t>(thread_index)];
+    for (int band = next_band++; band < band_count; band = next_band++) {
+      for (PointList& l : lists) l.count = 0;
+      const int y1 = std::min(height, (band + 1) * kBandRows);
+      for (int y = band * kBandRows; y < y1; ++y)
+        for (int x = 0; x < width; ++x) {
+          const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                                static_cast<std::size_t>(x);
+          const Ray ray = camera.ray(x + 0.5, y + 0.5, width, height);
+          double best_t = kInf;
+          std::size_t best_slice = 0, best_box = 0;
+          Vec3d best_point;
+          for (std::size_t k = 0; k < slice_count; ++k) {
+            const PlaneSetup& plane = planes[k];
+            // A ray in (or parallel to) the plane has denom 0 and meets no
+            // slice; t = 0 (the eye on the plane) is no hit either.
+            const double denom = dot(ray.direction, plane.normal);
+            if (denom == 0.0) continue;
+            const double t = dot(plane.point - ray.origin, plane.normal) / denom;
+            if (!(t > 0.0 && t < best_t)) continue;
+            Vec3d point = ray.origin + ray.direction * t;
+            if (plane.axis >= 0) point[plane.axis] = plane.point[plane.axis];
+            // The owner: the first box in the agreed order that holds it.
+            std::size_t box = 0;
+            while (box < domain.boxes.size() && !box_contains(domain.boxes[box], point)) ++box;
+            if (box == domain.boxes.size()) continue;
+            best_t = t;
+            best_slice = k;
+            best_box = box;
+            best_point = point;
+          }
+          if (with_clip_depth) clip_[p] = static_cast<float>(best_t);
+          if (best_t == kInf || best_box < first_local || best_box >= first_local + local_count) continue;
+          const std::size_t b = best_box - first_local;
+          // Index space of the owner, from the double point: the same
+          // precision rule as the ray queue.
+          const Vec3f q = vec_cast<float>(mul(best_point - frames[b].origin, frames[b].inv_spacing));
+          lists[b * slice_count + best_slice].push(static_cast<std::int32_t>(p), static_cast<float>(best_t), q);
+        }
+      for (std::size_t g = 0; g < lists.size(); ++g) {
+        PointList& l = lists[g];
+        if (l.count == 0) continue;
+        const std::size_t n = l.padded();
+        std::visit(
+            [&](const auto& grid) {
+              using T = std::remove_cv_t<std::remove_reference_t<decltype(*grid.corner[0])>>;
+              if constexpr (std::is_same_v<T, float>)
+                backend.sample_points_float(grid, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
+              else
+                backend.sample_points_double(grid, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
+            },
+            grids[g]);
+        const SliceColoring& coloring = colorings[g % slice_count];
+        for (std::size_t i = 0; i < l.count; ++i) {
+          const Color c = coloring.at(l.value[i]);
+          out.push_back(Texel{l.pixel[i], l.depth[i], c.r, c.g, c.b});
+        }
+      }
+    }
+  });
+}
+
+void OpaqueSlices::blend_under(Image& image, int threads) const {
+  float* rgba = image.rgba();
+  float* depth = image.depth();
+  std::atomic<std::size_t> next_list{0};
+  run_workers(threads, [&](int) {
+    for (std::size_t list = next_list++; list < texels_.size(); list = next_list++)
+      for (const Texel& t : texels_[list]) {
+        const std::size_t p = static_cast<std::size_t>(t.pixel);
+        float* dst = rgba + 4 * p;
+        const float keep = 1.0f - dst[3];
+        dst[0] += keep * t.r;
+        dst[1] += keep * t.g;
+        dst[2] += keep * t.b;
+        dst[3] = 1.0f;  // an opaque slice ends the pixel
+        if (depth[p] == std::numeric_limits<float>::infinity()) depth[p] = t.depth;
+      }
+  });
+}
+
+std::uint64_t OpaqueSlices::owned_pixels() const {
+  std::uint64_t n = 0;
+  for (const auto& list : texels_) n += list.size();
+  return n;
+}
+
+}  // namespace vismo::detail

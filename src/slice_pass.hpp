@@ -1,0 +1,87 @@
+// Opaque slices without marching: each camera ray is intersected with every
+// opaque slice plane in set-up (double precision), the nearest point inside
+// the data domain wins, and the block owning it samples the slice's field.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "backends.hpp"
+#include "vismo/camera.hpp"
+#include "vismo/detail/huge_page_allocator.hpp"
+#include "vismo/field_set.hpp"
+#include "vismo/image.hpp"
+#include "vismo/render.hpp"
+#include "vismo/scene.hpp"
+
+namespace vismo::detail {
+
+/// The data domain slices exist in: the world boxes of every block of every
+/// rank, in an order all ranks agree on (rank order, then block order).
+/// This rank's blocks are boxes[first_local + i] for its block i.
+struct SliceDomain {
+  std::vector<Box3> boxes;
+  std::size_t first_local = 0;
+};
+
+/// The domain of one process: its blocks in block order.
+SliceDomain local_slice_domain(const std::vector<FieldSet>& blocks);
+
+/// Throws InvalidArgument naming the key ("scene.slices[k].plane.normal",
+/// ...) for a zero or non-finite normal, a non-finite point, opacity outside
+/// [0, 1] or below 1 (translucent slices are met while marching, which this
+/// pass does not do), or a range that is not finite with lo <= hi.
+void validate_slices(const Scene& scene);
+
+/// Per slice: the minimum and maximum of its field over interior nodes of
+/// `blocks` (lo = +inf, hi = -inf when there are none), or its own range when
+/// it has one, so no field is read for it. Throws InvalidArgument naming the
+/// field and node for a non-finite value, or the key for an unknown field.
+std::vector<ValueRange> slice_field_extrema(const Scene& scene, const std::vector<FieldSet>& blocks,
+                                            int threads);
+
+/// `scene` with every absent slice range set from `extrema` (as from
+/// slice_field_extrema, merged over ranks). Throws InvalidArgument naming
+/// the slice when its field had no values.
+Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extrema);
+
+/// The opaque slices of one image on this rank.
+class OpaqueSlices {
+ public:
+  /// Intersects every pixel's ray with the opaque slices of `scene` (whose
+  /// ranges must be set: with_slice_ranges) and colours the points this
+  /// rank's `blocks` own. `backend` samples the fields. With
+  /// `with_clip_depth` it also keeps clip_depth() for the marching.
+  OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
+               const SliceDomain& domain, const BackendEntry& backend, int threads, bool with_clip_depth);
+
+  /// Per pixel, row-major: world distance along the pixel's ray to the
+  /// nearest opaque slice point inside the domain, +inf where there is none
+  /// (rays march only up to it). Empty unless asked for, or when the scene
+  /// has no opaque slice.
+  const std::vector<float, HugePageAllocator<float>>& clip_depth() const { return clip_; }
+
+  /// Blends each owned slice point's colour (opaque) under its pixel and
+  /// sets the pixel's depth where it had no hit: after all blocks marched.
+  void blend_under(Image& image, int threads) const;
+
+  /// Pixels whose slice point this rank owns.
+  std::uint64_t owned_pixels() const;
+
+ private:
+  struct Texel {
+    std::int32_t pixel;
+    float depth;
+    float r, g, b;
+  };
+  std::vector<float, HugePageAllocator<float>> clip_;
+  std::vector<std::vector<Texel>> texels_;  // per worker thread
+};
+
+/// render_local() with the slices' domain given (nullptr: these blocks);
+/// render_distributed passes every rank's boxes.
+RenderResult render_local_in_domain(const std::vector<FieldSet>& blocks, const Scene& scene,
+                                    const SliceDomain* slice_domain);
+
+}  // namespace vismo::detail
