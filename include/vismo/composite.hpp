@@ -13,6 +13,7 @@
 #include "vismo/communicator.hpp"
 #include "vismo/composite_operators.hpp"
 #include "vismo/field.hpp"
+#include "vismo/field_set.hpp"
 #include "vismo/image.hpp"
 #include "vismo/ray_queue.hpp"
 #include "vismo/render.hpp"
@@ -109,6 +110,13 @@ struct DistributedRenderResult : RenderResult {
 /// vismo::Error naming the failing rank; no rank is left waiting.
 /// stats: render stages are the maximum over ranks, counters the sums.
 DistributedRenderResult render_distributed(Communicator& comm, const std::vector<AnyField>& blocks,
+                                           const Scene& scene, const CompositeOptions& options = {});
+/// The same with several fields per block, which scene elements pick by
+/// name (slices colour by any field). Slices exist in the union of every
+/// rank's block boxes; a slice point belongs to the first box holding it in
+/// rank order, then block order. Slices without a range take their field's
+/// extrema over every rank.
+DistributedRenderResult render_distributed(Communicator& comm, const std::vector<FieldSet>& blocks,
                                            const Scene& scene, const CompositeOptions& options = {});
 
 /// Compositing keeps its image-sized buffers for the next frame (up to

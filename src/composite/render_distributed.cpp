@@ -6,10 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
 
+#include "slice_pass.hpp"
+#include "thread_count.hpp"
 #include "vismo/composite.hpp"
 #include "vismo/image_io.hpp"
 #include "vismo/statistics.hpp"
@@ -54,6 +57,18 @@ Fingerprint fingerprint(const Scene& scene, const CompositeOptions& options) {
     f.add(key + ".opacity", s.opacity);
     f.add(key + ".statistic", s.statistic ? 1.0 : 0.0);
     f.add(key + ".statistic.sigmas", s.statistic ? s.statistic->sigmas : 0.0);
+  }
+  f.add("scene.slices (count)", static_cast<double>(scene.slices.size()));
+  for (std::size_t k = 0; k < scene.slices.size(); ++k) {
+    const Slice& s = scene.slices[k];
+    const std::string key = "scene.slices[" + std::to_string(k) + "]";
+    for (int a = 0; a < 3; ++a) f.add(key + ".plane.point", s.plane.point[a]);
+    for (int a = 0; a < 3; ++a) f.add(key + ".plane.normal", s.plane.normal[a]);
+    f.add(key + ".opacity", s.opacity);
+    f.add(key + ".range (set)", s.range ? 1.0 : 0.0);
+    f.add(key + ".range.lo", s.range ? s.range->lo : 0.0);
+    f.add(key + ".range.hi", s.range ? s.range->hi : 0.0);
+    f.add(key + ".colormap (stops)", static_cast<double>(s.colormap.stops().size()));
   }
   f.add("scene.camera (set)", scene.camera ? 1.0 : 0.0);
   if (scene.camera) {
@@ -138,8 +153,8 @@ PixelRect union_rect(PixelRect a, PixelRect b) {
 
 // Per-rank render statistics as they travel.
 struct WireStats {
-  double block_survey, ray_queue, ray_casting, compaction;
-  std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits;
+  double block_survey, ray_queue, ray_casting, compaction, slices;
+  std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels;
   std::int32_t blocks, threads, batch_size;
 };
 
@@ -147,19 +162,35 @@ struct WireStats {
 
 DistributedRenderResult render_distributed(Communicator& comm, const std::vector<AnyField>& blocks,
                                            const Scene& scene, const CompositeOptions& options) {
+  return render_distributed(comm, one_field_per_block(blocks), scene, options);
+}
+
+DistributedRenderResult render_distributed(Communicator& comm, const std::vector<FieldSet>& blocks,
+                                           const Scene& scene, const CompositeOptions& options) {
   const Clock::time_point t_start = Clock::now();
   const int ranks = comm.size();
 
-  // 1. Set-up: what every rank must agree on, this rank's box and, for
-  //    levels given as statistics, the moments of each of its blocks.
+  // 1. Set-up: what every rank must agree on, this rank's block boxes (the
+  //    domain slices exist in), for levels given as statistics the moments
+  //    of each of its blocks, and for slices without a range their fields'
+  //    extrema.
   const Fingerprint mine = fingerprint(scene, options);
   std::optional<Box3> box;
+  std::vector<Box3> block_boxes;
   std::vector<Moments> block_moments;
+  std::vector<ValueRange> slice_extrema;
   std::string error;
   try {
-    for (const AnyField& b : blocks) box = box ? union_box(*box, field_bounds(b)) : field_bounds(b);
+    const std::string iso_field = scene.isosurfaces.empty() ? std::string() : scene.isosurfaces.front().field;
+    const std::vector<AnyField> iso_blocks = select_fields(blocks, iso_field, "scene.isosurfaces[0]");
+    for (const AnyField& b : iso_blocks) {
+      box = box ? union_box(*box, field_bounds(b)) : field_bounds(b);
+      block_boxes.push_back(field_bounds(b));
+    }
     if (has_level_statistics(scene))
-      for (const AnyField& b : blocks) block_moments.push_back(field_moments(b));
+      for (const AnyField& b : iso_blocks) block_moments.push_back(field_moments(b));
+    slice_extrema =
+        detail::slice_field_extrema(scene, blocks, detail::resolve_thread_count(scene.options.threads));
   } catch (...) {
     error = what_of(std::current_exception());
   }
@@ -167,13 +198,18 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   setup.put_vector(mine.values);
   setup.put<std::uint8_t>(box ? 1 : 0);
   setup.put(box.value_or(Box3{}));
+  setup.put_vector(block_boxes);
   setup.put_vector(block_moments);
+  setup.put_vector(slice_extrema);
   setup.put<std::uint8_t>(scene.output.empty() ? 0 : 1);
   const std::vector<ByteBuffer> setups = agree_and_gather(comm, error, setup.take());
 
   std::vector<std::vector<double>> fingerprints;
   std::optional<Box3> global_box;
+  detail::SliceDomain slice_domain;
   Moments moments;
+  std::vector<ValueRange> global_extrema(scene.slices.size(), ValueRange{std::numeric_limits<double>::infinity(),
+                                                                         -std::numeric_limits<double>::infinity()});
   bool root_writes = false;
   for (int r = 0; r < ranks; ++r) {
     detail::ByteReader in(setups[static_cast<std::size_t>(r)], "render_distributed set-up");
@@ -181,9 +217,17 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     const bool has_box = in.get<std::uint8_t>() != 0;
     const Box3 b = in.get<Box3>();
     if (has_box) global_box = global_box ? union_box(*global_box, b) : b;
+    // Rank order, then block order: the owner order of slice points.
+    if (r == comm.rank()) slice_domain.first_local = slice_domain.boxes.size();
+    for (const Box3& block_box : in.get_vector<Box3>()) slice_domain.boxes.push_back(block_box);
     // In rank order, block by block: the same merges as one process given
     // every rank's blocks in rank order, so the same bits.
     for (const Moments& m : in.get_vector<Moments>()) moments = merge_moments(moments, m);
+    const std::vector<ValueRange> extrema = in.get_vector<ValueRange>();
+    for (std::size_t k = 0; k < std::min(extrema.size(), global_extrema.size()); ++k) {
+      global_extrema[k].lo = std::min(global_extrema[k].lo, extrema[k].lo);
+      global_extrema[k].hi = std::max(global_extrema[k].hi, extrema[k].hi);
+    }
     const bool writes = in.get<std::uint8_t>() != 0;
     if (r == 0) root_writes = writes;
   }
@@ -191,6 +235,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   require_same_scene(mine, fingerprints);
   if (!global_box) throw InvalidArgument("render_distributed: no rank has a block to render");
   Scene resolved = has_level_statistics(scene) ? resolve_level_statistics(scene, moments) : scene;
+  resolved = detail::with_slice_ranges(resolved, global_extrema);
   if (!resolved.camera) resolved.camera = default_camera(*global_box, scene.width, scene.height);
   const Camera camera = *resolved.camera;
 
@@ -200,16 +245,17 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   PixelRect bounds;
   try {
     if (!blocks.empty()) {
-      local = render_local(blocks, resolved);
-      for (const AnyField& b : blocks)
-        bounds = union_rect(bounds, screen_footprint(camera, scene.width, scene.height, field_bounds(b)));
+      local = detail::render_local_in_domain(blocks, resolved, &slice_domain);
+      for (const Box3& b : block_boxes)
+        bounds = union_rect(bounds, screen_footprint(camera, scene.width, scene.height, b));
     }
   } catch (...) {
     error = what_of(std::current_exception());
   }
   const RenderStats& ls = local.stats;
   const WireStats wire{ls.stages.block_survey, ls.stages.ray_queue, ls.stages.ray_casting, ls.stages.compaction,
-                       ls.rays_queued, ls.batch_steps, ls.lane_steps, ls.samples, ls.hits,
+                       ls.stages.slices, ls.rays_queued, ls.batch_steps, ls.lane_steps, ls.samples, ls.hits,
+                       ls.slice_pixels,
                        static_cast<std::int32_t>(blocks.size()), ls.threads, ls.batch_size};
   detail::ByteWriter rendered;
   rendered.put(wire);
@@ -227,6 +273,8 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     stats.stages.ray_queue = std::max(stats.stages.ray_queue, s.ray_queue);
     stats.stages.ray_casting = std::max(stats.stages.ray_casting, s.ray_casting);
     stats.stages.compaction = std::max(stats.stages.compaction, s.compaction);
+    stats.stages.slices = std::max(stats.stages.slices, s.slices);
+    stats.slice_pixels += s.slice_pixels;
     stats.rays_queued += s.rays_queued;
     stats.batch_steps += s.batch_steps;
     stats.lane_steps += s.lane_steps;
