@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "distributed.hpp"
+#include "slice_flags.hpp"
 #include "spheres.hpp"
 #include "sweep.hpp"
 #include "table1.hpp"
@@ -52,6 +53,7 @@ Rendering:
   --normals M     central | forward | none (default central)
   --composite S   auto | binary-swap | radix-k | direct-send: how ranks composite (default auto)
 
+%SLICES%
 Output and reporting:
   --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
   --repeat N      render N times after one warm-up render; report the median (default 1)
@@ -70,6 +72,9 @@ Output and reporting:
 struct Options {
   vismo::spheres::Params data;
   double level = 1.0;
+  bool level_given = false;
+  std::vector<std::pair<std::string, std::string>> slice_flags;  // parsed once --P is known
+  vismo::spheres::SliceFlags slice;
   std::string view = "front";
   std::optional<vismo::Vec3d> eye, target;
   double fov = 30.0;
@@ -132,7 +137,9 @@ Options parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view flag = argv[i];
     if (flag == "--help" || flag == "-h") {
-      std::cout << kHelp;
+      std::string help = kHelp;
+      help.replace(help.find("%SLICES%"), 8, vismo::spheres::kSliceFlagsHelp);
+      std::cout << help;
       std::exit(0);
     }
     if (flag == "--json") { o.json = true; continue; }
@@ -146,7 +153,9 @@ Options parse(int argc, char** argv) {
     else if (flag == "--n") o.data.n = parse_number<int>(flag, value);
     else if (flag == "--K") o.data.K = parse_number<int>(flag, value);
     else if (flag == "--s") o.data.s = parse_number<double>(flag, value);
-    else if (flag == "--level") o.level = parse_number<double>(flag, value);
+    else if (flag == "--level") { o.level = parse_number<double>(flag, value); o.level_given = true; }
+    else if (flag == "--slice" || flag == "--slice-plane" || flag == "--colormap" || flag == "--range")
+      o.slice_flags.emplace_back(flag, value);
     else if (flag == "--view") o.view = value;
     else if (flag == "--eye") o.eye = parse_vec3(flag, value);
     else if (flag == "--target") o.target = parse_vec3(flag, value);
@@ -172,6 +181,21 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
+// The slice flags, once the domain (and so the centre of the whole box) is known.
+void parse_slice_flags(Options& o) {
+  const vismo::Vec3d centre{o.data.P / 2.0, 0.5, 0.5};
+  for (const auto& [flag, value] : o.slice_flags) vismo::spheres::parse_slice_flag(flag, value, centre, o.slice);
+  if (o.slice.plane && o.accuracy) throw UsageError("--accuracy: measures the isosurface alone; drop --slice");
+  if (o.slice.plane && (o.sweep || o.table1 || o.composite_table))
+    throw UsageError("--sweep/--table1/--composite-table: isosurface studies; drop --slice");
+}
+
+// What the scene holds, as --json reports it.
+std::string scene_name(const Options& o) {
+  if (!o.slice.plane) return "isosurface";
+  return o.level_given ? "slice+isosurface" : "slice";
+}
+
 std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -188,7 +212,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
   const auto& s = st.stages;
   j << "{\"stages_s\": {\"block_survey\": " << s.block_survey << ", \"ray_queue\": " << s.ray_queue
     << ", \"ray_casting\": " << s.ray_casting << ", \"compaction\": " << s.compaction
-    << ", \"compositing\": " << s.compositing << ", \"output\": " << s.output << "}"
+    << ", \"compositing\": " << s.compositing << ", \"output\": " << s.output << ", \"slices\": " << s.slices << "}"
     << ", \"total_s\": " << st.total << ", \"avg_live_lanes\": " << st.avg_live_lanes()
     << ", \"batch_size\": " << st.batch_size << ", \"backend\": " << json_string(st.backend)
     << ", \"simd_target\": " << json_string(st.simd_target) << ", \"threads\": " << st.threads
@@ -199,7 +223,17 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
     << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
     << ", \"repeat\": " << o.repeat << ", \"data_generation_s\": " << data_s
-    << ", \"out\": " << json_string(o.out) << ", \"composite\": " << json_string(o.composite_used);
+    << ", \"out\": " << json_string(o.out) << ", \"composite\": " << json_string(o.composite_used)
+    << ", \"scene\": " << json_string(scene_name(o)) << ", \"slice_pixels\": " << st.slice_pixels;
+  if (o.slice.plane) {
+    const vismo::Plane& p = *o.slice.plane;
+    j << ", \"slice\": {\"plane\": " << json_string(o.slice.plane_text) << ", \"point\": [" << p.point.x << ", "
+      << p.point.y << ", " << p.point.z << "], \"normal\": [" << p.normal.x << ", " << p.normal.y << ", "
+      << p.normal.z << "], \"colormap\": " << json_string(o.slice.colormap) << ", \"range\": ";
+    if (o.slice.range) j << "[" << o.slice.range->lo << ", " << o.slice.range->hi << "]";
+    else j << "null";
+    j << "}";
+  }
   if (acc) {
     j << ", \"accuracy\": {\"true_hit_pixels\": " << acc->true_hit_pixels
       << ", \"mismatched_pixels\": " << acc->mismatched_pixels << ", \"coverage_mismatch\": " << acc->coverage_mismatch
@@ -221,17 +255,25 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
               st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step,
               o.render.refine_iterations, o.render.block_size);
   if (st.ranks > 1) std::printf("%d MPI ranks (%d blocks), compositing %s\n", st.ranks, st.blocks, o.composite_used.c_str());
+  if (o.slice.plane)
+    std::printf("scene %s: slice %s, colormap %s, range %s\n", scene_name(o).c_str(), o.slice.plane_text.c_str(),
+                o.slice.colormap.c_str(),
+                o.slice.range ? (std::to_string(o.slice.range->lo) + "," + std::to_string(o.slice.range->hi)).c_str()
+                              : "the data's");
   std::printf("data generation (not counted): %.3f s\n\n", data_s);
   std::printf("  %-14s %10s\n", "stage", "seconds");
   const std::pair<const char*, double> rows[] = {{"block survey", s.block_survey}, {"ray queue", s.ray_queue},
                                                  {"ray casting", s.ray_casting},   {"compaction", s.compaction},
-                                                 {"compositing", s.compositing},   {"output", s.output}};
+                                                 {"compositing", s.compositing},   {"output", s.output},
+                                                 {"slices", s.slices}};
   for (const auto& [name, sec] : rows) std::printf("  %-14s %10.4f\n", name, sec);
   std::printf("  %-14s %10.4f%s\n\n", "total", st.total, o.repeat > 1 ? "  (median of repeats)" : "");
   std::printf("rays queued %llu of %llu pixels x %d blocks; avg live lanes %.1f of %d; %llu samples, %llu hits\n",
               static_cast<unsigned long long>(st.rays_queued), static_cast<unsigned long long>(st.pixels),
               st.blocks, st.avg_live_lanes(), st.batch_size, static_cast<unsigned long long>(st.samples),
               static_cast<unsigned long long>(st.hits));
+  if (o.slice.plane)
+    std::printf("slice pixels %llu (coloured without marching)\n", static_cast<unsigned long long>(st.slice_pixels));
   if (acc) {
     std::printf("\naccuracy against the analytic spheres:\n");
     std::printf("  coverage mismatch %.5f%% (%lld of %lld hit pixels)\n", 100.0 * acc->coverage_mismatch,
@@ -255,6 +297,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
                               : vismo::parse_composite_strategy(o.composite));
   }
   vismo::spheres::validate(o.data);
+  parse_slice_flags(o);
   vismo::CompositeOptions composite;
   composite.strategy = vismo::parse_composite_strategy(o.composite);
   if (o.table1 || o.composite_table) {
@@ -277,7 +320,9 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
   const double data_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   vismo::Scene scene;
-  scene.isosurfaces.push_back(vismo::Isosurface{o.level});
+  // A slice alone unless --level asks for the isosurface as well.
+  if (!o.slice.plane || o.level_given) scene.isosurfaces.push_back(vismo::Isosurface{o.level});
+  if (o.slice.plane) scene.slices.push_back(vismo::spheres::make_slice(o.slice));
   scene.width = o.width;
   scene.height = o.height;
   scene.camera = o.eye ? vismo::Camera::perspective(*o.eye, *o.target, {0, 1, 0}, o.fov)
