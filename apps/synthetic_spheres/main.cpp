@@ -57,7 +57,9 @@ Rendering:
 Output and reporting:
   --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
   --repeat N      render N times after one warm-up render; report the median (default 1)
-  --accuracy      measure coverage, depth, normal and PSNR errors against the analytic spheres
+  --accuracy      measure coverage, depth, normal and PSNR errors against the analytic spheres;
+                  with --slice (and no --level): colour errors against the colormap
+                  of the analytic field
   --sweep         render over a grid of step, refinement, normals and block size
                   settings (one varied at a time around the given ones) and print
                   time and accuracy per setting as a Markdown table, with the
@@ -185,7 +187,8 @@ Options parse(int argc, char** argv) {
 void parse_slice_flags(Options& o) {
   const vismo::Vec3d centre{o.data.P / 2.0, 0.5, 0.5};
   for (const auto& [flag, value] : o.slice_flags) vismo::spheres::parse_slice_flag(flag, value, centre, o.slice);
-  if (o.slice.plane && o.accuracy) throw UsageError("--accuracy: measures the isosurface alone; drop --slice");
+  if (o.slice.plane && o.accuracy && o.level_given)
+    throw UsageError("--accuracy: measures the isosurface or the slice alone; drop --slice or --level");
   if (o.slice.plane && (o.sweep || o.table1 || o.composite_table))
     throw UsageError("--sweep/--table1/--composite-table: isosurface studies; drop --slice");
 }
@@ -206,7 +209,8 @@ std::string json_string(const std::string& s) {
 }
 
 void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
-                const std::optional<vismo::spheres::Accuracy>& acc) {
+                const std::optional<vismo::spheres::Accuracy>& acc,
+                const std::optional<vismo::spheres::SliceAccuracy>& slice_acc) {
   std::ostringstream j;
   j.precision(9);
   const auto& s = st.stages;
@@ -242,12 +246,19 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
       << ", \"normal_p99_deg\": " << acc->normal_p99_deg << ", \"normal_max_deg\": " << acc->normal_max_deg
       << ", \"psnr_db\": " << acc->psnr_db << "}";
   }
+  if (slice_acc) {
+    j << ", \"slice_accuracy\": {\"slice_pixels\": " << slice_acc->slice_pixels
+      << ", \"mismatched_pixels\": " << slice_acc->mismatched_pixels
+      << ", \"max_error_levels\": " << slice_acc->max_error_levels
+      << ", \"rms_error_levels\": " << slice_acc->rms_error_levels << ", \"psnr_db\": " << slice_acc->psnr_db << "}";
+  }
   j << "}\n";
   std::cout << j.str();
 }
 
 void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
-                 const std::optional<vismo::spheres::Accuracy>& acc) {
+                 const std::optional<vismo::spheres::Accuracy>& acc,
+                 const std::optional<vismo::spheres::SliceAccuracy>& slice_acc) {
   const auto& s = st.stages;
   std::printf("synthetic spheres: P=%d n=%d K=%d s=%g (%d spheres), %s view, %dx%d\n", o.data.P, o.data.n,
               o.data.K, o.data.s, o.data.sphere_count(), o.eye ? "custom" : o.view.c_str(), o.width, o.height);
@@ -283,6 +294,13 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
     std::printf("  normal error (deg): rms %.4f  p99 %.4f  max %.3f\n", acc->normal_rms_deg, acc->normal_p99_deg,
                 acc->normal_max_deg);
     std::printf("  PSNR %.2f dB\n", acc->psnr_db);
+  }
+  if (slice_acc) {
+    std::printf("\nslice against the colormap of the analytic field:\n");
+    std::printf("  %lld slice pixels, %lld shown or hidden wrongly\n", static_cast<long long>(slice_acc->slice_pixels),
+                static_cast<long long>(slice_acc->mismatched_pixels));
+    std::printf("  colour error (1/255): rms %.4f  max %.3f\n", slice_acc->rms_error_levels, slice_acc->max_error_levels);
+    std::printf("  PSNR %.2f dB\n", slice_acc->psnr_db);
   }
   if (!o.out.empty()) std::printf("\nwrote %s\n", std::filesystem::absolute(o.out).c_str());
 }
@@ -345,9 +363,19 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
   if (group.rank() != 0) return 0;
 
   std::optional<vismo::spheres::Accuracy> acc;
-  if (o.accuracy) acc = vismo::spheres::measure_accuracy(median.image, *scene.camera, o.data, scene);
-  if (o.json) print_json(o, median.stats, data_s, acc);
-  else print_table(o, median.stats, data_s, acc);
+  std::optional<vismo::spheres::SliceAccuracy> slice_acc;
+  if (o.accuracy && !o.slice.plane) acc = vismo::spheres::measure_accuracy(median.image, *scene.camera, o.data, scene);
+  if (o.accuracy && o.slice.plane) {
+    // The range the library took: the data's extremes unless --range gave one.
+    vismo::Scene measured = scene;
+    if (!measured.slices[0].range) {
+      const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+      measured.slices[0].range = vismo::ValueRange{*lo, *hi};
+    }
+    slice_acc = vismo::spheres::measure_slice_accuracy(median.image, *scene.camera, o.data, measured);
+  }
+  if (o.json) print_json(o, median.stats, data_s, acc, slice_acc);
+  else print_table(o, median.stats, data_s, acc, slice_acc);
   return 0;
 }
 

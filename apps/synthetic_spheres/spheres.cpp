@@ -156,4 +156,58 @@ Accuracy measure_accuracy(const Image& image, const Camera& camera, const Params
   return acc;
 }
 
+double field_at(const Vec3d& p, const Params& params) {
+  const int r = std::clamp(static_cast<int>(std::floor(p.x)), 0, params.P - 1);
+  const Vec3d q{p.x - r, p.y, p.z};
+  double sq = 0;
+  for (int a = 0; a < 3; ++a) {
+    const int cell = std::clamp(static_cast<int>(std::floor(q[a] * params.K)), 0, params.K - 1);
+    const double d = q[a] - (cell + 0.5) / params.K;
+    sq += d * d;
+  }
+  return std::sqrt(sq) / params.radius();
+}
+
+SliceAccuracy measure_slice_accuracy(const Image& image, const Camera& camera, const Params& p, const Scene& scene) {
+  if (scene.slices.empty() || !scene.slices.front().range)
+    throw InvalidArgument("measure_slice_accuracy: the scene needs a slice with its range set");
+  const Slice& slice = scene.slices.front();
+  const Vec3d n = normalize(slice.plane.normal);
+  const double span = slice.range->hi - slice.range->lo;
+  SliceAccuracy acc;
+  double sq_slice = 0, sq_all = 0;
+  const int w = image.width(), hgt = image.height();
+  for (int y = 0; y < hgt; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t px = image.index(x, y);
+      const Ray ray = camera.ray(x + 0.5, y + 0.5, w, hgt);
+      const double denom = dot(ray.direction, n);
+      const double t = denom != 0.0 ? dot(slice.plane.point - ray.origin, n) / denom : -1.0;
+      const Vec3d q = ray.origin + ray.direction * t;
+      const bool inside = t > 0.0 && q.x >= 0 && q.x <= p.P && q.y >= 0 && q.y <= 1 && q.z >= 0 && q.z <= 1;
+      Color want = scene.background;
+      if (inside) {
+        ++acc.slice_pixels;
+        const double v = field_at(q, p);
+        want = slice.colormap.at(span > 0 ? (v - slice.range->lo) / span : (v > slice.range->lo ? 1.0 : 0.0));
+      }
+      const bool shown = std::isfinite(image.depth()[px]);
+      if (shown != inside) ++acc.mismatched_pixels;
+      const float* got = image.rgba() + 4 * px;
+      const double err[3] = {got[0] - want.r, got[1] - want.g, got[2] - want.b};
+      for (double e : err) {
+        sq_all += e * e;
+        if (inside && shown) {
+          sq_slice += e * e;
+          acc.max_error_levels = std::max(acc.max_error_levels, 255.0 * std::fabs(e));
+        }
+      }
+    }
+  const double shown_both = static_cast<double>(acc.slice_pixels - acc.mismatched_pixels);
+  acc.rms_error_levels = shown_both > 0 ? 255.0 * std::sqrt(sq_slice / (3.0 * shown_both)) : 0.0;
+  const double mse = sq_all / (3.0 * static_cast<double>(w) * hgt);
+  acc.psnr_db = mse > 0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity();
+  return acc;
+}
+
 }  // namespace vismo::spheres

@@ -61,4 +61,22 @@ struct Accuracy {
 /// `image` must hold first-hit normals (RenderOptions::store_normals).
 Accuracy measure_accuracy(const Image& image, const Camera& camera, const Params& params, const Scene& scene);
 
+/// The sphere field f at world point p (spec: The field), in double.
+double field_at(const Vec3d& p, const Params& params);
+
+/// Errors of an opaque slice against the colormap of the analytic field at
+/// each pixel's analytic ray-plane point (inside [0, P] x [0, 1]^2).
+struct SliceAccuracy {
+  std::int64_t slice_pixels = 0;       ///< pixels whose ray meets the slice inside the domain
+  std::int64_t mismatched_pixels = 0;  ///< slice shown or not where the truth disagrees
+  double max_error_levels = 0;         ///< largest |colour - truth| over channels, in 1/255
+  double rms_error_levels = 0;
+  double psnr_db = 0;                  ///< over the whole image, float RGB in [0, 1]
+};
+
+/// `image` is the flattened render of `scene`, whose first slice has its
+/// range set; pixels without slice must show the background.
+SliceAccuracy measure_slice_accuracy(const Image& image, const Camera& camera, const Params& params,
+                                     const Scene& scene);
+
 }  // namespace vismo::spheres

@@ -151,6 +151,37 @@ TEST(ImageOnEveryRank, EveryRankGetsTheSameImage) {
                                     s, true);
 }
 
+// An opaque oblique slice crossing every rank's box, alone and in front of
+// part of the opaque surfaces, with its range from the data of every rank.
+Scene slice_scene(bool with_surfaces) {
+  Scene scene = vismo::testing::test_scene(false, 61, 29);
+  if (!with_surfaces) scene.isosurfaces.clear();
+  Slice slice;
+  slice.plane = Plane{{1.0, 0.5, 0.55}, {0.25, -0.4, 1.0}};
+  slice.colormap = Colormap::named("viridis");
+  scene.slices.push_back(slice);
+  return scene;
+}
+
+TEST(Slices, MatchSingleProcessAtEveryRankCount) {
+  const GlobalField field(41, 23, 19);
+  for (bool with_surfaces : {false, true})
+    for (int axes : {1, 3})
+      for (Deal deal : {Deal::one_box_per_rank, Deal::two_blocks_per_rank, Deal::root_without_data, Deal::scattered})
+        expect_matches_single_process(field, axes, deal, slice_scene(with_surfaces), CompositeStrategy::automatic);
+}
+
+TEST(Slices, SlicePixelsAddUpToOneProcess) {
+  const GlobalField field(41, 23, 19);
+  const auto d = decompose(field, ranks(), 2, Deal::one_box_per_rank);
+  const Scene scene = slice_scene(false);
+  const auto got = render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene);
+  const auto want = render_blocks(vismo::testing::all_blocks(field, d), scene);
+  // Each slice point has exactly one owner among the ranks.
+  EXPECT_EQ(got.stats.slice_pixels, want.stats.slice_pixels);
+  EXPECT_GT(want.stats.slice_pixels, 0u);
+}
+
 TEST(GlobalStatistics, IdenticalOnEveryRankAndEqualToOneProcess) {
   const GlobalField field(41, 23, 19);
   const auto d = decompose(field, ranks(), 3, Deal::two_blocks_per_rank);
