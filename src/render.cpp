@@ -272,7 +272,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
       unresolved_range ? detail::with_slice_ranges(scene, detail::slice_field_extrema(scene, field_sets, threads))
                        : scene,
       camera, field_sets, slice_domain ? *slice_domain : detail::local_slice_domain(field_sets), *backend, threads,
-      marches);
+      marches, image);
   const float* clip_depth = slices.clip_depth().empty() ? nullptr : slices.clip_depth().data();
   stats.stages.slices = seconds_between(t_slices, Clock::now());
 

@@ -112,22 +112,42 @@ ValueRange view_extrema(const FieldView<T>& v, int threads) {
   std::vector<std::uint8_t> non_finite(static_cast<std::size_t>(threads), 0);
   std::atomic<std::int64_t> next_plane{0};
   run_workers(threads, [&](int t) {
-    T lo = std::numeric_limits<T>::infinity(), hi = -lo;
-    // x * 0 is NaN exactly for NaN and infinities: one vectorisable sum
-    // finds them without a branch per node.
-    T poison = 0;
+    // kWays independent accumulators: without -ffast-math the compiler may
+    // not reorder one running min, max or sum, but it vectorises these.
+    constexpr int kWays = 16;
+    T lo[kWays], hi[kWays], poison[kWays];
+    for (int w = 0; w < kWays; ++w) {
+      lo[w] = std::numeric_limits<T>::infinity();
+      hi[w] = -lo[w];
+      poison[w] = 0;  // x * 0 is NaN exactly for NaN and infinities: no branch per node
+    }
     for (std::int64_t k = next_plane++; k < d.z; k = next_plane++)
       for (std::int64_t j = 0; j < d.y; ++j) {
         const T* row = v.first_node() + v.offset(0, j, k);
-        for (std::int64_t i = 0; i < d.x; ++i) {
+        std::int64_t i = 0;
+        for (; s.x == 1 && i + kWays <= d.x; i += kWays)
+          for (int w = 0; w < kWays; ++w) {
+            const T x = row[i + w];
+            lo[w] = std::min(lo[w], x);
+            hi[w] = std::max(hi[w], x);
+            poison[w] += x * T(0);
+          }
+        for (; i < d.x; ++i) {
           const T x = row[i * s.x];
-          lo = std::min(lo, x);
-          hi = std::max(hi, x);
-          poison += x * T(0);
+          lo[0] = std::min(lo[0], x);
+          hi[0] = std::max(hi[0], x);
+          poison[0] += x * T(0);
         }
       }
-    partial[static_cast<std::size_t>(t)] = ValueRange{static_cast<double>(lo), static_cast<double>(hi)};
-    non_finite[static_cast<std::size_t>(t)] = poison == T(0) ? 0 : 1;
+    ValueRange mine{kInf, -kInf};
+    bool bad = false;
+    for (int w = 0; w < kWays; ++w) {
+      mine.lo = std::min(mine.lo, static_cast<double>(lo[w]));
+      mine.hi = std::max(mine.hi, static_cast<double>(hi[w]));
+      bad = bad || poison[w] != T(0);
+    }
+    partial[static_cast<std::size_t>(t)] = mine;
+    non_finite[static_cast<std::size_t>(t)] = bad ? 1 : 0;
   });
   ValueRange out{kInf, -kInf};
   bool bad = false;
@@ -234,10 +254,11 @@ Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extre
 }
 
 OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
-                           const SliceDomain& domain, const BackendEntry& backend, int threads,
-                           bool with_clip_depth) {
+                           const SliceDomain& domain, const BackendEntry& backend, int threads, bool marching,
+                           Image& image) {
   const std::size_t slice_count = scene.slices.size();
   texels_.resize(static_cast<std::size_t>(threads));
+  written_.assign(static_cast<std::size_t>(threads), 0);
   if (slice_count == 0) return;
   std::vector<PlaneSetup> planes;
   std::vector<SliceColoring> colorings;
@@ -268,7 +289,9 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
 
   const int width = scene.width, height = scene.height;
   const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  if (with_clip_depth) clip_.resize(pixels);
+  if (marching) clip_.resize(pixels);
+  float* rgba = image.rgba();
+  float* image_depth = image.depth();
   const std::size_t first_local = domain.first_local, local_count = blocks.size();
   const int band_count = (height + kBandRows - 1) / kBandRows;
   std::atomic<int> next_band{0};
@@ -276,7 +299,9 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
   run_workers(threads, [&](int thread_index) {
     std::vector<PointList> lists(grids.size());
     for (PointList& l : lists) l.reserve(static_cast<std::size_t>(width) * kBandRows);
-    std::vector<Texel>& out = texels_[static_cast<std::size_t>(thread_index)];
+    auto& out = texels_[static_cast<std::size_t>(thread_index)];
+    if (marching) out.reserve(pixels);
+    std::uint64_t& written = written_[static_cast<std::size_t>(thread_index)];
     for (int band = next_band++; band < band_count; band = next_band++) {
       for (PointList& l : lists) l.count = 0;
       const int y1 = std::min(height, (band + 1) * kBandRows);
@@ -307,7 +332,7 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
             best_box = box;
             best_point = point;
           }
-          if (with_clip_depth) clip_[p] = static_cast<float>(best_t);
+          if (marching) clip_[p] = static_cast<float>(best_t);
           if (best_t == kInf || best_box < first_local || best_box >= first_local + local_count) continue;
           const std::size_t b = best_box - first_local;
           // Index space of the owner, from the double point: the same
@@ -331,8 +356,18 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
         const SliceColoring& coloring = colorings[g % slice_count];
         for (std::size_t i = 0; i < l.count; ++i) {
           const Color c = coloring.at(l.value[i]);
-          out.push_back(Texel{l.pixel[i], l.depth[i], c.r, c.g, c.b});
+          if (marching) {
+            out.push_back(Texel{l.pixel[i], l.depth[i], c.r, c.g, c.b});
+          } else {  // the pixel is empty: under it is all there is
+            float* dst = rgba + 4 * static_cast<std::size_t>(l.pixel[i]);
+            dst[0] = c.r;
+            dst[1] = c.g;
+            dst[2] = c.b;
+            dst[3] = 1.0f;
+            image_depth[l.pixel[i]] = l.depth[i];
+          }
         }
+        written += marching ? 0 : l.count;
       }
     }
   });
@@ -360,6 +395,7 @@ void OpaqueSlices::blend_under(Image& image, int threads) const {
 std::uint64_t OpaqueSlices::owned_pixels() const {
   std::uint64_t n = 0;
   for (const auto& list : texels_) n += list.size();
+  for (std::uint64_t w : written_) n += w;
   return n;
 }
 

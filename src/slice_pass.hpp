@@ -51,10 +51,11 @@ class OpaqueSlices {
  public:
   /// Intersects every pixel's ray with the opaque slices of `scene` (whose
   /// ranges must be set: with_slice_ranges) and colours the points this
-  /// rank's `blocks` own. `backend` samples the fields. With
-  /// `with_clip_depth` it also keeps clip_depth() for the marching.
+  /// rank's `blocks` own. `backend` samples the fields. When something
+  /// marches (`marching`) it keeps clip_depth() and the colours for
+  /// blend_under(); otherwise it writes them straight into the empty `image`.
   OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
-               const SliceDomain& domain, const BackendEntry& backend, int threads, bool with_clip_depth);
+               const SliceDomain& domain, const BackendEntry& backend, int threads, bool marching, Image& image);
 
   /// Per pixel, row-major: world distance along the pixel's ray to the
   /// nearest opaque slice point inside the domain, +inf where there is none
@@ -63,7 +64,8 @@ class OpaqueSlices {
   const std::vector<float, HugePageAllocator<float>>& clip_depth() const { return clip_; }
 
   /// Blends each owned slice point's colour (opaque) under its pixel and
-  /// sets the pixel's depth where it had no hit: after all blocks marched.
+  /// sets the pixel's depth where it had no hit: after all blocks marched
+  /// (nothing to do when nothing marched).
   void blend_under(Image& image, int threads) const;
 
   /// Pixels whose slice point this rank owns.
@@ -76,7 +78,10 @@ class OpaqueSlices {
     float r, g, b;
   };
   std::vector<float, HugePageAllocator<float>> clip_;
-  std::vector<std::vector<Texel>> texels_;  // per worker thread
+  // Per worker thread, while colours wait for the marching; reserved for
+  // every pixel (huge pages: only the touched ones cost) so they never grow.
+  std::vector<std::vector<Texel, HugePageAllocator<Texel>>> texels_;
+  std::vector<std::uint64_t> written_;  // per worker thread: pixels written straight into the image
 };
 
 /// render_local() with the slices' domain given (nullptr: these blocks);
