@@ -56,6 +56,8 @@ struct Slice {
   std::string field = {};
   Colormap colormap;
   /// Absent: the field's minimum and maximum over every block (and rank).
+  /// Values map to (v - lo) / (hi - lo) on the colormap, clamped; lo == hi
+  /// makes a step: values above lo take the map's end, the others its start.
   std::optional<ValueRange> range = std::nullopt;
   float opacity = 1.0f;
 };
