@@ -214,6 +214,8 @@ void validate_slices(const Scene& scene) {
     require(is_finite(s.plane.normal) && (s.plane.normal.x != 0.0 || s.plane.normal.y != 0.0 || s.plane.normal.z != 0.0),
             key + ".plane.normal must be finite and non-zero");
     require(s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
+    // Translucent slices belong to the marching (the volume work); until it
+    // renders them they are refused rather than left out of the image.
     require(s.opacity == 1.0f, key + ".opacity: translucent slices (opacity below 1) are not rendered yet; use 1");
     if (s.range)
       require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo <= s.range->hi,
@@ -256,13 +258,17 @@ Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extre
 OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
                            const SliceDomain& domain, const BackendEntry& backend, int threads, bool marching,
                            Image& image) {
-  const std::size_t slice_count = scene.slices.size();
+  // Only opaque slices: translucent ones are met while marching.
+  std::vector<std::size_t> opaque;  // their indices in scene.slices
+  for (std::size_t k = 0; k < scene.slices.size(); ++k)
+    if (scene.slices[k].opacity == 1.0f) opaque.push_back(k);
+  const std::size_t slice_count = opaque.size();
   texels_.resize(static_cast<std::size_t>(threads));
   written_.assign(static_cast<std::size_t>(threads), 0);
   if (slice_count == 0) return;
   std::vector<PlaneSetup> planes;
   std::vector<SliceColoring> colorings;
-  for (std::size_t k = 0; k < slice_count; ++k) {
+  for (std::size_t k : opaque) {
     const Slice& s = scene.slices[k];
     require(s.range.has_value(), slice_key(k) + ".range: unresolved (with_slice_ranges first)");
     planes.push_back(plane_setup(s.plane));
@@ -282,7 +288,7 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
           frames.push_back({v.origin(), Vec3d{1.0 / v.spacing().x, 1.0 / v.spacing().y, 1.0 / v.spacing().z}});
         },
         set.front());
-    for (std::size_t k = 0; k < slice_count; ++k)
+    for (std::size_t k : opaque)
       std::visit([&](const auto& v) { grids.emplace_back(make_grid_access(v)); },
                  select_field(set, scene.slices[k].field, slice_key(k)));
   }

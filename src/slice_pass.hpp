@@ -49,9 +49,9 @@ Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extre
 /// The opaque slices of one image on this rank.
 class OpaqueSlices {
  public:
-  /// Intersects every pixel's ray with the opaque slices of `scene` (whose
-  /// ranges must be set: with_slice_ranges) and colours the points this
-  /// rank's `blocks` own. `backend` samples the fields. When something
+  /// Intersects every pixel's ray with the opaque slices (opacity 1) of
+  /// `scene`, whose ranges must be set (with_slice_ranges), and colours the
+  /// points this rank's `blocks` own. `backend` samples the fields. When something
   /// marches (`marching`) it keeps clip_depth() and the colours for
   /// blend_under(); otherwise it writes them straight into the empty `image`.
   OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
