@@ -135,13 +135,30 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
   return b;
 }
 
-// Pixels whose rays can meet an active macro cell: the union of the cells'
-// conservative screen rectangles. Rays elsewhere are never built.
-void mark_active_footprint(const PreparedBlock& b, const Camera& camera, int width, int height,
-                           std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>>& mask) {
-  mask.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+// Where the active macro cells of a block can show on screen, binned by
+// screen tile: each cell's conservative pixel rectangle with a lower bound
+// of the distance along any ray to it. A tile fills its own small map of
+// per-pixel bounds from its bin (in cache, on its worker thread), which both
+// masks pixels no active cell covers and starts each ray's first-run search
+// just before the nearest cell it can meet.
+struct CellFootprints {
+  struct Cell {
+    PixelRect rect;
+    float t_near;
+  };
+  std::vector<Cell> cells;
+  std::vector<std::uint32_t> tile_begin;  // bin of tile t: tile_cells[tile_begin[t], tile_begin[t + 1])
+  std::vector<std::uint32_t> tile_cells;
+};
+
+void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int width, int height, int tx0, int ty0,
+                           int tiles_x, int tiles_y, CellFootprints& out) {
+  out.cells.clear();
   const double B = b.table.block_size;
   const Vec3d lo = b.frame.box.lo, hi = b.frame.box.hi, h = b.frame.spacing;
+  // A margin of a hundredth of a voxel absorbs the rounding of the distance
+  // and of its conversion to the ray's float parameter.
+  const double margin = 0.01 * std::min({h.x, h.y, h.z});
   for (int c = 0; c < b.table.cells[2]; ++c)
     for (int bb = 0; bb < b.table.cells[1]; ++bb)
       for (int a = 0; a < b.table.cells[0]; ++a) {
@@ -153,9 +170,46 @@ void mark_active_footprint(const PreparedBlock& b, const Camera& camera, int wid
           cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
         }
         const PixelRect r = screen_footprint(camera, width, height, cell);
-        for (int y = r.y0; y < r.y1; ++y)
-          std::fill_n(mask.data() + static_cast<std::size_t>(y) * width + r.x0, r.x1 - r.x0, std::uint8_t{1});
+        if (r.empty()) continue;
+        const double bound = distance_lower_bound(camera, cell);
+        out.cells.push_back({r, static_cast<float>(std::max(0.0, bound * (1.0 - 1e-6) - margin))});
       }
+  // Counting sort of the cells into the tiles their rectangles touch.
+  const std::size_t tile_count = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
+  out.tile_begin.assign(tile_count + 1, 0);
+  const auto for_each_tile = [&](const PixelRect& r, auto&& visit) {
+    const int x0 = std::max(r.x0 / kTileWidth - tx0, 0), x1 = std::min((r.x1 - 1) / kTileWidth - tx0, tiles_x - 1);
+    const int y0 = std::max(r.y0 / kTileHeight - ty0, 0), y1 = std::min((r.y1 - 1) / kTileHeight - ty0, tiles_y - 1);
+    for (int ty = y0; ty <= y1; ++ty)
+      for (int tx = x0; tx <= x1; ++tx) visit(static_cast<std::size_t>(ty) * tiles_x + tx);
+  };
+  for (const CellFootprints::Cell& cell : out.cells)
+    for_each_tile(cell.rect, [&](std::size_t t) { ++out.tile_begin[t + 1]; });
+  for (std::size_t t = 0; t < tile_count; ++t) out.tile_begin[t + 1] += out.tile_begin[t];
+  out.tile_cells.resize(out.tile_begin[tile_count]);
+  std::vector<std::uint32_t> fill(out.tile_begin.begin(), out.tile_begin.end() - 1);
+  for (std::size_t i = 0; i < out.cells.size(); ++i)
+    for_each_tile(out.cells[i].rect, [&](std::size_t t) { out.tile_cells[fill[t]++] = static_cast<std::uint32_t>(i); });
+}
+
+// The per-pixel bounds of one tile from its bin; false when the bin is empty.
+bool fill_tile_bounds(const CellFootprints& f, std::size_t tile, PixelRect rect, std::vector<float>& bounds,
+                      NearBounds& near) {
+  const std::uint32_t begin = f.tile_begin[tile], end = f.tile_begin[tile + 1];
+  if (begin == end) return false;
+  const int w = rect.x1 - rect.x0;
+  bounds.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(rect.y1 - rect.y0),
+                std::numeric_limits<float>::infinity());
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const CellFootprints::Cell& cell = f.cells[f.tile_cells[k]];
+    const PixelRect r = intersect(cell.rect, rect);
+    for (int y = r.y0; y < r.y1; ++y) {
+      float* row = bounds.data() + static_cast<std::size_t>(y - rect.y0) * w - rect.x0;
+      for (int x = r.x0; x < r.x1; ++x) row[x] = std::min(row[x], cell.t_near);
+    }
+  }
+  near = NearBounds{bounds.data(), rect, w};
+  return true;
 }
 
 // What one worker thread spent, in seconds of its own time.
@@ -238,7 +292,7 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
   std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(threads));
   const PixelSink sink{image.rgba(), image.depth(), image.has_normals() ? image.normals() : nullptr};
 
-  std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> pixel_mask;
+  CellFootprints footprints;
   double mask_seconds = 0;
   for (std::size_t block_index : order) {
     if (iso.count == 0) break;
@@ -246,13 +300,13 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
     if (block.active_count == 0) continue;
     const PixelRect footprint = screen_footprint(camera, scene.width, scene.height, block.frame.box);
     if (footprint.empty()) continue;
-    const Clock::time_point mask_start = Clock::now();
-    mark_active_footprint(block, camera, scene.width, scene.height, pixel_mask);
-    mask_seconds += seconds_between(mask_start, Clock::now());
     // Tiles of the image grid that the footprint touches.
     const int tx0 = footprint.x0 / kTileWidth, tx1 = (footprint.x1 - 1) / kTileWidth + 1;
     const int ty0 = footprint.y0 / kTileHeight, ty1 = (footprint.y1 - 1) / kTileHeight + 1;
     const int tile_count = (tx1 - tx0) * (ty1 - ty0);
+    const Clock::time_point mask_start = Clock::now();
+    bin_active_footprints(block, camera, scene.width, scene.height, tx0, ty0, tx1 - tx0, ty1 - ty0, footprints);
+    mask_seconds += seconds_between(mask_start, Clock::now());
     std::atomic<int> next_tile{0};
     std::exception_ptr failure;
     std::mutex failure_mutex;
@@ -263,6 +317,7 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
         IsoMarcher& marcher = *marchers[static_cast<std::size_t>(thread_index)];
         RayQueue queue;
         queue.reserve(static_cast<std::size_t>(kTileWidth) * kTileHeight);
+        std::vector<float> tile_bounds;
         const auto march = [&](bool drain) {
           std::size_t next = 0;
           const Clock::time_point m0 = Clock::now();
@@ -279,8 +334,13 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
               footprint, PixelRect{tx * kTileWidth, ty * kTileHeight, (tx + 1) * kTileWidth, (ty + 1) * kTileHeight});
           const Clock::time_point q0 = Clock::now();
           queue.clear();
+          NearBounds near;
+          if (!fill_tile_bounds(footprints, static_cast<std::size_t>(tile), rect, tile_bounds, near)) {
+            times.ray_queue += seconds_between(q0, Clock::now());
+            continue;
+          }
           build_ray_queue(camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step,
-                          pixel_mask.data(), image.rgba(), scene.options.opaque_threshold, queue);
+                          &near, image.rgba(), scene.options.opaque_threshold, queue);
           times.ray_queue += seconds_between(q0, Clock::now());
           times.rays_queued += queue.size();
           march(false);

@@ -143,16 +143,53 @@ inline PixelRect screen_footprint(const Camera& camera, int width, int height, c
   return intersect(r, full);
 }
 
+/// Lower bounds, per pixel of `rect` (row-major, `stride` floats a row), of
+/// the world distance from each pixel's ray origin to the nearest active
+/// macro cell its ray can meet; +inf where none can. Built from the cells'
+/// conservative screen rectangles (render.cpp): the first-run search starts
+/// there instead of walking the empty cells in front of the surface, and
+/// pixels at +inf are never set up.
+struct NearBounds {
+  const float* t = nullptr;
+  PixelRect rect;
+  int stride = 0;
+  float at(int x, int y) const {
+    return t[static_cast<std::size_t>(y - rect.y0) * static_cast<std::size_t>(stride) +
+             static_cast<std::size_t>(x - rect.x0)];
+  }
+};
+
+/// The world distance from the ray origin of every pixel to `box` is at
+/// least this (perspective: from the eye; orthographic: along the view axis
+/// from the image plane); 0 when the box holds the eye or reaches behind it.
+inline double distance_lower_bound(const Camera& camera, const Box3& box) {
+  if (camera.projection() == Projection::perspective) {
+    double squared = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double e = camera.eye()[axis];
+      const double gap = e < box.lo[axis] ? box.lo[axis] - e : (e > box.hi[axis] ? e - box.hi[axis] : 0.0);
+      squared += gap * gap;
+    }
+    return std::sqrt(squared);
+  }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3d p{(corner & 1) ? box.hi.x : box.lo.x, (corner & 2) ? box.hi.y : box.lo.y,
+                  (corner & 4) ? box.hi.z : box.lo.z};
+    nearest = std::min(nearest, dot(p - camera.eye(), camera.forward()));
+  }
+  return std::max(nearest, 0.0);
+}
+
 /// Appends to `queue` the rays of the pixels in `rect` that meet an active
 /// macro cell of the block (`active`; the whole box counts when it has one
-/// cell), skipping pixels whose `pixel_mask` entry is 0 (when given: the
-/// screen footprint of the active cells, row-major over the image) and
-/// pixels whose alpha (from blocks in front) already reaches
+/// cell), skipping pixels whose `near` bound (when given, covering `rect`)
+/// is +inf and pixels whose alpha (from blocks in front) already reaches
 /// `opaque_threshold` when `rgba` is given. `step_voxels` sets each ray's
 /// world step so that one step advances that many voxels in index space.
 inline void build_ray_queue(const Camera& camera, int width, int height, PixelRect rect,
                             const BlockFrame& block, const ActiveGrid& active, float step_voxels,
-                            const std::uint8_t* pixel_mask, const float* rgba, float opaque_threshold,
+                            const NearBounds* near, const float* rgba, float opaque_threshold,
                             RayQueue& queue) {
   const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
   queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
@@ -160,7 +197,8 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
     for (int x = rect.x0; x < rect.x1; ++x) {
       const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
                             static_cast<std::size_t>(x);
-      if (pixel_mask != nullptr && pixel_mask[p] == 0) continue;
+      const float t_near = near != nullptr ? near->at(x, y) : 0.0f;
+      if (t_near == std::numeric_limits<float>::infinity()) continue;
       if (rgba != nullptr && rgba[4 * p + 3] >= opaque_threshold) continue;
       const Ray ray = camera.ray(x + 0.5, y + 0.5, width, height);
       double t0, t1;
@@ -171,8 +209,11 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       const Vec3d d = mul(ray.direction, inv_spacing);
       const Vec3f of = vec_cast<float>(entry), df = vec_cast<float>(d);
       const float t_exit = static_cast<float>(t1 - t0);
+      // The bound is a lower bound already (render.cpp leaves a margin);
+      // before the entry the search starts at the entry.
+      const float t_from = std::max(0.0f, static_cast<float>(static_cast<double>(t_near) - t0));
       float run_start = 0.0f, run_end = 0.0f;
-      if (!next_active_run(active, of, df, 0.0f, t_exit, run_start, run_end)) continue;
+      if (!next_active_run(active, of, df, t_from, t_exit, run_start, run_end)) continue;
       queue.append(static_cast<std::int32_t>(p), of, df, run_start, run_end, t_exit,
                    static_cast<float>(step_voxels / length(d)), static_cast<float>(t0));
     }
