@@ -42,6 +42,10 @@ const detail::BackendEntry* detail::find_backend(Backend backend) {
   return nullptr;
 }
 
+#if !defined(VISMO_HAVE_HIGHWAY)
+RowRaySetup detail::row_ray_setup() { return &setup_row_rays; }
+#endif
+
 const char* backend_name(Backend backend) {
   switch (backend) {
     case Backend::automatic: return "auto";

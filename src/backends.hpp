@@ -5,6 +5,7 @@
 #include <string>
 
 #include "vismo/iso_marcher.hpp"
+#include "vismo/ray_queue.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
@@ -26,6 +27,10 @@ const BackendEntry& scalar_backend();
 #if defined(VISMO_HAVE_HIGHWAY)
 const BackendEntry& highway_backend();
 #endif
+
+/// The fastest ray-queue set-up compiled in (every backend uses it: it
+/// agrees bit for bit with setup_row_rays, so the queue is the same).
+RowRaySetup row_ray_setup();
 #if defined(VISMO_HAVE_VE)
 const BackendEntry& ve_backend();
 #endif

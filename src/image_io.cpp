@@ -7,17 +7,53 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <system_error>
+#include <thread>
 #include <vector>
 
+#include "thread_count.hpp"
+#include "vismo/detail/block_cache.hpp"
 #include "vismo/error.hpp"
 
 namespace vismo {
 
 namespace {
 
+// lround(c * 255) of the clamped value (NaN counts as 0): for c * 255 in
+// [0, 255], floor(x + 0.5) in double is exact and the same rounding, and
+// unlike the libm call the loop vectorises.
 std::uint8_t to_byte(float v) {
-  const float c = std::clamp(v, 0.0f, 1.0f);
-  return static_cast<std::uint8_t>(std::lround(c * 255.0f));
+  const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+  return static_cast<std::uint8_t>(static_cast<int>(static_cast<double>(c * 255.0f) + 0.5));
+}
+
+// Bytes of pixels [begin, end): the first `channels` of each RGBA pixel.
+template <int channels>
+void convert_pixels(const float* rgba, std::uint8_t* out, std::size_t begin, std::size_t end) {
+  for (std::size_t p = begin; p < end; ++p)
+    for (int c = 0; c < channels; ++c) out[channels * p + c] = to_byte(rgba[4 * p + c]);
+}
+
+// On every core: converting a 2048x1024 image took about as long as
+// zlib's fastest level compressing it.
+void to_bytes(const float* rgba, int channels, std::size_t n, std::uint8_t* out) {
+  const auto convert = [&](std::size_t begin, std::size_t end) {
+    if (channels == 4) convert_pixels<4>(rgba, out, begin, end);
+    else convert_pixels<3>(rgba, out, begin, end);
+  };
+  constexpr std::size_t kPixelsPerThread = std::size_t{1} << 18;
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(detail::resolve_thread_count(0)), n / kPixelsPerThread + 1);
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(convert, n * t / threads, n * (t + 1) / threads);
+    } catch (const std::system_error&) {
+      convert(n * t / threads, n * (t + 1) / threads);  // no thread to be had: do its share here
+    }
+  }
+  convert(0, n / threads);
+  for (auto& t : pool) t.join();
 }
 
 }  // namespace
@@ -48,10 +84,9 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
     OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::UINT8);
     spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
     if (options.png_filter != 0) spec.attribute("png:filter", options.png_filter);
-    std::vector<std::uint8_t> px(static_cast<std::size_t>(channels) * n);
-    const float* rgba = image.rgba();
-    for (std::size_t p = 0; p < n; ++p)
-      for (int c = 0; c < channels; ++c) px[channels * p + c] = to_byte(rgba[4 * p + c]);
+    // Cached: a fresh 6 MB buffer per image cost more in page faults than its conversion.
+    std::vector<std::uint8_t, detail::CachedAllocator<std::uint8_t>> px(static_cast<std::size_t>(channels) * n);
+    to_bytes(image.rgba(), channels, n, px.data());
     if (!out->open(path, spec)) throw IoError("write_image: cannot open '" + path + "': " + out->geterror());
     if (!out->write_image(OIIO::TypeDesc::UINT8, px.data()))
       throw IoError("write_image: writing '" + path + "' failed: " + out->geterror());

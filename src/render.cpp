@@ -294,6 +294,7 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
 
   CellFootprints footprints;
   double mask_seconds = 0;
+  const RowRaySetup row_setup = detail::row_ray_setup();
   for (std::size_t block_index : order) {
     if (iso.count == 0) break;
     const PreparedBlock& block = prepared[block_index];
@@ -340,7 +341,7 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
             continue;
           }
           build_ray_queue(camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step,
-                          &near, image.rgba(), scene.options.opaque_threshold, queue);
+                          &near, image.rgba(), scene.options.opaque_threshold, queue, row_setup);
           times.ray_queue += seconds_between(q0, Clock::now());
           times.rays_queued += queue.size();
           march(false);

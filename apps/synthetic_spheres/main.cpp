@@ -293,7 +293,13 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
 
   std::vector<vismo::spheres::Frame> runs;
   const int renders = o.repeat > 1 ? o.repeat + 1 : 1;  // one warm-up when repeating
-  for (int i = 0; i < renders; ++i) runs.push_back(vismo::spheres::render_frame(group, blocks, scene, composite));
+  for (int i = 0; i < renders; ++i) {
+    vismo::spheres::Frame frame = vismo::spheres::render_frame(group, blocks, scene, composite);
+    // Only --accuracy looks at the image again; freeing it lets the next
+    // frame reuse its buffers.
+    if (!o.accuracy) frame.image = vismo::Image();
+    runs.push_back(std::move(frame));
+  }
   if (renders > 1) runs.erase(runs.begin());
   std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.stats.total < b.stats.total; });
   const vismo::spheres::Frame& median = runs[runs.size() / 2];

@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "vismo/detail/huge_page_allocator.hpp"
+#include "vismo/detail/block_cache.hpp"
 #include "vismo/error.hpp"
 #include "vismo/vec3.hpp"
 
@@ -54,7 +54,9 @@ class Image {
 
  private:
   int width_ = 0, height_ = 0;
-  using Buffer = std::vector<float, detail::HugePageAllocator<float>>;
+  // From the block cache: a steady stream of frames reuses the buffers
+  // instead of faulting in 40 MB of fresh pages per 2048x1024 image.
+  using Buffer = std::vector<float, detail::CachedAllocator<float>>;
   Buffer rgba_;
   Buffer depth_;
   Buffer normals_;

@@ -181,41 +181,92 @@ inline double distance_lower_bound(const Camera& camera, const Box3& box) {
   return std::max(nearest, 0.0);
 }
 
+/// The set-up of up to kMax candidate pixels of one image row: their camera
+/// rays, slab tests against the block's box and index-space start, as
+/// structure of arrays (padded, so SIMD code needs no remainder loop).
+struct RowRays {
+  static constexpr std::size_t kMax = 64;
+  static constexpr std::size_t kPadded = kMax + 16;
+  alignas(64) std::int32_t x[kPadded];     ///< in: the pixels' columns
+  alignas(64) std::int32_t hit[kPadded];   ///< out: 1 where the ray meets the box
+  alignas(64) double t_enter[kPadded];     ///< out: world t of the entry (>= 0)
+  alignas(64) float ox[kPadded], oy[kPadded], oz[kPadded];  ///< entry, index space
+  alignas(64) float dx[kPadded], dy[kPadded], dz[kPadded];  ///< direction, index space per world t
+  alignas(64) float t_exit[kPadded];       ///< world length inside the box
+  alignas(64) float dt[kPadded];           ///< world step
+};
+
+/// Fills rays [0, count) of `rows` for image row y. Implementations must
+/// agree bit for bit with setup_row_rays (the reference below): the queue,
+/// and so the image, must not depend on which one runs.
+using RowRaySetup = void (*)(const Camera& camera, int width, int height, const BlockFrame& block,
+                             float step_voxels, int y, std::size_t count, RowRays& rows);
+
+/// The reference set-up, one ray at a time in double precision.
+inline void setup_row_rays(const Camera& camera, int width, int height, const BlockFrame& block, float step_voxels,
+                           int y, std::size_t count, RowRays& rows) {
+  const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
+  for (std::size_t k = 0; k < count; ++k) {
+    const Ray ray = camera.ray(rows.x[k] + 0.5, y + 0.5, width, height);
+    double t0 = 0.0, t1 = 0.0;
+    rows.hit[k] = intersect_box(ray, block.box, t0, t1) ? 1 : 0;
+    if (rows.hit[k] == 0) continue;
+    // The entry point in double, then index space: far-away cameras and
+    // origins lose nothing before the float conversion.
+    const Vec3d entry = mul(ray.origin + ray.direction * t0 - block.origin, inv_spacing);
+    const Vec3d d = mul(ray.direction, inv_spacing);
+    rows.t_enter[k] = t0;
+    rows.ox[k] = static_cast<float>(entry.x);
+    rows.oy[k] = static_cast<float>(entry.y);
+    rows.oz[k] = static_cast<float>(entry.z);
+    rows.dx[k] = static_cast<float>(d.x);
+    rows.dy[k] = static_cast<float>(d.y);
+    rows.dz[k] = static_cast<float>(d.z);
+    rows.t_exit[k] = static_cast<float>(t1 - t0);
+    rows.dt[k] = static_cast<float>(step_voxels / length(d));
+  }
+}
+
 /// Appends to `queue` the rays of the pixels in `rect` that meet an active
 /// macro cell of the block (`active`; the whole box counts when it has one
 /// cell), skipping pixels whose `near` bound (when given, covering `rect`)
 /// is +inf and pixels whose alpha (from blocks in front) already reaches
 /// `opaque_threshold` when `rgba` is given. `step_voxels` sets each ray's
 /// world step so that one step advances that many voxels in index space.
+/// `setup` computes the rays (a SIMD one where the library has it).
 inline void build_ray_queue(const Camera& camera, int width, int height, PixelRect rect,
                             const BlockFrame& block, const ActiveGrid& active, float step_voxels,
                             const NearBounds* near, const float* rgba, float opaque_threshold,
-                            RayQueue& queue) {
-  const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
+                            RayQueue& queue, RowRaySetup setup = &setup_row_rays) {
   queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
+  RowRays rows;
+  float t_near[RowRays::kMax];
   for (int y = rect.y0; y < rect.y1; ++y) {
-    for (int x = rect.x0; x < rect.x1; ++x) {
-      const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                            static_cast<std::size_t>(x);
-      const float t_near = near != nullptr ? near->at(x, y) : 0.0f;
-      if (t_near == std::numeric_limits<float>::infinity()) continue;
-      if (rgba != nullptr && rgba[4 * p + 3] >= opaque_threshold) continue;
-      const Ray ray = camera.ray(x + 0.5, y + 0.5, width, height);
-      double t0, t1;
-      if (!intersect_box(ray, block.box, t0, t1)) continue;
-      // The entry point in double, then index space: far-away cameras and
-      // origins lose nothing before the float conversion.
-      const Vec3d entry = mul(ray.origin + ray.direction * t0 - block.origin, inv_spacing);
-      const Vec3d d = mul(ray.direction, inv_spacing);
-      const Vec3f of = vec_cast<float>(entry), df = vec_cast<float>(d);
-      const float t_exit = static_cast<float>(t1 - t0);
-      // The bound is a lower bound already (render.cpp leaves a margin);
-      // before the entry the search starts at the entry.
-      const float t_from = std::max(0.0f, static_cast<float>(static_cast<double>(t_near) - t0));
-      float run_start = 0.0f, run_end = 0.0f;
-      if (!next_active_run(active, of, df, t_from, t_exit, run_start, run_end)) continue;
-      queue.append(static_cast<std::int32_t>(p), of, df, run_start, run_end, t_exit,
-                   static_cast<float>(step_voxels / length(d)), static_cast<float>(t0));
+    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    for (int x_begin = rect.x0; x_begin < rect.x1; x_begin += static_cast<int>(RowRays::kMax)) {
+      const int x_end = std::min(rect.x1, x_begin + static_cast<int>(RowRays::kMax));
+      // Candidates first, so that the set-up runs over whole vectors of them.
+      std::size_t count = 0;
+      for (int x = x_begin; x < x_end; ++x) {
+        const float bound = near != nullptr ? near->at(x, y) : 0.0f;
+        if (bound == std::numeric_limits<float>::infinity()) continue;
+        if (rgba != nullptr && rgba[4 * (row + static_cast<std::size_t>(x)) + 3] >= opaque_threshold) continue;
+        rows.x[count] = x;
+        t_near[count++] = bound;
+      }
+      if (count == 0) continue;
+      setup(camera, width, height, block, step_voxels, y, count, rows);
+      for (std::size_t k = 0; k < count; ++k) {
+        if (rows.hit[k] == 0) continue;
+        const Vec3f of{rows.ox[k], rows.oy[k], rows.oz[k]}, df{rows.dx[k], rows.dy[k], rows.dz[k]};
+        // The bound is a lower bound already (render.cpp leaves a margin);
+        // before the entry the search starts at the entry.
+        const float t_from = std::max(0.0f, static_cast<float>(static_cast<double>(t_near[k]) - rows.t_enter[k]));
+        float run_start = 0.0f, run_end = 0.0f;
+        if (!next_active_run(active, of, df, t_from, rows.t_exit[k], run_start, run_end)) continue;
+        queue.append(static_cast<std::int32_t>(row + static_cast<std::size_t>(rows.x[k])), of, df, run_start, run_end,
+                     rows.t_exit[k], rows.dt[k], static_cast<float>(rows.t_enter[k]));
+      }
     }
   }
 }

@@ -4,6 +4,7 @@
 // and the library's dispatched marcher matches the scalar backend.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -201,6 +202,48 @@ TEST_P(HighwayTargets, MarchMatchesScalarAtEveryBatchSize) {
       }
       vismo_test::expect_consistent_counters(got.counters, batch, problem.rays);
     }
+  }
+}
+
+// The library's SIMD ray-queue set-up gives the reference's bits on every
+// target, for every camera kind: axis-aligned views (odd sizes put a pixel
+// centre on the axis, so direction components are exactly zero), a camera
+// inside the box, boxes far from the origin, orthographic rays.
+TEST_P(HighwayTargets, RowRaySetupEqualsReferenceBitForBit) {
+  struct View {
+    Camera camera;
+    Box3 box;
+    int width, height;
+  };
+  const Box3 unit{{0, 0, 0}, {1, 1, 1}};
+  const Box3 far_box{{1e6, -3e5, 2e4}, {1e6 + 2, -3e5 + 1, 2e4 + 1}};
+  const View views[] = {
+      {Camera::perspective({1, 0.5, 2.9}, {1, 0.5, 0.5}, {0, 1, 0}, 30.0), Box3{{0, 0, 0}, {2, 1, 1}}, 2048, 1024},
+      {Camera::perspective({0.5, 0.5, 3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 40.0), unit, 65, 33},
+      {Camera::perspective({2.1, 1.7, 2.3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 30.0), unit, 97, 61},
+      {Camera::perspective({0.37, 0.41, 0.52}, {0.5, 0.5, 0.5}, {0, 1, 0}, 60.0), unit, 80, 40},
+      {Camera::perspective({1e6 + 1, -3e5 + 0.5, 2e4 + 5}, {1e6 + 1, -3e5 + 0.5, 2e4}, {0, 1, 0}, 30.0), far_box, 129, 65},
+      {Camera::orthographic({0.5, 0.5, 3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 1.5), unit, 33, 17},
+  };
+  const RowRaySetup simd = detail::row_ray_setup();
+  for (const View& view : views) {
+    const BlockFrame frame{view.box, view.box.lo, {(view.box.hi.x - view.box.lo.x) / 239, 1.0 / 239, 1.0 / 239}};
+    for (int y = 0; y < view.height; ++y)
+      for (int x0 = 0; x0 < view.width; x0 += static_cast<int>(RowRays::kMax)) {
+        const std::size_t count = std::min<std::size_t>(RowRays::kMax, static_cast<std::size_t>(view.width - x0));
+        RowRays ref{}, got{};
+        for (std::size_t k = 0; k < count; ++k) ref.x[k] = got.x[k] = x0 + static_cast<int>(k);
+        setup_row_rays(view.camera, view.width, view.height, frame, 1.0f, y, count, ref);
+        simd(view.camera, view.width, view.height, frame, 1.0f, y, count, got);
+        for (std::size_t k = 0; k < count; ++k) {
+          ASSERT_EQ(got.hit[k], ref.hit[k]) << "pixel " << ref.x[k] << ", " << y;
+          if (ref.hit[k] == 0) continue;
+          const float got_f[] = {got.ox[k], got.oy[k], got.oz[k], got.dx[k], got.dy[k], got.dz[k], got.t_exit[k], got.dt[k]};
+          const float ref_f[] = {ref.ox[k], ref.oy[k], ref.oz[k], ref.dx[k], ref.dy[k], ref.dz[k], ref.t_exit[k], ref.dt[k]};
+          ASSERT_EQ(std::memcmp(got_f, ref_f, sizeof(ref_f)), 0) << "pixel " << ref.x[k] << ", " << y;
+          ASSERT_EQ(std::memcmp(&got.t_enter[k], &ref.t_enter[k], sizeof(double)), 0);
+        }
+      }
   }
 }
 
