@@ -199,10 +199,24 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
                                 : std::numeric_limits<float>::infinity();
       m += cell[a] * stride[a];
     }
+    // The three face distances and cells in named locals, not arrays
+    // indexed by the axis: they stay in registers, and the per-axis branch
+    // below predicts well (rays of one view mostly step along one axis).
+    float next_x = t_next[0], next_y = t_next[1], next_z = t_next[2];
+    int cell_x = cell[0], cell_y = cell[1], cell_z = cell[2];
     bool leapt = false;
     for (;;) {
-      const int axis = t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2) : (t_next[1] <= t_next[2] ? 1 : 2);
-      const float t_leave = std::min(t_next[axis], t_exit);
+      // Ties go to the lower axis.
+      int axis;
+      float t_face;
+      if (next_x <= next_y) {
+        axis = next_x <= next_z ? 0 : 2;
+        t_face = next_x <= next_z ? next_x : next_z;
+      } else {
+        axis = next_y <= next_z ? 1 : 2;
+        t_face = next_y <= next_z ? next_y : next_z;
+      }
+      const float t_leave = std::min(t_face, t_exit);
       // Only cells the ray spends positive length in count: a restart on a
       // face must not reopen the run it just left (that would never progress).
       if (t_leave > t) {
@@ -227,12 +241,26 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
           }
         }
       }
-      if (t_next[axis] >= t_exit) break;
-      cell[axis] += step[axis];
-      if (cell[axis] < 0 || cell[axis] >= grid.cells[axis]) break;
-      m += step[axis] * stride[axis];
-      t = std::max(t, t_next[axis]);
-      t_next[axis] += t_delta[axis];
+      if (t_face >= t_exit) break;
+      if (axis == 0) {
+        cell_x += step[0];
+        if (cell_x < 0 || cell_x >= grid.cells[0]) break;
+        m += step[0] * stride[0];
+        t = std::max(t, next_x);
+        next_x += t_delta[0];
+      } else if (axis == 1) {
+        cell_y += step[1];
+        if (cell_y < 0 || cell_y >= grid.cells[1]) break;
+        m += step[1] * stride[1];
+        t = std::max(t, next_y);
+        next_y += t_delta[1];
+      } else {
+        cell_z += step[2];
+        if (cell_z < 0 || cell_z >= grid.cells[2]) break;
+        m += step[2] * stride[2];
+        t = std::max(t, next_z);
+        next_z += t_delta[2];
+      }
     }
     if (!leapt) break;
   }
