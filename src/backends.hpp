@@ -7,6 +7,7 @@
 
 #include "vismo/grid_access.hpp"
 #include "vismo/iso_marcher.hpp"
+#include "vismo/ray_queue.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
@@ -37,6 +38,10 @@ const BackendEntry& scalar_backend();
 #if defined(VISMO_HAVE_HIGHWAY)
 const BackendEntry& highway_backend();
 #endif
+
+/// The fastest ray-queue set-up compiled in (every backend uses it: it
+/// agrees bit for bit with setup_row_rays, so the queue is the same).
+RowRaySetup row_ray_setup();
 #if defined(VISMO_HAVE_VE)
 const BackendEntry& ve_backend();
 #endif

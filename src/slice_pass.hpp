@@ -9,7 +9,7 @@
 
 #include "backends.hpp"
 #include "vismo/camera.hpp"
-#include "vismo/detail/huge_page_allocator.hpp"
+#include "vismo/detail/block_cache.hpp"
 #include "vismo/field_set.hpp"
 #include "vismo/image.hpp"
 #include "vismo/render.hpp"
@@ -61,7 +61,7 @@ class OpaqueSlices {
   /// nearest opaque slice point inside the domain, +inf where there is none
   /// (rays march only up to it). Empty unless asked for, or when the scene
   /// has no opaque slice.
-  const std::vector<float, HugePageAllocator<float>>& clip_depth() const { return clip_; }
+  const std::vector<float, CachedAllocator<float>>& clip_depth() const { return clip_; }
 
   /// Blends each owned slice point's colour (opaque) under its pixel and
   /// sets the pixel's depth where it had no hit: after all blocks marched
@@ -77,10 +77,10 @@ class OpaqueSlices {
     float depth;
     float r, g, b;
   };
-  std::vector<float, HugePageAllocator<float>> clip_;
+  std::vector<float, CachedAllocator<float>> clip_;
   // Per worker thread, while colours wait for the marching; reserved for
   // every pixel (huge pages: only the touched ones cost) so they never grow.
-  std::vector<std::vector<Texel, HugePageAllocator<Texel>>> texels_;
+  std::vector<std::vector<Texel, CachedAllocator<Texel>>> texels_;
   std::vector<std::uint64_t> written_;  // per worker thread: pixels written straight into the image
 };
 
