@@ -5,6 +5,7 @@ add_library(vismo
   backend_scalar.cpp
   colormap.cpp
   image_io.cpp
+  mixed_scene.cpp
   render.cpp
   thread_count.cpp
   transfer_function.cpp)

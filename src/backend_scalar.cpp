@@ -1,6 +1,7 @@
 // The scalar backend: the kernels over ScalarLaneOps, the reference for all others.
 #include "backends.hpp"
 #include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/scene_marcher_impl.hpp"
 #include "vismo/lane_ops_scalar.hpp"
 
 namespace vismo::detail {
@@ -9,6 +10,7 @@ const BackendEntry& scalar_backend() {
   static const BackendEntry entry{
       Backend::scalar, "scalar",
       [](int batch_size) { return kernels::make_iso_marcher<ScalarLaneOps>(batch_size); },
+      [](int batch_size) { return kernels::make_scene_marcher<ScalarLaneOps>(batch_size); },
       [] { return std::string("none"); }};
   return entry;
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "vismo/iso_marcher.hpp"
+#include "vismo/scene_marcher.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
@@ -14,6 +15,8 @@ struct BackendEntry {
   const char* name;
   /// A marcher at the given batch size (one of kBatchSizes).
   std::unique_ptr<IsoMarcher> (*make_iso_marcher)(int batch_size);
+  /// The mixed-scene (volume, several fields, translucent slices) marcher.
+  std::unique_ptr<SceneMarcher> (*make_scene_marcher)(int batch_size);
   /// The instruction set the backend runs on this CPU.
   std::string (*simd_target)();
 };

@@ -10,17 +10,20 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <thread>
 #include <variant>
 
 #include "backends.hpp"
+#include "mixed_scene.hpp"
 #include "thread_count.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/image_io.hpp"
 #include "vismo/iso_marcher.hpp"
+#include "vismo/scene_marcher.hpp"
 #include "vismo/ray_queue.hpp"
 #include "vismo/statistics.hpp"
 #include "vismo/ticks.hpp"
@@ -125,7 +128,32 @@ struct PreparedBlock {
   std::vector<std::uint8_t> skip;
   ActiveGrid active;
   std::int64_t active_count = 0;
+  /// Set for scenes the mixed-scene marcher draws (then `grid` is unused).
+  std::optional<detail::AnySceneGrids> scene_grids;
+  SceneParams scene_params;
 };
+
+// The skip distances, traversal marks and count of a block's active cells.
+void finish_active_marks(PreparedBlock& b) {
+  b.skip = skip_distances(b.active_cells, b.table.cells, 16);
+  b.active.active = b.active_cells.data();
+  b.active.skip = b.skip.data();
+  for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];
+  b.active.block_size = static_cast<float>(b.table.block_size);
+  for (std::uint8_t m : b.active_cells) b.active_count += m;
+}
+
+PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, int block_size, int threads) {
+  detail::MixedBlock m = detail::prepare_mixed_block(plan, set, block_size, threads);
+  PreparedBlock b;
+  b.frame = m.frame;
+  b.table = std::move(m.table);
+  b.active_cells = std::move(m.active_cells);
+  b.scene_grids = m.grids;
+  b.scene_params = m.params;
+  finish_active_marks(b);
+  return b;
+}
 
 // The block survey: value ranges per macro cell, then the cells the
 // scene's levels can cross. block_size 0 makes one cell of the whole block.
@@ -137,16 +165,11 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
                                          : static_cast<int>(std::max({n.x, n.y, n.z}));
         return PreparedBlock{AnyGrid{make_grid_access(view)},
                              BlockFrame{view.bounds(), view.origin(), view.spacing()},
-                             build_block_table(view, edge, threads), {}, {}, {}, 0};
+                             build_block_table(view, edge, threads), {}, {}, {}, 0, std::nullopt, {}};
       },
       field);
   b.active_cells = active_blocks(b.table, iso.level, iso.count);
-  b.skip = skip_distances(b.active_cells, b.table.cells, 16);
-  b.active.active = b.active_cells.data();
-  b.active.skip = b.skip.data();
-  for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];
-  b.active.block_size = static_cast<float>(b.table.block_size);
-  for (std::uint8_t m : b.active_cells) b.active_count += m;
+  finish_active_marks(b);
   return b;
 }
 
@@ -233,14 +256,13 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
   if (has_level_statistics(scene)) return render_local(field_sets, resolve_level_statistics(scene, field_sets));
   const Clock::time_point t_start = Clock::now();
   validate_scene(scene);
+  detail::validate_volume_and_slices(scene);
   require(!field_sets.empty(), "render: no blocks to render");
   for (const FieldSet& set : field_sets) require_common_grid(set);
-  // The isosurface kernel samples one field: the one its isosurfaces name.
+  // Isosurfaces of one field only take the isosurface kernel; anything more
+  // (a volume, translucent slices, several fields) the mixed-scene one.
+  const bool mixed = detail::needs_scene_marcher(scene);
   const std::string iso_field = scene.isosurfaces.empty() ? std::string() : scene.isosurfaces.front().field;
-  for (std::size_t k = 1; k < scene.isosurfaces.size(); ++k)
-    require(scene.isosurfaces[k].field == iso_field,
-            "scene.isosurfaces[" + std::to_string(k) + "].field: every isosurface of a scene must name the same "
-            "field ('" + iso_field + "' before it)");
   const std::vector<AnyField> blocks = select_fields(field_sets, iso_field, "scene.isosurfaces[0]");
   const detail::BackendEntry* backend = detail::find_backend(scene.options.backend);
   require(backend != nullptr, std::string("options.backend: '") + backend_name(scene.options.backend) +
@@ -260,13 +282,22 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
   std::vector<PreparedBlock> prepared;
   std::vector<Box3> boxes;
   prepared.reserve(blocks.size());
-  for (const AnyField& f : blocks) {
-    prepared.push_back(prepare_block(f, iso, scene.options.block_size, threads));
+  std::optional<detail::ScenePlan> plan;
+  if (mixed) plan = detail::plan_scene(scene, field_sets, iso);
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    prepared.push_back(mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, threads)
+                             : prepare_block(blocks[k], iso, scene.options.block_size, threads));
     boxes.push_back(prepared.back().frame.box);
   }
   const std::vector<std::size_t> order = visibility_order(boxes, camera);
   std::vector<std::unique_ptr<IsoMarcher>> marchers;
-  for (int t = 0; t < threads; ++t) marchers.push_back(backend->make_iso_marcher(batch_size));
+  std::vector<std::unique_ptr<SceneMarcher>> scene_marchers;
+  for (int t = 0; t < threads; ++t) {
+    if (mixed)
+      scene_marchers.push_back(backend->make_scene_marcher(batch_size));
+    else
+      marchers.push_back(backend->make_iso_marcher(batch_size));
+  }
   stats.stages.block_survey = seconds_between(t_survey, Clock::now());
 
   std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(threads));
@@ -275,7 +306,7 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
   std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> pixel_mask;
   double mask_seconds = 0;
   for (std::size_t block_index : order) {
-    if (iso.count == 0) break;
+    if (iso.count == 0 && !mixed) break;
     const PreparedBlock& block = prepared[block_index];
     if (block.active_count == 0) continue;
     const PixelRect footprint = screen_footprint(camera, scene.width, scene.height, block.frame.box);
@@ -294,16 +325,29 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
     auto work = [&](int thread_index) {
       try {
         WorkerTimes& times = worker_times[static_cast<std::size_t>(thread_index)];
-        IsoMarcher& marcher = *marchers[static_cast<std::size_t>(thread_index)];
+        const std::size_t worker = static_cast<std::size_t>(thread_index);
+        SceneMarcher* scene_marcher = mixed ? scene_marchers[worker].get() : nullptr;
+        IsoMarcher* iso_marcher = mixed ? nullptr : marchers[worker].get();
         RayQueue queue;
         queue.reserve(static_cast<std::size_t>(kTileWidth) * kTileHeight);
         const auto march = [&](bool drain) {
           std::size_t next = 0;
           const Clock::time_point m0 = Clock::now();
           const std::uint64_t k0 = detail::ticks();
-          std::visit(
-              [&](const auto& grid) { marcher.march(grid, block.active, iso, queue, next, sink, drain, times.counters); },
-              block.grid);
+          if (scene_marcher != nullptr) {
+            std::visit(
+                [&](const auto& grids) {
+                  scene_marcher->march(grids, block.active, block.scene_params, queue, next, sink, drain,
+                                       times.counters);
+                },
+                *block.scene_grids);
+          } else {
+            std::visit(
+                [&](const auto& grid) {
+                  iso_marcher->march(grid, block.active, iso, queue, next, sink, drain, times.counters);
+                },
+                block.grid);
+          }
           times.marching_ticks += detail::ticks() - k0;
           times.marching += seconds_between(m0, Clock::now());
         };

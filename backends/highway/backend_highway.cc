@@ -15,6 +15,7 @@
 
 #include "backends/highway/lane_ops-inl.h"
 #include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/scene_marcher_impl.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace vismo {
@@ -22,6 +23,10 @@ namespace HWY_NAMESPACE {
 
 std::unique_ptr<IsoMarcher> make_highway_iso_marcher(int batch_size) {
   return make_iso_marcher<HighwayLaneOps>(batch_size);
+}
+
+std::unique_ptr<SceneMarcher> make_highway_scene_marcher(int batch_size) {
+  return make_scene_marcher<HighwayLaneOps>(batch_size);
 }
 
 const char* highway_target_name() { return hwy::TargetName(HWY_TARGET); }
@@ -34,6 +39,7 @@ HWY_AFTER_NAMESPACE();
 namespace vismo {
 
 HWY_EXPORT(make_highway_iso_marcher);
+HWY_EXPORT(make_highway_scene_marcher);
 HWY_EXPORT(highway_target_name);
 
 namespace detail {
@@ -44,6 +50,7 @@ const BackendEntry& highway_backend() {
   static const BackendEntry entry{
       Backend::highway, "highway",
       [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size); },
+      [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_scene_marcher)(batch_size); },
       [] { return std::string(HWY_DYNAMIC_DISPATCH(highway_target_name)()); }};
   return entry;
 }

@@ -37,11 +37,13 @@ HWY_INLINE void compress_field(DI di, T* field, const hn::Mask<DI>* live, std::s
 /// RayBatch::remove_finished() over whole vectors: same result for lanes
 /// [0, size), order kept; lanes past the new size keep stale rays, which
 /// the batch's padding contract allows. Returns how many were removed.
-template <std::size_t N>
-HWY_INLINE std::size_t remove_finished_lanes(::vismo::RayBatch<N>& b) {
+/// Batch: RayBatch<N> or a batch extending it (SceneBatch<N>), whose
+/// for_each_field lists its own arrays too.
+template <class Batch>
+HWY_INLINE std::size_t remove_finished_lanes(Batch& b) {
   const hn::ScalableTag<std::int32_t> di;
   constexpr std::size_t kLanes = hn::MaxLanes(di);
-  constexpr std::size_t kVectors = ::vismo::RayBatch<N>::kPadded / kLanes;
+  constexpr std::size_t kVectors = Batch::kPadded / kLanes;
   const std::size_t size = b.size;
   const std::size_t vectors = (size + kLanes - 1) / kLanes;
 

@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "backends/highway/compaction-inl.h"
+#include "hwy/contrib/math/math-inl.h"
 #include "hwy/highway.h"
 #include "vismo/grid_access.hpp"
 #include "vismo/ray_batch.hpp"
@@ -72,6 +73,10 @@ struct HighwayLaneOps {
   static HWY_INLINE F min(F a, F b) { return hn::Min(a, b); }
   static HWY_INLINE F max(F a, F b) { return hn::Max(a, b); }
   static HWY_INLINE F floor(F a) { return hn::Floor(a); }
+  static HWY_INLINE F abs(F a) { return hn::Abs(a); }
+  static HWY_INLINE F sqrt(F a) { return hn::Sqrt(a); }
+  /// exp(a) - 1, accurate near 0 (Highway's contrib math: about 4 ULP).
+  static HWY_INLINE F expm1(F a) { return hn::Expm1(DF(), a); }
   static HWY_INLINE I to_int(F a) { return hn::ConvertTo(DI(), a); }
 
   static HWY_INLINE M lt(F a, F b) { return a < b; }
@@ -178,8 +183,8 @@ struct HighwayLaneOps {
   }
 #endif
 
-  template <std::size_t N>
-  static HWY_INLINE std::size_t remove_finished(::vismo::RayBatch<N>& b) {
+  template <class Batch>
+  static HWY_INLINE std::size_t remove_finished(Batch& b) {
     return ::vismo::HWY_NAMESPACE::remove_finished_lanes(b);
   }
 };

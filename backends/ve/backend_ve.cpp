@@ -6,12 +6,14 @@
 #include "backends.hpp"
 #include "backends/ve/lane_ops_ve.hpp"
 #include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/scene_marcher_impl.hpp"
 
 namespace vismo::detail {
 
 const BackendEntry& ve_backend() {
   static const BackendEntry entry{
       Backend::ve, "ve", [](int batch_size) { return kernels::make_iso_marcher<ve::VeLaneOps>(batch_size); },
+      [](int batch_size) { return kernels::make_scene_marcher<ve::VeLaneOps>(batch_size); },
       [] {
 #if defined(__ve__) || defined(__NEC__)
         return std::string("VE");

@@ -12,9 +12,10 @@ namespace vismo::ve {
 
 /// RayBatch::remove_finished() with the loops in the shape of the paper's
 /// section 2.1.2 step 3: same result, lanes [0, size) in order.
-template <std::size_t N>
-std::size_t remove_finished_long_loops(RayBatch<N>& b) {
-  std::int32_t source[RayBatch<N>::kPadded];
+/// Batch: RayBatch<N> or a batch extending it (SceneBatch<N>).
+template <class Batch>
+std::size_t remove_finished_long_loops(Batch& b) {
+  std::int32_t source[Batch::kPadded];
   std::size_t kept = 0;
   // The conditional append is the compress idiom ("list vector") that the
   // NEC compiler turns into a vector compress instruction.

@@ -36,8 +36,8 @@ struct VeLaneOps : ScalarLaneOps {
   }
   static VISMO_INLINE F select(M m, F yes, F no) { return m != 0 ? yes : no; }
 
-  template <std::size_t N>
-  static std::size_t remove_finished(RayBatch<N>& b) {
+  template <class Batch>
+  static std::size_t remove_finished(Batch& b) {
     return remove_finished_long_loops(b);
   }
 };

@@ -31,6 +31,10 @@ struct ScalarLaneOps {
   static VISMO_INLINE F min(F a, F b) { return b < a ? b : a; }
   static VISMO_INLINE F max(F a, F b) { return a < b ? b : a; }
   static VISMO_INLINE F floor(F a) { return std::floor(a); }
+  static VISMO_INLINE F abs(F a) { return std::fabs(a); }
+  static VISMO_INLINE F sqrt(F a) { return std::sqrt(a); }
+  /// exp(a) - 1, accurate near 0 (opacity of a thin segment: -expm1(-tau)).
+  static VISMO_INLINE F expm1(F a) { return std::expm1(a); }
   /// Exact for the integral values in int32 range that kernels pass.
   static VISMO_INLINE I to_int(F a) { return static_cast<I>(a); }
 

@@ -20,6 +20,27 @@ inline constexpr std::size_t kMaxSimdLanes = 16;
 /// Lane state flag: a finished ray is removed by the next compaction.
 enum LaneState : std::int32_t { kLaneLive = 0, kLaneFinished = 1 };
 
+/// Removes the finished lanes of any batch with `state`, `size`, kPadded
+/// and for_each_field (RayBatch and batches extending it), keeping the
+/// order of the others; returns how many were removed.
+template <class Batch>
+std::size_t remove_finished_lanes_of(Batch& b) {
+  std::int32_t keep[Batch::kPadded];
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < b.size; ++i) {
+    keep[kept] = static_cast<std::int32_t>(i);
+    kept += b.state[i] == kLaneLive ? 1 : 0;
+  }
+  const std::size_t removed = b.size - kept;
+  if (removed == 0) return 0;
+  // keep[j] >= j and increases, so moving forward in place is safe.
+  b.for_each_field([&](auto* field) {
+    for (std::size_t j = 0; j < kept; ++j) field[j] = field[keep[j]];
+  });
+  b.size = kept;
+  return removed;
+}
+
 /// A batch of at most N rays being marched through one block.
 /// Positions and directions are in the block's index space (voxels); t is
 /// world distance from the ray's entry into the block.
@@ -89,22 +110,7 @@ struct RayBatch {
 
   /// Removes the finished lanes, keeping the order of the others; returns
   /// how many were removed.
-  std::size_t remove_finished() {
-    std::int32_t keep[kPadded];
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < size; ++i) {
-      keep[kept] = static_cast<std::int32_t>(i);
-      kept += state[i] == kLaneLive ? 1 : 0;
-    }
-    const std::size_t removed = size - kept;
-    if (removed == 0) return 0;
-    // keep[j] >= j and increases, so moving forward in place is safe.
-    for_each_field([&](auto* field) {
-      for (std::size_t j = 0; j < kept; ++j) field[j] = field[keep[j]];
-    });
-    size = kept;
-    return removed;
-  }
+  std::size_t remove_finished() { return remove_finished_lanes_of(*this); }
 
   /// Fills lanes [size, N) with the next rays of the queue, starting at
   /// `next` (advanced past the rays taken); returns how many were added.

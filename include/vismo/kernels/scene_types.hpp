@@ -1,0 +1,82 @@
+// Plain data that the mixed-scene marcher (kernels/volume.hpp) shares with
+// its callers: the fields it samples, the transfer function and translucent
+// slices in kernel form, in one block's index space.
+#pragma once
+
+#include "vismo/grid_access.hpp"
+#include "vismo/kernels/march_types.hpp"
+
+namespace vismo {
+
+/// Distinct fields one mixed scene may sample at once (isosurfaces, the
+/// volume and translucent slices together).
+inline constexpr int kMaxSceneFields = 4;
+/// Translucent slices (opacity < 1) a scene may hold at once.
+inline constexpr int kMaxTranslucentSlices = 4;
+/// Nodes of the tables that resample transfer functions and colormaps.
+/// Linear interpolation between them reproduces a piecewise linear function
+/// exactly except in the table cells holding one of its stops, where the
+/// error is at most |slope change| * h / 4 (h = table span / (size - 1)).
+inline constexpr int kValueTableSize = 4096;
+
+/// A function of the field value resampled on kValueTableSize equidistant
+/// nodes: node k holds the value at lo + k / nodes_per_value.
+struct ValueTable {
+  const float* red = nullptr;
+  const float* green = nullptr;
+  const float* blue = nullptr;
+  /// Extinction per unit distance (transfer functions only; null for colormaps).
+  const float* extinction = nullptr;
+  int size = 0;
+  float lo = 0.0f;
+  float nodes_per_value = 1.0f;
+};
+
+/// A translucent slice in one block's index space: the plane is
+/// dot(normal, p) = offset for index-space p (normal = world normal times
+/// spacing, so the distance stays in world units along each axis).
+struct SliceParams {
+  float normal[3] = {0, 0, 1};
+  float offset = 0.0f;
+  int field = 0;  ///< index into SceneGrids
+  ValueTable colors;
+  float opacity = 0.5f;
+};
+
+/// Everything the mixed-scene marcher draws.
+struct SceneParams {
+  /// Isosurfaces, shading and early termination (iso.opaque_threshold).
+  IsoParams iso;
+  int iso_field[kMaxIsosurfaces] = {};  ///< SceneGrids index of each isosurface's field
+  int field_count = 1;
+  bool has_volume = false;
+  int volume_field = 0;
+  ValueTable transfer;
+  float inv_unit_distance = 1.0f;  ///< 1 / TransferFunction::unit_distance (world)
+  bool shading = false;            ///< gradient (headlight) shading of volume samples
+  int slice_count = 0;
+  SliceParams slice[kMaxTranslucentSlices];
+  bool jitter = false;
+};
+
+/// The fields a mixed scene samples in one block (same grid, same element type).
+template <class T>
+struct SceneGrids {
+  GridAccess<T> field[kMaxSceneFields];
+  int count = 0;
+};
+
+/// The first sample's offset, as a fraction of a step, of the ray through
+/// `pixel` when jitter is on: a fixed hash, so every run, thread and rank
+/// gets the same image.
+inline float jitter_fraction(std::int32_t pixel) {
+  std::uint32_t h = static_cast<std::uint32_t>(pixel) * 0x9E3779B1u;
+  h ^= h >> 16;
+  h *= 0x85EBCA6Bu;
+  h ^= h >> 13;
+  h *= 0xC2B2AE35u;
+  h ^= h >> 16;
+  return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
+}
+
+}  // namespace vismo

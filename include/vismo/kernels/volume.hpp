@@ -1,0 +1,348 @@
+// The mixed-scene kernel, written once over a lane-ops policy O and a batch
+// size N: emission-absorption volume rendering with a transfer function,
+// isosurfaces of several fields and translucent slices, met in ray order
+// along each ray (per-target header: see kernel_namespace.hpp).
+//
+// A ray's samples cut it into segments that tile [run start, run end]
+// exactly: each step integrates [t_prev, t] and the next one starts where it
+// ended; an isosurface or slice met inside a step splits its segment there.
+// Skipped macro cells have zero extinction (block table against the
+// transfer function's non-zero intervals), so runs tile the ray as well.
+#if defined(VISMO_KERNELS_VOLUME_HPP_) == defined(VISMO_TARGET_TOGGLE)
+#ifdef VISMO_KERNELS_VOLUME_HPP_
+#undef VISMO_KERNELS_VOLUME_HPP_
+#else
+#define VISMO_KERNELS_VOLUME_HPP_
+#endif
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "vismo/block_table.hpp"
+#include "vismo/kernels/isosurface.hpp"
+#include "vismo/kernels/kernel_namespace.hpp"
+#include "vismo/kernels/scene_types.hpp"
+#include "vismo/kernels/trilinear.hpp"
+#include "vismo/lane_ops_scalar.hpp"
+#include "vismo/macros.hpp"
+#include "vismo/scene_batch.hpp"
+#include "vismo/ticks.hpp"
+
+VISMO_KERNEL_BEGIN
+
+/// The table's colour (and, when `extinction` is given, extinction) at
+/// `value`, linearly interpolated between nodes. Colour clamps to the end
+/// nodes; extinction is zero outside the table, as the transfer function is
+/// outside its stops.
+template <class O>
+VISMO_INLINE void table_lookup(const ::vismo::ValueTable& t, typename O::F value, typename O::F& red,
+                               typename O::F& green, typename O::F& blue, typename O::F* extinction) {
+  using F = typename O::F;
+  const F top = O::set(static_cast<float>(t.size - 1));
+  const F x = (value - O::set(t.lo)) * O::set(t.nodes_per_value);
+  const F xc = O::min(O::max(x, O::set(0.0f)), top);
+  const F cell = O::min(O::floor(xc), O::set(static_cast<float>(t.size - 2)));
+  const F w = xc - cell;
+  const typename O::I i0 = O::to_int(cell);
+  const typename O::I i1 = i0 + O::set_int(1);
+  const auto lerp = [&](const float* table) {
+    const F a = O::gather(table, i0), b = O::gather(table, i1);
+    return O::mul_add(w, b - a, a);
+  };
+  red = lerp(t.red);
+  green = lerp(t.green);
+  blue = lerp(t.blue);
+  if (extinction != nullptr) {
+    const typename O::M inside = O::mask_and(O::ge(x, O::set(0.0f)), O::le(x, top));
+    *extinction = O::select(inside, lerp(t.extinction), O::set(0.0f));
+  }
+}
+
+/// The volume at index-space (x, y, z) whose field value is `value`:
+/// extinction and emitted colour, lit by the headlight through the
+/// gradient when p.shading (six more samples; a zero gradient faces the light).
+template <class O, class T>
+VISMO_INLINE void volume_sample(const ::vismo::GridAccess<T>& g, const ::vismo::SceneParams& p, typename O::F value,
+                                typename O::F x, typename O::F y, typename O::F z, typename O::F& sigma,
+                                typename O::F& red, typename O::F& green, typename O::F& blue) {
+  using F = typename O::F;
+  table_lookup<O>(p.transfer, value, red, green, blue, &sigma);
+  if (!p.shading) return;
+  const F one = O::set(1.0f);
+  const F gx = (trilinear<O>(g, x + one, y, z) - trilinear<O>(g, x - one, y, z)) * O::set(g.inv_spacing[0]);
+  const F gy = (trilinear<O>(g, x, y + one, z) - trilinear<O>(g, x, y - one, z)) * O::set(g.inv_spacing[1]);
+  const F gz = (trilinear<O>(g, x, y, z + one) - trilinear<O>(g, x, y, z - one)) * O::set(g.inv_spacing[2]);
+  const F length2 = O::mul_add(gx, gx, O::mul_add(gy, gy, gz * gz));
+  const F along = O::mul_add(gx, O::set(p.iso.light.x), O::mul_add(gy, O::set(p.iso.light.y), gz * O::set(p.iso.light.z)));
+  const F tiny = O::set(1e-30f);
+  const F facing = O::select(O::gt(length2, tiny), O::abs(along) / O::sqrt(O::max(length2, tiny)), one);
+  const F shade = O::mul_add(O::set(p.iso.diffuse), facing, O::set(p.iso.ambient));
+  red = red * shade;
+  green = green * shade;
+  blue = blue * shade;
+}
+
+/// Emission-absorption over a segment of world length `length` between two
+/// samples (trapezoidal extinction; colour weighted by extinction), blended
+/// under what the ray holds: Beer-Lambert on the actual length, so opacity
+/// does not depend on the step. A constant region gives exactly
+/// 1 - exp(-sigma * L / unit_distance) however it is cut.
+template <class O>
+VISMO_INLINE void absorb_segment(typename O::F s0, typename O::F r0, typename O::F g0, typename O::F b0,
+                                 typename O::F s1, typename O::F r1, typename O::F g1, typename O::F b1,
+                                 typename O::F length, float inv_unit, typename O::F& red, typename O::F& green,
+                                 typename O::F& blue, typename O::F& alpha) {
+  using F = typename O::F;
+  const F sum = s0 + s1;
+  const F tau = sum * (length * O::set(0.5f * inv_unit));
+  const F opacity = O::set(0.0f) - O::expm1(O::set(0.0f) - tau);
+  const F weight = O::select(O::gt(sum, O::set(0.0f)), O::set(1.0f) / O::max(sum, O::set(1e-30f)), O::set(0.0f));
+  const F cr = O::mul_add(s0, r0, s1 * r1) * weight;
+  const F cg = O::mul_add(s0, g0, s1 * g1) * weight;
+  const F cb = O::mul_add(s0, b0, s1 * b1) * weight;
+  const F share = (O::set(1.0f) - alpha) * opacity;
+  red = O::mul_add(share, cr, red);
+  green = O::mul_add(share, cg, green);
+  blue = O::mul_add(share, cb, blue);
+  alpha = alpha + share;
+}
+
+/// Signed index-space distance of lane points from slice s's plane.
+template <class O>
+VISMO_INLINE typename O::F plane_distance(const ::vismo::SliceParams& s, typename O::F x, typename O::F y,
+                                          typename O::F z) {
+  return O::mul_add(O::set(s.normal[0]), x, O::mul_add(O::set(s.normal[1]), y, O::mul_add(O::set(s.normal[2]), z, O::set(-s.offset))));
+}
+
+/// Advances every lane one step (a fresh lane samples where it stands),
+/// samples every field, integrates the volume over the step for lanes with
+/// nothing else to do, and lists in b.event_lane the lanes that cross an
+/// isosurface or slice, reach their run's end or would turn opaque: those
+/// the resolve integrates in ray order. Returns their count.
+template <class O, class T, std::size_t N>
+VISMO_INLINE std::size_t scene_step(const ::vismo::SceneGrids<T>& grids, const ::vismo::SceneParams& p,
+                                    ::vismo::SceneBatch<N>& b) noexcept {
+  using F = typename O::F;
+  using M = typename O::M;
+  const std::size_t n = b.size;
+  std::size_t events = 0;
+  for (std::size_t i = 0; i < n; i += O::kLanes) {
+    const F t0 = O::load(b.t + i);
+    const F f_old = O::load(b.f + i);
+    // A fresh lane's f is NaN. Ordered comparisons are false for NaN on
+    // every backend (x86's "not equal" is not), so `sampled` is the test.
+    const M sampled = O::ge(f_old, f_old);
+    const F step = O::load(b.next_dt + i);
+    const F t_end = O::load(b.t_end + i);
+    const F t1 = O::select(sampled, O::min(t0 + step, t_end), t0);
+    O::store(O::select(sampled, O::load(b.dt + i), step), b.next_dt + i);
+    const F ox = O::load(b.ox + i), oy = O::load(b.oy + i), oz = O::load(b.oz + i);
+    const F dx = O::load(b.dx + i), dy = O::load(b.dy + i), dz = O::load(b.dz + i);
+    const F x = O::mul_add(t1, dx, ox), y = O::mul_add(t1, dy, oy), z = O::mul_add(t1, dz, oz);
+    F now[::vismo::kMaxSceneFields], before[::vismo::kMaxSceneFields];
+    for (int k = 0; k < p.field_count; ++k) {
+      now[k] = trilinear<O>(grids.field[k], x, y, z);
+      before[k] = O::load(b.value(k) + i);
+      O::store(before[k], b.value_prev(k) + i);
+      O::store(now[k], b.value(k) + i);
+    }
+    M flagged = O::ge(t1, t_end);
+    for (int k = 0; k < p.iso.count; ++k)
+      flagged = O::mask_or(flagged, crosses<O>(before[p.iso_field[k]], now[p.iso_field[k]], O::set(p.iso.level[k])));
+    if (p.slice_count > 0) {
+      const F x0 = O::mul_add(t0, dx, ox), y0 = O::mul_add(t0, dy, oy), z0 = O::mul_add(t0, dz, oz);
+      for (int s = 0; s < p.slice_count; ++s)
+        flagged = O::mask_or(flagged, crosses<O>(plane_distance<O>(p.slice[s], x0, y0, z0),
+                                                 plane_distance<O>(p.slice[s], x, y, z), O::set(0.0f)));
+    }
+    if (p.has_volume) {
+      F s1, r1, g1, b1;
+      volume_sample<O>(grids.field[p.volume_field], p, now[p.volume_field], x, y, z, s1, r1, g1, b1);
+      const F s0 = O::load(b.sigma + i), r0 = O::load(b.er + i), g0 = O::load(b.eg + i), b0 = O::load(b.eb + i);
+      O::store(s0, b.sigma_prev + i);
+      O::store(r0, b.er_prev + i);
+      O::store(g0, b.eg_prev + i);
+      O::store(b0, b.eb_prev + i);
+      O::store(s1, b.sigma + i);
+      O::store(r1, b.er + i);
+      O::store(g1, b.eg + i);
+      O::store(b1, b.eb + i);
+      const F red = O::load(b.r + i), green = O::load(b.g + i), blue = O::load(b.b + i), alpha = O::load(b.a + i);
+      F nr = red, ng = green, nb = blue, na = alpha;
+      absorb_segment<O>(s0, r0, g0, b0, s1, r1, g1, b1, t1 - t0, p.inv_unit_distance, nr, ng, nb, na);
+      flagged = O::mask_or(flagged, O::ge(na, O::set(p.iso.opaque_threshold)));
+      O::store(O::select(flagged, red, nr), b.r + i);
+      O::store(O::select(flagged, green, ng), b.g + i);
+      O::store(O::select(flagged, blue, nb), b.b + i);
+      O::store(O::select(flagged, alpha, na), b.a + i);
+    }
+    flagged = O::mask_and(flagged, O::first_n(n - i));
+    O::store(t0, b.t_prev + i);
+    O::store(t1, b.t + i);
+    events += O::store_lane_indices(flagged, static_cast<std::int32_t>(i), b.event_lane + events);
+  }
+  b.event_count = events;
+  return events;
+}
+
+/// Blends translucent slice s, crossed at t, into lane i: the colormap of
+/// its field there, with the slice's opacity (unlit).
+template <class T, std::size_t N>
+inline void blend_slice(const ::vismo::SceneGrids<T>& grids, const ::vismo::SliceParams& s,
+                        ::vismo::SceneBatch<N>& b, std::size_t i, float t, ::vismo::MarchCounters& counters) {
+  using S = ::vismo::ScalarLaneOps;
+  const float value = sample_lane(grids.field[s.field], b, i, t);
+  ++counters.samples;
+  float red, green, blue;
+  table_lookup<S>(s.colors, value, red, green, blue, nullptr);
+  const float weight = (1.0f - b.a[i]) * s.opacity;
+  b.r[i] += weight * red;
+  b.g[i] += weight * green;
+  b.b[i] += weight * blue;
+  b.a[i] += weight;
+  if (b.depth[i] == ::std::numeric_limits<float>::infinity()) b.depth[i] = b.t_base[i] + t;
+  ++counters.hits;
+}
+
+/// After lane i's step: finishes it when opaque or past its last run
+/// (writing it under its pixel), or restarts it on its next active run.
+/// Returns true if it finished.
+template <std::size_t N>
+inline bool finish_or_next_run(const ::vismo::ActiveGrid& active, float opaque_threshold, ::vismo::SceneBatch<N>& b,
+                               std::size_t i, const ::vismo::PixelSink& sink) {
+  bool done = b.a[i] >= opaque_threshold;
+  if (!done && b.t[i] >= b.t_end[i]) {
+    float run_start = 0.0f, run_end = 0.0f;
+    done = !(b.t_end[i] < b.t_exit[i] &&
+             ::vismo::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},
+                                      b.t_end[i], b.t_exit[i], run_start, run_end));
+    if (!done) {
+      b.t_end[i] = run_end;
+      b.restart(i, run_start);
+    }
+  }
+  if (done) {
+    write_lane(b, i, sink);
+    b.state[i] = ::vismo::kLaneFinished;
+  }
+  return done;
+}
+
+/// The flagged lanes of a step, one at a time: the step's isosurface and
+/// slice crossings in ray order, the volume integrated from crossing to
+/// crossing (each sub-segment sampled at its ends), then finish or next
+/// run. Returns how many lanes finished.
+template <class O, class T, std::size_t N>
+inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, const ::vismo::ActiveGrid& active,
+                                        const ::vismo::SceneParams& p, ::vismo::SceneBatch<N>& b,
+                                        const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
+  using S = ::vismo::ScalarLaneOps;
+  constexpr int kMaxEvents = ::vismo::kMaxIsosurfaces + ::vismo::kMaxTranslucentSlices;
+  const float threshold = p.iso.opaque_threshold;
+  std::size_t finished = 0;
+  for (std::size_t e = 0; e < b.event_count; ++e) {
+    const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
+    if (b.state[i] != ::vismo::kLaneLive) continue;
+    const float t0 = b.t_prev[i], t1 = b.t[i];
+    float event_t[kMaxEvents];
+    int event_id[kMaxEvents];  // isosurface k, or kMaxIsosurfaces + slice
+    int events = 0;
+    for (int k = 0; k < p.iso.count; ++k) {
+      const int field = p.iso_field[k];
+      const float f0 = b.value_prev(field)[i], f1 = b.value(field)[i];
+      if (!crosses<S>(f0, f1, p.iso.level[k])) continue;
+      const float t = refine_crossing(grids.field[field], b, i, p.iso, p.iso.level[k], t0, f0, t1, f1,
+                                      counters.samples);
+      insert_in_ray_order(event_t, event_id, events, t, k);
+    }
+    if (p.slice_count > 0) {
+      const float x0 = S::mul_add(t0, b.dx[i], b.ox[i]), y0 = S::mul_add(t0, b.dy[i], b.oy[i]),
+                  z0 = S::mul_add(t0, b.dz[i], b.oz[i]);
+      const float x1 = S::mul_add(t1, b.dx[i], b.ox[i]), y1 = S::mul_add(t1, b.dy[i], b.oy[i]),
+                  z1 = S::mul_add(t1, b.dz[i], b.oz[i]);
+      for (int s = 0; s < p.slice_count; ++s) {
+        const float d0 = plane_distance<S>(p.slice[s], x0, y0, z0), d1 = plane_distance<S>(p.slice[s], x1, y1, z1);
+        if (!crosses<S>(d0, d1, 0.0f)) continue;
+        const float t = ::std::fmin(::std::fmax(t0 + (t1 - t0) * (d0 / (d0 - d1)), t0), t1);
+        insert_in_ray_order(event_t, event_id, events, t, ::vismo::kMaxIsosurfaces + s);
+      }
+    }
+    float at = t0;
+    float s0 = b.sigma_prev[i], r0 = b.er_prev[i], g0 = b.eg_prev[i], b0 = b.eb_prev[i];
+    for (int h = 0; h < events && b.a[i] < threshold; ++h) {
+      const float t = event_t[h];
+      if (p.has_volume) {
+        const float x = S::mul_add(t, b.dx[i], b.ox[i]), y = S::mul_add(t, b.dy[i], b.oy[i]),
+                    z = S::mul_add(t, b.dz[i], b.oz[i]);
+        const ::vismo::GridAccess<T>& g = grids.field[p.volume_field];
+        float s1, r1, g1, b1;
+        volume_sample<S>(g, p, trilinear<S>(g, x, y, z), x, y, z, s1, r1, g1, b1);
+        counters.samples += p.shading ? 7 : 1;
+        absorb_segment<S>(s0, r0, g0, b0, s1, r1, g1, b1, t - at, p.inv_unit_distance, b.r[i], b.g[i], b.b[i],
+                          b.a[i]);
+        s0 = s1, r0 = r1, g0 = g1, b0 = b1;
+        at = t;
+        if (b.a[i] >= threshold) break;
+      }
+      const int id = event_id[h];
+      if (id < ::vismo::kMaxIsosurfaces)
+        shade_hit<O>(grids.field[p.iso_field[id]], p.iso, b, i, t, id, counters);
+      else
+        blend_slice(grids, p.slice[id - ::vismo::kMaxIsosurfaces], b, i, t, counters);
+    }
+    if (p.has_volume && b.a[i] < threshold)
+      absorb_segment<S>(s0, r0, g0, b0, b.sigma[i], b.er[i], b.eg[i], b.eb[i], t1 - at, p.inv_unit_distance, b.r[i],
+                        b.g[i], b.b[i], b.a[i]);
+    finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
+  }
+  return finished;
+}
+
+/// Marches the rays of `queue` from `next` on through one block, as
+/// march_isosurfaces does (same batch hand-over between queues, same
+/// compaction rule), with the mixed-scene step.
+template <class O, class T, std::size_t N>
+void march_scene(const ::vismo::SceneGrids<T>& grids, const ::vismo::ActiveGrid& active,
+                 const ::vismo::SceneParams& p, const ::vismo::RayQueue& queue, std::size_t& next,
+                 ::vismo::SceneBatch<N>& b, const ::vismo::PixelSink& sink, bool drain,
+                 ::vismo::MarchCounters& counters) noexcept {
+  constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
+  const std::uint64_t samples_per_step =
+      static_cast<std::uint64_t>(p.field_count) + (p.has_volume && p.shading ? 6u : 0u);
+  b.jitter = p.jitter;
+  {
+    const std::uint64_t t0 = ::vismo::detail::ticks();
+    b.refill(queue, next);
+    counters.compaction_ticks += ::vismo::detail::ticks() - t0;
+  }
+  std::size_t finished = 0;
+  while (b.size > 0) {
+    if (!drain && next == queue.size() && (b.size < N || finished > 0)) {
+      if (finished > 0) {
+        const std::uint64_t t0 = ::vismo::detail::ticks();
+        O::remove_finished(b);
+        counters.compaction_ticks += ::vismo::detail::ticks() - t0;
+        ++counters.compactions;
+      }
+      return;
+    }
+    ++counters.batch_steps;
+    counters.lane_steps += b.size - finished;
+    counters.samples += (b.size - finished) * samples_per_step;
+    if (scene_step<O>(grids, p, b) > 0) finished += resolve_scene_events<O>(grids, active, p, b, sink, counters);
+    if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
+      const std::uint64_t t0 = ::vismo::detail::ticks();
+      O::remove_finished(b);
+      b.refill(queue, next);
+      counters.compaction_ticks += ::vismo::detail::ticks() - t0;
+      ++counters.compactions;
+      finished = 0;
+    }
+  }
+}
+
+VISMO_KERNEL_END
+
+#endif  // per-target include guard

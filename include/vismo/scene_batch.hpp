@@ -1,0 +1,100 @@
+// SceneBatch<N>: RayBatch<N> plus the per-lane state of mixed scenes (several
+// fields, the volume's latest sample, the next step length). The isosurface
+// path keeps the plain RayBatch and its compaction cost.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "vismo/kernels/scene_types.hpp"
+#include "vismo/ray_batch.hpp"
+
+namespace vismo {
+
+template <std::size_t N>
+struct SceneBatch : RayBatch<N> {
+  using Base = RayBatch<N>;
+  static constexpr std::size_t kPadded = Base::kPadded;
+
+  // --- marching state beyond RayBatch ---
+  alignas(64) float next_dt[kPadded];  ///< world length of the lane's next step
+  alignas(64) float f_more[kMaxSceneFields - 1][kPadded];  ///< fields 1.. at t (field 0 is RayBatch::f)
+  /// The volume at t: extinction and (shaded) emitted colour.
+  alignas(64) float sigma[kPadded];
+  alignas(64) float er[kPadded];
+  alignas(64) float eg[kPadded];
+  alignas(64) float eb[kPadded];
+  // --- transient: the same at t_prev, written by a step for its resolve ---
+  alignas(64) float f_more_prev[kMaxSceneFields - 1][kPadded];
+  alignas(64) float sigma_prev[kPadded];
+  alignas(64) float er_prev[kPadded];
+  alignas(64) float eg_prev[kPadded];
+  alignas(64) float eb_prev[kPadded];
+
+  /// Set by the marcher before refilling (SceneParams::jitter).
+  bool jitter = false;
+
+  SceneBatch() { clear(); }
+
+  void clear() {
+    Base::clear();
+    for_each_extra([](float* field) { std::fill(field, field + kPadded, 0.0f); });
+    for (auto* field : {sigma_prev, er_prev, eg_prev, eb_prev}) std::fill(field, field + kPadded, 0.0f);
+    for (auto& field : f_more_prev) std::fill(field, field + kPadded, 0.0f);
+  }
+
+  /// RayBatch's arrays and this batch's persistent ones: compaction moves them all.
+  template <class Visit>
+  void for_each_field(Visit&& visit) {
+    Base::for_each_field(visit);
+    for_each_extra(visit);
+  }
+
+  float* value(int field) { return field == 0 ? this->f : f_more[field - 1]; }
+  const float* value(int field) const { return field == 0 ? this->f : f_more[field - 1]; }
+  float* value_prev(int field) { return field == 0 ? this->f_prev : f_more_prev[field - 1]; }
+  const float* value_prev(int field) const { return field == 0 ? this->f_prev : f_more_prev[field - 1]; }
+
+  std::size_t remove_finished() { return remove_finished_lanes_of(*this); }
+
+  /// RayBatch::refill, then each new lane starts on its first run's start.
+  std::size_t refill(const RayQueue& queue, std::size_t& next) {
+    const std::size_t first = this->size, from = next;
+    const std::size_t taken = Base::refill(queue, next);
+    for (std::size_t i = first; i < first + taken; ++i) restart(i, queue.t_start[from + (i - first)]);
+    return taken;
+  }
+
+  std::size_t compact(const RayQueue& queue, std::size_t& next) {
+    remove_finished();
+    return refill(queue, next);
+  }
+
+  /// Puts lane i at `t_start` with no sample yet: its next step samples
+  /// there without moving (a zero-length segment), and the step after it
+  /// reaches the next point of the ray's sampling lattice (world distances
+  /// from the eye that are whole steps, shifted by the jitter), so that
+  /// blocks and runs cut a ray without moving its samples.
+  void restart(std::size_t i, float t_start) {
+    this->t[i] = t_start;
+    for (int k = 0; k < kMaxSceneFields; ++k) value(k)[i] = std::numeric_limits<float>::quiet_NaN();
+    sigma[i] = er[i] = eg[i] = eb[i] = 0.0f;
+    const double step = this->dt[i];
+    const double phase = jitter ? jitter_fraction(this->pixel[i]) : 0.0;
+    const double w = static_cast<double>(this->t_base[i]) + t_start;
+    double first = (std::floor(w / step - phase) + 1.0 + phase) * step - w;
+    if (!(first > 1e-3 * step) || first > step) first = step;
+    next_dt[i] = static_cast<float>(first);
+  }
+
+ private:
+  template <class Visit>
+  void for_each_extra(Visit&& visit) {
+    visit(next_dt);
+    for (auto& field : f_more) visit(field);
+    visit(sigma); visit(er); visit(eg); visit(eb);
+  }
+};
+
+}  // namespace vismo

@@ -1,0 +1,245 @@
+// Planning of mixed scenes: fields, transfer and colour tables, block survey.
+#include "mixed_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "vismo/error.hpp"
+#include "vismo/grid_access.hpp"
+
+namespace vismo::detail {
+namespace {
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw InvalidArgument(message);
+}
+
+bool translucent(const Slice& s) { return s.opacity < 1.0f; }
+
+// A colormap over values [lo, hi] on kValueTableSize nodes.
+void fill_colors(OwnedValueTable& t, const Colormap& map, double map_lo, double map_hi, double lo, double hi) {
+  t.red.resize(kValueTableSize);
+  t.green.resize(kValueTableSize);
+  t.blue.resize(kValueTableSize);
+  for (int k = 0; k < kValueTableSize; ++k) {
+    const double v = lo + (hi - lo) * k / (kValueTableSize - 1);
+    const Color c = map.at((v - map_lo) / (map_hi - map_lo));
+    t.red[static_cast<std::size_t>(k)] = c.r;
+    t.green[static_cast<std::size_t>(k)] = c.g;
+    t.blue[static_cast<std::size_t>(k)] = c.b;
+  }
+  t.view.red = t.red.data();
+  t.view.green = t.green.data();
+  t.view.blue = t.blue.data();
+  t.view.size = kValueTableSize;
+  t.view.lo = static_cast<float>(lo);
+  t.view.nodes_per_value = static_cast<float>((kValueTableSize - 1) / (hi - lo));
+}
+
+int field_index(ScenePlan& plan, const std::string& name, const std::string& key) {
+  for (std::size_t k = 0; k < plan.field_names.size(); ++k)
+    if (plan.field_names[k] == name) return static_cast<int>(k);
+  require(static_cast<int>(plan.field_names.size()) < kMaxSceneFields,
+          key + ".field: a scene may sample at most " + std::to_string(kMaxSceneFields) +
+              " distinct fields; '" + name + "' would be one more");
+  plan.field_names.push_back(name);
+  plan.field_keys.push_back(key);
+  return static_cast<int>(plan.field_names.size()) - 1;
+}
+
+template <class T>
+void min_max(const FieldView<T>& v, double& lo, double& hi) {
+  const Dims3 d = v.dims();
+  for (std::int64_t k = 0; k < d.z; ++k)
+    for (std::int64_t j = 0; j < d.y; ++j)
+      for (std::int64_t i = 0; i < d.x; ++i) {
+        const double x = static_cast<double>(v(i, j, k));
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+}
+
+}  // namespace
+
+bool needs_scene_marcher(const Scene& scene) {
+  if (scene.volume) return true;
+  for (const Slice& s : scene.slices)
+    if (translucent(s)) return true;
+  for (const Isosurface& s : scene.isosurfaces)
+    if (s.field != scene.isosurfaces.front().field) return true;
+  return false;
+}
+
+void validate_volume_and_slices(const Scene& scene) {
+  int translucent_count = 0;
+  for (std::size_t k = 0; k < scene.slices.size(); ++k) {
+    const Slice& s = scene.slices[k];
+    const std::string key = "scene.slices[" + std::to_string(k) + "]";
+    require(s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
+    if (!translucent(s)) continue;
+    ++translucent_count;
+    const Vec3d n = s.plane.normal, p = s.plane.point;
+    require(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z), key + ".plane.point must be finite");
+    require(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && length(n) > 0.0,
+            key + ".plane.normal must be finite and non-zero");
+    if (s.range)
+      require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo < s.range->hi,
+              key + ".range: lo and hi must be finite with lo < hi");
+  }
+  require(translucent_count <= kMaxTranslucentSlices,
+          "scene.slices: at most " + std::to_string(kMaxTranslucentSlices) + " translucent slices (opacity < 1)");
+  if (!scene.volume) return;
+  const TransferFunction& tf = scene.volume->transfer;
+  const std::string key = "scene.volume.transfer";
+  require(std::isfinite(tf.unit_distance) && tf.unit_distance > 0.0, key + ".unit_distance must be finite and > 0");
+  require(std::isfinite(tf.range_lo) && std::isfinite(tf.range_hi) && tf.range_lo < tf.range_hi,
+          key + ".range_lo/range_hi must be finite with range_lo < range_hi");
+  for (std::size_t k = 0; k < tf.extinction.size(); ++k) {
+    const ExtinctionStop& s = tf.extinction[k];
+    const std::string stop = key + ".extinction[" + std::to_string(k) + "]";
+    require(std::isfinite(s.value), stop + ".value must be finite");
+    require(std::isfinite(s.extinction) && s.extinction >= 0.0, stop + ".extinction must be finite and >= 0");
+    require(k == 0 || s.value >= tf.extinction[k - 1].value, stop + ".value must not be below the stop before it");
+  }
+  if (!tf.extinction.empty())
+    require(tf.extinction.back().value > tf.extinction.front().value,
+            key + ".extinction: the stops must span a value range (last value above the first)");
+  require(scene.options.refinement != HitRefinement::exact,
+          "options.refinement: exact is for isosurface-only scenes; a volume marches with fixed steps");
+}
+
+ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, const IsoParams& iso) {
+  ScenePlan plan;
+  plan.params.iso = iso;
+  // Field 0 first: the volume's field when there is one (its fresh-lane
+  // marker lives in RayBatch::f).
+  if (scene.volume) plan.params.volume_field = field_index(plan, scene.volume->field, "scene.volume");
+  for (std::size_t k = 0; k < scene.isosurfaces.size(); ++k)
+    plan.params.iso_field[k] =
+        field_index(plan, scene.isosurfaces[k].field, "scene.isosurfaces[" + std::to_string(k) + "]");
+  for (std::size_t k = 0; k < scene.slices.size(); ++k) {
+    const Slice& s = scene.slices[k];
+    if (!translucent(s)) continue;
+    const std::string key = "scene.slices[" + std::to_string(k) + "]";
+    SliceParams& sp = plan.params.slice[plan.params.slice_count++];
+    sp.field = field_index(plan, s.field, key);
+    sp.opacity = s.opacity;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    if (s.range) {
+      lo = s.range->lo;
+      hi = s.range->hi;
+    } else {
+      for (const FieldSet& set : blocks)
+        std::visit([&](const auto& v) { min_max(v, lo, hi); }, select_field(set, s.field, key));
+      if (!(hi > lo)) hi = lo + 1.0;  // a constant field maps to the colormap's start
+    }
+    plan.slice_colors.emplace_back();
+    fill_colors(plan.slice_colors.back(), s.colormap, lo, hi, lo, hi);
+    plan.slice_planes.push_back({s.plane.point, s.plane.normal / length(s.plane.normal)});
+  }
+  if (plan.field_names.empty()) field_index(plan, std::string(), "scene");
+  plan.params.field_count = static_cast<int>(plan.field_names.size());
+  for (int s = 0; s < plan.params.slice_count; ++s)
+    plan.params.slice[s].colors = plan.slice_colors[static_cast<std::size_t>(s)].view;
+
+  if (scene.volume && !scene.volume->transfer.extinction.empty()) {
+    const TransferFunction& tf = scene.volume->transfer;
+    const double lo = tf.extinction.front().value, hi = tf.extinction.back().value;
+    OwnedValueTable& t = plan.transfer;
+    fill_colors(t, tf.colormap, tf.range_lo, tf.range_hi, lo, hi);
+    t.extinction.resize(kValueTableSize);
+    for (int k = 0; k < kValueTableSize; ++k)
+      t.extinction[static_cast<std::size_t>(k)] =
+          static_cast<float>(tf.extinction_at(lo + (hi - lo) * k / (kValueTableSize - 1)));
+    t.view.extinction = t.extinction.data();
+    // Where the table can be non-zero: between stops with extinction, widened
+    // by one table cell (interpolation reaches that far).
+    const double cell = (hi - lo) / (kValueTableSize - 1);
+    for (std::size_t k = 0; k + 1 < tf.extinction.size(); ++k) {
+      const ExtinctionStop &a = tf.extinction[k], &b = tf.extinction[k + 1];
+      if (!(a.extinction > 0.0 || b.extinction > 0.0)) continue;
+      const float from = static_cast<float>(a.value - cell), to = static_cast<float>(b.value + cell);
+      if (!plan.visible_values.empty() && from <= plan.visible_values.back().second)
+        plan.visible_values.back().second = to;
+      else
+        plan.visible_values.emplace_back(from, to);
+    }
+    plan.params.has_volume = !plan.visible_values.empty();
+    plan.params.transfer = t.view;
+    plan.params.inv_unit_distance = static_cast<float>(1.0 / tf.unit_distance);
+    plan.params.shading = scene.volume->shading;
+  }
+  plan.params.jitter = scene.options.jitter;
+  return plan;
+}
+
+MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int block_size, int threads) {
+  const SceneParams& p = plan.params;
+  std::vector<AnyField> fields;
+  for (std::size_t k = 0; k < plan.field_names.size(); ++k) {
+    fields.push_back(select_field(set, plan.field_names[k], plan.field_keys[k]));
+    require(fields.back().index() == fields.front().index(),
+            plan.field_keys[k] + ".field: '" + field_name(fields.back()) +
+                "' must have the element type (float or double) of '" + field_name(fields.front()) +
+                "': the fields of one scene are sampled together");
+  }
+  MixedBlock b;
+  std::vector<BlockTable> tables;
+  std::visit(
+      [&](const auto& first) {
+        using T = typename std::decay_t<decltype(first)>::value_type;
+        const Dims3 n = first.dims();
+        const int edge = block_size > 0 ? block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
+        SceneGrids<T> grids;
+        grids.count = static_cast<int>(fields.size());
+        for (std::size_t k = 0; k < fields.size(); ++k) {
+          const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
+          grids.field[k] = make_grid_access(view);
+          tables.push_back(build_block_table(view, edge, threads));
+        }
+        b.grids = grids;
+        b.frame = BlockFrame{first.bounds(), first.origin(), first.spacing()};
+      },
+      fields.front());
+  b.table = tables.front();
+  b.active_cells.assign(b.table.size(), 0);
+  for (int k = 0; k < p.iso.count; ++k) {
+    const std::vector<std::uint8_t> hit =
+        active_blocks(tables[static_cast<std::size_t>(p.iso_field[k])], &p.iso.level[k], 1);
+    for (std::size_t m = 0; m < hit.size(); ++m) b.active_cells[m] |= hit[m];
+  }
+  if (p.has_volume) {
+    const BlockTable& t = tables[static_cast<std::size_t>(p.volume_field)];
+    for (std::size_t m = 0; m < t.size(); ++m)
+      for (const auto& [lo, hi] : plan.visible_values)
+        if (lo <= t.max[m] && hi >= t.min[m]) b.active_cells[m] = 1;
+  }
+  b.params = p;
+  const double B = b.table.block_size;
+  for (int s = 0; s < p.slice_count; ++s) {
+    const Plane& plane = plan.slice_planes[static_cast<std::size_t>(s)];
+    SliceParams& sp = b.params.slice[s];
+    for (int a = 0; a < 3; ++a) sp.normal[a] = static_cast<float>(plane.normal[a] * b.frame.spacing[a]);
+    sp.offset = static_cast<float>(dot(plane.normal, plane.point - b.frame.origin));
+    // Macro cells the plane passes through (corner distances of both signs),
+    // with a margin of a thousandth of a cell for rounding.
+    for (int c = 0; c < b.table.cells[2]; ++c)
+      for (int bb = 0; bb < b.table.cells[1]; ++bb)
+        for (int a = 0; a < b.table.cells[0]; ++a) {
+          double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+          for (int corner = 0; corner < 8; ++corner) {
+            const double i = (a + (corner & 1)) * B, j = (bb + ((corner >> 1) & 1)) * B,
+                         k = (c + ((corner >> 2) & 1)) * B;
+            const double d = sp.normal[0] * i + sp.normal[1] * j + sp.normal[2] * k - sp.offset;
+            lo = std::min(lo, d);
+            hi = std::max(hi, d);
+          }
+          const double margin = 1e-3 * B * (std::fabs(sp.normal[0]) + std::fabs(sp.normal[1]) + std::fabs(sp.normal[2]));
+          if (lo <= margin && hi >= -margin) b.active_cells[b.table.index(a, bb, c)] = 1;
+        }
+  }
+  return b;
+}
+
+}  // namespace vismo::detail

@@ -1,0 +1,314 @@
+// Volume rendering and mixed scenes against exact answers: closed-form
+// transmittance for any step, convergence as the step shrinks, translucent
+// surfaces in front of opaque ones, no seams across blocks, every backend
+// against the scalar one, and errors that name the key.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vismo/ray_queue.hpp"
+#include "vismo/render.hpp"
+
+namespace {
+
+using vismo::Vec3d;
+
+// Fields sampled from functions on n^3 nodes over the unit cube, cut along
+// x into `pieces` blocks that share their face nodes.
+struct Blocks {
+  std::vector<std::vector<float>> storage;
+  std::vector<vismo::FieldSet> sets;
+};
+
+struct NamedFunction {
+  std::string name;
+  std::function<float(Vec3d)> f;
+};
+
+Blocks make_blocks(int n, int pieces, const std::vector<NamedFunction>& fields) {
+  Blocks out;
+  const double h = 1.0 / (n - 1);
+  const int cells = (n - 1) / pieces;
+  out.storage.reserve(static_cast<std::size_t>(pieces) * fields.size());
+  for (int p = 0; p < pieces; ++p) {
+    const int nx = cells + 1;
+    vismo::FieldSet set;
+    for (const NamedFunction& field : fields) {
+      std::vector<float> v(static_cast<std::size_t>(nx) * n * n);
+      for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < nx; ++i)
+            v[static_cast<std::size_t>(i + nx * (j + n * k))] = field.f({(p * cells + i) * h, j * h, k * h});
+      out.storage.push_back(std::move(v));
+      set.push_back(vismo::FieldView<float>(out.storage.back().data(), {nx, n, n}, {p * cells * h, 0, 0},
+                                            {h, h, h}, {}, field.name));
+    }
+    out.sets.push_back(std::move(set));
+  }
+  return out;
+}
+
+vismo::Colormap constant_colormap(vismo::Color c) { return vismo::Colormap({{0.0, c}, {1.0, c}}); }
+
+vismo::TransferFunction constant_extinction(double lo, double hi, double sigma, vismo::Color color) {
+  vismo::TransferFunction tf;
+  tf.colormap = constant_colormap(color);
+  tf.extinction = {{lo, sigma}, {hi, sigma}};
+  return tf;
+}
+
+vismo::Scene volume_scene(vismo::TransferFunction tf, vismo::Backend backend) {
+  vismo::Scene scene;
+  scene.width = 24;
+  scene.height = 14;
+  scene.camera = vismo::Camera::perspective({1.7, 1.3, 2.4}, {0.5, 0.5, 0.5}, {0, 1, 0}, 40);
+  scene.volume = vismo::Volume{"", std::move(tf), false};
+  scene.options.backend = backend;
+  scene.options.opaque_threshold = 1.0f;  // no early termination: every pixel is exact
+  scene.options.threads = 1;
+  return scene;
+}
+
+// World length of pixel p's ray inside the unit cube, or inside the slab
+// z in [z0, z1] of it.
+double length_inside(const vismo::Scene& scene, int x, int y, double z0 = 0.0, double z1 = 1.0) {
+  const vismo::Ray ray = scene.camera->ray(x + 0.5, y + 0.5, scene.width, scene.height);
+  double t0, t1;
+  if (!vismo::intersect_box(ray, vismo::Box3{{0, 0, z0}, {1, 1, z1}}, t0, t1)) return 0.0;
+  return t1 - t0;
+}
+
+const float kSigma = 3.0f;
+const vismo::Color kColor{0.9f, 0.5f, 0.2f};
+
+TEST(VolumeExact, ConstantFieldGivesClosedFormTransmittanceForAnyStep) {
+  for (vismo::Backend backend : vismo::available_backends())
+    for (int pieces : {1, 2, 4})
+      for (float step : {0.3f, 0.77f, 1.0f, 2.5f, 7.9f})
+        for (bool jitter : {false, true})
+          for (double unit : {1.0, 0.25}) {
+            SCOPED_TRACE(std::string(vismo::backend_name(backend)) + " pieces " + std::to_string(pieces) +
+                         " step " + std::to_string(step) + (jitter ? " jitter" : "") + " unit " +
+                         std::to_string(unit));
+            const Blocks blocks = make_blocks(33, pieces, {{"c", [](Vec3d) { return 0.5f; }}});
+            vismo::TransferFunction tf = constant_extinction(0.0, 1.0, kSigma, kColor);
+            tf.unit_distance = unit;
+            vismo::Scene scene = volume_scene(tf, backend);
+            scene.options.step = step;
+            scene.options.jitter = jitter;
+            scene.options.block_size = 4;
+            const vismo::Image image = vismo::render_local(blocks.sets, scene).image;
+            int covered = 0;
+            for (int y = 0; y < scene.height; ++y)
+              for (int x = 0; x < scene.width; ++x) {
+                const double expected = 1.0 - std::exp(-kSigma * length_inside(scene, x, y) / unit);
+                const float* px = image.rgba() + 4 * (static_cast<std::size_t>(y) * scene.width + x);
+                ASSERT_NEAR(px[3], expected, 5e-5) << "pixel " << x << "," << y;
+                EXPECT_NEAR(px[0], expected * kColor.r, 5e-5);
+                EXPECT_NEAR(px[2], expected * kColor.b, 5e-5);
+                covered += expected > 0.1 ? 1 : 0;
+              }
+            EXPECT_GT(covered, scene.width * scene.height / 4);
+          }
+}
+
+// A slab z in [8h - h/9, 24h + h/9] where the field is 0.5 (inside) and 5
+// outside, with extinction kSigma for values up to 1: the interpolant
+// crosses 1 a ninth of a cell outside the slab's nodes. Cells holding only
+// 5 are skipped. The error against the closed form shrinks with the step.
+TEST(VolumeExact, SlabConvergesToClosedFormAsTheStepShrinks) {
+  const int n = 33;
+  const double h = 1.0 / (n - 1);
+  const auto slab = [h](Vec3d p) {
+    const long k = std::lround(p.z / h);
+    return k >= 8 && k <= 24 ? 0.5f : 5.0f;
+  };
+  const Blocks blocks = make_blocks(n, 2, {{"slab", slab}});
+  const double z0 = 8 * h - h / 9, z1 = 24 * h + h / 9;
+  for (vismo::Backend backend : vismo::available_backends()) {
+    SCOPED_TRACE(vismo::backend_name(backend));
+    double previous = 1.0;
+    for (float step : {2.0f, 1.0f, 0.5f, 0.25f, 0.125f}) {
+      vismo::Scene scene = volume_scene(constant_extinction(0.0, 1.0, kSigma, kColor), backend);
+      scene.options.step = step;
+      const vismo::RenderResult r = vismo::render_local(blocks.sets, scene);
+      double worst = 0.0;
+      for (int y = 0; y < scene.height; ++y)
+        for (int x = 0; x < scene.width; ++x) {
+          const double expected = 1.0 - std::exp(-kSigma * length_inside(scene, x, y, z0, z1));
+          worst = std::max(worst, std::fabs(r.image.rgba()[4 * (static_cast<std::size_t>(y) * scene.width + x) + 3] -
+                                            expected));
+        }
+      // First order (the extinction jumps at the slab's faces): halving the
+      // step about halves the error.
+      if (step < 2.0f) {
+        EXPECT_LT(worst, previous * 0.6) << "step " << step;
+      }
+      EXPECT_LT(worst, 0.045 * step) << "step " << step;
+      previous = worst;
+    }
+  }
+}
+
+// Two spheres on the view axis, each the level set of its own field: a
+// translucent one (opacity 0.4) in front of an opaque one. The centre ray
+// meets the front sphere twice and the back one once, every normal along
+// the headlight, so the pixel is exactly
+// a c1 + (1 - a) a c1 + (1 - a)^2 c2.
+TEST(MixedScene, TranslucentSphereInFrontOfOpaqueBlendsAsTheClosedFormSays) {
+  const Vec3d front{0.5, 0.5, 0.7}, back{0.5, 0.5, 0.3};
+  const auto distance_to = [](Vec3d c) {
+    return [c](Vec3d p) { return static_cast<float>(vismo::length(p - c)); };
+  };
+  const Blocks blocks = make_blocks(65, 2, {{"front", distance_to(front)}, {"back", distance_to(back)}});
+  const float a = 0.4f;
+  const vismo::Color c1{0.2f, 0.6f, 1.0f}, c2{1.0f, 0.8f, 0.3f};
+  for (vismo::Backend backend : vismo::available_backends()) {
+    SCOPED_TRACE(vismo::backend_name(backend));
+    vismo::Scene scene;
+    scene.width = 33;
+    scene.height = 33;
+    scene.camera = vismo::Camera::perspective({0.5, 0.5, 3.0}, {0.5, 0.5, 0.5}, {0, 1, 0}, 20);
+    scene.isosurfaces = {vismo::Isosurface{0.15, c1, a, std::nullopt, "front"},
+                         vismo::Isosurface{0.15, c2, 1.0f, std::nullopt, "back"}};
+    scene.options.backend = backend;
+    scene.options.step = 0.5f;
+    const vismo::RenderResult r = vismo::render_local(blocks.sets, scene);
+    const float* px = r.image.rgba() + 4 * (16 * 33 + 16);
+    const double keep = 1.0 - a;
+    EXPECT_NEAR(px[3], 1.0, 1e-6);
+    EXPECT_NEAR(px[0], a * c1.r + keep * a * c1.r + keep * keep * c2.r, 2e-3);
+    EXPECT_NEAR(px[1], a * c1.g + keep * a * c1.g + keep * keep * c2.g, 2e-3);
+    EXPECT_NEAR(px[2], a * c1.b + keep * a * c1.b + keep * keep * c2.b, 2e-3);
+    EXPECT_NEAR(r.image.depth()[16 * 33 + 16], 3.0 - 0.85, 1e-3);  // the front sphere's near side
+  }
+}
+
+// A sphere field f = |p - c| / 0.4 with a Gaussian extinction bump around
+// 1, a translucent isosurface inside it and a translucent slice.
+vismo::Scene mixed_scene(vismo::Backend backend) {
+  vismo::Scene scene;
+  scene.width = 48;
+  scene.height = 32;
+  scene.camera = vismo::Camera::perspective({1.6, 1.2, 2.3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 35);
+  scene.volume = vismo::Volume{
+      "", vismo::TransferFunction::gaussian(1.0, 0.1, 20.0, vismo::Colormap({{0.0, {0.1f, 0.0f, 0.4f}}, {0.5, {0.1f, 0.7f, 0.5f}}, {1.0, {1.0f, 0.9f, 0.1f}}}), 0.5, 1.5), true};
+  scene.isosurfaces = {vismo::Isosurface{0.6, {1.0f, 0.8f, 0.3f}, 0.5f}};
+  vismo::Slice slice;
+  slice.plane = {{0.37, 0.5, 0.5}, {1, 0.2, 0}};
+  slice.opacity = 0.3f;
+  slice.range = vismo::ValueRange{0.0, 2.0};
+  scene.slices = {slice};
+  scene.options.backend = backend;
+  scene.options.threads = 1;
+  return scene;
+}
+
+float sphere_field(Vec3d p) { return static_cast<float>(vismo::length(p - Vec3d{0.5, 0.5, 0.5}) / 0.4); }
+
+float max_difference(const vismo::Image& a, const vismo::Image& b) {
+  float worst = 0.0f;
+  for (std::size_t k = 0; k < 4 * a.pixel_count(); ++k) worst = std::max(worst, std::fabs(a.rgba()[k] - b.rgba()[k]));
+  return worst;
+}
+
+TEST(MixedScene, SameImageForOneTwoFourAndEightBlocks) {
+  for (vismo::Backend backend : vismo::available_backends())
+    for (bool jitter : {false, true}) {
+      SCOPED_TRACE(std::string(vismo::backend_name(backend)) + (jitter ? " jitter" : ""));
+      vismo::Scene scene = mixed_scene(backend);
+      scene.options.jitter = jitter;
+      const Blocks one = make_blocks(65, 1, {{"f", sphere_field}});
+      const vismo::RenderResult reference = vismo::render_blocks(one.sets, scene);
+      EXPECT_GT(reference.stats.hits, 100u);
+      for (int pieces : {2, 4, 8}) {
+        const Blocks split = make_blocks(65, pieces, {{"f", sphere_field}});
+        EXPECT_LE(max_difference(vismo::render_blocks(split.sets, scene).image, reference.image), 1.0f / 255)
+            << pieces << " blocks";
+      }
+    }
+}
+
+TEST(MixedScene, EveryBackendAgreesWithScalarAtEveryBatchSize) {
+  const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
+  vismo::Scene scene = mixed_scene(vismo::Backend::scalar);
+  scene.options.batch_size = 1;
+  const vismo::Image reference = vismo::render_blocks(blocks.sets, scene).image;
+  for (vismo::Backend backend : vismo::available_backends())
+    for (int batch : {1, 3, 16, 255, 256}) {
+      SCOPED_TRACE(std::string(vismo::backend_name(backend)) + " N " + std::to_string(batch));
+      scene.options.backend = backend;
+      scene.options.batch_size = batch;
+      scene.options.jitter = batch == 16;
+      if (scene.options.jitter) continue;
+      EXPECT_LE(max_difference(vismo::render_blocks(blocks.sets, scene).image, reference), 1e-3f);
+    }
+}
+
+TEST(MixedScene, JitterIsTheSameOnEveryRunAndThreadCount) {
+  const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
+  vismo::Scene scene = mixed_scene(vismo::available_backends().front());
+  scene.options.jitter = true;
+  const vismo::Image a = vismo::render_blocks(blocks.sets, scene).image;
+  scene.options.threads = 2;
+  const vismo::Image b = vismo::render_blocks(blocks.sets, scene).image;
+  scene.options.jitter = false;
+  const vismo::Image c = vismo::render_blocks(blocks.sets, scene).image;
+  EXPECT_EQ(max_difference(a, b), 0.0f);
+  EXPECT_GT(max_difference(a, c), 0.0f);  // jitter moves the samples
+}
+
+TEST(MixedScene, EarlyTerminationStopsAtTheThreshold) {
+  const Blocks blocks = make_blocks(33, 1, {{"c", [](Vec3d) { return 0.5f; }}});
+  vismo::Scene scene = volume_scene(constant_extinction(0.0, 1.0, 40.0, kColor), vismo::available_backends().front());
+  scene.options.opaque_threshold = 0.9f;
+  const vismo::RenderResult r = vismo::render_local(blocks.sets, scene);
+  float top = 0.0f;
+  for (std::size_t p = 0; p < r.image.pixel_count(); ++p) top = std::max(top, r.image.rgba()[4 * p + 3]);
+  EXPECT_GE(top, 0.9f);
+  // One step past the threshold at most: 1 - 0.1 exp(-40 dt) with dt one voxel.
+  EXPECT_LT(top, 1.0f - 0.1f * std::exp(-40.0f / 32.0f * 1.01f));
+}
+
+TEST(MixedScene, ErrorsNameTheKey) {
+  const Blocks blocks = make_blocks(9, 1, {{"a", sphere_field}, {"b", sphere_field}, {"c", sphere_field},
+                                           {"d", sphere_field}, {"e", sphere_field}});
+  const auto message = [&](const vismo::Scene& scene) {
+    try {
+      vismo::render_local(blocks.sets, scene);
+    } catch (const vismo::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  vismo::Scene scene = mixed_scene(vismo::Backend::scalar);
+  scene.volume->transfer.unit_distance = 0.0;
+  EXPECT_NE(message(scene).find("scene.volume.transfer.unit_distance"), std::string::npos) << message(scene);
+  scene = mixed_scene(vismo::Backend::scalar);
+  scene.volume->transfer.extinction[3].extinction = -1.0;
+  EXPECT_NE(message(scene).find("scene.volume.transfer.extinction[3].extinction"), std::string::npos);
+  scene = mixed_scene(vismo::Backend::scalar);
+  scene.volume->transfer.range_hi = scene.volume->transfer.range_lo;
+  EXPECT_NE(message(scene).find("scene.volume.transfer.range_lo"), std::string::npos);
+  scene = mixed_scene(vismo::Backend::scalar);
+  scene.slices[0].plane.normal = {0, 0, 0};
+  EXPECT_NE(message(scene).find("scene.slices[0].plane.normal"), std::string::npos);
+  scene = mixed_scene(vismo::Backend::scalar);
+  scene.volume->field = "a";
+  scene.isosurfaces = {vismo::Isosurface{0.5, {1, 1, 1}, 1.0f, std::nullopt, "b"},
+                       vismo::Isosurface{0.5, {1, 1, 1}, 1.0f, std::nullopt, "c"}};
+  scene.slices[0].field = "d";
+  EXPECT_NE(message(scene).find("no error"), std::string::npos) << message(scene);
+  scene.isosurfaces.push_back(vismo::Isosurface{0.5, {1, 1, 1}, 1.0f, std::nullopt, "e"});
+  // Slices take their fields after the isosurfaces: the fifth field is the slice's.
+  EXPECT_NE(message(scene).find("scene.slices[0].field"), std::string::npos) << message(scene);
+  scene.isosurfaces.pop_back();
+  scene.isosurfaces.back().field = "nope";
+  EXPECT_NE(message(scene).find("no field 'nope'"), std::string::npos) << message(scene);
+}
+
+}  // namespace
