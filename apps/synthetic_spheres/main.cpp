@@ -3,6 +3,7 @@
 // errors against the analytic spheres. Flags and --json keys are a contract.
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -52,6 +53,24 @@ Rendering:
   --normals M     central | forward | none (default central)
   --composite S   auto | binary-swap | radix-k | direct-send: how ranks composite (default auto)
 
+Scenes beyond the isosurface:
+  --volume        volume rendering of the field: a Gaussian extinction bump around
+                  --tf-centre, emission-absorption front to back, no isosurface
+  --mixed         the isosurface at --level semi-transparent (opacity 0.5), an
+                  opaque slice z = 0.3 behind the sphere centres, and the volume
+                  with its bump around --tf-centre (default 0.5 here: a glowing core)
+  --tf-centre X   field value of the extinction bump's peak (default 1.0, the
+                  sphere surfaces; 0.5 with --mixed)
+  --tf-width X    standard deviation of the bump in field units (default 0.1: a
+                  shell 0.04 thick in world units around each K = 1 sphere)
+  --tf-opacity X  peak extinction per unit length, the unit being 1 in world units
+                  (one subdomain's edge) (default 6: a ray through a K = 1 shell
+                  keeps exp(-0.6) of the light at each crossing, so the shells show
+                  as glowing rims with their insides visible)
+  --jitter        offset each ray's first sample by a fixed per-pixel fraction of
+                  a step: trades banding for noise
+  --volume-shading  light volume samples by the gradient (six more samples each)
+
 Output and reporting:
   --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
   --repeat N      render N times after one warm-up render; report the median (default 1)
@@ -59,7 +78,9 @@ Output and reporting:
   --sweep         render over a grid of step, refinement, normals and block size
                   settings (one varied at a time around the given ones) and print
                   time and accuracy per setting as a Markdown table, with the
-                  Pareto front; --repeat sets renders per setting (default 1)
+                  Pareto front; --repeat sets renders per setting (default 1).
+                  With --volume or --mixed: steps 4 down to 0.25 voxels against a
+                  reference at step 0.0625 (largest and RMS colour difference)
   --json          print one JSON object on stdout instead of the table
   --table1        the paper's Table 1 (K = 1..4 x s = 1, 1/2, 1/4), stage breakdown,
                   section 3.3 cases and compositing per strategy (median of --repeat, default 3)
@@ -83,6 +104,10 @@ struct Options {
   std::string composite = "auto";
   bool table1 = false, composite_table = false;
   bool P_given = false;
+  std::string scene = "isosurface";  // isosurface | volume | mixed
+  std::optional<double> tf_centre;
+  double tf_width = 0.1, tf_opacity = 6.0;
+  bool volume_shading = false;
   std::string composite_used = "none";  // what ran: "none" for one process
 };
 
@@ -140,6 +165,10 @@ Options parse(int argc, char** argv) {
     if (flag == "--sweep") { o.sweep = true; continue; }
     if (flag == "--table1") { o.table1 = true; continue; }
     if (flag == "--composite-table") { o.composite_table = true; continue; }
+    if (flag == "--volume") { o.scene = "volume"; continue; }
+    if (flag == "--mixed") { o.scene = "mixed"; continue; }
+    if (flag == "--jitter") { o.render.jitter = true; continue; }
+    if (flag == "--volume-shading") { o.volume_shading = true; continue; }
     if (i + 1 >= argc) throw UsageError(std::string(flag) + ": missing value (or unknown flag)");
     const std::string_view value = argv[++i];
     if (flag == "--P") { o.data.P = parse_number<int>(flag, value); o.P_given = true; }
@@ -162,12 +191,19 @@ Options parse(int argc, char** argv) {
     else if (flag == "--refinement") o.render.refinement = parse_refinement(value);
     else if (flag == "--normals") o.render.normals = parse_normals(value);
     else if (flag == "--composite") { vismo::parse_composite_strategy(std::string(value)); o.composite = value; }
+    else if (flag == "--tf-centre") o.tf_centre = parse_number<double>(flag, value);
+    else if (flag == "--tf-width") o.tf_width = parse_number<double>(flag, value);
+    else if (flag == "--tf-opacity") o.tf_opacity = parse_number<double>(flag, value);
     else if (flag == "--out") o.out = value;
     else if (flag == "--repeat") o.repeat = parse_number<int>(flag, value);
     else throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
   }
   if (o.eye.has_value() != o.target.has_value()) throw UsageError("--eye and --target go together");
   if (o.repeat < 1) throw UsageError("--repeat: need at least 1");
+  if (!(o.tf_width > 0.0) || !std::isfinite(o.tf_width)) throw UsageError("--tf-width: must be positive");
+  if (!(o.tf_opacity >= 0.0) || !std::isfinite(o.tf_opacity)) throw UsageError("--tf-opacity: must be >= 0");
+  if (o.scene != "isosurface" && (o.accuracy || o.table1 || o.composite_table))
+    throw UsageError("--accuracy, --table1 and --composite-table measure the isosurface scene only");
   if (o.width <= 0 || o.height <= 0) throw UsageError("--width/--height: must be positive");
   return o;
 }
@@ -179,6 +215,30 @@ std::string json_string(const std::string& s) {
     out += c;
   }
   return out + "\"";
+}
+
+double tf_centre(const Options& o) { return o.tf_centre.value_or(o.scene == "mixed" ? 0.5 : 1.0); }
+
+// The scene --volume / --mixed ask for (the isosurface scene otherwise).
+void add_scene_elements(const Options& o, vismo::Scene& scene) {
+  if (o.scene == "isosurface") {
+    scene.isosurfaces.push_back(vismo::Isosurface{o.level});
+    return;
+  }
+  // Dark red through orange to pale yellow across the bump's +-4 widths.
+  const vismo::Colormap glow({{0.0, {0.35f, 0.02f, 0.02f}}, {0.5, {1.0f, 0.45f, 0.05f}}, {1.0, {1.0f, 0.95f, 0.6f}}});
+  const double centre = tf_centre(o);
+  scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(centre, o.tf_width, o.tf_opacity, glow,
+                                                                     centre - 4 * o.tf_width, centre + 4 * o.tf_width),
+                               o.volume_shading};
+  if (o.scene == "mixed") {
+    scene.isosurfaces.push_back(vismo::Isosurface{o.level, {1.0f, 0.8f, 0.3f}, 0.5f});
+    vismo::Slice slice;
+    slice.plane = {{o.data.P * 0.5, 0.5, 0.3}, {0, 0, 1}};
+    slice.range = vismo::ValueRange{0.0, 2.0};
+    slice.colormap = vismo::Colormap({{0.0, {0.05f, 0.1f, 0.4f}}, {1.0, {0.7f, 0.9f, 1.0f}}});
+    scene.slices.push_back(slice);
+  }
 }
 
 void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
@@ -199,7 +259,10 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
     << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
     << ", \"repeat\": " << o.repeat << ", \"data_generation_s\": " << data_s
-    << ", \"out\": " << json_string(o.out) << ", \"composite\": " << json_string(o.composite_used);
+    << ", \"out\": " << json_string(o.out) << ", \"composite\": " << json_string(o.composite_used)
+    << ", \"scene\": " << json_string(o.scene) << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
+  if (o.scene != "isosurface")
+    j << ", \"tf_centre\": " << tf_centre(o) << ", \"tf_width\": " << o.tf_width << ", \"tf_opacity\": " << o.tf_opacity;
   if (acc) {
     j << ", \"accuracy\": {\"true_hit_pixels\": " << acc->true_hit_pixels
       << ", \"mismatched_pixels\": " << acc->mismatched_pixels << ", \"coverage_mismatch\": " << acc->coverage_mismatch
@@ -221,6 +284,9 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
               st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step,
               o.render.refine_iterations, o.render.block_size);
   if (st.ranks > 1) std::printf("%d MPI ranks (%d blocks), compositing %s\n", st.ranks, st.blocks, o.composite_used.c_str());
+  if (o.scene != "isosurface")
+    std::printf("scene %s: extinction bump at %g, width %g, peak %g per unit length%s\n", o.scene.c_str(),
+                tf_centre(o), o.tf_width, o.tf_opacity, o.render.jitter ? ", jittered" : "");
   std::printf("data generation (not counted): %.3f s\n\n", data_s);
   std::printf("  %-14s %10s\n", "stage", "seconds");
   const std::pair<const char*, double> rows[] = {{"block survey", s.block_survey}, {"ray queue", s.ray_queue},
@@ -243,6 +309,37 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
     std::printf("  PSNR %.2f dB\n", acc->psnr_db);
   }
   if (!o.out.empty()) std::printf("\nwrote %s\n", std::filesystem::absolute(o.out).c_str());
+}
+
+// Volume and mixed scenes: time and colour error per step against a fine
+// reference (the volume integral converges as the step shrinks).
+void run_step_sweep(vismo::spheres::ProcessGroup& group, const std::vector<vismo::AnyField>& blocks,
+                    vismo::Scene scene, const vismo::CompositeOptions& composite, int repeat) {
+  scene.output.clear();
+  const float reference_step = 0.0625f;
+  scene.options.step = reference_step;
+  const vismo::Image reference = vismo::spheres::render_frame(group, blocks, scene, composite).image;
+  std::printf("| step (voxels) | total s | ray casting s | samples | max error (1/255) | RMS error (1/255) |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (float step : {4.0f, 2.0f, 1.0f, 0.5f, 0.25f}) {
+    scene.options.step = step;
+    std::vector<vismo::spheres::Frame> runs;
+    for (int r = 0; r < repeat; ++r) runs.push_back(vismo::spheres::render_frame(group, blocks, scene, composite));
+    std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.stats.total < b.stats.total; });
+    const vismo::spheres::Frame& median = runs[runs.size() / 2];
+    double worst = 0.0, sum = 0.0;
+    const std::size_t n = reference.pixel_count();
+    for (std::size_t p = 0; p < n; ++p)
+      for (int c = 0; c < 3; ++c) {
+        const double d = std::fabs(median.image.rgba()[4 * p + c] - reference.rgba()[4 * p + c]);
+        worst = std::max(worst, d);
+        sum += d * d;
+      }
+    std::printf("| %g | %.3f | %.3f | %llu | %.2f | %.3f |\n", step, median.stats.total,
+                median.stats.stages.ray_casting, static_cast<unsigned long long>(median.stats.samples), 255.0 * worst,
+                255.0 * std::sqrt(sum / (3.0 * static_cast<double>(n))));
+  }
+  std::printf("\nreference: step %g voxels\n", reference_step);
 }
 
 int run_on(vismo::spheres::ProcessGroup& group, Options o) {
@@ -277,7 +374,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
   const double data_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   vismo::Scene scene;
-  scene.isosurfaces.push_back(vismo::Isosurface{o.level});
+  add_scene_elements(o, scene);
   scene.width = o.width;
   scene.height = o.height;
   scene.camera = o.eye ? vismo::Camera::perspective(*o.eye, *o.target, {0, 1, 0}, o.fov)
@@ -286,6 +383,11 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
   scene.options.store_normals = o.accuracy;
   scene.output = o.out;
 
+  if (o.sweep && o.scene != "isosurface") {
+    if (group.distributed()) throw UsageError("--sweep: needs one process");
+    run_step_sweep(group, blocks, scene, composite, o.repeat);
+    return 0;
+  }
   if (o.sweep) {
     vismo::spheres::run_sweep(blocks, scene, o.data, o.repeat);
     return 0;

@@ -38,7 +38,8 @@ enum class CompositeStrategy {
 
 /// Which operator merges the layers.
 enum class CompositeMode {
-  /// depth when every isosurface is opaque (opacity 1), else ordered_over.
+  /// depth when every isosurface and slice is opaque (opacity 1) and there
+  /// is no volume, else ordered_over.
   automatic,
   /// Nearest depth: exact for opaque content, any assignment of blocks to ranks.
   depth,

@@ -55,6 +55,25 @@ Fingerprint fingerprint(const Scene& scene, const CompositeOptions& options) {
     f.add(key + ".statistic", s.statistic ? 1.0 : 0.0);
     f.add(key + ".statistic.sigmas", s.statistic ? s.statistic->sigmas : 0.0);
   }
+  f.add("scene.volume (set)", scene.volume ? 1.0 : 0.0);
+  if (scene.volume) {
+    const TransferFunction& tf = scene.volume->transfer;
+    f.add("scene.volume.shading", scene.volume->shading ? 1.0 : 0.0);
+    f.add("scene.volume.transfer.unit_distance", tf.unit_distance);
+    f.add("scene.volume.transfer.range_lo", tf.range_lo);
+    f.add("scene.volume.transfer.range_hi", tf.range_hi);
+    f.add("scene.volume.transfer.extinction (count)", static_cast<double>(tf.extinction.size()));
+    for (std::size_t k = 0; k < tf.extinction.size(); ++k) {
+      const std::string key = "scene.volume.transfer.extinction[" + std::to_string(k) + "]";
+      f.add(key + ".value", tf.extinction[k].value);
+      f.add(key + ".extinction", tf.extinction[k].extinction);
+    }
+  }
+  f.add("scene.slices (count)", static_cast<double>(scene.slices.size()));
+  for (std::size_t k = 0; k < scene.slices.size(); ++k)
+    f.add("scene.slices[" + std::to_string(k) + "].opacity", scene.slices[k].opacity);
+  f.add("scene.options.jitter", scene.options.jitter ? 1.0 : 0.0);
+  f.add("scene.options.step", scene.options.step);
   f.add("scene.camera (set)", scene.camera ? 1.0 : 0.0);
   if (scene.camera) {
     const Camera& c = *scene.camera;
@@ -249,7 +268,12 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   if (options.mode == CompositeMode::ordered_over) {
     op = CompositeOperator::over;
   } else if (options.mode == CompositeMode::automatic) {
+    // Anything translucent (a volume, a surface or slice below opacity 1)
+    // needs the ranks in visibility order.
+    if (resolved.volume) op = CompositeOperator::over;
     for (const Isosurface& s : resolved.isosurfaces)
+      if (s.opacity < 1.0f) op = CompositeOperator::over;
+    for (const Slice& s : resolved.slices)
       if (s.opacity < 1.0f) op = CompositeOperator::over;
   }
   LayerContribution contribution{std::move(local.image), bounds, blocks.empty() ? std::nullopt : box};

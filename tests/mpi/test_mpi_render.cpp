@@ -101,6 +101,32 @@ TEST(OrderedOver, TranslucentMatchesSingleProcessWithinOneLevel) {
         expect_matches_single_process(field, axes, deal, scene, s);
 }
 
+// A volume (Gaussian extinction bump around the balls' surfaces) with a
+// translucent isosurface and slice: "over" is chosen for it, and the image
+// matches one process within one level at every rank count (no seams).
+TEST(OrderedOver, VolumeAndMixedSceneMatchSingleProcessWithinOneLevel) {
+  const GlobalField field(41, 23, 19);
+  Scene scene = vismo::testing::test_scene(false, 61, 29);
+  const Colormap glow({{0.0, {0.4f, 0.05f, 0.0f}}, {1.0, {1.0f, 0.9f, 0.5f}}});
+  scene.volume = Volume{"", TransferFunction::gaussian(1.0, 0.12, 6.0, glow, 0.5, 1.5), false};
+  for (bool mixed : {false, true}) {
+    scene.isosurfaces.clear();
+    scene.slices.clear();
+    if (mixed) {
+      scene.isosurfaces.push_back({0.6, {0.2f, 0.6f, 1.0f}, 0.5f});
+      Slice slice;
+      slice.plane = {{1.02, 0.5, 0.5}, {1, 0.1, 0.2}};
+      slice.opacity = 0.4f;
+      slice.range = ValueRange{0.0, 3.0};
+      scene.slices.push_back(slice);
+      scene.options.jitter = true;
+    }
+    for (int axes : {1, 3})
+      for (CompositeStrategy s : vismo::testing::every_strategy())
+        expect_matches_single_process(field, axes, Deal::one_box_per_rank, scene, s);
+  }
+}
+
 TEST(OddImageSizes, TinyAndOddImages) {
   // 5x3 has fewer pixels than 8 ranks have pieces; 1x1 is one pixel.
   const GlobalField field(33, 17, 17);

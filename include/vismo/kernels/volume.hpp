@@ -173,6 +173,12 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::SceneGrids<T>& grids, const :
       F nr = red, ng = green, nb = blue, na = alpha;
       absorb_segment<O>(s0, r0, g0, b0, s1, r1, g1, b1, t1 - t0, p.inv_unit_distance, nr, ng, nb, na);
       flagged = O::mask_or(flagged, O::ge(na, O::set(p.iso.opaque_threshold)));
+      // The depth of a pixel the volume shows first is where it starts to
+      // absorb (so that layers composited across ranks keep the nearest).
+      const F depth = O::load(b.depth + i);
+      const typename O::M first = O::mask_and(O::ge(depth, O::set(::std::numeric_limits<float>::infinity())),
+                                              O::gt(na, alpha));
+      O::store(O::select(flagged, depth, O::select(first, O::load(b.t_base + i) + t0, depth)), b.depth + i);
       O::store(O::select(flagged, red, nr), b.r + i);
       O::store(O::select(flagged, green, ng), b.g + i);
       O::store(O::select(flagged, blue, nb), b.b + i);
@@ -185,6 +191,17 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::SceneGrids<T>& grids, const :
   }
   b.event_count = events;
   return events;
+}
+
+/// absorb_segment for one lane from t_from on, recording the depth as the
+/// vector step does.
+template <std::size_t N>
+inline void absorb_lane(::vismo::SceneBatch<N>& b, std::size_t i, float t_from, float s0, float r0, float g0,
+                        float b0, float s1, float r1, float g1, float b1, float length, float inv_unit) {
+  const float before = b.a[i];
+  absorb_segment<::vismo::ScalarLaneOps>(s0, r0, g0, b0, s1, r1, g1, b1, length, inv_unit, b.r[i], b.g[i], b.b[i],
+                                         b.a[i]);
+  if (b.depth[i] == ::std::numeric_limits<float>::infinity() && b.a[i] > before) b.depth[i] = b.t_base[i] + t_from;
 }
 
 /// Blends translucent slice s, crossed at t, into lane i: the colormap of
@@ -280,8 +297,7 @@ inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, con
         float s1, r1, g1, b1;
         volume_sample<S>(g, p, trilinear<S>(g, x, y, z), x, y, z, s1, r1, g1, b1);
         counters.samples += p.shading ? 7 : 1;
-        absorb_segment<S>(s0, r0, g0, b0, s1, r1, g1, b1, t - at, p.inv_unit_distance, b.r[i], b.g[i], b.b[i],
-                          b.a[i]);
+        absorb_lane(b, i, at, s0, r0, g0, b0, s1, r1, g1, b1, t - at, p.inv_unit_distance);
         s0 = s1, r0 = r1, g0 = g1, b0 = b1;
         at = t;
         if (b.a[i] >= threshold) break;
@@ -293,8 +309,7 @@ inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, con
         blend_slice(grids, p.slice[id - ::vismo::kMaxIsosurfaces], b, i, t, counters);
     }
     if (p.has_volume && b.a[i] < threshold)
-      absorb_segment<S>(s0, r0, g0, b0, b.sigma[i], b.er[i], b.eg[i], b.eb[i], t1 - at, p.inv_unit_distance, b.r[i],
-                        b.g[i], b.b[i], b.a[i]);
+      absorb_lane(b, i, at, s0, r0, g0, b0, b.sigma[i], b.er[i], b.eg[i], b.eb[i], t1 - at, p.inv_unit_distance);
     finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
   }
   return finished;
