@@ -73,7 +73,6 @@ Fingerprint fingerprint(const Scene& scene, const CompositeOptions& options) {
   for (std::size_t k = 0; k < scene.slices.size(); ++k)
     f.add("scene.slices[" + std::to_string(k) + "].opacity", scene.slices[k].opacity);
   f.add("scene.options.jitter", scene.options.jitter ? 1.0 : 0.0);
-  f.add("scene.options.step", scene.options.step);
   f.add("scene.camera (set)", scene.camera ? 1.0 : 0.0);
   if (scene.camera) {
     const Camera& c = *scene.camera;
