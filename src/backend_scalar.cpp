@@ -2,6 +2,7 @@
 #include "backends.hpp"
 #include "vismo/kernels/iso_marcher_impl.hpp"
 #include "vismo/kernels/scene_marcher_impl.hpp"
+#include "vismo/kernels/slice.hpp"
 #include "vismo/lane_ops_scalar.hpp"
 
 namespace vismo::detail {
@@ -10,8 +11,9 @@ const BackendEntry& scalar_backend() {
   static const BackendEntry entry{
       Backend::scalar, "scalar",
       [](int batch_size) { return kernels::make_iso_marcher<ScalarLaneOps>(batch_size); },
-      [](int batch_size) { return kernels::make_scene_marcher<ScalarLaneOps>(batch_size); },
-      [] { return std::string("none"); }};
+      [] { return std::string("none"); }, kernels::sample_points<ScalarLaneOps, float>,
+      kernels::sample_points<ScalarLaneOps, double>,
+      [](int batch_size) { return kernels::make_scene_marcher<ScalarLaneOps>(batch_size); }};
   return entry;
 }
 

@@ -18,6 +18,7 @@
 
 #include "backends.hpp"
 #include "mixed_scene.hpp"
+#include "slice_pass.hpp"
 #include "thread_count.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
@@ -83,6 +84,7 @@ void validate_scene(const Scene& scene) {
   require(o.block_size >= 0 && o.block_size <= 1024, "options.block_size must lie in [0, 1024] cells");
   require(std::isfinite(scene.lighting.ambient) && std::isfinite(scene.lighting.diffuse),
           "scene.lighting must be finite");
+  detail::validate_slices(scene);
 }
 
 Box3 union_bounds(const std::vector<AnyField>& blocks) {
@@ -252,8 +254,14 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
 }
 
 RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& scene) {
+  return detail::render_local_in_domain(field_sets, scene, nullptr);
+}
+
+RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_sets, const Scene& scene,
+                                            const SliceDomain* slice_domain) {
   // Levels given as statistics: over these blocks (render_distributed resolves them over all ranks first).
-  if (has_level_statistics(scene)) return render_local(field_sets, resolve_level_statistics(scene, field_sets));
+  if (has_level_statistics(scene))
+    return render_local_in_domain(field_sets, resolve_level_statistics(scene, field_sets), slice_domain);
   const Clock::time_point t_start = Clock::now();
   validate_scene(scene);
   detail::validate_volume_and_slices(scene);
@@ -275,29 +283,51 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
   Image& image = result.image;
   if (scene.options.store_normals) image.enable_normals();
   RenderStats& stats = result.stats;
-
-  // The block survey: block tables and active cells of every block.
-  const Clock::time_point t_survey = Clock::now();
   const IsoParams iso = make_iso_params(scene, camera);
+  const bool marches = iso.count > 0 || mixed;
+
+  // Opaque slices first: no marching, and rays march only up to them.
+  // Translucent ones are met while marching (the mixed-scene kernel).
+  const Clock::time_point t_slices = Clock::now();
+  const bool unresolved_range = std::any_of(scene.slices.begin(), scene.slices.end(),
+                                            [](const Slice& s) { return !s.range; });
+  const Scene ranged =
+      unresolved_range ? detail::with_slice_ranges(scene, detail::slice_field_extrema(scene, field_sets, threads))
+                       : scene;
+  Scene opaque_slices_only = ranged;
+  opaque_slices_only.slices.clear();
+  for (const Slice& s : ranged.slices)
+    if (!(s.opacity < 1.0f)) opaque_slices_only.slices.push_back(s);
+  const detail::OpaqueSlices slices(opaque_slices_only, camera, field_sets,
+                                    slice_domain ? *slice_domain : detail::local_slice_domain(field_sets), *backend,
+                                    threads, marches, image);
+  const float* clip_depth = slices.clip_depth().empty() ? nullptr : slices.clip_depth().data();
+  stats.stages.slices = seconds_between(t_slices, Clock::now());
+
+  // The block survey: block tables and active cells of every block (none
+  // when nothing marches).
+  const Clock::time_point t_survey = Clock::now();
   std::vector<PreparedBlock> prepared;
   std::vector<Box3> boxes;
-  prepared.reserve(blocks.size());
-  std::optional<detail::ScenePlan> plan;
-  if (mixed) plan = detail::plan_scene(scene, field_sets, iso);
-  for (std::size_t k = 0; k < blocks.size(); ++k) {
-    prepared.push_back(mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, threads)
-                             : prepare_block(blocks[k], iso, scene.options.block_size, threads));
-    boxes.push_back(prepared.back().frame.box);
-  }
-  const std::vector<std::size_t> order = visibility_order(boxes, camera);
   std::vector<std::unique_ptr<IsoMarcher>> marchers;
   std::vector<std::unique_ptr<SceneMarcher>> scene_marchers;
-  for (int t = 0; t < threads; ++t) {
-    if (mixed)
-      scene_marchers.push_back(backend->make_scene_marcher(batch_size));
-    else
-      marchers.push_back(backend->make_iso_marcher(batch_size));
+  std::optional<detail::ScenePlan> plan;
+  if (marches) {
+    prepared.reserve(blocks.size());
+    if (mixed) plan = detail::plan_scene(ranged, field_sets, iso);
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      prepared.push_back(mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, threads)
+                               : prepare_block(blocks[k], iso, scene.options.block_size, threads));
+      boxes.push_back(prepared.back().frame.box);
+    }
+    for (int t = 0; t < threads; ++t) {
+      if (mixed)
+        scene_marchers.push_back(backend->make_scene_marcher(batch_size));
+      else
+        marchers.push_back(backend->make_iso_marcher(batch_size));
+    }
   }
+  const std::vector<std::size_t> order = visibility_order(boxes, camera);
   stats.stages.block_survey = seconds_between(t_survey, Clock::now());
 
   std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(threads));
@@ -306,7 +336,6 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
   std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> pixel_mask;
   double mask_seconds = 0;
   for (std::size_t block_index : order) {
-    if (iso.count == 0 && !mixed) break;
     const PreparedBlock& block = prepared[block_index];
     if (block.active_count == 0) continue;
     const PixelRect footprint = screen_footprint(camera, scene.width, scene.height, block.frame.box);
@@ -358,7 +387,7 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
           const Clock::time_point q0 = Clock::now();
           queue.clear();
           build_ray_queue(camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step,
-                          pixel_mask.data(), image.rgba(), scene.options.opaque_threshold, queue);
+                          pixel_mask.data(), image.rgba(), scene.options.opaque_threshold, queue, clip_depth);
           times.ray_queue += seconds_between(q0, Clock::now());
           times.rays_queued += queue.size();
           march(false);
@@ -382,6 +411,10 @@ RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& 
     if (failure) std::rethrow_exception(failure);
   }
 
+  const Clock::time_point t_blend = Clock::now();
+  slices.blend_under(image, threads);
+  stats.stages.slices += seconds_between(t_blend, Clock::now());
+  stats.slice_pixels = slices.owned_pixels();
 
   stats.stages.ray_queue = mask_seconds;
   for (const WorkerTimes& w : worker_times) {

@@ -5,7 +5,6 @@
 // statistics; and errors that reach every rank instead of hanging.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstring>
 #include <iostream>
 #include <limits>
@@ -76,11 +75,6 @@ std::vector<std::string> gather_strings(const std::string& text) {
   std::vector<std::string> out;
   for (const ByteBuffer& b : comm().allgather(mine)) out.emplace_back(reinterpret_cast<const char*>(b.data()), b.size());
   return out;
-}
-
-double max_over_ranks(double v) {
-  comm().allreduce(&v, 1, ReduceOp::max);
-  return v;
 }
 
 TEST(DepthCompositing, MatchesSingleProcessBitwise) {
@@ -177,6 +171,37 @@ TEST(ImageOnEveryRank, EveryRankGetsTheSameImage) {
                                     s, true);
 }
 
+// An opaque oblique slice crossing every rank's box, alone and in front of
+// part of the opaque surfaces, with its range from the data of every rank.
+Scene slice_scene(bool with_surfaces) {
+  Scene scene = vismo::testing::test_scene(false, 61, 29);
+  if (!with_surfaces) scene.isosurfaces.clear();
+  Slice slice;
+  slice.plane = Plane{{1.0, 0.5, 0.55}, {0.25, -0.4, 1.0}};
+  slice.colormap = Colormap::named("viridis");
+  scene.slices.push_back(slice);
+  return scene;
+}
+
+TEST(Slices, MatchSingleProcessAtEveryRankCount) {
+  const GlobalField field(41, 23, 19);
+  for (bool with_surfaces : {false, true})
+    for (int axes : {1, 3})
+      for (Deal deal : {Deal::one_box_per_rank, Deal::two_blocks_per_rank, Deal::root_without_data, Deal::scattered})
+        expect_matches_single_process(field, axes, deal, slice_scene(with_surfaces), CompositeStrategy::automatic);
+}
+
+TEST(Slices, SlicePixelsAddUpToOneProcess) {
+  const GlobalField field(41, 23, 19);
+  const auto d = decompose(field, ranks(), 2, Deal::one_box_per_rank);
+  const Scene scene = slice_scene(false);
+  const auto got = render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene);
+  const auto want = render_blocks(vismo::testing::all_blocks(field, d), scene);
+  // Each slice point has exactly one owner among the ranks.
+  EXPECT_EQ(got.stats.slice_pixels, want.stats.slice_pixels);
+  EXPECT_GT(want.stats.slice_pixels, 0u);
+}
+
 TEST(GlobalStatistics, IdenticalOnEveryRankAndEqualToOneProcess) {
   const GlobalField field(41, 23, 19);
   const auto d = decompose(field, ranks(), 3, Deal::two_blocks_per_rank);
@@ -204,20 +229,19 @@ TEST(GlobalStatistics, IdenticalOnEveryRankAndEqualToOneProcess) {
 int bad_rank() { return ranks() > 2 ? 2 : ranks() - 1; }
 
 // Runs `step` (which must throw on every rank), checks every rank got the
-// same vismo::Error, naming `expected_text`, within a second.
+// same vismo::Error, naming `expected_text`. A rank left waiting would hang
+// the test until CTest's timeout fails it (no wall-clock bound here: the
+// machines are shared and noisy).
 void expect_same_error_everywhere(const std::function<void()>& step, const std::string& expected_text) {
   std::string message = "(no exception)";
-  const auto t0 = std::chrono::steady_clock::now();
   try {
     step();
   } catch (const Error& e) {
     message = e.what();
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto all = gather_strings(message);
   for (std::size_t r = 0; r < all.size(); ++r) EXPECT_EQ(all[r], all[0]) << "rank " << r;
   EXPECT_NE(message.find(expected_text), std::string::npos) << message;
-  EXPECT_LT(max_over_ranks(seconds), 1.0);
 }
 
 TEST(Errors, BadFieldViewOnOneRankReachesEveryRank) {
