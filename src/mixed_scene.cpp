@@ -84,8 +84,8 @@ void validate_volume_and_slices(const Scene& scene) {
     require(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && length(n) > 0.0,
             key + ".plane.normal must be finite and non-zero");
     if (s.range)
-      require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo < s.range->hi,
-              key + ".range: lo and hi must be finite with lo < hi");
+      require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo <= s.range->hi,
+              key + ".range must be finite with lo <= hi");
   }
   require(translucent_count <= kMaxTranslucentSlices,
           "scene.slices: at most " + std::to_string(kMaxTranslucentSlices) + " translucent slices (opacity < 1)");
@@ -128,7 +128,8 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     if (s.range) {
       lo = s.range->lo;
-      hi = s.range->hi;
+      // lo == hi is a step (Slice::range): values above lo take the map's end.
+      hi = s.range->hi > lo ? s.range->hi : lo + 1e-6 * std::max(1.0, std::fabs(lo));
     } else {
       for (const FieldSet& set : blocks)
         std::visit([&](const auto& v) { min_max(v, lo, hi); }, select_field(set, s.field, key));

@@ -294,11 +294,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   const Scene ranged =
       unresolved_range ? detail::with_slice_ranges(scene, detail::slice_field_extrema(scene, field_sets, threads))
                        : scene;
-  Scene opaque_slices_only = ranged;
-  opaque_slices_only.slices.clear();
-  for (const Slice& s : ranged.slices)
-    if (!(s.opacity < 1.0f)) opaque_slices_only.slices.push_back(s);
-  const detail::OpaqueSlices slices(opaque_slices_only, camera, field_sets,
+  const detail::OpaqueSlices slices(ranged, camera, field_sets,
                                     slice_domain ? *slice_domain : detail::local_slice_domain(field_sets), *backend,
                                     threads, marches, image);
   const float* clip_depth = slices.clip_depth().empty() ? nullptr : slices.clip_depth().data();

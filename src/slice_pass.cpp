@@ -255,13 +255,17 @@ Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extre
 OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
                            const SliceDomain& domain, const BackendEntry& backend, int threads, bool marching,
                            Image& image) {
-  const std::size_t slice_count = scene.slices.size();
+  // Only opaque slices: translucent ones are met while marching.
+  std::vector<std::size_t> opaque;  // their indices in scene.slices
+  for (std::size_t k = 0; k < scene.slices.size(); ++k)
+    if (scene.slices[k].opacity == 1.0f) opaque.push_back(k);
+  const std::size_t slice_count = opaque.size();
   texels_.resize(static_cast<std::size_t>(threads));
   written_.assign(static_cast<std::size_t>(threads), 0);
   if (slice_count == 0) return;
   std::vector<PlaneSetup> planes;
   std::vector<SliceColoring> colorings;
-  for (std::size_t k = 0; k < slice_count; ++k) {
+  for (std::size_t k : opaque) {
     const Slice& s = scene.slices[k];
     require(s.range.has_value(), slice_key(k) + ".range: unresolved (with_slice_ranges first)");
     planes.push_back(plane_setup(s.plane));
@@ -281,7 +285,7 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
           frames.push_back({v.origin(), Vec3d{1.0 / v.spacing().x, 1.0 / v.spacing().y, 1.0 / v.spacing().z}});
         },
         set.front());
-    for (std::size_t k = 0; k < slice_count; ++k)
+    for (std::size_t k : opaque)
       std::visit([&](const auto& v) { grids.emplace_back(make_grid_access(v)); },
                  select_field(set, scene.slices[k].field, slice_key(k)));
   }
