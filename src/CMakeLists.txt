@@ -5,6 +5,7 @@ add_library(vismo
   backend_scalar.cpp
   colormap.cpp
   image_io_loader.cpp
+  mixed_scene.cpp
   render.cpp
   slice_pass.cpp
   thread_count.cpp

@@ -8,6 +8,7 @@
 #include "vismo/grid_access.hpp"
 #include "vismo/iso_marcher.hpp"
 #include "vismo/ray_queue.hpp"
+#include "vismo/scene_marcher.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
@@ -28,6 +29,8 @@ struct BackendEntry {
   /// Opaque slices: kernels::sample_points over the backend's lane ops.
   SamplePoints<float> sample_points_float;
   SamplePoints<double> sample_points_double;
+  /// The mixed-scene (volume, several fields, translucent slices) marcher.
+  std::unique_ptr<SceneMarcher> (*make_scene_marcher)(int batch_size);
 };
 
 /// nullptr when `backend` is not compiled into this build.

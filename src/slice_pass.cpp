@@ -214,9 +214,6 @@ void validate_slices(const Scene& scene) {
     require(is_finite(s.plane.normal) && (s.plane.normal.x != 0.0 || s.plane.normal.y != 0.0 || s.plane.normal.z != 0.0),
             key + ".plane.normal must be finite and non-zero");
     require(s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
-    // Translucent slices belong to the marching (the volume work); until it
-    // renders them they are refused rather than left out of the image.
-    require(s.opacity == 1.0f, key + ".opacity: translucent slices (opacity below 1) are not rendered yet; use 1");
     if (s.range)
       require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo <= s.range->hi,
               key + ".range must be finite with lo <= hi");

@@ -30,8 +30,8 @@ SliceDomain local_slice_domain(const std::vector<FieldSet>& blocks);
 
 /// Throws InvalidArgument naming the key ("scene.slices[k].plane.normal",
 /// ...) for a zero or non-finite normal, a non-finite point, opacity outside
-/// [0, 1] or below 1 (translucent slices are met while marching, which this
-/// pass does not do), or a range that is not finite with lo <= hi.
+/// [0, 1], or a range that is not finite with lo <= hi. (Translucent slices,
+/// opacity below 1, are met while marching; this pass draws the opaque ones.)
 void validate_slices(const Scene& scene);
 
 /// Per slice: the minimum and maximum of its field over interior nodes of

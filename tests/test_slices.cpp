@@ -446,7 +446,7 @@ TEST(SliceValidation, BadSlicesAreNamedByKey) {
   s.slices[1].opacity = 1.5f;
   expect_scene_error(s, "scene.slices[1].opacity");
   s = good;
-  s.slices[0].opacity = 0.5f;
+  s.slices[0].opacity = -0.5f;
   expect_scene_error(s, "scene.slices[0].opacity");
   s = good;
   s.slices[0].range = ValueRange{2.0, 1.0};

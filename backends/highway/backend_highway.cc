@@ -15,6 +15,7 @@
 
 #include "backends/highway/lane_ops-inl.h"
 #include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/scene_marcher_impl.hpp"
 #include "vismo/kernels/slice.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -23,6 +24,10 @@ namespace HWY_NAMESPACE {
 
 std::unique_ptr<IsoMarcher> make_highway_iso_marcher(int batch_size) {
   return make_iso_marcher<HighwayLaneOps>(batch_size);
+}
+
+std::unique_ptr<SceneMarcher> make_highway_scene_marcher(int batch_size) {
+  return make_scene_marcher<HighwayLaneOps>(batch_size);
 }
 
 const char* highway_target_name() { return hwy::TargetName(HWY_TARGET); }
@@ -45,6 +50,7 @@ HWY_AFTER_NAMESPACE();
 namespace vismo {
 
 HWY_EXPORT(make_highway_iso_marcher);
+HWY_EXPORT(make_highway_scene_marcher);
 HWY_EXPORT(highway_target_name);
 HWY_EXPORT(highway_sample_points_float);
 HWY_EXPORT(highway_sample_points_double);
@@ -61,7 +67,8 @@ const BackendEntry& highway_backend() {
       [](const GridAccess<float>& grid, const float* x, const float* y, const float* z, std::size_t count,
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, out); },
       [](const GridAccess<double>& grid, const float* x, const float* y, const float* z, std::size_t count,
-         float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); }};
+         float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); },
+      [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_scene_marcher)(batch_size); }};
   return entry;
 }
 

@@ -6,6 +6,7 @@
 #include "backends.hpp"
 #include "backends/ve/lane_ops_ve.hpp"
 #include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/scene_marcher_impl.hpp"
 #include "vismo/kernels/slice.hpp"
 
 namespace vismo::detail {
@@ -20,7 +21,8 @@ const BackendEntry& ve_backend() {
         return std::string("host auto-vectorisation");
 #endif
       },
-      kernels::sample_points<ve::VeLaneOps, float>, kernels::sample_points<ve::VeLaneOps, double>};
+      kernels::sample_points<ve::VeLaneOps, float>, kernels::sample_points<ve::VeLaneOps, double>,
+      [](int batch_size) { return kernels::make_scene_marcher<ve::VeLaneOps>(batch_size); }};
   return entry;
 }
 
