@@ -7,13 +7,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <variant>
 
 #include "backends.hpp"
@@ -399,73 +395,57 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
     bin_active_footprints(block, camera, scene.width, scene.height, tx0, ty0, tx1 - tx0, ty1 - ty0, footprints);
     mask_seconds += seconds_between(mask_start, Clock::now());
     std::atomic<int> next_tile{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
 
-    auto work = [&](int thread_index) {
-      try {
-        WorkerTimes& times = worker_times[static_cast<std::size_t>(thread_index)];
-        const std::size_t worker = static_cast<std::size_t>(thread_index);
-        SceneMarcher* scene_marcher = mixed ? scene_marchers[worker].get() : nullptr;
-        IsoMarcher* iso_marcher = mixed ? nullptr : marchers[worker].get();
-        RayQueue queue;
-        queue.reserve(static_cast<std::size_t>(kTileWidth) * kTileHeight);
-        std::vector<float> tile_bounds;
-        const auto march = [&](bool drain) {
-          std::size_t next = 0;
-          const Clock::time_point m0 = Clock::now();
-          const std::uint64_t k0 = detail::ticks();
-          if (scene_marcher != nullptr) {
-            std::visit(
-                [&](const auto& grids) {
-                  scene_marcher->march(grids, block.active, block.scene_params, queue, next, sink, drain,
-                                       times.counters);
-                },
-                *block.scene_grids);
-          } else {
-            std::visit(
-                [&](const auto& grid) {
-                  iso_marcher->march(grid, block.active, iso, queue, next, sink, drain, times.counters);
-                },
-                block.grid);
-          }
-          times.marching_ticks += detail::ticks() - k0;
-          times.marching += seconds_between(m0, Clock::now());
-        };
-        for (int tile = next_tile++; tile < tile_count; tile = next_tile++) {
-          const int tx = tx0 + tile % (tx1 - tx0), ty = ty0 + tile / (tx1 - tx0);
-          const PixelRect rect = intersect(
-              footprint, PixelRect{tx * kTileWidth, ty * kTileHeight, (tx + 1) * kTileWidth, (ty + 1) * kTileHeight});
-          const Clock::time_point q0 = Clock::now();
-          queue.clear();
-          NearBounds near;
-          if (!fill_tile_bounds(footprints, static_cast<std::size_t>(tile), rect, tile_bounds, near)) {
-            times.ray_queue += seconds_between(q0, Clock::now());
-            continue;
-          }
-          build_ray_queue(camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step,
-                          &near, image.rgba(), scene.options.opaque_threshold, queue, row_setup, clip_depth);
-          times.ray_queue += seconds_between(q0, Clock::now());
-          times.rays_queued += queue.size();
-          march(false);
+    // Tiles are taken dynamically, so however many threads start share them.
+    detail::run_workers(threads, [&](int thread_index) {
+      WorkerTimes& times = worker_times[static_cast<std::size_t>(thread_index)];
+      const std::size_t worker = static_cast<std::size_t>(thread_index);
+      SceneMarcher* scene_marcher = mixed ? scene_marchers[worker].get() : nullptr;
+      IsoMarcher* iso_marcher = mixed ? nullptr : marchers[worker].get();
+      RayQueue queue;
+      queue.reserve(static_cast<std::size_t>(kTileWidth) * kTileHeight);
+      std::vector<float> tile_bounds;
+      const auto march = [&](bool drain) {
+        std::size_t next = 0;
+        const Clock::time_point m0 = Clock::now();
+        const std::uint64_t k0 = detail::ticks();
+        if (scene_marcher != nullptr) {
+          std::visit(
+              [&](const auto& grids) {
+                scene_marcher->march(grids, block.active, block.scene_params, queue, next, sink, drain,
+                                     times.counters);
+              },
+              *block.scene_grids);
+        } else {
+          std::visit(
+              [&](const auto& grid) {
+                iso_marcher->march(grid, block.active, iso, queue, next, sink, drain, times.counters);
+              },
+              block.grid);
         }
+        times.marching_ticks += detail::ticks() - k0;
+        times.marching += seconds_between(m0, Clock::now());
+      };
+      for (int tile = next_tile++; tile < tile_count; tile = next_tile++) {
+        const int tx = tx0 + tile % (tx1 - tx0), ty = ty0 + tile / (tx1 - tx0);
+        const PixelRect rect = intersect(
+            footprint, PixelRect{tx * kTileWidth, ty * kTileHeight, (tx + 1) * kTileWidth, (ty + 1) * kTileHeight});
+        const Clock::time_point q0 = Clock::now();
         queue.clear();
-        march(true);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
+        NearBounds near;
+        if (!fill_tile_bounds(footprints, static_cast<std::size_t>(tile), rect, tile_bounds, near)) {
+          times.ray_queue += seconds_between(q0, Clock::now());
+          continue;
+        }
+        build_ray_queue(camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step,
+                        &near, image.rgba(), scene.options.opaque_threshold, queue, row_setup, clip_depth);
+        times.ray_queue += seconds_between(q0, Clock::now());
+        times.rays_queued += queue.size();
+        march(false);
       }
-    };
-    std::vector<std::thread> pool;
-    try {
-      for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    } catch (const std::system_error&) {
-      // No more threads to be had (a process or cgroup limit): the tiles are
-      // taken dynamically, so the threads that did start do all the work.
-    }
-    work(0);
-    for (auto& th : pool) th.join();
-    if (failure) std::rethrow_exception(failure);
+      queue.clear();
+      march(true);
+    });
   }
 
   const Clock::time_point t_blend = Clock::now();
