@@ -251,8 +251,9 @@ double tf_centre(const Options& o) { return o.tf_centre.value_or(o.scene == "mix
 void add_scene_elements(const Options& o, vismo::Scene& scene) {
   // Dark red through orange to pale yellow across the bump's +-4 widths.
   const vismo::Colormap glow({{0.0, {0.35f, 0.02f, 0.02f}}, {0.5, {1.0f, 0.45f, 0.05f}}, {1.0, {1.0f, 0.95f, 0.6f}}});
+  const vismo::Colormap volume_colors = o.slice.colormap_given ? vismo::Colormap::named(o.slice.colormap) : glow;
   const double centre = tf_centre(o);
-  scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(centre, o.tf_width, o.tf_opacity, glow,
+  scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(centre, o.tf_width, o.tf_opacity, volume_colors,
                                                                      centre - 4 * o.tf_width, centre + 4 * o.tf_width),
                                o.volume_shading};
   if (o.scene == "mixed") scene.isosurfaces.push_back(vismo::Isosurface{o.level, {1.0f, 0.8f, 0.3f}, 0.5f});

@@ -17,7 +17,8 @@ no marching: each ray meets the plane once):
                   domain ([0, P] x [0, 1] x [0, 1]), e.g. z=0.5
   --slice-plane px,py,pz,nx,ny,nz
                   the plane through point p with normal n (world units)
-  --colormap NAME grey | viridis | plasma | coolwarm (default grey)
+  --colormap NAME grey | viridis | plasma | coolwarm (default grey); with --volume
+                  or --mixed it colours the volume too (default there: a red-orange glow)
   --range lo,hi   field values the colormap spans, clamped outside (grey: lo
                   black, hi white, linear between); default: the field's minimum
                   and maximum over the data
@@ -74,6 +75,7 @@ bool parse_slice_flag(std::string_view flag, std::string_view value, const Vec3d
   if (flag == "--colormap") {
     Colormap::named(std::string(value));  // names the known maps when unknown
     flags.colormap = std::string(value);
+    flags.colormap_given = true;
     return true;
   }
   if (flag == "--range") {

@@ -17,6 +17,7 @@ struct SliceFlags {
   std::optional<Plane> plane;
   std::string plane_text;  ///< the flag as given, e.g. "z=0.5", for reports
   std::string colormap = "grey";
+  bool colormap_given = false;  ///< --colormap was on the command line (the volume then uses it too)
   std::optional<ValueRange> range;  ///< absent: the field's range over the data
 };
 
