@@ -19,5 +19,8 @@ run_suite() {
 run_suite release -DCMAKE_BUILD_TYPE=Release
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-run_suite asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVISMO_SANITIZE=address,undefined -DVISMO_BUILD_BENCHMARKS=OFF
+# -O1 -g1: what the sanitizers need (line tables for their reports) at a third
+# of the compile time of -O2 -g on the SIMD kernels.
+run_suite asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
+  -DVISMO_SANITIZE=address,undefined -DVISMO_BUILD_BENCHMARKS=OFF
 echo "=== all suites passed ==="

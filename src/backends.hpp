@@ -40,6 +40,8 @@ const BackendEntry* find_backend(Backend backend);
 const BackendEntry& scalar_backend();
 #if defined(VISMO_HAVE_HIGHWAY)
 const BackendEntry& highway_backend();
+/// The Highway scene marcher for the best target of this CPU.
+std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_size);
 #endif
 
 /// The fastest ray-queue set-up compiled in (every backend uses it: it

@@ -1,5 +1,6 @@
-// The Highway backend: the isosurface kernels over HighwayLaneOps, compiled
-// once per x86 target and dispatched at run time to the best one this CPU has.
+// The Highway backend: the isosurface and slice kernels over HighwayLaneOps,
+// compiled once per x86 target and dispatched at run time to the best one
+// this CPU has (the mixed-scene marcher: scene_marcher_highway.cc).
 #include <memory>
 #include <string>
 
@@ -15,7 +16,6 @@
 
 #include "backends/highway/lane_ops-inl.h"
 #include "vismo/kernels/iso_marcher_impl.hpp"
-#include "vismo/kernels/scene_marcher_impl.hpp"
 #include "vismo/kernels/slice.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -24,10 +24,6 @@ namespace HWY_NAMESPACE {
 
 std::unique_ptr<IsoMarcher> make_highway_iso_marcher(int batch_size) {
   return make_iso_marcher<HighwayLaneOps>(batch_size);
-}
-
-std::unique_ptr<SceneMarcher> make_highway_scene_marcher(int batch_size) {
-  return make_scene_marcher<HighwayLaneOps>(batch_size);
 }
 
 const char* highway_target_name() { return hwy::TargetName(HWY_TARGET); }
@@ -50,7 +46,6 @@ HWY_AFTER_NAMESPACE();
 namespace vismo {
 
 HWY_EXPORT(make_highway_iso_marcher);
-HWY_EXPORT(make_highway_scene_marcher);
 HWY_EXPORT(highway_target_name);
 HWY_EXPORT(highway_sample_points_float);
 HWY_EXPORT(highway_sample_points_double);
@@ -68,7 +63,7 @@ const BackendEntry& highway_backend() {
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, out); },
       [](const GridAccess<double>& grid, const float* x, const float* y, const float* z, std::size_t count,
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); },
-      [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_scene_marcher)(batch_size); }};
+      &make_highway_scene_marcher_dispatched};
   return entry;
 }
 
