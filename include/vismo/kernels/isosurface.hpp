@@ -227,6 +227,16 @@ inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams&
   ++counters.hits;
 }
 
+/// The run of active cells after lane i's current one, before its exit
+/// from the block: false when there is none (block skipping).
+template <class Batch>
+inline bool lane_next_run(const ::vismo::ActiveGrid& active, const Batch& b, std::size_t i, float& run_start,
+                          float& run_end) {
+  return b.t_end[i] < b.t_exit[i] &&
+         ::vismo::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i],
+                                  b.t_exit[i], run_start, run_end);
+}
+
 /// After lane i's hits: finishes it if opaque or past its last run (writing
 /// it under its pixel), or moves it on to the next active run (block
 /// skipping). `restart` is how far before the run start the lane's t goes
@@ -239,9 +249,7 @@ inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::
   bool done = b.a[i] >= iso.opaque_threshold;
   if (!done && b.t[i] >= b.t_end[i]) {
     float run_start = 0.0f, run_end = 0.0f;
-    done = !(b.t_end[i] < b.t_exit[i] &&
-             ::vismo::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},
-                                      b.t_end[i], b.t_exit[i], run_start, run_end));
+    done = !lane_next_run(active, b, i, run_start, run_end);
     if (!done) {
       b.t[i] = run_start - restart;
       b.t_end[i] = run_end;

@@ -232,9 +232,7 @@ inline bool finish_or_next_run(const ::vismo::ActiveGrid& active, float opaque_t
   bool done = b.a[i] >= opaque_threshold;
   if (!done && b.t[i] >= b.t_end[i]) {
     float run_start = 0.0f, run_end = 0.0f;
-    done = !(b.t_end[i] < b.t_exit[i] &&
-             ::vismo::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]},
-                                      b.t_end[i], b.t_exit[i], run_start, run_end));
+    done = !lane_next_run(active, b, i, run_start, run_end);
     if (!done) {
       b.t_end[i] = run_end;
       b.restart(i, run_start);
