@@ -155,7 +155,8 @@ PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, 
 
 // The block survey: value ranges per macro cell, then the cells the
 // scene's levels can cross. block_size 0 makes one cell of the whole block.
-PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, int threads) {
+PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, bool adaptive_step,
+                            int threads) {
   PreparedBlock b = std::visit(
       [&](const auto& view) {
         const Dims3 n = view.dims();
@@ -163,11 +164,13 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
                                          : static_cast<int>(std::max({n.x, n.y, n.z}));
         return PreparedBlock{AnyGrid{make_grid_access(view)},
                              BlockFrame{view.bounds(), view.origin(), view.spacing()},
-                             build_block_table(view, edge, threads), {}, {}, {}, 0, std::nullopt, {}};
+                             build_block_table(view, edge, threads, adaptive_step), {}, {}, {}, 0, std::nullopt,
+                             {}};
       },
       field);
   b.active_cells = active_blocks(b.table, iso.level, iso.count);
   finish_active_marks(b);
+  max_difference_over(b.table, b.active_cells, b.active.max_difference);
   return b;
 }
 
@@ -363,7 +366,10 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
     if (mixed) plan = detail::plan_scene(ranged, field_sets, iso);
     for (std::size_t k = 0; k < blocks.size(); ++k) {
       prepared.push_back(mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, threads)
-                               : prepare_block(blocks[k], iso, scene.options.block_size, threads));
+                               : prepare_block(blocks[k], iso, scene.options.block_size,
+                                               scene.options.stepping == Stepping::adaptive &&
+                                                   scene.options.refinement != HitRefinement::exact,
+                                               threads));
       boxes.push_back(prepared.back().frame.box);
     }
     for (int t = 0; t < threads; ++t) {

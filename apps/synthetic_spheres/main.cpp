@@ -47,6 +47,9 @@ Rendering:
   --threads N     worker threads, 0 = every core this process may use (default 0)
   --batch N       rays per batch: 1, 3, 16, 64, 255, 256, 1024 (default 256)
   --step X        sampling step in voxels (default 1)
+  --stepping M    fixed | adaptive (default adaptive: steps of --step near the level,
+                  longer where the field's largest neighbour difference shows no
+                  level can be reached, so a leap skips no crossing)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 8)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default
@@ -152,6 +155,12 @@ vismo::HitRefinement parse_refinement(std::string_view v) {
   throw UsageError("--refinement: expected linear, illinois, bisection or exact, got '" + std::string(v) + "'");
 }
 
+vismo::Stepping parse_stepping(std::string_view v) {
+  if (v == "fixed") return vismo::Stepping::fixed;
+  if (v == "adaptive") return vismo::Stepping::adaptive;
+  throw UsageError("--stepping: expected fixed or adaptive, got '" + std::string(v) + "'");
+}
+
 vismo::NormalMode parse_normals(std::string_view v) {
   if (v == "central") return vismo::NormalMode::central;
   if (v == "forward") return vismo::NormalMode::forward;
@@ -197,6 +206,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--threads") o.render.threads = parse_number<int>(flag, value);
     else if (flag == "--batch") o.render.batch_size = parse_number<int>(flag, value);
     else if (flag == "--step") o.render.step = parse_number<float>(flag, value);
+    else if (flag == "--stepping") o.render.stepping = parse_stepping(value);
     else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
     else if (flag == "--block") o.render.block_size = parse_number<int>(flag, value);
     else if (flag == "--refinement") o.render.refinement = parse_refinement(value);
@@ -285,7 +295,9 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"ranks\": " << st.ranks << ", \"width\": " << o.width << ", \"height\": " << o.height
     << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K << ", \"s\": " << o.data.s
     << ", \"spheres\": " << o.data.sphere_count() << ", \"view\": " << json_string(o.eye ? "custom" : o.view)
-    << ", \"step\": " << o.render.step << ", \"refine\": " << o.render.refine_iterations << ", \"block_size\": " << o.render.block_size
+    << ", \"step\": " << o.render.step
+    << ", \"stepping\": " << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")
+    << ", \"refine\": " << o.render.refine_iterations << ", \"block_size\": " << o.render.block_size
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
     << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
     << ", \"repeat\": " << o.repeat << ", \"data_generation_s\": " << data_s

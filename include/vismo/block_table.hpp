@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 #include <thread>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,11 @@ struct BlockTable {
   int block_size = 0;
   int cells[3] = {0, 0, 0};  ///< macro cells per axis
   std::vector<float> min, max;
+  /// Optional (empty unless asked for): per macro cell, 3 floats, the largest
+  /// |difference| of neighbouring nodes along x, y and z inside its span.
+  /// The trilinear interpolant's partial derivative along an axis blends
+  /// those differences, so it bounds how fast the field can change there.
+  std::vector<float> max_difference;
 
   std::size_t index(int a, int b, int c) const {
     return static_cast<std::size_t>(a) +
@@ -60,12 +66,39 @@ template <class T>
                         "' has neighbouring values whose difference overflows float arithmetic; rescale it");
 }
 
+/// Raises col_d* to the |differences| of one row of nodes: along x within
+/// it, and against the previous row along y (row_y) and plane along z
+/// (row_z) where those are given. Independent lanes: vectorises.
+template <class T>
+void accumulate_differences(const T* row, const T* row_y, const T* row_z, std::ptrdiff_t sx, std::size_t nx,
+                            float* VISMO_RESTRICT col_dx, float* VISMO_RESTRICT col_dy,
+                            float* VISMO_RESTRICT col_dz) {
+  const auto accumulate = [&](auto stride) {
+    const auto at = [stride](const T* r, std::size_t i) {
+      return static_cast<float>(r[static_cast<std::ptrdiff_t>(i) * stride]);
+    };
+    for (std::size_t i = 0; i + 1 < nx; ++i)
+      col_dx[i] = std::max(col_dx[i], std::fabs(at(row, i + 1) - at(row, i)));
+    if (row_y != nullptr)
+      for (std::size_t i = 0; i < nx; ++i) col_dy[i] = std::max(col_dy[i], std::fabs(at(row, i) - at(row_y, i)));
+    if (row_z != nullptr)
+      for (std::size_t i = 0; i < nx; ++i) col_dz[i] = std::max(col_dz[i], std::fabs(at(row, i) - at(row_z, i)));
+  };
+  // A compile-time unit stride lets the common layout vectorise.
+  if (sx == 1)
+    accumulate(std::integral_constant<std::ptrdiff_t, 1>{});
+  else
+    accumulate(sx);
+}
+
 /// Macro cells of `block_size` cells along each axis; a block size at least
 /// as large as the field makes a single macro cell (no skipping). Throws
 /// InvalidArgument (see throw_first_non_finite) if the field holds a
 /// non-finite value: rendering it would be silent garbage.
+/// With `differences`, also fills max_difference (adaptive stepping reads
+/// it; the extra subtractions read rows already in cache).
 template <class T>
-BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1) {
+BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1, bool differences = false) {
   BlockTable table;
   const Dims3 n = field.dims();
   table.block_size = std::max(1, block_size);
@@ -75,6 +108,7 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
   const std::size_t count = static_cast<std::size_t>(table.cells[0]) * table.cells[1] * table.cells[2];
   table.min.assign(count, std::numeric_limits<float>::infinity());
   table.max.assign(count, -std::numeric_limits<float>::infinity());
+  if (differences) table.max_difference.assign(3 * count, 0.0f);
   const int mz = table.cells[2];
   std::atomic<bool> bad{false};
   // For each row of macro cells (b, c): first reduce the rows of nodes it
@@ -83,6 +117,12 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
   auto survey = [&](int c_begin, int c_end) {
     const std::size_t nx = static_cast<std::size_t>(n.x);
     std::vector<float> col_lo(nx), col_hi(nx), col_poison(nx);
+    std::vector<float> col_dx, col_dy, col_dz;  // per-column largest |difference| (with `differences`)
+    if (differences) {
+      col_dx.resize(nx);
+      col_dy.resize(nx);
+      col_dz.resize(nx);
+    }
     const std::ptrdiff_t sx = field.strides().x;
     for (int c = c_begin; c < c_end; ++c)
       for (int b = 0; b < table.cells[1]; ++b) {
@@ -97,6 +137,18 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
         for (std::int64_t k = k0; k <= k1; ++k)
           for (std::int64_t j = j0; j <= j1; ++j) {
             const T* row = field.first_node() + field.offset(0, j, k);
+            if (differences) {
+              // Edges inside the span only: along x between its nodes, along y
+              // and z to the previous row or plane of the span.
+              const T* row_y = j > j0 ? field.first_node() + field.offset(0, j - 1, k) : nullptr;
+              const T* row_z = k > k0 ? field.first_node() + field.offset(0, j, k - 1) : nullptr;
+              if (j == j0 && k == k0) {
+                std::fill(col_dx.begin(), col_dx.end(), 0.0f);
+                std::fill(col_dy.begin(), col_dy.end(), 0.0f);
+                std::fill(col_dz.begin(), col_dz.end(), 0.0f);
+              }
+              accumulate_differences(row, row_y, row_z, sx, nx, col_dx.data(), col_dy.data(), col_dz.data());
+            }
             if (sx == 1) {
               for (std::size_t i = 0; i < nx; ++i) {
                 const float v = static_cast<float>(row[i]);
@@ -124,6 +176,16 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
           }
           table.min[table.index(a, b, c)] = cell_lo;
           table.max[table.index(a, b, c)] = cell_hi;
+          if (differences) {
+            float* out = table.max_difference.data() + 3 * table.index(a, b, c);
+            // x edges i -> i + 1 start at i0 .. i1 - 1; y and z edges sit on nodes i0 .. i1.
+            out[0] = *std::max_element(col_dx.begin() + static_cast<std::ptrdiff_t>(i0),
+                                       col_dx.begin() + static_cast<std::ptrdiff_t>(std::max(i0 + 1, i1)));
+            out[1] = *std::max_element(col_dy.begin() + static_cast<std::ptrdiff_t>(i0),
+                                       col_dy.begin() + static_cast<std::ptrdiff_t>(i1 + 1));
+            out[2] = *std::max_element(col_dz.begin() + static_cast<std::ptrdiff_t>(i0),
+                                       col_dz.begin() + static_cast<std::ptrdiff_t>(i1 + 1));
+          }
           // Kernels interpolate differences of neighbouring values in float:
           // a range wider than float holds would turn them into inf - inf.
           if (cell_poison != 0.0f || !std::isfinite(cell_hi - cell_lo)) bad.store(true, std::memory_order_relaxed);
@@ -164,7 +226,25 @@ struct ActiveGrid {
   const std::uint8_t* skip = nullptr;
   int cells[3] = {0, 0, 0};
   float block_size = 1;
+  /// The largest |difference| of neighbouring nodes along x, y, z over the
+  /// active macro cells: inside them the field changes by at most this per
+  /// voxel along each axis, so a sample |f - level| away from every level
+  /// can safely step that far divided by the slope bound (adaptive
+  /// stepping). +inf: unknown, march at the fixed step.
+  float max_difference[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                             std::numeric_limits<float>::infinity()};
 };
+
+/// The per-axis maxima of table.max_difference over the cells marked in
+/// `active` (0 where none is); +inf if the table has no differences.
+inline void max_difference_over(const BlockTable& table, const std::vector<std::uint8_t>& active, float (&out)[3]) {
+  for (int a = 0; a < 3; ++a)
+    out[a] = table.max_difference.empty() ? std::numeric_limits<float>::infinity() : 0.0f;
+  if (table.max_difference.empty()) return;
+  for (std::size_t m = 0; m < active.size(); ++m)
+    if (active[m] != 0)
+      for (int a = 0; a < 3; ++a) out[a] = std::max(out[a], table.max_difference[3 * m + static_cast<std::size_t>(a)]);
+}
 
 /// Finds the first run of consecutive active macro cells that the ray
 /// o + t d (index space, t world) meets in [t_from, t_exit]: returns false if

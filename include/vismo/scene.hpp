@@ -93,6 +93,17 @@ enum class HitRefinement {
   exact,
 };
 
+/// How far an isosurface ray moves between samples.
+enum class Stepping {
+  fixed,  ///< always `step` voxels
+  /// `step` voxels near a level; farther from every level, as far as the
+  /// field's largest neighbour difference over the active macro cells lets
+  /// it move without reaching one (never less than `step`): a leap skips
+  /// no crossing, and far from the levels a ray takes fewer samples.
+  /// Volumes and mixed scenes always step fixed.
+  adaptive,
+};
+
 /// How surface normals are computed at a hit.
 enum class NormalMode {
   central,  ///< central differences one voxel either side: 6 samples
@@ -105,6 +116,7 @@ struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
   /// Smaller finds thinner features and costs proportionally more. (0, 8].
   float step = 1.0f;
+  Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;
   /// Samples spent refining each crossing (illinois, bisection). [0, 16].
   int refine_iterations = 3;

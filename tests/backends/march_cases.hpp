@@ -39,12 +39,13 @@ struct CaseSpec {
   bool double_values = false;
   int isosurfaces = 1;
   std::uint32_t seed = 1;
+  bool adaptive = false;  ///< adaptive stepping (the survey's neighbour differences)
 };
 
 inline std::string case_name(const CaseSpec& s) {
   return std::string(s.kind == FieldKind::random ? "Random" : "Sphere") +
          (s.layout == Layout::contiguous ? "" : "Strided") + (s.double_values ? "Double" : "Float") +
-         std::to_string(s.isosurfaces) + "Iso" + std::to_string(s.seed);
+         std::to_string(s.isosurfaces) + "Iso" + (s.adaptive ? "Adaptive" : "") + std::to_string(s.seed);
 }
 
 /// A block, its isosurfaces, and the rays of a random camera in chunks of
@@ -124,12 +125,14 @@ inline MarchCase make_case(const CaseSpec& spec) {
   c.height = integer(60, 100);
   const float step = static_cast<float>(uniform(0.3, 2.0));
 
-  c.table = std::visit([&](const auto& view) { return vismo::build_block_table(view, integer(1, 24), 1); }, c.field);
+  c.table = std::visit(
+      [&](const auto& view) { return vismo::build_block_table(view, integer(1, 24), 1, spec.adaptive); }, c.field);
   c.active_cells = vismo::active_blocks(c.table, c.iso.level, c.iso.count);
   c.skip = vismo::skip_distances(c.active_cells, c.table.cells, 16);
   c.active = vismo::ActiveGrid{c.active_cells.data(), c.skip.data(),
                                {c.table.cells[0], c.table.cells[1], c.table.cells[2]},
                                static_cast<float>(c.table.block_size)};
+  vismo::max_difference_over(c.table, c.active_cells, c.active.max_difference);
 
   vismo::RayQueue all;
   const vismo::Box3 box = vismo::field_bounds(c.field);
@@ -260,7 +263,8 @@ inline std::vector<CaseSpec> all_case_specs() {
     for (Layout layout : {Layout::contiguous, Layout::z_fastest_with_ghosts})
       for (bool dbl : {false, true})
         for (int iso : {1, 3})
-          for (int repeat = 0; repeat < 2; ++repeat) specs.push_back(CaseSpec{kind, layout, dbl, iso, seed++});
+          for (int repeat = 0; repeat < 2; ++repeat)
+            specs.push_back(CaseSpec{kind, layout, dbl, iso, seed++, repeat == 1});
   return specs;
 }
 

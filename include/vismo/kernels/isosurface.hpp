@@ -42,29 +42,46 @@ VISMO_INLINE typename O::M crosses(typename O::F f0, typename O::F f1, typename 
 /// t (clamped to the exit, so the last sample sits on the block face) and
 /// lists the lanes with a crossing or at the end of their run in
 /// b.event_lane. Returns their count. Lanes past b.size are padding:
-/// computed, never listed.
-template <class O, class T, std::size_t N>
+/// computed, never listed. With kAdaptive, a lane whose last sample lies
+/// |f - level| from the nearest level moves that gap divided by the
+/// fastest the field can change along its ray (max_difference, per voxel
+/// along each axis, times the ray's voxels per unit t), when that is more
+/// than its fixed step: the field cannot reach a level in between, so no
+/// crossing is skipped that fixed stepping would find.
+template <class O, bool kAdaptive, class T, std::size_t N>
 VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoParams& iso,
-                                  ::vismo::RayBatch<N>& b) noexcept {
+                                  const float (&max_difference)[3], ::vismo::RayBatch<N>& b) noexcept {
   using F = typename O::F;
   using M = typename O::M;
   const std::size_t n = b.size;
   // A local copy: the batch stores below cannot alias it, so the compiler
   // keeps corner pointers, strides and clamp bounds in registers.
   const ::vismo::GridAccess<T> g = grid;
+  const F diff_x = O::set(max_difference[0]), diff_y = O::set(max_difference[1]),
+          diff_z = O::set(max_difference[2]);
   std::size_t events = 0;
   VISMO_IVDEP
   for (std::size_t i = 0; i < n; i += O::kLanes) {
     const F t_old = O::load(b.t + i);
     const F t_end = O::load(b.t_end + i);
-    const F t_next = t_old + O::load(b.dt + i);
+    const F f_old = O::load(b.f + i);
+    const F dx = O::load(b.dx + i), dy = O::load(b.dy + i), dz = O::load(b.dz + i);
+    F step = O::load(b.dt + i);
+    if (kAdaptive) {
+      F gap = O::abs(f_old - O::set(iso.level[0]));
+      for (int k = 1; k < iso.count; ++k) gap = O::min(gap, O::abs(f_old - O::set(iso.level[k])));
+      const F slope = O::mul_add(O::abs(dx), diff_x, O::mul_add(O::abs(dy), diff_y, O::abs(dz) * diff_z));
+      const F leap = gap / slope;
+      // False for a NaN leap (a fresh lane's NaN f_old, or 0 / 0): fixed step.
+      step = O::select(O::gt(leap, step), leap, step);
+    }
+    const F t_next = t_old + step;
     const M last = O::ge(t_next, t_end);
     const F t = O::min(t_next, t_end);
-    const F x = O::mul_add(t, O::load(b.dx + i), O::load(b.ox + i));
-    const F y = O::mul_add(t, O::load(b.dy + i), O::load(b.oy + i));
-    const F z = O::mul_add(t, O::load(b.dz + i), O::load(b.oz + i));
+    const F x = O::mul_add(t, dx, O::load(b.ox + i));
+    const F y = O::mul_add(t, dy, O::load(b.oy + i));
+    const F z = O::mul_add(t, dz, O::load(b.oz + i));
     const F f = trilinear<O>(g, x, y, z);
-    const F f_old = O::load(b.f + i);
     // A fresh lane's f_old is NaN: its first sample has no predecessor and
     // every comparison with NaN is false, so it flags no crossing.
     M cross = O::mask_false();
@@ -253,6 +270,12 @@ inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::
     if (!done) {
       b.t[i] = run_start - restart;
       b.t_end[i] = run_end;
+      // The lane's f belongs to the sample at the previous run's end, not
+      // to t: a NaN makes the next step a plain one (adaptive stepping must
+      // not leap from a value sampled elsewhere) and tests no crossing at
+      // the run start, where the skipped cells leave the field on the same
+      // side of every level as at the previous run's end.
+      b.f[i] = ::std::numeric_limits<float>::quiet_NaN();
     }
   }
   if (done) {
@@ -277,9 +300,6 @@ inline void insert_in_ray_order(float* hit_t, int* hit_k, int& count, float t, i
 /// Handles the flagged lanes of a fixed-step march one lane at a time (they
 /// are few): refines and shades each crossing in ray order, then finishes
 /// the lane or moves it to its next run. Returns how many lanes finished.
-/// Between runs the skipped cells hold no level, so the field keeps the side
-/// of every level it had at the end of a run: f carries over and the next
-/// run's first sample compares against it.
 template <class O, class T, std::size_t N>
 inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
                                   const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
@@ -363,6 +383,8 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
                        const ::vismo::RayQueue& queue, std::size_t& next, ::vismo::RayBatch<N>& b,
                        const ::vismo::PixelSink& sink, bool drain, ::vismo::MarchCounters& counters) noexcept {
   constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
+  const bool adaptive = std::isfinite(active.max_difference[0]) && std::isfinite(active.max_difference[1]) &&
+                        std::isfinite(active.max_difference[2]) && iso.count > 0;
   {
     const std::uint64_t t0 = ::vismo::detail::ticks();
     b.refill(queue, next);
@@ -386,7 +408,8 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
     if (iso.refinement == ::vismo::kExactRefinement) {
       finished += exact_step<O>(grid, active, iso, b, sink, counters);
     } else {
-      const std::size_t events = iso_step<O>(grid, iso, b);
+      const std::size_t events = adaptive ? iso_step<O, true>(grid, iso, active.max_difference, b)
+                                          : iso_step<O, false>(grid, iso, active.max_difference, b);
       if (events > 0) finished += resolve_events<O>(grid, active, iso, b, sink, counters);
     }
     if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
