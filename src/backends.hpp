@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/iso_marcher.hpp"
 #include "vismo/ray_queue.hpp"
@@ -47,6 +48,9 @@ std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_si
 /// The fastest ray-queue set-up compiled in (every backend uses it: it
 /// agrees bit for bit with setup_row_rays, so the queue is the same).
 RowRaySetup row_ray_setup();
+/// The fastest block-survey row fold compiled in (agrees bit for bit with
+/// survey_row_float).
+SurveyRowFloat row_survey();
 #if defined(VISMO_HAVE_VE)
 const BackendEntry& ve_backend();
 #endif

@@ -1,6 +1,6 @@
 # The Highway SIMD backend, an object library whose objects go into the vismo
 # library itself, so that consumers of vismo never need Highway's headers.
-add_library(vismo_backend_highway OBJECT backend_highway.cc scene_marcher_highway.cc ray_setup.cc)
+add_library(vismo_backend_highway OBJECT backend_highway.cc scene_marcher_highway.cc ray_setup.cc survey_row.cc)
 target_include_directories(vismo_backend_highway PRIVATE
   ${PROJECT_SOURCE_DIR}            # "backends/highway/..." (HWY_TARGET_INCLUDE)
   ${PROJECT_SOURCE_DIR}/include

@@ -66,29 +66,68 @@ template <class T>
                         "' has neighbouring values whose difference overflows float arithmetic; rescale it");
 }
 
-/// Raises col_d* to the |differences| of one row of nodes: along x within
-/// it, and against the previous row along y (row_y) and plane along z
-/// (row_z) where those are given. Independent lanes: vectorises.
-template <class T>
-void accumulate_differences(const T* row, const T* row_y, const T* row_z, std::ptrdiff_t sx, std::size_t nx,
-                            float* VISMO_RESTRICT col_dx, float* VISMO_RESTRICT col_dy,
-                            float* VISMO_RESTRICT col_dz) {
-  const auto accumulate = [&](auto stride) {
-    const auto at = [stride](const T* r, std::size_t i) {
-      return static_cast<float>(r[static_cast<std::ptrdiff_t>(i) * stride]);
-    };
-    for (std::size_t i = 0; i + 1 < nx; ++i)
-      col_dx[i] = std::max(col_dx[i], std::fabs(at(row, i + 1) - at(row, i)));
-    if (row_y != nullptr)
-      for (std::size_t i = 0; i < nx; ++i) col_dy[i] = std::max(col_dy[i], std::fabs(at(row, i) - at(row_y, i)));
-    if (row_z != nullptr)
-      for (std::size_t i = 0; i < nx; ++i) col_dz[i] = std::max(col_dz[i], std::fabs(at(row, i) - at(row_z, i)));
-  };
-  // A compile-time unit stride lets the common layout vectorise.
-  if (sx == 1)
-    accumulate(std::integral_constant<std::ptrdiff_t, 1>{});
+/// Per-column accumulators of one macro-cell row of the survey.
+struct SurveyColumns {
+  float* VISMO_RESTRICT lo;
+  float* VISMO_RESTRICT hi;
+  float* VISMO_RESTRICT poison;  ///< NaN where a value is NaN or infinite
+  float* VISMO_RESTRICT dx;      ///< largest |difference| to the next node along x (kDifferences)
+  float* VISMO_RESTRICT dy;      ///< ... to the previous row along y
+  float* VISMO_RESTRICT dz;      ///< ... to the previous plane along z
+};
+
+/// Folds one row of nodes into the columns in a single pass over it: its
+/// range, and with kDifferences its |differences| along x and against
+/// row_y and row_z (the previous row and plane; pass `row` itself where the
+/// span has none, which adds zeros). Independent lanes: vectorises.
+template <bool kDifferences, class T, class Stride>
+void survey_row(const T* row, const T* row_y, const T* row_z, Stride stride, std::size_t nx,
+                const SurveyColumns& col) {
+  // Restrict-qualified locals, not struct members: GCC only trusts these
+  // when proving the column arrays apart, which the loop needs to vectorise.
+  float* VISMO_RESTRICT lo = col.lo;
+  float* VISMO_RESTRICT hi = col.hi;
+  float* VISMO_RESTRICT poison = col.poison;
+  for (std::size_t i = 0; i < nx; ++i) {
+    const float v = static_cast<float>(row[static_cast<std::ptrdiff_t>(i) * stride]);
+    lo[i] = v < lo[i] ? v : lo[i];
+    hi[i] = v > hi[i] ? v : hi[i];
+    poison[i] += v - v;
+  }
+  if (!kDifferences) return;
+  float* VISMO_RESTRICT dx = col.dx;
+  float* VISMO_RESTRICT dy = col.dy;
+  float* VISMO_RESTRICT dz = col.dz;
+  for (std::size_t i = 0; i < nx; ++i) {
+    const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(i) * stride;
+    const float v = static_cast<float>(row[at]);
+    const float ey = std::fabs(v - static_cast<float>(row_y[at]));
+    const float ez = std::fabs(v - static_cast<float>(row_z[at]));
+    dy[i] = ey > dy[i] ? ey : dy[i];
+    dz[i] = ez > dz[i] ? ez : dz[i];
+  }
+  for (std::size_t i = 0; i + 1 < nx; ++i) {
+    const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(i) * stride;
+    const float ex = std::fabs(static_cast<float>(row[at + stride]) - static_cast<float>(row[at]));
+    dx[i] = ex > dx[i] ? ex : dx[i];
+  }
+}
+
+/// Folds one unit-stride row of float nodes into the columns as
+/// survey_row<differences> does. Implementations must agree with it bit
+/// for bit (the block table, and so the image, must not depend on which
+/// one runs); backends supply SIMD ones (detail::row_survey()).
+using SurveyRowFloat = void (*)(const float* row, const float* row_y, const float* row_z, std::size_t nx,
+                                const SurveyColumns& col, bool differences);
+
+/// The portable SurveyRowFloat.
+inline void survey_row_float(const float* row, const float* row_y, const float* row_z, std::size_t nx,
+                             const SurveyColumns& col, bool differences) {
+  const std::integral_constant<std::ptrdiff_t, 1> unit;
+  if (differences)
+    survey_row<true>(row, row_y, row_z, unit, nx, col);
   else
-    accumulate(sx);
+    survey_row<false>(row, row_y, row_z, unit, nx, col);
 }
 
 /// Macro cells of `block_size` cells along each axis; a block size at least
@@ -96,9 +135,11 @@ void accumulate_differences(const T* row, const T* row_y, const T* row_z, std::p
 /// InvalidArgument (see throw_first_non_finite) if the field holds a
 /// non-finite value: rendering it would be silent garbage.
 /// With `differences`, also fills max_difference (adaptive stepping reads
-/// it; the extra subtractions read rows already in cache).
+/// it; the extra subtractions read rows already in cache). `float_rows`
+/// surveys unit-stride float rows (the common layout) if given.
 template <class T>
-BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1, bool differences = false) {
+BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1, bool differences = false,
+                             SurveyRowFloat float_rows = nullptr) {
   BlockTable table;
   const Dims3 n = field.dims();
   table.block_size = std::max(1, block_size);
@@ -109,6 +150,7 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
   table.min.assign(count, std::numeric_limits<float>::infinity());
   table.max.assign(count, -std::numeric_limits<float>::infinity());
   if (differences) table.max_difference.assign(3 * count, 0.0f);
+  (void)float_rows;  // read for float fields only
   const int mz = table.cells[2];
   std::atomic<bool> bad{false};
   // For each row of macro cells (b, c): first reduce the rows of nodes it
@@ -131,38 +173,37 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
         std::fill(col_lo.begin(), col_lo.end(), std::numeric_limits<float>::infinity());
         std::fill(col_hi.begin(), col_hi.end(), -std::numeric_limits<float>::infinity());
         std::fill(col_poison.begin(), col_poison.end(), 0.0f);
+        std::fill(col_dx.begin(), col_dx.end(), 0.0f);
+        std::fill(col_dy.begin(), col_dy.end(), 0.0f);
+        std::fill(col_dz.begin(), col_dz.end(), 0.0f);
         float* VISMO_RESTRICT lo = col_lo.data();
         float* VISMO_RESTRICT hi = col_hi.data();
-        float* VISMO_RESTRICT poison = col_poison.data();  // NaN where a value is NaN or infinite
+        float* VISMO_RESTRICT poison = col_poison.data();
         for (std::int64_t k = k0; k <= k1; ++k)
           for (std::int64_t j = j0; j <= j1; ++j) {
             const T* row = field.first_node() + field.offset(0, j, k);
-            if (differences) {
-              // Edges inside the span only: along x between its nodes, along y
-              // and z to the previous row or plane of the span.
-              const T* row_y = j > j0 ? field.first_node() + field.offset(0, j - 1, k) : nullptr;
-              const T* row_z = k > k0 ? field.first_node() + field.offset(0, j, k - 1) : nullptr;
-              if (j == j0 && k == k0) {
-                std::fill(col_dx.begin(), col_dx.end(), 0.0f);
-                std::fill(col_dy.begin(), col_dy.end(), 0.0f);
-                std::fill(col_dz.begin(), col_dz.end(), 0.0f);
+            // Edges inside the span only: along x between its nodes, along y
+            // and z to the previous row or plane of the span.
+            const T* row_y = j > j0 ? field.first_node() + field.offset(0, j - 1, k) : row;
+            const T* row_z = k > k0 ? field.first_node() + field.offset(0, j, k - 1) : row;
+            const SurveyColumns col{lo, hi, poison, col_dx.data(), col_dy.data(), col_dz.data()};
+            if constexpr (std::is_same_v<T, float>) {
+              if (sx == 1 && float_rows != nullptr) {
+                float_rows(row, row_y, row_z, nx, col, differences);
+                continue;
               }
-              accumulate_differences(row, row_y, row_z, sx, nx, col_dx.data(), col_dy.data(), col_dz.data());
             }
-            if (sx == 1) {
-              for (std::size_t i = 0; i < nx; ++i) {
-                const float v = static_cast<float>(row[i]);
-                lo[i] = v < lo[i] ? v : lo[i];
-                hi[i] = v > hi[i] ? v : hi[i];
-                poison[i] += v - v;
-              }
+            // A compile-time unit stride lets the common layout vectorise.
+            if (differences) {
+              if (sx == 1)
+                survey_row<true>(row, row_y, row_z, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
+              else
+                survey_row<true>(row, row_y, row_z, sx, nx, col);
             } else {
-              for (std::size_t i = 0; i < nx; ++i) {
-                const float v = static_cast<float>(row[static_cast<std::ptrdiff_t>(i) * sx]);
-                lo[i] = v < lo[i] ? v : lo[i];
-                hi[i] = v > hi[i] ? v : hi[i];
-                poison[i] += v - v;
-              }
+              if (sx == 1)
+                survey_row<false>(row, row_y, row_z, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
+              else
+                survey_row<false>(row, row_y, row_z, sx, nx, col);
             }
           }
         for (int a = 0; a < table.cells[0]; ++a) {
