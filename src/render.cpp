@@ -112,6 +112,7 @@ IsoParams make_iso_params(const Scene& scene, const Camera& camera) {
   p.refine_iterations = scene.options.refine_iterations;
   p.refinement = static_cast<int>(scene.options.refinement);
   p.normals = static_cast<int>(scene.options.normals);
+  p.quadratic_hits = scene.options.hit_correction == HitCorrection::quadratic;
   p.opaque_threshold = scene.options.opaque_threshold;
   return p;
 }

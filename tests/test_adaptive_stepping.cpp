@@ -27,6 +27,8 @@ struct SphereScene {
     scene.height = 240;
     scene.camera = vismo::spheres::view_camera("oblique", params);
     scene.options.store_normals = true;
+    // Samples of the march alone (the correction adds two per hit to both).
+    scene.options.hit_correction = vismo::HitCorrection::none;
   }
   vismo::RenderResult render(vismo::Stepping stepping) {
     scene.options.stepping = stepping;

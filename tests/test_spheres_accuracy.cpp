@@ -112,7 +112,7 @@ const AccuracyCase kCases[] = {
   {"inside",   2, 1.0, 64, 256, 128, {0.00231,  1.0190, 0.1799,  3.2108, 0.8132,  36.13}},
   {"inside",   2, 0.5, 64, 256, 128, {0.00953,  1.0800, 0.2374,  4.3728, 2.1750,  37.64}},
   // Finer grid and a larger image: errors in units of h stay alike.
-  {"front",    1, 1.0, 96, 512, 256, {0.00019,  0.0146, 0.0477,  0.0216, 0.0740,  54.69}},
+  {"front",    1, 1.0, 96, 512, 256, {0.00029,  0.0146, 0.0477,  0.0216, 0.0740,  54.69}},
   {"oblique",  2, 0.5, 96, 512, 256, {0.00432,  1.2872, 0.1635,  2.2531, 0.9609,  43.67}},
   {"inside",   2, 1.0, 48, 256, 128, {0.00377,  1.0034, 0.2344,  4.5683, 1.4469,  33.16}},
 };
@@ -163,7 +163,9 @@ TEST(SpheresConvergence, DepthErrorShrinksQuadraticallyWithSpacing) {
   const int ns[2] = {48, 96};
   for (int i = 0; i < 2; ++i) {
     const SpheresData st = make_setup(ns[i], 1, 1.0);
-    const vismo::Scene scene = spheres_scene(st, "inside", 128, 64);
+    vismo::Scene scene = spheres_scene(st, "inside", 128, 64);
+    // The trilinear interpolant's own order (the hit correction adds one).
+    scene.options.hit_correction = vismo::HitCorrection::none;
     const vismo::RenderResult r = vismo::render_blocks(st.blocks, scene);
     const Accuracy a = vismo::spheres::measure_accuracy(r.image, *scene.camera, st.params, scene);
     world_rms[i] = a.depth_rms_h * st.params.spacing();
@@ -231,6 +233,8 @@ TEST_P(SmallerStep, ImprovesOrHoldsTheErrors) {
   vismo::Scene scene;
   for (const float step : steps) {
     scene = spheres_scene(st, c.view, kWidth, kHeight, step);
+    // The search's error, not the corrected surface's (below the step's effect).
+    scene.options.hit_correction = vismo::HitCorrection::none;
     images.push_back(vismo::render_blocks(st.blocks, scene).image);
     accuracy.push_back(vismo::spheres::measure_accuracy(images.back(), *scene.camera, st.params, scene));
   }
@@ -284,7 +288,10 @@ TEST(Refinement, MoreIterationsDoNotMakeDepthWorseEndToEnd) {
     std::int64_t hit_pixels = -1;
     for (const int refine : {0, 1, 3, 8}) {
       SCOPED_TRACE(std::string(c.view) + " K=" + std::to_string(c.K) + " refine " + std::to_string(refine));
-      const vismo::Scene scene = spheres_scene(st, c.view, 256, 128, 1.0f, refine);
+      vismo::Scene scene = spheres_scene(st, c.view, 256, 128, 1.0f, refine);
+      // Refinement converges onto the trilinear crossing, which the hit
+      // correction then leaves.
+      scene.options.hit_correction = vismo::HitCorrection::none;
       const vismo::Image image = vismo::render_blocks(st.blocks, scene).image;
       const Accuracy a = vismo::spheres::measure_accuracy(image, *scene.camera, st.params, scene);
       if (hit_pixels >= 0) {

@@ -54,6 +54,9 @@ Rendering:
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 8)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default
                   illinois; exact solves the interpolant's cubic per cell, ignoring --step)
+  --hit-correction M  none | quadratic (default quadratic): moves each first hit one
+                  Newton step onto the interpolant corrected by second differences
+                  (exact for quadratic fields): small spheres keep their true size
   --normals M     central | forward | none (default central)
   --composite S   auto | binary-swap | radix-k | direct-send: how ranks composite (default auto)
 
@@ -161,6 +164,12 @@ vismo::Stepping parse_stepping(std::string_view v) {
   throw UsageError("--stepping: expected fixed or adaptive, got '" + std::string(v) + "'");
 }
 
+vismo::HitCorrection parse_hit_correction(std::string_view v) {
+  if (v == "none") return vismo::HitCorrection::none;
+  if (v == "quadratic") return vismo::HitCorrection::quadratic;
+  throw UsageError("--hit-correction: expected none or quadratic, got '" + std::string(v) + "'");
+}
+
 vismo::NormalMode parse_normals(std::string_view v) {
   if (v == "central") return vismo::NormalMode::central;
   if (v == "forward") return vismo::NormalMode::forward;
@@ -206,6 +215,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--threads") o.render.threads = parse_number<int>(flag, value);
     else if (flag == "--batch") o.render.batch_size = parse_number<int>(flag, value);
     else if (flag == "--step") o.render.step = parse_number<float>(flag, value);
+    else if (flag == "--hit-correction") o.render.hit_correction = parse_hit_correction(value);
     else if (flag == "--stepping") o.render.stepping = parse_stepping(value);
     else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
     else if (flag == "--block") o.render.block_size = parse_number<int>(flag, value);
@@ -297,6 +307,8 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"spheres\": " << o.data.sphere_count() << ", \"view\": " << json_string(o.eye ? "custom" : o.view)
     << ", \"step\": " << o.render.step
     << ", \"stepping\": " << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")
+    << ", \"hit_correction\": "
+    << json_string(o.render.hit_correction == vismo::HitCorrection::quadratic ? "quadratic" : "none")
     << ", \"refine\": " << o.render.refine_iterations << ", \"block_size\": " << o.render.block_size
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
     << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits

@@ -52,6 +52,16 @@ std::vector<Setting> settings_around(const RenderOptions& base) {
     o.refine_iterations = iterations;
     out.push_back({"refinement", std::string(refinement_name(mode)) + " " + std::to_string(iterations), o});
   }
+  {
+    RenderOptions o = base;
+    o.stepping = base.stepping == Stepping::adaptive ? Stepping::fixed : Stepping::adaptive;
+    out.push_back({"stepping", o.stepping == Stepping::adaptive ? "adaptive" : "fixed", o});
+  }
+  {
+    RenderOptions o = base;
+    o.hit_correction = base.hit_correction == HitCorrection::none ? HitCorrection::quadratic : HitCorrection::none;
+    out.push_back({"hit correction", o.hit_correction == HitCorrection::quadratic ? "quadratic" : "none", o});
+  }
   for (NormalMode n : {NormalMode::forward, NormalMode::none}) {
     RenderOptions o = base;
     o.normals = n;

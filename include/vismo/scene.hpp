@@ -104,6 +104,17 @@ enum class Stepping {
   adaptive,
 };
 
+/// What moves a refined hit onto a better surface than the trilinear one.
+enum class HitCorrection {
+  none,  ///< the hit is the trilinear interpolant's crossing
+  /// One Newton step from it onto the crossing of the quadratic-corrected
+  /// interpolant (trilinear plus second differences, exact for quadratic
+  /// fields; kernels/quadratic_correction.hpp): removes most of the
+  /// trilinear shrinkage of small curved features (h^2 / (4 rho) on a
+  /// sphere of radius rho) from the depth. 32 node reads per hit.
+  quadratic,
+};
+
 /// How surface normals are computed at a hit.
 enum class NormalMode {
   central,  ///< central differences one voxel either side: 6 samples
@@ -120,6 +131,7 @@ struct RenderOptions {
   HitRefinement refinement = HitRefinement::illinois;
   /// Samples spent refining each crossing (illinois, bisection). [0, 16].
   int refine_iterations = 3;
+  HitCorrection hit_correction = HitCorrection::quadratic;
   NormalMode normals = NormalMode::central;
   /// Edge of the macro cells, in grid cells, whose value ranges decide where
   /// rays march (block skipping); 0 turns skipping off. [0, 1024].

@@ -19,6 +19,7 @@
 #include "vismo/kernels/kernel_namespace.hpp"
 #include "vismo/kernels/march_types.hpp"
 #include "vismo/kernels/exact_cell.hpp"
+#include "vismo/kernels/quadratic_correction.hpp"
 #include "vismo/kernels/trilinear.hpp"
 #include "vismo/lane_ops_scalar.hpp"
 #include "vismo/macros.hpp"
@@ -202,6 +203,29 @@ inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::v
   return w / len;
 }
 
+/// How far lane i's hit at t moves along the ray onto the crossing of the
+/// quadratic-corrected interpolant (HitCorrection::quadratic): one Newton
+/// step, -C(t) over the trilinear field's derivative along the ray (a
+/// central difference half a voxel either side). A step longer than
+/// kMaxVoxels is not taken: on a smooth field the correction is a small
+/// fraction of a voxel (0.04 voxel on a sphere of radius 6 voxels), so a
+/// long one means a kink, a jump or a grazing ray, where the quadratic
+/// model does not hold and the trilinear hit is the better guess.
+template <class T, std::size_t N>
+inline float quadratic_hit_offset(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
+                                  float t, std::uint64_t& samples) {
+  const float index_length = std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i] + b.dz[i] * b.dz[i]);
+  if (!(index_length > 0.0f)) return 0.0f;
+  const float half_voxel = 0.5f / index_length;  // world t per half voxel
+  const float slope = (sample_lane(g, b, i, t + half_voxel) - sample_lane(g, b, i, t - half_voxel)) / (2 * half_voxel);
+  samples += 2;
+  const float x = b.ox[i] + t * b.dx[i], y = b.oy[i] + t * b.dy[i], z = b.oz[i] + t * b.dz[i];
+  const float offset = -::vismo::quadratic_correction(g, x, y, z) / slope;
+  constexpr float kMaxVoxels = 0.125f;
+  // False for NaN too (0 / 0 on a plateau).
+  return std::fabs(offset) <= kMaxVoxels / index_length ? offset : 0.0f;
+}
+
 /// Blends a finished lane "under" its pixel (blocks arrive front to back).
 template <std::size_t N>
 inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vismo::PixelSink& sink) {
@@ -236,7 +260,8 @@ inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams&
   b.b[i] += weight * iso.blue[k] * shade;
   b.a[i] += weight;
   if (b.depth[i] == ::std::numeric_limits<float>::infinity()) {
-    b.depth[i] = b.t_base[i] + t;
+    // Only the first hit's depth is kept, so only it is corrected.
+    b.depth[i] = b.t_base[i] + t + (iso.quadratic_hits ? quadratic_hit_offset(g, b, i, t, counters.samples) : 0.0f);
     b.nx[i] = normal.x;
     b.ny[i] = normal.y;
     b.nz[i] = normal.z;

@@ -28,6 +28,7 @@ struct IsoParams {
   int refine_iterations = 3;
   int refinement = 1;  ///< 0 linear, 1 illinois, 2 bisection, 3 exact (HitRefinement)
   int normals = 0;     ///< 0 central, 1 forward, 2 none (NormalMode)
+  bool quadratic_hits = false;  ///< HitCorrection::quadratic
   float opaque_threshold = 0.998f;
 };
 
