@@ -1,6 +1,7 @@
 // Block tables and the active-run traversal that block skipping rests on.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -149,6 +150,138 @@ TEST(ActiveRuns, MatchDenseSamplingOfActiveCells) {
       ASSERT_EQ(is_active, in_run) << "trial " << trial << " t " << t;
     }
   }
+}
+
+namespace {
+
+// A random grid of macro cells, a random fraction of them active.
+struct RandomMarks {
+  int cells[3];
+  float block = 4.0f;
+  std::vector<std::uint8_t> active, skip;
+
+  RandomMarks(std::mt19937& rng, int max_cells) {
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int& c : cells) c = 1 + static_cast<int>(u(rng) * static_cast<float>(max_cells));
+    active.resize(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+    const float density = u(rng) * u(rng);
+    for (auto& a : active) a = u(rng) < density ? 1 : 0;
+    skip = vismo::skip_distances(active, cells, 16);
+  }
+  vismo::ActiveGrid grid(bool leap) const {
+    return vismo::ActiveGrid{
+        active.data(), leap ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, block};
+  }
+  bool is_active(const double q[3]) const {
+    int c[3];
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(static_cast<int>(std::floor(q[a] / block)), 0, cells[a] - 1);
+    return active[static_cast<std::size_t>(c[0] + cells[0] * (c[1] + cells[1] * c[2]))] != 0;
+  }
+};
+
+using Runs = std::vector<std::pair<float, float>>;
+
+// Every run of `grid` along the ray, each search starting where the last run ended.
+Runs walk_runs(const vismo::ActiveGrid& grid, vismo::Vec3f o, vismo::Vec3f d, float t_exit) {
+  Runs runs;
+  float from = 0.0f, start = 0.0f, end = 0.0f;
+  while (vismo::next_active_run(grid, o, d, from, t_exit, start, end)) {
+    runs.push_back({start, end});
+    if (end >= t_exit || runs.size() > 1000) break;
+    from = end;
+  }
+  return runs;
+}
+
+// A chord of the grid's box between two random points; some rays get an
+// exactly zero direction component, some run along a face.
+void random_chord(std::mt19937& rng, const RandomMarks& marks, int trial, vismo::Vec3f& o, vismo::Vec3f& d) {
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  vismo::Vec3f p0, p1;
+  for (int a = 0; a < 3; ++a) {
+    p0[a] = u(rng) * static_cast<float>(marks.cells[a]) * marks.block;
+    p1[a] = u(rng) * static_cast<float>(marks.cells[a]) * marks.block;
+  }
+  if (trial % 5 == 0) p1.y = p0.y;
+  if (trial % 7 == 0) p1.z = p0.z;
+  if (trial % 11 == 0) p0.x = p1.x = marks.block * std::floor(p0.x / marks.block);
+  o = p0;
+  d = (p1 - p0) * 0.5f;  // t in [0, 2] spans p0 -> p1
+}
+
+// Calls visit(marks, o, d, trial) for `trials` random patterns of marks,
+// each with a random chord o + t d, t in [0, 2].
+template <class Visit>
+void for_random_chords(unsigned seed, int max_cells, int trials, Visit&& visit) {
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < trials; ++trial) {
+    const RandomMarks marks(rng, max_cells);
+    vismo::Vec3f o, d;
+    random_chord(rng, marks, trial, o, d);
+    visit(marks, o, d, trial);
+  }
+}
+
+}  // namespace
+
+// Runs are a function of the ray and the marks alone: leaping over empty
+// cells with the distance map gives bit for bit the runs of the cell by
+// cell walk, however the walk restarts.
+TEST(ActiveRuns, LeapsGiveTheRunsOfTheCellByCellWalk) {
+  for_random_chords(11, 24, 2000, [](const RandomMarks& marks, vismo::Vec3f o, vismo::Vec3f d, int trial) {
+    const Runs stepped = walk_runs(marks.grid(false), o, d, 2.0f);
+    const Runs leapt = walk_runs(marks.grid(true), o, d, 2.0f);
+    ASSERT_EQ(stepped, leapt) << "trial " << trial;
+    for (std::size_t r = 1; r < stepped.size(); ++r)
+      ASSERT_LT(stepped[r - 1].second, stepped[r].first) << "touching runs must merge; trial " << trial;
+  });
+}
+
+// Against a brute-force walk in double precision: every face crossing of
+// the ray, sorted; each piece between two crossings is active or not by its
+// midpoint, and consecutive active pieces form the runs. The traversal's
+// runs must match up to float rounding of their ends, except pieces too
+// short for float to tell apart (a ray grazing an edge or corner).
+TEST(ActiveRuns, MatchABruteForceWalkThroughTheCells) {
+  for_random_chords(5, 12, 2000, [](const RandomMarks& marks, vismo::Vec3f o, vismo::Vec3f d, int trial) {
+    const double t_exit = 2.0;
+    std::vector<double> cuts{0.0, t_exit};
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] == 0.0f) continue;
+      for (int f = 0; f <= marks.cells[a]; ++f) {
+        const double t = (f * static_cast<double>(marks.block) - o[a]) / d[a];
+        if (t > 0.0 && t < t_exit) cuts.push_back(t);
+      }
+    }
+    std::sort(cuts.begin(), cuts.end());
+    std::vector<std::pair<double, double>> expected;
+    const double tiny = 1e-5;
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      const double t0 = cuts[k], t1 = cuts[k + 1];
+      if (t1 - t0 < tiny) continue;
+      const double tm = 0.5 * (t0 + t1);
+      const double q[3] = {o.x + tm * d.x, o.y + tm * d.y, o.z + tm * d.z};
+      if (!marks.is_active(q)) continue;
+      if (!expected.empty() && t0 - expected.back().second < tiny)
+        expected.back().second = t1;
+      else
+        expected.push_back({t0, t1});
+    }
+    Runs found;
+    for (const auto& run : walk_runs(marks.grid(true), o, d, static_cast<float>(t_exit))) {
+      if (run.second - run.first < tiny) continue;
+      if (!found.empty() && run.first - found.back().second < tiny)
+        found.back().second = run.second;
+      else
+        found.push_back(run);
+    }
+    ASSERT_EQ(found.size(), expected.size()) << "trial " << trial;
+    for (std::size_t r = 0; r < found.size(); ++r) {
+      EXPECT_NEAR(found[r].first, expected[r].first, 1e-5) << "trial " << trial << " run " << r;
+      EXPECT_NEAR(found[r].second, expected[r].second, 1e-5) << "trial " << trial << " run " << r;
+    }
+  });
 }
 
 // Skipping must not change what is seen. It does move the sample positions

@@ -171,100 +171,96 @@ struct ActiveGrid {
 /// none, else its interval [t_start, t_end]. A 3D DDA over the macro grid;
 /// adjacent active cells merge into one run, so marching is continuous
 /// across them.
-inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_from, float t_exit, float& t_start,
-                            float& t_end) {
+///
+/// Every face time is computed afresh from its face's coordinate, never
+/// accumulated step by step: a run's ends then depend only on the ray and
+/// the marks, not on where the walk started or how it leapt (so leaps and
+/// restarts from a run's end give the runs of one walk from the entry).
+inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_from, float t_exit,
+                            float& t_start, float& t_end) {
   if (!(t_from <= t_exit)) return false;
+  constexpr float kNever = std::numeric_limits<float>::infinity();
   const float B = grid.block_size, inv_B = 1.0f / grid.block_size;
-  const std::ptrdiff_t stride[3] = {1, grid.cells[0], static_cast<std::ptrdiff_t>(grid.cells[0]) * grid.cells[1]};
-  int step[3];
-  float inv_d[3], t_delta[3];
-  for (int a = 0; a < 3; ++a) {
-    step[a] = d[a] > 0.0f ? 1 : (d[a] < 0.0f ? -1 : 0);
-    inv_d[a] = step[a] != 0 ? 1.0f / d[a] : 0.0f;
-    t_delta[a] = step[a] != 0 ? B * std::fabs(inv_d[a]) : std::numeric_limits<float>::infinity();
-  }
-  const float max_d = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+  // One axis of the walk: the ray's cell along it, the coordinate of the
+  // face the ray leaves that cell by, and when. Three named objects, not an
+  // array indexed by the axis, so that the state stays in registers.
+  struct Axis {
+    float o, d, inv_d, face_step;
+    int step, last;
+    std::ptrdiff_t stride;
+    int cell = 0;
+    float face = 0.0f, next = kNever;
+  };
+  const auto make_axis = [&](float oa, float da, int cells, std::ptrdiff_t stride) {
+    const int step = da > 0.0f ? 1 : (da < 0.0f ? -1 : 0);
+    return Axis{oa, da, step != 0 ? 1.0f / da : 0.0f, static_cast<float>(step) * B, step, cells - 1, stride};
+  };
+  Axis ax = make_axis(o.x, d.x, grid.cells[0], 1);
+  Axis ay = make_axis(o.y, d.y, grid.cells[1], grid.cells[0]);
+  Axis az = make_axis(o.z, d.z, grid.cells[2], static_cast<std::ptrdiff_t>(grid.cells[0]) * grid.cells[1]);
+  const auto locate_on = [&](Axis& a, float t) {
+    // Truncation is floor for p >= 0; a p slightly below 0 clamps to 0 either way.
+    const float p = a.o + t * a.d;
+    a.cell = std::clamp(static_cast<int>(std::min(p * inv_B, 1e9f)), 0, a.last);
+    a.face = static_cast<float>(a.cell + (a.step > 0 ? 1 : 0)) * B;
+    a.next = a.step != 0 ? (a.face - a.o) * a.inv_d : kNever;
+    return a.cell * a.stride;
+  };
+  std::ptrdiff_t m = 0;
+  const auto locate = [&](float t) { m = locate_on(ax, t) + locate_on(ay, t) + locate_on(az, t); };
+  const auto cross = [&](Axis& a) {
+    a.cell += a.step;
+    if (a.cell < 0 || a.cell > a.last) return false;
+    m += a.step * a.stride;
+    a.face += a.face_step;
+    a.next = (a.face - a.o) * a.inv_d;
+    return true;
+  };
+  // Moves to the neighbour across the nearest face, at t_face (ties: the
+  // lower axis); false when that leaves the grid.
+  const auto advance = [&](float& t, float t_face) {
+    t = std::max(t, t_face);
+    if (ax.next == t_face) return cross(ax);
+    if (ay.next == t_face) return cross(ay);
+    return cross(az);
+  };
+  // When the ray leaves the cell `cells` further on along a.
+  const auto leap_end = [&](const Axis& a, float cells) {
+    return a.step != 0 ? (a.face + cells * a.face_step - a.o) * a.inv_d : kNever;
+  };
   float t = t_from;
-  bool in_run = false;
-  for (;;) {  // (re)starts the DDA at t: at t_from, and after each leap
-    int cell[3];
-    float t_next[3];
-    std::ptrdiff_t m = 0;
-    for (int a = 0; a < 3; ++a) {
-      // Truncation is floor for p >= 0; a p slightly below 0 clamps to 0 either way.
-      const float p = o[a] + t * d[a];
-      cell[a] = std::clamp(static_cast<int>(std::min(p * inv_B, 1e9f)), 0, grid.cells[a] - 1);
-      t_next[a] = step[a] > 0   ? ((cell[a] + 1) * B - o[a]) * inv_d[a]
-                  : step[a] < 0 ? (cell[a] * B - o[a]) * inv_d[a]
-                                : std::numeric_limits<float>::infinity();
-      m += cell[a] * stride[a];
-    }
-    // The three face distances and cells in named locals, not arrays
-    // indexed by the axis: they stay in registers, and the per-axis branch
-    // below predicts well (rays of one view mostly step along one axis).
-    float next_x = t_next[0], next_y = t_next[1], next_z = t_next[2];
-    int cell_x = cell[0], cell_y = cell[1], cell_z = cell[2];
-    bool leapt = false;
-    for (;;) {
-      // Ties go to the lower axis.
-      int axis;
-      float t_face;
-      if (next_x <= next_y) {
-        axis = next_x <= next_z ? 0 : 2;
-        t_face = next_x <= next_z ? next_x : next_z;
-      } else {
-        axis = next_y <= next_z ? 1 : 2;
-        t_face = next_y <= next_z ? next_y : next_z;
-      }
-      const float t_leave = std::min(t_face, t_exit);
-      // Only cells the ray spends positive length in count: a restart on a
-      // face must not reopen the run it just left (that would never progress).
-      if (t_leave > t) {
-        if (grid.active[m] != 0) {
-          if (!in_run) {
-            t_start = t;
-            in_run = true;
-          }
-        } else if (in_run) {
-          t_end = t;
-          return true;
-        } else if (grid.skip != nullptr && grid.skip[m] >= 3) {
-          // Every cell within chessboard distance skip - 1 is inactive, and
-          // moving at most (skip - 1) * B voxels along every axis stays
-          // among them: leap over them in one go.
-          const float t_leap = t + static_cast<float>(grid.skip[m] - 1) * B / max_d;
-          if (t_leap > t_leave) {
-            if (t_leap >= t_exit) return false;
-            t = t_leap;
-            leapt = true;
-            break;
-          }
-        }
-      }
-      if (t_face >= t_exit) break;
-      if (axis == 0) {
-        cell_x += step[0];
-        if (cell_x < 0 || cell_x >= grid.cells[0]) break;
-        m += step[0] * stride[0];
-        t = std::max(t, next_x);
-        next_x += t_delta[0];
-      } else if (axis == 1) {
-        cell_y += step[1];
-        if (cell_y < 0 || cell_y >= grid.cells[1]) break;
-        m += step[1] * stride[1];
-        t = std::max(t, next_y);
-        next_y += t_delta[1];
-      } else {
-        cell_z += step[2];
-        if (cell_z < 0 || cell_z >= grid.cells[2]) break;
-        m += step[2] * stride[2];
-        t = std::max(t, next_z);
-        next_z += t_delta[2];
+  locate(t);
+  // Searching. Only cells the ray spends positive length in count: a
+  // restart on a face must not reopen the run it just left.
+  for (;;) {
+    const float t_face = std::min({ax.next, ay.next, az.next});
+    if (std::min(t_face, t_exit) > t) {
+      if (grid.active[m] != 0) break;
+      const int empty = grid.skip != nullptr ? grid.skip[m] : 0;
+      if (empty >= 3) {
+        // Every cell within chessboard distance empty - 1 is inactive: leap
+        // to where the ray leaves that cube of cells around this one. (Not
+        // at 2: a restart costs more than the cell or two it would save.)
+        const float reach = static_cast<float>(empty - 1);
+        const float t_leap = std::min({leap_end(ax, reach), leap_end(ay, reach), leap_end(az, reach)});
+        if (t_leap >= t_exit) return false;
+        t = t_leap;
+        locate(t);
+        continue;
       }
     }
-    if (!leapt) break;
+    if (t_face >= t_exit || !advance(t, t_face)) return false;
   }
-  if (!in_run) return false;
+  t_start = t;
+  // In the run: until the first inactive cell of positive length.
+  for (;;) {
+    const float t_face = std::min({ax.next, ay.next, az.next});
+    if (std::min(t_face, t_exit) > t && grid.active[m] == 0) {
+      t_end = t;
+      return true;
+    }
+    if (t_face >= t_exit || !advance(t, t_face)) break;
+  }
   t_end = t_exit;
   return true;
 }
