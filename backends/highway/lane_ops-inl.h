@@ -86,6 +86,7 @@ struct HighwayLaneOps {
   static HWY_INLINE M ne(F a, F b) { return a != b; }
   static HWY_INLINE M mask_and(M a, M b) { return hn::And(a, b); }
   static HWY_INLINE M mask_or(M a, M b) { return hn::Or(a, b); }
+  static HWY_INLINE M mask_not(M a) { return hn::Not(a); }
   static HWY_INLINE M mask_false() { return hn::FirstN(DF(), 0); }
   static HWY_INLINE M first_n(std::size_t n) { return hn::FirstN(DF(), n); }
   static HWY_INLINE std::size_t count_true(M m) { return hn::CountTrue(DF(), m); }

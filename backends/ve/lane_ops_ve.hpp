@@ -24,6 +24,7 @@ struct VeLaneOps : ScalarLaneOps {
   static VISMO_INLINE M ne(F a, F b) { return a != b; }
   static VISMO_INLINE M mask_and(M a, M b) { return a & b; }
   static VISMO_INLINE M mask_or(M a, M b) { return a | b; }
+  static VISMO_INLINE M mask_not(M a) { return a ^ 1; }
   static VISMO_INLINE M mask_false() { return 0; }
   static VISMO_INLINE M first_n(std::size_t n) { return n > 0; }
   static VISMO_INLINE std::size_t count_true(M m) { return static_cast<std::size_t>(m); }

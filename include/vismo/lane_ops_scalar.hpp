@@ -45,6 +45,7 @@ struct ScalarLaneOps {
   static VISMO_INLINE M ne(F a, F b) { return a != b; }
   static VISMO_INLINE M mask_and(M a, M b) { return a && b; }
   static VISMO_INLINE M mask_or(M a, M b) { return a || b; }
+  static VISMO_INLINE M mask_not(M a) { return !a; }
   static VISMO_INLINE M mask_false() { return false; }
   /// Lanes [0, n) of the vector starting at lane 0.
   static VISMO_INLINE M first_n(std::size_t n) { return n > 0; }

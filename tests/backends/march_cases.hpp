@@ -28,7 +28,10 @@ namespace vismo_test {
 /// Batch sizes of the issue: one lane, odd, one AVX-512 vector, N-1, N.
 inline constexpr int kTestBatchSizes[] = {1, 3, 16, 255, 256};
 
-enum class FieldKind { random, sphere };
+/// plateau: nodes at 0, 1 or 2 with level 1, so that samples land exactly
+/// on the level. checkerboard: nodes alternate 0 and 2, so the central
+/// differences of the interpolant vanish wherever x +- 1 round alike.
+enum class FieldKind { random, sphere, plateau, checkerboard };
 enum class Layout { contiguous, z_fastest_with_ghosts };
 
 /// What to build: the field's values, layout and element type, and how
@@ -42,9 +45,11 @@ struct CaseSpec {
 };
 
 inline std::string case_name(const CaseSpec& s) {
-  return std::string(s.kind == FieldKind::random ? "Random" : "Sphere") +
-         (s.layout == Layout::contiguous ? "" : "Strided") + (s.double_values ? "Double" : "Float") +
-         std::to_string(s.isosurfaces) + "Iso" + std::to_string(s.seed);
+  const char* const kinds[] = {"Random", "Sphere", "Plateau", "Checkerboard"};
+  const char* kind = kinds[static_cast<int>(s.kind)];
+  return std::string(kind) + (s.layout == Layout::contiguous ? "" : "Strided") +
+         (s.double_values ? "Double" : "Float") + std::to_string(s.isosurfaces) + "Iso" +
+         std::to_string(s.seed);
 }
 
 /// A block, its isosurfaces, and the rays of a random camera in chunks of
@@ -90,7 +95,10 @@ inline MarchCase make_case(const CaseSpec& spec) {
         const vismo::Vec3d p = origin + vismo::mul(spacing, vismo::Vec3d{static_cast<double>(i - ghost),
                                                                          static_cast<double>(j - ghost),
                                                                          static_cast<double>(k - ghost)});
-        const double v = spec.kind == FieldKind::random ? uniform(0.0, 2.0) : vismo::length(p - centre) / radius;
+        double v = vismo::length(p - centre) / radius;
+        if (spec.kind == FieldKind::random) v = uniform(0.0, 2.0);
+        if (spec.kind == FieldKind::plateau) v = (integer(0, 3) + 1) / 2;  // half the nodes at the level
+        if (spec.kind == FieldKind::checkerboard) v = (i + j + k) % 2 == 0 ? 2.0 : 0.0;
         nodes[static_cast<std::size_t>(i * strides.x + j * strides.y + k * strides.z)] = v;
       }
   const std::string name = case_name(spec);
@@ -249,6 +257,67 @@ inline void expect_consistent_counters(const vismo::MarchCounters& k, int batch_
   EXPECT_GE(k.samples, k.lane_steps);
   EXPECT_GE(k.compactions, 1u);
   EXPECT_GT(k.compaction_ticks, 0u);
+}
+
+/// The pixels whose first-hit normal is the zero-gradient fallback (-light).
+inline int facing_light(const MarchCase& c, const MarchResult& r) {
+  int count = 0;
+  for (std::size_t p = 0; p < r.depth.size(); ++p)
+    count += std::isfinite(r.depth[p]) && r.normals[3 * p] == -c.iso.light.x &&
+             r.normals[3 * p + 1] == -c.iso.light.y && r.normals[3 * p + 2] == -c.iso.light.z;
+  return count;
+}
+
+/// Cases for the refinement and normal modes: smooth fields, which every
+/// backend must match within the fused multiply-add tolerances, and with
+/// `exact_fields` the plateau and checkerboard, whose exact values only a
+/// backend rounding as the scalar one does reproduces hit for hit.
+inline std::vector<CaseSpec> mode_case_specs(bool exact_fields) {
+  std::vector<CaseSpec> specs = {{FieldKind::sphere, Layout::contiguous, false, 1, 101},
+                                 {FieldKind::random, Layout::z_fastest_with_ghosts, false, 3, 102}};
+  if (exact_fields) {
+    specs.push_back({FieldKind::plateau, Layout::contiguous, false, 1, 103});
+    specs.push_back({FieldKind::checkerboard, Layout::z_fastest_with_ghosts, true, 1, 104});
+    specs.push_back({FieldKind::checkerboard, Layout::contiguous, false, 3, 105});
+  }
+  return specs;
+}
+
+/// Every refinement mode (linear, Illinois, bisection) with every normal
+/// mode (central, forward, none) and a short and a long refinement: the
+/// backend at `batch` against the scalar one-lane result of the same mode,
+/// bit for bit if `exact`. The checkerboard must reach the zero-gradient
+/// fallback, or it tests nothing.
+inline void expect_modes_match(const vismo::detail::BackendEntry& scalar,
+                               const vismo::detail::BackendEntry& backend, int batch, bool exact,
+                               const std::vector<CaseSpec>& specs) {
+  for (const CaseSpec& spec : specs) {
+    MarchCase problem = make_case(spec);
+    for (int refinement = 0; refinement < vismo::kExactRefinement; ++refinement)
+      for (int normals = 0; normals < 3; ++normals)
+        for (int iterations : {1, 4}) {
+          SCOPED_TRACE(case_name(spec) + " refinement " + std::to_string(refinement) + " normals " +
+                       std::to_string(normals) + " iterations " + std::to_string(iterations));
+          problem.iso.refinement = refinement;
+          problem.iso.normals = normals;
+          problem.iso.refine_iterations = iterations;
+          const MarchResult ref = march(scalar, 1, problem);
+          ASSERT_GT(ref.counters.hits, 10u);
+          if (spec.kind == FieldKind::checkerboard && normals == 0) {
+            EXPECT_GT(facing_light(problem, ref), 0);
+          }
+          const MarchResult got = march(backend, batch, problem);
+          if (exact) {
+            EXPECT_EQ(got.depth, ref.depth);
+            EXPECT_EQ(got.rgba, ref.rgba);
+            EXPECT_EQ(got.normals, ref.normals);
+            EXPECT_EQ(got.counters.samples, ref.counters.samples);
+            EXPECT_EQ(got.counters.hits, ref.counters.hits);
+          } else {
+            expect_close_to_reference(problem, ref, got);
+          }
+        }
+  }
 }
 
 /// Seeded cases: both field kinds, both layouts, float and double, one

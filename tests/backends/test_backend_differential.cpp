@@ -1,15 +1,21 @@
 // Every compiled backend at every test batch size against the scalar backend
 // at one lane, on seeded random and analytic fields: pixels and counters;
-// and the slice kernel's samples, lane by lane.
+// the slice kernel's samples, lane by lane; and the kernel's hit resolution
+// across lanes against its one-lane-at-a-time path.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <map>
+#include <memory>
 #include <random>
 #include <tuple>
 #include <vector>
 
 #include "march_cases.hpp"
+#include "vismo/kernels/isosurface.hpp"
+#include "vismo/lane_ops_scalar.hpp"
 #include "vismo/render.hpp"
 #include "vismo/scene.hpp"
 
@@ -65,6 +71,91 @@ TEST_P(BackendDifferential, SameHitsAsScalarOneLane) {
       vismo_test::expect_close_to_reference(ref.problem, ref.result, got);
     }
     vismo_test::expect_consistent_counters(got.counters, batch, ref.problem.rays);
+  }
+}
+
+// The cases above run the default modes only. Highway is checked bit for
+// bit per target in test_highway_targets.cc; here its dispatched target may
+// fuse multiply-adds, so it runs the smooth fields within tolerances.
+TEST_P(BackendDifferential, SameHitsAsScalarOneLaneInEveryMode) {
+  const auto [id, batch] = GetParam();
+  const vismo::detail::BackendEntry* backend = vismo::detail::find_backend(id);
+  if (backend == nullptr) GTEST_SKIP() << vismo::backend_name(id) << " is not compiled into this build";
+  const bool exact = id != Backend::highway;
+  vismo_test::expect_modes_match(scalar(), *backend, batch, exact, vismo_test::mode_case_specs(exact));
+}
+
+// Marches every chunk of `problem` step by step with batch size N and
+// resolves each step's events twice: with resolve_events (single crossings
+// as vectors) and lane by lane with the scalar path (refine and shade each
+// crossing, then finish or advance). Batches, pixels and counters must
+// agree bit for bit, so the vector path is the scalar algorithm, not only
+// the same results on every backend.
+template <std::size_t N, class T>
+void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const vismo::GridAccess<T>& grid) {
+  using S = vismo::ScalarLaneOps;
+  const std::size_t pixels =
+      static_cast<std::size_t>(problem.width) * static_cast<std::size_t>(problem.height);
+  std::vector<float> rgba[2], depth[2], normals[2];
+  vismo::PixelSink sink[2];
+  for (int k = 0; k < 2; ++k) {
+    rgba[k].assign(4 * pixels, 0.0f);
+    depth[k].assign(pixels, std::numeric_limits<float>::infinity());
+    normals[k].assign(3 * pixels, 0.0f);
+    sink[k] = {rgba[k].data(), depth[k].data(), normals[k].data()};
+  }
+  vismo::MarchCounters listed, lane_by_lane;
+  auto batch = std::make_unique<vismo::RayBatch<N>>();
+  auto copy = std::make_unique<vismo::RayBatch<N>>();
+  for (const vismo::RayQueue& queue : problem.chunks) {
+    std::size_t next = 0;
+    batch->refill(queue, next);
+    while (batch->size > 0) {
+      vismo::kernels::iso_step<S>(grid, problem.iso, *batch);
+      *copy = *batch;
+      vismo::kernels::resolve_events<S>(grid, problem.active, problem.iso, *batch, sink[0], listed);
+      for (std::size_t e = 0; e < copy->event_count; ++e) {
+        const std::size_t i = static_cast<std::size_t>(copy->event_lane[e]);
+        if (copy->state[i] != vismo::kLaneLive) continue;
+        vismo::kernels::resolve_lane_crossings<S>(grid, problem.iso, *copy, i, lane_by_lane);
+        vismo::kernels::finish_or_advance(problem.active, problem.iso, *copy, i, copy->dt[i], sink[1]);
+      }
+      std::vector<const void*> want;
+      copy->for_each_field([&](auto* field) { want.push_back(field); });
+      std::size_t f = 0;
+      batch->for_each_field([&](auto* field) {
+        ASSERT_EQ(std::memcmp(field, want[f], batch->size * sizeof(*field)), 0) << "batch field " << f;
+        ++f;
+      });
+      batch->remove_finished();
+      batch->refill(queue, next);
+    }
+  }
+  EXPECT_EQ(rgba[0], rgba[1]);
+  EXPECT_EQ(depth[0], depth[1]);
+  EXPECT_EQ(normals[0], normals[1]);
+  EXPECT_EQ(listed.samples, lane_by_lane.samples);
+  EXPECT_EQ(listed.hits, lane_by_lane.hits);
+}
+
+TEST(HitResolution, ListedHitsResolveAsLaneByLaneInEveryMode) {
+  for (const CaseSpec& spec : vismo_test::mode_case_specs(true)) {
+    MarchCase problem = vismo_test::make_case(spec);
+    for (int refinement = 0; refinement < vismo::kExactRefinement; ++refinement)
+      for (int normals = 0; normals < 3; ++normals) {
+        SCOPED_TRACE(vismo_test::case_name(spec) + " refinement " + std::to_string(refinement) + " normals " +
+                     std::to_string(normals));
+        problem.iso.refinement = refinement;
+        problem.iso.normals = normals;
+        problem.iso.refine_iterations = 4;
+        std::visit(
+            [&](const auto& view) {
+              const auto grid = vismo::make_grid_access(view);
+              expect_list_resolution_equals_lane_by_lane<3>(problem, grid);
+              expect_list_resolution_equals_lane_by_lane<256>(problem, grid);
+            },
+            problem.field);
+      }
   }
 }
 

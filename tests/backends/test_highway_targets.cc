@@ -205,6 +205,18 @@ TEST_P(HighwayTargets, MarchMatchesScalarAtEveryBatchSize) {
   }
 }
 
+// Hits resolve O::kLanes at a time: every refinement and normal mode, on
+// fields whose samples land exactly on the level or whose gradients vanish
+// where the target rounds as the scalar backend does.
+TEST_P(HighwayTargets, EveryModeMatchesScalar) {
+  const detail::BackendEntry& scalar = *detail::find_backend(Backend::scalar);
+  const bool exact = !fused(GetParam());
+  for (int batch : vismo_test::kTestBatchSizes) {
+    SCOPED_TRACE("N = " + std::to_string(batch));
+    vismo_test::expect_modes_match(scalar, highway(), batch, exact, vismo_test::mode_case_specs(exact));
+  }
+}
+
 // The library's SIMD ray-queue set-up gives the reference's bits on every
 // target, for every camera kind: axis-aligned views (odd sizes put a pixel
 // centre on the axis, so direction components are exactly zero), a camera

@@ -19,6 +19,7 @@
 #include "vismo/kernels/kernel_namespace.hpp"
 #include "vismo/kernels/march_types.hpp"
 #include "vismo/kernels/exact_cell.hpp"
+#include "vismo/kernels/hit_resolution.hpp"
 #include "vismo/kernels/trilinear.hpp"
 #include "vismo/lane_ops_scalar.hpp"
 #include "vismo/macros.hpp"
@@ -213,17 +214,7 @@ inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams&
                       std::size_t i, float t, int k, ::vismo::MarchCounters& counters) {
   const ::vismo::Vec3f normal = gradient_normal<O>(g, b, i, t, iso, iso.level[k], counters.samples);
   const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
-  const float weight = (1.0f - b.a[i]) * iso.opacity[k];
-  b.r[i] += weight * iso.red[k] * shade;
-  b.g[i] += weight * iso.green[k] * shade;
-  b.b[i] += weight * iso.blue[k] * shade;
-  b.a[i] += weight;
-  if (b.depth[i] == ::std::numeric_limits<float>::infinity()) {
-    b.depth[i] = b.t_base[i] + t;
-    b.nx[i] = normal.x;
-    b.ny[i] = normal.y;
-    b.nz[i] = normal.z;
-  }
+  accumulate_hit(iso, b, i, t, k, normal, shade);
   ++counters.hits;
 }
 
@@ -274,9 +265,30 @@ inline void insert_in_ray_order(float* hit_t, int* hit_k, int& count, float t, i
   hit_k[j] = k;
 }
 
-/// Handles the flagged lanes of a fixed-step march one lane at a time (they
-/// are few): refines and shades each crossing in ray order, then finishes
-/// the lane or moves it to its next run. Returns how many lanes finished.
+/// Refines every crossing of lane i's step and shades them in ray order
+/// while the lane is not opaque, one lane with scalar samples: the path of
+/// lanes that cross several levels in one step (or are already opaque).
+template <class O, class T, std::size_t N>
+inline void resolve_lane_crossings(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
+                                   ::vismo::RayBatch<N>& b, std::size_t i, ::vismo::MarchCounters& counters) {
+  float hit_t[::vismo::kMaxIsosurfaces];
+  int hit_k[::vismo::kMaxIsosurfaces];
+  int hits = 0;
+  for (int k = 0; k < iso.count; ++k) {
+    if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
+    const float t = refine_crossing(g, b, i, iso, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
+                                    counters.samples);
+    insert_in_ray_order(hit_t, hit_k, hits, t, k);
+  }
+  for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h)
+    shade_hit<O>(g, iso, b, i, hit_t[h], hit_k[h], counters);
+}
+
+/// Handles the flagged lanes of a fixed-step march: refines and shades
+/// each crossing in ray order, then finishes the lane or moves it to its
+/// next run. Returns how many lanes finished. The common case, a lane that
+/// crosses one level, is resolved O::kLanes hits at a time
+/// (hit_resolution.hpp); lanes crossing several go one by one.
 /// Between runs the skipped cells hold no level, so the field keeps the side
 /// of every level it had at the end of a run: f carries over and the next
 /// run's first sample compares against it.
@@ -284,21 +296,27 @@ template <class O, class T, std::size_t N>
 inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
                                   const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
                                   const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
+  HitList<N> single;
+  for (std::size_t e = 0; e < b.event_count; ++e) {
+    const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
+    if (b.state[i] != ::vismo::kLaneLive) continue;
+    int crossed = 0, surface = 0;
+    for (int k = 0; k < iso.count; ++k) {
+      if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
+      ++crossed;
+      surface = k;
+    }
+    if (crossed == 1 && b.a[i] < iso.opaque_threshold) {
+      single.add(i, surface);
+    } else if (crossed > 0) {
+      resolve_lane_crossings<O>(g, iso, b, i, counters);
+    }
+  }
+  resolve_hit_list<O>(g, iso, b, single, counters);
   std::size_t finished = 0;
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::kLaneLive) continue;
-    float hit_t[::vismo::kMaxIsosurfaces];
-    int hit_k[::vismo::kMaxIsosurfaces];
-    int hits = 0;
-    for (int k = 0; k < iso.count; ++k) {
-      if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
-      const float t = refine_crossing(g, b, i, iso, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
-                                      counters.samples);
-      insert_in_ray_order(hit_t, hit_k, hits, t, k);
-    }
-    for (int h = 0; h < hits && b.a[i] < iso.opaque_threshold; ++h)
-      shade_hit<O>(g, iso, b, i, hit_t[h], hit_k[h], counters);
     finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
   }
   return finished;

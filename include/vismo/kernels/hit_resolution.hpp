@@ -1,0 +1,272 @@
+// Hit resolution across lanes: the single crossings that one fixed step
+// found are refined, given normals and shaded O::kLanes hits at a time
+// rather than one hit at a time with scalar samples (per-target header:
+// see kernel_namespace.hpp). The arithmetic is the scalar path's
+// (refine_crossing, gradient_normal, shade_hit in isosurface.hpp) in the
+// same order, so backends without fused multiply-adds give its bits.
+#if defined(VISMO_KERNELS_HIT_RESOLUTION_HPP_) == defined(VISMO_TARGET_TOGGLE)
+#ifdef VISMO_KERNELS_HIT_RESOLUTION_HPP_
+#undef VISMO_KERNELS_HIT_RESOLUTION_HPP_
+#else
+#define VISMO_KERNELS_HIT_RESOLUTION_HPP_
+#endif
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "vismo/grid_access.hpp"
+#include "vismo/kernels/kernel_namespace.hpp"
+#include "vismo/kernels/march_types.hpp"
+#include "vismo/kernels/trilinear.hpp"
+#include "vismo/macros.hpp"
+#include "vismo/ray_batch.hpp"
+#include "vismo/vec3.hpp"
+
+VISMO_KERNEL_BEGIN
+
+/// The lanes of one step that cross exactly one level, with the bracket of
+/// each crossing as refinement narrows it. Entries past `count` up to a
+/// whole vector repeat the last hit, so every vector reads valid lanes.
+/// A crossing found exactly (the field at the level) collapses its bracket
+/// to [t, t] with both ends at 0, which stops both refinement loops and
+/// makes the final interpolation return t.
+template <std::size_t N>
+struct HitList {
+  static constexpr std::size_t kCapacity = ::vismo::RayBatch<N>::kPadded;
+  alignas(64) std::int32_t lane[kCapacity];
+  alignas(64) std::int32_t surface[kCapacity];  ///< index k of the level crossed
+  alignas(64) float level[kCapacity];
+  alignas(64) float t0[kCapacity];  ///< bracket [t0, t1] and field - level at its ends
+  alignas(64) float d0[kCapacity];
+  alignas(64) float t1[kCapacity];
+  alignas(64) float d1[kCapacity];
+  /// Illinois: +1 if t0 moved last, -1 if t1 did, 0 before the first move.
+  alignas(64) float moved_last[kCapacity];
+  alignas(64) float origin[3][kCapacity];  ///< the lane's ray, gathered once for every sample
+  alignas(64) float direction[3][kCapacity];
+  std::size_t count = 0;
+
+  void add(std::size_t i, int k) {
+    lane[count] = static_cast<std::int32_t>(i);
+    surface[count] = k;
+    ++count;
+  }
+
+  /// Repeats the last hit up to a multiple of `lanes`; returns that size.
+  std::size_t pad_to(std::size_t lanes) {
+    std::size_t padded = count;
+    for (; padded % lanes != 0; ++padded) {
+      lane[padded] = lane[count - 1];
+      surface[padded] = surface[count - 1];
+    }
+    return padded;
+  }
+};
+
+/// The field at t along each lane's ray.
+template <class O, class T>
+VISMO_INLINE typename O::F sample_rays(const ::vismo::GridAccess<T>& g, typename O::F t,
+                                       const typename O::F (&o)[3], const typename O::F (&d)[3]) {
+  return trilinear<O>(g, O::mul_add(t, d[0], o[0]), O::mul_add(t, d[1], o[1]), O::mul_add(t, d[2], o[2]));
+}
+
+/// The rays of the hits [h, h + kLanes).
+template <class O, std::size_t N>
+VISMO_INLINE void load_rays(const HitList<N>& hits, std::size_t h, typename O::F (&o)[3],
+                            typename O::F (&d)[3]) {
+  for (int a = 0; a < 3; ++a) {
+    o[a] = O::load(hits.origin[a] + h);
+    d[a] = O::load(hits.direction[a] + h);
+  }
+}
+
+/// True where a and b lie on different sides of zero (a < 0 but not b, or
+/// the reverse), as the scalar refinement's (a < 0) != (b < 0).
+template <class O>
+VISMO_INLINE typename O::M differ_in_sign(typename O::F a, typename O::F b) {
+  const typename O::F zero = O::set(0.0f), one = O::set(1.0f);
+  return O::ne(O::select(O::lt(a, zero), one, zero), O::select(O::lt(b, zero), one, zero));
+}
+
+/// Gathers each hit's ray and bracket (the step's previous and latest
+/// samples) from its lane.
+template <class O, std::size_t N>
+inline void start_brackets(const ::vismo::IsoParams& iso, const ::vismo::RayBatch<N>& b, HitList<N>& hits,
+                           std::size_t padded) {
+  for (std::size_t h = 0; h < padded; h += O::kLanes) {
+    const typename O::I lanes = O::load(hits.lane + h);
+    const typename O::F level = O::gather(iso.level, O::load(hits.surface + h));
+    O::store(level, hits.level + h);
+    O::store(O::gather(b.t_prev, lanes), hits.t0 + h);
+    O::store(O::gather(b.f_prev, lanes) - level, hits.d0 + h);
+    O::store(O::gather(b.t, lanes), hits.t1 + h);
+    O::store(O::gather(b.f, lanes) - level, hits.d1 + h);
+    O::store(O::set(0.0f), hits.moved_last + h);
+    const float* const origin[3] = {b.ox, b.oy, b.oz};
+    const float* const direction[3] = {b.dx, b.dy, b.dz};
+    for (int a = 0; a < 3; ++a) {
+      O::store(O::gather(origin[a], lanes), hits.origin[a] + h);
+      O::store(O::gather(direction[a], lanes), hits.direction[a] + h);
+    }
+  }
+}
+
+/// One Illinois or bisection iteration on the hits [h, h + kLanes): each
+/// lane whose bracket still narrows samples its new point and keeps the end
+/// on the other side of the level. Returns how many lanes sampled.
+template <class O, class T, std::size_t N>
+inline std::size_t narrow_brackets(const ::vismo::GridAccess<T>& g, HitList<N>& hits, std::size_t h,
+                                   bool illinois) {
+  using F = typename O::F;
+  using M = typename O::M;
+  const F t0 = O::load(hits.t0 + h), d0 = O::load(hits.d0 + h);
+  const F t1 = O::load(hits.t1 + h), d1 = O::load(hits.d1 + h);
+  const F zero = O::set(0.0f), half = O::set(0.5f);
+  const F tm = illinois ? t0 + (t1 - t0) * (d0 / (d0 - d1)) : half * (t0 + t1);
+  M samples = O::mask_and(O::first_n(hits.count - h), O::mask_and(O::gt(tm, t0), O::lt(tm, t1)));
+  if (illinois) samples = O::mask_and(samples, O::ne(d0, d1));
+  const std::size_t sampled = O::count_true(samples);
+  if (sampled == 0) return 0;
+  F o[3], d[3];
+  load_rays<O>(hits, h, o, d);
+  // Lanes that do not sample read a point inside their bracket instead.
+  const F dm = sample_rays<O>(g, O::select(samples, tm, t1), o, d) - O::load(hits.level + h);
+  const M moves_t1 = O::mask_and(samples, differ_in_sign<O>(dm, d0));
+  const M moves_t0 = O::mask_and(samples, O::mask_not(differ_in_sign<O>(dm, d0)));
+  const M exact = O::mask_and(samples, O::mask_not(O::ne(dm, zero)));
+  F new_d0 = d0, new_d1 = d1;
+  if (illinois) {
+    // The end kept twice running has its value halved (the Illinois rule).
+    const F moved_last = O::load(hits.moved_last + h);
+    new_d0 = O::select(O::mask_and(moves_t1, O::lt(moved_last, zero)), d0 * half, d0);
+    new_d1 = O::select(O::mask_and(moves_t0, O::gt(moved_last, zero)), d1 * half, d1);
+    O::store(O::select(moves_t0, O::set(1.0f), O::select(moves_t1, O::set(-1.0f), moved_last)),
+             hits.moved_last + h);
+  }
+  new_d0 = O::select(exact, zero, O::select(moves_t0, dm, new_d0));
+  new_d1 = O::select(exact, zero, O::select(moves_t1, dm, new_d1));
+  O::store(O::select(O::mask_or(moves_t0, exact), tm, t0), hits.t0 + h);
+  O::store(O::select(O::mask_or(moves_t1, exact), tm, t1), hits.t1 + h);
+  O::store(new_d0, hits.d0 + h);
+  O::store(new_d1, hits.d1 + h);
+  return sampled;
+}
+
+/// The crossing in the final bracket [t0, t1]: its secant point, clamped
+/// to the bracket, or its middle where both ends have the same value.
+template <class O>
+VISMO_INLINE typename O::F final_crossing(typename O::F t0, typename O::F d0, typename O::F t1,
+                                          typename O::F d1) {
+  const typename O::F t = t0 + (t1 - t0) * (d0 / (d0 - d1));
+  const typename O::F clamped = O::select(O::lt(t, t0), t0, O::select(O::gt(t, t1), t1, t));
+  return O::select(O::ne(d0, d1), clamped, O::set(0.5f) * (t0 + t1));
+}
+
+/// World-space unit normals at the points p (field value `level` there),
+/// as gradient_normal computes them: iso.normals central, forward or none;
+/// a zero or non-finite gradient faces the light.
+template <class O, class T>
+VISMO_INLINE void hit_normals(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
+                              const typename O::F (&p)[3], typename O::F level, typename O::F (&n)[3]) {
+  using F = typename O::F;
+  const F facing_light[3] = {O::set(-iso.light.x), O::set(-iso.light.y), O::set(-iso.light.z)};
+  if (iso.normals == 2) {
+    for (int a = 0; a < 3; ++a) n[a] = facing_light[a];
+    return;
+  }
+  const F zero = O::set(0.0f);
+  const F one = O::set(1.0f);
+  F grad[3];
+  for (int a = 0; a < 3; ++a) {
+    F ahead[3] = {p[0], p[1], p[2]};
+    ahead[a] = ahead[a] + one;
+    const F f_ahead = trilinear<O>(g, ahead[0], ahead[1], ahead[2]);
+    if (iso.normals == 1) {
+      grad[a] = f_ahead - level;
+    } else {
+      F behind[3] = {p[0], p[1], p[2]};
+      behind[a] = behind[a] - one;
+      grad[a] = f_ahead - trilinear<O>(g, behind[0], behind[1], behind[2]);
+    }
+    grad[a] = grad[a] * O::set(g.inv_spacing[a]);
+  }
+  const F len = O::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
+  const typename O::M usable =
+      O::mask_and(O::gt(len, zero), O::lt(len, O::set(::std::numeric_limits<float>::infinity())));
+  for (int a = 0; a < 3; ++a) n[a] = O::select(usable, grad[a] / len, facing_light[a]);
+}
+
+/// Accumulates a hit of isosurface k at t, lit by `shade`, front to back
+/// into lane i (premultiplied); records the first hit's depth and normal.
+template <std::size_t N>
+inline void accumulate_hit(const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b, std::size_t i, float t,
+                           int k, ::vismo::Vec3f normal, float shade) {
+  const float weight = (1.0f - b.a[i]) * iso.opacity[k];
+  b.r[i] += weight * iso.red[k] * shade;
+  b.g[i] += weight * iso.green[k] * shade;
+  b.b[i] += weight * iso.blue[k] * shade;
+  b.a[i] += weight;
+  if (b.depth[i] == ::std::numeric_limits<float>::infinity()) {
+    b.depth[i] = b.t_base[i] + t;
+    b.nx[i] = normal.x;
+    b.ny[i] = normal.y;
+    b.nz[i] = normal.z;
+  }
+}
+
+/// Ends refinement of the hits [h, h + kLanes), computes their normals and
+/// shading as vectors and accumulates each into its lane. Returns the
+/// trilinear samples the normals took.
+template <class O, class T, std::size_t N>
+inline std::size_t shade_hits(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
+                              ::vismo::RayBatch<N>& b, const HitList<N>& hits, std::size_t h) {
+  using F = typename O::F;
+  const F t = final_crossing<O>(O::load(hits.t0 + h), O::load(hits.d0 + h), O::load(hits.t1 + h),
+                                O::load(hits.d1 + h));
+  F o[3], d[3], p[3], n[3];
+  load_rays<O>(hits, h, o, d);
+  for (int a = 0; a < 3; ++a) p[a] = O::mul_add(t, d[a], o[a]);
+  hit_normals<O>(g, iso, p, O::load(hits.level + h), n);
+  const F shade = O::set(iso.ambient) +
+                  O::set(iso.diffuse) * O::abs(n[0] * O::set(iso.light.x) + n[1] * O::set(iso.light.y) +
+                                               n[2] * O::set(iso.light.z));
+  // Lane by lane from here: there is no scatter op, and each hit updates
+  // only a few values of its lane.
+  alignas(64) float out[5][O::kLanes];
+  O::store(t, out[0]);
+  for (int a = 0; a < 3; ++a) O::store(n[a], out[1 + a]);
+  O::store(shade, out[4]);
+  const std::size_t real = hits.count - h < O::kLanes ? hits.count - h : O::kLanes;
+  for (std::size_t l = 0; l < real; ++l)
+    accumulate_hit(iso, b, static_cast<std::size_t>(hits.lane[h + l]), out[0][l], hits.surface[h + l],
+                   {out[1][l], out[2][l], out[3][l]}, out[4][l]);
+  const std::size_t per_hit = iso.normals == 2 ? 0 : (iso.normals == 1 ? 3 : 6);
+  return per_hit * real;
+}
+
+/// Refines (iso.refinement 0 linear, 1 Illinois, 2 bisection), shades and
+/// accumulates every hit of the list into its lane, O::kLanes at a time.
+template <class O, class T, std::size_t N>
+inline void resolve_hit_list(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
+                             ::vismo::RayBatch<N>& b, HitList<N>& hits, ::vismo::MarchCounters& counters) {
+  if (hits.count == 0) return;
+  const std::size_t padded = hits.pad_to(O::kLanes);
+  start_brackets<O>(iso, b, hits, padded);
+  const int iterations = iso.refinement == 0 ? 0 : iso.refine_iterations;
+  const bool illinois = iso.refinement == 1;
+  // Iteration by iteration over all hits (not hit by hit): the loops over
+  // hits have no data-dependent exit, the shape long-vector compilers want.
+  for (int it = 0; it < iterations; ++it) {
+    std::size_t sampled = 0;
+    for (std::size_t h = 0; h < padded; h += O::kLanes) sampled += narrow_brackets<O>(g, hits, h, illinois);
+    counters.samples += sampled;
+    if (sampled == 0) break;  // every bracket is final: later iterations would change nothing
+  }
+  for (std::size_t h = 0; h < padded; h += O::kLanes) counters.samples += shade_hits<O>(g, iso, b, hits, h);
+  counters.hits += hits.count;
+}
+
+VISMO_KERNEL_END
+
+#endif  // per-target include guard
