@@ -43,24 +43,41 @@ struct HitList {
   alignas(64) float d1[kCapacity];
   /// Illinois: +1 if t0 moved last, -1 if t1 did, 0 before the first move.
   alignas(64) float moved_last[kCapacity];
-  alignas(64) float origin[3][kCapacity];  ///< the lane's ray, gathered once for every sample
+  alignas(64) float origin[3][kCapacity];  ///< the lane's ray, copied once for every sample
   alignas(64) float direction[3][kCapacity];
   std::size_t count = 0;
 
-  void add(std::size_t i, int k) {
-    lane[count] = static_cast<std::int32_t>(i);
-    surface[count] = k;
-    ++count;
+  /// Lists lane i's crossing of level k (whose value is `level_k`). The
+  /// copies go lane by lane: cheaper than gathering a whole vector of each
+  /// for the few hits of a step.
+  void add(const ::vismo::RayBatch<N>& b, std::size_t i, int k, float level_k) {
+    put(count++, b, i, k, level_k);
   }
 
   /// Repeats the last hit up to a multiple of `lanes`; returns that size.
-  std::size_t pad_to(std::size_t lanes) {
+  std::size_t pad_to(const ::vismo::RayBatch<N>& b, std::size_t lanes) {
     std::size_t padded = count;
-    for (; padded % lanes != 0; ++padded) {
-      lane[padded] = lane[count - 1];
-      surface[padded] = surface[count - 1];
-    }
+    for (; padded % lanes != 0; ++padded)
+      put(padded, b, static_cast<std::size_t>(lane[count - 1]), surface[count - 1], level[count - 1]);
     return padded;
+  }
+
+ private:
+  void put(std::size_t j, const ::vismo::RayBatch<N>& b, std::size_t i, int k, float level_k) {
+    lane[j] = static_cast<std::int32_t>(i);
+    surface[j] = k;
+    level[j] = level_k;
+    t0[j] = b.t_prev[i];
+    d0[j] = b.f_prev[i] - level_k;
+    t1[j] = b.t[i];
+    d1[j] = b.f[i] - level_k;
+    moved_last[j] = 0.0f;
+    origin[0][j] = b.ox[i];
+    origin[1][j] = b.oy[i];
+    origin[2][j] = b.oz[i];
+    direction[0][j] = b.dx[i];
+    direction[1][j] = b.dy[i];
+    direction[2][j] = b.dz[i];
   }
 };
 
@@ -87,29 +104,6 @@ template <class O>
 VISMO_INLINE typename O::M differ_in_sign(typename O::F a, typename O::F b) {
   const typename O::F zero = O::set(0.0f), one = O::set(1.0f);
   return O::ne(O::select(O::lt(a, zero), one, zero), O::select(O::lt(b, zero), one, zero));
-}
-
-/// Gathers each hit's ray and bracket (the step's previous and latest
-/// samples) from its lane.
-template <class O, std::size_t N>
-inline void start_brackets(const ::vismo::IsoParams& iso, const ::vismo::RayBatch<N>& b, HitList<N>& hits,
-                           std::size_t padded) {
-  for (std::size_t h = 0; h < padded; h += O::kLanes) {
-    const typename O::I lanes = O::load(hits.lane + h);
-    const typename O::F level = O::gather(iso.level, O::load(hits.surface + h));
-    O::store(level, hits.level + h);
-    O::store(O::gather(b.t_prev, lanes), hits.t0 + h);
-    O::store(O::gather(b.f_prev, lanes) - level, hits.d0 + h);
-    O::store(O::gather(b.t, lanes), hits.t1 + h);
-    O::store(O::gather(b.f, lanes) - level, hits.d1 + h);
-    O::store(O::set(0.0f), hits.moved_last + h);
-    const float* const origin[3] = {b.ox, b.oy, b.oz};
-    const float* const direction[3] = {b.dx, b.dy, b.dz};
-    for (int a = 0; a < 3; ++a) {
-      O::store(O::gather(origin[a], lanes), hits.origin[a] + h);
-      O::store(O::gather(direction[a], lanes), hits.direction[a] + h);
-    }
-  }
 }
 
 /// One Illinois or bisection iteration on the hits [h, h + kLanes): each
@@ -251,8 +245,7 @@ template <class O, class T, std::size_t N>
 inline void resolve_hit_list(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
                              ::vismo::RayBatch<N>& b, HitList<N>& hits, ::vismo::MarchCounters& counters) {
   if (hits.count == 0) return;
-  const std::size_t padded = hits.pad_to(O::kLanes);
-  start_brackets<O>(iso, b, hits, padded);
+  const std::size_t padded = hits.pad_to(b, O::kLanes);
   const int iterations = iso.refinement == 0 ? 0 : iso.refine_iterations;
   const bool illinois = iso.refinement == 1;
   // Iteration by iteration over all hits (not hit by hit): the loops over

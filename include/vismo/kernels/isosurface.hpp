@@ -307,7 +307,7 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
       surface = k;
     }
     if (crossed == 1 && b.a[i] < iso.opaque_threshold) {
-      single.add(i, surface);
+      single.add(b, i, surface, iso.level[surface]);
     } else if (crossed > 0) {
       resolve_lane_crossings<O>(g, iso, b, i, counters);
     }
