@@ -165,13 +165,16 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
                                          : static_cast<int>(std::max({n.x, n.y, n.z}));
         return PreparedBlock{AnyGrid{make_grid_access(view)},
                              BlockFrame{view.bounds(), view.origin(), view.spacing()},
-                             build_block_table(view, edge, threads, adaptive_step, detail::row_survey()), {}, {}, {}, 0, std::nullopt,
-                             {}};
+                             build_block_table(view, edge, threads, false, detail::row_survey()), {}, {}, {}, 0,
+                             std::nullopt, {}};
       },
       field);
   b.active_cells = active_blocks(b.table, iso.level, iso.count);
   finish_active_marks(b);
-  max_difference_over(b.table, b.active_cells, b.active.max_difference);
+  // Adaptive stepping's slope bound, from the active cells only.
+  if (adaptive_step)
+    std::visit([&](const auto& view) { active_max_difference(view, b.table, b.active_cells, b.active.max_difference, threads); },
+               field);
   return b;
 }
 

@@ -387,3 +387,20 @@ TEST(BlockTable, MaxDifferenceOverActiveCellsOnly) {
   vismo::max_difference_over(t, {1, 1, 1}, out);
   EXPECT_TRUE(std::isinf(out[0]) && std::isinf(out[1]) && std::isinf(out[2]));
 }
+
+TEST(BlockTable, ActiveMaxDifferenceReadsOnlyActiveCellsAndAgreesWithTheSurvey) {
+  const vismo::Dims3 d{21, 14, 17};
+  const std::vector<float> v = random_values(static_cast<std::size_t>(d.x * d.y * d.z), 9);
+  const vismo::FieldView<float> f(v.data(), d);
+  std::mt19937 rng(2);
+  for (int block : {1, 3, 8, 100})
+    for (int threads : {1, 2}) {
+      const vismo::BlockTable t = vismo::build_block_table(f, block, 1, true);
+      std::vector<std::uint8_t> active(t.size());
+      for (auto& a : active) a = static_cast<std::uint8_t>(rng() % 3 == 0);
+      float want[3], got[3];
+      vismo::max_difference_over(t, active, want);
+      vismo::active_max_difference(f, t, active, got, threads);
+      for (int axis = 0; axis < 3; ++axis) EXPECT_EQ(got[axis], want[axis]) << "block " << block << " axis " << axis;
+    }
+}

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstddef>
@@ -275,6 +276,64 @@ struct ActiveGrid {
   float max_difference[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
                              std::numeric_limits<float>::infinity()};
 };
+
+/// The per-axis largest |difference| of neighbouring nodes inside the spans
+/// of the macro cells marked in `active` (0 where none is): what
+/// max_difference_over() gives for a table surveyed with differences, at
+/// the cost of reading only the active cells (a few percent of a block for
+/// small features, where the full survey's differences would double its
+/// time).
+template <class T>
+void active_max_difference(const FieldView<T>& field, const BlockTable& table, const std::vector<std::uint8_t>& active,
+                           float (&out)[3], int threads = 1) {
+  std::vector<std::size_t> cells;
+  for (std::size_t m = 0; m < active.size(); ++m)
+    if (active[m] != 0) cells.push_back(m);
+  const Dims3 n = field.dims();
+  const std::int64_t B = table.block_size;
+  const Strides3 s = field.strides();
+  const auto scan = [&](std::size_t begin, std::size_t end, float (&d)[3]) {
+    d[0] = d[1] = d[2] = 0.0f;
+    for (std::size_t q = begin; q < end; ++q) {
+      const std::size_t m = cells[q];
+      const std::int64_t a = static_cast<std::int64_t>(m % static_cast<std::size_t>(table.cells[0]));
+      const std::int64_t b = static_cast<std::int64_t>(m / static_cast<std::size_t>(table.cells[0]) %
+                                                       static_cast<std::size_t>(table.cells[1]));
+      const std::int64_t c = static_cast<std::int64_t>(m / (static_cast<std::size_t>(table.cells[0]) *
+                                                            static_cast<std::size_t>(table.cells[1])));
+      const std::int64_t i0 = a * B, j0 = b * B, k0 = c * B;
+      const std::int64_t i1 = std::min(i0 + B, n.x - 1), j1 = std::min(j0 + B, n.y - 1), k1 = std::min(k0 + B, n.z - 1);
+      for (std::int64_t k = k0; k <= k1; ++k)
+        for (std::int64_t j = j0; j <= j1; ++j) {
+          const T* row = field.first_node() + field.offset(0, j, k);
+          for (std::int64_t i = i0; i <= i1; ++i) {
+            const float v = static_cast<float>(row[i * s.x]);
+            if (i < i1) d[0] = std::max(d[0], std::fabs(static_cast<float>(row[(i + 1) * s.x]) - v));
+            if (j < j1) d[1] = std::max(d[1], std::fabs(static_cast<float>(row[i * s.x + s.y]) - v));
+            if (k < k1) d[2] = std::max(d[2], std::fabs(static_cast<float>(row[i * s.x + s.z]) - v));
+          }
+        }
+    }
+  };
+  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads),
+                                                                           cells.size() / 64 + 1));
+  std::vector<std::array<float, 3>> partial(workers);
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < workers; ++w)
+    pool.emplace_back([&, w] {
+      float d[3];
+      scan(cells.size() * w / workers, cells.size() * (w + 1) / workers, d);
+      partial[w] = {d[0], d[1], d[2]};
+    });
+  float d[3];
+  scan(0, cells.size() / workers, d);
+  partial[0] = {d[0], d[1], d[2]};
+  for (std::thread& t : pool) t.join();
+  for (int axis = 0; axis < 3; ++axis) {
+    out[axis] = 0.0f;
+    for (const auto& p : partial) out[axis] = std::max(out[axis], p[static_cast<std::size_t>(axis)]);
+  }
+}
 
 /// The per-axis maxima of table.max_difference over the cells marked in
 /// `active` (0 where none is); +inf if the table has no differences.
