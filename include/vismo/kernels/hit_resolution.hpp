@@ -194,6 +194,15 @@ VISMO_INLINE void hit_normals(const ::vismo::GridAccess<T>& g, const ::vismo::Is
   for (int a = 0; a < 3; ++a) n[a] = O::select(usable, grad[a] / len, facing_light[a]);
 }
 
+/// The field at t along lane i's ray (one lane, scalar ops).
+template <class T, std::size_t N>
+inline float sample_lane(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
+                         float t) {
+  using S = ::vismo::ScalarLaneOps;
+  return trilinear<S>(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
+                      S::mul_add(t, b.dz[i], b.oz[i]));
+}
+
 /// How far lane i's hit at t moves along the ray onto the crossing of the
 /// quadratic-corrected interpolant (HitCorrection::quadratic): one Newton
 /// step, -C(t) over the trilinear field's derivative along the ray (a
@@ -209,12 +218,7 @@ inline float quadratic_hit_offset(const ::vismo::GridAccess<T>& g, const ::vismo
   const float index_length = std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i] + b.dz[i] * b.dz[i]);
   if (!(index_length > 0.0f)) return 0.0f;
   const float half_voxel = 0.5f / index_length;  // world t per half voxel
-  using S = ::vismo::ScalarLaneOps;
-  const auto at = [&](float s) {
-    return trilinear<S>(g, S::mul_add(s, b.dx[i], b.ox[i]), S::mul_add(s, b.dy[i], b.oy[i]),
-                        S::mul_add(s, b.dz[i], b.oz[i]));
-  };
-  const float slope = (at(t + half_voxel) - at(t - half_voxel)) / (2 * half_voxel);
+  const float slope = (sample_lane(g, b, i, t + half_voxel) - sample_lane(g, b, i, t - half_voxel)) / (2 * half_voxel);
   samples += 2;
   const float x = b.ox[i] + t * b.dx[i], y = b.oy[i] + t * b.dy[i], z = b.oz[i] + t * b.dz[i];
   const float offset = -::vismo::quadratic_correction(g, x, y, z) / slope;

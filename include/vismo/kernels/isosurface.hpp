@@ -98,15 +98,6 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
   return events;
 }
 
-/// The field at t along lane i's ray (one lane, scalar ops).
-template <class T, std::size_t N>
-inline float sample_lane(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
-                         float t) {
-  using S = ::vismo::ScalarLaneOps;
-  return trilinear<S>(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
-                      S::mul_add(t, b.dz[i], b.oz[i]));
-}
-
 /// The crossing of `level` in [t0, t1] (f - level changes sign there),
 /// refined as iso.refinement says, ending with the secant of the final
 /// bracket.
