@@ -1,7 +1,6 @@
 // Cost of the block survey of one subdomain of the paper's scene (n = 240,
-// 8-cell macro cells): value ranges alone, and with the neighbour
-// differences that adaptive stepping reads, on 1 and 2 threads, with the
-// portable row fold and the backend's SIMD one (detail::row_survey()). The
+// 8-cell macro cells) on 1 and 2 threads, with the portable row fold and
+// the backend's SIMD one (detail::row_survey()). The
 // bytes/s counter compares it with reading the field once.
 #include <benchmark/benchmark.h>
 
@@ -17,11 +16,10 @@ void BM_BlockSurvey(benchmark::State& state) {
   vismo::spheres::Params params;
   const std::vector<float> values = vismo::spheres::make_subdomain(params);
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
-  const bool differences = state.range(0) != 0;
-  const int threads = static_cast<int>(state.range(1));
-  const vismo::SurveyRowFloat rows = state.range(2) != 0 ? vismo::detail::row_survey() : nullptr;
+  const int threads = static_cast<int>(state.range(0));
+  const vismo::SurveyRowFloat rows = state.range(1) != 0 ? vismo::detail::row_survey() : nullptr;
   for (auto _ : state) {
-    vismo::BlockTable table = vismo::build_block_table(view, 8, threads, differences, rows);
+    vismo::BlockTable table = vismo::build_block_table(view, 8, threads, rows);
     benchmark::DoNotOptimize(table.min.data());
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
@@ -31,8 +29,8 @@ void BM_BlockSurvey(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_BlockSurvey)
-    ->ArgNames({"differences", "threads", "simd"})
-    ->ArgsProduct({{0, 1}, {1, 2}, {0, 1}})
+    ->ArgNames({"threads", "simd"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

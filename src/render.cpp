@@ -165,7 +165,7 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
                                          : static_cast<int>(std::max({n.x, n.y, n.z}));
         return PreparedBlock{AnyGrid{make_grid_access(view)},
                              BlockFrame{view.bounds(), view.origin(), view.spacing()},
-                             build_block_table(view, edge, threads, false, detail::row_survey()), {}, {}, {}, 0,
+                             build_block_table(view, edge, threads, detail::row_survey()), {}, {}, {}, 0,
                              std::nullopt, {}};
       },
       field);

@@ -337,70 +337,44 @@ TEST(BlockSkipping, SameHitsAsMarchingEverything) {
   }
 }
 
-TEST(BlockTable, MaxDifferencesAreTheLargestNeighbourStepsInsideEachSpan) {
-  const vismo::Dims3 d{11, 7, 9};
-  const std::vector<float> v = random_values(static_cast<std::size_t>(d.x * d.y * d.z), 5);
-  const vismo::FieldView<float> f(v.data(), d);
-  for (int block : {1, 2, 4, 100}) {
-    const vismo::BlockTable t = vismo::build_block_table(f, block, 2, true);
-    ASSERT_EQ(t.max_difference.size(), 3 * t.size());
-    for (int c = 0; c < t.cells[2]; ++c)
-      for (int b = 0; b < t.cells[1]; ++b)
-        for (int a = 0; a < t.cells[0]; ++a) {
-          const std::int64_t lo[3] = {a * block, b * block, c * block};
-          const std::int64_t hi[3] = {std::min<std::int64_t>(lo[0] + block, d.x - 1),
-                                      std::min<std::int64_t>(lo[1] + block, d.y - 1),
-                                      std::min<std::int64_t>(lo[2] + block, d.z - 1)};
-          float want[3] = {0, 0, 0};
-          for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
-            for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-              for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
-                if (i < hi[0]) want[0] = std::max(want[0], std::fabs(f(i + 1, j, k) - f(i, j, k)));
-                if (j < hi[1]) want[1] = std::max(want[1], std::fabs(f(i, j + 1, k) - f(i, j, k)));
-                if (k < hi[2]) want[2] = std::max(want[2], std::fabs(f(i, j, k + 1) - f(i, j, k)));
-              }
-          for (int axis = 0; axis < 3; ++axis)
-            EXPECT_EQ(t.max_difference[3 * t.index(a, b, c) + static_cast<std::size_t>(axis)], want[axis])
-                << "block " << block << " cell " << a << "," << b << "," << c << " axis " << axis;
-        }
-  }
-  // Without asking, the survey does not pay for them.
-  EXPECT_TRUE(vismo::build_block_table(f, 4, 1).max_difference.empty());
-}
-
-TEST(BlockTable, MaxDifferenceOverActiveCellsOnly) {
-  vismo::BlockTable t;
-  t.block_size = 2;
-  t.cells[0] = 3;
-  t.cells[1] = t.cells[2] = 1;
-  t.min = {0, 0, 0};
-  t.max = {1, 1, 1};
-  t.max_difference = {1, 2, 3, 40, 50, 60, 0.5f, 7, 0.25f};
-  float out[3];
-  vismo::max_difference_over(t, {1, 0, 1}, out);
-  EXPECT_EQ(out[0], 1.0f);
-  EXPECT_EQ(out[1], 7.0f);
-  EXPECT_EQ(out[2], 3.0f);
-  vismo::max_difference_over(t, {0, 0, 0}, out);
-  EXPECT_EQ(out[0], 0.0f);
-  t.max_difference.clear();
-  vismo::max_difference_over(t, {1, 1, 1}, out);
-  EXPECT_TRUE(std::isinf(out[0]) && std::isinf(out[1]) && std::isinf(out[2]));
-}
-
-TEST(BlockTable, ActiveMaxDifferenceReadsOnlyActiveCellsAndAgreesWithTheSurvey) {
+TEST(BlockTable, ActiveMaxDifferenceIsTheLargestNeighbourStepInsideTheActiveSpans) {
   const vismo::Dims3 d{21, 14, 17};
   const std::vector<float> v = random_values(static_cast<std::size_t>(d.x * d.y * d.z), 9);
   const vismo::FieldView<float> f(v.data(), d);
   std::mt19937 rng(2);
   for (int block : {1, 3, 8, 100})
     for (int threads : {1, 2}) {
-      const vismo::BlockTable t = vismo::build_block_table(f, block, 1, true);
+      const vismo::BlockTable t = vismo::build_block_table(f, block, 1);
       std::vector<std::uint8_t> active(t.size());
       for (auto& a : active) a = static_cast<std::uint8_t>(rng() % 3 == 0);
-      float want[3], got[3];
-      vismo::max_difference_over(t, active, want);
+      // Brute force: every edge inside an active macro cell's span.
+      float want[3] = {0, 0, 0};
+      for (int c = 0; c < t.cells[2]; ++c)
+        for (int b = 0; b < t.cells[1]; ++b)
+          for (int a = 0; a < t.cells[0]; ++a) {
+            if (active[t.index(a, b, c)] == 0) continue;
+            const std::int64_t lo[3] = {a * block, b * block, c * block};
+            const std::int64_t hi[3] = {std::min<std::int64_t>(lo[0] + block, d.x - 1),
+                                        std::min<std::int64_t>(lo[1] + block, d.y - 1),
+                                        std::min<std::int64_t>(lo[2] + block, d.z - 1)};
+            for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+              for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+                for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+                  if (i < hi[0]) want[0] = std::max(want[0], std::fabs(f(i + 1, j, k) - f(i, j, k)));
+                  if (j < hi[1]) want[1] = std::max(want[1], std::fabs(f(i, j + 1, k) - f(i, j, k)));
+                  if (k < hi[2]) want[2] = std::max(want[2], std::fabs(f(i, j, k + 1) - f(i, j, k)));
+                }
+          }
+      float got[3];
       vismo::active_max_difference(f, t, active, got, threads);
-      for (int axis = 0; axis < 3; ++axis) EXPECT_EQ(got[axis], want[axis]) << "block " << block << " axis " << axis;
+      for (int axis = 0; axis < 3; ++axis)
+        EXPECT_EQ(got[axis], want[axis]) << "block " << block << " threads " << threads << " axis " << axis;
     }
+  // No active cell: nothing bounds a leap, and none is taken (0 everywhere).
+  const vismo::BlockTable t = vismo::build_block_table(f, 4, 1);
+  float none[3];
+  vismo::active_max_difference(f, t, std::vector<std::uint8_t>(t.size(), 0), none);
+  EXPECT_EQ(none[0], 0.0f);
+  EXPECT_EQ(none[1], 0.0f);
+  EXPECT_EQ(none[2], 0.0f);
 }

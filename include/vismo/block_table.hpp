@@ -30,11 +30,6 @@ struct BlockTable {
   int block_size = 0;
   int cells[3] = {0, 0, 0};  ///< macro cells per axis
   std::vector<float> min, max;
-  /// Optional (empty unless asked for): per macro cell, 3 floats, the largest
-  /// |difference| of neighbouring nodes along x, y and z inside its span.
-  /// The trilinear interpolant's partial derivative along an axis blends
-  /// those differences, so it bounds how fast the field can change there.
-  std::vector<float> max_difference;
 
   std::size_t index(int a, int b, int c) const {
     return static_cast<std::size_t>(a) +
@@ -72,18 +67,12 @@ struct SurveyColumns {
   float* VISMO_RESTRICT lo;
   float* VISMO_RESTRICT hi;
   float* VISMO_RESTRICT poison;  ///< NaN where a value is NaN or infinite
-  float* VISMO_RESTRICT dx;      ///< largest |difference| to the next node along x (kDifferences)
-  float* VISMO_RESTRICT dy;      ///< ... to the previous row along y
-  float* VISMO_RESTRICT dz;      ///< ... to the previous plane along z
 };
 
-/// Folds one row of nodes into the columns in a single pass over it: its
-/// range, and with kDifferences its |differences| along x and against
-/// row_y and row_z (the previous row and plane; pass `row` itself where the
-/// span has none, which adds zeros). Independent lanes: vectorises.
-template <bool kDifferences, class T, class Stride>
-void survey_row(const T* row, const T* row_y, const T* row_z, Stride stride, std::size_t nx,
-                const SurveyColumns& col) {
+/// Folds one row of nodes into the columns' ranges. Independent lanes:
+/// vectorises.
+template <class T, class Stride>
+void survey_row(const T* row, Stride stride, std::size_t nx, const SurveyColumns& col) {
   // Restrict-qualified locals, not struct members: GCC only trusts these
   // when proving the column arrays apart, which the loop needs to vectorise.
   float* VISMO_RESTRICT lo = col.lo;
@@ -95,51 +84,26 @@ void survey_row(const T* row, const T* row_y, const T* row_z, Stride stride, std
     hi[i] = v > hi[i] ? v : hi[i];
     poison[i] += v - v;
   }
-  if (!kDifferences) return;
-  float* VISMO_RESTRICT dx = col.dx;
-  float* VISMO_RESTRICT dy = col.dy;
-  float* VISMO_RESTRICT dz = col.dz;
-  for (std::size_t i = 0; i < nx; ++i) {
-    const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(i) * stride;
-    const float v = static_cast<float>(row[at]);
-    const float ey = std::fabs(v - static_cast<float>(row_y[at]));
-    const float ez = std::fabs(v - static_cast<float>(row_z[at]));
-    dy[i] = ey > dy[i] ? ey : dy[i];
-    dz[i] = ez > dz[i] ? ez : dz[i];
-  }
-  for (std::size_t i = 0; i + 1 < nx; ++i) {
-    const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(i) * stride;
-    const float ex = std::fabs(static_cast<float>(row[at + stride]) - static_cast<float>(row[at]));
-    dx[i] = ex > dx[i] ? ex : dx[i];
-  }
 }
 
 /// Folds one unit-stride row of float nodes into the columns as
-/// survey_row<differences> does. Implementations must agree with it bit
-/// for bit (the block table, and so the image, must not depend on which
-/// one runs); backends supply SIMD ones (detail::row_survey()).
-using SurveyRowFloat = void (*)(const float* row, const float* row_y, const float* row_z, std::size_t nx,
-                                const SurveyColumns& col, bool differences);
+/// survey_row does. Implementations must agree with it bit for bit (the
+/// block table, and so the image, must not depend on which one runs);
+/// backends supply SIMD ones (detail::row_survey()).
+using SurveyRowFloat = void (*)(const float* row, std::size_t nx, const SurveyColumns& col);
 
 /// The portable SurveyRowFloat.
-inline void survey_row_float(const float* row, const float* row_y, const float* row_z, std::size_t nx,
-                             const SurveyColumns& col, bool differences) {
-  const std::integral_constant<std::ptrdiff_t, 1> unit;
-  if (differences)
-    survey_row<true>(row, row_y, row_z, unit, nx, col);
-  else
-    survey_row<false>(row, row_y, row_z, unit, nx, col);
+inline void survey_row_float(const float* row, std::size_t nx, const SurveyColumns& col) {
+  survey_row(row, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
 }
 
 /// Macro cells of `block_size` cells along each axis; a block size at least
 /// as large as the field makes a single macro cell (no skipping). Throws
 /// InvalidArgument (see throw_first_non_finite) if the field holds a
 /// non-finite value: rendering it would be silent garbage.
-/// With `differences`, also fills max_difference (adaptive stepping reads
-/// it; the extra subtractions read rows already in cache). `float_rows`
-/// surveys unit-stride float rows (the common layout) if given.
+/// `float_rows` surveys unit-stride float rows (the common layout) if given.
 template <class T>
-BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1, bool differences = false,
+BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1,
                              SurveyRowFloat float_rows = nullptr) {
   BlockTable table;
   const Dims3 n = field.dims();
@@ -150,7 +114,6 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
   const std::size_t count = static_cast<std::size_t>(table.cells[0]) * table.cells[1] * table.cells[2];
   table.min.assign(count, std::numeric_limits<float>::infinity());
   table.max.assign(count, -std::numeric_limits<float>::infinity());
-  if (differences) table.max_difference.assign(3 * count, 0.0f);
   (void)float_rows;  // read for float fields only
   const int mz = table.cells[2];
   std::atomic<bool> bad{false};
@@ -160,12 +123,6 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
   auto survey = [&](int c_begin, int c_end) {
     const std::size_t nx = static_cast<std::size_t>(n.x);
     std::vector<float> col_lo(nx), col_hi(nx), col_poison(nx);
-    std::vector<float> col_dx, col_dy, col_dz;  // per-column largest |difference| (with `differences`)
-    if (differences) {
-      col_dx.resize(nx);
-      col_dy.resize(nx);
-      col_dz.resize(nx);
-    }
     const std::ptrdiff_t sx = field.strides().x;
     for (int c = c_begin; c < c_end; ++c)
       for (int b = 0; b < table.cells[1]; ++b) {
@@ -174,38 +131,24 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
         std::fill(col_lo.begin(), col_lo.end(), std::numeric_limits<float>::infinity());
         std::fill(col_hi.begin(), col_hi.end(), -std::numeric_limits<float>::infinity());
         std::fill(col_poison.begin(), col_poison.end(), 0.0f);
-        std::fill(col_dx.begin(), col_dx.end(), 0.0f);
-        std::fill(col_dy.begin(), col_dy.end(), 0.0f);
-        std::fill(col_dz.begin(), col_dz.end(), 0.0f);
         float* VISMO_RESTRICT lo = col_lo.data();
         float* VISMO_RESTRICT hi = col_hi.data();
         float* VISMO_RESTRICT poison = col_poison.data();
         for (std::int64_t k = k0; k <= k1; ++k)
           for (std::int64_t j = j0; j <= j1; ++j) {
             const T* row = field.first_node() + field.offset(0, j, k);
-            // Edges inside the span only: along x between its nodes, along y
-            // and z to the previous row or plane of the span.
-            const T* row_y = j > j0 ? field.first_node() + field.offset(0, j - 1, k) : row;
-            const T* row_z = k > k0 ? field.first_node() + field.offset(0, j, k - 1) : row;
-            const SurveyColumns col{lo, hi, poison, col_dx.data(), col_dy.data(), col_dz.data()};
+            const SurveyColumns col{lo, hi, poison};
             if constexpr (std::is_same_v<T, float>) {
               if (sx == 1 && float_rows != nullptr) {
-                float_rows(row, row_y, row_z, nx, col, differences);
+                float_rows(row, nx, col);
                 continue;
               }
             }
             // A compile-time unit stride lets the common layout vectorise.
-            if (differences) {
-              if (sx == 1)
-                survey_row<true>(row, row_y, row_z, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
-              else
-                survey_row<true>(row, row_y, row_z, sx, nx, col);
-            } else {
-              if (sx == 1)
-                survey_row<false>(row, row_y, row_z, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
-              else
-                survey_row<false>(row, row_y, row_z, sx, nx, col);
-            }
+            if (sx == 1)
+              survey_row(row, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
+            else
+              survey_row(row, sx, nx, col);
           }
         for (int a = 0; a < table.cells[0]; ++a) {
           const std::size_t i0 = static_cast<std::size_t>(a * B);
@@ -218,16 +161,6 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
           }
           table.min[table.index(a, b, c)] = cell_lo;
           table.max[table.index(a, b, c)] = cell_hi;
-          if (differences) {
-            float* out = table.max_difference.data() + 3 * table.index(a, b, c);
-            // x edges i -> i + 1 start at i0 .. i1 - 1; y and z edges sit on nodes i0 .. i1.
-            out[0] = *std::max_element(col_dx.begin() + static_cast<std::ptrdiff_t>(i0),
-                                       col_dx.begin() + static_cast<std::ptrdiff_t>(std::max(i0 + 1, i1)));
-            out[1] = *std::max_element(col_dy.begin() + static_cast<std::ptrdiff_t>(i0),
-                                       col_dy.begin() + static_cast<std::ptrdiff_t>(i1 + 1));
-            out[2] = *std::max_element(col_dz.begin() + static_cast<std::ptrdiff_t>(i0),
-                                       col_dz.begin() + static_cast<std::ptrdiff_t>(i1 + 1));
-          }
           // Kernels interpolate differences of neighbouring values in float:
           // a range wider than float holds would turn them into inf - inf.
           if (cell_poison != 0.0f || !std::isfinite(cell_hi - cell_lo)) bad.store(true, std::memory_order_relaxed);
@@ -278,11 +211,12 @@ struct ActiveGrid {
 };
 
 /// The per-axis largest |difference| of neighbouring nodes inside the spans
-/// of the macro cells marked in `active` (0 where none is): what
-/// max_difference_over() gives for a table surveyed with differences, at
-/// the cost of reading only the active cells (a few percent of a block for
-/// small features, where the full survey's differences would double its
-/// time).
+/// of the macro cells marked in `active` (0 where none is). The trilinear
+/// interpolant's partial derivative along an axis blends those differences,
+/// so they bound how fast the field can change there (adaptive stepping).
+/// Read after the range survey from the active cells only: a few percent
+/// of a block for small features, where surveying every node's
+/// differences made the survey half again as long.
 template <class T>
 void active_max_difference(const FieldView<T>& field, const BlockTable& table, const std::vector<std::uint8_t>& active,
                            float (&out)[3], int threads = 1) {
@@ -333,17 +267,6 @@ void active_max_difference(const FieldView<T>& field, const BlockTable& table, c
     out[axis] = 0.0f;
     for (const auto& p : partial) out[axis] = std::max(out[axis], p[static_cast<std::size_t>(axis)]);
   }
-}
-
-/// The per-axis maxima of table.max_difference over the cells marked in
-/// `active` (0 where none is); +inf if the table has no differences.
-inline void max_difference_over(const BlockTable& table, const std::vector<std::uint8_t>& active, float (&out)[3]) {
-  for (int a = 0; a < 3; ++a)
-    out[a] = table.max_difference.empty() ? std::numeric_limits<float>::infinity() : 0.0f;
-  if (table.max_difference.empty()) return;
-  for (std::size_t m = 0; m < active.size(); ++m)
-    if (active[m] != 0)
-      for (int a = 0; a < 3; ++a) out[a] = std::max(out[a], table.max_difference[3 * m + static_cast<std::size_t>(a)]);
 }
 
 /// Finds the first run of consecutive active macro cells that the ray

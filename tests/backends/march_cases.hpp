@@ -133,14 +133,16 @@ inline MarchCase make_case(const CaseSpec& spec) {
   c.height = integer(60, 100);
   const float step = static_cast<float>(uniform(0.3, 2.0));
 
-  c.table = std::visit(
-      [&](const auto& view) { return vismo::build_block_table(view, integer(1, 24), 1, spec.adaptive); }, c.field);
+  c.table = std::visit([&](const auto& view) { return vismo::build_block_table(view, integer(1, 24), 1); }, c.field);
   c.active_cells = vismo::active_blocks(c.table, c.iso.level, c.iso.count);
   c.skip = vismo::skip_distances(c.active_cells, c.table.cells, 16);
   c.active = vismo::ActiveGrid{c.active_cells.data(), c.skip.data(),
                                {c.table.cells[0], c.table.cells[1], c.table.cells[2]},
                                static_cast<float>(c.table.block_size)};
-  vismo::max_difference_over(c.table, c.active_cells, c.active.max_difference);
+  if (spec.adaptive)
+    std::visit(
+        [&](const auto& view) { vismo::active_max_difference(view, c.table, c.active_cells, c.active.max_difference); },
+        c.field);
 
   vismo::RayQueue all;
   const vismo::Box3 box = vismo::field_bounds(c.field);

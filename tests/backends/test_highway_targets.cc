@@ -262,38 +262,30 @@ TEST_P(HighwayTargets, RowRaySetupEqualsReferenceBitForBit) {
 
 // The library's SIMD survey row fold gives the reference's bits on every
 // target: row lengths around the vector widths (tails, rows shorter than a
-// vector), random values with signed zeros and ties, with and without the
-// differences; a non-finite value poisons its column alike.
+// vector), random values with signed zeros and ties; a non-finite value
+// poisons its column alike.
 TEST_P(HighwayTargets, RowSurveyEqualsReferenceBitForBit) {
   const SurveyRowFloat simd = detail::row_survey();
   std::mt19937 rng(29);
   std::uniform_int_distribution<int> pick(-4, 4);
   for (std::size_t nx : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{16}, std::size_t{17},
                          std::size_t{33}, std::size_t{240}, std::size_t{241}}) {
-    for (bool differences : {false, true}) {
-      SCOPED_TRACE("nx " + std::to_string(nx) + (differences ? " with differences" : ""));
-      std::vector<float> rows[3];
-      for (auto& r : rows) {
-        r.resize(nx);
-        // Few distinct values (ties, -0 and +0) so selection order shows.
-        for (float& v : r) v = pick(rng) == 0 ? -0.0f : 0.25f * static_cast<float>(pick(rng));
-      }
-      if (nx > 5) rows[0][5] = std::numeric_limits<float>::infinity();
-      std::vector<float> ref[6], got[6];
-      for (int c = 0; c < 6; ++c) {
-        ref[c].assign(nx, c == 0 ? 1.0f : (c == 1 ? -1.0f : 0.0f));
-        got[c] = ref[c];
-      }
-      const auto columns = [](std::vector<float>(&v)[6]) {
-        return SurveyColumns{v[0].data(), v[1].data(), v[2].data(), v[3].data(), v[4].data(), v[5].data()};
-      };
-      for (int pass = 0; pass < 2; ++pass) {  // the second folds into what the first left
-        survey_row_float(rows[0].data(), rows[1].data(), rows[2].data(), nx, columns(ref), differences);
-        simd(rows[0].data(), rows[1].data(), rows[2].data(), nx, columns(got), differences);
-      }
-      for (int c = 0; c < 6; ++c)
-        ASSERT_EQ(std::memcmp(got[c].data(), ref[c].data(), nx * sizeof(float)), 0) << "column array " << c;
+    SCOPED_TRACE("nx " + std::to_string(nx));
+    std::vector<float> row(nx);
+    std::vector<float> ref[3], got[3];
+    for (int c = 0; c < 3; ++c) {
+      ref[c].assign(nx, c == 0 ? 1.0f : (c == 1 ? -1.0f : 0.0f));
+      got[c] = ref[c];
     }
+    for (int pass = 0; pass < 2; ++pass) {  // the second folds into what the first left
+      // Few distinct values (ties, -0 and +0) so selection order shows.
+      for (float& v : row) v = pick(rng) == 0 ? -0.0f : 0.25f * static_cast<float>(pick(rng));
+      if (nx > 5 && pass == 1) row[5] = std::numeric_limits<float>::infinity();
+      survey_row_float(row.data(), nx, SurveyColumns{ref[0].data(), ref[1].data(), ref[2].data()});
+      simd(row.data(), nx, SurveyColumns{got[0].data(), got[1].data(), got[2].data()});
+    }
+    for (int c = 0; c < 3; ++c)
+      ASSERT_EQ(std::memcmp(got[c].data(), ref[c].data(), nx * sizeof(float)), 0) << "column array " << c;
   }
 }
 
