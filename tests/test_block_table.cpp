@@ -348,7 +348,8 @@ TEST(BlockTable, ActiveMaxDifferenceIsTheLargestNeighbourStepInsideTheActiveSpan
       std::vector<std::uint8_t> active(t.size());
       for (auto& a : active) a = static_cast<std::uint8_t>(rng() % 3 == 0);
       // Brute force: every edge inside an active macro cell's span.
-      float want[3] = {0, 0, 0};
+      float want[3] = {0, 0, 0}, want_second[3] = {0, 0, 0};
+      const std::int64_t last[3] = {d.x - 1, d.y - 1, d.z - 1};
       for (int c = 0; c < t.cells[2]; ++c)
         for (int b = 0; b < t.cells[1]; ++b)
           for (int a = 0; a < t.cells[0]; ++a) {
@@ -363,12 +364,24 @@ TEST(BlockTable, ActiveMaxDifferenceIsTheLargestNeighbourStepInsideTheActiveSpan
                   if (i < hi[0]) want[0] = std::max(want[0], std::fabs(f(i + 1, j, k) - f(i, j, k)));
                   if (j < hi[1]) want[1] = std::max(want[1], std::fabs(f(i, j + 1, k) - f(i, j, k)));
                   if (k < hi[2]) want[2] = std::max(want[2], std::fabs(f(i, j, k + 1) - f(i, j, k)));
+                  // Second differences at the span's nodes that have both neighbours in the field.
+                  const std::int64_t at[3] = {i, j, k};
+                  for (int axis = 0; axis < 3; ++axis) {
+                    if (at[axis] == 0 || at[axis] == last[axis]) continue;
+                    const std::int64_t e[3] = {axis == 0, axis == 1, axis == 2};
+                    const float d2 = f(i + e[0], j + e[1], k + e[2]) - 2.0f * f(i, j, k) + f(i - e[0], j - e[1], k - e[2]);
+                    want_second[axis] = std::max(want_second[axis], std::fabs(d2));
+                  }
                 }
           }
-      float got[3];
-      vismo::active_max_difference(f, t, active, got, threads);
-      for (int axis = 0; axis < 3; ++axis)
+      float got[3], got_second[3], alone[3];
+      vismo::active_max_difference(f, t, active, got, threads, got_second);
+      vismo::active_max_difference(f, t, active, alone, threads);
+      for (int axis = 0; axis < 3; ++axis) {
         EXPECT_EQ(got[axis], want[axis]) << "block " << block << " threads " << threads << " axis " << axis;
+        EXPECT_EQ(alone[axis], want[axis]) << "block " << block << " threads " << threads << " axis " << axis;
+        EXPECT_EQ(got_second[axis], want_second[axis]) << "block " << block << " threads " << threads << " axis " << axis;
+      }
     }
   // No active cell: nothing bounds a leap, and none is taken (0 everywhere).
   const vismo::BlockTable t = vismo::build_block_table(f, 4, 1);

@@ -208,6 +208,10 @@ struct ActiveGrid {
   /// stepping). +inf: unknown, march at the fixed step.
   float max_difference[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
                              std::numeric_limits<float>::infinity()};
+  /// A bound of |quadratic_correction| over the active cells (1/8 of the
+  /// sum of the largest |second differences| per axis), how close above or
+  /// below a level a ray must pass for a near-miss check; 0: no checks.
+  float correction_bound = 0.0f;
 };
 
 /// The per-axis largest |difference| of neighbouring nodes inside the spans
@@ -217,17 +221,23 @@ struct ActiveGrid {
 /// Read after the range survey from the active cells only: a few percent
 /// of a block for small features, where surveying every node's
 /// differences made the survey half again as long.
+/// With `second` (3 floats), also the largest |second difference|
+/// f(i+1) - 2 f(i) + f(i-1) along each axis at the spans' nodes that have
+/// both neighbours: what bounds the quadratic hit correction.
 template <class T>
 void active_max_difference(const FieldView<T>& field, const BlockTable& table, const std::vector<std::uint8_t>& active,
-                           float (&out)[3], int threads = 1) {
+                           float (&out)[3], int threads = 1, float* second = nullptr) {
   std::vector<std::size_t> cells;
   for (std::size_t m = 0; m < active.size(); ++m)
     if (active[m] != 0) cells.push_back(m);
   const Dims3 n = field.dims();
   const std::int64_t B = table.block_size;
   const Strides3 s = field.strides();
-  const auto scan = [&](std::size_t begin, std::size_t end, float (&d)[3]) {
-    d[0] = d[1] = d[2] = 0.0f;
+  const bool seconds = second != nullptr;
+  const std::int64_t last[3] = {n.x - 1, n.y - 1, n.z - 1};
+  const std::int64_t stride[3] = {s.x, s.y, s.z};
+  const auto scan = [&](std::size_t begin, std::size_t end, float (&d)[6]) {
+    for (float& x : d) x = 0.0f;
     for (std::size_t q = begin; q < end; ++q) {
       const std::size_t m = cells[q];
       const std::int64_t a = static_cast<std::int64_t>(m % static_cast<std::size_t>(table.cells[0]));
@@ -245,27 +255,38 @@ void active_max_difference(const FieldView<T>& field, const BlockTable& table, c
             if (i < i1) d[0] = std::max(d[0], std::fabs(static_cast<float>(row[(i + 1) * s.x]) - v));
             if (j < j1) d[1] = std::max(d[1], std::fabs(static_cast<float>(row[i * s.x + s.y]) - v));
             if (k < k1) d[2] = std::max(d[2], std::fabs(static_cast<float>(row[i * s.x + s.z]) - v));
+            if (!seconds) continue;
+            const std::int64_t at[3] = {i, j, k};
+            for (int axis = 0; axis < 3; ++axis) {
+              if (at[axis] == 0 || at[axis] == last[axis]) continue;
+              const T* p = row + i * s.x;
+              const float d2 = static_cast<float>(p[stride[axis]]) - 2.0f * v + static_cast<float>(p[-stride[axis]]);
+              d[3 + axis] = std::max(d[3 + axis], std::fabs(d2));
+            }
           }
         }
     }
   };
   const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads),
                                                                            cells.size() / 64 + 1));
-  std::vector<std::array<float, 3>> partial(workers);
+  std::vector<std::array<float, 6>> partial(workers);
   std::vector<std::thread> pool;
   for (std::size_t w = 1; w < workers; ++w)
     pool.emplace_back([&, w] {
-      float d[3];
+      float d[6];
       scan(cells.size() * w / workers, cells.size() * (w + 1) / workers, d);
-      partial[w] = {d[0], d[1], d[2]};
+      std::copy(d, d + 6, partial[w].begin());
     });
-  float d[3];
+  float d[6];
   scan(0, cells.size() / workers, d);
-  partial[0] = {d[0], d[1], d[2]};
+  std::copy(d, d + 6, partial[0].begin());
   for (std::thread& t : pool) t.join();
-  for (int axis = 0; axis < 3; ++axis) {
+  for (std::size_t axis = 0; axis < 3; ++axis) {
     out[axis] = 0.0f;
-    for (const auto& p : partial) out[axis] = std::max(out[axis], p[static_cast<std::size_t>(axis)]);
+    for (const auto& p : partial) out[axis] = std::max(out[axis], p[axis]);
+    if (!seconds) continue;
+    second[axis] = 0.0f;
+    for (const auto& p : partial) second[axis] = std::max(second[axis], p[3 + axis]);
   }
 }
 
