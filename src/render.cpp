@@ -157,7 +157,7 @@ PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, 
 // The block survey: value ranges per macro cell, then the cells the
 // scene's levels can cross. block_size 0 makes one cell of the whole block.
 PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, bool adaptive_step,
-                            int threads) {
+                            bool near_misses, int threads) {
   PreparedBlock b = std::visit(
       [&](const auto& view) {
         const Dims3 n = view.dims();
@@ -171,10 +171,16 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
       field);
   b.active_cells = active_blocks(b.table, iso.level, iso.count);
   finish_active_marks(b);
-  // Adaptive stepping's slope bound, from the active cells only.
-  if (adaptive_step)
-    std::visit([&](const auto& view) { active_max_difference(view, b.table, b.active_cells, b.active.max_difference, threads); },
-               field);
+  // Adaptive stepping's slope bound and the near-miss margin, from the
+  // active cells only.
+  if (adaptive_step || near_misses) {
+    float differences[3], second[3];
+    std::visit([&](const auto& view) {
+      active_max_difference(view, b.table, b.active_cells, differences, threads, near_misses ? second : nullptr);
+    }, field);
+    if (adaptive_step) std::copy(differences, differences + 3, b.active.max_difference);
+    if (near_misses) b.active.correction_bound = 0.125f * (second[0] + second[1] + second[2]);
+  }
   return b;
 }
 
@@ -372,6 +378,8 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
       prepared.push_back(mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, threads)
                                : prepare_block(blocks[k], iso, scene.options.block_size,
                                                scene.options.stepping == Stepping::adaptive &&
+                                                   scene.options.refinement != HitRefinement::exact,
+                                               scene.options.hit_correction == HitCorrection::quadratic &&
                                                    scene.options.refinement != HitRefinement::exact,
                                                threads));
       boxes.push_back(prepared.back().frame.box);

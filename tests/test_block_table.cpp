@@ -286,9 +286,11 @@ TEST(ActiveRuns, MatchABruteForceWalkThroughTheCells) {
 
 // Skipping must not change what is seen. It does move the sample positions
 // (each run starts its own steps), so a ray that grazes a sphere within a
-// fraction of a step may see it in one render and not the other: such flips
-// (hit/miss, or a hit on another sphere) must stay rare, and every other
-// pixel must agree to far below a voxel.
+// fraction of a step may see it in one render and not the other, or (the
+// near-miss check) find the other end of a chord shorter than a voxel: such
+// flips (hit/miss, a hit on another sphere, or depths a quarter voxel
+// apart) must stay rare, and every other pixel must agree to far below a
+// voxel.
 TEST(BlockSkipping, SameHitsAsMarchingEverything) {
   vismo::spheres::Params p;
   p.n = 64;
@@ -316,16 +318,17 @@ TEST(BlockSkipping, SameHitsAsMarchingEverything) {
         const bool a = std::isfinite(all.depth()[px]), b = std::isfinite(skipped.image.depth()[px]);
         if (!a && !b) continue;
         const double dd = a && b ? std::fabs(double(all.depth()[px]) - skipped.image.depth()[px]) : 1e9;
-        if (dd > h) {
+        if (dd > 0.25 * h) {
           ++flips;
         } else {
           ++agreeing;
           sum_sq += dd * dd;
         }
       }
-      // Measured: at most 6 flips of ~2700 hit pixels (0.22%, oblique view).
-      EXPECT_LE(flips, agreeing / 200) << view << " block " << block;
-      // Measured RMS at most 0.0023 h: float rounding of the shifted positions.
+      // Measured: at most 12 flips of ~2700 hit pixels (0.45%, front view,
+      // block 8), 6 before the near-miss checks.
+      EXPECT_LE(flips, agreeing / 100) << view << " block " << block;
+      // Measured RMS at most 0.005 h: float rounding of the shifted positions.
       EXPECT_LT(std::sqrt(sum_sq / agreeing), 0.01 * h) << view << " block " << block;
       EXPECT_LT(skipped.stats.samples, 0.6 * vismo::render_blocks(blocks, [&] {
                   vismo::Scene s = scene;

@@ -44,6 +44,9 @@ vismo::Scene shell_scene(vismo::HitRefinement refinement, float step) {
   scene.camera = vismo::Camera::perspective({0.5, 0.6, 2.3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 30.0);
   scene.options.refinement = refinement;
   scene.options.step = step;
+  // The trilinear interpolant's crossings: the hit correction's near-miss
+  // checks would look for another surface (the corrected one).
+  scene.options.hit_correction = vismo::HitCorrection::none;
   return scene;
 }
 
@@ -110,6 +113,10 @@ TEST(ExactMode, SpheresAtLeastAsAccurateAsStepping) {
   scene.height = 200;
   scene.camera = vismo::spheres::view_camera("front", p);
   scene.options.store_normals = true;
+  const vismo::spheres::Accuracy corrected =
+      vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
+  // Stepping through the same interpolant as the exact mode (no correction).
+  scene.options.hit_correction = vismo::HitCorrection::none;
   const vismo::spheres::Accuracy stepped =
       vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
   scene.options.refinement = vismo::HitRefinement::exact;
@@ -119,4 +126,10 @@ TEST(ExactMode, SpheresAtLeastAsAccurateAsStepping) {
   // The remaining error is the interpolant's, not the search's: depth p99
   // no worse than stepping's by more than rounding.
   EXPECT_LE(exact.depth_p99_h, stepped.depth_p99_h * 1.05 + 1e-3);
+  // Which is why the default, stepping through the corrected interpolant,
+  // beats the exact mode on coverage where spheres span a few voxels.
+  std::printf("mismatched pixels: exact %lld, stepped %lld, stepped with the hit correction %lld\n",
+              static_cast<long long>(exact.mismatched_pixels), static_cast<long long>(stepped.mismatched_pixels),
+              static_cast<long long>(corrected.mismatched_pixels));
+  EXPECT_LT(corrected.mismatched_pixels, exact.mismatched_pixels);
 }

@@ -126,7 +126,10 @@ TEST(QuadraticCorrection, SmallSpheresKeepTheirDepthWithHitCorrection) {
   std::printf("depth p99: %.4f h plain, %.4f h corrected\n", plain.depth_p99_h, corrected.depth_p99_h);
   EXPECT_GT(plain.depth_p99_h, 0.04);
   EXPECT_LT(corrected.depth_p99_h, plain.depth_p99_h / 4);
-  // Only depths move: coverage and normals are the trilinear ones.
-  EXPECT_EQ(corrected.mismatched_pixels, plain.mismatched_pixels);
-  EXPECT_EQ(corrected.normal_p99_deg, plain.normal_p99_deg);
+  // Grazing rays that pass the trilinear spheres but meet the corrected
+  // ones are found by the near-miss checks: coverage improves too.
+  std::printf("mismatched pixels: %lld plain, %lld corrected\n", static_cast<long long>(plain.mismatched_pixels),
+              static_cast<long long>(corrected.mismatched_pixels));
+  EXPECT_LT(corrected.mismatched_pixels, plain.mismatched_pixels / 2);
+  EXPECT_LE(corrected.normal_p99_deg, plain.normal_p99_deg * 1.05);
 }

@@ -42,7 +42,7 @@ struct CaseSpec {
   bool double_values = false;
   int isosurfaces = 1;
   std::uint32_t seed = 1;
-  bool adaptive = false;  ///< adaptive stepping (the survey's neighbour differences)
+  bool adaptive = false;  ///< adaptive stepping, the hit correction and near-miss checks
 };
 
 inline std::string case_name(const CaseSpec& s) {
@@ -139,10 +139,16 @@ inline MarchCase make_case(const CaseSpec& spec) {
   c.active = vismo::ActiveGrid{c.active_cells.data(), c.skip.data(),
                                {c.table.cells[0], c.table.cells[1], c.table.cells[2]},
                                static_cast<float>(c.table.block_size)};
-  if (spec.adaptive)
-    std::visit(
-        [&](const auto& view) { vismo::active_max_difference(view, c.table, c.active_cells, c.active.max_difference); },
-        c.field);
+  if (spec.adaptive) {
+    // The adaptive cases also take the hit correction and its near-miss
+    // checks, as render() does by default.
+    float second[3];
+    std::visit([&](const auto& view) {
+      vismo::active_max_difference(view, c.table, c.active_cells, c.active.max_difference, 1, second);
+    }, c.field);
+    c.active.correction_bound = 0.125f * (second[0] + second[1] + second[2]);
+    c.iso.quadratic_hits = true;
+  }
 
   vismo::RayQueue all;
   const vismo::Box3 box = vismo::field_bounds(c.field);

@@ -226,8 +226,15 @@ inline float quadratic_hit_offset(const ::vismo::GridAccess<T>& g, const ::vismo
   const float cosine = normal.x * b.dx[i] / g.inv_spacing[0] + normal.y * b.dy[i] / g.inv_spacing[1] +
                        normal.z * b.dz[i] / g.inv_spacing[2];
   const float along_voxels = std::fabs(offset) * index_length;
+  // A hit must stay inside the block that found it: blocks are composited
+  // in visibility order, so one moved past the block's exit could hide a
+  // nearer hit of the next block in one decomposition and not in another.
+  const float moved = t + offset;
   // False for NaN too (0 / 0 on a plateau).
-  return along_voxels <= 1.0f && along_voxels * std::fabs(cosine) <= 0.125f ? offset : 0.0f;
+  return along_voxels <= 1.0f && along_voxels * std::fabs(cosine) <= 0.125f && moved >= 0.0f &&
+                 moved <= b.t_exit[i]
+             ? offset
+             : 0.0f;
 }
 
 /// Accumulates a hit of isosurface k at t, lit by `shade`, front to back

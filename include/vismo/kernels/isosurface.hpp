@@ -48,10 +48,14 @@ VISMO_INLINE typename O::M crosses(typename O::F f0, typename O::F f1, typename 
 /// fastest the field can change along its ray (max_difference, per voxel
 /// along each axis, times the ray's voxels per unit t), when that is more
 /// than its fixed step: the field cannot reach a level in between, so no
-/// crossing is skipped that fixed stepping would find.
+/// crossing is skipped that fixed stepping would find. With near_margin > 0
+/// a lane is also listed where it turns away from a level it passed within
+/// near_margin of without crossing (a grazing ray: resolve_events checks
+/// the corrected interpolant there).
 template <class O, bool kAdaptive, class T, std::size_t N>
 VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoParams& iso,
-                                  const float (&max_difference)[3], ::vismo::RayBatch<N>& b) noexcept {
+                                  const float (&max_difference)[3], float near_margin,
+                                  ::vismo::RayBatch<N>& b) noexcept {
   using F = typename O::F;
   using M = typename O::M;
   const std::size_t n = b.size;
@@ -87,6 +91,15 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
     // every comparison with NaN is false, so it flags no crossing.
     M cross = O::mask_false();
     for (int k = 0; k < iso.count; ++k) cross = O::mask_or(cross, crosses<O>(f_old, f, O::set(iso.level[k])));
+    if (near_margin > 0.0f) {
+      const F margin = O::set(near_margin), low = O::set(-near_margin), zero = O::set(0.0f);
+      for (int k = 0; k < iso.count; ++k) {
+        const F gap = f_old - O::set(iso.level[k]), rise = f - f_old;
+        const M above = O::mask_and(O::mask_and(O::gt(gap, zero), O::lt(gap, margin)), O::gt(rise, zero));
+        const M below = O::mask_and(O::mask_and(O::lt(gap, zero), O::gt(gap, low)), O::lt(rise, zero));
+        cross = O::mask_or(cross, O::mask_or(above, below));
+      }
+    }
     const M flagged = O::mask_and(O::mask_or(cross, last), O::first_n(n - i));
     O::store(t_old, b.t_prev + i);
     O::store(t, b.t + i);
@@ -298,6 +311,82 @@ inline void resolve_lane_crossings(const ::vismo::GridAccess<T>& g, const ::vism
     shade_hit<O>(g, iso, b, i, hit_t[h], hit_k[h], counters);
 }
 
+/// The corrected field (trilinear plus quadratic correction) minus `level`
+/// at t along lane i's ray.
+template <class T, std::size_t N>
+inline float corrected_gap(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i, float t,
+                           float level) {
+  const float x = b.ox[i] + t * b.dx[i], y = b.oy[i] + t * b.dy[i], z = b.oz[i] + t * b.dz[i];
+  return sample_lane(g, b, i, t) + ::vismo::quadratic_correction(g, x, y, z) - level;
+}
+
+/// A lane that passed within `margin` of a level without its samples
+/// crossing it: the corrected interpolant may cross where the trilinear one
+/// does not (small curved features, which trilinear interpolation shrinks),
+/// or the trilinear one may dip across between two samples. Looks for the
+/// corrected field's extremum over the last two steps (golden section) and,
+/// if it lies across the level, shades the first crossing before it.
+template <class O, class T, std::size_t N>
+inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, float margin,
+                              ::vismo::RayBatch<N>& b, std::size_t i, ::vismo::MarchCounters& counters) {
+  for (int k = 0; k < iso.count; ++k) {
+    const float level = iso.level[k];
+    const float gap = b.f_prev[i] - level;
+    if (!(::std::fabs(gap) < margin)) continue;
+    const float sign = gap > 0.0f ? 1.0f : -1.0f;  // which side the samples stayed on
+    float lo = ::std::max(0.0f, b.t_prev[i] - b.dt[i]), hi = b.t[i];
+    const float start = sign * corrected_gap(g, b, i, lo, level);
+    if (!(start > 0.0f)) continue;  // already across at the bracket's start: not a graze
+    // Golden section for the minimum of sign * gap over [lo, hi].
+    constexpr float kGolden = 0.618034f;
+    float a = hi - kGolden * (hi - lo), c = lo + kGolden * (hi - lo);
+    float fa = sign * corrected_gap(g, b, i, a, level), fc = sign * corrected_gap(g, b, i, c, level);
+    int samples = 3;
+    for (int it = 0; it < 8 && fa > 0.0f && fc > 0.0f; ++it) {
+      if (fa < fc) {
+        hi = c;
+        c = a;
+        fc = fa;
+        a = hi - kGolden * (hi - lo);
+        fa = sign * corrected_gap(g, b, i, a, level);
+      } else {
+        lo = a;
+        a = c;
+        fa = fc;
+        c = lo + kGolden * (hi - lo);
+        fc = sign * corrected_gap(g, b, i, c, level);
+      }
+      ++samples;
+    }
+    counters.samples += static_cast<std::uint64_t>(samples);
+    const bool a_across = fa <= 0.0f;
+    if (!a_across && !(fc <= 0.0f)) continue;
+    // Bisection from the bracket's start (above) to the point across, then
+    // a secant step between the last two: the hit lands within rounding of
+    // the corrected surface whatever bracket the samples gave, so renders
+    // that step differently (other block sizes) agree on it.
+    float t0 = ::std::max(0.0f, b.t_prev[i] - b.dt[i]), t1 = a_across ? a : c;
+    float g0 = start, g1 = a_across ? fa : fc;
+    for (int it = 0; it < 6; ++it) {
+      const float tm = 0.5f * (t0 + t1);
+      const float gm = sign * corrected_gap(g, b, i, tm, level);
+      if (gm > 0.0f) {
+        t0 = tm;
+        g0 = gm;
+      } else {
+        t1 = tm;
+        g1 = gm;
+      }
+    }
+    counters.samples += 6;
+    const float t_hit = g0 - g1 > 0.0f ? t0 + (t1 - t0) * (g0 / (g0 - g1)) : 0.5f * (t0 + t1);
+    ::vismo::IsoParams uncorrected = iso;  // the hit already lies on the corrected surface
+    uncorrected.quadratic_hits = false;
+    shade_hit<O>(g, uncorrected, b, i, t_hit, k, counters);
+    return;  // one graze per step is enough (levels this close are rare)
+  }
+}
+
 /// Handles the flagged lanes of a fixed-step march: refines and shades
 /// each crossing in ray order, then finishes the lane or moves it to its
 /// next run. Returns how many lanes finished. The common case, a lane that
@@ -321,6 +410,8 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
       single.add(b, i, surface, iso.level[surface]);
     } else if (crossed > 0) {
       resolve_lane_crossings<O>(g, iso, b, i, counters);
+    } else if (active.correction_bound > 0.0f && iso.quadratic_hits && b.a[i] < iso.opaque_threshold) {
+      resolve_near_miss<O>(g, iso, active.correction_bound, b, i, counters);
     }
   }
   resolve_hit_list<O>(g, iso, b, single, counters);
@@ -417,8 +508,9 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
     if (iso.refinement == ::vismo::kExactRefinement) {
       finished += exact_step<O>(grid, active, iso, b, sink, counters);
     } else {
-      const std::size_t events = adaptive ? iso_step<O, true>(grid, iso, active.max_difference, b)
-                                          : iso_step<O, false>(grid, iso, active.max_difference, b);
+      const float near = iso.quadratic_hits ? active.correction_bound : 0.0f;
+      const std::size_t events = adaptive ? iso_step<O, true>(grid, iso, active.max_difference, near, b)
+                                          : iso_step<O, false>(grid, iso, active.max_difference, near, b);
       if (events > 0) finished += resolve_events<O>(grid, active, iso, b, sink, counters);
     }
     if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
