@@ -19,7 +19,7 @@ struct PaperScene {
 
   PaperScene() {
     values = vismo::spheres::make_subdomain(params);
-    for (int r = 0; r < params.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, params, r));
+    blocks = vismo::spheres::subdomain_views(values, params);
   }
 };
 

@@ -21,7 +21,7 @@ struct SphereScene {
     params.K = K;
     params.s = s;
     values = vismo::spheres::make_subdomain(params);
-    for (int r = 0; r < params.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, params, r));
+    blocks = vismo::spheres::subdomain_views(values, params);
     scene.isosurfaces.push_back({1.0});
     scene.width = 480;
     scene.height = 240;

@@ -297,8 +297,7 @@ TEST(BlockSkipping, SameHitsAsMarchingEverything) {
   p.K = 2;
   p.s = 0.5;
   const std::vector<float> values = vismo::spheres::make_subdomain(p);
-  std::vector<vismo::AnyField> blocks;
-  for (int r = 0; r < p.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, p, r));
+  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
   const double h = p.spacing();
   for (const char* view : {"front", "oblique", "inside"}) {
     vismo::Scene scene;

@@ -105,8 +105,7 @@ TEST(ExactMode, SpheresAtLeastAsAccurateAsStepping) {
   p.K = 2;
   p.s = 0.5;
   const std::vector<float> values = vismo::spheres::make_subdomain(p);
-  std::vector<vismo::AnyField> blocks;
-  for (int r = 0; r < p.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, p, r));
+  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
   vismo::Scene scene;
   scene.isosurfaces.push_back({1.0});
   scene.width = 400;

@@ -109,8 +109,7 @@ TEST(QuadraticCorrection, SmallSpheresKeepTheirDepthWithHitCorrection) {
   p.K = 1;
   p.s = 0.125;
   const std::vector<float> values = vismo::spheres::make_subdomain(p);
-  std::vector<vismo::AnyField> blocks;
-  for (int r = 0; r < p.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, p, r));
+  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
   vismo::Scene scene;
   scene.isosurfaces.push_back({1.0});
   scene.width = 800;

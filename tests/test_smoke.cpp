@@ -10,8 +10,7 @@ TEST(Smoke, TwoSpheresFrontView) {
   vismo::spheres::Params p;
   p.n = 24;
   const std::vector<float> values = vismo::spheres::make_subdomain(p);
-  std::vector<vismo::AnyField> blocks{vismo::spheres::subdomain_view(values, p, 0),
-                                      vismo::spheres::subdomain_view(values, p, 1)};
+  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
   vismo::Scene scene;
   scene.isosurfaces.push_back({1.0});
   scene.width = 64;

@@ -36,8 +36,7 @@ SpheresData make_setup(int n, int K, double s) {
   st.params.K = K;
   st.params.s = s;
   st.values = vismo::spheres::make_subdomain(st.params);
-  for (int r = 0; r < st.params.P; ++r)
-    st.blocks.emplace_back(vismo::spheres::subdomain_view(st.values, st.params, r));
+  st.blocks = vismo::spheres::subdomain_views(st.values, st.params);
   return st;
 }
 

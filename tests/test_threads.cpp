@@ -24,8 +24,7 @@ class Determinism : public ::testing::Test {
     params_.K = 2;
     params_.s = 0.5;
     values_ = vismo::spheres::make_subdomain(params_);
-    for (int r = 0; r < params_.P; ++r)
-      blocks_.emplace_back(vismo::spheres::subdomain_view(values_, params_, r));
+    blocks_ = vismo::spheres::subdomain_views(values_, params_);
   }
 
   vismo::RenderResult render(int threads, int batch_size, const std::string& view = "oblique") const {

@@ -57,6 +57,12 @@ FieldView<float> subdomain_view(const std::vector<float>& values, const Params& 
                           "spheres[" + std::to_string(r) + "]");
 }
 
+std::vector<AnyField> subdomain_views(const std::vector<float>& values, const Params& p) {
+  std::vector<AnyField> blocks;
+  for (int r = 0; r < p.P; ++r) blocks.emplace_back(subdomain_view(values, p, r));
+  return blocks;
+}
+
 Camera view_camera(const std::string& view, const Params& p) {
   const Vec3d c{p.P / 2.0, 0.5, 0.5};
   const Vec3d up{0, 1, 0};

@@ -36,6 +36,10 @@ std::vector<float> make_subdomain(const Params& params);
 /// The view of subdomain r's values, at origin (r, 0, 0) with spacing h.
 FieldView<float> subdomain_view(const std::vector<float>& values, const Params& params, int r);
 
+/// The views of all P subdomains (the blocks of one process rendering the
+/// whole dataset), in order r = 0..P-1.
+std::vector<AnyField> subdomain_views(const std::vector<float>& values, const Params& params);
+
 /// The paper's views: "front", "oblique", "inside" (spec: Views).
 Camera view_camera(const std::string& view, const Params& params);
 

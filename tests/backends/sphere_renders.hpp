@@ -24,7 +24,7 @@ struct SphereScene {
   SphereScene() {
     params.n = 48;
     values = vismo::spheres::make_subdomain(params);
-    for (int r = 0; r < params.P; ++r) blocks.emplace_back(vismo::spheres::subdomain_view(values, params, r));
+    blocks = vismo::spheres::subdomain_views(values, params);
   }
 
   vismo::Scene scene(const std::string& view, vismo::Backend backend, int threads, int batch_size) const {
