@@ -31,7 +31,8 @@ std::vector<float> sample_nodes(vismo::Dims3 d, F f) {
 }
 
 float corrected(const vismo::GridAccess<float>& g, float x, float y, float z) {
-  return vismo::kernels::trilinear<Scalar>(g, x, y, z) + vismo::quadratic_correction(g, x, y, z);
+  return vismo::kernels::trilinear<Scalar>(g, x, y, z) +
+         vismo::kernels::quadratic_correction<Scalar>(g, x, y, z);
 }
 
 }  // namespace
@@ -60,7 +61,7 @@ TEST(QuadraticCorrection, ContinuousAcrossCellFacesAndZeroAtNodes) {
   std::vector<float> v(static_cast<std::size_t>(d.x * d.y * d.z));
   for (float& x : v) x = u(rng);
   const vismo::GridAccess<float> g = vismo::make_grid_access(vismo::FieldView<float>(v.data(), d));
-  EXPECT_EQ(vismo::quadratic_correction(g, 3.0f, 4.0f, 5.0f), 0.0f);
+  EXPECT_EQ(vismo::kernels::quadratic_correction<Scalar>(g, 3.0f, 4.0f, 5.0f), 0.0f);
   for (int trial = 0; trial < 500; ++trial) {
     const float y = 4 + 3 * u(rng), z = 4 + 3 * u(rng);
     const float face = static_cast<float>(2 + trial % 5);

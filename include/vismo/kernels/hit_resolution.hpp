@@ -203,61 +203,93 @@ inline float sample_lane(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatc
                       S::mul_add(t, b.dz[i], b.oz[i]));
 }
 
-/// How far lane i's hit at t moves along the ray onto the crossing of the
-/// quadratic-corrected interpolant (HitCorrection::quadratic): one Newton
-/// step, -C(t) over the trilinear field's derivative along the ray (a
-/// central difference half a voxel either side). On a smooth field the
-/// surface moves a small fraction of a voxel along its normal (0.04 voxel
+/// How far each lane's hit at t moves along its ray (o, d) onto the crossing
+/// of the quadratic-corrected interpolant (HitCorrection::quadratic): one
+/// Newton step, -C(t) over the trilinear field's derivative along the ray
+/// (a central difference half a voxel either side). On a smooth field the
+/// surface moves a small fraction of a voxel along its normal n (0.04 voxel
 /// on a sphere of radius 6 voxels; along a grazing ray that is more, by
 /// 1 / cos); a move of more than 1/8 voxel along the normal, or of more
 /// than a voxel along the ray, means a kink or a jump, where the quadratic
-/// model does not hold and the trilinear hit is the better guess: not taken.
+/// model does not hold and the trilinear hit is the better guess: not
+/// taken. `sampled` is set where the step took its two samples (not for a
+/// ray of zero direction, which does not move).
+template <class O, class T>
+VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::GridAccess<T>& g, typename O::F t,
+                                                 const typename O::F (&o)[3], const typename O::F (&d)[3],
+                                                 const typename O::F (&n)[3], typename O::M& sampled) {
+  using F = typename O::F;
+  const F zero = O::set(0.0f);
+  const F index_length = O::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  sampled = O::gt(index_length, zero);
+  // A zero direction samples at t itself (no NaN points reach the gathers).
+  const F half_voxel = O::select(sampled, O::set(0.5f) / index_length, zero);  // world t per half voxel
+  const F slope = (sample_rays<O>(g, t + half_voxel, o, d) - sample_rays<O>(g, t - half_voxel, o, d)) /
+                  (O::set(2.0f) * half_voxel);
+  const F correction = quadratic_correction<O>(g, o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]);
+  const F offset = O::set(-1.0f) * correction / slope;  // exact negation, then the scalar -C / slope
+  // The world direction is d over inv_spacing (t is world distance).
+  const F cosine = n[0] * d[0] / O::set(g.inv_spacing[0]) + n[1] * d[1] / O::set(g.inv_spacing[1]) +
+                   n[2] * d[2] / O::set(g.inv_spacing[2]);
+  const F along_voxels = O::abs(offset) * index_length;
+  // False for NaN too (0 / 0 on a plateau).
+  const typename O::M small_move =
+      O::mask_and(O::le(along_voxels, O::set(1.0f)), O::le(along_voxels * O::abs(cosine), O::set(0.125f)));
+  return O::select(O::mask_and(sampled, small_move), offset, zero);
+}
+
+/// quadratic_hit_offsets for lane i's hit at t alone (one lane, scalar ops):
+/// the path of hits resolved one by one.
 template <class T, std::size_t N>
 inline float quadratic_hit_offset(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
                                   float t, ::vismo::Vec3f normal, std::uint64_t& samples) {
-  const float index_length = std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i] + b.dz[i] * b.dz[i]);
-  if (!(index_length > 0.0f)) return 0.0f;
-  const float half_voxel = 0.5f / index_length;  // world t per half voxel
-  const float slope = (sample_lane(g, b, i, t + half_voxel) - sample_lane(g, b, i, t - half_voxel)) / (2 * half_voxel);
-  samples += 2;
-  const float x = b.ox[i] + t * b.dx[i], y = b.oy[i] + t * b.dy[i], z = b.oz[i] + t * b.dz[i];
-  const float offset = -::vismo::quadratic_correction(g, x, y, z) / slope;
-  // The world direction is d over inv_spacing (t is world distance).
-  const float cosine = normal.x * b.dx[i] / g.inv_spacing[0] + normal.y * b.dy[i] / g.inv_spacing[1] +
-                       normal.z * b.dz[i] / g.inv_spacing[2];
-  const float along_voxels = std::fabs(offset) * index_length;
-  // False for NaN too (0 / 0 on a plateau).
-  return along_voxels <= 1.0f && along_voxels * std::fabs(cosine) <= 0.125f ? offset : 0.0f;
+  using S = ::vismo::ScalarLaneOps;
+  const float o[3] = {b.ox[i], b.oy[i], b.oz[i]}, d[3] = {b.dx[i], b.dy[i], b.dz[i]};
+  const float n[3] = {normal.x, normal.y, normal.z};
+  bool sampled = false;
+  const float offset = quadratic_hit_offsets<S>(g, t, o, d, n, sampled);
+  samples += sampled ? 2 : 0;
+  return offset;
 }
 
 /// Accumulates a hit of isosurface k at t, lit by `shade`, front to back
-/// into lane i (premultiplied); records the first hit's depth (moved by
-/// the hit correction if asked) and normal.
-template <class T, std::size_t N>
-inline void accumulate_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
-                           std::size_t i, float t, int k, ::vismo::Vec3f normal, float shade,
-                           std::uint64_t& samples) {
+/// into lane i (premultiplied); records the first hit's depth, moved by
+/// `depth_offset` (the hit correction's), and normal.
+template <std::size_t N>
+inline void blend_hit(const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b, std::size_t i, float t, int k,
+                      ::vismo::Vec3f normal, float shade, float depth_offset) {
   const float weight = (1.0f - b.a[i]) * iso.opacity[k];
   b.r[i] += weight * iso.red[k] * shade;
   b.g[i] += weight * iso.green[k] * shade;
   b.b[i] += weight * iso.blue[k] * shade;
   b.a[i] += weight;
   if (b.depth[i] == ::std::numeric_limits<float>::infinity()) {
-    // Only the first hit's depth is kept, so only it is corrected.
-    b.depth[i] = b.t_base[i] + t + (iso.quadratic_hits ? quadratic_hit_offset(g, b, i, t, normal, samples) : 0.0f);
+    b.depth[i] = b.t_base[i] + t + depth_offset;
     b.nx[i] = normal.x;
     b.ny[i] = normal.y;
     b.nz[i] = normal.z;
   }
 }
 
-/// Ends refinement of the hits [h, h + kLanes), computes their normals and
-/// shading as vectors and accumulates each into its lane. Returns the
-/// trilinear samples the normals took.
+/// blend_hit for one hit, corrected if asked when it is the lane's first
+/// (only the first hit's depth is kept, so only it is corrected).
+template <class T, std::size_t N>
+inline void accumulate_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
+                           std::size_t i, float t, int k, ::vismo::Vec3f normal, float shade,
+                           std::uint64_t& samples) {
+  const bool corrected = iso.quadratic_hits && b.depth[i] == ::std::numeric_limits<float>::infinity();
+  const float depth_offset = corrected ? quadratic_hit_offset(g, b, i, t, normal, samples) : 0.0f;
+  blend_hit(iso, b, i, t, k, normal, shade, depth_offset);
+}
+
+/// Ends refinement of the hits [h, h + kLanes), computes their normals,
+/// shading and (for first hits) depth corrections as vectors and
+/// accumulates each into its lane. Returns the trilinear samples taken.
 template <class O, class T, std::size_t N>
 inline std::size_t shade_hits(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
                               ::vismo::RayBatch<N>& b, const HitList<N>& hits, std::size_t h) {
   using F = typename O::F;
+  using M = typename O::M;
   const F t = final_crossing<O>(O::load(hits.t0 + h), O::load(hits.d0 + h), O::load(hits.t1 + h),
                                 O::load(hits.d1 + h));
   F o[3], d[3], p[3], n[3];
@@ -267,19 +299,33 @@ inline std::size_t shade_hits(const ::vismo::GridAccess<T>& g, const ::vismo::Is
   const F shade = O::set(iso.ambient) +
                   O::set(iso.diffuse) * O::abs(n[0] * O::set(iso.light.x) + n[1] * O::set(iso.light.y) +
                                                n[2] * O::set(iso.light.z));
+  const std::size_t real = hits.count - h < O::kLanes ? hits.count - h : O::kLanes;
   // Lane by lane from here: there is no scatter op, and each hit updates
   // only a few values of its lane.
-  alignas(64) float out[5][O::kLanes];
+  alignas(64) float out[6][O::kLanes];
+  std::size_t correction_samples = 0;
+  F offset = O::set(0.0f);
+  if (iso.quadratic_hits) {
+    // A lane appears once per list, so its depth is still unset here
+    // exactly when this hit will be its first.
+    const M first_hit = O::mask_and(
+        O::first_n(real), O::mask_not(O::ne(O::gather(b.depth, O::load(hits.lane + h)),
+                                            O::set(::std::numeric_limits<float>::infinity()))));
+    if (O::count_true(first_hit) > 0) {
+      M sampled;
+      offset = quadratic_hit_offsets<O>(g, t, o, d, n, sampled);
+      correction_samples = 2 * O::count_true(O::mask_and(first_hit, sampled));
+    }
+  }
   O::store(t, out[0]);
   for (int a = 0; a < 3; ++a) O::store(n[a], out[1 + a]);
   O::store(shade, out[4]);
-  const std::size_t real = hits.count - h < O::kLanes ? hits.count - h : O::kLanes;
-  std::uint64_t correction_samples = 0;
+  O::store(offset, out[5]);
   for (std::size_t l = 0; l < real; ++l)
-    accumulate_hit(g, iso, b, static_cast<std::size_t>(hits.lane[h + l]), out[0][l], hits.surface[h + l],
-                   {out[1][l], out[2][l], out[3][l]}, out[4][l], correction_samples);
+    blend_hit(iso, b, static_cast<std::size_t>(hits.lane[h + l]), out[0][l], hits.surface[h + l],
+              {out[1][l], out[2][l], out[3][l]}, out[4][l], out[5][l]);
   const std::size_t per_hit = iso.normals == 2 ? 0 : (iso.normals == 1 ? 3 : 6);
-  return per_hit * real + static_cast<std::size_t>(correction_samples);
+  return per_hit * real + correction_samples;
 }
 
 /// Refines (iso.refinement 0 linear, 1 Illinois, 2 bisection), shades and

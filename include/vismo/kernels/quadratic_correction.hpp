@@ -1,14 +1,20 @@
-// The quadratic correction of the trilinear interpolant (one point, scalar
-// code): what makes hit depths of small, curved features accurate.
-#pragma once
+// The quadratic correction of the trilinear interpolant, over a lane-ops
+// policy: what makes hit depths of small, curved features accurate
+// (per-target header: see kernel_namespace.hpp).
+#if defined(VISMO_KERNELS_QUADRATIC_CORRECTION_HPP_) == defined(VISMO_TARGET_TOGGLE)
+#ifdef VISMO_KERNELS_QUADRATIC_CORRECTION_HPP_
+#undef VISMO_KERNELS_QUADRATIC_CORRECTION_HPP_
+#else
+#define VISMO_KERNELS_QUADRATIC_CORRECTION_HPP_
+#endif
 
-#include <cmath>
-#include <cstddef>
 #include <cstdint>
 
 #include "vismo/grid_access.hpp"
+#include "vismo/kernels/kernel_namespace.hpp"
+#include "vismo/macros.hpp"
 
-namespace vismo {
+VISMO_KERNEL_BEGIN
 
 /// C(x) with trilinear(x) + C(x) exact for quadratic fields: C = -1/2 sum
 /// over axes a of w_a (1 - w_a) D_aa(x), where w is x's position in its cell
@@ -20,47 +26,65 @@ namespace vismo {
 /// for a sphere of radius rho, which shrinks small spheres; the corrected
 /// interpolant's error is third order. At the grid's last nodes the second
 /// difference of the neighbour inward stands in (exact for quadratics); axes
-/// of two nodes contribute nothing. Reads the 32 nodes around the cell.
-template <class T>
-float quadratic_correction(const GridAccess<T>& g, float x, float y, float z) {
-  const float p[3] = {x, y, z};
-  const std::ptrdiff_t stride[3] = {g.sx, g.sy, g.sz};
-  int cell[3];
-  float w[3];
+/// of two nodes contribute nothing. Reads the 32 nodes around each lane's
+/// cell: its 8 corners as trilinear() fetches them, and the nodes before and
+/// after each of its 12 edges (24 gathers). Edge cells select rather than
+/// branch, so lanes of a vector may lie in different cells.
+template <class O, class T>
+VISMO_INLINE typename O::F quadratic_correction(const ::vismo::GridAccess<T>& g, typename O::F x,
+                                                typename O::F y, typename O::F z) {
+  using F = typename O::F;
+  using I = typename O::I;
+  using M = typename O::M;
+  const F p[3] = {x, y, z};
+  const std::int32_t stride[3] = {g.sx, g.sy, g.sz};
+  const F zero = O::set(0.0f), one = O::set(1.0f), two = O::set(2.0f);
+  F cell[3], w[3];
   for (int a = 0; a < 3; ++a) {
     // The cell trilinear() samples: floor(x) clamped to the grid's cells.
-    float c = std::floor(p[a]);
-    c = c < g.cell_lo[a] ? g.cell_lo[a] : (c > g.cell_hi[a] ? g.cell_hi[a] : c);
-    cell[a] = static_cast<int>(c);
-    w[a] = p[a] - c;
+    cell[a] = O::min(O::max(O::floor(p[a]), O::set(g.cell_lo[a])), O::set(g.cell_hi[a]));
+    w[a] = p[a] - cell[a];
   }
-  const T* base = g.corner[0] + cell[0] * stride[0] + cell[1] * stride[1] + cell[2] * stride[2];
-  float correction = 0.0f;
+  const I index = O::to_int(cell[0]) * O::set_int(g.sx) + O::to_int(cell[1]) * O::set_int(g.sy) +
+                  O::to_int(cell[2]) * O::set_int(g.sz);
+  F corner[8];  // x bit 0, y bit 1, z bit 2 of the corner number
+  O::gather_corners(g, index, corner);
+  F correction = zero;
   for (int a = 0; a < 3; ++a) {
-    // Nodes along a: cell_lo .. cell_hi + 1.
-    const int first = static_cast<int>(g.cell_lo[a]), last = static_cast<int>(g.cell_hi[a]) + 1;
-    const float weight = w[a] * (1.0f - w[a]);
-    if (last - first < 2 || weight == 0.0f) continue;
-    const bool low_edge = cell[a] == first, high_edge = cell[a] + 1 == last;
+    // Axes of two nodes have no second difference.
+    if (g.cell_hi[a] - g.cell_lo[a] < 1.0f) continue;
+    const F weight = w[a] * (one - w[a]);
+    const M low_edge = O::mask_not(O::ne(cell[a], O::set(g.cell_lo[a])));
+    const M high_edge = O::mask_not(O::ne(cell[a], O::set(g.cell_hi[a])));
+    // Offsets of the nodes before and after each line along a; at the
+    // grid's edge they fall back on nodes that exist, whose values the
+    // edge rule below discards.
+    const F before_cells = O::max(cell[a] - one, O::set(g.cell_lo[a])) - cell[a];
+    const F after_cells = O::min(cell[a] + one, O::set(g.cell_hi[a])) - cell[a] + one;
+    const I before_offset = index + O::to_int(before_cells) * O::set_int(stride[a]);
+    const I after_offset = index + O::to_int(after_cells) * O::set_int(stride[a]);
+    const int bit_a = 1 << a, bit_b = 1 << ((a + 1) % 3), bit_c = 1 << ((a + 2) % 3);
     const int b = (a + 1) % 3, c = (a + 2) % 3;
-    const std::ptrdiff_t sa = stride[a];
-    float sum = 0.0f;
+    F sum = zero;
     // The four lines of the cell along a: second differences at both of
     // their cell nodes, interpolated along a, then bilinearly across.
     for (int ob = 0; ob < 2; ++ob)
       for (int oc = 0; oc < 2; ++oc) {
-        const T* line = base + ob * stride[b] + oc * stride[c];
-        const float f0 = static_cast<float>(line[0]), f1 = static_cast<float>(line[sa]);
-        const float before = low_edge ? 0.0f : static_cast<float>(line[-sa]);
-        const float after = high_edge ? 0.0f : static_cast<float>(line[2 * sa]);
-        const float at_0 = f1 - 2.0f * f0 + before, at_1 = after - 2.0f * f1 + f0;
-        const float d0 = low_edge ? at_1 : at_0, d1 = high_edge ? at_0 : at_1;
-        const float across = (ob ? w[b] : 1.0f - w[b]) * (oc ? w[c] : 1.0f - w[c]);
-        sum += across * (d0 + w[a] * (d1 - d0));
+        const int start = (ob ? bit_b : 0) | (oc ? bit_c : 0);
+        const F f0 = corner[start], f1 = corner[start | bit_a];
+        const F before = O::select(low_edge, zero, O::gather(g.corner[start], before_offset));
+        const F after = O::select(high_edge, zero, O::gather(g.corner[start], after_offset));
+        const F at_0 = f1 - two * f0 + before, at_1 = after - two * f1 + f0;
+        const F d0 = O::select(low_edge, at_1, at_0), d1 = O::select(high_edge, at_0, at_1);
+        const F across = (ob ? w[b] : one - w[b]) * (oc ? w[c] : one - w[c]);
+        sum = sum + across * (d0 + w[a] * (d1 - d0));
       }
-    correction -= 0.5f * weight * sum;
+    // A lane on a node plane of a adds nothing (not even a rounded zero).
+    correction = O::select(O::ne(weight, zero), correction - O::set(0.5f) * weight * sum, correction);
   }
   return correction;
 }
 
-}  // namespace vismo
+VISMO_KERNEL_END
+
+#endif  // per-target include guard
