@@ -317,7 +317,7 @@ template <class T, std::size_t N>
 inline float corrected_gap(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i, float t,
                            float level) {
   const float x = b.ox[i] + t * b.dx[i], y = b.oy[i] + t * b.dy[i], z = b.oz[i] + t * b.dz[i];
-  return sample_lane(g, b, i, t) + ::vismo::quadratic_correction(g, x, y, z) - level;
+  return sample_lane(g, b, i, t) + quadratic_correction<::vismo::ScalarLaneOps>(g, x, y, z) - level;
 }
 
 /// A lane that passed within `margin` of a level without its samples
