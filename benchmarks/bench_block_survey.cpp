@@ -1,7 +1,10 @@
 // Cost of the block survey of one subdomain of the paper's scene (n = 240,
 // 8-cell macro cells) on 1 and 2 threads, with the portable row fold and
-// the backend's SIMD one (detail::row_survey()). The
+// the backend's SIMD one (detail::rows_survey()). The
 // bytes/s counter compares it with reading the field once.
+// BM_SurveyStep times the steps after the range fold, and the whole one-pass
+// survey of prepare_block, on Table 1 scenes (K spheres per axis, radius
+// R / radius_div), whose active cells differ.
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -17,7 +20,7 @@ void BM_BlockSurvey(benchmark::State& state) {
   const std::vector<float> values = vismo::spheres::make_subdomain(params);
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
   const int threads = static_cast<int>(state.range(0));
-  const vismo::SurveyRowFloat rows = state.range(1) != 0 ? vismo::detail::row_survey() : nullptr;
+  const vismo::SurveyRowsFloat rows = state.range(1) != 0 ? vismo::detail::rows_survey() : nullptr;
   for (auto _ : state) {
     vismo::BlockTable table = vismo::build_block_table(view, 8, threads, rows);
     benchmark::DoNotOptimize(table.min.data());
@@ -26,11 +29,54 @@ void BM_BlockSurvey(benchmark::State& state) {
                           static_cast<std::int64_t>(values.size() * sizeof(float)));
 }
 
+enum SurveyStep { kActiveMarks, kSkipDistances, kMaxDifference, kMaxAndSecondDifference, kOnePassSurvey };
+
+void BM_SurveyStep(benchmark::State& state) {
+  vismo::spheres::Params params;
+  params.K = static_cast<int>(state.range(0));
+  params.s = 1.0 / static_cast<double>(state.range(1));
+  const auto step = static_cast<SurveyStep>(state.range(2));
+  const int threads = 2;
+  const std::vector<float> values = vismo::spheres::make_subdomain(params);
+  const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
+  const vismo::BlockTable table = vismo::build_block_table(view, 8, threads, vismo::detail::rows_survey());
+  const float level = 1.0f;
+  const std::vector<std::uint8_t> active = vismo::active_blocks(table, &level, 1);
+  std::int64_t active_count = 0;
+  for (std::uint8_t a : active) active_count += a;
+  const vismo::BoxDifferencesFloat boxes = vismo::detail::box_differences();
+  for (auto _ : state) {
+    float difference[3], second[3];
+    std::vector<std::uint8_t> marks;
+    switch (step) {
+      case kActiveMarks: benchmark::DoNotOptimize(vismo::active_blocks(table, &level, 1).data()); break;
+      case kSkipDistances: benchmark::DoNotOptimize(vismo::skip_distances(active, table.cells, 16).data()); break;
+      case kMaxDifference: vismo::active_max_difference(view, table, active, difference, threads, nullptr, boxes); break;
+      case kMaxAndSecondDifference:
+        vismo::active_max_difference(view, table, active, difference, threads, second, boxes);
+        break;
+      case kOnePassSurvey:
+        benchmark::DoNotOptimize(vismo::survey_active_cells(view, 8, &level, 1, marks, difference, nullptr, threads,
+                                                            vismo::detail::rows_survey(), boxes)
+                                     .min.data());
+        break;
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["active_cells"] = static_cast<double>(active_count);
+}
+
 }  // namespace
 
 BENCHMARK(BM_BlockSurvey)
     ->ArgNames({"threads", "simd"})
     ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+BENCHMARK(BM_SurveyStep)
+    ->ArgNames({"K", "radius_div", "step"})
+    ->ArgsProduct({{1, 4}, {1, 4}, {kActiveMarks, kSkipDistances, kMaxDifference, kMaxAndSecondDifference, kOnePassSurvey}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -44,7 +44,8 @@ const detail::BackendEntry* detail::find_backend(Backend backend) {
 
 #if !defined(VISMO_HAVE_HIGHWAY)
 RowRaySetup detail::row_ray_setup() { return &setup_row_rays; }
-SurveyRowFloat detail::row_survey() { return &survey_row_float; }
+SurveyRowsFloat detail::rows_survey() { return &survey_rows_float; }
+BoxDifferencesFloat detail::box_differences() { return &box_differences_float; }
 #endif
 
 const char* backend_name(Backend backend) {

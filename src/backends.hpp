@@ -48,9 +48,12 @@ std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_si
 /// The fastest ray-queue set-up compiled in (every backend uses it: it
 /// agrees bit for bit with setup_row_rays, so the queue is the same).
 RowRaySetup row_ray_setup();
-/// The fastest block-survey row fold compiled in (agrees bit for bit with
-/// survey_row_float).
-SurveyRowFloat row_survey();
+/// The fastest block-survey rows fold compiled in (agrees with
+/// survey_rows_float as SurveyRowsFloat requires).
+SurveyRowsFloat rows_survey();
+/// The fastest neighbour-difference fold of active_max_difference compiled
+/// in (agrees bit for bit with box_differences_float).
+BoxDifferencesFloat box_differences();
 #if defined(VISMO_HAVE_VE)
 const BackendEntry& ve_backend();
 #endif

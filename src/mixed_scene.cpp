@@ -198,7 +198,7 @@ MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int b
         for (std::size_t k = 0; k < fields.size(); ++k) {
           const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
           grids.field[k] = make_grid_access(view);
-          tables.push_back(build_block_table(view, edge, threads, detail::row_survey()));
+          tables.push_back(build_block_table(view, edge, threads, detail::rows_survey()));
         }
         b.grids = grids;
         b.frame = BlockFrame{first.bounds(), first.origin(), first.spacing()};

@@ -154,27 +154,24 @@ PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, 
   return b;
 }
 
-// The block survey: value ranges per macro cell, then the cells the
-// scene's levels can cross. block_size 0 makes one cell of the whole block.
+// The block survey: value ranges per macro cell, the cells the scene's
+// levels can cross, and for adaptive stepping their slope bound, in one
+// pass. block_size 0 makes one cell of the whole block.
 PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, bool adaptive_step,
                             int threads) {
-  PreparedBlock b = std::visit(
+  PreparedBlock b;
+  std::visit(
       [&](const auto& view) {
         const Dims3 n = view.dims();
-        const int edge = block_size > 0 ? block_size
-                                         : static_cast<int>(std::max({n.x, n.y, n.z}));
-        return PreparedBlock{AnyGrid{make_grid_access(view)},
-                             BlockFrame{view.bounds(), view.origin(), view.spacing()},
-                             build_block_table(view, edge, threads, detail::row_survey()), {}, {}, {}, 0,
-                             std::nullopt, {}};
+        const int edge = block_size > 0 ? block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
+        b.grid = AnyGrid{make_grid_access(view)};
+        b.frame = BlockFrame{view.bounds(), view.origin(), view.spacing()};
+        b.table = survey_active_cells(view, edge, iso.level, iso.count, b.active_cells,
+                                      adaptive_step ? b.active.max_difference : nullptr, nullptr, threads,
+                                      detail::rows_survey(), detail::box_differences());
       },
       field);
-  b.active_cells = active_blocks(b.table, iso.level, iso.count);
   finish_active_marks(b);
-  // Adaptive stepping's slope bound, from the active cells only.
-  if (adaptive_step)
-    std::visit([&](const auto& view) { active_max_difference(view, b.table, b.active_cells, b.active.max_difference, threads); },
-               field);
   return b;
 }
 

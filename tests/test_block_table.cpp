@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "spheres.hpp"
@@ -390,4 +392,67 @@ TEST(BlockTable, ActiveMaxDifferenceIsTheLargestNeighbourStepInsideTheActiveSpan
   EXPECT_EQ(none[0], 0.0f);
   EXPECT_EQ(none[1], 0.0f);
   EXPECT_EQ(none[2], 0.0f);
+}
+
+// The one-pass survey gives, bit for bit, what its three separate steps give:
+// float fields (unit stride, with the backend's SIMD folds or the portable
+// ones), a double field and a float field with x stride 2 (transposed
+// layout), every block size, thread counts that split the slabs unevenly,
+// and with or without the slope bounds.
+TEST(BlockTable, OnePassSurveyEqualsTableMarksAndDifferences) {
+  const vismo::Dims3 d{21, 14, 17};
+  const std::size_t count = static_cast<std::size_t>(d.x * d.y * d.z);
+  const std::vector<float> v = random_values(count, 11);
+  const std::vector<double> wide(v.begin(), v.end());
+  std::vector<float> strided(2 * count, 7.0f);
+  for (std::size_t m = 0; m < count; ++m) strided[2 * m] = v[m];
+  const vismo::FieldView<float> unit(v.data(), d);
+  const vismo::FieldView<double> doubles(wide.data(), d);
+  const vismo::FieldLayout every_other{0, {2, 2 * d.x, 2 * d.x * d.y}};
+  const vismo::FieldView<float> skipping(strided.data(), d, {0, 0, 0}, {1, 1, 1}, every_other);
+  const float levels[2] = {0.35f, -0.8f};
+  const auto check = [&](const auto& f, vismo::SurveyRowsFloat rows, vismo::BoxDifferencesFloat boxes) {
+    for (int block : {1, 3, 4, 8, 100})
+      for (int threads : {1, 2, 3})
+        for (int level_count : {1, 2}) {
+          SCOPED_TRACE("block " + std::to_string(block) + " threads " + std::to_string(threads) + " levels " +
+                       std::to_string(level_count));
+          const vismo::BlockTable want = vismo::build_block_table(f, block, threads, rows);
+          const std::vector<std::uint8_t> want_active = vismo::active_blocks(want, levels, level_count);
+          float want_d[3], want_d2[3];
+          vismo::active_max_difference(f, want, want_active, want_d, threads, want_d2, boxes);
+          std::vector<std::uint8_t> active;
+          float got_d[3], got_d2[3];
+          const vismo::BlockTable got =
+              vismo::survey_active_cells(f, block, levels, level_count, active, got_d, got_d2, threads, rows, boxes);
+          ASSERT_EQ(got.size(), want.size());
+          EXPECT_EQ(std::memcmp(got.min.data(), want.min.data(), want.size() * sizeof(float)), 0);
+          EXPECT_EQ(std::memcmp(got.max.data(), want.max.data(), want.size() * sizeof(float)), 0);
+          EXPECT_EQ(active, want_active);
+          EXPECT_EQ(std::memcmp(got_d, want_d, sizeof(want_d)), 0);
+          EXPECT_EQ(std::memcmp(got_d2, want_d2, sizeof(want_d2)), 0);
+          // Without the slope bounds: the same table and marks.
+          std::vector<std::uint8_t> marks_only;
+          const vismo::BlockTable ranges =
+              vismo::survey_active_cells(f, block, levels, level_count, marks_only, nullptr, nullptr, threads, rows);
+          EXPECT_EQ(std::memcmp(ranges.min.data(), want.min.data(), want.size() * sizeof(float)), 0);
+          EXPECT_EQ(marks_only, want_active);
+        }
+  };
+  check(unit, nullptr, nullptr);
+  check(unit, vismo::survey_rows_float, vismo::box_differences_float);
+  check(doubles, nullptr, nullptr);
+  check(skipping, nullptr, nullptr);
+}
+
+// A non-finite value stops the one-pass survey as it stops the table.
+TEST(BlockTable, OnePassSurveyRejectsNonFiniteValues) {
+  const vismo::Dims3 d{6, 5, 4};
+  std::vector<float> v(static_cast<std::size_t>(d.x * d.y * d.z), 0.5f);
+  v[static_cast<std::size_t>(2 + 6 * (3 + 5 * 1))] = std::numeric_limits<float>::quiet_NaN();
+  const vismo::FieldView<float> f(v.data(), d, {0, 0, 0}, {1, 1, 1}, {}, "density");
+  const float level = 0.5f;
+  std::vector<std::uint8_t> active;
+  float difference[3];
+  EXPECT_THROW(vismo::survey_active_cells(f, 2, &level, 1, active, difference, nullptr, 2), vismo::InvalidArgument);
 }

@@ -86,25 +86,86 @@ void survey_row(const T* row, Stride stride, std::size_t nx, const SurveyColumns
   }
 }
 
-/// Folds one unit-stride row of float nodes into the columns as
-/// survey_row does. Implementations must agree with it bit for bit (the
-/// block table, and so the image, must not depend on which one runs);
-/// backends supply SIMD ones (detail::row_survey()).
-using SurveyRowFloat = void (*)(const float* row, std::size_t nx, const SurveyColumns& col);
-
-/// The portable SurveyRowFloat.
+/// The portable fold of one unit-stride row of float nodes.
 inline void survey_row_float(const float* row, std::size_t nx, const SurveyColumns& col) {
   survey_row(row, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
 }
 
-/// Macro cells of `block_size` cells along each axis; a block size at least
-/// as large as the field makes a single macro cell (no skipping). Throws
-/// InvalidArgument (see throw_first_non_finite) if the field holds a
-/// non-finite value: rendering it would be silent garbage.
-/// `float_rows` surveys unit-stride float rows (the common layout) if given.
+/// Folds `rows` unit-stride rows of float nodes, `row_stride` apart, into
+/// the columns as survey_row_float does one row after another: lo and hi
+/// bit for bit, poison NaN in the same columns. Backends supply SIMD
+/// implementations (detail::rows_survey()) that take the rows' range in
+/// registers and touch the columns once; the result cannot differ, since
+/// the first least value of a sequence is the first least of its parts'
+/// first least values (and likewise for the greatest).
+using SurveyRowsFloat = void (*)(const float* first, std::ptrdiff_t row_stride, std::size_t rows, std::size_t nx,
+                                 const SurveyColumns& col);
+
+/// The portable SurveyRowsFloat.
+inline void survey_rows_float(const float* first, std::ptrdiff_t row_stride, std::size_t rows, std::size_t nx,
+                              const SurveyColumns& col) {
+  for (std::size_t r = 0; r < rows; ++r) survey_row_float(first + static_cast<std::ptrdiff_t>(r) * row_stride, nx, col);
+}
+
+/// A box of nodes, spans inclusive per axis, in a field whose last node
+/// along each axis is `last`: one run of active macro cells along x.
+struct DifferenceBox {
+  std::int64_t lo[3], hi[3];
+  std::int64_t last[3];
+};
+
+/// Raises maxima[0..2] to the largest |difference| of neighbouring nodes
+/// along x, y, z inside `box`, and with `seconds` maxima[3..5] to the
+/// largest |second difference| f(i+1) - 2 f(i) + f(i-1) along each axis at
+/// the box's nodes that have both neighbours in the field. Node i of row
+/// (j, k) is origin[i * sx + j * sy + k * sz].
+template <class T, class Stride>
+void fold_box_differences(const T* origin, Stride sx, std::ptrdiff_t sy, std::ptrdiff_t sz, const DifferenceBox& box,
+                          bool seconds, float* maxima) {
+  const auto at = [&](const T* row, std::int64_t i) { return static_cast<float>(row[i * sx]); };
+  const std::int64_t i0 = box.lo[0], i1 = box.hi[0];
+  // Second differences along x only where both x neighbours exist.
+  const std::int64_t inner0 = std::max<std::int64_t>(i0, 1), inner1 = std::min(i1, box.last[0] - 1);
+  float d[6];
+  std::copy(maxima, maxima + 6, d);
+  for (std::int64_t k = box.lo[2]; k <= box.hi[2]; ++k)
+    for (std::int64_t j = box.lo[1]; j <= box.hi[1]; ++j) {
+      const T* row = origin + j * sy + k * sz;
+      for (std::int64_t i = i0; i < i1; ++i) d[0] = std::max(d[0], std::fabs(at(row, i + 1) - at(row, i)));
+      if (j < box.hi[1])
+        for (std::int64_t i = i0; i <= i1; ++i) d[1] = std::max(d[1], std::fabs(at(row + sy, i) - at(row, i)));
+      if (k < box.hi[2])
+        for (std::int64_t i = i0; i <= i1; ++i) d[2] = std::max(d[2], std::fabs(at(row + sz, i) - at(row, i)));
+      if (!seconds) continue;
+      for (std::int64_t i = inner0; i <= inner1; ++i)
+        d[3] = std::max(d[3], std::fabs(at(row, i + 1) - 2.0f * at(row, i) + at(row, i - 1)));
+      if (j > 0 && j < box.last[1])
+        for (std::int64_t i = i0; i <= i1; ++i)
+          d[4] = std::max(d[4], std::fabs(at(row + sy, i) - 2.0f * at(row, i) + at(row - sy, i)));
+      if (k > 0 && k < box.last[2])
+        for (std::int64_t i = i0; i <= i1; ++i)
+          d[5] = std::max(d[5], std::fabs(at(row + sz, i) - 2.0f * at(row, i) + at(row - sz, i)));
+    }
+  std::copy(d, d + 6, maxima);
+}
+
+/// fold_box_differences over float nodes with unit x stride. SIMD
+/// implementations (detail::box_differences()) must agree with it bit for
+/// bit; they can, since a maximum does not depend on the order it is taken in.
+using BoxDifferencesFloat = void (*)(const float* origin, std::ptrdiff_t sy, std::ptrdiff_t sz,
+                                     const DifferenceBox& box, bool seconds, float* maxima);
+
+/// The portable BoxDifferencesFloat.
+inline void box_differences_float(const float* origin, std::ptrdiff_t sy, std::ptrdiff_t sz, const DifferenceBox& box,
+                                  bool seconds, float* maxima) {
+  fold_box_differences(origin, std::integral_constant<std::ptrdiff_t, 1>{}, sy, sz, box, seconds, maxima);
+}
+
+namespace detail {
+
+/// The block table's macro-cell counts and empty ranges for `field`.
 template <class T>
-BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1,
-                             SurveyRowFloat float_rows = nullptr) {
+BlockTable empty_block_table(const FieldView<T>& field, int block_size) {
   BlockTable table;
   const Dims3 n = field.dims();
   table.block_size = std::max(1, block_size);
@@ -114,50 +175,74 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
   const std::size_t count = static_cast<std::size_t>(table.cells[0]) * table.cells[1] * table.cells[2];
   table.min.assign(count, std::numeric_limits<float>::infinity());
   table.max.assign(count, -std::numeric_limits<float>::infinity());
+  return table;
+}
+
+/// Fills `table` (from empty_block_table) one slab of macro cells (the
+/// planes k0..k1 of macro layer c) at a time, slabs taken by `threads`
+/// workers in turn; then calls slab_done(c, worker) on the same thread,
+/// while the slab's nodes are still in cache. Throws as build_block_table.
+template <class T, class SlabDone>
+void survey_slabs(const FieldView<T>& field, BlockTable& table, int threads, SurveyRowsFloat float_rows,
+                  const SlabDone& slab_done) {
   (void)float_rows;  // read for float fields only
-  const int mz = table.cells[2];
+  const Dims3 n = field.dims();
+  const std::int64_t B = table.block_size;
+  const int my = table.cells[1], mz = table.cells[2];
   std::atomic<bool> bad{false};
-  // For each row of macro cells (b, c): first reduce the rows of nodes it
-  // spans element by element into per-column min / max (independent
-  // lanes: this loop vectorises), then each macro cell's x-range of columns.
-  auto survey = [&](int c_begin, int c_end) {
+  std::atomic<int> next_slab{0};
+  // A slab's planes are read front to back: a slab is contiguous in the
+  // common layout, so the reads stream. The rows a macro row spans in a
+  // plane (the last is the next one's first) fold element by element into
+  // its per-column min / max; the macro cells then take their x-range of
+  // columns.
+  const auto survey = [&](int worker) {
     const std::size_t nx = static_cast<std::size_t>(n.x);
-    std::vector<float> col_lo(nx), col_hi(nx), col_poison(nx);
-    const std::ptrdiff_t sx = field.strides().x;
-    for (int c = c_begin; c < c_end; ++c)
-      for (int b = 0; b < table.cells[1]; ++b) {
-        const std::int64_t j0 = b * B, k0 = c * B;
-        const std::int64_t j1 = std::min(j0 + B, n.y - 1), k1 = std::min(k0 + B, n.z - 1);
-        std::fill(col_lo.begin(), col_lo.end(), std::numeric_limits<float>::infinity());
-        std::fill(col_hi.begin(), col_hi.end(), -std::numeric_limits<float>::infinity());
-        std::fill(col_poison.begin(), col_poison.end(), 0.0f);
-        float* VISMO_RESTRICT lo = col_lo.data();
-        float* VISMO_RESTRICT hi = col_hi.data();
-        float* VISMO_RESTRICT poison = col_poison.data();
-        for (std::int64_t k = k0; k <= k1; ++k)
-          for (std::int64_t j = j0; j <= j1; ++j) {
-            const T* row = field.first_node() + field.offset(0, j, k);
-            const SurveyColumns col{lo, hi, poison};
-            if constexpr (std::is_same_v<T, float>) {
-              if (sx == 1 && float_rows != nullptr) {
-                float_rows(row, nx, col);
-                continue;
-              }
-            }
-            // A compile-time unit stride lets the common layout vectorise.
-            if (sx == 1)
-              survey_row(row, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
-            else
-              survey_row(row, sx, nx, col);
-          }
+    // Per macro row b: lo, hi and poison columns, side by side.
+    std::vector<float> accumulators(3 * nx * static_cast<std::size_t>(my));
+    const auto columns = [&](std::int64_t b) {
+      float* lo = accumulators.data() + 3 * nx * static_cast<std::size_t>(b);
+      return SurveyColumns{lo, lo + nx, lo + 2 * nx};
+    };
+    const std::ptrdiff_t sx = field.strides().x, sy = field.strides().y;
+    // Folds the rows j0..j1 of plane k into `col`.
+    const auto fold = [&](std::int64_t j0, std::int64_t j1, std::int64_t k, const SurveyColumns& col) {
+      const T* first = field.first_node() + field.offset(0, j0, k);
+      if constexpr (std::is_same_v<T, float>) {
+        if (sx == 1 && float_rows != nullptr) {
+          float_rows(first, sy, static_cast<std::size_t>(j1 - j0 + 1), nx, col);
+          return;
+        }
+      }
+      for (std::int64_t j = j0; j <= j1; ++j) {
+        const T* row = first + (j - j0) * sy;
+        // A compile-time unit stride lets the common layout vectorise.
+        if (sx == 1)
+          survey_row(row, std::integral_constant<std::ptrdiff_t, 1>{}, nx, col);
+        else
+          survey_row(row, sx, nx, col);
+      }
+    };
+    for (int c = next_slab++; c < mz; c = next_slab++) {
+      for (std::int64_t b = 0; b < my; ++b) {
+        const SurveyColumns col = columns(b);
+        std::fill(col.lo, col.lo + nx, std::numeric_limits<float>::infinity());
+        std::fill(col.hi, col.hi + nx, -std::numeric_limits<float>::infinity());
+        std::fill(col.poison, col.poison + nx, 0.0f);
+      }
+      const std::int64_t k0 = c * B, k1 = std::min(k0 + B, n.z - 1);
+      for (std::int64_t k = k0; k <= k1; ++k)
+        for (std::int64_t b = 0; b < my; ++b) fold(b * B, std::min(b * B + B, n.y - 1), k, columns(b));
+      for (int b = 0; b < my; ++b) {
+        const SurveyColumns col = columns(b);
         for (int a = 0; a < table.cells[0]; ++a) {
           const std::size_t i0 = static_cast<std::size_t>(a * B);
           const std::size_t i1 = std::min(i0 + static_cast<std::size_t>(B), nx - 1);
-          float cell_lo = lo[i0], cell_hi = hi[i0], cell_poison = poison[i0];
+          float cell_lo = col.lo[i0], cell_hi = col.hi[i0], cell_poison = col.poison[i0];
           for (std::size_t i = i0 + 1; i <= i1; ++i) {
-            cell_lo = std::min(cell_lo, lo[i]);
-            cell_hi = std::max(cell_hi, hi[i]);
-            cell_poison += poison[i];
+            cell_lo = std::min(cell_lo, col.lo[i]);
+            cell_hi = std::max(cell_hi, col.hi[i]);
+            cell_poison += col.poison[i];
           }
           table.min[table.index(a, b, c)] = cell_lo;
           table.max[table.index(a, b, c)] = cell_hi;
@@ -166,16 +251,93 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
           if (cell_poison != 0.0f || !std::isfinite(cell_hi - cell_lo)) bad.store(true, std::memory_order_relaxed);
         }
       }
+      slab_done(c, worker);
+    }
   };
   const int workers = std::max(1, std::min(threads, mz));
-  if (workers == 1) {
-    survey(0, mz);
-  } else {
-    std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w) pool.emplace_back(survey, mz * w / workers, mz * (w + 1) / workers);
-    for (auto& t : pool) t.join();
-  }
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(survey, w);
+  survey(0);
+  for (auto& t : pool) t.join();
   if (bad.load()) throw_first_non_finite(field);
+}
+
+/// Whether some level lies in [lo, hi].
+inline bool holds_a_level(float lo, float hi, const float* levels, int level_count) {
+  for (int k = 0; k < level_count; ++k)
+    if (levels[k] >= lo && levels[k] <= hi) return true;
+  return false;
+}
+
+/// The runs of consecutive active cells along x in macro layer c, one box of
+/// nodes each: neighbouring cells share their face nodes, so a run's nodes
+/// are the union of its cells' spans, read row by row in long contiguous
+/// spans instead of many short ones. `cells_before` gets the active cells
+/// of the boxes before each one.
+template <class T>
+void append_active_runs(const FieldView<T>& field, const BlockTable& table, const std::uint8_t* active, int c,
+                        std::vector<DifferenceBox>& boxes, std::vector<std::size_t>& cells_before,
+                        std::size_t& cell_count) {
+  const Dims3 n = field.dims();
+  const std::int64_t B = table.block_size;
+  for (int b = 0; b < table.cells[1]; ++b)
+    for (int a = 0; a < table.cells[0];) {
+      if (active[table.index(a, b, c)] == 0) {
+        ++a;
+        continue;
+      }
+      const int run_begin = a;
+      while (a < table.cells[0] && active[table.index(a, b, c)] != 0) ++a;
+      const std::int64_t i0 = run_begin * B, j0 = b * B, k0 = c * B;
+      boxes.push_back({{i0, j0, k0},
+                       {std::min(a * B, n.x - 1), std::min(j0 + B, n.y - 1), std::min(k0 + B, n.z - 1)},
+                       {n.x - 1, n.y - 1, n.z - 1}});
+      cells_before.push_back(cell_count);
+      cell_count += static_cast<std::size_t>(a - run_begin);
+    }
+}
+
+/// Raises `maxima` (6 floats, as fold_box_differences) over boxes[begin, end).
+template <class T>
+void fold_boxes(const FieldView<T>& field, const std::vector<DifferenceBox>& boxes, std::size_t begin,
+                std::size_t end, bool seconds, BoxDifferencesFloat float_boxes, float* maxima) {
+  (void)float_boxes;  // read for float fields only
+  const Strides3 s = field.strides();
+  for (std::size_t q = begin; q < end; ++q) {
+    if constexpr (std::is_same_v<T, float>) {
+      if (s.x == 1 && float_boxes != nullptr) {
+        float_boxes(field.first_node(), s.y, s.z, boxes[q], seconds, maxima);
+        continue;
+      }
+    }
+    if (s.x == 1)
+      fold_box_differences(field.first_node(), std::integral_constant<std::ptrdiff_t, 1>{}, s.y, s.z, boxes[q],
+                           seconds, maxima);
+    else
+      fold_box_differences(field.first_node(), s.x, s.y, s.z, boxes[q], seconds, maxima);
+  }
+}
+
+/// The largest of each of the first `count` maxima over the workers' partial ones.
+inline void merge_maxima(const std::vector<std::array<float, 6>>& partial, int first, int count, float* out) {
+  for (int q = 0; q < count; ++q) {
+    out[q] = 0.0f;
+    for (const auto& p : partial) out[q] = std::max(out[q], p[static_cast<std::size_t>(first + q)]);
+  }
+}
+
+}  // namespace detail
+
+/// Macro cells of `block_size` cells along each axis; a block size at least
+/// as large as the field makes a single macro cell (no skipping). Throws
+/// InvalidArgument (see throw_first_non_finite) if the field holds a
+/// non-finite value: rendering it would be silent garbage.
+/// `float_rows` surveys unit-stride float rows (the common layout) if given.
+template <class T>
+BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1,
+                             SurveyRowsFloat float_rows = nullptr) {
+  BlockTable table = detail::empty_block_table(field, block_size);
+  detail::survey_slabs(field, table, threads, float_rows, [](int, int) {});
   return table;
 }
 
@@ -185,11 +347,7 @@ BlockTable build_block_table(const FieldView<T>& field, int block_size, int thre
 inline std::vector<std::uint8_t> active_blocks(const BlockTable& table, const float* levels, int level_count) {
   std::vector<std::uint8_t> active(table.size(), 0);
   for (std::size_t m = 0; m < table.size(); ++m)
-    for (int k = 0; k < level_count; ++k)
-      if (levels[k] >= table.min[m] && levels[k] <= table.max[m]) {
-        active[m] = 1;
-        break;
-      }
+    active[m] = detail::holds_a_level(table.min[m], table.max[m], levels, level_count) ? 1 : 0;
   return active;
 }
 
@@ -224,70 +382,75 @@ struct ActiveGrid {
 /// With `second` (3 floats), also the largest |second difference|
 /// f(i+1) - 2 f(i) + f(i-1) along each axis at the spans' nodes that have
 /// both neighbours: what bounds the quadratic hit correction.
+/// `float_boxes` reads unit-stride float fields if given.
 template <class T>
 void active_max_difference(const FieldView<T>& field, const BlockTable& table, const std::vector<std::uint8_t>& active,
-                           float (&out)[3], int threads = 1, float* second = nullptr) {
-  std::vector<std::size_t> cells;
-  for (std::size_t m = 0; m < active.size(); ++m)
-    if (active[m] != 0) cells.push_back(m);
-  const Dims3 n = field.dims();
-  const std::int64_t B = table.block_size;
-  const Strides3 s = field.strides();
+                           float (&out)[3], int threads = 1, float* second = nullptr,
+                           BoxDifferencesFloat float_boxes = nullptr) {
+  std::vector<DifferenceBox> boxes;
+  std::vector<std::size_t> cells_before;
+  std::size_t cell_count = 0;
+  for (int c = 0; c < table.cells[2]; ++c)
+    detail::append_active_runs(field, table, active.data(), c, boxes, cells_before, cell_count);
   const bool seconds = second != nullptr;
-  const std::int64_t last[3] = {n.x - 1, n.y - 1, n.z - 1};
-  const std::int64_t stride[3] = {s.x, s.y, s.z};
-  const auto scan = [&](std::size_t begin, std::size_t end, float (&d)[6]) {
-    for (float& x : d) x = 0.0f;
-    for (std::size_t q = begin; q < end; ++q) {
-      const std::size_t m = cells[q];
-      const std::int64_t a = static_cast<std::int64_t>(m % static_cast<std::size_t>(table.cells[0]));
-      const std::int64_t b = static_cast<std::int64_t>(m / static_cast<std::size_t>(table.cells[0]) %
-                                                       static_cast<std::size_t>(table.cells[1]));
-      const std::int64_t c = static_cast<std::int64_t>(m / (static_cast<std::size_t>(table.cells[0]) *
-                                                            static_cast<std::size_t>(table.cells[1])));
-      const std::int64_t i0 = a * B, j0 = b * B, k0 = c * B;
-      const std::int64_t i1 = std::min(i0 + B, n.x - 1), j1 = std::min(j0 + B, n.y - 1), k1 = std::min(k0 + B, n.z - 1);
-      for (std::int64_t k = k0; k <= k1; ++k)
-        for (std::int64_t j = j0; j <= j1; ++j) {
-          const T* row = field.first_node() + field.offset(0, j, k);
-          for (std::int64_t i = i0; i <= i1; ++i) {
-            const float v = static_cast<float>(row[i * s.x]);
-            if (i < i1) d[0] = std::max(d[0], std::fabs(static_cast<float>(row[(i + 1) * s.x]) - v));
-            if (j < j1) d[1] = std::max(d[1], std::fabs(static_cast<float>(row[i * s.x + s.y]) - v));
-            if (k < k1) d[2] = std::max(d[2], std::fabs(static_cast<float>(row[i * s.x + s.z]) - v));
-            if (!seconds) continue;
-            const std::int64_t at[3] = {i, j, k};
-            for (int axis = 0; axis < 3; ++axis) {
-              if (at[axis] == 0 || at[axis] == last[axis]) continue;
-              const T* p = row + i * s.x;
-              const float d2 = static_cast<float>(p[stride[axis]]) - 2.0f * v + static_cast<float>(p[-stride[axis]]);
-              d[3 + axis] = std::max(d[3 + axis], std::fabs(d2));
-            }
-          }
-        }
-    }
-  };
   const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads),
-                                                                           cells.size() / 64 + 1));
-  std::vector<std::array<float, 6>> partial(workers);
+                                                                           cell_count / 64 + 1));
+  // Worker w takes the boxes that start in its share of the active cells.
+  const auto first_box = [&](std::size_t w) {
+    return static_cast<std::size_t>(std::lower_bound(cells_before.begin(), cells_before.end(),
+                                                     cell_count * w / workers) -
+                                    cells_before.begin());
+  };
+  std::vector<std::array<float, 6>> partial(workers, std::array<float, 6>{});
+  const auto scan = [&](std::size_t w) {
+    detail::fold_boxes(field, boxes, first_box(w), first_box(w + 1), seconds, float_boxes, partial[w].data());
+  };
   std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < workers; ++w)
-    pool.emplace_back([&, w] {
-      float d[6];
-      scan(cells.size() * w / workers, cells.size() * (w + 1) / workers, d);
-      std::copy(d, d + 6, partial[w].begin());
-    });
-  float d[6];
-  scan(0, cells.size() / workers, d);
-  std::copy(d, d + 6, partial[0].begin());
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(scan, w);
+  scan(0);
   for (std::thread& t : pool) t.join();
-  for (std::size_t axis = 0; axis < 3; ++axis) {
-    out[axis] = 0.0f;
-    for (const auto& p : partial) out[axis] = std::max(out[axis], p[axis]);
-    if (!seconds) continue;
-    second[axis] = 0.0f;
-    for (const auto& p : partial) second[axis] = std::max(second[axis], p[3 + axis]);
-  }
+  detail::merge_maxima(partial, 0, 3, out);
+  if (seconds) detail::merge_maxima(partial, 3, 3, second);
+}
+
+/// The block survey of a scene's isosurfaces in one pass over the field:
+/// the block table (as build_block_table), the macro cells holding one of
+/// the levels (as active_blocks), and with `max_difference` (3 floats) the
+/// largest neighbour differences over those cells, with `second` also the
+/// second differences (both as active_max_difference). Each slab's active
+/// cells are read right after its range survey, while its nodes are still
+/// in cache.
+template <class T>
+BlockTable survey_active_cells(const FieldView<T>& field, int block_size, const float* levels, int level_count,
+                               std::vector<std::uint8_t>& active, float* max_difference, float* second = nullptr,
+                               int threads = 1, SurveyRowsFloat float_rows = nullptr,
+                               BoxDifferencesFloat float_boxes = nullptr) {
+  BlockTable table = detail::empty_block_table(field, block_size);
+  active.assign(table.size(), 0);
+  const std::size_t workers = static_cast<std::size_t>(std::max(1, std::min(threads, table.cells[2])));
+  std::vector<std::array<float, 6>> partial(workers, std::array<float, 6>{});
+  struct Boxes {
+    std::vector<DifferenceBox> boxes;
+    std::vector<std::size_t> cells_before;
+  };
+  std::vector<Boxes> scratch(workers);
+  const std::size_t layer = static_cast<std::size_t>(table.cells[0]) * static_cast<std::size_t>(table.cells[1]);
+  detail::survey_slabs(field, table, threads, float_rows, [&](int c, int worker) {
+    for (std::size_t m = layer * static_cast<std::size_t>(c); m < layer * static_cast<std::size_t>(c + 1); ++m)
+      active[m] = detail::holds_a_level(table.min[m], table.max[m], levels, level_count) ? 1 : 0;
+    if (max_difference == nullptr) return;
+    Boxes& mine = scratch[static_cast<std::size_t>(worker)];
+    mine.boxes.clear();
+    mine.cells_before.clear();
+    std::size_t cell_count = 0;
+    detail::append_active_runs(field, table, active.data(), c, mine.boxes, mine.cells_before, cell_count);
+    detail::fold_boxes(field, mine.boxes, 0, mine.boxes.size(), second != nullptr, float_boxes,
+                       partial[static_cast<std::size_t>(worker)].data());
+  });
+  if (max_difference == nullptr) return table;
+  detail::merge_maxima(partial, 0, 3, max_difference);
+  if (second != nullptr) detail::merge_maxima(partial, 3, 3, second);
+  return table;
 }
 
 /// Finds the first run of consecutive active macro cells that the ray
@@ -414,24 +577,33 @@ inline std::vector<std::uint8_t> skip_distances(const std::vector<std::uint8_t>&
         dist[at(a, b, c)] = static_cast<std::uint8_t>(std::min<int>(dist[at(a, b, c)], run));
       }
     }
-  // Along y, then z: d(p) = min over offsets k of max(|k|, d(p + k e)).
+  // Along y, then z: d(p) = min over offsets k of max(|k|, d(p + k e)),
+  // a whole x-row of cells at a time (independent lanes: vectorises).
+  // An offset at or beyond a cell's best cannot lower it, so the row stops
+  // at its largest best instead of each cell at its own.
   std::vector<std::uint8_t> next(dist.size());
   for (int axis = 1; axis < 3; ++axis) {
     const int n = axis == 1 ? ny : nz;
+    const std::size_t step = axis == 1 ? static_cast<std::size_t>(nx) : static_cast<std::size_t>(nx) * ny;
     for (int c = 0; c < nz; ++c)
-      for (int b = 0; b < ny; ++b)
-        for (int a = 0; a < nx; ++a) {
-          const int here = axis == 1 ? b : c;
-          int best = dist[at(a, b, c)];
-          for (int k = 1; k < best && k <= cap; ++k) {
-            for (int q : {here - k, here + k}) {
-              if (q < 0 || q >= n) continue;
-              const int dq = axis == 1 ? dist[at(a, q, c)] : dist[at(a, b, q)];
-              best = std::min(best, std::max(k, dq));
+      for (int b = 0; b < ny; ++b) {
+        const int here = axis == 1 ? b : c;
+        const std::size_t row = at(0, b, c);
+        std::uint8_t* VISMO_RESTRICT best = next.data() + row;
+        const std::uint8_t* VISMO_RESTRICT from = dist.data();
+        std::copy(from + row, from + row + nx, best);
+        for (int k = 1; k < *std::max_element(best, best + nx); ++k)
+          for (int q : {here - k, here + k}) {
+            if (q < 0 || q >= n) continue;
+            const std::uint8_t* VISMO_RESTRICT other = from + row + (static_cast<std::ptrdiff_t>(q - here) *
+                                                                      static_cast<std::ptrdiff_t>(step));
+            const std::uint8_t offset = static_cast<std::uint8_t>(k);
+            for (int a = 0; a < nx; ++a) {
+              const std::uint8_t via = other[a] > offset ? other[a] : offset;
+              best[a] = via < best[a] ? via : best[a];
             }
           }
-          next[at(a, b, c)] = static_cast<std::uint8_t>(best);
-        }
+      }
     dist.swap(next);
   }
   return dist;

@@ -260,32 +260,70 @@ TEST_P(HighwayTargets, RowRaySetupEqualsReferenceBitForBit) {
   }
 }
 
-// The library's SIMD survey row fold gives the reference's bits on every
+// The library's SIMD survey rows fold gives the reference's bits on every
 // target: row lengths around the vector widths (tails, rows shorter than a
-// vector), random values with signed zeros and ties; a non-finite value
-// poisons its column alike.
-TEST_P(HighwayTargets, RowSurveyEqualsReferenceBitForBit) {
-  const SurveyRowFloat simd = detail::row_survey();
+// vector), 1 to 10 rows, random values with signed zeros and ties; a
+// non-finite value poisons its column alike.
+TEST_P(HighwayTargets, RowsSurveyEqualsReferenceBitForBit) {
+  const SurveyRowsFloat simd = detail::rows_survey();
   std::mt19937 rng(29);
   std::uniform_int_distribution<int> pick(-4, 4);
   for (std::size_t nx : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{16}, std::size_t{17},
-                         std::size_t{33}, std::size_t{240}, std::size_t{241}}) {
-    SCOPED_TRACE("nx " + std::to_string(nx));
-    std::vector<float> row(nx);
-    std::vector<float> ref[3], got[3];
-    for (int c = 0; c < 3; ++c) {
-      ref[c].assign(nx, c == 0 ? 1.0f : (c == 1 ? -1.0f : 0.0f));
-      got[c] = ref[c];
+                         std::size_t{33}, std::size_t{240}, std::size_t{241}})
+    for (std::size_t rows = 1; rows <= 10; ++rows) {
+      SCOPED_TRACE("nx " + std::to_string(nx) + " rows " + std::to_string(rows));
+      const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(nx) + 3;
+      std::vector<float> plane(static_cast<std::size_t>(stride) * rows);
+      std::vector<float> ref[3], got[3];
+      for (int c = 0; c < 3; ++c) {
+        ref[c].assign(nx, c == 0 ? 1.0f : (c == 1 ? -1.0f : 0.0f));
+        got[c] = ref[c];
+      }
+      for (int pass = 0; pass < 2; ++pass) {  // the second folds into what the first left
+        // Few distinct values (ties, -0 and +0) so selection order shows.
+        for (float& v : plane) v = pick(rng) == 0 ? -0.0f : 0.25f * static_cast<float>(pick(rng));
+        if (nx > 5 && pass == 1)
+          plane[static_cast<std::size_t>(stride) * (rows - 1) + 5] = std::numeric_limits<float>::infinity();
+        for (std::size_t r = 0; r < rows; ++r)
+          survey_row_float(plane.data() + static_cast<std::ptrdiff_t>(r) * stride, nx,
+                           SurveyColumns{ref[0].data(), ref[1].data(), ref[2].data()});
+        simd(plane.data(), stride, rows, nx, SurveyColumns{got[0].data(), got[1].data(), got[2].data()});
+      }
+      for (int c = 0; c < 2; ++c)
+        ASSERT_EQ(std::memcmp(got[c].data(), ref[c].data(), nx * sizeof(float)), 0) << "column array " << c;
+      for (std::size_t i = 0; i < nx; ++i) ASSERT_EQ(std::isnan(got[2][i]), std::isnan(ref[2][i])) << "poison " << i;
     }
-    for (int pass = 0; pass < 2; ++pass) {  // the second folds into what the first left
-      // Few distinct values (ties, -0 and +0) so selection order shows.
-      for (float& v : row) v = pick(rng) == 0 ? -0.0f : 0.25f * static_cast<float>(pick(rng));
-      if (nx > 5 && pass == 1) row[5] = std::numeric_limits<float>::infinity();
-      survey_row_float(row.data(), nx, SurveyColumns{ref[0].data(), ref[1].data(), ref[2].data()});
-      simd(row.data(), nx, SurveyColumns{got[0].data(), got[1].data(), got[2].data()});
+}
+
+// The library's SIMD neighbour-difference fold gives the reference's
+// maxima on every target: boxes from one node wide to wider than a vector,
+// at the field's faces (where second differences lose a neighbour) and
+// inside, with and without second differences, folding into earlier maxima.
+TEST_P(HighwayTargets, BoxDifferencesEqualReferenceBitForBit) {
+  const BoxDifferencesFloat simd = detail::box_differences();
+  const Dims3 n{41, 7, 6};
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> value(-3.0f, 3.0f);
+  std::vector<float> field(static_cast<std::size_t>(n.x * n.y * n.z));
+  for (float& v : field) v = value(rng);
+  const std::int64_t last[3] = {n.x - 1, n.y - 1, n.z - 1};
+  for (int trial = 0; trial < 300; ++trial) {
+    DifferenceBox box{};
+    for (int axis = 0; axis < 3; ++axis) {
+      std::uniform_int_distribution<std::int64_t> pick(0, last[axis]);
+      const std::int64_t a = pick(rng), b = pick(rng);
+      box.lo[axis] = std::min(a, b);
+      box.hi[axis] = std::max(a, b);
+      box.last[axis] = last[axis];
     }
-    for (int c = 0; c < 3; ++c)
-      ASSERT_EQ(std::memcmp(got[c].data(), ref[c].data(), nx * sizeof(float)), 0) << "column array " << c;
+    const bool seconds = trial % 2 == 0;
+    float ref[6], got[6];
+    for (int q = 0; q < 6; ++q) ref[q] = got[q] = trial % 3 == 0 ? 0.5f : 0.0f;
+    box_differences_float(field.data(), n.x, n.x * n.y, box, seconds, ref);
+    simd(field.data(), n.x, n.x * n.y, box, seconds, got);
+    ASSERT_EQ(std::memcmp(got, ref, sizeof(ref)), 0)
+        << "box x " << box.lo[0] << ".." << box.hi[0] << " y " << box.lo[1] << ".." << box.hi[1] << " z "
+        << box.lo[2] << ".." << box.hi[2];
   }
 }
 
