@@ -395,10 +395,10 @@ TEST(BlockTable, ActiveMaxDifferenceIsTheLargestNeighbourStepInsideTheActiveSpan
 }
 
 // The one-pass survey gives, bit for bit, what its three separate steps give:
-// float fields (unit stride, with the backend's SIMD folds or the portable
-// ones), a double field and a float field with x stride 2 (transposed
-// layout), every block size, thread counts that split the slabs unevenly,
-// and with or without the slope bounds.
+// float fields (unit stride, with the portable folds or the generic
+// loops), a double field, a float field with x stride 2 and one whose y
+// axis runs backwards through memory, every block size, thread counts
+// that split the slabs unevenly, and with or without the slope bounds.
 TEST(BlockTable, OnePassSurveyEqualsTableMarksAndDifferences) {
   const vismo::Dims3 d{21, 14, 17};
   const std::size_t count = static_cast<std::size_t>(d.x * d.y * d.z);
@@ -410,6 +410,15 @@ TEST(BlockTable, OnePassSurveyEqualsTableMarksAndDifferences) {
   const vismo::FieldView<double> doubles(wide.data(), d);
   const vismo::FieldLayout every_other{0, {2, 2 * d.x, 2 * d.x * d.y}};
   const vismo::FieldView<float> skipping(strided.data(), d, {0, 0, 0}, {1, 1, 1}, every_other);
+  // y runs backwards through memory: node (i, j, k) of `v` at row ny - 1 - j.
+  std::vector<float> mirrored(count);
+  for (std::int64_t k = 0; k < d.z; ++k)
+    for (std::int64_t j = 0; j < d.y; ++j)
+      for (std::int64_t i = 0; i < d.x; ++i)
+        mirrored[static_cast<std::size_t>(i + d.x * ((d.y - 1 - j) + d.y * k))] =
+            v[static_cast<std::size_t>(i + d.x * (j + d.y * k))];
+  const vismo::FieldLayout flipped_y{0, {1, -d.x, d.x * d.y}};
+  const vismo::FieldView<float> flipped(mirrored.data() + (d.y - 1) * d.x, d, {0, 0, 0}, {1, 1, 1}, flipped_y);
   const float levels[2] = {0.35f, -0.8f};
   const auto check = [&](const auto& f, vismo::SurveyRowsFloat rows, vismo::BoxDifferencesFloat boxes) {
     for (int block : {1, 3, 4, 8, 100})
@@ -443,6 +452,8 @@ TEST(BlockTable, OnePassSurveyEqualsTableMarksAndDifferences) {
   check(unit, vismo::survey_rows_float, vismo::box_differences_float);
   check(doubles, nullptr, nullptr);
   check(skipping, nullptr, nullptr);
+  check(flipped, nullptr, nullptr);
+  check(flipped, vismo::survey_rows_float, vismo::box_differences_float);
 }
 
 // A non-finite value stops the one-pass survey as it stops the table.

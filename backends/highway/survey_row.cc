@@ -27,6 +27,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 void survey_rows_simd(const float* first, std::ptrdiff_t row_stride, std::size_t rows, std::size_t nx,
                       const SurveyColumns& col) {
+  if (rows == 0) return;
   const hn::ScalableTag<float> d;
   const std::size_t lanes = hn::Lanes(d);
   // Vectors cover [0, body); the reference folds the rest.
@@ -35,14 +36,19 @@ void survey_rows_simd(const float* first, std::ptrdiff_t row_stride, std::size_t
   // The caller folds the macro rows of a plane in turn, each starting at the
   // last row of the one before: the reads wait on memory unless the rows
   // two macro rows on are asked for while these are folded. Prefetches
-  // cannot fault, so running past the field's end is harmless.
-  const std::uintptr_t group_bytes = (rows - 1) * static_cast<std::uintptr_t>(row_stride) * sizeof(float);
-  const std::uintptr_t ahead = reinterpret_cast<std::uintptr_t>(first) + 2 * group_bytes;
+  // cannot fault, so running past the field's end is harmless; addresses
+  // are integers so that no pointer leaves the array. Strides may be
+  // negative (a flipped axis): the prefetches then walk down.
+  constexpr std::ptrdiff_t kLine = 64;
+  const std::ptrdiff_t group_bytes =
+      static_cast<std::ptrdiff_t>(rows - 1) * row_stride * static_cast<std::ptrdiff_t>(sizeof(float));
+  const std::ptrdiff_t line_step = group_bytes < 0 ? -kLine : kLine;
+  const std::size_t group_lines = static_cast<std::size_t>(group_bytes < 0 ? -group_bytes : group_bytes) / kLine;
   const std::size_t vectors = body / lanes;
-  const std::uintptr_t lines_per_vector = vectors > 0 ? (group_bytes / 64 + vectors) / vectors : 0;
-  std::uintptr_t next_line = ahead;
+  const std::size_t lines_per_vector = vectors > 0 ? (group_lines + vectors) / vectors : 0;
+  std::uintptr_t next_line = reinterpret_cast<std::uintptr_t>(first) + static_cast<std::uintptr_t>(2 * group_bytes);
   for (std::size_t i = 0; i < body; i += lanes) {
-    for (std::uintptr_t q = 0; q < lines_per_vector; ++q, next_line += 64)
+    for (std::size_t q = 0; q < lines_per_vector; ++q, next_line += static_cast<std::uintptr_t>(line_step))
       hwy::Prefetch(reinterpret_cast<const float*>(next_line));
     // The rows' range of these columns in registers, from the empty range
     // (which no value fails to replace, and which an all-infinite column

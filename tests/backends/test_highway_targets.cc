@@ -292,6 +292,18 @@ TEST_P(HighwayTargets, RowsSurveyEqualsReferenceBitForBit) {
       for (int c = 0; c < 2; ++c)
         ASSERT_EQ(std::memcmp(got[c].data(), ref[c].data(), nx * sizeof(float)), 0) << "column array " << c;
       for (std::size_t i = 0; i < nx; ++i) ASSERT_EQ(std::isnan(got[2][i]), std::isnan(ref[2][i])) << "poison " << i;
+      // The same rows bottom up, through a negative stride (a flipped axis).
+      const float* last_row = plane.data() + static_cast<std::ptrdiff_t>(rows - 1) * stride;
+      for (std::size_t r = 0; r < rows; ++r)
+        survey_row_float(last_row - static_cast<std::ptrdiff_t>(r) * stride, nx,
+                         SurveyColumns{ref[0].data(), ref[1].data(), ref[2].data()});
+      simd(last_row, -stride, rows, nx, SurveyColumns{got[0].data(), got[1].data(), got[2].data()});
+      for (int c = 0; c < 2; ++c)
+        ASSERT_EQ(std::memcmp(got[c].data(), ref[c].data(), nx * sizeof(float)), 0) << "bottom up, column array " << c;
+      // No rows: the columns stay as they are.
+      simd(plane.data(), stride, 0, nx, SurveyColumns{got[0].data(), got[1].data(), got[2].data()});
+      for (int c = 0; c < 2; ++c)
+        ASSERT_EQ(std::memcmp(got[c].data(), ref[c].data(), nx * sizeof(float)), 0) << "no rows, column array " << c;
     }
 }
 
