@@ -154,33 +154,31 @@ PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, 
   return b;
 }
 
-// The block survey: value ranges per macro cell, then the cells the
-// scene's levels can cross. block_size 0 makes one cell of the whole block.
+// The block survey: value ranges per macro cell, the cells the scene's
+// levels can cross, and for adaptive stepping and the near-miss checks
+// their slope and curvature bounds, in one pass. block_size 0 makes one
+// cell of the whole block.
 PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, bool adaptive_step,
                             bool near_misses, int threads) {
-  PreparedBlock b = std::visit(
+  PreparedBlock b;
+  // Adaptive stepping's slope bound and the near-miss margin need the
+  // active cells' differences (first, and second for the margin).
+  float differences[3], second[3];
+  std::visit(
       [&](const auto& view) {
         const Dims3 n = view.dims();
-        const int edge = block_size > 0 ? block_size
-                                         : static_cast<int>(std::max({n.x, n.y, n.z}));
-        return PreparedBlock{AnyGrid{make_grid_access(view)},
-                             BlockFrame{view.bounds(), view.origin(), view.spacing()},
-                             build_block_table(view, edge, threads, detail::row_survey()), {}, {}, {}, 0,
-                             std::nullopt, {}};
+        const int edge = block_size > 0 ? block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
+        b.grid = AnyGrid{make_grid_access(view)};
+        b.frame = BlockFrame{view.bounds(), view.origin(), view.spacing()};
+        b.table = survey_active_cells(view, edge, iso.level, iso.count, b.active_cells,
+                                      adaptive_step || near_misses ? differences : nullptr,
+                                      near_misses ? second : nullptr, threads,
+                                      detail::rows_survey(), detail::box_differences());
       },
       field);
-  b.active_cells = active_blocks(b.table, iso.level, iso.count);
   finish_active_marks(b);
-  // Adaptive stepping's slope bound and the near-miss margin, from the
-  // active cells only.
-  if (adaptive_step || near_misses) {
-    float differences[3], second[3];
-    std::visit([&](const auto& view) {
-      active_max_difference(view, b.table, b.active_cells, differences, threads, near_misses ? second : nullptr);
-    }, field);
-    if (adaptive_step) std::copy(differences, differences + 3, b.active.max_difference);
-    if (near_misses) b.active.correction_bound = 0.125f * (second[0] + second[1] + second[2]);
-  }
+  if (adaptive_step) std::copy(differences, differences + 3, b.active.max_difference);
+  if (near_misses) b.active.correction_bound = 0.125f * (second[0] + second[1] + second[2]);
   return b;
 }
 
