@@ -324,8 +324,9 @@ inline float corrected_gap(const ::vismo::GridAccess<T>& g, const ::vismo::RayBa
 /// crossing it: the corrected interpolant may cross where the trilinear one
 /// does not (small curved features, which trilinear interpolation shrinks),
 /// or the trilinear one may dip across between two samples. Looks for the
-/// corrected field's extremum over the last two steps (golden section) and,
-/// if it lies across the level, shades the first crossing before it.
+/// corrected field's extremum over the last two steps (parabolic
+/// interpolation) and, if it lies across the level, shades the first
+/// crossing before it.
 template <class O, class T, std::size_t N>
 inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, float margin,
                               ::vismo::RayBatch<N>& b, std::size_t i, ::vismo::MarchCounters& counters) {
@@ -334,39 +335,61 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
     const float gap = b.f_prev[i] - level;
     if (!(::std::fabs(gap) < margin)) continue;
     const float sign = gap > 0.0f ? 1.0f : -1.0f;  // which side the samples stayed on
-    float lo = ::std::max(0.0f, b.t_prev[i] - b.dt[i]), hi = b.t[i];
+    const float lo = ::std::max(0.0f, b.t_prev[i] - b.dt[i]), hi = b.t[i];
     const float start = sign * corrected_gap(g, b, i, lo, level);
     if (!(start > 0.0f)) continue;  // already across at the bracket's start: not a graze
-    // Golden section for the minimum of sign * gap over [lo, hi].
-    constexpr float kGolden = 0.618034f;
-    float a = hi - kGolden * (hi - lo), c = lo + kGolden * (hi - lo);
-    float fa = sign * corrected_gap(g, b, i, a, level), fc = sign * corrected_gap(g, b, i, c, level);
+    // The minimum of sign * gap over [lo, hi] by successive parabolic
+    // interpolation from the three sample positions: along a grazing ray
+    // the corrected field is nearly a parabola there, so two vertices find
+    // a dip (5 corrected samples, against 11 for a golden section that
+    // found the same pixels).
+    float t0 = lo, t1 = b.t_prev[i] > lo && b.t_prev[i] < hi ? b.t_prev[i] : 0.5f * (lo + hi), t2 = hi;
+    float g0 = start, g1 = sign * corrected_gap(g, b, i, t1, level), g2 = sign * corrected_gap(g, b, i, t2, level);
     int samples = 3;
-    for (int it = 0; it < 8 && fa > 0.0f && fc > 0.0f; ++it) {
-      if (fa < fc) {
-        hi = c;
-        c = a;
-        fc = fa;
-        a = hi - kGolden * (hi - lo);
-        fa = sign * corrected_gap(g, b, i, a, level);
-      } else {
-        lo = a;
-        a = c;
-        fa = fc;
-        c = lo + kGolden * (hi - lo);
-        fc = sign * corrected_gap(g, b, i, c, level);
-      }
+    float t_across = -1.0f, g_across = 0.0f;
+    if (g1 <= 0.0f) {
+      t_across = t1;
+      g_across = g1;
+    } else if (g2 <= 0.0f) {
+      t_across = t2;
+      g_across = g2;
+    }
+    for (int it = 0; it < 2 && t_across < 0.0f; ++it) {
+      const float p = (t1 - t0) * (g1 - g2), q = (t1 - t2) * (g1 - g0);
+      const float den = p - q;
+      if (!(den < 0.0f)) break;  // not convex: the minimum is at an end, which stayed across
+      const float tv = ::std::min(t2, ::std::max(t0, t1 - 0.5f * ((t1 - t0) * p - (t1 - t2) * q) / den));
+      const float gv = sign * corrected_gap(g, b, i, tv, level);
       ++samples;
+      if (gv <= 0.0f) {
+        t_across = tv;
+        g_across = gv;
+        break;
+      }
+      // Keep the three points around the lowest.
+      if (tv < t1) {
+        if (gv < g1) {
+          t2 = t1, g2 = g1;
+          t1 = tv, g1 = gv;
+        } else {
+          t0 = tv, g0 = gv;
+        }
+      } else {
+        if (gv < g1) {
+          t0 = t1, g0 = g1;
+          t1 = tv, g1 = gv;
+        } else {
+          t2 = tv, g2 = gv;
+        }
+      }
     }
     counters.samples += static_cast<std::uint64_t>(samples);
-    const bool a_across = fa <= 0.0f;
-    if (!a_across && !(fc <= 0.0f)) continue;
+    if (t_across < 0.0f) continue;
     // Bisection from the bracket's start (above) to the point across, then
     // a secant step between the last two: the hit lands within rounding of
     // the corrected surface whatever bracket the samples gave, so renders
     // that step differently (other block sizes) agree on it.
-    float t0 = ::std::max(0.0f, b.t_prev[i] - b.dt[i]), t1 = a_across ? a : c;
-    float g0 = start, g1 = a_across ? fa : fc;
+    t0 = lo, g0 = start, t1 = t_across, g1 = g_across;
     for (int it = 0; it < 6; ++it) {
       const float tm = 0.5f * (t0 + t1);
       const float gm = sign * corrected_gap(g, b, i, tm, level);
