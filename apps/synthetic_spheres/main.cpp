@@ -56,7 +56,8 @@ Rendering:
                   illinois; exact solves the interpolant's cubic per cell, ignoring --step)
   --hit-correction M  none | quadratic (default quadratic): moves each first hit one
                   Newton step onto the interpolant corrected by second differences
-                  (exact for quadratic fields): small spheres keep their true size
+                  (exact for quadratic fields), and checks rays that graze a level
+                  against it: small spheres keep their true size and silhouette
   --normals M     central | forward | none (default central)
   --composite S   auto | binary-swap | radix-k | direct-send: how ranks composite (default auto)
 

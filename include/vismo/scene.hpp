@@ -111,7 +111,11 @@ enum class HitCorrection {
   /// interpolant (trilinear plus second differences, exact for quadratic
   /// fields; kernels/quadratic_correction.hpp): removes most of the
   /// trilinear shrinkage of small curved features (h^2 / (4 rho) on a
-  /// sphere of radius rho) from the depth. 32 node reads per hit.
+  /// sphere of radius rho) from the depth. 32 node reads per hit. Rays
+  /// that graze a level without crossing it (within the correction's bound
+  /// over the active cells) are checked against the corrected interpolant
+  /// too, which finds the silhouette pixels that trilinear shrinkage loses
+  /// (3-5 corrected samples per check, a few percent of the samples).
   quadratic,
 };
 
