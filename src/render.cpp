@@ -178,7 +178,7 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
       field);
   finish_active_marks(b);
   if (adaptive_step) std::copy(differences, differences + 3, b.active.max_difference);
-  if (near_misses) b.active.correction_bound = 0.125f * (second[0] + second[1] + second[2]);
+  if (near_misses) b.active.correction_bound = quadratic_correction_bound(second);
   return b;
 }
 

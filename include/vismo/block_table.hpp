@@ -366,11 +366,17 @@ struct ActiveGrid {
   /// stepping). +inf: unknown, march at the fixed step.
   float max_difference[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
                              std::numeric_limits<float>::infinity()};
-  /// A bound of |quadratic_correction| over the active cells (1/8 of the
-  /// sum of the largest |second differences| per axis), how close above or
-  /// below a level a ray must pass for a near-miss check; 0: no checks.
+  /// A bound of |quadratic_correction| over the active cells
+  /// (quadratic_correction_bound), how close above or below a level a ray
+  /// must pass for a near-miss check; 0: no checks.
   float correction_bound = 0.0f;
 };
+
+/// ActiveGrid::correction_bound from the largest |second differences| along
+/// x, y, z over the active cells: |C| <= 1/2 sum w (1 - w) |D_aa| <= 1/8 sum |D_aa|.
+inline float quadratic_correction_bound(const float (&second)[3]) {
+  return 0.125f * (second[0] + second[1] + second[2]);
+}
 
 /// The per-axis largest |difference| of neighbouring nodes inside the spans
 /// of the macro cells marked in `active` (0 where none is). The trilinear

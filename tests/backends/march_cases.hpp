@@ -146,7 +146,7 @@ inline MarchCase make_case(const CaseSpec& spec) {
     std::visit([&](const auto& view) {
       vismo::active_max_difference(view, c.table, c.active_cells, c.active.max_difference, 1, second);
     }, c.field);
-    c.active.correction_bound = 0.125f * (second[0] + second[1] + second[2]);
+    c.active.correction_bound = vismo::quadratic_correction_bound(second);
     c.iso.quadratic_hits = true;
   }
 

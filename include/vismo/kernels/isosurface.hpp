@@ -93,8 +93,9 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
     for (int k = 0; k < iso.count; ++k) cross = O::mask_or(cross, crosses<O>(f_old, f, O::set(iso.level[k])));
     if (near_margin > 0.0f) {
       const F margin = O::set(near_margin), low = O::set(-near_margin), zero = O::set(0.0f);
+      const F rise = f - f_old;
       for (int k = 0; k < iso.count; ++k) {
-        const F gap = f_old - O::set(iso.level[k]), rise = f - f_old;
+        const F gap = f_old - O::set(iso.level[k]);
         const M above = O::mask_and(O::mask_and(O::gt(gap, zero), O::lt(gap, margin)), O::gt(rise, zero));
         const M below = O::mask_and(O::mask_and(O::lt(gap, zero), O::gt(gap, low)), O::lt(rise, zero));
         cross = O::mask_or(cross, O::mask_or(above, below));
@@ -229,13 +230,19 @@ inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vis
 }
 
 /// Shades the crossing of isosurface k at t and accumulates it front to
-/// back into lane i (premultiplied); records the first hit's depth and normal.
+/// back into lane i (premultiplied); records the first hit's depth (moved
+/// by the hit correction if asked, unless t is already on the corrected
+/// surface) and normal.
 template <class O, class T, std::size_t N>
 inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
-                      std::size_t i, float t, int k, ::vismo::MarchCounters& counters) {
+                      std::size_t i, float t, int k, ::vismo::MarchCounters& counters,
+                      bool on_corrected_surface = false) {
   const ::vismo::Vec3f normal = gradient_normal<O>(g, b, i, t, iso, iso.level[k], counters.samples);
   const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
-  accumulate_hit(g, iso, b, i, t, k, normal, shade, counters.samples);
+  if (on_corrected_surface)
+    blend_hit(iso, b, i, t, k, normal, shade, 0.0f);
+  else
+    accumulate_hit(g, iso, b, i, t, k, normal, shade, counters.samples);
   ++counters.hits;
 }
 
@@ -316,8 +323,10 @@ inline void resolve_lane_crossings(const ::vismo::GridAccess<T>& g, const ::vism
 template <class T, std::size_t N>
 inline float corrected_gap(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i, float t,
                            float level) {
-  const float x = b.ox[i] + t * b.dx[i], y = b.oy[i] + t * b.dy[i], z = b.oz[i] + t * b.dz[i];
-  return sample_lane(g, b, i, t) + quadratic_correction<::vismo::ScalarLaneOps>(g, x, y, z) - level;
+  using S = ::vismo::ScalarLaneOps;
+  const float x = S::mul_add(t, b.dx[i], b.ox[i]), y = S::mul_add(t, b.dy[i], b.oy[i]),
+              z = S::mul_add(t, b.dz[i], b.oz[i]);
+  return trilinear<S>(g, x, y, z) + quadratic_correction<S>(g, x, y, z) - level;
 }
 
 /// A lane that passed within `margin` of a level without its samples
@@ -403,9 +412,7 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
     }
     counters.samples += 6;
     const float t_hit = g0 - g1 > 0.0f ? t0 + (t1 - t0) * (g0 / (g0 - g1)) : 0.5f * (t0 + t1);
-    ::vismo::IsoParams uncorrected = iso;  // the hit already lies on the corrected surface
-    uncorrected.quadratic_hits = false;
-    shade_hit<O>(g, uncorrected, b, i, t_hit, k, counters);
+    shade_hit<O>(g, iso, b, i, t_hit, k, counters, /*on_corrected_surface=*/true);
     return;  // one graze per step is enough (levels this close are rare)
   }
 }
