@@ -40,11 +40,7 @@ void BM_Scene(benchmark::State& state, vismo::Backend backend) {
     return;
   }
   const PaperScene& data = paper_scene();
-  vismo::Scene scene;
-  scene.isosurfaces.push_back(vismo::Isosurface{1.0});
-  scene.width = 2048;
-  scene.height = 1024;
-  scene.camera = vismo::spheres::view_camera("front", data.params);
+  vismo::Scene scene = vismo::spheres::surface_scene(data.params, "front", 2048, 1024);
   scene.options.backend = backend;
   scene.options.threads = static_cast<int>(state.range(0));
   // Second argument: block-skipping macro cell size, 0 = march every voxel

@@ -22,10 +22,7 @@ struct SphereScene {
     params.s = s;
     values = vismo::spheres::make_subdomain(params);
     blocks = vismo::spheres::subdomain_views(values, params);
-    scene.isosurfaces.push_back({1.0});
-    scene.width = 480;
-    scene.height = 240;
-    scene.camera = vismo::spheres::view_camera("oblique", params);
+    scene = vismo::spheres::surface_scene(params, "oblique", 480, 240);
     scene.options.store_normals = true;
     // Samples of the march alone (the correction adds two per hit to both).
     scene.options.hit_correction = vismo::HitCorrection::none;

@@ -302,11 +302,7 @@ TEST(BlockSkipping, SameHitsAsMarchingEverything) {
   const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
   const double h = p.spacing();
   for (const char* view : {"front", "oblique", "inside"}) {
-    vismo::Scene scene;
-    scene.isosurfaces.push_back({1.0});
-    scene.width = 200;
-    scene.height = 100;
-    scene.camera = vismo::spheres::view_camera(view, p);
+    vismo::Scene scene = vismo::spheres::surface_scene(p, view, 200, 100);
     scene.options.step = 0.5f;
     scene.options.block_size = 0;
     const vismo::Image all = vismo::render_blocks(blocks, scene).image;

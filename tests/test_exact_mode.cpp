@@ -106,11 +106,7 @@ TEST(ExactMode, SpheresAtLeastAsAccurateAsStepping) {
   p.s = 0.5;
   const std::vector<float> values = vismo::spheres::make_subdomain(p);
   const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
-  vismo::Scene scene;
-  scene.isosurfaces.push_back({1.0});
-  scene.width = 400;
-  scene.height = 200;
-  scene.camera = vismo::spheres::view_camera("front", p);
+  vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 400, 200);
   scene.options.store_normals = true;
   const vismo::spheres::Accuracy corrected =
       vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);

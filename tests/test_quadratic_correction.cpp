@@ -111,11 +111,7 @@ TEST(QuadraticCorrection, SmallSpheresKeepTheirDepthWithHitCorrection) {
   p.s = 0.125;
   const std::vector<float> values = vismo::spheres::make_subdomain(p);
   const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
-  vismo::Scene scene;
-  scene.isosurfaces.push_back({1.0});
-  scene.width = 800;
-  scene.height = 400;
-  scene.camera = vismo::spheres::view_camera("front", p);
+  vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 800, 400);
   scene.options.store_normals = true;
   scene.options.hit_correction = vismo::HitCorrection::none;
   const vismo::spheres::Accuracy plain =

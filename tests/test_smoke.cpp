@@ -11,11 +11,7 @@ TEST(Smoke, TwoSpheresFrontView) {
   p.n = 24;
   const std::vector<float> values = vismo::spheres::make_subdomain(p);
   const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
-  vismo::Scene scene;
-  scene.isosurfaces.push_back({1.0});
-  scene.width = 64;
-  scene.height = 32;
-  scene.camera = vismo::spheres::view_camera("front", p);
+  const vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 64, 32);
   const vismo::RenderResult r = vismo::render_blocks(blocks, scene);
   // Centre of the left sphere is hit, the image corner is background.
   const std::size_t centre = r.image.index(16, 16), corner = r.image.index(0, 0);

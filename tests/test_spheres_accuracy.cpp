@@ -42,11 +42,7 @@ SpheresData make_setup(int n, int K, double s) {
 
 vismo::Scene spheres_scene(const SpheresData& st, const std::string& view, int width, int height,
                            float step = 1.0f, int refine = 3) {
-  vismo::Scene scene;
-  scene.isosurfaces.push_back({1.0});
-  scene.width = width;
-  scene.height = height;
-  scene.camera = vismo::spheres::view_camera(view, st.params);
+  vismo::Scene scene = vismo::spheres::surface_scene(st.params, view, width, height);
   scene.options.store_normals = true;
   scene.options.step = step;
   scene.options.refine_iterations = refine;

@@ -63,6 +63,15 @@ std::vector<AnyField> subdomain_views(const std::vector<float>& values, const Pa
   return blocks;
 }
 
+Scene surface_scene(const Params& params, const std::string& view, int width, int height) {
+  Scene scene;
+  scene.isosurfaces.push_back(Isosurface{1.0});
+  scene.width = width;
+  scene.height = height;
+  scene.camera = view_camera(view, params);
+  return scene;
+}
+
 Camera view_camera(const std::string& view, const Params& p) {
   const Vec3d c{p.P / 2.0, 0.5, 0.5};
   const Vec3d up{0, 1, 0};

@@ -43,6 +43,10 @@ std::vector<AnyField> subdomain_views(const std::vector<float>& values, const Pa
 /// The paper's views: "front", "oblique", "inside" (spec: Views).
 Camera view_camera(const std::string& view, const Params& params);
 
+/// The spec's scene: the sphere surfaces (level 1) seen from `view` at
+/// width x height, default render options.
+Scene surface_scene(const Params& params, const std::string& view, int width, int height);
+
 /// The exact first hit of a ray with the union of all spheres.
 struct Hit {
   bool hit = false;

@@ -35,11 +35,7 @@ struct Measured {
 };
 
 Scene scene_for(const Table1Settings& t, const Case& c, const std::string& output) {
-  Scene scene;
-  scene.isosurfaces.push_back(Isosurface{1.0});
-  scene.width = c.width;
-  scene.height = c.height;
-  scene.camera = view_camera(t.view, c.data);
+  Scene scene = surface_scene(c.data, t.view, c.width, c.height);
   scene.options = t.render;
   scene.output = output;
   return scene;

@@ -28,11 +28,7 @@ struct SphereScene {
   }
 
   vismo::Scene scene(const std::string& view, vismo::Backend backend, int threads, int batch_size) const {
-    vismo::Scene s;
-    s.isosurfaces.push_back({1.0});
-    s.width = 240;
-    s.height = 120;
-    s.camera = vismo::spheres::view_camera(view, params);
+    vismo::Scene s = vismo::spheres::surface_scene(params, view, 240, 120);
     s.options.backend = backend;
     s.options.threads = threads;
     s.options.batch_size = batch_size;
