@@ -1,9 +1,11 @@
 // Cost of building the ray queue of one block of the paper's scene (front
-// view, 2048x1024): slab tests, index-space set-up and the active-run DDA.
+// view, 2048x1024): slab tests, index-space set-up and the active-run DDA
+// (the reference one ray at a time, or the library's batched SIMD one).
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
+#include "backends.hpp"
 #include "spheres.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/ray_queue.hpp"
@@ -15,11 +17,12 @@ struct QueueCase {
   std::vector<float> values;
   vismo::BlockTable table;
   std::vector<std::uint8_t> active, skip;
+  std::vector<std::int32_t> skip_words;
   vismo::ActiveGrid grid;
   vismo::BlockFrame frame;
   vismo::Camera camera;
 
-  QueueCase(int K, double s, int block_size, bool leap) {
+  QueueCase(int K, double s, int block_size, bool leap, bool batched) {
     params.K = K;
     params.s = s;
     values = vismo::spheres::make_subdomain(params);
@@ -30,6 +33,11 @@ struct QueueCase {
     skip = vismo::skip_distances(active, table.cells, 16);
     grid = vismo::ActiveGrid{active.data(), leap ? skip.data() : nullptr,
                              {table.cells[0], table.cells[1], table.cells[2]}, static_cast<float>(block_size)};
+    if (batched) {
+      skip_words.assign(skip.begin(), skip.end());
+      grid.skip_words = skip_words.data();
+      grid.search_runs = vismo::detail::active_run_search();
+    }
     frame = vismo::BlockFrame{view.bounds(), view.origin(), view.spacing()};
     camera = vismo::spheres::view_camera("front", params);
   }
@@ -37,7 +45,7 @@ struct QueueCase {
 
 void BM_RayQueue(benchmark::State& state) {
   const QueueCase c(static_cast<int>(state.range(0)), 1.0 / state.range(1), static_cast<int>(state.range(2)),
-                    state.range(3) != 0);
+                    state.range(3) != 0, state.range(4) != 0);
   const int w = 2048, h = 1024;
   const vismo::PixelRect rect = vismo::screen_footprint(c.camera, w, h, c.frame.box);
   vismo::RayQueue queue;
@@ -55,17 +63,23 @@ void BM_RayQueue(benchmark::State& state) {
 
 }  // namespace
 
-// Args: K, 1/s, block size, leap over empty cells (0/1). Block size 1024
-// makes one macro cell: the cost of slab tests and set-up alone.
+// Args: K, 1/s, block size, leap over empty cells (0/1), batched SIMD
+// search (0/1; it leaps). Block size 1024 makes one macro cell: the cost of
+// slab tests and set-up alone.
 BENCHMARK(BM_RayQueue)
-    ->ArgNames({"K", "inv_s", "block", "leap"})
-    ->Args({1, 1, 1024, 0})
-    ->Args({1, 1, 8, 0})
-    ->Args({1, 1, 8, 1})
-    ->Args({1, 4, 8, 0})
-    ->Args({1, 4, 8, 1})
-    ->Args({4, 4, 8, 0})
-    ->Args({4, 4, 8, 1})
+    ->ArgNames({"K", "inv_s", "block", "leap", "batched"})
+    ->Args({1, 1, 1024, 0, 0})
+    ->Args({1, 1, 8, 0, 0})
+    ->Args({1, 1, 8, 1, 0})
+    ->Args({1, 1, 8, 1, 1})
+    ->Args({1, 4, 8, 0, 0})
+    ->Args({1, 4, 8, 1, 0})
+    ->Args({1, 4, 8, 1, 1})
+    ->Args({4, 4, 8, 0, 0})
+    ->Args({4, 4, 8, 1, 0})
+    ->Args({4, 4, 8, 1, 1})
+    ->Args({4, 1, 8, 1, 0})
+    ->Args({4, 1, 8, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

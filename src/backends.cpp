@@ -44,6 +44,7 @@ const detail::BackendEntry* detail::find_backend(Backend backend) {
 
 #if !defined(VISMO_HAVE_HIGHWAY)
 RowRaySetup detail::row_ray_setup() { return &setup_row_rays; }
+ActiveRunSearch detail::active_run_search() { return &next_active_runs; }
 SurveyRowsFloat detail::rows_survey() { return &survey_rows_float; }
 BoxDifferencesFloat detail::box_differences() { return &box_differences_float; }
 #endif

@@ -48,6 +48,9 @@ std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_si
 /// The fastest ray-queue set-up compiled in (every backend uses it: it
 /// agrees bit for bit with setup_row_rays, so the queue is the same).
 RowRaySetup row_ray_setup();
+/// The fastest batched traversal of the active macro cells compiled in
+/// (agrees bit for bit with next_active_runs).
+ActiveRunSearch active_run_search();
 /// The fastest block-survey rows fold compiled in (agrees with
 /// survey_rows_float as SurveyRowsFloat requires).
 SurveyRowsFloat rows_survey();

@@ -125,6 +125,7 @@ struct PreparedBlock {
   BlockTable table;
   std::vector<std::uint8_t> active_cells;
   std::vector<std::uint8_t> skip;
+  std::vector<std::int32_t> skip_words;
   ActiveGrid active;
   std::int64_t active_count = 0;
   /// Set for scenes the mixed-scene marcher draws (then `grid` is unused).
@@ -137,6 +138,9 @@ void finish_active_marks(PreparedBlock& b) {
   b.skip = skip_distances(b.active_cells, b.table.cells, 16);
   b.active.active = b.active_cells.data();
   b.active.skip = b.skip.data();
+  b.skip_words.assign(b.skip.begin(), b.skip.end());
+  b.active.skip_words = b.skip_words.data();
+  b.active.search_runs = detail::active_run_search();
   for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];
   b.active.block_size = static_cast<float>(b.table.block_size);
   for (std::uint8_t m : b.active_cells) b.active_count += m;
@@ -398,6 +402,10 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   CellFootprints footprints;
   double mask_seconds = 0;
   const RowRaySetup row_setup = detail::row_ray_setup();
+  // Until a block is drawn the image is empty (slices are blended under
+  // afterwards): no pixel is opaque yet, and the queue need not read alpha
+  // (a cache miss per pixel).
+  bool nearer_blocks_drawn = false;
   for (std::size_t block_index : order) {
     const PreparedBlock& block = prepared[block_index];
     if (block.active_count == 0) continue;
@@ -454,7 +462,8 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
           continue;
         }
         build_ray_queue(camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step,
-                        &near, image.rgba(), scene.options.opaque_threshold, queue, row_setup, clip_depth);
+                        &near, nearer_blocks_drawn ? image.rgba() : nullptr, scene.options.opaque_threshold, queue,
+                        row_setup, clip_depth);
         times.ray_queue += seconds_between(q0, Clock::now());
         times.rays_queued += queue.size();
         march(false);
@@ -462,6 +471,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
       queue.clear();
       march(true);
     });
+    nearer_blocks_drawn = true;
   }
 
   const Clock::time_point t_blend = Clock::now();

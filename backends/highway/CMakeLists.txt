@@ -1,6 +1,7 @@
 # The Highway SIMD backend, an object library whose objects go into the vismo
 # library itself, so that consumers of vismo never need Highway's headers.
-add_library(vismo_backend_highway OBJECT backend_highway.cc scene_marcher_highway.cc ray_setup.cc survey_row.cc)
+add_library(vismo_backend_highway OBJECT backend_highway.cc scene_marcher_highway.cc ray_setup.cc survey_row.cc
+  active_runs.cc)
 target_include_directories(vismo_backend_highway PRIVATE
   ${PROJECT_SOURCE_DIR}            # "backends/highway/..." (HWY_TARGET_INCLUDE)
   ${PROJECT_SOURCE_DIR}/include
@@ -10,6 +11,7 @@ target_link_libraries(vismo_backend_highway PRIVATE hwy::hwy)
 target_compile_features(vismo_backend_highway PRIVATE cxx_std_17)
 vismo_set_warnings(vismo_backend_highway)
 target_compile_definitions(vismo_backend_highway PRIVATE VISMO_HAVE_HIGHWAY)
-# The ray set-up must round exactly as the scalar reference does: no
-# multiply-add contraction on the targets that have FMA.
-set_source_files_properties(ray_setup.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The ray set-up and the macro-cell traversal must round exactly as their
+# scalar references do: no multiply-add contraction on the targets that
+# have FMA.
+set_source_files_properties(ray_setup.cc active_runs.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

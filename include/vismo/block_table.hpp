@@ -351,6 +351,11 @@ inline std::vector<std::uint8_t> active_blocks(const BlockTable& table, const fl
   return active;
 }
 
+struct ActiveGrid;
+struct RunQueries;
+/// A batched next_active_run (active_run_search.hpp).
+using ActiveRunSearch = void (*)(const ActiveGrid& grid, std::size_t count, RunQueries& queries);
+
 /// The marks a ray traversal reads: macro cells of `block_size` cells, 1 =
 /// march inside. Index space (voxels) of one block.
 struct ActiveGrid {
@@ -370,6 +375,12 @@ struct ActiveGrid {
   /// (quadratic_correction_bound), how close above or below a level a ray
   /// must pass for a near-miss check; 0: no checks.
   float correction_bound = 0.0f;
+  /// Optional: `skip` widened to int32, which SIMD traversals gather
+  /// (Highway gathers no bytes). Needed by `search_runs`.
+  const std::int32_t* skip_words = nullptr;
+  /// Optional: a batched next_active_run that agrees with it bit for bit
+  /// (a SIMD one); find_active_runs() runs it when `skip_words` is set.
+  ActiveRunSearch search_runs = nullptr;
 };
 
 /// ActiveGrid::correction_bound from the largest |second differences| along

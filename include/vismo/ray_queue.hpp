@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "vismo/active_run_search.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/camera.hpp"
 #include "vismo/vec3.hpp"
@@ -246,6 +247,9 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
   queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
   RowRays rows;
   float t_near[RowRays::kMax];
+  static_assert(RunQueries::kMax >= RowRays::kMax, "a row's rays are searched in one batch");
+  RunQueries runs;
+  std::size_t ray[RowRays::kMax];  // the row ray of each query
   for (int y = rect.y0; y < rect.y1; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
     for (int x_begin = rect.x0; x_begin < rect.x1; x_begin += static_cast<int>(RowRays::kMax)) {
@@ -261,6 +265,8 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       }
       if (count == 0) continue;
       setup(camera, width, height, block, step_voxels, y, count, rows);
+      // Then the first-run searches, all of the row's rays at once.
+      std::size_t queries = 0;
       for (std::size_t k = 0; k < count; ++k) {
         if (rows.hit[k] == 0) continue;
         const std::size_t p = row + static_cast<std::size_t>(rows.x[k]);
@@ -270,14 +276,19 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
           if (!(clip > rows.t_enter[k])) continue;
           t_exit = std::min(t_exit, static_cast<float>(clip - rows.t_enter[k]));
         }
-        const Vec3f of{rows.ox[k], rows.oy[k], rows.oz[k]}, df{rows.dx[k], rows.dy[k], rows.dz[k]};
         // The bound is a lower bound already (render.cpp leaves a margin);
         // before the entry the search starts at the entry.
         const float t_from = std::max(0.0f, static_cast<float>(static_cast<double>(t_near[k]) - rows.t_enter[k]));
-        float run_start = 0.0f, run_end = 0.0f;
-        if (!next_active_run(active, of, df, t_from, t_exit, run_start, run_end)) continue;
-        queue.append(static_cast<std::int32_t>(p), of, df, run_start, run_end, t_exit, rows.dt[k],
-                     static_cast<float>(rows.t_enter[k]));
+        runs.set(queries, {rows.ox[k], rows.oy[k], rows.oz[k]}, {rows.dx[k], rows.dy[k], rows.dz[k]}, t_from, t_exit);
+        ray[queries++] = k;
+      }
+      find_active_runs(active, queries, runs);
+      for (std::size_t q = 0; q < queries; ++q) {
+        if (runs.found[q] == 0) continue;
+        const std::size_t k = ray[q];
+        queue.append(static_cast<std::int32_t>(row + static_cast<std::size_t>(rows.x[k])),
+                     {rows.ox[k], rows.oy[k], rows.oz[k]}, {rows.dx[k], rows.dy[k], rows.dz[k]}, runs.t_start[q],
+                     runs.t_end[q], runs.t_exit[q], rows.dt[k], static_cast<float>(rows.t_enter[k]));
       }
     }
   }

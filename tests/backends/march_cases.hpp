@@ -68,6 +68,7 @@ struct MarchCase {
   // large = one cell): the active runs every backend must march alike.
   vismo::BlockTable table;
   std::vector<std::uint8_t> active_cells, skip;
+  std::vector<std::int32_t> skip_words;
   vismo::ActiveGrid active;
 };
 
@@ -139,6 +140,13 @@ inline MarchCase make_case(const CaseSpec& spec) {
   c.active = vismo::ActiveGrid{c.active_cells.data(), c.skip.data(),
                                {c.table.cells[0], c.table.cells[1], c.table.cells[2]},
                                static_cast<float>(c.table.block_size)};
+  // Every other pair of seeds takes the library's batched (SIMD)
+  // traversal, the others the reference: the marchers must not care.
+  if (spec.seed / 2 % 2 == 1) {
+    c.skip_words.assign(c.skip.begin(), c.skip.end());
+    c.active.skip_words = c.skip_words.data();
+    c.active.search_runs = vismo::detail::active_run_search();
+  }
   if (spec.adaptive) {
     // The adaptive cases also take the hit correction and its near-miss
     // checks, as render() does by default.

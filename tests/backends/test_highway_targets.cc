@@ -15,6 +15,7 @@
 
 #include "march_cases.hpp"
 #include "sphere_renders.hpp"
+#include "vismo/active_run_search.hpp"
 #include "vismo/field.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/lane_ops_scalar.hpp"
@@ -337,6 +338,79 @@ TEST_P(HighwayTargets, BoxDifferencesEqualReferenceBitForBit) {
         << "box x " << box.lo[0] << ".." << box.hi[0] << " y " << box.lo[1] << ".." << box.hi[1] << " z "
         << box.lo[2] << ".." << box.hi[2];
   }
+}
+
+// The library's SIMD traversal of the active macro cells gives
+// next_active_run's bits on every target: random marks (sparse and dense,
+// so that searches leap, walk and run on), rays from inside and from the
+// faces, along axes and grid planes (zero direction components), starting
+// exactly on cell faces, empty and reversed intervals, and every query
+// count up to a full batch (padding lanes).
+TEST_P(HighwayTargets, ActiveRunSearchEqualsNextActiveRunBitForBit) {
+  const ActiveRunSearch simd = detail::active_run_search();
+  std::mt19937 rng(37);
+  const int dims[][3] = {{30, 30, 30}, {1, 1, 1}, {5, 3, 7}, {17, 2, 9}};
+  for (const auto& cells : dims)
+    for (double density : {0.02, 0.2, 0.7}) {
+      SCOPED_TRACE("grid " + std::to_string(cells[0]) + "x" + std::to_string(cells[1]) + "x" +
+                   std::to_string(cells[2]) + ", density " + std::to_string(density));
+      std::bernoulli_distribution mark(density);
+      std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+      for (std::uint8_t& a : active) a = mark(rng) ? 1 : 0;
+      const std::vector<std::uint8_t> skip = skip_distances(active, cells, 16);
+      const std::vector<std::int32_t> words(skip.begin(), skip.end());
+      ActiveGrid grid;
+      grid.active = active.data();
+      grid.skip = skip.data();
+      grid.skip_words = words.data();
+      for (int a = 0; a < 3; ++a) grid.cells[a] = cells[a];
+      grid.block_size = 8;
+      std::uniform_real_distribution<float> unit(0.0f, 1.0f), signed_unit(-1.0f, 1.0f);
+      std::uniform_int_distribution<int> pick(0, 7);
+      for (int round = 0; round < 60; ++round) {
+        const std::size_t count = 1 + static_cast<std::size_t>(round) % RunQueries::kMax;
+        RunQueries ref, got;
+        for (std::size_t k = 0; k < count; ++k) {
+          float o[3], d[3];
+          for (int a = 0; a < 3; ++a) {
+            const float extent = static_cast<float>(cells[a]) * grid.block_size;
+            // On a cell face, on the box's faces, or anywhere inside.
+            const int kind = pick(rng);
+            o[a] = kind == 0 ? grid.block_size * static_cast<float>(pick(rng) % (cells[a] + 1))
+                             : (kind == 1 ? 0.0f : extent * unit(rng));
+            d[a] = pick(rng) == 0 ? 0.0f : 40.0f * signed_unit(rng);
+          }
+          if (pick(rng) == 0) d[0] = d[1] = d[2] = 0.0f;
+          float t_exit = pick(rng) == 0 ? 0.0f : 10.0f * unit(rng);
+          float t_from = pick(rng) == 0 ? t_exit + 1.0f : (pick(rng) < 2 ? 0.0f : t_exit * unit(rng));
+          if (round % 3 == 0) {
+            // Along x from a face at a power-of-two speed: face times are
+            // exact, and the interval ends on them (ties of t with faces).
+            const int a = pick(rng) % 3;
+            d[0] = d[1] = d[2] = 0.0f;
+            d[a] = (pick(rng) < 4 ? 1.0f : -1.0f) * (pick(rng) < 4 ? 32.0f : 0.5f);
+            o[a] = grid.block_size * static_cast<float>(pick(rng) % (cells[a] + 1));
+            const auto face_time = [&] {
+              return (grid.block_size * static_cast<float>(pick(rng) % (cells[a] + 1)) - o[a]) / d[a];
+            };
+            t_exit = std::max(0.0f, face_time());
+            t_from = pick(rng) < 4 ? 0.0f : std::max(0.0f, face_time());
+          }
+          ref.set(k, {o[0], o[1], o[2]}, {d[0], d[1], d[2]}, t_from, t_exit);
+          got.set(k, {o[0], o[1], o[2]}, {d[0], d[1], d[2]}, t_from, t_exit);
+        }
+        next_active_runs(grid, count, ref);
+        simd(grid, count, got);
+        for (std::size_t k = 0; k < count; ++k) {
+          ASSERT_EQ(got.found[k], ref.found[k]) << "query " << k << " of round " << round;
+          if (ref.found[k] == 0) continue;
+          ASSERT_EQ(std::memcmp(&got.t_start[k], &ref.t_start[k], sizeof(float)), 0)
+              << "query " << k << ": " << got.t_start[k] << " vs " << ref.t_start[k];
+          ASSERT_EQ(std::memcmp(&got.t_end[k], &ref.t_end[k], sizeof(float)), 0)
+              << "query " << k << ": " << got.t_end[k] << " vs " << ref.t_end[k];
+        }
+      }
+    }
 }
 
 TEST_P(HighwayTargets, SpheresAccurateAndThreadCountInvariant) {

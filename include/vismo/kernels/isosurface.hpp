@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "vismo/active_run_search.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/kernels/kernel_namespace.hpp"
@@ -256,11 +257,31 @@ inline bool lane_next_run(const ::vismo::ActiveGrid& active, const Batch& b, std
                                   b.t_exit[i], run_start, run_end);
 }
 
+/// Lane i goes on at the active run [run_start, run_end] of its block
+/// (block skipping). `restart` is how far before the run start the lane's t
+/// goes (one step for fixed stepping: the next step lands on the run start).
+template <std::size_t N>
+inline void begin_next_run(::vismo::RayBatch<N>& b, std::size_t i, float run_start, float run_end, float restart) {
+  b.t[i] = run_start - restart;
+  b.t_end[i] = run_end;
+  // The lane's f belongs to the sample at the previous run's end, not to
+  // t: a NaN makes the next step a plain one (adaptive stepping must not
+  // leap from a value sampled elsewhere) and tests no crossing at the run
+  // start, where the skipped cells leave the field on the same side of
+  // every level as at the previous run's end.
+  b.f[i] = ::std::numeric_limits<float>::quiet_NaN();
+}
+
+/// Writes lane i under its pixel and marks it finished.
+template <std::size_t N>
+inline void finish_lane(::vismo::RayBatch<N>& b, std::size_t i, const ::vismo::PixelSink& sink) {
+  write_lane(b, i, sink);
+  b.state[i] = ::vismo::kLaneFinished;
+}
+
 /// After lane i's hits: finishes it if opaque or past its last run (writing
 /// it under its pixel), or moves it on to the next active run (block
-/// skipping). `restart` is how far before the run start the lane's t goes
-/// (one step for fixed stepping: the next step lands on the run start).
-/// Returns true if the lane finished.
+/// skipping) with begin_next_run. Returns true if the lane finished.
 template <std::size_t N>
 inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::IsoParams& iso,
                               ::vismo::RayBatch<N>& b, std::size_t i, float restart,
@@ -269,22 +290,48 @@ inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::
   if (!done && b.t[i] >= b.t_end[i]) {
     float run_start = 0.0f, run_end = 0.0f;
     done = !lane_next_run(active, b, i, run_start, run_end);
-    if (!done) {
-      b.t[i] = run_start - restart;
-      b.t_end[i] = run_end;
-      // The lane's f belongs to the sample at the previous run's end, not
-      // to t: a NaN makes the next step a plain one (adaptive stepping must
-      // not leap from a value sampled elsewhere) and tests no crossing at
-      // the run start, where the skipped cells leave the field on the same
-      // side of every level as at the previous run's end.
-      b.f[i] = ::std::numeric_limits<float>::quiet_NaN();
-    }
+    if (!done) begin_next_run(b, i, run_start, run_end, restart);
   }
-  if (done) {
-    write_lane(b, i, sink);
-    b.state[i] = ::vismo::kLaneFinished;
-  }
+  if (done) finish_lane(b, i, sink);
   return done;
+}
+
+/// finish_or_advance for the batch's listed events (b.event_lane) with a
+/// restart of one step, the lanes that need their next run searched for
+/// RunQueries::kMax at a time (find_active_runs: SIMD where the backend
+/// has it). Returns how many lanes finished.
+template <std::size_t N>
+inline std::size_t finish_or_advance_events(const ::vismo::ActiveGrid& active, const ::vismo::IsoParams& iso,
+                                            ::vismo::RayBatch<N>& b, const ::vismo::PixelSink& sink) {
+  ::vismo::RunQueries runs;
+  std::int32_t lane[::vismo::RunQueries::kMax];
+  std::size_t pending = 0, finished = 0;
+  const auto search = [&] {
+    ::vismo::find_active_runs(active, pending, runs);
+    for (std::size_t q = 0; q < pending; ++q) {
+      const std::size_t i = static_cast<std::size_t>(lane[q]);
+      if (runs.found[q] != 0) {
+        begin_next_run(b, i, runs.t_start[q], runs.t_end[q], b.dt[i]);
+      } else {
+        finish_lane(b, i, sink);
+        ++finished;
+      }
+    }
+    pending = 0;
+  };
+  for (std::size_t e = 0; e < b.event_count; ++e) {
+    const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
+    if (b.state[i] != ::vismo::kLaneLive) continue;
+    if (b.a[i] < iso.opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i]) {
+      runs.set(pending, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i], b.t_exit[i]);
+      lane[pending++] = static_cast<std::int32_t>(i);
+      if (pending == ::vismo::RunQueries::kMax) search();
+      continue;
+    }
+    finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
+  }
+  search();
+  return finished;
 }
 
 /// Adds the crossing of level k at t to the first `count` crossings of a
@@ -445,13 +492,7 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
     }
   }
   resolve_hit_list<O>(g, iso, b, single, counters);
-  std::size_t finished = 0;
-  for (std::size_t e = 0; e < b.event_count; ++e) {
-    const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
-    if (b.state[i] != ::vismo::kLaneLive) continue;
-    finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
-  }
-  return finished;
+  return finish_or_advance_events(active, iso, b, sink);
 }
 
 /// The exact mode's step: every live lane crosses one grid cell, finding

@@ -1,0 +1,239 @@
+// The batched traversal of the active macro cells (next_active_runs) over
+// Highway vectors, one target per CPU family and dispatched at run time.
+// Each lane walks next_active_run's state machine (search, leap, run)
+// under masks until every lane of its vector is done; every face time is
+// the reference's expression in the same order, without fused
+// multiply-adds, so the two agree bit for bit and the image does not
+// depend on which one ran.
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "backends.hpp"
+#include "vismo/active_run_search.hpp"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "backends/highway/active_runs.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace vismo {
+namespace HWY_NAMESPACE {
+namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<DF>;
+
+// std::min and std::max as the reference takes them (the first argument on
+// ties), where hn::Min and hn::Max may return either of +0 and -0.
+HWY_INLINE VF first_min(VF a, VF b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }
+HWY_INLINE VF first_max(VF a, VF b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }
+
+// One axis of the walk for a vector of rays (next_active_run's Axis).
+struct AxisLanes {
+  VF o, d, inv_d, face_step, face, next;
+  VI step, cell, last, stride;
+  MF moving;   // step != 0
+  VI forward;  // 1 where step > 0, else 0
+};
+
+HWY_INLINE AxisLanes make_axis(VF o, VF d, int cells, std::int32_t stride, float B) {
+  const DF df;
+  const DI di;
+  const MF up = hn::Gt(d, hn::Zero(df)), down = hn::Lt(d, hn::Zero(df));
+  AxisLanes a{};
+  a.o = o;
+  a.d = d;
+  a.moving = hn::Or(up, down);
+  a.forward = hn::IfThenElseZero(hn::RebindMask(di, up), hn::Set(di, 1));
+  a.step = hn::IfThenElse(hn::RebindMask(di, down), hn::Set(di, -1), a.forward);
+  a.inv_d = hn::IfThenElseZero(a.moving, hn::Div(hn::Set(df, 1.0f), d));
+  a.face_step = hn::Mul(hn::ConvertTo(df, a.step), hn::Set(df, B));
+  a.last = hn::Set(di, cells - 1);
+  a.stride = hn::Set(di, stride);
+  a.cell = hn::Zero(di);
+  a.face = hn::Zero(df);
+  a.next = hn::Set(df, std::numeric_limits<float>::infinity());
+  return a;
+}
+
+// The cell of the lanes in `m` at t (next_active_run's locate_on); returns
+// its offset along the axis, cell * stride (for every lane).
+HWY_INLINE VI locate_on(AxisLanes& a, VF t, MF m, float B, float inv_B) {
+  const DF df;
+  const DI di;
+  const VF p = hn::Add(a.o, hn::Mul(t, a.d));
+  const VI cell = hn::Min(hn::Max(hn::ConvertTo(di, first_min(hn::Mul(p, hn::Set(df, inv_B)), hn::Set(df, 1e9f))),
+                                  hn::Zero(di)),
+                          a.last);
+  const VF face = hn::Mul(hn::ConvertTo(df, hn::Add(cell, a.forward)), hn::Set(df, B));
+  const VF next = hn::IfThenElse(a.moving, hn::Mul(hn::Sub(face, a.o), a.inv_d),
+                                 hn::Set(df, std::numeric_limits<float>::infinity()));
+  a.cell = hn::IfThenElse(hn::RebindMask(di, m), cell, a.cell);
+  a.face = hn::IfThenElse(m, face, a.face);
+  a.next = hn::IfThenElse(m, next, a.next);
+  return hn::Mul(a.cell, a.stride);
+}
+
+// Moves the lanes in `m` across their face along a: returns those that
+// leave the grid (next_active_run's cross).
+HWY_INLINE MF cross(AxisLanes& a, MF m, VI& offset) {
+  const DI di;
+  const hn::Mask<DI> mi = hn::RebindMask(di, m);
+  a.cell = hn::IfThenElse(mi, hn::Add(a.cell, a.step), a.cell);
+  const hn::Mask<DI> outside = hn::Or(hn::Lt(a.cell, hn::Zero(di)), hn::Gt(a.cell, a.last));
+  offset = hn::IfThenElse(mi, hn::Add(offset, hn::Mul(a.step, a.stride)), offset);
+  a.face = hn::IfThenElse(m, hn::Add(a.face, a.face_step), a.face);
+  a.next = hn::IfThenElse(m, hn::Mul(hn::Sub(a.face, a.o), a.inv_d), a.next);
+  return hn::And(m, hn::RebindMask(DF(), outside));
+}
+
+// When the ray leaves the cell `cells` further on along a.
+HWY_INLINE VF leap_end(const AxisLanes& a, VF cells) {
+  return hn::IfThenElse(a.moving, hn::Mul(hn::Sub(hn::Add(a.face, hn::Mul(cells, a.face_step)), a.o), a.inv_d),
+                        hn::Set(DF(), std::numeric_limits<float>::infinity()));
+}
+
+// One vector of queries on its walk: next_active_run's state per lane.
+struct Walk {
+  AxisLanes ax, ay, az;
+  VF t, t_exit, t_start, t_end;
+  VI m;
+  MF done, running, found;
+};
+
+struct GridConstants {
+  float B, inv_B;
+  const std::int32_t* skip_words;
+};
+
+HWY_INLINE void start_walk(const ActiveGrid& grid, const GridConstants& c, const RunQueries& q, std::size_t k,
+                           std::size_t valid, Walk& w) {
+  const DF df;
+  w.ax = make_axis(hn::LoadU(df, q.ox + k), hn::LoadU(df, q.dx + k), grid.cells[0], 1, c.B);
+  w.ay = make_axis(hn::LoadU(df, q.oy + k), hn::LoadU(df, q.dy + k), grid.cells[1], grid.cells[0], c.B);
+  w.az = make_axis(hn::LoadU(df, q.oz + k), hn::LoadU(df, q.dz + k), grid.cells[2], grid.cells[0] * grid.cells[1],
+                   c.B);
+  w.t_exit = hn::LoadU(df, q.t_exit + k);
+  w.t = hn::LoadU(df, q.t_from + k);
+  const MF all = hn::FirstN(df, valid);
+  w.m = hn::Add(hn::Add(locate_on(w.ax, w.t, all, c.B, c.inv_B), locate_on(w.ay, w.t, all, c.B, c.inv_B)),
+                locate_on(w.az, w.t, all, c.B, c.inv_B));
+  // Padding lanes and empty intervals are done before they start.
+  w.done = hn::Not(hn::And(all, hn::Le(w.t, w.t_exit)));
+  w.running = hn::FirstN(df, 0);
+  w.found = w.running;
+  w.t_start = hn::Zero(df);
+  w.t_end = hn::Zero(df);
+}
+
+// One iteration of next_active_run's loops for every lane not done.
+HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
+  const DF df;
+  const DI di;
+  const MF live = hn::Not(w.done);
+  // Lanes that left the grid keep an offset outside it: they read cell 0.
+  const VI code = hn::GatherIndex(di, c.skip_words, hn::IfThenElseZero(hn::RebindMask(di, live), w.m));
+  const VF t_face = first_min(first_min(w.ax.next, w.ay.next), w.az.next);
+  // Only cells the ray spends positive length in count.
+  const MF positive = hn::Gt(hn::Min(t_face, w.t_exit), w.t);
+  const MF active = hn::RebindMask(df, hn::Eq(code, hn::Zero(di)));
+  const MF searching = hn::AndNot(w.running, live);
+  // A search meeting an active cell starts the run there, and goes on
+  // walking it in the same iteration.
+  const MF starts = hn::And(hn::And(searching, positive), active);
+  w.t_start = hn::IfThenElse(starts, w.t, w.t_start);
+  w.running = hn::Or(w.running, starts);
+  // A search in a cell whose skip distance `empty` is at least 3 leaps
+  // out of the cube of cells within empty - 1, all inactive.
+  const MF leaps =
+      hn::And(hn::AndNot(active, hn::And(searching, positive)), hn::RebindMask(df, hn::Gt(code, hn::Set(di, 2))));
+  if (!hn::AllFalse(df, leaps)) {
+    const VF reach = hn::ConvertTo(df, hn::Sub(code, hn::Set(di, 1)));
+    const VF t_leap = first_min(first_min(leap_end(w.ax, reach), leap_end(w.ay, reach)), leap_end(w.az, reach));
+    const MF beyond = hn::And(leaps, hn::Ge(t_leap, w.t_exit));
+    w.done = hn::Or(w.done, beyond);
+    const MF go = hn::AndNot(beyond, leaps);
+    w.t = hn::IfThenElse(go, t_leap, w.t);
+    const VI moved = hn::Add(hn::Add(locate_on(w.ax, w.t, go, c.B, c.inv_B), locate_on(w.ay, w.t, go, c.B, c.inv_B)),
+                             locate_on(w.az, w.t, go, c.B, c.inv_B));
+    w.m = hn::IfThenElse(hn::RebindMask(di, go), moved, w.m);
+  }
+  // A run ends at its first inactive cell of positive length.
+  const MF ends = hn::And(hn::And(hn::And(w.running, live), positive), hn::Not(active));
+  w.t_end = hn::IfThenElse(ends, w.t, w.t_end);
+  w.found = hn::Or(w.found, ends);
+  w.done = hn::Or(w.done, ends);
+  // The others move to the neighbour across the nearest face, unless that
+  // is past the exit; a run then ends at the exit.
+  const MF moves = hn::AndNot(hn::Or(leaps, ends), live);
+  const MF past = hn::And(moves, hn::Ge(t_face, w.t_exit));
+  const MF steps = hn::AndNot(past, moves);
+  w.t = hn::IfThenElse(steps, first_max(w.t, t_face), w.t);
+  // Ties: the lower axis.
+  const MF on_x = hn::And(steps, hn::Eq(w.ax.next, t_face));
+  const MF on_y = hn::AndNot(on_x, hn::And(steps, hn::Eq(w.ay.next, t_face)));
+  const MF on_z = hn::AndNot(hn::Or(on_x, on_y), steps);
+  const MF left = hn::Or(hn::Or(cross(w.ax, on_x, w.m), cross(w.ay, on_y, w.m)), cross(w.az, on_z, w.m));
+  const MF stops = hn::Or(past, left);
+  const MF run_stops = hn::And(stops, w.running);
+  w.t_end = hn::IfThenElse(run_stops, w.t_exit, w.t_end);
+  w.found = hn::Or(w.found, run_stops);
+  w.done = hn::Or(w.done, stops);
+}
+
+HWY_INLINE void store_walk(const Walk& w, RunQueries& q, std::size_t k) {
+  const DF df;
+  const DI di;
+  hn::StoreU(w.t_start, df, q.t_start + k);
+  hn::StoreU(w.t_end, df, q.t_end + k);
+  hn::StoreU(hn::IfThenElseZero(hn::RebindMask(di, w.found), hn::Set(di, 1)), di, q.found + k);
+}
+
+}  // namespace
+
+void next_active_runs_simd(const ActiveGrid& grid, std::size_t count, RunQueries& q) {
+  const std::size_t lanes = hn::Lanes(DF());
+  // Cell offsets are int32 lanes.
+  const double cells = static_cast<double>(grid.cells[0]) * grid.cells[1] * grid.cells[2];
+  if (cells > static_cast<double>(std::numeric_limits<std::int32_t>::max())) {
+    next_active_runs(grid, count, q);
+    return;
+  }
+  const GridConstants c{grid.block_size, 1.0f / grid.block_size, grid.skip_words};
+  Walk w;
+  for (std::size_t k = 0; k < count; k += lanes) {
+    start_walk(grid, c, q, k, count - k < lanes ? count - k : lanes, w);
+    while (!hn::AllTrue(DF(), w.done)) step_walk(c, w);
+    store_walk(w, q, k);
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace vismo
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace vismo {
+
+HWY_EXPORT(next_active_runs_simd);
+
+namespace detail {
+namespace {
+
+void dispatch_next_active_runs(const ActiveGrid& grid, std::size_t count, RunQueries& q) {
+  HWY_DYNAMIC_DISPATCH(next_active_runs_simd)(grid, count, q);
+}
+
+}  // namespace
+
+ActiveRunSearch active_run_search() { return &dispatch_next_active_runs; }
+
+}  // namespace detail
+}  // namespace vismo
+#endif  // HWY_ONCE

@@ -1,0 +1,61 @@
+// next_active_run for many rays at once. The traversal of the macro grid is
+// the costliest scalar code of a render with many small features (a
+// quarter of the profile of 128 spheres): branchy, it mispredicts on every
+// cell. Batched, a backend runs it over SIMD lanes instead.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "vismo/block_table.hpp"
+#include "vismo/vec3.hpp"
+
+namespace vismo {
+
+/// Up to kMax rays of one batched search, structure of arrays padded so
+/// that SIMD implementations need no remainder loop. Inputs and outputs
+/// as next_active_run's.
+struct RunQueries {
+  static constexpr std::size_t kMax = 64;
+  static constexpr std::size_t kPadded = kMax + 16;
+  alignas(64) float ox[kPadded], oy[kPadded], oz[kPadded];  ///< in: origin, index space
+  alignas(64) float dx[kPadded], dy[kPadded], dz[kPadded];  ///< in: index-space displacement per unit t
+  alignas(64) float t_from[kPadded];                         ///< in: where the search starts
+  alignas(64) float t_exit[kPadded];                         ///< in: where it ends
+  alignas(64) float t_start[kPadded];                        ///< out: the run found (where found)
+  alignas(64) float t_end[kPadded];
+  alignas(64) std::int32_t found[kPadded];  ///< out: 1 where a run was found, else 0
+
+  /// Query k: the ray o + t d searched over [t_from, t_exit].
+  void set(std::size_t k, Vec3f o, Vec3f d, float from, float exit) {
+    ox[k] = o.x;
+    oy[k] = o.y;
+    oz[k] = o.z;
+    dx[k] = d.x;
+    dy[k] = d.y;
+    dz[k] = d.z;
+    t_from[k] = from;
+    t_exit[k] = exit;
+  }
+};
+
+/// The reference ActiveRunSearch: next_active_run for queries [0, count).
+inline void next_active_runs(const ActiveGrid& grid, std::size_t count, RunQueries& q) {
+  for (std::size_t k = 0; k < count; ++k)
+    q.found[k] = next_active_run(grid, {q.ox[k], q.oy[k], q.oz[k]}, {q.dx[k], q.dy[k], q.dz[k]}, q.t_from[k],
+                                 q.t_exit[k], q.t_start[k], q.t_end[k])
+                     ? 1
+                     : 0;
+}
+
+/// Queries [0, count) through the grid's own search where it has one, else
+/// the reference: the results are the same either way.
+inline void find_active_runs(const ActiveGrid& grid, std::size_t count, RunQueries& q) {
+  if (count == 0) return;
+  if (grid.search_runs != nullptr && grid.skip_words != nullptr)
+    grid.search_runs(grid, count, q);
+  else
+    next_active_runs(grid, count, q);
+}
+
+}  // namespace vismo
