@@ -344,7 +344,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   const int threads = detail::resolve_thread_count(scene.options.threads);
   const Camera camera = scene.camera ? *scene.camera : default_camera(union_bounds(blocks), scene.width, scene.height);
 
-  RenderResult result{Image(scene.width, scene.height), RenderStats{}};
+  RenderResult result{Image(scene.width, scene.height, threads), RenderStats{}};
   Image& image = result.image;
   if (scene.options.store_normals) image.enable_normals();
   RenderStats& stats = result.stats;

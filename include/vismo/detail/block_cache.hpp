@@ -54,4 +54,26 @@ struct CachedAllocator {
   }
 };
 
+/// CachedAllocator whose containers default-initialise their elements:
+/// resize() leaves floats as they are, for buffers that their owner fills
+/// itself (in parallel: a single thread filling 40 MB takes 3 ms).
+template <class T>
+struct UninitializedCachedAllocator : CachedAllocator<T> {
+  UninitializedCachedAllocator() = default;
+  template <class U>
+  UninitializedCachedAllocator(const UninitializedCachedAllocator<U>&) {}  // NOLINT(google-explicit-constructor)
+  template <class U>
+  struct rebind {
+    using other = UninitializedCachedAllocator<U>;
+  };
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(static_cast<Args&&>(args)...);
+  }
+};
+
 }  // namespace vismo::detail
