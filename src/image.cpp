@@ -26,14 +26,15 @@ Image::Image(int width, int height, int threads) : width_(width), height_(height
   const std::size_t band = 64 * static_cast<std::size_t>(width);
   const std::size_t bands = (n + band - 1) / band;
   std::atomic<std::size_t> next{0};
-  detail::run_workers(std::max(1, std::min(threads, static_cast<int>(std::min<std::size_t>(bands, 64)))), [&](int) {
-    for (std::size_t b = next++; b < bands; b = next++) {
-      const std::ptrdiff_t begin = static_cast<std::ptrdiff_t>(b * band);
-      const std::ptrdiff_t end = static_cast<std::ptrdiff_t>(std::min(n, (b + 1) * band));
-      std::fill(rgba_.begin() + 4 * begin, rgba_.begin() + 4 * end, 0.0f);
-      std::fill(depth_.begin() + begin, depth_.begin() + end, std::numeric_limits<float>::infinity());
-    }
-  });
+  detail::run_workers(
+      std::max(1, std::min(threads, static_cast<int>(std::min<std::size_t>(bands, 64)))), [&](int) {
+        for (std::size_t b = next++; b < bands; b = next++) {
+          const std::ptrdiff_t begin = static_cast<std::ptrdiff_t>(b * band);
+          const std::ptrdiff_t end = static_cast<std::ptrdiff_t>(std::min(n, (b + 1) * band));
+          std::fill(rgba_.begin() + 4 * begin, rgba_.begin() + 4 * end, 0.0f);
+          std::fill(depth_.begin() + begin, depth_.begin() + end, std::numeric_limits<float>::infinity());
+        }
+      });
 }
 
 }  // namespace vismo

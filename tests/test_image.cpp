@@ -15,7 +15,8 @@ namespace {
 void scribble(int width, int height) {
   vismo::Image used(width, height);
   for (std::size_t p = 0; p < used.pixel_count(); ++p) {
-    for (int c = 0; c < 4; ++c) used.rgba()[4 * p + static_cast<std::size_t>(c)] = 0.5f + static_cast<float>(c);
+    for (int c = 0; c < 4; ++c)
+      used.rgba()[4 * p + static_cast<std::size_t>(c)] = 0.5f + static_cast<float>(c);
     used.depth()[p] = 3.0f;
   }
 }

@@ -68,9 +68,9 @@ HWY_INLINE VI locate_on(AxisLanes& a, VF t, MF m, float B, float inv_B) {
   const DF df;
   const DI di;
   const VF p = hn::Add(a.o, hn::Mul(t, a.d));
-  const VI cell = hn::Min(hn::Max(hn::ConvertTo(di, first_min(hn::Mul(p, hn::Set(df, inv_B)), hn::Set(df, 1e9f))),
-                                  hn::Zero(di)),
-                          a.last);
+  const VI cell = hn::Min(
+      hn::Max(hn::ConvertTo(di, first_min(hn::Mul(p, hn::Set(df, inv_B)), hn::Set(df, 1e9f))), hn::Zero(di)),
+      a.last);
   const VF face = hn::Mul(hn::ConvertTo(df, hn::Add(cell, a.forward)), hn::Set(df, B));
   const VF next = hn::IfThenElse(a.moving, hn::Mul(hn::Sub(face, a.o), a.inv_d),
                                  hn::Set(df, std::numeric_limits<float>::infinity()));
@@ -95,7 +95,8 @@ HWY_INLINE MF cross(AxisLanes& a, MF m, VI& offset) {
 
 // When the ray leaves the cell `cells` further on along a.
 HWY_INLINE VF leap_end(const AxisLanes& a, VF cells) {
-  return hn::IfThenElse(a.moving, hn::Mul(hn::Sub(hn::Add(a.face, hn::Mul(cells, a.face_step)), a.o), a.inv_d),
+  return hn::IfThenElse(a.moving,
+                        hn::Mul(hn::Sub(hn::Add(a.face, hn::Mul(cells, a.face_step)), a.o), a.inv_d),
                         hn::Set(DF(), std::numeric_limits<float>::infinity()));
 }
 
@@ -117,8 +118,8 @@ HWY_INLINE void start_walk(const ActiveGrid& grid, const GridConstants& c, const
   const DF df;
   w.ax = make_axis(hn::LoadU(df, q.ox + k), hn::LoadU(df, q.dx + k), grid.cells[0], 1, c.B);
   w.ay = make_axis(hn::LoadU(df, q.oy + k), hn::LoadU(df, q.dy + k), grid.cells[1], grid.cells[0], c.B);
-  w.az = make_axis(hn::LoadU(df, q.oz + k), hn::LoadU(df, q.dz + k), grid.cells[2], grid.cells[0] * grid.cells[1],
-                   c.B);
+  w.az = make_axis(hn::LoadU(df, q.oz + k), hn::LoadU(df, q.dz + k), grid.cells[2],
+                   grid.cells[0] * grid.cells[1], c.B);
   w.t_exit = hn::LoadU(df, q.t_exit + k);
   w.t = hn::LoadU(df, q.t_from + k);
   const MF all = hn::FirstN(df, valid);
@@ -151,17 +152,19 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   w.running = hn::Or(w.running, starts);
   // A search in a cell whose skip distance `empty` is at least 3 leaps
   // out of the cube of cells within empty - 1, all inactive.
-  const MF leaps =
-      hn::And(hn::AndNot(active, hn::And(searching, positive)), hn::RebindMask(df, hn::Gt(code, hn::Set(di, 2))));
+  const MF leaps = hn::And(hn::AndNot(active, hn::And(searching, positive)),
+                           hn::RebindMask(df, hn::Gt(code, hn::Set(di, 2))));
   if (!hn::AllFalse(df, leaps)) {
     const VF reach = hn::ConvertTo(df, hn::Sub(code, hn::Set(di, 1)));
-    const VF t_leap = first_min(first_min(leap_end(w.ax, reach), leap_end(w.ay, reach)), leap_end(w.az, reach));
+    const VF t_leap =
+        first_min(first_min(leap_end(w.ax, reach), leap_end(w.ay, reach)), leap_end(w.az, reach));
     const MF beyond = hn::And(leaps, hn::Ge(t_leap, w.t_exit));
     w.done = hn::Or(w.done, beyond);
     const MF go = hn::AndNot(beyond, leaps);
     w.t = hn::IfThenElse(go, t_leap, w.t);
-    const VI moved = hn::Add(hn::Add(locate_on(w.ax, w.t, go, c.B, c.inv_B), locate_on(w.ay, w.t, go, c.B, c.inv_B)),
-                             locate_on(w.az, w.t, go, c.B, c.inv_B));
+    const VI moved =
+        hn::Add(hn::Add(locate_on(w.ax, w.t, go, c.B, c.inv_B), locate_on(w.ay, w.t, go, c.B, c.inv_B)),
+                locate_on(w.az, w.t, go, c.B, c.inv_B));
     w.m = hn::IfThenElse(hn::RebindMask(di, go), moved, w.m);
   }
   // A run ends at its first inactive cell of positive length.

@@ -20,9 +20,9 @@ struct RunQueries {
   static constexpr std::size_t kPadded = kMax + 16;
   alignas(64) float ox[kPadded], oy[kPadded], oz[kPadded];  ///< in: origin, index space
   alignas(64) float dx[kPadded], dy[kPadded], dz[kPadded];  ///< in: index-space displacement per unit t
-  alignas(64) float t_from[kPadded];                         ///< in: where the search starts
-  alignas(64) float t_exit[kPadded];                         ///< in: where it ends
-  alignas(64) float t_start[kPadded];                        ///< out: the run found (where found)
+  alignas(64) float t_from[kPadded];                        ///< in: where the search starts
+  alignas(64) float t_exit[kPadded];                        ///< in: where it ends
+  alignas(64) float t_start[kPadded];                       ///< out: the run found (where found)
   alignas(64) float t_end[kPadded];
   alignas(64) std::int32_t found[kPadded];  ///< out: 1 where a run was found, else 0
 
