@@ -85,8 +85,10 @@ void write_image_oiio(const Image& image, const std::string& path, const ImageWr
     OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::UINT8);
     spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
     if (options.png_filter != 0) spec.attribute("png:filter", options.png_filter);
-    // Cached: a fresh 6 MB buffer per image cost more in page faults than its conversion.
-    std::vector<std::uint8_t, detail::CachedAllocator<std::uint8_t>> px(static_cast<std::size_t>(channels) * n);
+    // Cached: a fresh 6 MB buffer per image cost more in page faults than
+    // its conversion. Left uninitialised: to_bytes writes every byte.
+    std::vector<std::uint8_t, detail::UninitializedCachedAllocator<std::uint8_t>> px(
+        static_cast<std::size_t>(channels) * n);
     to_bytes(image.rgba(), channels, n, px.data());
     if (!out->open(path, spec)) throw IoError("write_image: cannot open '" + path + "': " + out->geterror());
     if (!out->write_image(OIIO::TypeDesc::UINT8, px.data()))

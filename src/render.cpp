@@ -506,18 +506,27 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   return result;
 }
 
-void flatten_onto_background(Image& image, Color background) {
+void flatten_onto_background(Image& image, Color background, int threads) {
   float* rgba = image.rgba();
   const float bg[3] = {background.r, background.g, background.b};
   const std::size_t n = image.pixel_count();
-  for (std::size_t p = 0; p < n; ++p) {
-    float* px = rgba + 4 * p;
-    const float keep = 1.0f - px[3];
-    px[0] += keep * bg[0];
-    px[1] += keep * bg[1];
-    px[2] += keep * bg[2];
-    px[3] = 1.0f;
-  }
+  // Bands of pixels taken in turn: 2 ms for 2048x1024 on one core.
+  constexpr std::size_t kBand = std::size_t{1} << 16;
+  const std::size_t bands = (n + kBand - 1) / kBand;
+  std::atomic<std::size_t> next{0};
+  const int workers = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(detail::resolve_thread_count(threads)), bands));
+  detail::run_workers(std::max(1, workers), [&](int) {
+    for (std::size_t b = next++; b < bands; b = next++)
+      for (std::size_t p = b * kBand; p < std::min(n, (b + 1) * kBand); ++p) {
+        float* px = rgba + 4 * p;
+        const float keep = 1.0f - px[3];
+        px[0] += keep * bg[0];
+        px[1] += keep * bg[1];
+        px[2] += keep * bg[2];
+        px[3] = 1.0f;
+      }
+  });
 }
 
 RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& scene) {
@@ -531,7 +540,7 @@ RenderResult render_blocks(const std::vector<FieldSet>& blocks, const Scene& sce
   // Blocks were blended front to back into the layer as their rays
   // finished; what remains is the background behind everything.
   const Clock::time_point t_comp = Clock::now();
-  flatten_onto_background(result.image, scene.background);
+  flatten_onto_background(result.image, scene.background, scene.options.threads);
   stats.stages.compositing += seconds_between(t_comp, Clock::now());
   if (!scene.output.empty()) {
     const Clock::time_point t_out = Clock::now();

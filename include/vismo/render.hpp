@@ -25,8 +25,9 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
 /// The same with several fields per block, which scene elements pick by name.
 RenderResult render_local(const std::vector<FieldSet>& blocks, const Scene& scene);
 
-/// Blends `background` under every pixel and makes the image opaque.
-void flatten_onto_background(Image& image, Color background);
+/// Blends `background` under every pixel and makes the image opaque, on
+/// `threads` threads (0: every core this process may use).
+void flatten_onto_background(Image& image, Color background, int threads = 0);
 
 /// Renders every block of this rank (disjoint boxes, e.g. the subdomains of a
 /// Cartesian decomposition) into one image, blocks composited in visibility

@@ -323,7 +323,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   LayerContribution contribution{std::move(local.image), bounds, blocks.empty() ? std::nullopt : box};
   result.image = composite_layers(comm, std::move(contribution), camera, scene.width, scene.height, op, options,
                                   &result.composite);
-  if (result.image.width() != 0) flatten_onto_background(result.image, scene.background);
+  if (result.image.width() != 0) flatten_onto_background(result.image, scene.background, scene.options.threads);
   stats.stages.compositing = seconds_since(t_comp);
 
   // 4. Output on rank 0, and agreement on whether it worked.
