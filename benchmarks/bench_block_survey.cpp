@@ -1,6 +1,6 @@
 // Cost of the block survey of one subdomain of the paper's scene (n = 240,
-// 8-cell macro cells) on 1 and 2 threads, with the portable row fold and
-// the backend's SIMD one (detail::rows_survey()). The
+// macro cells of 8 cells, the default, or 4) on 1 and 2 threads, with the
+// portable row fold and the backend's SIMD one (detail::rows_survey()). The
 // bytes/s counter compares it with reading the field once.
 // BM_SurveyStep times the steps after the range fold, and the whole one-pass
 // survey of prepare_block, on Table 1 scenes (K spheres per axis, radius
@@ -21,8 +21,9 @@ void BM_BlockSurvey(benchmark::State& state) {
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
   const int threads = static_cast<int>(state.range(0));
   const vismo::SurveyRowsFloat rows = state.range(1) != 0 ? vismo::detail::rows_survey() : nullptr;
+  const int block = static_cast<int>(state.range(2));
   for (auto _ : state) {
-    vismo::BlockTable table = vismo::build_block_table(view, 8, threads, rows);
+    vismo::BlockTable table = vismo::build_block_table(view, block, threads, rows);
     benchmark::DoNotOptimize(table.min.data());
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
@@ -36,10 +37,11 @@ void BM_SurveyStep(benchmark::State& state) {
   params.K = static_cast<int>(state.range(0));
   params.s = 1.0 / static_cast<double>(state.range(1));
   const auto step = static_cast<SurveyStep>(state.range(2));
+  const int block = static_cast<int>(state.range(3));
   const int threads = 2;
   const std::vector<float> values = vismo::spheres::make_subdomain(params);
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
-  const vismo::BlockTable table = vismo::build_block_table(view, 8, threads, vismo::detail::rows_survey());
+  const vismo::BlockTable table = vismo::build_block_table(view, block, threads, vismo::detail::rows_survey());
   const float level = 1.0f;
   const std::vector<std::uint8_t> active = vismo::active_blocks(table, &level, 1);
   std::int64_t active_count = 0;
@@ -56,7 +58,7 @@ void BM_SurveyStep(benchmark::State& state) {
         vismo::active_max_difference(view, table, active, difference, threads, second, boxes);
         break;
       case kOnePassSurvey:
-        benchmark::DoNotOptimize(vismo::survey_active_cells(view, 8, &level, 1, marks, difference, nullptr, threads,
+        benchmark::DoNotOptimize(vismo::survey_active_cells(view, block, &level, 1, marks, difference, nullptr, threads,
                                                             vismo::detail::rows_survey(), boxes)
                                      .min.data());
         break;
@@ -69,14 +71,17 @@ void BM_SurveyStep(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_BlockSurvey)
-    ->ArgNames({"threads", "simd"})
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "simd", "block"})
+    ->ArgsProduct({{1, 2}, {0, 1}, {8, 4}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 BENCHMARK(BM_SurveyStep)
-    ->ArgNames({"K", "radius_div", "step"})
-    ->ArgsProduct({{1, 4}, {1, 4}, {kActiveMarks, kSkipDistances, kMaxDifference, kMaxAndSecondDifference, kOnePassSurvey}})
+    ->ArgNames({"K", "radius_div", "step", "block"})
+    ->ArgsProduct({{1, 4},
+                   {1, 4},
+                   {kActiveMarks, kSkipDistances, kMaxDifference, kMaxAndSecondDifference, kOnePassSurvey},
+                   {8, 4}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
