@@ -54,6 +54,43 @@ TEST(QuadraticCorrection, ExactForQuadraticFieldsEverywhereInTheGrid) {
   }
 }
 
+// The central differences the normals take from the correction's 32 nodes
+// are trilinear(p + e_a) - trilinear(p - e_a), six samples' worth, at points
+// of the grid (where hits are): in its edge cells (where the samples one
+// voxel out extrapolate), on node planes, on its faces, along an axis of
+// two nodes; and the correction that comes with them is
+// quadratic_correction's, bit for bit.
+TEST(QuadraticCorrection, CentralDifferencesEqualSixTrilinearSamples) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> value(-2.0f, 2.0f), u(0.0f, 1.0f);
+  for (const vismo::Dims3 d : {vismo::Dims3{7, 5, 6}, vismo::Dims3{2, 6, 4}, vismo::Dims3{5, 2, 2}}) {
+    std::vector<float> v(static_cast<std::size_t>(d.x * d.y * d.z));
+    for (float& x : v) x = value(rng);
+    const vismo::GridAccess<float> g = vismo::make_grid_access(vismo::FieldView<float>(v.data(), d));
+    for (int trial = 0; trial < 3000; ++trial) {
+      float p[3];
+      const std::int64_t n[3] = {d.x, d.y, d.z};
+      for (int a = 0; a < 3; ++a) {
+        const float last = static_cast<float>(n[a] - 1);
+        // A quarter on node planes, the faces included.
+        p[a] = trial % 4 == 0 ? std::min(last, std::floor(u(rng) * (last + 1))) : u(rng) * last;
+      }
+      float difference[3];
+      const float c = vismo::kernels::correction_and_differences<Scalar, true>(g, p[0], p[1], p[2], difference);
+      ASSERT_EQ(c, vismo::kernels::quadratic_correction<Scalar>(g, p[0], p[1], p[2]));
+      for (int a = 0; a < 3; ++a) {
+        float ahead[3] = {p[0], p[1], p[2]}, behind[3] = {p[0], p[1], p[2]};
+        ahead[a] += 1.0f;
+        behind[a] -= 1.0f;
+        const float want = vismo::kernels::trilinear<Scalar>(g, ahead[0], ahead[1], ahead[2]) -
+                           vismo::kernels::trilinear<Scalar>(g, behind[0], behind[1], behind[2]);
+        ASSERT_NEAR(difference[a], want, 1e-5f * 8.0f) << "axis " << a << " at " << p[0] << " " << p[1] << " " << p[2]
+                                                       << " in " << d.x << "x" << d.y << "x" << d.z;
+      }
+    }
+  }
+}
+
 TEST(QuadraticCorrection, ContinuousAcrossCellFacesAndZeroAtNodes) {
   const vismo::Dims3 d{9, 9, 9};
   std::mt19937 rng(8);

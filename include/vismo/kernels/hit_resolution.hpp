@@ -162,12 +162,16 @@ VISMO_INLINE typename O::F final_crossing(typename O::F t0, typename O::F d0, ty
 
 /// World-space unit normals at the points p (field value `level` there),
 /// as gradient_normal computes them: iso.normals central, forward or none;
-/// a zero or non-finite gradient faces the light.
+/// a zero or non-finite gradient faces the light. With `correction`, also
+/// the quadratic correction at p (quadratic_correction): central normals
+/// read it from the same 32 nodes (correction_and_differences).
 template <class O, class T>
 VISMO_INLINE void hit_normals(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
-                              const typename O::F (&p)[3], typename O::F level, typename O::F (&n)[3]) {
+                              const typename O::F (&p)[3], typename O::F level, typename O::F (&n)[3],
+                              typename O::F* correction = nullptr) {
   using F = typename O::F;
   const F facing_light[3] = {O::set(-iso.light.x), O::set(-iso.light.y), O::set(-iso.light.z)};
+  if (iso.normals != 0 && correction != nullptr) *correction = quadratic_correction<O>(g, p[0], p[1], p[2]);
   if (iso.normals == 2) {
     for (int a = 0; a < 3; ++a) n[a] = facing_light[a];
     return;
@@ -175,19 +179,17 @@ VISMO_INLINE void hit_normals(const ::vismo::GridAccess<T>& g, const ::vismo::Is
   const F zero = O::set(0.0f);
   const F one = O::set(1.0f);
   F grad[3];
-  for (int a = 0; a < 3; ++a) {
-    F ahead[3] = {p[0], p[1], p[2]};
-    ahead[a] = ahead[a] + one;
-    const F f_ahead = trilinear<O>(g, ahead[0], ahead[1], ahead[2]);
-    if (iso.normals == 1) {
-      grad[a] = f_ahead - level;
-    } else {
-      F behind[3] = {p[0], p[1], p[2]};
-      behind[a] = behind[a] - one;
-      grad[a] = f_ahead - trilinear<O>(g, behind[0], behind[1], behind[2]);
+  if (iso.normals == 0) {
+    const F c = correction_and_differences<O, true>(g, p[0], p[1], p[2], grad);
+    if (correction != nullptr) *correction = c;
+  } else {
+    for (int a = 0; a < 3; ++a) {
+      F ahead[3] = {p[0], p[1], p[2]};
+      ahead[a] = ahead[a] + one;
+      grad[a] = trilinear<O>(g, ahead[0], ahead[1], ahead[2]) - level;
     }
-    grad[a] = grad[a] * O::set(g.inv_spacing[a]);
   }
+  for (int a = 0; a < 3; ++a) grad[a] = grad[a] * O::set(g.inv_spacing[a]);
   const F len = O::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
   const typename O::M usable =
       O::mask_and(O::gt(len, zero), O::lt(len, O::set(::std::numeric_limits<float>::infinity())));
@@ -215,13 +217,14 @@ inline float sample_lane(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatc
 /// taken; nor is one that leaves the block, [0, t_exit] along the ray
 /// (blocks are composited in visibility order, so a hit moved past the
 /// block's exit could hide a nearer hit of the next block in one
-/// decomposition and not in another). `sampled` is set where the step took
-/// its two samples (not for a ray of zero direction, which does not move).
+/// decomposition and not in another). `correction` is C at the hit
+/// (hit_normals gives it). `sampled` is set where the step took its two
+/// samples (not for a ray of zero direction, which does not move).
 template <class O, class T>
 VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::GridAccess<T>& g, typename O::F t,
                                                  typename O::F t_exit, const typename O::F (&o)[3],
                                                  const typename O::F (&d)[3], const typename O::F (&n)[3],
-                                                 typename O::M& sampled) {
+                                                 typename O::F correction, typename O::M& sampled) {
   using F = typename O::F;
   const F zero = O::set(0.0f);
   const F index_length = O::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -230,7 +233,6 @@ VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::GridAccess<T>& g
   const F half_voxel = O::select(sampled, O::set(0.5f) / index_length, zero);  // world t per half voxel
   const F slope = (sample_rays<O>(g, t + half_voxel, o, d) - sample_rays<O>(g, t - half_voxel, o, d)) /
                   (O::set(2.0f) * half_voxel);
-  const F correction = quadratic_correction<O>(g, o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]);
   const F offset = O::set(-1.0f) * correction / slope;  // exact negation, then the scalar -C / slope
   // The world direction is d over inv_spacing (t is world distance).
   const F cosine = n[0] * d[0] / O::set(g.inv_spacing[0]) + n[1] * d[1] / O::set(g.inv_spacing[1]) +
@@ -248,12 +250,12 @@ VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::GridAccess<T>& g
 /// the path of hits resolved one by one.
 template <class T, std::size_t N>
 inline float quadratic_hit_offset(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
-                                  float t, ::vismo::Vec3f normal, std::uint64_t& samples) {
+                                  float t, ::vismo::Vec3f normal, float correction, std::uint64_t& samples) {
   using S = ::vismo::ScalarLaneOps;
   const float o[3] = {b.ox[i], b.oy[i], b.oz[i]}, d[3] = {b.dx[i], b.dy[i], b.dz[i]};
   const float n[3] = {normal.x, normal.y, normal.z};
   bool sampled = false;
-  const float offset = quadratic_hit_offsets<S>(g, t, b.t_exit[i], o, d, n, sampled);
+  const float offset = quadratic_hit_offsets<S>(g, t, b.t_exit[i], o, d, n, correction, sampled);
   samples += sampled ? 2 : 0;
   return offset;
 }
@@ -279,12 +281,13 @@ inline void blend_hit(const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b, st
 
 /// blend_hit for one hit, corrected if asked when it is the lane's first
 /// (only the first hit's depth is kept, so only it is corrected).
+/// `correction` is C at the hit (gradient_normal gives it).
 template <class T, std::size_t N>
 inline void accumulate_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
-                           std::size_t i, float t, int k, ::vismo::Vec3f normal, float shade,
+                           std::size_t i, float t, int k, ::vismo::Vec3f normal, float shade, float correction,
                            std::uint64_t& samples) {
   const bool corrected = iso.quadratic_hits && b.depth[i] == ::std::numeric_limits<float>::infinity();
-  const float depth_offset = corrected ? quadratic_hit_offset(g, b, i, t, normal, samples) : 0.0f;
+  const float depth_offset = corrected ? quadratic_hit_offset(g, b, i, t, normal, correction, samples) : 0.0f;
   blend_hit(iso, b, i, t, k, normal, shade, depth_offset);
 }
 
@@ -301,7 +304,8 @@ inline std::size_t shade_hits(const ::vismo::GridAccess<T>& g, const ::vismo::Is
   F o[3], d[3], p[3], n[3];
   load_rays<O>(hits, h, o, d);
   for (int a = 0; a < 3; ++a) p[a] = O::mul_add(t, d[a], o[a]);
-  hit_normals<O>(g, iso, p, O::load(hits.level + h), n);
+  F correction = O::set(0.0f);
+  hit_normals<O>(g, iso, p, O::load(hits.level + h), n, iso.quadratic_hits ? &correction : nullptr);
   const F shade = O::set(iso.ambient) +
                   O::set(iso.diffuse) * O::abs(n[0] * O::set(iso.light.x) + n[1] * O::set(iso.light.y) +
                                                n[2] * O::set(iso.light.z));
@@ -320,7 +324,7 @@ inline std::size_t shade_hits(const ::vismo::GridAccess<T>& g, const ::vismo::Is
                                             O::set(::std::numeric_limits<float>::infinity()))));
     if (O::count_true(first_hit) > 0) {
       M sampled;
-      offset = quadratic_hit_offsets<O>(g, t, O::gather(b.t_exit, lanes), o, d, n, sampled);
+      offset = quadratic_hit_offsets<O>(g, t, O::gather(b.t_exit, lanes), o, d, n, correction, sampled);
       correction_samples = 2 * O::count_true(O::mask_and(first_hit, sampled));
     }
   }

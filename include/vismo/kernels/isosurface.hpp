@@ -165,19 +165,23 @@ inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::Ray
 
 /// World-space unit normal from central differences of the trilinear field
 /// one voxel either side (equal to trilinearly interpolated node central
-/// differences); a zero gradient (plateau, constant field) faces the light.
-/// With iso.normals: central (above), forward differences from the hit
-/// (whose value is the level: 3 samples), or none (facing the light).
+/// differences, which is how they are taken: correction_and_differences);
+/// a zero gradient (plateau, constant field) faces the light. With
+/// iso.normals: central (above), forward differences from the hit (whose
+/// value is the level: 3 samples), or none (facing the light). With
+/// `correction`, also the quadratic correction at the hit, which central
+/// normals read from the same nodes.
 template <class O, class T, std::size_t N>
 inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b,
                                       std::size_t i, float t, const ::vismo::IsoParams& iso, float level,
-                                      std::uint64_t& samples) {
+                                      std::uint64_t& samples, float* correction = nullptr) {
   using S = ::vismo::ScalarLaneOps;
   const ::vismo::Vec3f light = iso.light;
-  if (iso.normals == 2) return -light;
   const float x = S::mul_add(t, b.dx[i], b.ox[i]);
   const float y = S::mul_add(t, b.dy[i], b.oy[i]);
   const float z = S::mul_add(t, b.dz[i], b.oz[i]);
+  if (iso.normals != 0 && correction != nullptr) *correction = quadratic_correction<S>(g, x, y, z);
+  if (iso.normals == 2) return -light;
   float gx, gy, gz;
   if (iso.normals == 1) {
     gx = trilinear<S>(g, x + 1.0f, y, z) - level;
@@ -185,23 +189,13 @@ inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::v
     gz = trilinear<S>(g, x, y, z + 1.0f) - level;
     samples += 3;
   } else {
-    // The six samples go through O's lanes: one vector on SIMD backends, six
-    // iterations on one-lane ones; slots past the six repeat the hit point.
-    // (Offsets are constants, not stored lane by lane: a vector load right
-    // after scalar stores to the same bytes stalls store forwarding.)
-    alignas(64) static constexpr float kOffset[3][16] = {{1, -1, 0, 0, 0, 0},  // zero-filled
-                                                         {0, 0, 1, -1, 0, 0},
-                                                         {0, 0, 0, 0, 1, -1}};
-    static_assert(O::kLanes <= 16, "kOffset holds one vector of at most 16 lanes");
-    alignas(64) float f[16];
-    for (std::size_t s = 0; s < 6; s += O::kLanes)
-      O::store(trilinear<O>(g, O::set(x) + O::load(kOffset[0] + s), O::set(y) + O::load(kOffset[1] + s),
-                            O::set(z) + O::load(kOffset[2] + s)),
-               f + s);
-    gx = f[0] - f[1];
-    gy = f[2] - f[3];
-    gz = f[4] - f[5];
-    samples += 6;
+    float difference[3];
+    const float c = correction_and_differences<S, true>(g, x, y, z, difference);
+    if (correction != nullptr) *correction = c;
+    gx = difference[0];
+    gy = difference[1];
+    gz = difference[2];
+    samples += 6;  // what they stand for: six trilinear samples' worth
   }
   const ::vismo::Vec3f w{gx * g.inv_spacing[0], gy * g.inv_spacing[1], gz * g.inv_spacing[2]};
   const float len = std::sqrt(::vismo::dot(w, w));
@@ -238,12 +232,14 @@ template <class O, class T, std::size_t N>
 inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
                       std::size_t i, float t, int k, ::vismo::MarchCounters& counters,
                       bool on_corrected_surface = false) {
-  const ::vismo::Vec3f normal = gradient_normal<O>(g, b, i, t, iso, iso.level[k], counters.samples);
+  float correction = 0.0f;
+  const ::vismo::Vec3f normal = gradient_normal<O>(g, b, i, t, iso, iso.level[k], counters.samples,
+                                                   on_corrected_surface || !iso.quadratic_hits ? nullptr : &correction);
   const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
   if (on_corrected_surface)
     blend_hit(iso, b, i, t, k, normal, shade, 0.0f);
   else
-    accumulate_hit(g, iso, b, i, t, k, normal, shade, counters.samples);
+    accumulate_hit(g, iso, b, i, t, k, normal, shade, correction, counters.samples);
   ++counters.hits;
 }
 
