@@ -3,7 +3,6 @@
 #include "vismo/image.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -22,18 +21,13 @@ Image::Image(int width, int height, int threads) : width_(width), height_(height
                           " exceeds 2^31 pixels");
   rgba_.resize(4 * n);
   depth_.resize(n);
-  // Bands of rows taken in turn (run_workers may start fewer threads).
-  const std::size_t band = 64 * static_cast<std::size_t>(width);
-  const std::size_t bands = (n + band - 1) / band;
-  std::atomic<std::size_t> next{0};
-  detail::run_workers(
-      std::max(1, std::min(threads, static_cast<int>(std::min<std::size_t>(bands, 64)))), [&](int) {
-        for (std::size_t b = next++; b < bands; b = next++) {
-          const std::ptrdiff_t begin = static_cast<std::ptrdiff_t>(b * band);
-          const std::ptrdiff_t end = static_cast<std::ptrdiff_t>(std::min(n, (b + 1) * band));
-          std::fill(rgba_.begin() + 4 * begin, rgba_.begin() + 4 * end, 0.0f);
-          std::fill(depth_.begin() + begin, depth_.begin() + end, std::numeric_limits<float>::infinity());
-        }
+  // Bands of 64 rows.
+  detail::run_in_bands(
+      threads, n, 64 * static_cast<std::size_t>(width), [&](std::size_t begin, std::size_t end) {
+        std::fill(rgba_.begin() + static_cast<std::ptrdiff_t>(4 * begin),
+                  rgba_.begin() + static_cast<std::ptrdiff_t>(4 * end), 0.0f);
+        std::fill(depth_.begin() + static_cast<std::ptrdiff_t>(begin),
+                  depth_.begin() + static_cast<std::ptrdiff_t>(end), std::numeric_limits<float>::infinity());
       });
 }
 

@@ -510,23 +510,18 @@ void flatten_onto_background(Image& image, Color background, int threads) {
   float* rgba = image.rgba();
   const float bg[3] = {background.r, background.g, background.b};
   const std::size_t n = image.pixel_count();
-  // Bands of pixels taken in turn: 2 ms for 2048x1024 on one core.
-  constexpr std::size_t kBand = std::size_t{1} << 16;
-  const std::size_t bands = (n + kBand - 1) / kBand;
-  std::atomic<std::size_t> next{0};
-  const int workers = static_cast<int>(
-      std::min<std::size_t>(static_cast<std::size_t>(detail::resolve_thread_count(threads)), bands));
-  detail::run_workers(std::max(1, workers), [&](int) {
-    for (std::size_t b = next++; b < bands; b = next++)
-      for (std::size_t p = b * kBand; p < std::min(n, (b + 1) * kBand); ++p) {
-        float* px = rgba + 4 * p;
-        const float keep = 1.0f - px[3];
-        px[0] += keep * bg[0];
-        px[1] += keep * bg[1];
-        px[2] += keep * bg[2];
-        px[3] = 1.0f;
-      }
-  });
+  // Bands of pixels: 3 ms for 2048x1024 on one core.
+  detail::run_in_bands(detail::resolve_thread_count(threads), n, std::size_t{1} << 16,
+                       [&](std::size_t begin, std::size_t end) {
+                         for (std::size_t p = begin; p < end; ++p) {
+                           float* px = rgba + 4 * p;
+                           const float keep = 1.0f - px[3];
+                           px[0] += keep * bg[0];
+                           px[1] += keep * bg[1];
+                           px[2] += keep * bg[2];
+                           px[3] = 1.0f;
+                         }
+                       });
 }
 
 RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& scene) {

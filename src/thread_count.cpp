@@ -1,6 +1,8 @@
 // Counting the cores this process may run on.
 #include "thread_count.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <exception>
 #include <mutex>
 #include <system_error>
@@ -47,6 +49,16 @@ void run_workers(int threads, const std::function<void(int)>& work) {
   guarded(0);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+}
+
+void run_in_bands(int threads, std::size_t count, std::size_t band,
+                  const std::function<void(std::size_t begin, std::size_t end)>& work) {
+  const std::size_t bands = (count + band - 1) / band;
+  std::atomic<std::size_t> next{0};
+  const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), bands));
+  run_workers(std::max(1, workers), [&](int) {
+    for (std::size_t b = next++; b < bands; b = next++) work(b * band, std::min(count, (b + 1) * band));
+  });
 }
 
 }  // namespace vismo::detail

@@ -1,6 +1,7 @@
 // How many worker threads a rank uses, and running work on them.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 
 namespace vismo::detail {
@@ -14,5 +15,10 @@ int resolve_thread_count(int requested);
 /// the system refuses more threads, only the ones that started run: work
 /// must take its share dynamically (e.g. from an atomic counter).
 void run_workers(int threads, const std::function<void(int)>& work);
+
+/// Calls work(begin, end) over [0, count) in bands of `band` items (the last
+/// one shorter), on up to `threads` threads that take the bands in turn.
+void run_in_bands(int threads, std::size_t count, std::size_t band,
+                  const std::function<void(std::size_t begin, std::size_t end)>& work);
 
 }  // namespace vismo::detail
