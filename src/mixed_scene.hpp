@@ -58,7 +58,7 @@ struct MixedBlock {
   AnySceneGrids grids;
   BlockFrame frame;
   BlockTable table;  ///< of field 0, whose macro grid every field shares
-  std::vector<std::uint8_t> active_cells;
+  CellMarks active_cells;
   SceneParams params;
 };
 

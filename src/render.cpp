@@ -123,9 +123,9 @@ struct PreparedBlock {
   AnyGrid grid;
   BlockFrame frame;
   BlockTable table;
-  std::vector<std::uint8_t> active_cells;
-  std::vector<std::uint8_t> skip;
-  std::vector<std::int32_t> skip_words;
+  CellMarks active_cells;
+  CellMarks skip;
+  std::vector<std::int32_t, detail::UninitializedCachedAllocator<std::int32_t>> skip_words;
   ActiveGrid active;
   std::int64_t active_count = 0;
   /// Set for scenes the mixed-scene marcher draws (then `grid` is unused).
@@ -374,18 +374,30 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   std::vector<std::unique_ptr<SceneMarcher>> scene_marchers;
   std::optional<detail::ScenePlan> plan;
   if (marches) {
-    prepared.reserve(blocks.size());
     if (mixed) plan = detail::plan_scene(ranged, field_sets, iso);
-    for (std::size_t k = 0; k < blocks.size(); ++k) {
-      prepared.push_back(mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, threads)
-                               : prepare_block(blocks[k], iso, scene.options.block_size,
-                                               scene.options.stepping == Stepping::adaptive &&
-                                                   scene.options.refinement != HitRefinement::exact,
-                                               scene.options.hit_correction == HitCorrection::quadratic &&
-                                                   scene.options.refinement != HitRefinement::exact,
-                                               threads));
-      boxes.push_back(prepared.back().frame.box);
-    }
+    prepared.resize(blocks.size());
+    // With a block for every thread, each block is surveyed whole on one
+    // thread: its serial steps (skip distances, marks) then overlap the
+    // other blocks' instead of leaving cores idle. Fewer blocks share the
+    // threads among a block's macro layers.
+    const bool block_per_thread = blocks.size() >= static_cast<std::size_t>(threads);
+    const int survey_threads = block_per_thread ? 1 : threads;
+    const auto prepare = [&](std::size_t k) {
+      prepared[k] = mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, survey_threads)
+                          : prepare_block(blocks[k], iso, scene.options.block_size,
+                                          scene.options.stepping == Stepping::adaptive &&
+                                              scene.options.refinement != HitRefinement::exact,
+                                          scene.options.hit_correction == HitCorrection::quadratic &&
+                                              scene.options.refinement != HitRefinement::exact,
+                                          survey_threads);
+    };
+    if (block_per_thread)
+      detail::run_in_bands(threads, blocks.size(), 1, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) prepare(k);
+      });
+    else
+      for (std::size_t k = 0; k < blocks.size(); ++k) prepare(k);
+    for (const PreparedBlock& b : prepared) boxes.push_back(b.frame.box);
     for (int t = 0; t < threads; ++t) {
       if (mixed)
         scene_marchers.push_back(backend->make_scene_marcher(batch_size));

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "vismo/detail/block_cache.hpp"
 #include "vismo/error.hpp"
 #include "vismo/field.hpp"
 #include "vismo/macros.hpp"
@@ -27,9 +28,12 @@ namespace vismo {
 /// node (the shared face) and no cell is missed. Values are taken as the
 /// kernels see them (converted to float).
 struct BlockTable {
+  /// Recycled across frames: at small macro cells the tables pass the
+  /// size where fresh pages would be faulted in on every survey.
+  using Values = std::vector<float, detail::UninitializedCachedAllocator<float>>;
   int block_size = 0;
   int cells[3] = {0, 0, 0};  ///< macro cells per axis
-  std::vector<float> min, max;
+  Values min, max;
 
   std::size_t index(int a, int b, int c) const {
     return static_cast<std::size_t>(a) +
@@ -37,6 +41,11 @@ struct BlockTable {
   }
   std::size_t size() const { return min.size(); }
 };
+
+/// One byte per macro cell (active marks, skip distances), recycled across
+/// frames as BlockTable::Values are. The functions that take or return
+/// marks accept std::vector<std::uint8_t> as well.
+using CellMarks = std::vector<std::uint8_t, detail::UninitializedCachedAllocator<std::uint8_t>>;
 
 /// Throws InvalidArgument naming the field and its first interior node
 /// (x fastest) whose value is NaN or infinite, or whose float conversion
@@ -163,9 +172,10 @@ inline void box_differences_float(const float* origin, std::ptrdiff_t sy, std::p
 
 namespace detail {
 
-/// The block table's macro-cell counts and empty ranges for `field`.
+/// The block table's macro-cell counts for `field`, its ranges unset
+/// (survey_slabs writes every one).
 template <class T>
-BlockTable empty_block_table(const FieldView<T>& field, int block_size) {
+BlockTable unfilled_block_table(const FieldView<T>& field, int block_size) {
   BlockTable table;
   const Dims3 n = field.dims();
   table.block_size = std::max(1, block_size);
@@ -173,12 +183,12 @@ BlockTable empty_block_table(const FieldView<T>& field, int block_size) {
   for (int axis = 0; axis < 3; ++axis)
     table.cells[axis] = static_cast<int>(std::max<std::int64_t>(1, (n[axis] - 2) / B + 1));
   const std::size_t count = static_cast<std::size_t>(table.cells[0]) * table.cells[1] * table.cells[2];
-  table.min.assign(count, std::numeric_limits<float>::infinity());
-  table.max.assign(count, -std::numeric_limits<float>::infinity());
+  table.min.resize(count);
+  table.max.resize(count);
   return table;
 }
 
-/// Fills `table` (from empty_block_table) one slab of macro cells (the
+/// Fills `table` (from unfilled_block_table) one slab of macro cells (the
 /// planes k0..k1 of macro layer c) at a time, slabs taken by `threads`
 /// workers in turn; then calls slab_done(c, worker) on the same thread,
 /// while the slab's nodes are still in cache. Throws as build_block_table.
@@ -336,7 +346,7 @@ inline void merge_maxima(const std::vector<std::array<float, 6>>& partial, int f
 template <class T>
 BlockTable build_block_table(const FieldView<T>& field, int block_size, int threads = 1,
                              SurveyRowsFloat float_rows = nullptr) {
-  BlockTable table = detail::empty_block_table(field, block_size);
+  BlockTable table = detail::unfilled_block_table(field, block_size);
   detail::survey_slabs(field, table, threads, float_rows, [](int, int) {});
   return table;
 }
@@ -400,8 +410,8 @@ inline float quadratic_correction_bound(const float (&second)[3]) {
 /// f(i+1) - 2 f(i) + f(i-1) along each axis at the spans' nodes that have
 /// both neighbours: what bounds the quadratic hit correction.
 /// `float_boxes` reads unit-stride float fields if given.
-template <class T>
-void active_max_difference(const FieldView<T>& field, const BlockTable& table, const std::vector<std::uint8_t>& active,
+template <class T, class Marks>
+void active_max_difference(const FieldView<T>& field, const BlockTable& table, const Marks& active,
                            float (&out)[3], int threads = 1, float* second = nullptr,
                            BoxDifferencesFloat float_boxes = nullptr) {
   std::vector<DifferenceBox> boxes;
@@ -437,13 +447,13 @@ void active_max_difference(const FieldView<T>& field, const BlockTable& table, c
 /// second differences (both as active_max_difference). Each slab's active
 /// cells are read right after its range survey, while its nodes are still
 /// in cache.
-template <class T>
+template <class T, class Marks>
 BlockTable survey_active_cells(const FieldView<T>& field, int block_size, const float* levels, int level_count,
-                               std::vector<std::uint8_t>& active, float* max_difference, float* second = nullptr,
+                               Marks& active, float* max_difference, float* second = nullptr,
                                int threads = 1, SurveyRowsFloat float_rows = nullptr,
                                BoxDifferencesFloat float_boxes = nullptr) {
-  BlockTable table = detail::empty_block_table(field, block_size);
-  active.assign(table.size(), 0);
+  BlockTable table = detail::unfilled_block_table(field, block_size);
+  active.resize(table.size());  // every mark is written below, slab by slab
   const std::size_t workers = static_cast<std::size_t>(std::max(1, std::min(threads, table.cells[2])));
   std::vector<std::array<float, 6>> partial(workers, std::array<float, 6>{});
   struct Boxes {
@@ -572,56 +582,61 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
 /// Chessboard (L-infinity) distance, in macro cells, from every macro cell
 /// to the nearest active one, capped at `cap` (<= 255); the traversal leaps
 /// over that many empty cells at once.
-inline std::vector<std::uint8_t> skip_distances(const std::vector<std::uint8_t>& active, const int cells[3],
-                                                int cap = 16) {
-  const int nx = cells[0], ny = cells[1], nz = cells[2];
-  const auto at = [&](int a, int b, int c) {
-    return static_cast<std::size_t>(a) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(b) +
-                                                                         static_cast<std::size_t>(ny) * c);
-  };
-  std::vector<std::uint8_t> dist(active.size());
-  // Along x: two sweeps of distance to the nearest active cell in the row.
-  for (int c = 0; c < nz; ++c)
-    for (int b = 0; b < ny; ++b) {
-      int run = cap;
-      for (int a = 0; a < nx; ++a) {
-        run = active[at(a, b, c)] ? 0 : std::min(run + 1, cap);
-        dist[at(a, b, c)] = static_cast<std::uint8_t>(run);
-      }
-      run = cap;
-      for (int a = nx - 1; a >= 0; --a) {
-        run = active[at(a, b, c)] ? 0 : std::min(run + 1, cap);
-        dist[at(a, b, c)] = static_cast<std::uint8_t>(std::min<int>(dist[at(a, b, c)], run));
-      }
+template <class Marks>
+Marks skip_distances(const Marks& active, const int cells[3], int cap = 16) {
+  const std::size_t nx = static_cast<std::size_t>(cells[0]), ny = static_cast<std::size_t>(cells[1]);
+  const std::size_t nz = static_cast<std::size_t>(cells[2]), layer = nx * ny, count = active.size();
+  Marks dist(count);
+  CellMarks reach(count), along_x(count), along_xy(count);  // scratch, each written whole before it is read
+  for (std::size_t m = 0; m < count; ++m) {
+    reach[m] = active[m] != 0 ? 1 : 0;
+    dist[m] = active[m] != 0 ? 0 : static_cast<std::uint8_t>(cap);
+  }
+  // The cells within distance r of an active one are the active cells grown
+  // r times by a 3x3x3 cube, and a cube grows axis by axis: each growth is
+  // three passes of neighbour ORs over the block (independent lanes:
+  // vectorises), cheaper than minimising over offsets row by row. It stops
+  // once every cell is reached.
+  // out[i] = in[i - stride] | in[i] | in[i + stride] over `length` items
+  // (lines of `width` cells, `stride` apart); ends OR their one neighbour.
+  const auto grow = [](const std::uint8_t* VISMO_RESTRICT in, std::uint8_t* VISMO_RESTRICT out, std::size_t stride,
+                       std::size_t length, std::size_t width) {
+    for (std::size_t p = 0; p < length; ++p) {
+      const std::uint8_t* VISMO_RESTRICT here = in + p * stride;
+      const std::uint8_t* VISMO_RESTRICT lower = p > 0 ? here - stride : here;
+      const std::uint8_t* VISMO_RESTRICT upper = p + 1 < length ? here + stride : here;
+      std::uint8_t* VISMO_RESTRICT to = out + p * stride;
+      for (std::size_t a = 0; a < width; ++a) to[a] = static_cast<std::uint8_t>(here[a] | lower[a] | upper[a]);
     }
-  // Along y, then z: d(p) = min over offsets k of max(|k|, d(p + k e)),
-  // a whole x-row of cells at a time (independent lanes: vectorises).
-  // An offset at or beyond a cell's best cannot lower it, so the row stops
-  // at its largest best instead of each cell at its own.
-  std::vector<std::uint8_t> next(dist.size());
-  for (int axis = 1; axis < 3; ++axis) {
-    const int n = axis == 1 ? ny : nz;
-    const std::size_t step = axis == 1 ? static_cast<std::size_t>(nx) : static_cast<std::size_t>(nx) * ny;
-    for (int c = 0; c < nz; ++c)
-      for (int b = 0; b < ny; ++b) {
-        const int here = axis == 1 ? b : c;
-        const std::size_t row = at(0, b, c);
-        std::uint8_t* VISMO_RESTRICT best = next.data() + row;
-        const std::uint8_t* VISMO_RESTRICT from = dist.data();
-        std::copy(from + row, from + row + nx, best);
-        for (int k = 1; k < *std::max_element(best, best + nx); ++k)
-          for (int q : {here - k, here + k}) {
-            if (q < 0 || q >= n) continue;
-            const std::uint8_t* VISMO_RESTRICT other = from + row + (static_cast<std::ptrdiff_t>(q - here) *
-                                                                      static_cast<std::ptrdiff_t>(step));
-            const std::uint8_t offset = static_cast<std::uint8_t>(k);
-            for (int a = 0; a < nx; ++a) {
-              const std::uint8_t via = other[a] > offset ? other[a] : offset;
-              best[a] = via < best[a] ? via : best[a];
-            }
-          }
-      }
-    dist.swap(next);
+  };
+  for (int r = 1; r < cap; ++r) {
+    // Along x the whole block is one line whose neighbours are one apart;
+    // then the cells at the ends of rows take their own row's only.
+    {
+      const std::uint8_t* VISMO_RESTRICT in = reach.data();
+      std::uint8_t* VISMO_RESTRICT out = along_x.data();
+      for (std::size_t m = 1; m + 1 < count; ++m) out[m] = static_cast<std::uint8_t>(in[m - 1] | in[m] | in[m + 1]);
+    }
+    for (std::size_t row = 0; row < count; row += nx) {
+      along_x[row] = nx > 1 ? static_cast<std::uint8_t>(reach[row] | reach[row + 1]) : reach[row];
+      along_x[row + nx - 1] =
+          nx > 1 ? static_cast<std::uint8_t>(reach[row + nx - 2] | reach[row + nx - 1]) : reach[row + nx - 1];
+    }
+    for (std::size_t c = 0; c < nz; ++c) grow(along_x.data() + c * layer, along_xy.data() + c * layer, nx, ny, nx);
+    grow(along_xy.data(), reach.data(), layer, nz, layer);
+    const std::uint8_t distance = static_cast<std::uint8_t>(r);
+    std::uint8_t all = 1, any = 0;  // of the cells reached
+    // Byte stores may alias anything: restrict-qualified locals keep the
+    // vectors' data pointers out of the loop.
+    std::uint8_t* VISMO_RESTRICT d = dist.data();
+    const std::uint8_t* VISMO_RESTRICT reached = reach.data();
+    for (std::size_t m = 0; m < count; ++m) {
+      const std::uint8_t reached_now = reached[m] != 0 ? distance : 0xFF;
+      d[m] = reached_now < d[m] ? reached_now : d[m];
+      all &= reached[m];
+      any |= reached[m];
+    }
+    if (all != 0 || any == 0) break;
   }
   return dist;
 }

@@ -15,7 +15,10 @@ namespace vismo::detail {
 /// large), so steady-state frames touch no fresh pages.
 class BlockCache {
  public:
-  static constexpr std::size_t kMinBytes = std::size_t{1} << 20;
+  /// glibc's first mmap threshold: larger requests than this get fresh
+  /// pages from malloc, and at small macro cells the survey's per-cell
+  /// tables and marks (a few hundred KB) faulted in on every frame.
+  static constexpr std::size_t kMinBytes = std::size_t{128} << 10;
   static constexpr std::size_t kMaxCachedBytes = std::size_t{512} << 20;
   /// Throws std::bad_alloc.
   static void* take(std::size_t bytes);
