@@ -203,28 +203,38 @@ struct CellFootprints {
 };
 
 void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int width, int height, int tx0, int ty0,
-                           int tiles_x, int tiles_y, CellFootprints& out) {
-  out.cells.clear();
+                           int tiles_x, int tiles_y, int threads, CellFootprints& out) {
   const double B = b.table.block_size;
   const Vec3d lo = b.frame.box.lo, hi = b.frame.box.hi, h = b.frame.spacing;
   // A margin of a hundredth of a voxel absorbs the rounding of the distance
   // and of its conversion to the ray's float parameter.
   const double margin = 0.01 * std::min({h.x, h.y, h.z});
-  for (int c = 0; c < b.table.cells[2]; ++c)
-    for (int bb = 0; bb < b.table.cells[1]; ++bb)
-      for (int a = 0; a < b.table.cells[0]; ++a) {
-        if (b.active_cells[b.table.index(a, bb, c)] == 0) continue;
-        Box3 cell;
-        const int idx[3] = {a, bb, c};
-        for (int axis = 0; axis < 3; ++axis) {
-          cell.lo[axis] = std::max(lo[axis], b.frame.origin[axis] + idx[axis] * B * h[axis]);
-          cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
+  // Projecting the cells is most of the work (tens of thousands at small
+  // macro cells): macro layers go to the render's threads, and their lists
+  // are joined in layer order.
+  const int layers = b.table.cells[2];
+  std::vector<std::vector<CellFootprints::Cell>> by_layer(static_cast<std::size_t>(layers));
+  detail::run_in_bands(threads, static_cast<std::size_t>(layers), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t layer = begin; layer < end; ++layer) {
+      const int c = static_cast<int>(layer);
+      for (int bb = 0; bb < b.table.cells[1]; ++bb)
+        for (int a = 0; a < b.table.cells[0]; ++a) {
+          if (b.active_cells[b.table.index(a, bb, c)] == 0) continue;
+          Box3 cell;
+          const int idx[3] = {a, bb, c};
+          for (int axis = 0; axis < 3; ++axis) {
+            cell.lo[axis] = std::max(lo[axis], b.frame.origin[axis] + idx[axis] * B * h[axis]);
+            cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
+          }
+          const PixelRect r = screen_footprint(camera, width, height, cell);
+          if (r.empty()) continue;
+          const double bound = distance_lower_bound(camera, cell);
+          by_layer[layer].push_back({r, static_cast<float>(std::max(0.0, bound * (1.0 - 1e-6) - margin))});
         }
-        const PixelRect r = screen_footprint(camera, width, height, cell);
-        if (r.empty()) continue;
-        const double bound = distance_lower_bound(camera, cell);
-        out.cells.push_back({r, static_cast<float>(std::max(0.0, bound * (1.0 - 1e-6) - margin))});
-      }
+    }
+  });
+  out.cells.clear();
+  for (const auto& cells : by_layer) out.cells.insert(out.cells.end(), cells.begin(), cells.end());
   // Counting sort of the cells into the tiles their rectangles touch.
   const std::size_t tile_count = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
   out.tile_begin.assign(tile_count + 1, 0);
@@ -428,7 +438,8 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
     const int ty0 = footprint.y0 / kTileHeight, ty1 = (footprint.y1 - 1) / kTileHeight + 1;
     const int tile_count = (tx1 - tx0) * (ty1 - ty0);
     const Clock::time_point mask_start = Clock::now();
-    bin_active_footprints(block, camera, scene.width, scene.height, tx0, ty0, tx1 - tx0, ty1 - ty0, footprints);
+    bin_active_footprints(block, camera, scene.width, scene.height, tx0, ty0, tx1 - tx0, ty1 - ty0, threads,
+                          footprints);
     mask_seconds += seconds_between(mask_start, Clock::now());
     std::atomic<int> next_tile{0};
 
