@@ -4,6 +4,7 @@ add_library(vismo
   backends.cpp
   backend_scalar.cpp
   colormap.cpp
+  hit_polish.cpp
   image.cpp
   image_io_loader.cpp
   mixed_scene.cpp

@@ -13,6 +13,7 @@
 #include <variant>
 
 #include "backends.hpp"
+#include "hit_polish.hpp"
 #include "mixed_scene.hpp"
 #include "slice_pass.hpp"
 #include "thread_count.hpp"
@@ -330,6 +331,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   const Clock::time_point t_start = Clock::now();
   validate_scene(scene);
   detail::validate_volume_and_slices(scene);
+  detail::validate_hit_arithmetic(scene);
   require(!field_sets.empty(), "render: no blocks to render");
   for (const FieldSet& set : field_sets) require_common_grid(set);
   // Isosurfaces of one field only take the isosurface kernel; anything more
@@ -406,6 +408,9 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   // afterwards): no pixel is opaque yet, and the queue need not read alpha
   // (a cache miss per pixel).
   bool nearer_blocks_drawn = false;
+  // HitArithmetic::float64: each block's first hits, solved again in double
+  // before later blocks (and the slices) are drawn.
+  detail::FirstHitPolish polish(blocks, scene, camera, clip_depth, image, threads);
   for (std::size_t block_index : order) {
     const PreparedBlock& block = prepared[block_index];
     if (block.active_count == 0) continue;
@@ -472,6 +477,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
       march(true);
     });
     nearer_blocks_drawn = true;
+    polish.after_block(block_index, footprint);
   }
 
   const Clock::time_point t_blend = Clock::now();
@@ -480,6 +486,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   stats.slice_pixels = slices.owned_pixels();
 
   stats.stages.ray_queue = mask_seconds;
+  stats.stages.ray_casting = polish.seconds();
   for (const WorkerTimes& w : worker_times) {
     stats.stages.ray_queue += w.ray_queue / threads;
     const double compaction =

@@ -3,39 +3,49 @@
 // levels at the field's extremes, plateaus, constant fields, huge images.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "vismo/vismo.hpp"
 
 namespace {
 
-// A linear field f = dot(g, p - origin) on an n^3 grid: trilinear
+// A linear field f = offset + dot(g, p - origin) on an n^3 grid: trilinear
 // interpolation reproduces it, so the isosurface is exactly the plane
-// dot(g, p - origin) = level and every hit has a closed form.
+// offset + dot(g, p - origin) = level and every hit has a closed form.
 struct LinearField {
   vismo::Dims3 dims;
   vismo::Vec3d origin, spacing, gradient;
+  double offset;
   std::vector<double> values;
-  LinearField(vismo::Dims3 d, vismo::Vec3d o, vismo::Vec3d h, vismo::Vec3d g)
-      : dims(d), origin(o), spacing(h), gradient(g) {
+  LinearField(vismo::Dims3 d, vismo::Vec3d o, vismo::Vec3d h, vismo::Vec3d g, double offset_value = 0.0)
+      : dims(d), origin(o), spacing(h), gradient(g), offset(offset_value) {
     values.resize(static_cast<std::size_t>(d.x * d.y * d.z));
     for (std::int64_t k = 0; k < d.z; ++k)
       for (std::int64_t j = 0; j < d.y; ++j)
         for (std::int64_t i = 0; i < d.x; ++i)
           values[static_cast<std::size_t>(i + d.x * (j + d.y * k))] =
-              g.x * i * h.x + g.y * j * h.y + g.z * k * h.z;
+              offset + (g.x * i * h.x + g.y * j * h.y + g.z * k * h.z);
   }
   vismo::FieldView<double> view() const {
     return vismo::FieldView<double>(values.data(), dims, origin, spacing, {}, "linear");
+  }
+  // The block of nodes i0..i1 along x (all of y and z), viewing the same values.
+  vismo::FieldView<double> slab(std::int64_t i0, std::int64_t i1) const {
+    const vismo::Strides3 strides{1, dims.x, dims.x * dims.y};
+    return vismo::FieldView<double>(values.data() + i0, {i1 - i0 + 1, dims.y, dims.z},
+                                    origin + vismo::Vec3d{static_cast<double>(i0) * spacing.x, 0, 0}, spacing,
+                                    {0, strides}, "linear");
   }
   vismo::Box3 box() const { return view().bounds(); }
   // The world distance along the ray to the plane, if it lies inside the box.
   bool plane_hit(const vismo::Ray& ray, double level, double& t) const {
     const double denom = vismo::dot(gradient, ray.direction);
     if (denom == 0) return false;
-    t = (level - vismo::dot(gradient, ray.origin - origin)) / denom;
+    t = (level - offset - vismo::dot(gradient, ray.origin - origin)) / denom;
     if (!(t >= 0)) return false;
     const vismo::Vec3d p = ray.origin + ray.direction * t;
     const vismo::Box3 b = box();
@@ -50,13 +60,14 @@ struct PlaneErrors {
   int compared = 0;
   int coverage_mismatch = 0;
   double worst_depth_in_h = 0;
+  double worst_normal_rad = 0;  ///< when the image stores normals
 };
 
-// Compares every pixel whose ray hits the plane well inside the box (away
-// from its faces, where in/out is decided by rounding) against the closed form.
-PlaneErrors compare_to_plane(const LinearField& field, const vismo::Scene& scene, double level,
-                             bool include_faces = false) {
-  const vismo::Image img = vismo::render(field.view(), scene);
+// Compares every pixel of `img` (a render of `scene`) whose ray hits the
+// plane well inside the box (away from its faces, where in/out is decided by
+// rounding) against the closed form.
+PlaneErrors plane_errors(const LinearField& field, const vismo::Scene& scene, double level,
+                         const vismo::Image& img, bool include_faces = false) {
   PlaneErrors e;
   const double h_min = std::min({field.spacing.x, field.spacing.y, field.spacing.z});
   for (int y = 0; y < scene.height; ++y)
@@ -83,8 +94,18 @@ PlaneErrors compare_to_plane(const LinearField& field, const vismo::Scene& scene
       // projected on the plane normal.
       const double err = std::fabs(depth - t) * std::fabs(vismo::dot(vismo::normalize(field.gradient), ray.direction));
       e.worst_depth_in_h = std::max(e.worst_depth_in_h, err / h_min);
+      if (!img.has_normals()) continue;
+      const float* n = img.normals() + 3 * img.index(x, y);
+      const vismo::Vec3d stored{n[0], n[1], n[2]};
+      const double cosine = vismo::dot(stored, vismo::normalize(field.gradient)) / vismo::length(stored);
+      e.worst_normal_rad = std::max(e.worst_normal_rad, std::acos(std::min(1.0, cosine)));
     }
   return e;
+}
+
+PlaneErrors compare_to_plane(const LinearField& field, const vismo::Scene& scene, double level,
+                             bool include_faces = false) {
+  return plane_errors(field, scene, level, vismo::render(field.view(), scene), include_faces);
 }
 
 vismo::Scene plane_scene(const vismo::Camera& camera, double level, int w = 64, int h = 48) {
@@ -316,4 +337,97 @@ TEST(Extremes, OnePixelAndHugeImages) {
   const std::size_t centre = big.image.index(8192, 4096);
   EXPECT_NEAR(big.image.depth()[centre], 3000 - 3.0, 1e-2);
   EXPECT_LT(big.stats.rays_queued, 1'000'000u);
+}
+
+namespace {
+
+// A double field of large values that vary little per voxel: 1e5 plus 0.01
+// per voxel (along z; less along x and y). Float's ulp at 1e5 is 0.0078, so
+// the float march sees the field, and the level, rounded to steps of about
+// 0.8 voxel; double resolves it.
+LinearField large_offset_field() {
+  const double h = 1.0 / 47;
+  return LinearField({48, 48, 48}, {0, 0, 0}, {h, h, h}, vismo::Vec3d{0.2, 0.1, 1.0} * (0.01 / h), 1e5);
+}
+constexpr double kOffsetLevel = 1e5 + 0.3;
+
+vismo::Camera large_offset_camera() {
+  return vismo::Camera::perspective({0.45, 0.6, 2.5}, {0.5, 0.5, 0.5}, {0, 1, 0}, 30);
+}
+
+}  // namespace
+
+TEST(Extremes, LargeOffsetFloatHitsAreOffDoubleHitsAreNot) {
+  const LinearField f = large_offset_field();
+  for (vismo::HitCorrection correction : {vismo::HitCorrection::none, vismo::HitCorrection::quadratic}) {
+    vismo::Scene s = plane_scene(large_offset_camera(), kOffsetLevel, 96, 64);
+    s.options.hit_correction = correction;
+    s.options.store_normals = true;
+    // Float: the level alone rounds by up to 0.4 voxel along the gradient.
+    const PlaneErrors float32 = compare_to_plane(f, s, kOffsetLevel);
+    EXPECT_GT(float32.compared, 3000);
+    EXPECT_GT(float32.worst_depth_in_h, 0.1);
+    EXPECT_GT(float32.worst_normal_rad, 1e-3);  // neighbour differences of rounded values
+    s.options.hit_arithmetic = vismo::HitArithmetic::float64;
+    const vismo::Image one_block = vismo::render(f.view(), s);
+    // Two blocks sharing the face x = 24 h: each hit is solved in the block holding it.
+    const vismo::Image two_blocks =
+        vismo::render_blocks({vismo::AnyField{f.slab(0, 24)}, vismo::AnyField{f.slab(24, 47)}}, s).image;
+    for (const vismo::Image* img : {&one_block, &two_blocks}) {
+      const PlaneErrors float64 = plane_errors(f, s, kOffsetLevel, *img);
+      EXPECT_EQ(float64.compared, float32.compared);
+      EXPECT_EQ(float64.coverage_mismatch, 0);
+      // What is left is the float depth the image stores (a relative 6e-8: 1e-5 h here).
+      EXPECT_LT(float64.worst_depth_in_h, 1e-4);
+      // Float normals, 3e-8, is what is left of the normals.
+      EXPECT_LT(float64.worst_normal_rad, 1e-6);
+    }
+  }
+}
+
+TEST(Extremes, LargeOffsetDoubleHitsLeaveSlicePixelsAlone) {
+  const LinearField f = large_offset_field();
+  vismo::Scene s = plane_scene(large_offset_camera(), kOffsetLevel, 96, 64);
+  // A slice through the isosurface's plane, tilted against it: in front of
+  // it on one side of the image and behind it on the other, and within a
+  // voxel in front of it near where they meet, so a pass that took slice
+  // pixels for hits would find the isosurface right behind them.
+  // The isosurface is 0.2 x + 0.1 y + z = 0.3 / 0.47; the slice meets it along x = 0.5.
+  vismo::Slice slice;
+  slice.plane = {{0.5, 0.5, 0.3 / 0.47 - 0.15}, {0.6, 0.1, 1.0}};
+  slice.range = vismo::ValueRange{1e5, 1e5 + 0.6};
+  s.slices.push_back(slice);
+  const vismo::RenderResult float32 = vismo::render_blocks({vismo::AnyField{f.view()}}, s);
+  s.options.hit_arithmetic = vismo::HitArithmetic::float64;
+  const vismo::RenderResult float64 = vismo::render_blocks({vismo::AnyField{f.view()}}, s);
+  const double h = f.spacing.x;
+  int slice_pixels = 0, slice_just_in_front = 0, isosurface_pixels = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const vismo::Ray ray = s.camera->ray(x + 0.5, y + 0.5, s.width, s.height);
+      const std::size_t p = float32.image.index(x, y);
+      const double t_slice = vismo::dot(slice.plane.point - ray.origin, slice.plane.normal) /
+                             vismo::dot(ray.direction, slice.plane.normal);
+      double t_iso;
+      if (!f.plane_hit(ray, kOffsetLevel, t_iso)) continue;
+      const float depth = float32.image.depth()[p];
+      // Slice colours are grey (the default colormap), the isosurface's are not.
+      const float* shown = float32.image.rgba() + 4 * p;
+      if (shown[0] == shown[1] && shown[1] == shown[2]) {
+        EXPECT_NEAR(depth, t_slice, 1e-6 * t_slice) << x << "," << y;
+        ++slice_pixels;
+        slice_just_in_front += t_iso - t_slice < h ? 1 : 0;
+        for (int c = 0; c < 4; ++c)
+          EXPECT_EQ(float64.image.rgba()[4 * p + c], float32.image.rgba()[4 * p + c]) << x << "," << y;
+        EXPECT_EQ(float64.image.depth()[p], depth) << x << "," << y;
+      } else if (t_iso < t_slice - 2 * h) {
+        // The isosurface well in front of the slice: its hits are solved in double.
+        ++isosurface_pixels;
+        const double along_normal = std::fabs(vismo::dot(vismo::normalize(f.gradient), ray.direction));
+        EXPECT_LT(std::fabs(float64.image.depth()[p] - t_iso) * along_normal / h, 1e-4) << x << "," << y;
+      }
+    }
+  EXPECT_GT(slice_pixels, 1000);
+  EXPECT_GT(slice_just_in_front, 30);
+  EXPECT_GT(isosurface_pixels, 1000);
 }

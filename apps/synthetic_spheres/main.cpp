@@ -59,6 +59,8 @@ Rendering:
                   (exact for quadratic fields), and checks rays that graze a level
                   against it: small spheres keep their true size and silhouette
   --normals M     central | forward | none (default central)
+  --arithmetic A  float | double (default float): double solves each pixel's first hit
+                  again in double precision after the float march (HitArithmetic)
   --composite S   auto | binary-swap | radix-k | direct-send: how ranks composite (default auto)
 
 Scenes beyond the isosurface:
@@ -86,8 +88,8 @@ Output and reporting:
   --accuracy      measure coverage, depth, normal and PSNR errors against the analytic spheres;
                   with --slice (and no --level): colour errors against the colormap
                   of the analytic field
-  --sweep         render over a grid of step, refinement, normals and block size
-                  settings (one varied at a time around the given ones) and print
+  --sweep         render over a grid of step, refinement, normals, block size and
+                  arithmetic settings (one varied at a time around the given ones) and print
                   time and accuracy per setting as a Markdown table, with the
                   Pareto front; --repeat sets renders per setting (default 1).
                   With --volume or --mixed: steps 4 down to 0.25 voxels against a
@@ -171,6 +173,16 @@ vismo::HitCorrection parse_hit_correction(std::string_view v) {
   throw UsageError("--hit-correction: expected none or quadratic, got '" + std::string(v) + "'");
 }
 
+vismo::HitArithmetic parse_arithmetic(std::string_view v) {
+  if (v == "float") return vismo::HitArithmetic::float32;
+  if (v == "double") return vismo::HitArithmetic::float64;
+  throw UsageError("--arithmetic: expected float or double, got '" + std::string(v) + "'");
+}
+
+const char* arithmetic_name(vismo::HitArithmetic a) {
+  return a == vismo::HitArithmetic::float64 ? "double" : "float";
+}
+
 vismo::NormalMode parse_normals(std::string_view v) {
   if (v == "central") return vismo::NormalMode::central;
   if (v == "forward") return vismo::NormalMode::forward;
@@ -222,6 +234,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--block") o.render.block_size = parse_number<int>(flag, value);
     else if (flag == "--refinement") o.render.refinement = parse_refinement(value);
     else if (flag == "--normals") o.render.normals = parse_normals(value);
+    else if (flag == "--arithmetic") o.render.hit_arithmetic = parse_arithmetic(value);
     else if (flag == "--composite") { vismo::parse_composite_strategy(std::string(value)); o.composite = value; }
     else if (flag == "--tf-centre") o.tf_centre = parse_number<double>(flag, value);
     else if (flag == "--tf-width") o.tf_width = parse_number<double>(flag, value);
@@ -311,6 +324,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"hit_correction\": "
     << json_string(o.render.hit_correction == vismo::HitCorrection::quadratic ? "quadratic" : "none")
     << ", \"refine\": " << o.render.refine_iterations << ", \"block_size\": " << o.render.block_size
+    << ", \"arithmetic\": " << json_string(arithmetic_name(o.render.hit_arithmetic))
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
     << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
     << ", \"repeat\": " << o.repeat << ", \"data_generation_s\": " << data_s
@@ -352,9 +366,11 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
   const auto& s = st.stages;
   std::printf("synthetic spheres: P=%d n=%d K=%d s=%g (%d spheres), %s view, %dx%d\n", o.data.P, o.data.n,
               o.data.K, o.data.s, o.data.sphere_count(), o.eye ? "custom" : o.view.c_str(), o.width, o.height);
-  std::printf("backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels, refine %d, block %d\n",
-              st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step,
-              o.render.refine_iterations, o.render.block_size);
+  std::printf(
+      "backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels, refine %d, block %d, "
+      "arithmetic %s\n",
+      st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step,
+      o.render.refine_iterations, o.render.block_size, arithmetic_name(o.render.hit_arithmetic));
   if (st.ranks > 1) std::printf("%d MPI ranks (%d blocks), compositing %s\n", st.ranks, st.blocks, o.composite_used.c_str());
   if (o.scene != "isosurface")
     std::printf("scene %s: extinction bump at %g, width %g, peak %g per unit length%s\n", o.scene.c_str(),

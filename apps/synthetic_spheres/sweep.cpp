@@ -72,6 +72,13 @@ std::vector<Setting> settings_around(const RenderOptions& base) {
     o.block_size = block;
     out.push_back({"block size", block == 0 ? "off" : std::to_string(block), o});
   }
+  // Both, one after the other: float against double measured in the same
+  // minutes (one of the two repeats the given setting).
+  for (HitArithmetic a : {HitArithmetic::float32, HitArithmetic::float64}) {
+    RenderOptions o = base;
+    o.hit_arithmetic = a;
+    out.push_back({"arithmetic", a == HitArithmetic::float64 ? "double" : "float", o});
+  }
   return out;
 }
 

@@ -126,6 +126,26 @@ enum class NormalMode {
   none,     ///< no normals: every hit faces the light (flat shading)
 };
 
+/// The precision first hits of opaque isosurfaces end in. The march always
+/// runs in float (the kernels are shared by every backend); where a field's
+/// values are large against their variation (1e5 + 0.01 per voxel: float's
+/// ulp there is 0.0078, so the float march sees the field in steps of about
+/// 0.8 voxel) float hits are that far off.
+enum class HitArithmetic {
+  float32,  ///< hits, normals and shading as the float march resolves them
+  /// After the float march, each pixel's first hit is solved again in double
+  /// precision from the field's own values (float or double) in its block's
+  /// index space, from a bracket around the float hit: the trilinear crossing
+  /// (and the quadratic-corrected one with HitCorrection::quadratic), the
+  /// normal and the shading, as the kernel defines them. Per rank, before
+  /// compositing. Only for scenes whose isosurfaces are all opaque, of one
+  /// field, with no volume and no translucent slice (InvalidArgument naming
+  /// options.hit_arithmetic otherwise); opaque slices keep their own pixels.
+  /// A pixel whose crossing it cannot bracket within 2 voxels keeps its
+  /// float hit.
+  float64,
+};
+
 /// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
 struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
@@ -137,6 +157,7 @@ struct RenderOptions {
   int refine_iterations = 3;
   HitCorrection hit_correction = HitCorrection::quadratic;
   NormalMode normals = NormalMode::central;
+  HitArithmetic hit_arithmetic = HitArithmetic::float32;
   /// Edge of the macro cells, in grid cells, whose value ranges decide where
   /// rays march (block skipping); 0 turns skipping off. [0, 1024].
   int block_size = 8;

@@ -86,6 +86,19 @@ TEST(DepthCompositing, MatchesSingleProcessBitwise) {
         expect_matches_single_process(field, axes, deal, scene, s);
 }
 
+// HitArithmetic::float64 solves each hit again in the block that found it,
+// on the rank holding that block, before compositing: the same pixels as
+// one process holding every block.
+TEST(DepthCompositing, DoubleHitsMatchSingleProcessBitwise) {
+  const GlobalField field(41, 23, 19);
+  Scene scene = vismo::testing::test_scene(false, 61, 29);
+  scene.options.hit_arithmetic = HitArithmetic::float64;
+  for (int axes : {1, 2, 3})
+    for (Deal deal : {Deal::one_box_per_rank, Deal::two_blocks_per_rank, Deal::scattered})
+      for (CompositeStrategy s : vismo::testing::every_strategy())
+        expect_matches_single_process(field, axes, deal, scene, s);
+}
+
 TEST(OrderedOver, TranslucentMatchesSingleProcessWithinOneLevel) {
   const GlobalField field(41, 23, 19);
   const Scene scene = vismo::testing::test_scene(true, 61, 29);

@@ -1,0 +1,54 @@
+// HitArithmetic::float64: the first hits the float march found, solved again
+// in double precision on each rank's layer before it is composited.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "vismo/camera.hpp"
+#include "vismo/field.hpp"
+#include "vismo/image.hpp"
+#include "vismo/ray_queue.hpp"
+#include "vismo/scene.hpp"
+
+namespace vismo::detail {
+
+/// Throws InvalidArgument naming options.hit_arithmetic for a value that is
+/// not an enumerator, or for float64 with a scene it does not apply to: a
+/// volume, a translucent slice or isosurface, or isosurfaces of several
+/// fields (pixels there blend several layers, not one opaque hit).
+void validate_hit_arithmetic(const Scene& scene);
+
+/// With options.hit_arithmetic float64 (else nothing: float32 costs no
+/// pass and no memory), solves again in double the first hits of this
+/// rank's layer `image`, block by block as they are marched, each in the
+/// block that found it: its depth, colour and normal (when stored) become
+/// those of the crossing solved near it. Runs before opaque slices are
+/// blended under the layer, so a finite depth is an isosurface hit.
+class FirstHitPolish {
+ public:
+  /// `blocks`: the isosurfaces' field of each block (world coordinates);
+  /// `clip_depth` (per pixel, or null): where opaque slices stop rays; a hit
+  /// re-solved behind it keeps its float value. On `threads` threads.
+  FirstHitPolish(const std::vector<AnyField>& blocks, const Scene& scene, const Camera& camera,
+                 const float* clip_depth, Image& image, int threads);
+
+  /// After blocks[block] was marched: the pixels within its screen
+  /// `footprint` that it gave their first hit.
+  void after_block(std::size_t block, PixelRect footprint);
+
+  /// Wall-clock seconds spent so far.
+  double seconds() const { return seconds_; }
+
+ private:
+  const std::vector<AnyField>& blocks_;
+  const Scene& scene_;
+  const Camera& camera_;
+  const float* clip_depth_;
+  Image& image_;
+  int threads_;
+  std::vector<std::uint8_t> handled_;  // per pixel: its first hit came from a block already marched
+  double seconds_ = 0;
+};
+}  // namespace vismo::detail
