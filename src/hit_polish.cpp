@@ -1,7 +1,8 @@
 // HitArithmetic::float64 (hit_polish.hpp): each pixel's ray is rebuilt in
 // double from the camera, the float hit on it is bracketed, and the
-// crossing, its normal and its shading are computed again in double with
-// the kernel's definitions (kernels/isosurface.hpp, hit_resolution.hpp).
+// crossing, its normal and its shading are computed again in double: the
+// kernel's interpolants and headlight (kernels/isosurface.hpp,
+// hit_resolution.hpp), the normal taken at the solved hit.
 #include "hit_polish.hpp"
 
 #include <algorithm>
@@ -34,10 +35,8 @@ namespace {
 constexpr double kNearVoxels = 1.0 / 32;
 constexpr double kSearchStepVoxels = 0.125;
 constexpr double kSearchReachVoxels = 2.0;
-// The kernel takes a correction only for a move of at most 1 voxel along
-// the ray and 1/8 voxel along the normal (quadratic_hit_offsets): a larger
-// one means a kink or a jump, where the trilinear hit is the better guess.
-constexpr double kCorrectionRayVoxels = 1.0;
+// The kernel takes a correction only for a move of at most 1/8 voxel along
+// the normal (quadratic_hit_offsets).
 constexpr double kCorrectionNormalVoxels = 0.125;
 // Crossings are solved to 1e-10 voxel: five orders of magnitude below what
 // the float depth that stores them resolves (a relative 6e-8 of the depth),
@@ -77,11 +76,11 @@ std::optional<Bracket> sign_change(const std::vector<double>& level, double s0, 
   return std::nullopt;
 }
 
-// A crossing of any level around `centre` along
-// the ray, inside [lo, hi]: the one within `near` of it if the samples
-// there bracket one, else the first in `reach` either way, sampled in steps
-// of `step`. The first, not the nearest: where a grazing ray enters and
-// leaves a surface within the window, its hit is the entry.
+// A crossing of any level around `centre` along the ray, inside [lo, hi]:
+// the one within `near` of it if the samples there bracket one, else the
+// first in `reach` either way, sampled in steps of `step`. The first, not
+// the nearest: where a grazing ray enters and leaves a surface within the
+// window, its hit is the entry.
 template <class Field>
 std::optional<Bracket> crossing_around(Field&& field, const std::vector<double>& level, double centre,
                                        double lo, double hi, double near, double step, double reach) {
@@ -91,10 +90,12 @@ std::optional<Bracket> crossing_around(Field&& field, const std::vector<double>&
     return std::nullopt;
   };
   const double near_lo = std::max(lo, centre - near), near_hi = std::min(hi, centre + near);
-  const double f_near_lo = field(near_lo), f_near_hi = field(near_hi);
-  if (const auto b = at_level(near_lo, f_near_lo)) return b;
-  if (const auto b = sign_change(level, near_lo, f_near_lo, near_hi, f_near_hi)) return b;
-  if (const auto b = at_level(near_hi, f_near_hi)) return b;
+  if (near_lo <= near_hi) {
+    const double f_near_lo = field(near_lo), f_near_hi = field(near_hi);
+    if (const auto b = at_level(near_lo, f_near_lo)) return b;
+    if (const auto b = sign_change(level, near_lo, f_near_lo, near_hi, f_near_hi)) return b;
+    if (const auto b = at_level(near_hi, f_near_hi)) return b;
+  }
   const double from = std::max(lo, centre - reach), to = std::min(hi, centre + reach);
   double s0 = from, f0 = field(from);
   for (int i = 1;; ++i) {
@@ -175,17 +176,15 @@ Vec3d normal_at(PolishBlock<T>& block, const Surfaces& surfaces, const Vec3d& p,
 
 // The pixel's first hit near the float hit `base` (index space) along the
 // index-space direction d (per unit t), within [lo, hi] of t relative to
-// it, as the kernel defines it; its normal is taken where it lies. Without
-// the correction: the trilinear crossing. With it, the float hit lies on
-// the corrected interpolant's crossing (moved there from the trilinear one
-// by a Newton step, or found there by the near-miss check of a grazing
-// ray): that crossing, unless the move from the trilinear crossing is
-// larger than the kernel takes (a kink: the kernel keeps the trilinear
-// hit) and the float hit lies on the trilinear crossing. Nothing when the
-// crossing the float hit is on is not bracketed.
+// it, with its normal taken where it lies. Without the correction: the
+// trilinear crossing. With it, the float hit lies on the corrected
+// interpolant's crossing (moved there from the trilinear one by a Newton
+// step, or found there by the near-miss check of a grazing ray): that
+// crossing, unless the correction there is too large to trust. Nothing
+// when no crossing is bracketed.
 template <class T>
 std::optional<PixelHit> solve_pixel(PolishBlock<T>& block, const Surfaces& surfaces, const Vec3d& base,
-                                    const Vec3d& d, const Vec3d& world_direction, double lo, double hi) {
+                                    const Vec3d& d, double lo, double hi) {
   const double t_per_voxel = 1.0 / length(d);
   if (!std::isfinite(t_per_voxel)) return std::nullopt;
   const double resolution = kResolutionVoxels * t_per_voxel;
@@ -207,22 +206,17 @@ std::optional<PixelHit> solve_pixel(PolishBlock<T>& block, const Surfaces& surfa
   if (!surfaces.corrected) return solved(trilinear);
   const std::optional<PixelHit> hit = solved(corrected);
   if (!hit) return solved(trilinear);
-  // The kernel's move onto the corrected surface is one Newton step from
-  // the trilinear crossing, -C over the trilinear field's slope along the
-  // ray; taken at the corrected crossing instead, it is the same to first
-  // order, and tells whether the kernel would have moved the hit.
+  // How far the correction moved the surface, along its normal: C over the
+  // gradient. Beyond 1/8 voxel the field has a kink or a jump, where the
+  // quadratic model does not hold and the kernel keeps the trilinear hit.
+  // (The kernel also refuses moves over a voxel along the ray, which its
+  // single Newton step cannot make reliably on grazing rays; the solve
+  // here converges on them.)
   const double correction =
       surfaces.level[static_cast<std::size_t>(hit->surface)] - block.field.value(point(hit->s));
-  const double slope = 0.5 * dot(hit->central, d);  // per unit t
-  const double ray_voxels = std::fabs(correction / slope) / t_per_voxel;
-  if (ray_voxels <= kCorrectionRayVoxels &&
-      ray_voxels * std::fabs(dot(hit->normal, world_direction)) <= kCorrectionNormalVoxels)
-    return hit;
-  // A move too large to take, or a graze (the trilinear interpolant passes
-  // the level nearby without crossing it, the kernel's near-miss hits):
-  // whichever crossing the float hit lies on.
+  if (std::fabs(correction) <= kCorrectionNormalVoxels * 0.5 * length(hit->central)) return hit;
   const std::optional<PixelHit> kept = solved(trilinear);
-  return kept && std::fabs(kept->s) < std::fabs(hit->s) ? kept : hit;
+  return kept ? kept : hit;
 }
 
 // The crossing of the block that found the float hit at `depth`, searched
@@ -235,7 +229,7 @@ std::optional<PixelHit> solve_in_block(PolishBlock<T>& block, const Surfaces& su
   if (!intersect_box(ray, block.box, t_enter, t_exit)) return std::nullopt;
   const Vec3d base = mul(ray.origin + ray.direction * depth - block.origin, block.inv_spacing);
   const Vec3d d = mul(ray.direction, block.inv_spacing);
-  return solve_pixel(block, surfaces, base, d, ray.direction, t_enter - depth, t_exit - depth);
+  return solve_pixel(block, surfaces, base, d, t_enter - depth, t_exit - depth);
 }
 
 Surfaces surfaces_of(const Scene& scene, const Camera& camera) {

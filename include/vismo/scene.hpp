@@ -129,20 +129,25 @@ enum class NormalMode {
 /// The precision first hits of opaque isosurfaces end in. The march always
 /// runs in float (the kernels are shared by every backend); where a field's
 /// values are large against their variation (1e5 + 0.01 per voxel: float's
-/// ulp there is 0.0078, so the float march sees the field in steps of about
-/// 0.8 voxel) float hits are that far off.
+/// ulp there is 0.0078, so the float march sees the field and the level in
+/// steps of about 0.8 voxel) float hits are that far off. Measured in
+/// docs/accuracy.md ("Float or double hit arithmetic").
 enum class HitArithmetic {
   float32,  ///< hits, normals and shading as the float march resolves them
-  /// After the float march, each pixel's first hit is solved again in double
-  /// precision from the field's own values (float or double) in its block's
-  /// index space, from a bracket around the float hit: the trilinear crossing
-  /// (and the quadratic-corrected one with HitCorrection::quadratic), the
-  /// normal and the shading, as the kernel defines them. Per rank, before
-  /// compositing. Only for scenes whose isosurfaces are all opaque, of one
-  /// field, with no volume and no translucent slice (InvalidArgument naming
-  /// options.hit_arithmetic otherwise); opaque slices keep their own pixels.
-  /// A pixel whose crossing it cannot bracket within 2 voxels keeps its
-  /// float hit.
+  /// Each pixel's first hit is solved again in double precision, in the
+  /// block that found it, right after that block is marched: from a bracket
+  /// around the float hit along the pixel's ray (rebuilt in double from the
+  /// camera), the crossing of the trilinear interpolant of the field's own
+  /// values (float or double), or of the quadratic-corrected one with
+  /// HitCorrection::quadratic, solved to 1e-10 voxel; then its normal
+  /// (options.normals) and shading, at the solved hit (float32 shades a
+  /// corrected hit at the trilinear crossing it was moved from). Per rank,
+  /// before compositing; a pixel whose crossing is not bracketed within 2
+  /// voxels keeps its float hit. Only for scenes whose isosurfaces are all
+  /// opaque and of one field, with no volume and no translucent slice
+  /// (InvalidArgument naming options.hit_arithmetic otherwise); opaque
+  /// slices keep their pixels, and a hit re-solved behind one keeps its
+  /// float value. About 0.4-0.5 us of one core per hit pixel here.
   float64,
 };
 
