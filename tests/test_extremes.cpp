@@ -108,6 +108,14 @@ PlaneErrors compare_to_plane(const LinearField& field, const vismo::Scene& scene
   return plane_errors(field, scene, level, vismo::render(field.view(), scene), include_faces);
 }
 
+// Both arithmetics, for the extremes that must hold in either.
+constexpr vismo::HitArithmetic kArithmetics[] = {vismo::HitArithmetic::float32,
+                                                 vismo::HitArithmetic::float64};
+
+const char* arithmetic_name(vismo::HitArithmetic a) {
+  return a == vismo::HitArithmetic::float64 ? "float64" : "float32";
+}
+
 vismo::Scene plane_scene(const vismo::Camera& camera, double level, int w = 64, int h = 48) {
   vismo::Scene s;
   s.isosurfaces.push_back({level});
@@ -146,9 +154,15 @@ TEST(Extremes, AnisotropicSpacingFromMicroToMega) {
       const double extent = std::max({ext.x, ext.y, ext.z});
       const vismo::Camera cam = vismo::Camera::orthographic(eye, c, up, extent);
       const double level = vismo::dot(g, ext) * 0.45;
-      const PlaneErrors e = compare_to_plane(f, plane_scene(cam, level), level);
-      EXPECT_EQ(e.coverage_mismatch, 0) << "spacing " << s << " axis " << axis;
-      EXPECT_LT(e.worst_depth_in_h, 1e-3) << "spacing " << s << " axis " << axis;
+      for (vismo::HitArithmetic arithmetic : kArithmetics) {
+        vismo::Scene scene = plane_scene(cam, level);
+        scene.options.hit_arithmetic = arithmetic;
+        const PlaneErrors e = compare_to_plane(f, scene, level);
+        const std::string what = "spacing " + std::to_string(s) + " axis " + std::to_string(axis) + " " +
+                                 arithmetic_name(arithmetic);
+        EXPECT_EQ(e.coverage_mismatch, 0) << what;
+        EXPECT_LT(e.worst_depth_in_h, 1e-3) << what;
+      }
     }
   }
 }
@@ -202,13 +216,18 @@ TEST(Extremes, CameraInsideOnAFaceAndFarAwayWithTinyFov) {
       {"on a face", vismo::Camera::perspective({0.5, 0.5, 1.0}, {0.5, 0.5, 0.0}, {0, 1, 0}, 60)},
       {"far, tiny fov", vismo::Camera::perspective(c + vismo::Vec3d{0, 0, 1e5}, c, {0, 1, 0}, 1e-4)},
   };
-  for (const Case& k : cases) {
-    const PlaneErrors e = compare_to_plane(f, plane_scene(k.camera, 0.5), 0.5);
-    EXPECT_GT(e.compared, 100) << k.name;
-    EXPECT_EQ(e.coverage_mismatch, 0) << k.name;
-    // Far away, t ~ 1e5 in float: a relative 6e-8 is 0.3 h at h = 1/47.
-    EXPECT_LT(e.worst_depth_in_h, std::string(k.name) == "far, tiny fov" ? 0.5 : 1e-3) << k.name;
-  }
+  for (const Case& k : cases)
+    for (vismo::HitArithmetic arithmetic : kArithmetics) {
+      vismo::Scene scene = plane_scene(k.camera, 0.5);
+      scene.options.hit_arithmetic = arithmetic;
+      const PlaneErrors e = compare_to_plane(f, scene, 0.5);
+      const std::string what = std::string(k.name) + " " + arithmetic_name(arithmetic);
+      EXPECT_GT(e.compared, 100) << what;
+      EXPECT_EQ(e.coverage_mismatch, 0) << what;
+      // Far away, t ~ 1e5 in float: a relative 6e-8 is 0.3 h at h = 1/47,
+      // in the float depth either arithmetic stores.
+      EXPECT_LT(e.worst_depth_in_h, std::string(k.name) == "far, tiny fov" ? 0.5 : 1e-3) << what;
+    }
 }
 
 namespace {
