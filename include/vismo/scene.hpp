@@ -126,6 +126,31 @@ enum class NormalMode {
   none,     ///< no normals: every hit faces the light (flat shading)
 };
 
+/// The precision first hits of opaque isosurfaces end in. The march always
+/// runs in float (the kernels are shared by every backend); where a field's
+/// values are large against their variation (1e5 + 0.01 per voxel: float's
+/// ulp there is 0.0078, so the float march sees the field and the level in
+/// steps of about 0.8 voxel) float hits are that far off. Measured in
+/// docs/accuracy.md ("Float or double hit arithmetic").
+enum class HitArithmetic {
+  float32,  ///< hits, normals and shading as the float march resolves them
+  /// Each pixel's first hit is solved again in double precision, in the
+  /// block that found it, right after that block is marched: from a bracket
+  /// around the float hit along the pixel's ray (rebuilt in double from the
+  /// camera), the crossing of the trilinear interpolant of the field's own
+  /// values (float or double), or of the quadratic-corrected one with
+  /// HitCorrection::quadratic, solved to 1e-10 voxel; then its normal
+  /// (options.normals) and shading, at the solved hit (float32 shades a
+  /// corrected hit at the trilinear crossing it was moved from). Per rank,
+  /// before compositing; a pixel whose crossing is not bracketed within 2
+  /// voxels keeps its float hit. Only for scenes whose isosurfaces are all
+  /// opaque and of one field, with no volume and no translucent slice
+  /// (InvalidArgument naming options.hit_arithmetic otherwise); opaque
+  /// slices keep their pixels, and a hit re-solved behind one keeps its
+  /// float value. About 0.4-0.5 us of one core per hit pixel here.
+  float64,
+};
+
 /// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
 struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
@@ -137,6 +162,7 @@ struct RenderOptions {
   int refine_iterations = 3;
   HitCorrection hit_correction = HitCorrection::quadratic;
   NormalMode normals = NormalMode::central;
+  HitArithmetic hit_arithmetic = HitArithmetic::float32;
   /// Edge of the macro cells, in grid cells, whose value ranges decide where
   /// rays march (block skipping); 0 turns skipping off. [0, 1024].
   int block_size = 8;
