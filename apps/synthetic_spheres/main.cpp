@@ -51,7 +51,7 @@ Rendering:
                   longer where the field's largest neighbour difference shows no
                   level can be reached, so a leap skips no crossing)
   --refine N      hit refinement iterations (default 3)
-  --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 8)
+  --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default
                   illinois; exact solves the interpolant's cubic per cell, ignoring --step)
   --hit-correction M  none | quadratic (default quadratic): moves each first hit one

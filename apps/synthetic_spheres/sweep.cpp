@@ -67,7 +67,8 @@ std::vector<Setting> settings_around(const RenderOptions& base) {
     o.normals = n;
     out.push_back({"normals", normals_name(n), o});
   }
-  for (int block : {0, 4, 16, 32}) {
+  for (int block : {0, 4, 8, 16, 32}) {
+    if (block == base.block_size) continue;  // the given setting has its own row
     RenderOptions o = base;
     o.block_size = block;
     out.push_back({"block size", block == 0 ? "off" : std::to_string(block), o});

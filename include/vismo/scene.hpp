@@ -164,8 +164,11 @@ struct RenderOptions {
   NormalMode normals = NormalMode::central;
   HitArithmetic hit_arithmetic = HitArithmetic::float32;
   /// Edge of the macro cells, in grid cells, whose value ranges decide where
-  /// rays march (block skipping); 0 turns skipping off. [0, 1024].
-  int block_size = 8;
+  /// rays march (block skipping); 0 turns skipping off. [0, 1024]. 4 by
+  /// measurement (docs/performance.md, session 7): against 8 it saves most
+  /// where many small features leave gaps, and costs a few percent where
+  /// one or two big ones fill the view.
+  int block_size = 4;
   /// A ray stops once its accumulated opacity reaches this. (0, 1].
   float opaque_threshold = 0.998f;
   /// Rays per batch (the paper's vector length). 0 lets the backend choose
