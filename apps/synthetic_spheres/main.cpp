@@ -344,7 +344,8 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
   }
   if (acc) {
     j << ", \"accuracy\": {\"true_hit_pixels\": " << acc->true_hit_pixels
-      << ", \"mismatched_pixels\": " << acc->mismatched_pixels << ", \"coverage_mismatch\": " << acc->coverage_mismatch
+      << ", \"mismatched_pixels\": " << acc->mismatched_pixels << ", \"missed_pixels\": " << acc->missed_pixels
+      << ", \"coverage_mismatch\": " << acc->coverage_mismatch
       << ", \"depth_rms_h\": " << acc->depth_rms_h << ", \"depth_p99_h\": " << acc->depth_p99_h
       << ", \"depth_max_h\": " << acc->depth_max_h << ", \"normal_rms_deg\": " << acc->normal_rms_deg
       << ", \"normal_p99_deg\": " << acc->normal_p99_deg << ", \"normal_max_deg\": " << acc->normal_max_deg
@@ -396,8 +397,9 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
     std::printf("slice pixels %llu (coloured without marching)\n", static_cast<unsigned long long>(st.slice_pixels));
   if (acc) {
     std::printf("\naccuracy against the analytic spheres:\n");
-    std::printf("  coverage mismatch %.5f%% (%lld of %lld hit pixels)\n", 100.0 * acc->coverage_mismatch,
-                static_cast<long long>(acc->mismatched_pixels), static_cast<long long>(acc->true_hit_pixels));
+    std::printf("  coverage mismatch %.5f%% (%lld of %lld hit pixels; %lld of them missed)\n",
+                100.0 * acc->coverage_mismatch, static_cast<long long>(acc->mismatched_pixels),
+                static_cast<long long>(acc->true_hit_pixels), static_cast<long long>(acc->missed_pixels));
     std::printf("  depth error (h): rms %.4f  p99 %.4f  max %.3f\n", acc->depth_rms_h, acc->depth_p99_h,
                 acc->depth_max_h);
     std::printf("  normal error (deg): rms %.4f  p99 %.4f  max %.3f\n", acc->normal_rms_deg, acc->normal_p99_deg,

@@ -146,6 +146,7 @@ Accuracy measure_accuracy(const Image& image, const Camera& camera, const Params
         expected[2] = surface.b * shade;
       }
       if (truth.hit != rendered_hit) ++acc.mismatched_pixels;
+      if (truth.hit && !rendered_hit) ++acc.missed_pixels;
       if (truth.hit && rendered_hit) {
         depth_err.push_back(std::fabs(image.depth()[px] - truth.t) / h);
         const Vec3d n{image.normals()[3 * px], image.normals()[3 * px + 1], image.normals()[3 * px + 2]};

@@ -59,6 +59,7 @@ Hit first_hit(const Ray& ray, const Params& params);
 struct Accuracy {
   std::int64_t true_hit_pixels = 0;
   std::int64_t mismatched_pixels = 0;  ///< hit/miss disagrees
+  std::int64_t missed_pixels = 0;      ///< of those, truly hit but rendered empty
   double coverage_mismatch = 0;        ///< mismatched / true hit pixels
   std::int64_t both_hit_pixels = 0;
   double depth_rms_h = 0, depth_p99_h = 0, depth_max_h = 0;  ///< |t - t_true| / h

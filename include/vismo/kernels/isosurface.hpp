@@ -387,7 +387,15 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
     const float gap = b.f_prev[i] - level;
     if (!(::std::fabs(gap) < margin)) continue;
     const float sign = gap > 0.0f ? 1.0f : -1.0f;  // which side the samples stayed on
-    const float lo = ::std::max(0.0f, b.t_prev[i] - b.dt[i]), hi = b.t[i];
+    // The search spans the steps either side of the lowest sample, and at
+    // least kGrazeReach voxels: the trilinear interpolant's minimum along
+    // the ray snaps towards cell faces, so the corrected one's can lie a
+    // voxel or more away, and windows of a small step missed it (128
+    // spheres R/4: 869 silhouette pixels lost at step 1/4, 115 at 1).
+    constexpr float kGrazeReach = 2.0f;
+    const float voxel = 1.0f / ::std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i] + b.dz[i] * b.dz[i]);
+    const float reach = ::std::max(b.dt[i], kGrazeReach * voxel);
+    const float lo = ::std::max(0.0f, b.t_prev[i] - reach), hi = ::std::max(b.t[i], ::std::min(b.t_prev[i] + reach, b.t_end[i]));
     const float start = sign * corrected_gap(g, b, i, lo, level);
     if (!(start > 0.0f)) continue;  // already across at the bracket's start: not a graze
     // The minimum of sign * gap over [lo, hi] by successive parabolic
