@@ -21,8 +21,8 @@
 #include "vismo/grid_access.hpp"
 #include "vismo/image_io.hpp"
 #include "vismo/iso_marcher.hpp"
-#include "vismo/scene_marcher.hpp"
 #include "vismo/ray_queue.hpp"
+#include "vismo/scene_marcher.hpp"
 #include "vismo/statistics.hpp"
 #include "vismo/ticks.hpp"
 #include "vismo/visibility.hpp"
@@ -203,8 +203,8 @@ struct CellFootprints {
   std::vector<std::uint32_t> tile_cells;
 };
 
-void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int width, int height, int tx0, int ty0,
-                           int tiles_x, int tiles_y, int threads, CellFootprints& out) {
+void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int width, int height, int tx0,
+                           int ty0, int tiles_x, int tiles_y, int threads, CellFootprints& out) {
   const double B = b.table.block_size;
   const Vec3d lo = b.frame.box.lo, hi = b.frame.box.hi, h = b.frame.spacing;
   // A margin of a hundredth of a voxel absorbs the rounding of the distance

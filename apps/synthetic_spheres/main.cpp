@@ -234,7 +234,8 @@ Options parse(int argc, char** argv) {
     else if (flag == "--block") o.render.block_size = parse_number<int>(flag, value);
     else if (flag == "--refinement") o.render.refinement = parse_refinement(value);
     else if (flag == "--normals") o.render.normals = parse_normals(value);
-    else if (flag == "--arithmetic") o.render.hit_arithmetic = parse_arithmetic(value);
+    else if (flag == "--arithmetic")
+      o.render.hit_arithmetic = parse_arithmetic(value);
     else if (flag == "--composite") { vismo::parse_composite_strategy(std::string(value)); o.composite = value; }
     else if (flag == "--tf-centre") o.tf_centre = parse_number<double>(flag, value);
     else if (flag == "--tf-width") o.tf_width = parse_number<double>(flag, value);
@@ -312,25 +313,27 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
   const auto& s = st.stages;
   j << "{\"stages_s\": {\"block_survey\": " << s.block_survey << ", \"ray_queue\": " << s.ray_queue
     << ", \"ray_casting\": " << s.ray_casting << ", \"compaction\": " << s.compaction
-    << ", \"compositing\": " << s.compositing << ", \"output\": " << s.output << ", \"slices\": " << s.slices << "}"
+    << ", \"compositing\": " << s.compositing << ", \"output\": " << s.output << ", \"slices\": " << s.slices
+    << "}"
     << ", \"total_s\": " << st.total << ", \"avg_live_lanes\": " << st.avg_live_lanes()
     << ", \"batch_size\": " << st.batch_size << ", \"backend\": " << json_string(st.backend)
     << ", \"simd_target\": " << json_string(st.simd_target) << ", \"threads\": " << st.threads
     << ", \"ranks\": " << st.ranks << ", \"width\": " << o.width << ", \"height\": " << o.height
-    << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K << ", \"s\": " << o.data.s
-    << ", \"spheres\": " << o.data.sphere_count() << ", \"view\": " << json_string(o.eye ? "custom" : o.view)
-    << ", \"step\": " << o.render.step
-    << ", \"stepping\": " << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")
+    << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K
+    << ", \"s\": " << o.data.s << ", \"spheres\": " << o.data.sphere_count()
+    << ", \"view\": " << json_string(o.eye ? "custom" : o.view) << ", \"step\": " << o.render.step
+    << ", \"stepping\": "
+    << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")
     << ", \"hit_correction\": "
     << json_string(o.render.hit_correction == vismo::HitCorrection::quadratic ? "quadratic" : "none")
     << ", \"refine\": " << o.render.refine_iterations << ", \"block_size\": " << o.render.block_size
     << ", \"arithmetic\": " << json_string(arithmetic_name(o.render.hit_arithmetic))
-    << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels << ", \"rays_queued\": " << st.rays_queued
-    << ", \"batch_steps\": " << st.batch_steps << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
-    << ", \"repeat\": " << o.repeat << ", \"data_generation_s\": " << data_s
-    << ", \"out\": " << json_string(o.out) << ", \"composite\": " << json_string(o.composite_used)
-    << ", \"scene\": " << json_string(scene_name(o)) << ", \"slice_pixels\": " << st.slice_pixels
-    << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
+    << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels
+    << ", \"rays_queued\": " << st.rays_queued << ", \"batch_steps\": " << st.batch_steps
+    << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits << ", \"repeat\": " << o.repeat
+    << ", \"data_generation_s\": " << data_s << ", \"out\": " << json_string(o.out)
+    << ", \"composite\": " << json_string(o.composite_used) << ", \"scene\": " << json_string(scene_name(o))
+    << ", \"slice_pixels\": " << st.slice_pixels << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
   if (o.scene != "isosurface")
     j << ", \"tf_centre\": " << tf_centre(o) << ", \"tf_width\": " << o.tf_width << ", \"tf_opacity\": " << o.tf_opacity;
   if (o.slice.plane) {
@@ -344,12 +347,12 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
   }
   if (acc) {
     j << ", \"accuracy\": {\"true_hit_pixels\": " << acc->true_hit_pixels
-      << ", \"mismatched_pixels\": " << acc->mismatched_pixels << ", \"missed_pixels\": " << acc->missed_pixels
-      << ", \"coverage_mismatch\": " << acc->coverage_mismatch
-      << ", \"depth_rms_h\": " << acc->depth_rms_h << ", \"depth_p99_h\": " << acc->depth_p99_h
-      << ", \"depth_max_h\": " << acc->depth_max_h << ", \"normal_rms_deg\": " << acc->normal_rms_deg
-      << ", \"normal_p99_deg\": " << acc->normal_p99_deg << ", \"normal_max_deg\": " << acc->normal_max_deg
-      << ", \"psnr_db\": " << acc->psnr_db << "}";
+      << ", \"mismatched_pixels\": " << acc->mismatched_pixels
+      << ", \"missed_pixels\": " << acc->missed_pixels
+      << ", \"coverage_mismatch\": " << acc->coverage_mismatch << ", \"depth_rms_h\": " << acc->depth_rms_h
+      << ", \"depth_p99_h\": " << acc->depth_p99_h << ", \"depth_max_h\": " << acc->depth_max_h
+      << ", \"normal_rms_deg\": " << acc->normal_rms_deg << ", \"normal_p99_deg\": " << acc->normal_p99_deg
+      << ", \"normal_max_deg\": " << acc->normal_max_deg << ", \"psnr_db\": " << acc->psnr_db << "}";
   }
   if (slice_acc) {
     j << ", \"slice_accuracy\": {\"slice_pixels\": " << slice_acc->slice_pixels

@@ -448,8 +448,8 @@ void active_max_difference(const FieldView<T>& field, const BlockTable& table, c
 /// cells are read right after its range survey, while its nodes are still
 /// in cache.
 template <class T, class Marks>
-BlockTable survey_active_cells(const FieldView<T>& field, int block_size, const float* levels, int level_count,
-                               Marks& active, float* max_difference, float* second = nullptr,
+BlockTable survey_active_cells(const FieldView<T>& field, int block_size, const float* levels,
+                               int level_count, Marks& active, float* max_difference, float* second = nullptr,
                                int threads = 1, SurveyRowsFloat float_rows = nullptr,
                                BoxDifferencesFloat float_boxes = nullptr) {
   BlockTable table = detail::unfilled_block_table(field, block_size);
@@ -599,14 +599,15 @@ Marks skip_distances(const Marks& active, const int cells[3], int cap = 16) {
   // once every cell is reached.
   // out[i] = in[i - stride] | in[i] | in[i + stride] over `length` items
   // (lines of `width` cells, `stride` apart); ends OR their one neighbour.
-  const auto grow = [](const std::uint8_t* VISMO_RESTRICT in, std::uint8_t* VISMO_RESTRICT out, std::size_t stride,
-                       std::size_t length, std::size_t width) {
+  const auto grow = [](const std::uint8_t* VISMO_RESTRICT in, std::uint8_t* VISMO_RESTRICT out,
+                       std::size_t stride, std::size_t length, std::size_t width) {
     for (std::size_t p = 0; p < length; ++p) {
       const std::uint8_t* VISMO_RESTRICT here = in + p * stride;
       const std::uint8_t* VISMO_RESTRICT lower = p > 0 ? here - stride : here;
       const std::uint8_t* VISMO_RESTRICT upper = p + 1 < length ? here + stride : here;
       std::uint8_t* VISMO_RESTRICT to = out + p * stride;
-      for (std::size_t a = 0; a < width; ++a) to[a] = static_cast<std::uint8_t>(here[a] | lower[a] | upper[a]);
+      for (std::size_t a = 0; a < width; ++a)
+        to[a] = static_cast<std::uint8_t>(here[a] | lower[a] | upper[a]);
     }
   };
   for (int r = 1; r < cap; ++r) {
@@ -615,14 +616,16 @@ Marks skip_distances(const Marks& active, const int cells[3], int cap = 16) {
     {
       const std::uint8_t* VISMO_RESTRICT in = reach.data();
       std::uint8_t* VISMO_RESTRICT out = along_x.data();
-      for (std::size_t m = 1; m + 1 < count; ++m) out[m] = static_cast<std::uint8_t>(in[m - 1] | in[m] | in[m + 1]);
+      for (std::size_t m = 1; m + 1 < count; ++m)
+        out[m] = static_cast<std::uint8_t>(in[m - 1] | in[m] | in[m + 1]);
     }
     for (std::size_t row = 0; row < count; row += nx) {
       along_x[row] = nx > 1 ? static_cast<std::uint8_t>(reach[row] | reach[row + 1]) : reach[row];
       along_x[row + nx - 1] =
           nx > 1 ? static_cast<std::uint8_t>(reach[row + nx - 2] | reach[row + nx - 1]) : reach[row + nx - 1];
     }
-    for (std::size_t c = 0; c < nz; ++c) grow(along_x.data() + c * layer, along_xy.data() + c * layer, nx, ny, nx);
+    for (std::size_t c = 0; c < nz; ++c)
+      grow(along_x.data() + c * layer, along_xy.data() + c * layer, nx, ny, nx);
     grow(along_xy.data(), reach.data(), layer, nz, layer);
     const std::uint8_t distance = static_cast<std::uint8_t>(r);
     std::uint8_t all = 1, any = 0;  // of the cells reached

@@ -395,7 +395,8 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
     constexpr float kGrazeReach = 2.0f;
     const float voxel = 1.0f / ::std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i] + b.dz[i] * b.dz[i]);
     const float reach = ::std::max(b.dt[i], kGrazeReach * voxel);
-    const float lo = ::std::max(0.0f, b.t_prev[i] - reach), hi = ::std::max(b.t[i], ::std::min(b.t_prev[i] + reach, b.t_end[i]));
+    const float lo = ::std::max(0.0f, b.t_prev[i] - reach),
+                hi = ::std::max(b.t[i], ::std::min(b.t_prev[i] + reach, b.t_end[i]));
     const float start = sign * corrected_gap(g, b, i, lo, level);
     if (!(start > 0.0f)) continue;  // already across at the bracket's start: not a graze
     // The minimum of sign * gap over [lo, hi] by successive parabolic
