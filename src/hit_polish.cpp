@@ -16,6 +16,7 @@
 #include <variant>
 
 #include "double_interpolant.hpp"
+#include "require.hpp"
 #include "thread_count.hpp"
 #include "vismo/error.hpp"
 #include "vismo/ray_queue.hpp"
@@ -44,10 +45,6 @@ constexpr double kCorrectionNormalVoxels = 0.125;
 // the cap only guards against a pathological field.
 constexpr double kResolutionVoxels = 1e-10;
 constexpr int kMaxIterations = 100;
-
-void require(bool ok, const std::string& message) {
-  if (!ok) throw InvalidArgument(message);
-}
 
 // What the pass needs of the scene, in double.
 struct Surfaces {

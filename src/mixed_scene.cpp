@@ -6,15 +6,12 @@
 #include <limits>
 
 #include "backends.hpp"
+#include "require.hpp"
 #include "vismo/error.hpp"
 #include "vismo/grid_access.hpp"
 
 namespace vismo::detail {
 namespace {
-
-void require(bool ok, const std::string& message) {
-  if (!ok) throw InvalidArgument(message);
-}
 
 bool translucent(const Slice& s) { return s.opacity < 1.0f; }
 

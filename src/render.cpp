@@ -15,6 +15,7 @@
 #include "backends.hpp"
 #include "hit_polish.hpp"
 #include "mixed_scene.hpp"
+#include "require.hpp"
 #include "slice_pass.hpp"
 #include "thread_count.hpp"
 #include "vismo/block_table.hpp"
@@ -41,9 +42,7 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
 constexpr int kTileWidth = 64;
 constexpr int kTileHeight = 16;
 
-void require(bool ok, const std::string& message) {
-  if (!ok) throw InvalidArgument(message);
-}
+using detail::require;
 
 bool same_grid(const AnyField& a, const AnyField& b) {
   const auto grid = [](const AnyField& f) {
@@ -403,12 +402,10 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
                                               scene.options.refinement != HitRefinement::exact,
                                           survey_threads);
     };
-    if (block_per_thread)
-      detail::run_in_bands(threads, blocks.size(), 1, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t k = begin; k < end; ++k) prepare(k);
-      });
-    else
-      for (std::size_t k = 0; k < blocks.size(); ++k) prepare(k);
+    detail::run_in_bands(block_per_thread ? threads : 1, blocks.size(), 1,
+                         [&](std::size_t begin, std::size_t end) {
+                           for (std::size_t k = begin; k < end; ++k) prepare(k);
+                         });
     for (const PreparedBlock& b : prepared) boxes.push_back(b.frame.box);
     for (int t = 0; t < threads; ++t) {
       if (mixed)

@@ -9,6 +9,7 @@
 #include <string>
 #include <variant>
 
+#include "require.hpp"
 #include "thread_count.hpp"
 #include "vismo/error.hpp"
 #include "vismo/grid_access.hpp"
@@ -20,10 +21,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string slice_key(std::size_t k) { return "scene.slices[" + std::to_string(k) + "]"; }
-
-void require(bool ok, const std::string& message) {
-  if (!ok) throw InvalidArgument(message);
-}
 
 // Colormap::at in constant time: each of kBins equal bins of [0, 1] knows
 // the last stop at or below its start, so a lookup passes at most the stops
