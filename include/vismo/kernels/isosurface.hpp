@@ -171,7 +171,7 @@ inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::Ray
 /// value is the level: 3 samples), or none (facing the light). With
 /// `correction`, also the quadratic correction at the hit, which central
 /// normals read from the same nodes.
-template <class O, class T, std::size_t N>
+template <class T, std::size_t N>
 inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b,
                                       std::size_t i, float t, const ::vismo::IsoParams& iso, float level,
                                       std::uint64_t& samples, float* correction = nullptr) {
@@ -233,8 +233,9 @@ inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams&
                       std::size_t i, float t, int k, ::vismo::MarchCounters& counters,
                       bool on_corrected_surface = false) {
   float correction = 0.0f;
-  const ::vismo::Vec3f normal = gradient_normal<O>(g, b, i, t, iso, iso.level[k], counters.samples,
-                                                   on_corrected_surface || !iso.quadratic_hits ? nullptr : &correction);
+  const ::vismo::Vec3f normal =
+      gradient_normal(g, b, i, t, iso, iso.level[k], counters.samples,
+                      on_corrected_surface || !iso.quadratic_hits ? nullptr : &correction);
   const float shade = iso.ambient + iso.diffuse * std::fabs(::vismo::dot(normal, iso.light));
   if (on_corrected_surface)
     blend_hit(iso, b, i, t, k, normal, shade, 0.0f);
