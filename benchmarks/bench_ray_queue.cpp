@@ -65,10 +65,16 @@ void BM_RayQueue(benchmark::State& state) {
 
 // Args: K, 1/s, block size, leap over empty cells (0/1), batched SIMD
 // search (0/1; it leaps). Block size 1024 makes one macro cell: the cost of
-// slab tests and set-up alone.
+// slab tests and set-up alone. The rows at macro cells of 4 (the default)
+// are the large-sphere scenes whose queue and searches cost most; here
+// each ray searches from its entry, without the footprint bounds that a
+// render starts it from.
 BENCHMARK(BM_RayQueue)
     ->ArgNames({"K", "inv_s", "block", "leap", "batched"})
     ->Args({1, 1, 1024, 0, 0})
+    ->Args({2, 1, 4, 1, 1})
+    ->Args({4, 1, 4, 1, 1})
+    ->Args({4, 4, 4, 1, 1})
     ->Args({1, 1, 8, 0, 0})
     ->Args({1, 1, 8, 1, 0})
     ->Args({1, 1, 8, 1, 1})
