@@ -398,8 +398,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
                           : prepare_block(blocks[k], iso, scene.options.block_size,
                                           scene.options.stepping == Stepping::adaptive &&
                                               scene.options.refinement != HitRefinement::exact,
-                                          scene.options.hit_correction == HitCorrection::quadratic &&
-                                              scene.options.refinement != HitRefinement::exact,
+                                          scene.options.hit_correction == HitCorrection::quadratic,
                                           survey_threads);
     };
     detail::run_in_bands(block_per_thread ? threads : 1, blocks.size(), 1,

@@ -128,3 +128,33 @@ TEST(ExactMode, SpheresAtLeastAsAccurateAsStepping) {
               static_cast<long long>(corrected.mismatched_pixels));
   EXPECT_LT(corrected.mismatched_pixels, exact.mismatched_pixels);
 }
+
+TEST(ExactMode, HitCorrectionKeepsSmallSilhouettes) {
+  // With the hit correction (the default) the exact mode checks the cells
+  // where the trilinear interpolant turns away from the level within the
+  // correction bound, as stepping checks its grazing samples: the spheres'
+  // silhouettes that trilinear interpolation shrinks away come back.
+  vismo::spheres::Params p;
+  p.n = 64;
+  p.K = 2;
+  p.s = 0.5;
+  const std::vector<float> values = vismo::spheres::make_subdomain(p);
+  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
+  vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 400, 200);
+  scene.options.store_normals = true;
+  const auto accuracy = [&] {
+    return vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
+  };
+  const vismo::spheres::Accuracy stepped = accuracy();
+  scene.options.refinement = vismo::HitRefinement::exact;
+  const vismo::spheres::Accuracy exact = accuracy();
+  scene.options.hit_correction = vismo::HitCorrection::none;
+  const vismo::spheres::Accuracy uncorrected = accuracy();
+  std::printf("mismatched pixels: exact %lld, exact uncorrected %lld, stepped %lld; depth p99 (h) %.4f, %.4f, %.4f\n",
+              static_cast<long long>(exact.mismatched_pixels), static_cast<long long>(uncorrected.mismatched_pixels),
+              static_cast<long long>(stepped.mismatched_pixels), exact.depth_p99_h, uncorrected.depth_p99_h,
+              stepped.depth_p99_h);
+  EXPECT_LT(exact.mismatched_pixels, uncorrected.mismatched_pixels / 4);
+  EXPECT_LE(exact.mismatched_pixels, stepped.mismatched_pixels + stepped.mismatched_pixels / 4 + 2);
+  EXPECT_LE(exact.depth_p99_h, stepped.depth_p99_h * 1.25 + 1e-3);
+}

@@ -89,7 +89,10 @@ enum class HitRefinement {
   bisection,  ///< refine_iterations halvings, then the secant of the last bracket
   /// March cell by cell and solve the cubic that the trilinear interpolant
   /// is along the ray in each cell: no crossing is missed, not even two
-  /// within one step or a shell thinner than a voxel. Ignores `step`.
+  /// within one step or a shell thinner than a voxel. Ignores `step`. With
+  /// HitCorrection::quadratic, a cell where the interpolant turns away from
+  /// a level within the correction's bound is checked against the
+  /// corrected interpolant, as stepping checks its grazing samples.
   exact,
 };
 

@@ -45,6 +45,74 @@ CellSpan cell_span(const GridAccess<T>& g, Vec3f o, Vec3f d, float t0, float t_e
   return s;
 }
 
+/// The trilinear interpolant minus a level along a cell span, as a cubic
+/// in x = 3 (t - t0) / (t1 - t0) on [0, 3], with the points where it
+/// turns: cuts[0] = 0, its extrema inside the span in order, and
+/// cuts[n_cuts] = 3.
+struct CellCubic {
+  double c[8];
+  double span = 0;
+  float t0 = 0;
+  int cell[3] = {0, 0, 0};
+  Vec3f o, d;
+  double y[4] = {0, 0, 0, 0};  ///< at x = 0, 1, 2, 3
+  double qa = 0, qb = 0, qc = 0;  ///< the derivative, qa x^2 + qb x + qc
+  double cuts[4] = {0, 3, 3, 3};
+  int n_cuts = 1;
+
+  /// The interpolant minus the level at x in [0, 3].
+  double value(double x) const {
+    const double t = t0 + span * x / 3.0;
+    const double u = o.x + t * d.x - cell[0], v = o.y + t * d.y - cell[1], w = o.z + t * d.z - cell[2];
+    const double c00 = c[0] + u * (c[1] - c[0]), c10 = c[2] + u * (c[3] - c[2]);
+    const double c01 = c[4] + u * (c[5] - c[4]), c11 = c[6] + u * (c[7] - c[6]);
+    const double c0 = c00 + v * (c10 - c00), c1 = c01 + v * (c11 - c01);
+    return c0 + w * (c1 - c0);
+  }
+  /// The t of x.
+  float t_at(double x) const { return static_cast<float>(t0 + span * x / 3.0); }
+};
+
+/// The cubic of span s for `level`, split at its extrema.
+template <class T>
+CellCubic cell_cubic(const GridAccess<T>& g, const CellSpan& s, float level) {
+  CellCubic q;
+  const std::ptrdiff_t index = static_cast<std::ptrdiff_t>(s.cell[0]) * g.sx +
+                               static_cast<std::ptrdiff_t>(s.cell[1]) * g.sy +
+                               static_cast<std::ptrdiff_t>(s.cell[2]) * g.sz;
+  for (int k = 0; k < 8; ++k) q.c[k] = static_cast<double>(g.corner[k][index]) - level;
+  q.span = static_cast<double>(s.t1) - s.t0;
+  q.t0 = s.t0;
+  for (int a = 0; a < 3; ++a) q.cell[a] = s.cell[a];
+  q.o = s.o;
+  q.d = s.d;
+  for (int k = 0; k < 4; ++k) q.y[k] = q.value(k);
+  // Newton forward differences on x = 0, 1, 2, 3; the derivative's roots
+  // are the cubic's extrema.
+  const double d1 = q.y[1] - q.y[0], d2 = q.y[2] - 2 * q.y[1] + q.y[0],
+               d3 = q.y[3] - 3 * q.y[2] + 3 * q.y[1] - q.y[0];
+  q.qa = d3 / 2;
+  q.qb = d2 - d3;
+  q.qc = d1 - d2 / 2 + d3 / 3;
+  const auto add_cut = [&](double x) {
+    if (x > 0 && x < 3) q.cuts[q.n_cuts++] = x;
+  };
+  if (std::fabs(q.qa) > 1e-14 * (std::fabs(q.qb) + std::fabs(q.qc) + 1e-300)) {
+    const double disc = q.qb * q.qb - 4 * q.qa * q.qc;
+    if (disc > 0) {
+      const double r = std::sqrt(disc);
+      const double root = -0.5 * (q.qb + std::copysign(r, q.qb));
+      add_cut(root / q.qa);
+      if (root != 0) add_cut(q.qc / root);
+    }
+  } else if (q.qb != 0) {
+    add_cut(-q.qc / q.qb);
+  }
+  if (q.n_cuts == 3 && q.cuts[2] < q.cuts[1]) std::swap(q.cuts[1], q.cuts[2]);
+  q.cuts[q.n_cuts] = 3;
+  return q;
+}
+
 /// The earliest t in the span, later than `taken`, where the interpolant
 /// passes `level` (below -> at/above or above -> at/below; a value exactly
 /// at the level at t0 counts only for a `fresh` ray). Splits the cubic at
@@ -53,56 +121,18 @@ CellSpan cell_span(const GridAccess<T>& g, Vec3f o, Vec3f d, float t0, float t_e
 template <class T>
 bool first_cell_crossing(const GridAccess<T>& g, const CellSpan& s, float level, bool fresh, float taken,
                          float& t_hit) {
-  const std::ptrdiff_t index = static_cast<std::ptrdiff_t>(s.cell[0]) * g.sx +
-                               static_cast<std::ptrdiff_t>(s.cell[1]) * g.sy +
-                               static_cast<std::ptrdiff_t>(s.cell[2]) * g.sz;
-  double c[8];
-  for (int k = 0; k < 8; ++k) c[k] = static_cast<double>(g.corner[k][index]) - level;
-  const double span = static_cast<double>(s.t1) - s.t0;
-  // The interpolant at x in [0, 3] (x = 3 (t - t0) / span).
-  const auto value = [&](double x) {
-    const double t = s.t0 + span * x / 3.0;
-    const double u = s.o.x + t * s.d.x - s.cell[0], v = s.o.y + t * s.d.y - s.cell[1],
-                 w = s.o.z + t * s.d.z - s.cell[2];
-    const double c00 = c[0] + u * (c[1] - c[0]), c10 = c[2] + u * (c[3] - c[2]);
-    const double c01 = c[4] + u * (c[5] - c[4]), c11 = c[6] + u * (c[7] - c[6]);
-    const double c0 = c00 + v * (c10 - c00), c1 = c01 + v * (c11 - c01);
-    return c0 + w * (c1 - c0);
-  };
-  const double y0 = value(0), y1 = value(1), y2 = value(2), y3 = value(3);
-  // Newton forward differences on x = 0, 1, 2, 3; the derivative's roots
-  // are the cubic's extrema.
-  const double d1 = y1 - y0, d2 = y2 - 2 * y1 + y0, d3 = y3 - 3 * y2 + 3 * y1 - y0;
-  const double qa = d3 / 2, qb = d2 - d3, qc = d1 - d2 / 2 + d3 / 3;
-  double cuts[4] = {0, 3, 3, 3};
-  int n_cuts = 1;
-  const auto add_cut = [&](double x) {
-    if (x > 0 && x < 3) cuts[n_cuts++] = x;
-  };
-  if (std::fabs(qa) > 1e-14 * (std::fabs(qb) + std::fabs(qc) + 1e-300)) {
-    const double disc = qb * qb - 4 * qa * qc;
-    if (disc > 0) {
-      const double r = std::sqrt(disc);
-      const double q = -0.5 * (qb + std::copysign(r, qb));
-      add_cut(q / qa);
-      if (q != 0) add_cut(qc / q);
-    }
-  } else if (qb != 0) {
-    add_cut(-qc / qb);
-  }
-  if (n_cuts == 3 && cuts[2] < cuts[1]) std::swap(cuts[1], cuts[2]);
-  cuts[n_cuts] = 3;
-  double xa = 0, ga = y0;
+  const CellCubic q = cell_cubic(g, s, level);
+  double xa = 0, ga = q.y[0];
   if (fresh && ga == 0 && s.t0 > taken) {
     t_hit = s.t0;
     return true;
   }
-  for (int piece = 1; piece <= n_cuts; ++piece) {
-    const double xb = cuts[piece], gb = piece == n_cuts ? y3 : value(xb);
+  for (int piece = 1; piece <= q.n_cuts; ++piece) {
+    const double xb = q.cuts[piece], gb = piece == q.n_cuts ? q.y[3] : q.value(xb);
     if ((ga < 0 && gb >= 0) || (ga > 0 && gb <= 0)) {
       double lo = xa, hi = xb, glo = ga;
       for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
-        const double mid = 0.5 * (lo + hi), gm = value(mid);
+        const double mid = 0.5 * (lo + hi), gm = q.value(mid);
         if ((gm < 0) == (glo < 0) && gm != 0) {
           lo = mid;
           glo = gm;
@@ -110,7 +140,7 @@ bool first_cell_crossing(const GridAccess<T>& g, const CellSpan& s, float level,
           hi = mid;
         }
       }
-      const float t = static_cast<float>(s.t0 + span * hi / 3.0);
+      const float t = q.t_at(hi);
       if (t > taken) {
         t_hit = std::min(std::max(t, s.t0), s.t1);
         return true;
@@ -120,6 +150,36 @@ bool first_cell_crossing(const GridAccess<T>& g, const CellSpan& s, float level,
     ga = gb;
   }
   return false;
+}
+
+/// Where in the span the interpolant, staying on one side of `level`,
+/// comes closest to it and turns away: an extremum inside the span, or the
+/// entry t0 where it moves away from the level from there (along a ray the
+/// trilinear interpolant is nearest a level at a cell face about as often
+/// as inside a cell, and a face is the entry of the cell after it).
+/// `gap` is the interpolant minus the level there. False where it meets or
+/// crosses the level in the span, or does not turn away from it.
+template <class T>
+bool closest_turn(const GridAccess<T>& g, const CellSpan& s, float level, float& t_turn, float& gap) {
+  const CellCubic q = cell_cubic(g, s, level);
+  const double side = q.y[0] > 0 ? 1.0 : -1.0;
+  double best = std::numeric_limits<double>::infinity(), x_best = -1;
+  if (side * q.y[0] > 0 && side * q.qc > 0) {
+    best = side * q.y[0];
+    x_best = 0;
+  }
+  for (int k = 1; k <= q.n_cuts; ++k) {
+    const double v = side * (k == q.n_cuts ? q.y[3] : q.value(q.cuts[k]));
+    if (!(v > 0)) return false;  // at or across the level: a crossing, not a graze
+    if (k < q.n_cuts && v < best) {
+      best = v;
+      x_best = q.cuts[k];
+    }
+  }
+  if (x_best < 0) return false;
+  t_turn = q.t_at(x_best);
+  gap = static_cast<float>(side * best);
+  return true;
 }
 
 /// Crossings at or before this t were taken already: a little past the hit,

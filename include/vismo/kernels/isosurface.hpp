@@ -501,6 +501,28 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
   return finish_or_advance_events(active, iso, b, sink);
 }
 
+/// The exact mode's near-miss check, for a cell that lane i crosses no
+/// level in: where the trilinear interpolant turns away from a level
+/// within the correction bound, the corrected one may cross it (small
+/// spheres, which trilinear interpolation shrinks, keep their silhouettes);
+/// resolve_near_miss then searches it around that turn, as it does around
+/// the lowest sample of a stepped ray.
+template <class O, class T, std::size_t N>
+inline void exact_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, float margin,
+                            const ::vismo::CellSpan& cell, ::vismo::RayBatch<N>& b, std::size_t i,
+                            ::vismo::MarchCounters& counters) {
+  for (int k = 0; k < iso.count; ++k) {
+    float t_turn = 0.0f, gap = 0.0f;
+    if (!::vismo::closest_turn(g, cell, iso.level[k], t_turn, gap) || !(::std::fabs(gap) < margin)) continue;
+    b.t_prev[i] = t_turn;
+    b.f_prev[i] = iso.level[k] + gap;
+    b.t[i] = t_turn;
+    const float alpha = b.a[i];
+    resolve_near_miss<O>(g, iso, margin, b, i, counters);
+    if (b.a[i] != alpha) return;
+  }
+}
+
 /// The exact mode's step: every live lane crosses one grid cell, finding
 /// the crossings of every level inside it from the cubic that the
 /// trilinear interpolant is along the ray (exact_cell.hpp), so no crossing
@@ -536,6 +558,8 @@ inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::Ac
       b.t[i] = hits_t[0];
       b.f[i] = ::vismo::crossing_guard(cell, hits_t[0]);
     } else {
+      if (active.correction_bound > 0.0f && iso.quadratic_hits && b.a[i] < iso.opaque_threshold)
+        exact_near_miss<O>(g, iso, active.correction_bound, cell, b, i, counters);
       b.t[i] = cell.t1;
       b.f[i] = -::std::numeric_limits<float>::infinity();
     }
