@@ -394,12 +394,12 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
     const bool block_per_thread = blocks.size() >= static_cast<std::size_t>(threads);
     const int survey_threads = block_per_thread ? 1 : threads;
     const auto prepare = [&](std::size_t k) {
-      prepared[k] = mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, survey_threads)
-                          : prepare_block(blocks[k], iso, scene.options.block_size,
-                                          scene.options.stepping == Stepping::adaptive &&
-                                              scene.options.refinement != HitRefinement::exact,
-                                          scene.options.hit_correction == HitCorrection::quadratic,
-                                          survey_threads);
+      prepared[k] =
+          mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, survey_threads)
+                : prepare_block(blocks[k], iso, scene.options.block_size,
+                                scene.options.stepping == Stepping::adaptive &&
+                                    scene.options.refinement != HitRefinement::exact,
+                                scene.options.hit_correction == HitCorrection::quadratic, survey_threads);
     };
     detail::run_in_bands(block_per_thread ? threads : 1, blocks.size(), 1,
                          [&](std::size_t begin, std::size_t end) {

@@ -50,6 +50,29 @@ vismo::Scene shell_scene(vismo::HitRefinement refinement, float step) {
   return scene;
 }
 
+// 16 spheres R/2 on 64^3 nodes per block, front view at 400x200: spheres
+// a few voxels across, whose silhouettes trilinear interpolation shrinks.
+struct SmallSpheres {
+  vismo::spheres::Params p;
+  std::vector<float> values;
+  std::vector<vismo::AnyField> blocks;
+  vismo::Scene scene;
+  SmallSpheres() {
+    p.n = 64;
+    p.K = 2;
+    p.s = 0.5;
+    values = vismo::spheres::make_subdomain(p);
+    blocks = vismo::spheres::subdomain_views(values, p);
+    scene = vismo::spheres::surface_scene(p, "front", 400, 200);
+    scene.options.store_normals = true;
+  }
+  // Against the analytic spheres, with the current scene options.
+  vismo::spheres::Accuracy accuracy() const {
+    return vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p,
+                                            scene);
+  }
+};
+
 }  // namespace
 
 TEST(ExactMode, FindsThinShellThatFixedSteppingMisses) {
@@ -100,23 +123,13 @@ TEST(ExactMode, TwoCrossingsWithinOneStepBothFound) {
 }
 
 TEST(ExactMode, SpheresAtLeastAsAccurateAsStepping) {
-  vismo::spheres::Params p;
-  p.n = 64;
-  p.K = 2;
-  p.s = 0.5;
-  const std::vector<float> values = vismo::spheres::make_subdomain(p);
-  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
-  vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 400, 200);
-  scene.options.store_normals = true;
-  const vismo::spheres::Accuracy corrected =
-      vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
+  SmallSpheres spheres;
+  const vismo::spheres::Accuracy corrected = spheres.accuracy();
   // Stepping through the same interpolant as the exact mode (no correction).
-  scene.options.hit_correction = vismo::HitCorrection::none;
-  const vismo::spheres::Accuracy stepped =
-      vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
-  scene.options.refinement = vismo::HitRefinement::exact;
-  const vismo::spheres::Accuracy exact =
-      vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
+  spheres.scene.options.hit_correction = vismo::HitCorrection::none;
+  const vismo::spheres::Accuracy stepped = spheres.accuracy();
+  spheres.scene.options.refinement = vismo::HitRefinement::exact;
+  const vismo::spheres::Accuracy exact = spheres.accuracy();
   EXPECT_LE(exact.mismatched_pixels, stepped.mismatched_pixels);
   // The remaining error is the interpolant's, not the search's: depth p99
   // no worse than stepping's by more than rounding.
@@ -134,26 +147,17 @@ TEST(ExactMode, HitCorrectionKeepsSmallSilhouettes) {
   // where the trilinear interpolant turns away from the level within the
   // correction bound, as stepping checks its grazing samples: the spheres'
   // silhouettes that trilinear interpolation shrinks away come back.
-  vismo::spheres::Params p;
-  p.n = 64;
-  p.K = 2;
-  p.s = 0.5;
-  const std::vector<float> values = vismo::spheres::make_subdomain(p);
-  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
-  vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 400, 200);
-  scene.options.store_normals = true;
-  const auto accuracy = [&] {
-    return vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p, scene);
-  };
-  const vismo::spheres::Accuracy stepped = accuracy();
-  scene.options.refinement = vismo::HitRefinement::exact;
-  const vismo::spheres::Accuracy exact = accuracy();
-  scene.options.hit_correction = vismo::HitCorrection::none;
-  const vismo::spheres::Accuracy uncorrected = accuracy();
-  std::printf("mismatched pixels: exact %lld, exact uncorrected %lld, stepped %lld; depth p99 (h) %.4f, %.4f, %.4f\n",
-              static_cast<long long>(exact.mismatched_pixels), static_cast<long long>(uncorrected.mismatched_pixels),
-              static_cast<long long>(stepped.mismatched_pixels), exact.depth_p99_h, uncorrected.depth_p99_h,
-              stepped.depth_p99_h);
+  SmallSpheres spheres;
+  const vismo::spheres::Accuracy stepped = spheres.accuracy();
+  spheres.scene.options.refinement = vismo::HitRefinement::exact;
+  const vismo::spheres::Accuracy exact = spheres.accuracy();
+  spheres.scene.options.hit_correction = vismo::HitCorrection::none;
+  const vismo::spheres::Accuracy uncorrected = spheres.accuracy();
+  std::printf(
+      "mismatched pixels: exact %lld, exact uncorrected %lld, stepped %lld; depth p99 (h) %.4f, %.4f, %.4f\n",
+      static_cast<long long>(exact.mismatched_pixels), static_cast<long long>(uncorrected.mismatched_pixels),
+      static_cast<long long>(stepped.mismatched_pixels), exact.depth_p99_h, uncorrected.depth_p99_h,
+      stepped.depth_p99_h);
   EXPECT_LT(exact.mismatched_pixels, uncorrected.mismatched_pixels / 4);
   EXPECT_LE(exact.mismatched_pixels, stepped.mismatched_pixels + stepped.mismatched_pixels / 4 + 2);
   EXPECT_LE(exact.depth_p99_h, stepped.depth_p99_h * 1.25 + 1e-3);

@@ -55,7 +55,7 @@ struct CellCubic {
   float t0 = 0;
   int cell[3] = {0, 0, 0};
   Vec3f o, d;
-  double y[4] = {0, 0, 0, 0};  ///< at x = 0, 1, 2, 3
+  double y[4] = {0, 0, 0, 0};     ///< at x = 0, 1, 2, 3
   double qa = 0, qb = 0, qc = 0;  ///< the derivative, qa x^2 + qb x + qc
   double cuts[4] = {0, 3, 3, 3};
   int n_cuts = 1;
@@ -118,10 +118,9 @@ CellCubic cell_cubic(const GridAccess<T>& g, const CellSpan& s, float level) {
 /// at the level at t0 counts only for a `fresh` ray). Splits the cubic at
 /// its extrema into monotone pieces, so two crossings in one cell are both
 /// found; bisects each piece in double.
-template <class T>
-bool first_cell_crossing(const GridAccess<T>& g, const CellSpan& s, float level, bool fresh, float taken,
-                         float& t_hit) {
-  const CellCubic q = cell_cubic(g, s, level);
+/// `q` is the span's cell_cubic for that level.
+inline bool first_cell_crossing(const CellCubic& q, const CellSpan& s, bool fresh, float taken,
+                                float& t_hit) {
   double xa = 0, ga = q.y[0];
   if (fresh && ga == 0 && s.t0 > taken) {
     t_hit = s.t0;
@@ -158,10 +157,9 @@ bool first_cell_crossing(const GridAccess<T>& g, const CellSpan& s, float level,
 /// trilinear interpolant is nearest a level at a cell face about as often
 /// as inside a cell, and a face is the entry of the cell after it).
 /// `gap` is the interpolant minus the level there. False where it meets or
-/// crosses the level in the span, or does not turn away from it.
-template <class T>
-bool closest_turn(const GridAccess<T>& g, const CellSpan& s, float level, float& t_turn, float& gap) {
-  const CellCubic q = cell_cubic(g, s, level);
+/// crosses the level in the span, or does not turn away from it. `q` is
+/// the span's cell_cubic for that level.
+inline bool closest_turn(const CellCubic& q, float& t_turn, float& gap) {
   const double side = q.y[0] > 0 ? 1.0 : -1.0;
   double best = std::numeric_limits<double>::infinity(), x_best = -1;
   if (side * q.y[0] > 0 && side * q.qc > 0) {

@@ -507,13 +507,14 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
 /// spheres, which trilinear interpolation shrinks, keep their silhouettes);
 /// resolve_near_miss then searches it around that turn, as it does around
 /// the lowest sample of a stepped ray.
+/// `cubics` are the cell's cell_cubic per level.
 template <class O, class T, std::size_t N>
 inline void exact_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, float margin,
-                            const ::vismo::CellSpan& cell, ::vismo::RayBatch<N>& b, std::size_t i,
+                            const ::vismo::CellCubic* cubics, ::vismo::RayBatch<N>& b, std::size_t i,
                             ::vismo::MarchCounters& counters) {
   for (int k = 0; k < iso.count; ++k) {
     float t_turn = 0.0f, gap = 0.0f;
-    if (!::vismo::closest_turn(g, cell, iso.level[k], t_turn, gap) || !(::std::fabs(gap) < margin)) continue;
+    if (!::vismo::closest_turn(cubics[k], t_turn, gap) || !(::std::fabs(gap) < margin)) continue;
     b.t_prev[i] = t_turn;
     b.f_prev[i] = iso.level[k] + gap;
     b.t[i] = t_turn;
@@ -543,12 +544,15 @@ inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::Ac
         ::vismo::cell_span(g, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, t0, b.t_end[i]);
     const bool fresh = b.f[i] != b.f[i];
     const float taken = fresh ? -::std::numeric_limits<float>::infinity() : b.f[i];
+    // Each level's cubic serves both the crossing search and the near-miss check.
+    ::vismo::CellCubic cubics[::vismo::kMaxIsosurfaces];
     float hits_t[::vismo::kMaxIsosurfaces];
     int hits_k[::vismo::kMaxIsosurfaces];
     int hits = 0;
     for (int k = 0; k < iso.count; ++k) {
       float t_hit;
-      if (!::vismo::first_cell_crossing(g, cell, iso.level[k], fresh, taken, t_hit)) continue;
+      cubics[k] = ::vismo::cell_cubic(g, cell, iso.level[k]);
+      if (!::vismo::first_cell_crossing(cubics[k], cell, fresh, taken, t_hit)) continue;
       insert_in_ray_order(hits_t, hits_k, hits, t_hit, k);
     }
     if (hits > 0 && b.a[i] < iso.opaque_threshold) {
@@ -559,7 +563,7 @@ inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::Ac
       b.f[i] = ::vismo::crossing_guard(cell, hits_t[0]);
     } else {
       if (active.correction_bound > 0.0f && iso.quadratic_hits && b.a[i] < iso.opaque_threshold)
-        exact_near_miss<O>(g, iso, active.correction_bound, cell, b, i, counters);
+        exact_near_miss<O>(g, iso, active.correction_bound, cubics, b, i, counters);
       b.t[i] = cell.t1;
       b.f[i] = -::std::numeric_limits<float>::infinity();
     }
