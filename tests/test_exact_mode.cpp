@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "spheres.hpp"
+#include "vismo/grid_access.hpp"
+#include "vismo/kernels/exact_cell.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -161,4 +163,28 @@ TEST(ExactMode, HitCorrectionKeepsSmallSilhouettes) {
   EXPECT_LT(exact.mismatched_pixels, uncorrected.mismatched_pixels / 4);
   EXPECT_LE(exact.mismatched_pixels, stepped.mismatched_pixels + stepped.mismatched_pixels / 4 + 2);
   EXPECT_LE(exact.depth_p99_h, stepped.depth_p99_h * 1.25 + 1e-3);
+}
+
+TEST(ExactMode, ClosestTurnFindsWhereTheInterpolantTurnsAwayFromALevel) {
+  // One cell with f = 1 - x - y + 2xy (any z): along x = y = s the
+  // interpolant is 1 - 2s + 2s^2, lowest (0.5) at s = 0.5.
+  const std::vector<float> v = {1, 0, 0, 1, 1, 0, 0, 1};
+  const vismo::GridAccess<float> g = vismo::make_grid_access(vismo::FieldView<float>(v.data(), {2, 2, 2}));
+  const auto turn = [&](float s0, float s1, float level, float& t, float& gap) {
+    const vismo::CellSpan span = vismo::cell_span(g, {s0, s0, 0.5f}, {1, 1, 0}, 0.0f, s1 - s0);
+    return vismo::closest_turn(vismo::cell_cubic(g, span, level), t, gap);
+  };
+  float t = -1, gap = -1;
+  // Through the lowest point: an extremum inside the cell, 0.05 above 0.45.
+  ASSERT_TRUE(turn(0.0f, 1.0f, 0.45f, t, gap));
+  EXPECT_NEAR(t, 0.5f, 1e-5f);
+  EXPECT_NEAR(gap, 0.05f, 1e-6f);
+  // From 0.6 on the field rises away from the level from the entry on.
+  ASSERT_TRUE(turn(0.6f, 1.0f, 0.45f, t, gap));
+  EXPECT_NEAR(t, 0.0f, 1e-6f);
+  EXPECT_NEAR(gap, 0.52f - 0.45f, 1e-6f);
+  // Crossing the level (0.6 > 0.5) is not a turn away from it.
+  EXPECT_FALSE(turn(0.0f, 1.0f, 0.6f, t, gap));
+  // Approaching the level without turning (the span ends at s = 0.4).
+  EXPECT_FALSE(turn(0.0f, 0.4f, 0.45f, t, gap));
 }
