@@ -379,13 +379,16 @@ inline float corrected_gap(const ::vismo::GridAccess<T>& g, const ::vismo::RayBa
 /// or the trilinear one may dip across between two samples. Looks for the
 /// corrected field's extremum over the last two steps (parabolic
 /// interpolation) and, if it lies across the level, shades the first
-/// crossing before it.
+/// crossing before it. The samples' point nearest the level is at t_low
+/// with value f_low, and the search reaches at least to t_after (a stepped
+/// ray: its last two samples).
 template <class O, class T, std::size_t N>
 inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, float margin,
-                              ::vismo::RayBatch<N>& b, std::size_t i, ::vismo::MarchCounters& counters) {
+                              ::vismo::RayBatch<N>& b, std::size_t i, float t_low, float f_low, float t_after,
+                              ::vismo::MarchCounters& counters) {
   for (int k = 0; k < iso.count; ++k) {
     const float level = iso.level[k];
-    const float gap = b.f_prev[i] - level;
+    const float gap = f_low - level;
     if (!(::std::fabs(gap) < margin)) continue;
     const float sign = gap > 0.0f ? 1.0f : -1.0f;  // which side the samples stayed on
     // The search spans the steps either side of the lowest sample, and at
@@ -396,8 +399,8 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
     constexpr float kGrazeReach = 2.0f;
     const float voxel = 1.0f / ::std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i] + b.dz[i] * b.dz[i]);
     const float reach = ::std::max(b.dt[i], kGrazeReach * voxel);
-    const float lo = ::std::max(0.0f, b.t_prev[i] - reach),
-                hi = ::std::max(b.t[i], ::std::min(b.t_prev[i] + reach, b.t_end[i]));
+    const float lo = ::std::max(0.0f, t_low - reach),
+                hi = ::std::max(t_after, ::std::min(t_low + reach, b.t_end[i]));
     const float start = sign * corrected_gap(g, b, i, lo, level);
     if (!(start > 0.0f)) continue;  // already across at the bracket's start: not a graze
     // The minimum of sign * gap over [lo, hi] by successive parabolic
@@ -405,7 +408,7 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
     // the corrected field is nearly a parabola there, so two vertices find
     // a dip (5 corrected samples, against 11 for a golden section that
     // found the same pixels).
-    float t0 = lo, t1 = b.t_prev[i] > lo && b.t_prev[i] < hi ? b.t_prev[i] : 0.5f * (lo + hi), t2 = hi;
+    float t0 = lo, t1 = t_low > lo && t_low < hi ? t_low : 0.5f * (lo + hi), t2 = hi;
     float g0 = start, g1 = sign * corrected_gap(g, b, i, t1, level), g2 = sign * corrected_gap(g, b, i, t2, level);
     int samples = 3;
     float t_across = -1.0f, g_across = 0.0f;
@@ -494,7 +497,7 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
     } else if (crossed > 0) {
       resolve_lane_crossings<O>(g, iso, b, i, counters);
     } else if (active.correction_bound > 0.0f && iso.quadratic_hits && b.a[i] < iso.opaque_threshold) {
-      resolve_near_miss<O>(g, iso, active.correction_bound, b, i, counters);
+      resolve_near_miss<O>(g, iso, active.correction_bound, b, i, b.t_prev[i], b.f_prev[i], b.t[i], counters);
     }
   }
   resolve_hit_list<O>(g, iso, b, single, counters);
@@ -515,11 +518,8 @@ inline void exact_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoP
   for (int k = 0; k < iso.count; ++k) {
     float t_turn = 0.0f, gap = 0.0f;
     if (!::vismo::closest_turn(cubics[k], t_turn, gap) || !(::std::fabs(gap) < margin)) continue;
-    b.t_prev[i] = t_turn;
-    b.f_prev[i] = iso.level[k] + gap;
-    b.t[i] = t_turn;
     const float alpha = b.a[i];
-    resolve_near_miss<O>(g, iso, margin, b, i, counters);
+    resolve_near_miss<O>(g, iso, margin, b, i, t_turn, iso.level[k] + gap, t_turn, counters);
     if (b.a[i] != alpha) return;
   }
 }
