@@ -54,26 +54,37 @@ vismo::Scene shell_scene(vismo::HitRefinement refinement, float step) {
 
 // 16 spheres R/2 on 64^3 nodes per block, front view at 400x200: spheres
 // a few voxels across, whose silhouettes trilinear interpolation shrinks.
-struct SmallSpheres {
-  vismo::spheres::Params p;
-  std::vector<float> values;
-  std::vector<vismo::AnyField> blocks;
-  vismo::Scene scene;
-  SmallSpheres() {
+// Accuracy against the analytic spheres of stepping and of the exact mode,
+// each with and without the hit correction, rendered once for every test.
+struct SmallSphereAccuracy {
+  vismo::spheres::Accuracy stepped, stepped_uncorrected, exact, exact_uncorrected;
+};
+
+const SmallSphereAccuracy& small_sphere_accuracy() {
+  static const SmallSphereAccuracy measured = [] {
+    vismo::spheres::Params p;
     p.n = 64;
     p.K = 2;
     p.s = 0.5;
-    values = vismo::spheres::make_subdomain(p);
-    blocks = vismo::spheres::subdomain_views(values, p);
-    scene = vismo::spheres::surface_scene(p, "front", 400, 200);
+    const std::vector<float> values = vismo::spheres::make_subdomain(p);
+    const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
+    vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 400, 200);
     scene.options.store_normals = true;
-  }
-  // Against the analytic spheres, with the current scene options.
-  vismo::spheres::Accuracy accuracy() const {
-    return vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p,
-                                            scene);
-  }
-};
+    const auto accuracy = [&](vismo::HitRefinement refinement, vismo::HitCorrection correction) {
+      scene.options.refinement = refinement;
+      scene.options.hit_correction = correction;
+      return vismo::spheres::measure_accuracy(vismo::render_blocks(blocks, scene).image, *scene.camera, p,
+                                              scene);
+    };
+    using vismo::HitCorrection;
+    using vismo::HitRefinement;
+    return SmallSphereAccuracy{accuracy(HitRefinement::illinois, HitCorrection::quadratic),
+                               accuracy(HitRefinement::illinois, HitCorrection::none),
+                               accuracy(HitRefinement::exact, HitCorrection::quadratic),
+                               accuracy(HitRefinement::exact, HitCorrection::none)};
+  }();
+  return measured;
+}
 
 }  // namespace
 
@@ -125,13 +136,11 @@ TEST(ExactMode, TwoCrossingsWithinOneStepBothFound) {
 }
 
 TEST(ExactMode, SpheresAtLeastAsAccurateAsStepping) {
-  SmallSpheres spheres;
-  const vismo::spheres::Accuracy corrected = spheres.accuracy();
+  const SmallSphereAccuracy& a = small_sphere_accuracy();
+  const vismo::spheres::Accuracy& corrected = a.stepped;
   // Stepping through the same interpolant as the exact mode (no correction).
-  spheres.scene.options.hit_correction = vismo::HitCorrection::none;
-  const vismo::spheres::Accuracy stepped = spheres.accuracy();
-  spheres.scene.options.refinement = vismo::HitRefinement::exact;
-  const vismo::spheres::Accuracy exact = spheres.accuracy();
+  const vismo::spheres::Accuracy& stepped = a.stepped_uncorrected;
+  const vismo::spheres::Accuracy& exact = a.exact_uncorrected;
   EXPECT_LE(exact.mismatched_pixels, stepped.mismatched_pixels);
   // The remaining error is the interpolant's, not the search's: depth p99
   // no worse than stepping's by more than rounding.
@@ -149,12 +158,10 @@ TEST(ExactMode, HitCorrectionKeepsSmallSilhouettes) {
   // where the trilinear interpolant turns away from the level within the
   // correction bound, as stepping checks its grazing samples: the spheres'
   // silhouettes that trilinear interpolation shrinks away come back.
-  SmallSpheres spheres;
-  const vismo::spheres::Accuracy stepped = spheres.accuracy();
-  spheres.scene.options.refinement = vismo::HitRefinement::exact;
-  const vismo::spheres::Accuracy exact = spheres.accuracy();
-  spheres.scene.options.hit_correction = vismo::HitCorrection::none;
-  const vismo::spheres::Accuracy uncorrected = spheres.accuracy();
+  const SmallSphereAccuracy& a = small_sphere_accuracy();
+  const vismo::spheres::Accuracy& stepped = a.stepped;
+  const vismo::spheres::Accuracy& exact = a.exact;
+  const vismo::spheres::Accuracy& uncorrected = a.exact_uncorrected;
   std::printf(
       "mismatched pixels: exact %lld, exact uncorrected %lld, stepped %lld; depth p99 (h) %.4f, %.4f, %.4f\n",
       static_cast<long long>(exact.mismatched_pixels), static_cast<long long>(uncorrected.mismatched_pixels),
