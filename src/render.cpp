@@ -197,9 +197,13 @@ struct CellFootprints {
     PixelRect rect;
     float t_near;
   };
-  std::vector<Cell> cells;
-  std::vector<std::uint32_t> tile_begin;  // bin of tile t: tile_cells[tile_begin[t], tile_begin[t + 1])
-  std::vector<std::uint32_t> tile_cells;
+  // From the block cache: fresh, their pages were most of a frame's page
+  // faults (about 500 on 128 spheres R).
+  template <class T>
+  using Cached = std::vector<T, detail::UninitializedCachedAllocator<T>>;
+  Cached<Cell> cells;
+  Cached<std::uint32_t> tile_begin;  // bin of tile t: tile_cells[tile_begin[t], tile_begin[t + 1])
+  Cached<std::uint32_t> tile_cells;
 };
 
 void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int width, int height, int tx0,
@@ -210,13 +214,23 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
   // and of its conversion to the ray's float parameter.
   const double margin = 0.01 * std::min({h.x, h.y, h.z});
   // Projecting the cells is most of the work (tens of thousands at small
-  // macro cells): macro layers go to the render's threads, and their lists
-  // are joined in layer order.
+  // macro cells): macro layers go to the render's threads, and their cells
+  // are written in layer order into one list (each layer from its own
+  // offset, counted first; cells off screen keep an empty rectangle).
   const int layers = b.table.cells[2];
-  std::vector<std::vector<CellFootprints::Cell>> by_layer(static_cast<std::size_t>(layers));
+  const std::size_t layer_cells = static_cast<std::size_t>(b.table.cells[0]) * b.table.cells[1];
+  std::vector<std::size_t> layer_start(static_cast<std::size_t>(layers) + 1, 0);
+  for (std::size_t layer = 0; layer < static_cast<std::size_t>(layers); ++layer) {
+    const std::uint8_t* marks = b.active_cells.data() + layer * layer_cells;
+    layer_start[layer + 1] =
+        layer_start[layer] + static_cast<std::size_t>(std::count_if(marks, marks + layer_cells,
+                                                                    [](std::uint8_t m) { return m != 0; }));
+  }
+  out.cells.resize(layer_start.back());
   detail::run_in_bands(threads, static_cast<std::size_t>(layers), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t layer = begin; layer < end; ++layer) {
       const int c = static_cast<int>(layer);
+      CellFootprints::Cell* next = out.cells.data() + layer_start[layer];
       for (int bb = 0; bb < b.table.cells[1]; ++bb)
         for (int a = 0; a < b.table.cells[0]; ++a) {
           if (b.active_cells[b.table.index(a, bb, c)] == 0) continue;
@@ -227,18 +241,16 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
             cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
           }
           const PixelRect r = screen_footprint(camera, width, height, cell);
-          if (r.empty()) continue;
-          const double bound = distance_lower_bound(camera, cell);
-          by_layer[layer].push_back({r, static_cast<float>(std::max(0.0, bound * (1.0 - 1e-6) - margin))});
+          const double bound = r.empty() ? 0.0 : distance_lower_bound(camera, cell);
+          *next++ = {r, static_cast<float>(std::max(0.0, bound * (1.0 - 1e-6) - margin))};
         }
     }
   });
-  out.cells.clear();
-  for (const auto& cells : by_layer) out.cells.insert(out.cells.end(), cells.begin(), cells.end());
   // Counting sort of the cells into the tiles their rectangles touch.
   const std::size_t tile_count = static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y);
   out.tile_begin.assign(tile_count + 1, 0);
   const auto for_each_tile = [&](const PixelRect& r, auto&& visit) {
+    if (r.empty()) return;
     const int x0 = std::max(r.x0 / kTileWidth - tx0, 0), x1 = std::min((r.x1 - 1) / kTileWidth - tx0, tiles_x - 1);
     const int y0 = std::max(r.y0 / kTileHeight - ty0, 0), y1 = std::min((r.y1 - 1) / kTileHeight - ty0, tiles_y - 1);
     for (int ty = y0; ty <= y1; ++ty)
@@ -248,7 +260,7 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
     for_each_tile(cell.rect, [&](std::size_t t) { ++out.tile_begin[t + 1]; });
   for (std::size_t t = 0; t < tile_count; ++t) out.tile_begin[t + 1] += out.tile_begin[t];
   out.tile_cells.resize(out.tile_begin[tile_count]);
-  std::vector<std::uint32_t> fill(out.tile_begin.begin(), out.tile_begin.end() - 1);
+  CellFootprints::Cached<std::uint32_t> fill(out.tile_begin.begin(), out.tile_begin.end() - 1);
   for (std::size_t i = 0; i < out.cells.size(); ++i)
     for_each_tile(out.cells[i].rect, [&](std::size_t t) { out.tile_cells[fill[t]++] = static_cast<std::uint32_t>(i); });
 }
