@@ -125,6 +125,7 @@ struct PreparedBlock {
   BlockTable table;
   CellMarks active_cells;
   CellMarks skip;
+  CellMarks column_run;
   std::vector<std::int32_t, detail::UninitializedCachedAllocator<std::int32_t>> skip_words;
   ActiveGrid active;
   std::int64_t active_count = 0;
@@ -133,12 +134,27 @@ struct PreparedBlock {
   SceneParams scene_params;
 };
 
-// The skip distances, traversal marks and count of a block's active cells.
-void finish_active_marks(PreparedBlock& b) {
+// The skip distances, column runs, traversal marks and count of a block's
+// active cells. The column runs go along the axis the view looks along most
+// (in the block's index space), the way it looks: most rays move that way.
+void finish_active_marks(PreparedBlock& b, const Camera& camera) {
   b.skip = skip_distances(b.active_cells, b.table.cells, 16);
   b.active.active = b.active_cells.data();
   b.active.skip = b.skip.data();
-  b.skip_words.assign(b.skip.begin(), b.skip.end());
+  int axis = 0;
+  double along[3];
+  for (int a = 0; a < 3; ++a) {
+    along[a] = camera.forward()[a] / b.frame.spacing[a];
+    if (std::fabs(along[a]) > std::fabs(along[axis])) axis = a;
+  }
+  b.active.run_axis = axis;
+  b.active.run_sign = along[axis] > 0.0 ? 1 : -1;
+  b.column_run = column_runs(b.active_cells, b.table.cells, axis, b.active.run_sign);
+  b.active.column_run = b.column_run.data();
+  b.skip_words.resize(b.skip.size());
+  for (std::size_t m = 0; m < b.skip.size(); ++m)
+    b.skip_words[m] =
+        static_cast<std::int32_t>(b.skip[m]) | (static_cast<std::int32_t>(b.column_run[m]) << 8);
   b.active.skip_words = b.skip_words.data();
   b.active.search_runs = detail::active_run_search();
   for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];
@@ -146,7 +162,8 @@ void finish_active_marks(PreparedBlock& b) {
   for (std::uint8_t m : b.active_cells) b.active_count += m;
 }
 
-PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, int block_size, int threads) {
+PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, int block_size, int threads,
+                            const Camera& camera) {
   detail::MixedBlock m = detail::prepare_mixed_block(plan, set, block_size, threads);
   PreparedBlock b;
   b.frame = m.frame;
@@ -154,7 +171,7 @@ PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, 
   b.active_cells = std::move(m.active_cells);
   b.scene_grids = m.grids;
   b.scene_params = m.params;
-  finish_active_marks(b);
+  finish_active_marks(b, camera);
   return b;
 }
 
@@ -163,7 +180,7 @@ PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, 
 // their slope and curvature bounds, in one pass. block_size 0 makes one
 // cell of the whole block.
 PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, bool adaptive_step,
-                            bool near_misses, int threads) {
+                            bool near_misses, int threads, const Camera& camera) {
   PreparedBlock b;
   // Adaptive stepping's slope bound and the near-miss margin need the
   // active cells' differences (first, and second for the margin).
@@ -180,7 +197,7 @@ PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int blo
                                       detail::rows_survey(), detail::box_differences());
       },
       field);
-  finish_active_marks(b);
+  finish_active_marks(b, camera);
   if (adaptive_step) std::copy(differences, differences + 3, b.active.max_difference);
   if (near_misses) b.active.correction_bound = quadratic_correction_bound(second);
   return b;
@@ -407,11 +424,12 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
     const int survey_threads = block_per_thread ? 1 : threads;
     const auto prepare = [&](std::size_t k) {
       prepared[k] =
-          mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, survey_threads)
+          mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, survey_threads, camera)
                 : prepare_block(blocks[k], iso, scene.options.block_size,
                                 scene.options.stepping == Stepping::adaptive &&
                                     scene.options.refinement != HitRefinement::exact,
-                                scene.options.hit_correction == HitCorrection::quadratic, survey_threads);
+                                scene.options.hit_correction == HitCorrection::quadratic, survey_threads,
+                                camera);
     };
     detail::run_in_bands(block_per_thread ? threads : 1, blocks.size(), 1,
                          [&](std::size_t begin, std::size_t end) {

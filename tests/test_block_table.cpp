@@ -174,6 +174,16 @@ struct RandomMarks {
     return vismo::ActiveGrid{
         active.data(), leap ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, block};
   }
+  // With column runs along `axis` towards `sign` (kept in `columns`).
+  vismo::ActiveGrid grid_with_columns(bool leap, int axis, int sign,
+                                      std::vector<std::uint8_t>& columns) const {
+    columns = vismo::column_runs(active, cells, axis, sign);
+    vismo::ActiveGrid g = grid(leap);
+    g.column_run = columns.data();
+    g.run_axis = axis;
+    g.run_sign = sign;
+    return g;
+  }
   bool is_active(const double q[3]) const {
     int c[3];
     for (int a = 0; a < 3; ++a)
@@ -238,6 +248,43 @@ TEST(ActiveRuns, LeapsGiveTheRunsOfTheCellByCellWalk) {
     for (std::size_t r = 1; r < stepped.size(); ++r)
       ASSERT_LT(stepped[r - 1].second, stepped[r].first) << "touching runs must merge; trial " << trial;
   });
+}
+
+// Leaping along column runs (with or without the distance map's cubes)
+// gives the same runs too, for either axis and direction the runs take.
+TEST(ActiveRuns, ColumnLeapsGiveTheRunsOfTheCellByCellWalk) {
+  for_random_chords(13, 24, 2000, [](const RandomMarks& marks, vismo::Vec3f o, vismo::Vec3f d, int trial) {
+    const int axis = trial % 3, sign = (trial / 3) % 2 != 0 ? 1 : -1;
+    std::vector<std::uint8_t> columns;
+    const Runs stepped = walk_runs(marks.grid(false), o, d, 2.0f);
+    ASSERT_EQ(stepped, walk_runs(marks.grid_with_columns(trial % 2 != 0, axis, sign, columns), o, d, 2.0f))
+        << "trial " << trial << ", columns along axis " << axis << " sign " << sign;
+  });
+}
+
+// Column runs count the empty cells from each cell on, the way they point.
+TEST(ActiveRuns, ColumnRunsCountEmptyCellsAlongTheirAxis) {
+  const int cells[3] = {2, 1, 5};
+  // Along z at x = 0: empty, active, empty, empty, empty; x = 1 all empty.
+  std::vector<std::uint8_t> active(10, 0);
+  active[0 + 2 * 1] = 1;
+  const std::vector<std::uint8_t> down = vismo::column_runs(active, cells, 2, 1);
+  const std::vector<std::uint8_t> up = vismo::column_runs(active, cells, 2, -1);
+  const auto at = [](const std::vector<std::uint8_t>& r, int x, int z) {
+    return r[static_cast<std::size_t>(x + 2 * z)];
+  };
+  const int toward_plus[5] = {1, 0, 3, 2, 1}, toward_minus[5] = {1, 0, 1, 2, 3};
+  for (int z = 0; z < 5; ++z) {
+    EXPECT_EQ(at(down, 0, z), toward_plus[z]) << "z " << z;
+    EXPECT_EQ(at(up, 0, z), toward_minus[z]) << "z " << z;
+    EXPECT_EQ(at(down, 1, z), 5 - z) << "z " << z;
+    EXPECT_EQ(at(up, 1, z), z + 1) << "z " << z;
+  }
+  // Along x: the active cell's row.
+  const std::vector<std::uint8_t> right = vismo::column_runs(active, cells, 0, 1);
+  EXPECT_EQ(at(right, 0, 1), 0);
+  EXPECT_EQ(at(right, 1, 1), 1);
+  EXPECT_EQ(at(right, 0, 0), 2);
 }
 
 // Against a brute-force walk in double precision: every face crossing of

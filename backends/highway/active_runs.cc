@@ -106,12 +106,19 @@ struct Walk {
   VF t, t_exit, t_start, t_end;
   VI m;
   MF done, running, found;
+  MF column;  // lanes moving along the column runs' axis their way
 };
 
 struct GridConstants {
   float B, inv_B;
   const std::int32_t* skip_words;
+  int run_axis, run_sign;
 };
+
+HWY_INLINE MF along_columns(const GridConstants& c, const Walk& w) {
+  const AxisLanes& a = c.run_axis == 0 ? w.ax : (c.run_axis == 1 ? w.ay : w.az);
+  return hn::RebindMask(DF(), hn::Eq(a.step, hn::Set(DI(), c.run_sign)));
+}
 
 HWY_INLINE void start_walk(const ActiveGrid& grid, const GridConstants& c, const RunQueries& q, std::size_t k,
                            std::size_t valid, Walk& w) {
@@ -127,6 +134,7 @@ HWY_INLINE void start_walk(const ActiveGrid& grid, const GridConstants& c, const
                 locate_on(w.az, w.t, all, c.B, c.inv_B));
   // Padding lanes and empty intervals are done before they start.
   w.done = hn::Not(hn::And(all, hn::Le(w.t, w.t_exit)));
+  w.column = along_columns(c, w);
   w.running = hn::FirstN(df, 0);
   w.found = w.running;
   w.t_start = hn::Zero(df);
@@ -151,13 +159,31 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   w.t_start = hn::IfThenElse(starts, w.t, w.t_start);
   w.running = hn::Or(w.running, starts);
   // A search in a cell whose skip distance `empty` is at least 3 leaps
-  // out of the cube of cells within empty - 1, all inactive.
-  const MF leaps = hn::And(hn::AndNot(active, hn::And(searching, positive)),
-                           hn::RebindMask(df, hn::Gt(code, hn::Set(di, 2))));
+  // out of the cube of cells within empty - 1, all inactive; one whose
+  // column run `run` is at least 3 out of the run - 1 cells after it along
+  // its column; whichever is further, if beyond this cell.
+  const VI empty = hn::And(code, hn::Set(di, 0xff));
+  const VI run = hn::ShiftRight<8>(code);
+  const MF cube = hn::RebindMask(df, hn::Gt(empty, hn::Set(di, 2)));
+  const MF stretch = hn::And(w.column, hn::RebindMask(df, hn::Gt(run, hn::Set(di, 2))));
+  MF leaps = hn::And(hn::AndNot(active, hn::And(searching, positive)), hn::Or(cube, stretch));
   if (!hn::AllFalse(df, leaps)) {
-    const VF reach = hn::ConvertTo(df, hn::Sub(code, hn::Set(di, 1)));
-    const VF t_leap =
-        first_min(first_min(leap_end(w.ax, reach), leap_end(w.ay, reach)), leap_end(w.az, reach));
+    const VF never = hn::Set(df, -std::numeric_limits<float>::infinity());
+    const VF reach = hn::ConvertTo(df, hn::Sub(empty, hn::Set(di, 1)));
+    const VF t_cube = hn::IfThenElse(
+        cube, first_min(first_min(leap_end(w.ax, reach), leap_end(w.ay, reach)), leap_end(w.az, reach)),
+        never);
+    VF t_leap = t_cube;
+    if (!hn::AllFalse(df, stretch)) {
+      const VF along = hn::ConvertTo(df, hn::Sub(run, hn::Set(di, 1))), zero = hn::Zero(df);
+      const VF t_column = hn::IfThenElse(stretch,
+                                         first_min(first_min(leap_end(w.ax, c.run_axis == 0 ? along : zero),
+                                                             leap_end(w.ay, c.run_axis == 1 ? along : zero)),
+                                                   leap_end(w.az, c.run_axis == 2 ? along : zero)),
+                                         never);
+      t_leap = hn::IfThenElse(hn::Lt(t_cube, t_column), t_column, t_cube);
+    }
+    leaps = hn::And(leaps, hn::Gt(t_leap, t_face));
     const MF beyond = hn::And(leaps, hn::Ge(t_leap, w.t_exit));
     w.done = hn::Or(w.done, beyond);
     const MF go = hn::AndNot(beyond, leaps);
@@ -208,7 +234,9 @@ void next_active_runs_simd(const ActiveGrid& grid, std::size_t count, RunQueries
     next_active_runs(grid, count, q);
     return;
   }
-  const GridConstants c{grid.block_size, 1.0f / grid.block_size, grid.skip_words};
+  const GridConstants c{grid.block_size, 1.0f / grid.block_size, grid.skip_words,
+                        grid.column_run != nullptr ? grid.run_axis : 0,
+                        grid.column_run != nullptr ? grid.run_sign : 2};
   Walk w;
   for (std::size_t k = 0; k < count; k += lanes) {
     start_walk(grid, c, q, k, count - k < lanes ? count - k : lanes, w);

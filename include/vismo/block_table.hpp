@@ -385,8 +385,17 @@ struct ActiveGrid {
   /// (quadratic_correction_bound), how close above or below a level a ray
   /// must pass for a near-miss check; 0: no checks.
   float correction_bound = 0.0f;
-  /// Optional: `skip` widened to int32, which SIMD traversals gather
-  /// (Highway gathers no bytes). Needed by `search_runs`.
+  /// Optional (may be null): column_runs() of `active` along
+  /// `run_axis` towards `run_sign`: a ray moving that way from an empty
+  /// cell leaps to where it leaves that stretch of empty cells of its
+  /// column, where the cube of `skip` is at most a cell wide (narrow gaps
+  /// between features, along the view).
+  const std::uint8_t* column_run = nullptr;
+  int run_axis = 2;
+  int run_sign = -1;
+  /// Optional: `skip` widened to int32 with column_run in bits 8-15, which
+  /// SIMD traversals gather (Highway gathers no bytes). Needed by
+  /// `search_runs`.
   const std::int32_t* skip_words = nullptr;
   /// Optional: a batched next_active_run that agrees with it bit for bit
   /// (a SIMD one); find_active_runs() runs it when `skip_words` is set.
@@ -544,6 +553,8 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
   };
   float t = t_from;
   locate(t);
+  const Axis* run_along = grid.run_axis == 0 ? &ax : (grid.run_axis == 1 ? &ay : &az);
+  const bool runs_apply = grid.column_run != nullptr && run_along->step == grid.run_sign;
   // Searching. Only cells the ray spends positive length in count: a
   // restart on a face must not reopen the run it just left.
   for (;;) {
@@ -551,12 +562,26 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
     if (std::min(t_face, t_exit) > t) {
       if (grid.active[m] != 0) break;
       const int empty = grid.skip != nullptr ? grid.skip[m] : 0;
+      const int run = runs_apply ? grid.column_run[m] : 0;
+      // Every cell within chessboard distance empty - 1 is inactive: leap
+      // to where the ray leaves that cube of cells around this one. (Not at
+      // 2: a restart costs more than the cell or two it would save.) Or the
+      // run - 1 cells after this one along its column are: leap to where
+      // the ray leaves that stretch of the column, whichever is further.
+      float t_leap = -kNever;
       if (empty >= 3) {
-        // Every cell within chessboard distance empty - 1 is inactive: leap
-        // to where the ray leaves that cube of cells around this one. (Not
-        // at 2: a restart costs more than the cell or two it would save.)
         const float reach = static_cast<float>(empty - 1);
-        const float t_leap = std::min({leap_end(ax, reach), leap_end(ay, reach), leap_end(az, reach)});
+        t_leap = std::min({leap_end(ax, reach), leap_end(ay, reach), leap_end(az, reach)});
+      }
+      if (run >= 3) {
+        const float along = static_cast<float>(run - 1);
+        const float t_column = std::min({leap_end(ax, &ax == run_along ? along : 0.0f),
+                                         leap_end(ay, &ay == run_along ? along : 0.0f),
+                                         leap_end(az, &az == run_along ? along : 0.0f)});
+        t_leap = t_leap < t_column ? t_column : t_leap;
+      }
+      // (A column the ray leaves by this cell's own faces gives no leap.)
+      if ((empty >= 3 || run >= 3) && t_leap > t_face) {
         if (t_leap >= t_exit) return false;
         t = t_leap;
         locate(t);
@@ -577,6 +602,30 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
   }
   t_end = t_exit;
   return true;
+}
+
+/// For every macro cell, how many cells from it on along `axis` towards
+/// `sign` (+1 or -1) are inactive before an active one or the grid's end,
+/// itself included (0 for an active cell), capped at 255.
+template <class Marks>
+Marks column_runs(const Marks& active, const int cells[3], int axis, int sign) {
+  const std::ptrdiff_t stride[3] = {1, cells[0], static_cast<std::ptrdiff_t>(cells[0]) * cells[1]};
+  Marks run(active.size());
+  const int n = cells[axis];
+  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  for (int j = 0; j < cells[a2]; ++j)
+    for (int i = 0; i < cells[a1]; ++i) {
+      const std::ptrdiff_t base = i * stride[a1] + j * stride[a2];
+      int count = 0;
+      // From the far end of the column back towards where rays come from.
+      for (int step = 0; step < n; ++step) {
+        const int k = sign > 0 ? n - 1 - step : step;
+        const std::size_t m = static_cast<std::size_t>(base + k * stride[axis]);
+        count = active[m] != 0 ? 0 : (count < 255 ? count + 1 : 255);
+        run[m] = static_cast<std::uint8_t>(count);
+      }
+    }
+  return run;
 }
 
 /// Chessboard (L-infinity) distance, in macro cells, from every macro cell

@@ -358,10 +358,17 @@ TEST_P(HighwayTargets, ActiveRunSearchEqualsNextActiveRunBitForBit) {
       std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
       for (std::uint8_t& a : active) a = mark(rng) ? 1 : 0;
       const std::vector<std::uint8_t> skip = skip_distances(active, cells, 16);
-      const std::vector<std::int32_t> words(skip.begin(), skip.end());
+      // Column runs along an axis and way that change with the grid.
+      const int run_axis = static_cast<int>(active.size() % 3), run_sign = density < 0.1 ? 1 : -1;
+      const std::vector<std::uint8_t> columns = column_runs(active, cells, run_axis, run_sign);
+      std::vector<std::int32_t> words(skip.size());
+      for (std::size_t m = 0; m < words.size(); ++m) words[m] = skip[m] | (columns[m] << 8);
       ActiveGrid grid;
       grid.active = active.data();
       grid.skip = skip.data();
+      grid.column_run = columns.data();
+      grid.run_axis = run_axis;
+      grid.run_sign = run_sign;
       grid.skip_words = words.data();
       for (int a = 0; a < 3; ++a) grid.cells[a] = cells[a];
       grid.block_size = 8;
