@@ -16,7 +16,7 @@ struct QueueCase {
   vismo::spheres::Params params;
   std::vector<float> values;
   vismo::BlockTable table;
-  std::vector<std::uint8_t> active, skip;
+  std::vector<std::uint8_t> active, skip, columns;
   std::vector<std::int32_t> skip_words;
   vismo::ActiveGrid grid;
   vismo::BlockFrame frame;
@@ -33,13 +33,22 @@ struct QueueCase {
     skip = vismo::skip_distances(active, table.cells, 16);
     grid = vismo::ActiveGrid{active.data(), leap ? skip.data() : nullptr,
                              {table.cells[0], table.cells[1], table.cells[2]}, static_cast<float>(block_size)};
+    camera = vismo::spheres::view_camera("front", params);
+    frame = vismo::BlockFrame{view.bounds(), view.origin(), view.spacing()};
+    // Leaping as the renderer does: cubes of empty cells and column runs.
+    const vismo::ColumnDirection direction = vismo::column_direction(camera.forward(), frame.spacing);
+    columns = vismo::column_runs(active, table.cells, direction.axis, direction.sign);
+    if (leap) {
+      grid.column_run = columns.data();
+      grid.run_axis = direction.axis;
+      grid.run_sign = direction.sign;
+    }
     if (batched) {
-      skip_words.assign(skip.begin(), skip.end());
+      skip_words.resize(skip.size());
+      for (std::size_t m = 0; m < skip.size(); ++m) skip_words[m] = skip[m] | (columns[m] << 8);
       grid.skip_words = skip_words.data();
       grid.search_runs = vismo::detail::active_run_search();
     }
-    frame = vismo::BlockFrame{view.bounds(), view.origin(), view.spacing()};
-    camera = vismo::spheres::view_camera("front", params);
   }
 };
 
@@ -63,8 +72,8 @@ void BM_RayQueue(benchmark::State& state) {
 
 }  // namespace
 
-// Args: K, 1/s, block size, leap over empty cells (0/1), batched SIMD
-// search (0/1; it leaps). Block size 1024 makes one macro cell: the cost of
+// Args: K, 1/s, block size, leap over empty cells (0/1: cubes and column
+// runs), batched SIMD search (0/1; it leaps). Block size 1024 makes one macro cell: the cost of
 // slab tests and set-up alone. The rows at macro cells of 4 (the default)
 // are the large-sphere scenes whose queue and searches cost most; here
 // each ray searches from its entry, without the footprint bounds that a

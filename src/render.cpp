@@ -141,15 +141,10 @@ void finish_active_marks(PreparedBlock& b, const Camera& camera) {
   b.skip = skip_distances(b.active_cells, b.table.cells, 16);
   b.active.active = b.active_cells.data();
   b.active.skip = b.skip.data();
-  int axis = 0;
-  double along[3];
-  for (int a = 0; a < 3; ++a) {
-    along[a] = camera.forward()[a] / b.frame.spacing[a];
-    if (std::fabs(along[a]) > std::fabs(along[axis])) axis = a;
-  }
-  b.active.run_axis = axis;
-  b.active.run_sign = along[axis] > 0.0 ? 1 : -1;
-  b.column_run = column_runs(b.active_cells, b.table.cells, axis, b.active.run_sign);
+  const ColumnDirection columns = column_direction(camera.forward(), b.frame.spacing);
+  b.active.run_axis = columns.axis;
+  b.active.run_sign = columns.sign;
+  b.column_run = column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
   b.active.column_run = b.column_run.data();
   b.skip_words.resize(b.skip.size());
   for (std::size_t m = 0; m < b.skip.size(); ++m)

@@ -628,6 +628,26 @@ Marks column_runs(const Marks& active, const int cells[3], int axis, int sign) {
   return run;
 }
 
+/// The axis and way (+1 or -1) column runs best take for a view looking
+/// along `forward` (world) over a grid of `spacing`: the axis it moves along
+/// fastest in index space, where most of its rays do too.
+struct ColumnDirection {
+  int axis = 2;
+  int sign = -1;
+};
+inline ColumnDirection column_direction(Vec3d forward, Vec3d spacing) {
+  ColumnDirection c{0, 1};
+  double best = -1.0;
+  for (int a = 0; a < 3; ++a) {
+    const double along = forward[a] / spacing[a];
+    if (std::fabs(along) > best) {
+      best = std::fabs(along);
+      c = {a, along > 0.0 ? 1 : -1};
+    }
+  }
+  return c;
+}
+
 /// Chessboard (L-infinity) distance, in macro cells, from every macro cell
 /// to the nearest active one, capped at `cap` (<= 255); the traversal leaps
 /// over that many empty cells at once.
