@@ -341,12 +341,9 @@ TEST(ActiveRuns, MatchABruteForceWalkThroughTheCells) {
 // apart) must stay rare, and every other pixel must agree to far below a
 // voxel.
 TEST(BlockSkipping, SameHitsAsMarchingEverything) {
-  vismo::spheres::Params p;
-  p.n = 64;
-  p.K = 2;
-  p.s = 0.5;
-  const std::vector<float> values = vismo::spheres::make_subdomain(p);
-  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
+  const vismo::spheres::Dataset data(vismo::spheres::with_size(64, 2, 0.5));
+  const vismo::spheres::Params& p = data.params;
+  const std::vector<vismo::AnyField>& blocks = data.blocks;
   const double h = p.spacing();
   for (const char* view : {"front", "oblique", "inside"}) {
     vismo::Scene scene = vismo::spheres::surface_scene(p, view, 200, 100);

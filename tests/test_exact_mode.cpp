@@ -62,12 +62,9 @@ struct SmallSphereAccuracy {
 
 const SmallSphereAccuracy& small_sphere_accuracy() {
   static const SmallSphereAccuracy measured = [] {
-    vismo::spheres::Params p;
-    p.n = 64;
-    p.K = 2;
-    p.s = 0.5;
-    const std::vector<float> values = vismo::spheres::make_subdomain(p);
-    const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
+    const vismo::spheres::Dataset data(vismo::spheres::with_size(64, 2, 0.5));
+    const vismo::spheres::Params& p = data.params;
+    const std::vector<vismo::AnyField>& blocks = data.blocks;
     vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 400, 200);
     scene.options.store_normals = true;
     const auto accuracy = [&](vismo::HitRefinement refinement, vismo::HitCorrection correction) {

@@ -142,12 +142,9 @@ TEST(QuadraticCorrection, SmallSpheresKeepTheirDepthWithHitCorrection) {
   // 2 spheres of radius 6.35 voxels (n = 128, s = 1/8): trilinear hits sit
   // behind the true surface by the interpolant's shrinkage; one Newton step
   // onto the corrected interpolant removes most of it.
-  vismo::spheres::Params p;
-  p.n = 128;
-  p.K = 1;
-  p.s = 0.125;
-  const std::vector<float> values = vismo::spheres::make_subdomain(p);
-  const std::vector<vismo::AnyField> blocks = vismo::spheres::subdomain_views(values, p);
+  const vismo::spheres::Dataset data(vismo::spheres::with_size(128, 1, 0.125));
+  const vismo::spheres::Params& p = data.params;
+  const std::vector<vismo::AnyField>& blocks = data.blocks;
   vismo::Scene scene = vismo::spheres::surface_scene(p, "front", 800, 400);
   scene.options.store_normals = true;
   scene.options.hit_correction = vismo::HitCorrection::none;

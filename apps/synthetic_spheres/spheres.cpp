@@ -57,6 +57,14 @@ FieldView<float> subdomain_view(const std::vector<float>& values, const Params& 
                           "spheres[" + std::to_string(r) + "]");
 }
 
+Params with_size(int n, int K, double s) {
+  Params p;
+  p.n = n;
+  p.K = K;
+  p.s = s;
+  return p;
+}
+
 std::vector<AnyField> subdomain_views(const std::vector<float>& values, const Params& p) {
   std::vector<AnyField> blocks;
   for (int r = 0; r < p.P; ++r) blocks.emplace_back(subdomain_view(values, p, r));

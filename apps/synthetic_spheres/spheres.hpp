@@ -40,6 +40,21 @@ FieldView<float> subdomain_view(const std::vector<float>& values, const Params& 
 /// whole dataset), in order r = 0..P-1.
 std::vector<AnyField> subdomain_views(const std::vector<float>& values, const Params& params);
 
+/// Params with n, K and s set and the others at their defaults.
+Params with_size(int n, int K, double s);
+
+/// A dataset ready to render: the values of `params` and the views of its
+/// P blocks into them. Not copyable (the views point into `values`).
+struct Dataset {
+  explicit Dataset(const Params& p)
+      : params(p), values(make_subdomain(p)), blocks(subdomain_views(values, p)) {}
+  Dataset(const Dataset&) = delete;
+  Dataset& operator=(const Dataset&) = delete;
+  Params params;
+  std::vector<float> values;
+  std::vector<AnyField> blocks;
+};
+
 /// The paper's views: "front", "oblique", "inside" (spec: Views).
 Camera view_camera(const std::string& view, const Params& params);
 
