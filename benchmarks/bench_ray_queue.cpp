@@ -16,7 +16,7 @@ struct QueueCase {
   vismo::spheres::Params params;
   std::vector<float> values;
   vismo::BlockTable table;
-  std::vector<std::uint8_t> active, skip, columns;
+  std::vector<std::uint8_t> active, skip, columns, wide;
   std::vector<std::int32_t> skip_words;
   vismo::ActiveGrid grid;
   vismo::BlockFrame frame;
@@ -38,14 +38,17 @@ struct QueueCase {
     // Leaping as the renderer does: cubes of empty cells and column runs.
     const vismo::ColumnDirection direction = vismo::column_direction(camera.forward(), frame.spacing);
     columns = vismo::column_runs(active, table.cells, direction.axis, direction.sign);
+    wide = vismo::wide_column_runs(active, table.cells, direction.axis, direction.sign);
     if (leap) {
       grid.column_run = columns.data();
+      grid.wide_run = wide.data();
       grid.run_axis = direction.axis;
       grid.run_sign = direction.sign;
     }
     if (batched) {
       skip_words.resize(skip.size());
-      for (std::size_t m = 0; m < skip.size(); ++m) skip_words[m] = skip[m] | (columns[m] << 8);
+      for (std::size_t m = 0; m < skip.size(); ++m)
+        skip_words[m] = skip[m] | (columns[m] << 8) | (wide[m] << 16);
       grid.skip_words = skip_words.data();
       grid.search_runs = vismo::detail::active_run_search();
     }

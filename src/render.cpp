@@ -125,7 +125,7 @@ struct PreparedBlock {
   BlockTable table;
   CellMarks active_cells;
   CellMarks skip;
-  CellMarks column_run;
+  CellMarks column_run, wide_run;
   std::vector<std::int32_t, detail::UninitializedCachedAllocator<std::int32_t>> skip_words;
   ActiveGrid active;
   std::int64_t active_count = 0;
@@ -146,10 +146,13 @@ void finish_active_marks(PreparedBlock& b, const Camera& camera) {
   b.active.run_sign = columns.sign;
   b.column_run = column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
   b.active.column_run = b.column_run.data();
+  b.wide_run = wide_column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
+  b.active.wide_run = b.wide_run.data();
   b.skip_words.resize(b.skip.size());
   for (std::size_t m = 0; m < b.skip.size(); ++m)
-    b.skip_words[m] =
-        static_cast<std::int32_t>(b.skip[m]) | (static_cast<std::int32_t>(b.column_run[m]) << 8);
+    b.skip_words[m] = static_cast<std::int32_t>(b.skip[m]) |
+                      (static_cast<std::int32_t>(b.column_run[m]) << 8) |
+                      (static_cast<std::int32_t>(b.wide_run[m]) << 16);
   b.active.skip_words = b.skip_words.data();
   b.active.search_runs = detail::active_run_search();
   for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];

@@ -175,11 +175,13 @@ struct RandomMarks {
         active.data(), leap ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, block};
   }
   // With column runs along `axis` towards `sign` (kept in `columns`).
-  vismo::ActiveGrid grid_with_columns(bool leap, int axis, int sign,
-                                      std::vector<std::uint8_t>& columns) const {
+  vismo::ActiveGrid grid_with_columns(bool leap, int axis, int sign, std::vector<std::uint8_t>& columns,
+                                      std::vector<std::uint8_t>& wide) const {
     columns = vismo::column_runs(active, cells, axis, sign);
+    wide = vismo::wide_column_runs(active, cells, axis, sign);
     vismo::ActiveGrid g = grid(leap);
     g.column_run = columns.data();
+    g.wide_run = wide.data();
     g.run_axis = axis;
     g.run_sign = sign;
     return g;
@@ -255,9 +257,10 @@ TEST(ActiveRuns, LeapsGiveTheRunsOfTheCellByCellWalk) {
 TEST(ActiveRuns, ColumnLeapsGiveTheRunsOfTheCellByCellWalk) {
   for_random_chords(13, 24, 2000, [](const RandomMarks& marks, vismo::Vec3f o, vismo::Vec3f d, int trial) {
     const int axis = trial % 3, sign = (trial / 3) % 2 != 0 ? 1 : -1;
-    std::vector<std::uint8_t> columns;
+    std::vector<std::uint8_t> columns, wide;
     const Runs stepped = walk_runs(marks.grid(false), o, d, 2.0f);
-    ASSERT_EQ(stepped, walk_runs(marks.grid_with_columns(trial % 2 != 0, axis, sign, columns), o, d, 2.0f))
+    ASSERT_EQ(stepped,
+              walk_runs(marks.grid_with_columns(trial % 2 != 0, axis, sign, columns, wide), o, d, 2.0f))
         << "trial " << trial << ", columns along axis " << axis << " sign " << sign;
   });
 }
@@ -280,6 +283,9 @@ TEST(ActiveRuns, ColumnRunsCountEmptyCellsAlongTheirAxis) {
     EXPECT_EQ(at(down, 1, z), 5 - z) << "z " << z;
     EXPECT_EQ(at(up, 1, z), z + 1) << "z " << z;
   }
+  // Over the 3x3 columns (here 2x1, the grid's width): x = 1 sees x = 0's active cell.
+  const std::vector<std::uint8_t> wide_down = vismo::wide_column_runs(active, cells, 2, 1);
+  for (int z = 0; z < 5; ++z) EXPECT_EQ(at(wide_down, 1, z), toward_plus[z]) << "z " << z;
   // Along x: the active cell's row.
   const std::vector<std::uint8_t> right = vismo::column_runs(active, cells, 0, 1);
   EXPECT_EQ(at(right, 0, 1), 0);

@@ -141,6 +141,16 @@ HWY_INLINE void start_walk(const ActiveGrid& grid, const GridConstants& c, const
   w.t_end = hn::Zero(df);
 }
 
+// When the lanes leave the stretch of run - 1 cells beyond their own along
+// the column axis, or `across` cells beside it (next_active_run's
+// column_leap_end).
+HWY_INLINE VF column_leap_end(const GridConstants& c, const Walk& w, VI run, VF across) {
+  const VF along = hn::ConvertTo(DF(), hn::Sub(run, hn::Set(DI(), 1)));
+  return first_min(first_min(leap_end(w.ax, c.run_axis == 0 ? along : across),
+                             leap_end(w.ay, c.run_axis == 1 ? along : across)),
+                   leap_end(w.az, c.run_axis == 2 ? along : across));
+}
+
 // One iteration of next_active_run's loops for every lane not done.
 HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   const DF df;
@@ -163,10 +173,13 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   // column run `run` is at least 3 out of the run - 1 cells after it along
   // its column; whichever is further, if beyond this cell.
   const VI empty = hn::And(code, hn::Set(di, 0xff));
-  const VI run = hn::ShiftRight<8>(code);
+  const VI run = hn::And(hn::ShiftRight<8>(code), hn::Set(di, 0xff));
+  const VI wide = hn::ShiftRight<16>(code);
   const MF cube = hn::RebindMask(df, hn::Gt(empty, hn::Set(di, 2)));
   const MF stretch = hn::And(w.column, hn::RebindMask(df, hn::Gt(run, hn::Set(di, 2))));
-  MF leaps = hn::And(hn::AndNot(active, hn::And(searching, positive)), hn::Or(cube, stretch));
+  const MF wide_stretch = hn::And(w.column, hn::RebindMask(df, hn::Gt(wide, hn::Set(di, 2))));
+  MF leaps =
+      hn::And(hn::AndNot(active, hn::And(searching, positive)), hn::Or(hn::Or(cube, stretch), wide_stretch));
   if (!hn::AllFalse(df, leaps)) {
     const VF never = hn::Set(df, -std::numeric_limits<float>::infinity());
     const VF reach = hn::ConvertTo(df, hn::Sub(empty, hn::Set(di, 1)));
@@ -175,13 +188,13 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
         never);
     VF t_leap = t_cube;
     if (!hn::AllFalse(df, stretch)) {
-      const VF along = hn::ConvertTo(df, hn::Sub(run, hn::Set(di, 1))), zero = hn::Zero(df);
-      const VF t_column = hn::IfThenElse(stretch,
-                                         first_min(first_min(leap_end(w.ax, c.run_axis == 0 ? along : zero),
-                                                             leap_end(w.ay, c.run_axis == 1 ? along : zero)),
-                                                   leap_end(w.az, c.run_axis == 2 ? along : zero)),
-                                         never);
+      const VF t_column = hn::IfThenElse(stretch, column_leap_end(c, w, run, hn::Zero(df)), never);
       t_leap = hn::IfThenElse(hn::Lt(t_cube, t_column), t_column, t_cube);
+    }
+    if (!hn::AllFalse(df, wide_stretch)) {
+      const VF t_columns =
+          hn::IfThenElse(wide_stretch, column_leap_end(c, w, wide, hn::Set(df, 1.0f)), never);
+      t_leap = hn::IfThenElse(hn::Lt(t_leap, t_columns), t_columns, t_leap);
     }
     leaps = hn::And(leaps, hn::Gt(t_leap, t_face));
     const MF beyond = hn::And(leaps, hn::Ge(t_leap, w.t_exit));

@@ -391,9 +391,14 @@ struct ActiveGrid {
   /// column, where the cube of `skip` is at most a cell wide (narrow gaps
   /// between features, along the view).
   const std::uint8_t* column_run = nullptr;
+  /// Optional (may be null, and is when column_run is): the same over the
+  /// 3x3 columns around each (wide_column_runs): a ray leaps to where it
+  /// leaves that stretch of them, a cell further across than its own.
+  const std::uint8_t* wide_run = nullptr;
   int run_axis = 2;
   int run_sign = -1;
-  /// Optional: `skip` widened to int32 with column_run in bits 8-15, which
+  /// Optional: `skip` widened to int32 with column_run in bits 8-15 and
+  /// wide_run in bits 16-23, which
   /// SIMD traversals gather (Highway gathers no bytes). Needed by
   /// `search_runs`.
   const std::int32_t* skip_words = nullptr;
@@ -573,15 +578,25 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
         const float reach = static_cast<float>(empty - 1);
         t_leap = std::min({leap_end(ax, reach), leap_end(ay, reach), leap_end(az, reach)});
       }
+      // Leaving `along` cells beyond its own along the column axis, or
+      // `across` cells beside it.
+      const auto column_leap_end = [&](int along_cells, float across) {
+        const float along = static_cast<float>(along_cells);
+        return std::min({leap_end(ax, &ax == run_along ? along : across),
+                         leap_end(ay, &ay == run_along ? along : across),
+                         leap_end(az, &az == run_along ? along : across)});
+      };
       if (run >= 3) {
-        const float along = static_cast<float>(run - 1);
-        const float t_column = std::min({leap_end(ax, &ax == run_along ? along : 0.0f),
-                                         leap_end(ay, &ay == run_along ? along : 0.0f),
-                                         leap_end(az, &az == run_along ? along : 0.0f)});
+        const float t_column = column_leap_end(run - 1, 0.0f);
         t_leap = t_leap < t_column ? t_column : t_leap;
       }
+      const int wide = runs_apply && grid.wide_run != nullptr ? grid.wide_run[m] : 0;
+      if (wide >= 3) {
+        const float t_columns = column_leap_end(wide - 1, 1.0f);
+        t_leap = t_leap < t_columns ? t_columns : t_leap;
+      }
       // (A column the ray leaves by this cell's own faces gives no leap.)
-      if ((empty >= 3 || run >= 3) && t_leap > t_face) {
+      if ((empty >= 3 || run >= 3 || wide >= 3) && t_leap > t_face) {
         if (t_leap >= t_exit) return false;
         t = t_leap;
         locate(t);
@@ -646,6 +661,29 @@ inline ColumnDirection column_direction(Vec3d forward, Vec3d spacing) {
     }
   }
   return c;
+}
+
+/// column_runs of the cells whose 3x3 neighbourhood across `axis` (within
+/// the grid) holds no active cell.
+template <class Marks>
+Marks wide_column_runs(const Marks& active, const int cells[3], int axis, int sign) {
+  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  const std::ptrdiff_t stride[3] = {1, cells[0], static_cast<std::ptrdiff_t>(cells[0]) * cells[1]};
+  Marks grown(active.size());
+  for (int k = 0; k < cells[axis]; ++k)
+    for (int j = 0; j < cells[a2]; ++j)
+      for (int i = 0; i < cells[a1]; ++i) {
+        std::uint8_t any = 0;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            const int ii = i + di, jj = j + dj;
+            if (ii < 0 || jj < 0 || ii >= cells[a1] || jj >= cells[a2]) continue;
+            any |= active[static_cast<std::size_t>(ii * stride[a1] + jj * stride[a2] + k * stride[axis])];
+          }
+        grown[static_cast<std::size_t>(i * stride[a1] + j * stride[a2] + k * stride[axis])] =
+            any != 0 ? 1 : 0;
+      }
+  return column_runs(grown, cells, axis, sign);
 }
 
 /// Chessboard (L-infinity) distance, in macro cells, from every macro cell

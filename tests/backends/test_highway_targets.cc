@@ -361,12 +361,14 @@ TEST_P(HighwayTargets, ActiveRunSearchEqualsNextActiveRunBitForBit) {
       // Column runs along an axis and way that change with the grid.
       const int run_axis = static_cast<int>(active.size() % 3), run_sign = density < 0.1 ? 1 : -1;
       const std::vector<std::uint8_t> columns = column_runs(active, cells, run_axis, run_sign);
+      const std::vector<std::uint8_t> wide = wide_column_runs(active, cells, run_axis, run_sign);
       std::vector<std::int32_t> words(skip.size());
-      for (std::size_t m = 0; m < words.size(); ++m) words[m] = skip[m] | (columns[m] << 8);
+      for (std::size_t m = 0; m < words.size(); ++m) words[m] = skip[m] | (columns[m] << 8) | (wide[m] << 16);
       ActiveGrid grid;
       grid.active = active.data();
       grid.skip = skip.data();
       grid.column_run = columns.data();
+      grid.wide_run = wide.data();
       grid.run_axis = run_axis;
       grid.run_sign = run_sign;
       grid.skip_words = words.data();
