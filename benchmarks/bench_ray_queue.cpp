@@ -47,8 +47,7 @@ struct QueueCase {
     }
     if (batched) {
       skip_words.resize(skip.size());
-      for (std::size_t m = 0; m < skip.size(); ++m)
-        skip_words[m] = skip[m] | (columns[m] << 8) | (wide[m] << 16);
+      vismo::pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), skip_words.data());
       grid.skip_words = skip_words.data();
       grid.search_runs = vismo::detail::active_run_search();
     }

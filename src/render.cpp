@@ -149,10 +149,7 @@ void finish_active_marks(PreparedBlock& b, const Camera& camera) {
   b.wide_run = wide_column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
   b.active.wide_run = b.wide_run.data();
   b.skip_words.resize(b.skip.size());
-  for (std::size_t m = 0; m < b.skip.size(); ++m)
-    b.skip_words[m] = static_cast<std::int32_t>(b.skip[m]) |
-                      (static_cast<std::int32_t>(b.column_run[m]) << 8) |
-                      (static_cast<std::int32_t>(b.wide_run[m]) << 16);
+  pack_skip_words(b.skip.data(), b.column_run.data(), b.wide_run.data(), b.skip.size(), b.skip_words.data());
   b.active.skip_words = b.skip_words.data();
   b.active.search_runs = detail::active_run_search();
   for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];

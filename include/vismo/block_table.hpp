@@ -398,14 +398,23 @@ struct ActiveGrid {
   int run_axis = 2;
   int run_sign = -1;
   /// Optional: `skip` widened to int32 with column_run in bits 8-15 and
-  /// wide_run in bits 16-23, which
-  /// SIMD traversals gather (Highway gathers no bytes). Needed by
-  /// `search_runs`.
+  /// wide_run in bits 16-23 (pack_skip_words), which SIMD traversals
+  /// gather (Highway gathers no bytes). Needed by `search_runs`.
   const std::int32_t* skip_words = nullptr;
   /// Optional: a batched next_active_run that agrees with it bit for bit
   /// (a SIMD one); find_active_runs() runs it when `skip_words` is set.
   ActiveRunSearch search_runs = nullptr;
 };
+
+/// ActiveGrid::skip_words for `count` cells from the byte tables (either
+/// run table may be null: its bits stay 0).
+inline void pack_skip_words(const std::uint8_t* skip, const std::uint8_t* column_run,
+                            const std::uint8_t* wide_run, std::size_t count, std::int32_t* words) {
+  for (std::size_t m = 0; m < count; ++m)
+    words[m] = static_cast<std::int32_t>(skip[m]) |
+               (column_run != nullptr ? static_cast<std::int32_t>(column_run[m]) << 8 : 0) |
+               (wide_run != nullptr ? static_cast<std::int32_t>(wide_run[m]) << 16 : 0);
+}
 
 /// ActiveGrid::correction_bound from the largest |second differences| along
 /// x, y, z over the active cells: |C| <= 1/2 sum w (1 - w) |D_aa| <= 1/8 sum |D_aa|.
@@ -571,8 +580,9 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
       // Every cell within chessboard distance empty - 1 is inactive: leap
       // to where the ray leaves that cube of cells around this one. (Not at
       // 2: a restart costs more than the cell or two it would save.) Or the
-      // run - 1 cells after this one along its column are: leap to where
-      // the ray leaves that stretch of the column, whichever is further.
+      // run - 1 cells after this one along its column (or its 3x3 columns,
+      // `wide`) are: leap to where the ray leaves that stretch, whichever
+      // is furthest.
       float t_leap = -kNever;
       if (empty >= 3) {
         const float reach = static_cast<float>(empty - 1);

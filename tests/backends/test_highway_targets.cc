@@ -363,7 +363,7 @@ TEST_P(HighwayTargets, ActiveRunSearchEqualsNextActiveRunBitForBit) {
       const std::vector<std::uint8_t> columns = column_runs(active, cells, run_axis, run_sign);
       const std::vector<std::uint8_t> wide = wide_column_runs(active, cells, run_axis, run_sign);
       std::vector<std::int32_t> words(skip.size());
-      for (std::size_t m = 0; m < words.size(); ++m) words[m] = skip[m] | (columns[m] << 8) | (wide[m] << 16);
+      pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), words.data());
       ActiveGrid grid;
       grid.active = active.data();
       grid.skip = skip.data();
