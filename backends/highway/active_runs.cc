@@ -251,11 +251,18 @@ void next_active_runs_simd(const ActiveGrid& grid, std::size_t count, RunQueries
                         grid.column_run != nullptr ? grid.run_axis : 0,
                         grid.column_run != nullptr ? grid.run_sign : 2};
   Walk w;
+  std::uint64_t vector_steps = 0, lane_steps = 0;
   for (std::size_t k = 0; k < count; k += lanes) {
     start_walk(grid, c, q, k, count - k < lanes ? count - k : lanes, w);
-    while (!hn::AllTrue(DF(), w.done)) step_walk(c, w);
+    while (!hn::AllTrue(DF(), w.done)) {
+      ++vector_steps;
+      lane_steps += hn::CountTrue(DF(), hn::Not(w.done));
+      step_walk(c, w);
+    }
     store_walk(w, q, k);
   }
+  q.walk.vector_steps += vector_steps;
+  q.walk.lane_steps += lane_steps;
 }
 
 }  // namespace HWY_NAMESPACE

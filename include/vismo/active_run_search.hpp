@@ -9,6 +9,7 @@
 
 #include "vismo/block_table.hpp"
 #include "vismo/vec3.hpp"
+#include "vismo/walk_counters.hpp"
 
 namespace vismo {
 
@@ -25,6 +26,7 @@ struct RunQueries {
   alignas(64) float t_start[kPadded];                       ///< out: the run found (where found)
   alignas(64) float t_end[kPadded];
   alignas(64) std::int32_t found[kPadded];  ///< out: 1 where a run was found, else 0
+  WalkCounters walk;                        ///< out: added to by every search
 
   /// Query k: the ray o + t d searched over [t_from, t_exit].
   void set(std::size_t k, Vec3f o, Vec3f d, float from, float exit) {
@@ -52,6 +54,7 @@ inline void next_active_runs(const ActiveGrid& grid, std::size_t count, RunQueri
 /// the reference: the results are the same either way.
 inline void find_active_runs(const ActiveGrid& grid, std::size_t count, RunQueries& q) {
   if (count == 0) return;
+  q.walk.queries += count;
   if (grid.search_runs != nullptr && grid.skip_words != nullptr)
     grid.search_runs(grid, count, q);
   else

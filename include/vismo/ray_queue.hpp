@@ -27,7 +27,12 @@ struct RayQueue {
   /// Rays in the queue: entries [0, size()) of every array are valid (the
   /// arrays may be longer; they keep their capacity across clear()).
   std::size_t size() const { return count_; }
-  void clear() { count_ = 0; }
+  void clear() {
+    count_ = 0;
+    walk = {};
+  }
+  /// The first-run searches of the rays appended since clear().
+  WalkCounters walk;
   /// Makes room for `n` rays in total without reallocating while appending.
   void reserve(std::size_t n) {
     if (pixel.size() >= n) return;
@@ -292,6 +297,7 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       }
     }
   }
+  queue.walk.add(runs.walk);
 }
 
 }  // namespace vismo

@@ -170,6 +170,7 @@ PixelRect union_rect(PixelRect a, PixelRect b) {
 struct WireStats {
   double block_survey, ray_queue, ray_casting, compaction, slices;
   std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels;
+  std::uint64_t walk_queries, walk_vector_steps, walk_lane_steps;
   std::int32_t blocks, threads, batch_size;
 };
 
@@ -268,10 +269,23 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     error = what_of(std::current_exception());
   }
   const RenderStats& ls = local.stats;
-  const WireStats wire{ls.stages.block_survey, ls.stages.ray_queue, ls.stages.ray_casting, ls.stages.compaction,
-                       ls.stages.slices, ls.rays_queued, ls.batch_steps, ls.lane_steps, ls.samples, ls.hits,
+  const WireStats wire{ls.stages.block_survey,
+                       ls.stages.ray_queue,
+                       ls.stages.ray_casting,
+                       ls.stages.compaction,
+                       ls.stages.slices,
+                       ls.rays_queued,
+                       ls.batch_steps,
+                       ls.lane_steps,
+                       ls.samples,
+                       ls.hits,
                        ls.slice_pixels,
-                       static_cast<std::int32_t>(blocks.size()), ls.threads, ls.batch_size};
+                       ls.walk_queries,
+                       ls.walk_vector_steps,
+                       ls.walk_lane_steps,
+                       static_cast<std::int32_t>(blocks.size()),
+                       ls.threads,
+                       ls.batch_size};
   detail::ByteWriter rendered;
   rendered.put(wire);
   rendered.put_string(ls.backend);
@@ -295,6 +309,9 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     stats.lane_steps += s.lane_steps;
     stats.samples += s.samples;
     stats.hits += s.hits;
+    stats.walk_queries += s.walk_queries;
+    stats.walk_vector_steps += s.walk_vector_steps;
+    stats.walk_lane_steps += s.walk_lane_steps;
     stats.blocks += s.blocks;
     stats.threads = std::max(stats.threads, s.threads);
     if (s.blocks > 0 && stats.backend.empty()) {

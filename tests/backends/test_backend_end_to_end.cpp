@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "sphere_renders.hpp"
+#include "vismo/ray_batch.hpp"
 #include "vismo/ray_queue.hpp"
 
 namespace {
@@ -58,6 +59,28 @@ TEST_P(BackendEndToEnd, AccurateAndThreadCountInvariant) {
   for (std::size_t p = 0; p < ref.image.pixel_count(); ++p)
     coverage_mismatches += std::isfinite(ref.image.depth()[p]) != std::isfinite(r1.image.depth()[p]) ? 1 : 0;
   EXPECT_LE(coverage_mismatches, 2u);
+
+  // The searches for runs: the same work whatever the thread count, at
+  // least one search per queued ray (its first run), and about the scalar
+  // backend's (the queue's searches are the same; restarts follow the few
+  // hits that differ). The SIMD search, which every backend uses where the
+  // build has Highway, counts its walk's steps, with 1 to kMaxSimdLanes live
+  // lanes each (how many steps depends on how the threads group the
+  // searches, the lanes stepped do not).
+  const vismo::RenderStats& s1 = r1.stats;
+  EXPECT_EQ(s1.walk_queries, r2.stats.walk_queries);
+  EXPECT_EQ(s1.walk_lane_steps, r2.stats.walk_lane_steps);
+  EXPECT_GE(s1.walk_queries, s1.rays_queued);
+  EXPECT_NEAR(static_cast<double>(s1.walk_queries), static_cast<double>(ref.stats.walk_queries),
+              2.0 + 1e-3 * static_cast<double>(ref.stats.walk_queries));
+  if (compiled(Backend::highway)) {
+    EXPECT_GT(s1.walk_vector_steps, 0u);
+    EXPECT_GE(s1.walk_lane_steps, s1.walk_vector_steps);
+    EXPECT_LE(s1.walk_lane_steps, vismo::kMaxSimdLanes * s1.walk_vector_steps);
+  } else {
+    EXPECT_EQ(s1.walk_vector_steps, 0u);
+    EXPECT_EQ(s1.walk_lane_steps, 0u);
+  }
 }
 
 std::string param_name(const ::testing::TestParamInfo<std::tuple<Backend, std::string, int>>& info) {

@@ -296,10 +296,12 @@ inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::
 /// finish_or_advance for the batch's listed events (b.event_lane) with a
 /// restart of one step, the lanes that need their next run searched for
 /// RunQueries::kMax at a time (find_active_runs: SIMD where the backend
-/// has it). Returns how many lanes finished.
+/// has it; their work is added to counters.walk). Returns how many lanes
+/// finished.
 template <std::size_t N>
 inline std::size_t finish_or_advance_events(const ::vismo::ActiveGrid& active, const ::vismo::IsoParams& iso,
-                                            ::vismo::RayBatch<N>& b, const ::vismo::PixelSink& sink) {
+                                            ::vismo::RayBatch<N>& b, const ::vismo::PixelSink& sink,
+                                            ::vismo::MarchCounters& counters) {
   ::vismo::RunQueries runs;
   std::int32_t lane[::vismo::RunQueries::kMax];
   std::size_t pending = 0, finished = 0;
@@ -328,6 +330,7 @@ inline std::size_t finish_or_advance_events(const ::vismo::ActiveGrid& active, c
     finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
   }
   search();
+  counters.walk.add(runs.walk);
   return finished;
 }
 
@@ -501,7 +504,7 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
     }
   }
   resolve_hit_list<O>(g, iso, b, single, counters);
-  return finish_or_advance_events(active, iso, b, sink);
+  return finish_or_advance_events(active, iso, b, sink, counters);
 }
 
 /// The exact mode's near-miss check, for a cell that lane i crosses no

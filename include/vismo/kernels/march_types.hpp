@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "vismo/vec3.hpp"
+#include "vismo/walk_counters.hpp"
 
 namespace vismo {
 
@@ -48,6 +49,7 @@ struct MarchCounters {
   std::uint64_t hits = 0;
   std::uint64_t compactions = 0;
   std::uint64_t compaction_ticks = 0;  ///< cycle-counter ticks spent compacting
+  WalkCounters walk;                   ///< the searches for next runs (and, summed in, the queue's)
 
   void add(const MarchCounters& o) {
     batch_steps += o.batch_steps;
@@ -56,6 +58,7 @@ struct MarchCounters {
     hits += o.hits;
     compactions += o.compactions;
     compaction_ticks += o.compaction_ticks;
+    walk.add(o.walk);
   }
 };
 
