@@ -544,9 +544,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
     stats.lane_steps += w.counters.lane_steps;
     stats.samples += w.counters.samples;
     stats.hits += w.counters.hits;
-    stats.walk_queries += w.counters.walk.queries;
-    stats.walk_vector_steps += w.counters.walk.vector_steps;
-    stats.walk_lane_steps += w.counters.walk.lane_steps;
+    stats.walk.add(w.counters.walk);
     stats.rays_queued += w.rays_queued;
   }
 

@@ -331,8 +331,8 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels
     << ", \"rays_queued\": " << st.rays_queued << ", \"batch_steps\": " << st.batch_steps
     << ", \"samples\": " << st.samples << ", \"hits\": " << st.hits
-    << ", \"walk_queries\": " << st.walk_queries << ", \"walk_vector_steps\": " << st.walk_vector_steps
-    << ", \"walk_lane_steps\": " << st.walk_lane_steps << ", \"repeat\": " << o.repeat
+    << ", \"walk_queries\": " << st.walk.queries << ", \"walk_vector_steps\": " << st.walk.vector_steps
+    << ", \"walk_lane_steps\": " << st.walk.lane_steps << ", \"repeat\": " << o.repeat
     << ", \"data_generation_s\": " << data_s << ", \"out\": " << json_string(o.out)
     << ", \"composite\": " << json_string(o.composite_used) << ", \"scene\": " << json_string(scene_name(o))
     << ", \"slice_pixels\": " << st.slice_pixels << ", \"jitter\": " << (o.render.jitter ? "true" : "false");

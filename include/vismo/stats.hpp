@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "vismo/walk_counters.hpp"
+
 namespace vismo {
 
 /// Wall-clock seconds of each stage of one image. Stages that run on worker
@@ -30,16 +32,12 @@ struct RenderStats {
   std::uint64_t lane_steps = 0;   ///< live lanes summed over batch steps
   std::uint64_t samples = 0;      ///< trilinear samples taken while marching
   std::uint64_t hits = 0;         ///< isosurface crossings resolved
-  /// Searches for a ray's next run of active macro cells through the
-  /// batched search: the ray queue's first runs and the isosurface kernel's
-  /// restarts (the exact mode and the mixed-scene kernel search lane by lane,
-  /// uncounted).
-  std::uint64_t walk_queries = 0;
-  /// Vector steps of the SIMD search's walk, and its live lanes summed over
-  /// them (0 in a build without Highway, whose search is the scalar
-  /// reference; with Highway every backend uses the SIMD search).
-  std::uint64_t walk_vector_steps = 0;
-  std::uint64_t walk_lane_steps = 0;
+  /// The batched searches for a ray's next run of active macro cells: the
+  /// ray queue's first runs and the isosurface kernel's restarts (the exact
+  /// mode and the mixed-scene kernel search lane by lane, uncounted). Their
+  /// vector and lane steps are 0 in a build without Highway, whose search is
+  /// the scalar reference; with Highway every backend uses the SIMD search.
+  WalkCounters walk;
   std::uint64_t slice_pixels = 0; ///< pixels showing an opaque slice point this rank owns
   int batch_size = 0;
   int threads = 0;

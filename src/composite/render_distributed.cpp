@@ -170,7 +170,7 @@ PixelRect union_rect(PixelRect a, PixelRect b) {
 struct WireStats {
   double block_survey, ray_queue, ray_casting, compaction, slices;
   std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels;
-  std::uint64_t walk_queries, walk_vector_steps, walk_lane_steps;
+  WalkCounters walk;
   std::int32_t blocks, threads, batch_size;
 };
 
@@ -280,9 +280,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
                        ls.samples,
                        ls.hits,
                        ls.slice_pixels,
-                       ls.walk_queries,
-                       ls.walk_vector_steps,
-                       ls.walk_lane_steps,
+                       ls.walk,
                        static_cast<std::int32_t>(blocks.size()),
                        ls.threads,
                        ls.batch_size};
@@ -309,9 +307,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     stats.lane_steps += s.lane_steps;
     stats.samples += s.samples;
     stats.hits += s.hits;
-    stats.walk_queries += s.walk_queries;
-    stats.walk_vector_steps += s.walk_vector_steps;
-    stats.walk_lane_steps += s.walk_lane_steps;
+    stats.walk.add(s.walk);
     stats.blocks += s.blocks;
     stats.threads = std::max(stats.threads, s.threads);
     if (s.blocks > 0 && stats.backend.empty()) {

@@ -67,19 +67,19 @@ TEST_P(BackendEndToEnd, AccurateAndThreadCountInvariant) {
   // build has Highway, counts its walk's steps, with 1 to kMaxSimdLanes live
   // lanes each (how many steps depends on how the threads group the
   // searches, the lanes stepped do not).
-  const vismo::RenderStats& s1 = r1.stats;
-  EXPECT_EQ(s1.walk_queries, r2.stats.walk_queries);
-  EXPECT_EQ(s1.walk_lane_steps, r2.stats.walk_lane_steps);
-  EXPECT_GE(s1.walk_queries, s1.rays_queued);
-  EXPECT_NEAR(static_cast<double>(s1.walk_queries), static_cast<double>(ref.stats.walk_queries),
-              2.0 + 1e-3 * static_cast<double>(ref.stats.walk_queries));
+  const vismo::WalkCounters& w1 = r1.stats.walk;
+  EXPECT_EQ(w1.queries, r2.stats.walk.queries);
+  EXPECT_EQ(w1.lane_steps, r2.stats.walk.lane_steps);
+  EXPECT_GE(w1.queries, r1.stats.rays_queued);
+  EXPECT_NEAR(static_cast<double>(w1.queries), static_cast<double>(ref.stats.walk.queries),
+              2.0 + 1e-3 * static_cast<double>(ref.stats.walk.queries));
   if (compiled(Backend::highway)) {
-    EXPECT_GT(s1.walk_vector_steps, 0u);
-    EXPECT_GE(s1.walk_lane_steps, s1.walk_vector_steps);
-    EXPECT_LE(s1.walk_lane_steps, vismo::kMaxSimdLanes * s1.walk_vector_steps);
+    EXPECT_GT(w1.vector_steps, 0u);
+    EXPECT_GE(w1.lane_steps, w1.vector_steps);
+    EXPECT_LE(w1.lane_steps, vismo::kMaxSimdLanes * w1.vector_steps);
   } else {
-    EXPECT_EQ(s1.walk_vector_steps, 0u);
-    EXPECT_EQ(s1.walk_lane_steps, 0u);
+    EXPECT_EQ(w1.vector_steps, 0u);
+    EXPECT_EQ(w1.lane_steps, 0u);
   }
 }
 
