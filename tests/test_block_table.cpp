@@ -293,6 +293,56 @@ TEST(ActiveRuns, ColumnRunsCountEmptyCellsAlongTheirAxis) {
   EXPECT_EQ(at(right, 0, 0), 2);
 }
 
+// Column runs and wide column runs against counting cell by cell, for
+// every axis and way, on grids of odd shapes (rows of one cell included).
+TEST(ActiveRuns, ColumnRunsMatchCountingCellByCell) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int cells[3] = {1 + static_cast<int>(u(rng) * 9), 1 + static_cast<int>(u(rng) * 9),
+                          1 + static_cast<int>(u(rng) * 9)};
+    const auto index = [&](const int(&c)[3]) {
+      return static_cast<std::size_t>(c[0] + cells[0] * (c[1] + cells[1] * c[2]));
+    };
+    std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+    const float density = 0.3f * u(rng);
+    for (auto& a : active) a = u(rng) < density ? 1 : 0;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sign : {-1, 1}) {
+        const std::vector<std::uint8_t> runs = vismo::column_runs(active, cells, axis, sign);
+        const std::vector<std::uint8_t> wide = vismo::wide_column_runs(active, cells, axis, sign);
+        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+        // Active at c, or (wide) anywhere in the 3x3 cells across the axis.
+        const auto blocked = [&](int(&c)[3], bool across) {
+          for (int d1 = across ? -1 : 0; d1 <= (across ? 1 : 0); ++d1)
+            for (int d2 = across ? -1 : 0; d2 <= (across ? 1 : 0); ++d2) {
+              int n[3] = {c[0], c[1], c[2]};
+              n[a1] += d1;
+              n[a2] += d2;
+              if (n[a1] < 0 || n[a2] < 0 || n[a1] >= cells[a1] || n[a2] >= cells[a2]) continue;
+              if (active[index(n)] != 0) return true;
+            }
+          return false;
+        };
+        for (int z = 0; z < cells[2]; ++z)
+          for (int y = 0; y < cells[1]; ++y)
+            for (int x = 0; x < cells[0]; ++x) {
+              const int at[3] = {x, y, z};
+              for (bool across : {false, true}) {
+                int count = 0;
+                for (int c[3] = {x, y, z}; c[axis] >= 0 && c[axis] < cells[axis]; c[axis] += sign) {
+                  if (blocked(c, across)) break;
+                  ++count;
+                }
+                ASSERT_EQ((across ? wide : runs)[index(at)], count)
+                    << "trial " << trial << " axis " << axis << " sign " << sign << (across ? " wide" : "")
+                    << " cell " << x << "," << y << "," << z;
+              }
+            }
+      }
+  }
+}
+
 // Against a brute-force walk in double precision: every face crossing of
 // the ray, sorted; each piece between two crossings is active or not by its
 // midpoint, and consecutive active pieces form the runs. The traversal's

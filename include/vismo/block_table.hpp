@@ -634,24 +634,85 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
 /// itself included (0 for an active cell), capped at 255.
 template <class Marks>
 Marks column_runs(const Marks& active, const int cells[3], int axis, int sign) {
-  const std::ptrdiff_t stride[3] = {1, cells[0], static_cast<std::ptrdiff_t>(cells[0]) * cells[1]};
+  const std::size_t nx = static_cast<std::size_t>(cells[0]), ny = static_cast<std::size_t>(cells[1]);
+  const std::size_t nz = static_cast<std::size_t>(cells[2]);
   Marks run(active.size());
-  const int n = cells[axis];
-  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-  for (int j = 0; j < cells[a2]; ++j)
-    for (int i = 0; i < cells[a1]; ++i) {
-      const std::ptrdiff_t base = i * stride[a1] + j * stride[a2];
-      int count = 0;
-      // From the far end of the column back towards where rays come from.
-      for (int step = 0; step < n; ++step) {
-        const int k = sign > 0 ? n - 1 - step : step;
-        const std::size_t m = static_cast<std::size_t>(base + k * stride[axis]);
-        count = active[m] != 0 ? 0 : (count < 255 ? count + 1 : 255);
-        run[m] = static_cast<std::uint8_t>(count);
+  // Each cell's run is the one of the cell ahead of it (towards `sign`)
+  // plus one, so the cells ahead go first: along x cell by cell within a
+  // row, along y or z whole rows of x at a time (independent lanes, which
+  // vectorise; every frame pays for this in the block survey).
+  const auto in_order = [&](int a, std::size_t step, std::size_t n) {
+    return a == axis && sign > 0 ? n - 1 - step : step;
+  };
+  const std::ptrdiff_t ahead = axis == 0 ? 0 : sign * static_cast<std::ptrdiff_t>(axis == 1 ? nx : nx * ny);
+  for (std::size_t sk = 0; sk < nz; ++sk) {
+    const std::size_t k = in_order(2, sk, nz);
+    for (std::size_t sj = 0; sj < ny; ++sj) {
+      const std::size_t j = in_order(1, sj, ny);
+      const std::size_t row = (k * ny + j) * nx;
+      const std::uint8_t* VISMO_RESTRICT marks = active.data() + row;
+      std::uint8_t* VISMO_RESTRICT out = run.data() + row;
+      if (axis == 0) {
+        int count = 0;
+        for (std::size_t si = 0; si < nx; ++si) {
+          const std::size_t i = in_order(0, si, nx);
+          count = marks[i] != 0 ? 0 : (count < 255 ? count + 1 : 255);
+          out[i] = static_cast<std::uint8_t>(count);
+        }
+        continue;
+      }
+      const std::size_t along = axis == 1 ? j : k, last = axis == 1 ? ny - 1 : nz - 1;
+      const bool at_end = sign > 0 ? along == last : along == 0;
+      if (at_end) {
+        for (std::size_t i = 0; i < nx; ++i) out[i] = marks[i] != 0 ? 0 : 1;
+        continue;
+      }
+      const std::uint8_t* VISMO_RESTRICT next = out + ahead;
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::uint8_t longer = static_cast<std::uint8_t>(next[i] < 255 ? next[i] + 1 : 255);
+        out[i] = marks[i] != 0 ? 0 : longer;
       }
     }
+  }
   return run;
 }
+
+namespace detail {
+
+/// out = `in` grown by one cell both ways along `axis`: each cell ORs its
+/// neighbours along it that lie within the grid. One pass, x fastest.
+inline void grow_along(const std::uint8_t* VISMO_RESTRICT in, std::uint8_t* VISMO_RESTRICT out,
+                       const int cells[3], int axis) {
+  const std::size_t nx = static_cast<std::size_t>(cells[0]), ny = static_cast<std::size_t>(cells[1]);
+  const std::size_t nz = static_cast<std::size_t>(cells[2]), count = nx * ny * nz;
+  if (axis == 0) {
+    // The whole block as one line whose neighbours are one apart; then the
+    // cells at the ends of rows take their own row's only.
+    for (std::size_t m = 1; m + 1 < count; ++m)
+      out[m] = static_cast<std::uint8_t>(in[m - 1] | in[m] | in[m + 1]);
+    for (std::size_t row = 0; row < count; row += nx) {
+      out[row] = nx > 1 ? static_cast<std::uint8_t>(in[row] | in[row + 1]) : in[row];
+      out[row + nx - 1] =
+          nx > 1 ? static_cast<std::uint8_t>(in[row + nx - 2] | in[row + nx - 1]) : in[row + nx - 1];
+    }
+    return;
+  }
+  // Lines of `width` contiguous cells, `stride` apart along the axis, in
+  // `planes` independent groups (y: a plane of x-rows per z; z: the block).
+  const std::size_t stride = axis == 1 ? nx : nx * ny, length = axis == 1 ? ny : nz;
+  const std::size_t planes = axis == 1 ? nz : 1, plane_size = nx * ny;
+  for (std::size_t c = 0; c < planes; ++c)
+    for (std::size_t p = 0; p < length; ++p) {
+      const std::uint8_t* VISMO_RESTRICT here = in + c * plane_size + p * stride;
+      const std::uint8_t* VISMO_RESTRICT lower = p > 0 ? here - stride : here;
+      const std::uint8_t* VISMO_RESTRICT upper = p + 1 < length ? here + stride : here;
+      std::uint8_t* VISMO_RESTRICT to = out + c * plane_size + p * stride;
+      for (std::size_t a = 0; a < stride; ++a)
+        to[a] = static_cast<std::uint8_t>(here[a] | lower[a] | upper[a]);
+    }
+}
+
+}  // namespace detail
 
 /// The axis and way (+1 or -1) column runs best take for a view looking
 /// along `forward` (world) over a grid of `spacing`: the axis it moves along
@@ -677,22 +738,12 @@ inline ColumnDirection column_direction(Vec3d forward, Vec3d spacing) {
 /// the grid) holds no active cell.
 template <class Marks>
 Marks wide_column_runs(const Marks& active, const int cells[3], int axis, int sign) {
-  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-  const std::ptrdiff_t stride[3] = {1, cells[0], static_cast<std::ptrdiff_t>(cells[0]) * cells[1]};
+  // The 3x3 neighbourhood across the axis is a grow along each of the other
+  // two axes in turn.
+  CellMarks across(active.size());
   Marks grown(active.size());
-  for (int k = 0; k < cells[axis]; ++k)
-    for (int j = 0; j < cells[a2]; ++j)
-      for (int i = 0; i < cells[a1]; ++i) {
-        std::uint8_t any = 0;
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di) {
-            const int ii = i + di, jj = j + dj;
-            if (ii < 0 || jj < 0 || ii >= cells[a1] || jj >= cells[a2]) continue;
-            any |= active[static_cast<std::size_t>(ii * stride[a1] + jj * stride[a2] + k * stride[axis])];
-          }
-        grown[static_cast<std::size_t>(i * stride[a1] + j * stride[a2] + k * stride[axis])] =
-            any != 0 ? 1 : 0;
-      }
+  detail::grow_along(active.data(), across.data(), cells, (axis + 1) % 3);
+  detail::grow_along(across.data(), grown.data(), cells, (axis + 2) % 3);
   return column_runs(grown, cells, axis, sign);
 }
 
@@ -701,8 +752,7 @@ Marks wide_column_runs(const Marks& active, const int cells[3], int axis, int si
 /// over that many empty cells at once.
 template <class Marks>
 Marks skip_distances(const Marks& active, const int cells[3], int cap = 16) {
-  const std::size_t nx = static_cast<std::size_t>(cells[0]), ny = static_cast<std::size_t>(cells[1]);
-  const std::size_t nz = static_cast<std::size_t>(cells[2]), layer = nx * ny, count = active.size();
+  const std::size_t count = active.size();
   Marks dist(count);
   CellMarks reach(count), along_x(count), along_xy(count);  // scratch, each written whole before it is read
   for (std::size_t m = 0; m < count; ++m) {
@@ -714,36 +764,10 @@ Marks skip_distances(const Marks& active, const int cells[3], int cap = 16) {
   // three passes of neighbour ORs over the block (independent lanes:
   // vectorises), cheaper than minimising over offsets row by row. It stops
   // once every cell is reached.
-  // out[i] = in[i - stride] | in[i] | in[i + stride] over `length` items
-  // (lines of `width` cells, `stride` apart); ends OR their one neighbour.
-  const auto grow = [](const std::uint8_t* VISMO_RESTRICT in, std::uint8_t* VISMO_RESTRICT out,
-                       std::size_t stride, std::size_t length, std::size_t width) {
-    for (std::size_t p = 0; p < length; ++p) {
-      const std::uint8_t* VISMO_RESTRICT here = in + p * stride;
-      const std::uint8_t* VISMO_RESTRICT lower = p > 0 ? here - stride : here;
-      const std::uint8_t* VISMO_RESTRICT upper = p + 1 < length ? here + stride : here;
-      std::uint8_t* VISMO_RESTRICT to = out + p * stride;
-      for (std::size_t a = 0; a < width; ++a)
-        to[a] = static_cast<std::uint8_t>(here[a] | lower[a] | upper[a]);
-    }
-  };
   for (int r = 1; r < cap; ++r) {
-    // Along x the whole block is one line whose neighbours are one apart;
-    // then the cells at the ends of rows take their own row's only.
-    {
-      const std::uint8_t* VISMO_RESTRICT in = reach.data();
-      std::uint8_t* VISMO_RESTRICT out = along_x.data();
-      for (std::size_t m = 1; m + 1 < count; ++m)
-        out[m] = static_cast<std::uint8_t>(in[m - 1] | in[m] | in[m + 1]);
-    }
-    for (std::size_t row = 0; row < count; row += nx) {
-      along_x[row] = nx > 1 ? static_cast<std::uint8_t>(reach[row] | reach[row + 1]) : reach[row];
-      along_x[row + nx - 1] =
-          nx > 1 ? static_cast<std::uint8_t>(reach[row + nx - 2] | reach[row + nx - 1]) : reach[row + nx - 1];
-    }
-    for (std::size_t c = 0; c < nz; ++c)
-      grow(along_x.data() + c * layer, along_xy.data() + c * layer, nx, ny, nx);
-    grow(along_xy.data(), reach.data(), layer, nz, layer);
+    detail::grow_along(reach.data(), along_x.data(), cells, 0);
+    detail::grow_along(along_x.data(), along_xy.data(), cells, 1);
+    detail::grow_along(along_xy.data(), reach.data(), cells, 2);
     const std::uint8_t distance = static_cast<std::uint8_t>(r);
     std::uint8_t all = 1, any = 0;  // of the cells reached
     // Byte stores may alias anything: restrict-qualified locals keep the
