@@ -592,7 +592,7 @@ RenderResult render_blocks(const std::vector<FieldSet>& blocks, const Scene& sce
   stats.stages.compositing += seconds_between(t_comp, Clock::now());
   if (!scene.output.empty()) {
     const Clock::time_point t_out = Clock::now();
-    write_image(result.image, scene.output);
+    write_image(result.image, scene.output, scene.output_options);
     stats.stages.output = seconds_between(t_out, Clock::now());
   }
   stats.total = seconds_between(t_start, Clock::now());

@@ -237,6 +237,32 @@ TEST_F(ImageIo, RenderWritesTheImageItReturns) {
   EXPECT_GT(result.stats.stages.output, 0.0);
 }
 
+TEST_F(ImageIo, RenderWritesWithTheScenesOutputOptions) {
+  // Level 0 stores the rows (at least 3 bytes a pixel); level 9 compresses
+  // the flat background to a fraction of that. The pixels are the same.
+  std::vector<float> values(6 * 6 * 6);
+  for (std::size_t m = 0; m < values.size(); ++m) values[m] = static_cast<float>(m % 6);
+  const vismo::FieldView<float> field(values.data(), {6, 6, 6});
+  vismo::Scene scene;
+  scene.isosurfaces.push_back({2.5});
+  scene.width = 64;
+  scene.height = 48;
+  scene.camera = vismo::Camera::perspective({2.5, 2.5, 40}, {2.5, 2.5, 2.5}, {0, 1, 0}, 30);
+  std::vector<std::uintmax_t> sizes;
+  std::vector<std::vector<std::uint8_t>> pixels;
+  for (const int level : {0, 9}) {
+    scene.output = path("options" + std::to_string(level) + ".png");
+    scene.output_options.png_compression = level;
+    vismo::render_blocks({vismo::AnyField{field}}, scene);
+    sizes.push_back(std::filesystem::file_size(scene.output));
+    pixels.emplace_back();
+    read_back(scene.output, OIIO::TypeDesc::UINT8, pixels.back());
+  }
+  EXPECT_GE(sizes[0], static_cast<std::uintmax_t>(3 * 64 * 48));
+  EXPECT_LT(sizes[1] * 4, sizes[0]);
+  EXPECT_EQ(pixels[0], pixels[1]);
+}
+
 TEST_F(ImageIo, UnknownExtensionThrowsIoErrorNamingThePath) {
   std::vector<std::uint8_t> unused;
   const vismo::Image image = make_test_image(unused);

@@ -84,6 +84,8 @@ Scenes beyond the isosurface:
 %SLICES%
 Output and reporting:
   --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
+  --png-level N   zlib level of a PNG written by --out or --table1: 0 (stored, fastest,
+                  6.3 MB at 2048x1024) to 9 (smallest) (default 1)
   --repeat N      render N times after one warm-up render; report the median (default 1)
   --accuracy      measure coverage, depth, normal and PSNR errors against the analytic spheres;
                   with --slice (and no --level): colour errors against the colormap
@@ -113,6 +115,7 @@ struct Options {
   int width = 2048, height = 1024;
   vismo::RenderOptions render;
   std::string out;
+  vismo::ImageWriteOptions output_options;
   int repeat = 1;
   bool accuracy = false;
   bool json = false;
@@ -241,6 +244,8 @@ Options parse(int argc, char** argv) {
     else if (flag == "--tf-width") o.tf_width = parse_number<double>(flag, value);
     else if (flag == "--tf-opacity") o.tf_opacity = parse_number<double>(flag, value);
     else if (flag == "--out") o.out = value;
+    else if (flag == "--png-level")
+      o.output_options.png_compression = parse_number<int>(flag, value);
     else if (flag == "--repeat") o.repeat = parse_number<int>(flag, value);
     else throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
   }
@@ -251,6 +256,8 @@ Options parse(int argc, char** argv) {
   if (o.scene != "isosurface" && (o.accuracy || o.table1 || o.composite_table))
     throw UsageError("--accuracy, --table1 and --composite-table measure the isosurface scene only");
   if (o.width <= 0 || o.height <= 0) throw UsageError("--width/--height: must be positive");
+  if (o.output_options.png_compression < 0 || o.output_options.png_compression > 9)
+    throw UsageError("--png-level: must be 0 to 9");
   return o;
 }
 
@@ -334,6 +341,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"walk_queries\": " << st.walk.queries << ", \"walk_vector_steps\": " << st.walk.vector_steps
     << ", \"walk_lane_steps\": " << st.walk.lane_steps << ", \"repeat\": " << o.repeat
     << ", \"data_generation_s\": " << data_s << ", \"out\": " << json_string(o.out)
+    << ", \"png_level\": " << o.output_options.png_compression
     << ", \"composite\": " << json_string(o.composite_used) << ", \"scene\": " << json_string(scene_name(o))
     << ", \"slice_pixels\": " << st.slice_pixels << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
   if (o.scene != "isosurface")
@@ -472,6 +480,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
     t.width = o.width;
     t.height = o.height;
     t.render = o.render;
+    t.output_options = o.output_options;
     t.composite = composite;
     t.repeat = o.repeat > 1 ? o.repeat : 3;
     t.composite_only = o.composite_table;
@@ -499,6 +508,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
   scene.options = o.render;
   scene.options.store_normals = o.accuracy;
   scene.output = o.out;
+  scene.output_options = o.output_options;
 
   if (o.sweep && o.scene != "isosurface") {
     if (group.distributed()) throw UsageError("--sweep: needs one process");

@@ -38,6 +38,7 @@ Scene scene_for(const Table1Settings& t, const Case& c, const std::string& outpu
   Scene scene = surface_scene(c.data, t.view, c.width, c.height);
   scene.options = t.render;
   scene.output = output;
+  scene.output_options = t.output_options;
   return scene;
 }
 

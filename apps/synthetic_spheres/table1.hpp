@@ -15,6 +15,7 @@ struct Table1Settings {
   std::string view = "front";
   int width = 2048, height = 1024;
   RenderOptions render;
+  ImageWriteOptions output_options;  ///< how each frame's PNG is written
   CompositeOptions composite;
   int repeat = 3;               ///< renders per case after one warm-up; the median is reported
   bool composite_only = false;  ///< only the compositing section (--composite-table)

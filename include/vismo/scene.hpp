@@ -8,6 +8,7 @@
 #include "vismo/camera.hpp"
 #include "vismo/color.hpp"
 #include "vismo/colormap.hpp"
+#include "vismo/image_io.hpp"
 #include "vismo/transfer_function.hpp"
 #include "vismo/vec3.hpp"
 
@@ -203,6 +204,8 @@ struct Scene {
   /// Where render() writes the image (any format OpenImageIO writes); empty
   /// means it only returns it.
   std::string output;
+  /// How `output` is written (PNG compression level and row filters).
+  ImageWriteOptions output_options;
 };
 
 }  // namespace vismo

@@ -345,7 +345,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     error.clear();
     if (comm.rank() == 0) {
       try {
-        write_image(result.image, scene.output);
+        write_image(result.image, scene.output, scene.output_options);
       } catch (...) {
         error = what_of(std::current_exception());
       }
