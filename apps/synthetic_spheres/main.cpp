@@ -84,8 +84,9 @@ Scenes beyond the isosurface:
 %SLICES%
 Output and reporting:
   --out FILE      write the image (PNG, or any format OpenImageIO writes, by extension)
-  --png-level N   zlib level of a PNG written by --out or --table1: 0 (stored, fastest,
-                  6.3 MB at 2048x1024) to 9 (smallest) (default 1)
+  --png-level N   zlib level of a PNG written by --out or --table1: 0 (stored: 6.3 MB
+                  at 2048x1024, faster than 1 only for busy images) to 9 (smallest)
+                  (default 1)
   --repeat N      render N times after one warm-up render; report the median (default 1)
   --accuracy      measure coverage, depth, normal and PSNR errors against the analytic spheres;
                   with --slice (and no --level): colour errors against the colormap
