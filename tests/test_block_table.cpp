@@ -297,16 +297,13 @@ TEST(ActiveRuns, ColumnRunsCountEmptyCellsAlongTheirAxis) {
 // every axis and way, on grids of odd shapes (rows of one cell included).
 TEST(ActiveRuns, ColumnRunsMatchCountingCellByCell) {
   std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
   for (int trial = 0; trial < 60; ++trial) {
-    const int cells[3] = {1 + static_cast<int>(u(rng) * 9), 1 + static_cast<int>(u(rng) * 9),
-                          1 + static_cast<int>(u(rng) * 9)};
+    const RandomMarks marks(rng, 9);
+    const int(&cells)[3] = marks.cells;
+    const std::vector<std::uint8_t>& active = marks.active;
     const auto index = [&](const int(&c)[3]) {
       return static_cast<std::size_t>(c[0] + cells[0] * (c[1] + cells[1] * c[2]));
     };
-    std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
-    const float density = 0.3f * u(rng);
-    for (auto& a : active) a = u(rng) < density ? 1 : 0;
     for (int axis = 0; axis < 3; ++axis)
       for (int sign : {-1, 1}) {
         const std::vector<std::uint8_t> runs = vismo::column_runs(active, cells, axis, sign);

@@ -697,8 +697,9 @@ inline void grow_along(const std::uint8_t* VISMO_RESTRICT in, std::uint8_t* VISM
     }
     return;
   }
-  // Lines of `width` contiguous cells, `stride` apart along the axis, in
-  // `planes` independent groups (y: a plane of x-rows per z; z: the block).
+  // Lines of `stride` contiguous cells (a row of x for y, a plane for z),
+  // `stride` apart along the axis, in `planes` independent groups (y: one
+  // plane per z; z: the whole block).
   const std::size_t stride = axis == 1 ? nx : nx * ny, length = axis == 1 ? ny : nz;
   const std::size_t planes = axis == 1 ? nz : 1, plane_size = nx * ny;
   for (std::size_t c = 0; c < planes; ++c)
