@@ -11,19 +11,40 @@ option(VISMO_BUILD_APPS "Build apps/synthetic_spheres" ${PROJECT_IS_TOP_LEVEL})
 option(VISMO_WITH_HIGHWAY "Compile the Highway SIMD backend" ON)
 option(VISMO_WITH_VE "Compile the VE long-loop backend (also builds with the host compiler)" ON)
 option(VISMO_WITH_MPI "Compile the MPI renderer" ON)
+option(VISMO_WITH_INSITU "Build the in-situ layer (Renderer, YAML configuration), which needs yaml-cpp" ON)
+option(VISMO_INSTALL "Generate vismo's install rules and CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(VISMO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(VISMO_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
 set(VISMO_BACKEND "highway" CACHE STRING "Default backend: scalar, highway or ve")
 set_property(CACHE VISMO_BACKEND PROPERTY STRINGS scalar highway ve)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# What vismo decides only for itself: a parent project that adds it with
+# add_subdirectory or FetchContent keeps its own build type, library type and
+# flags (tests/subproject checks this). The settings below are variables of
+# this directory's scope or cache entries written only when vismo is the top
+# level; the sanitizers stay in this directory's scope too.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+endif()
 
-option(BUILD_SHARED_LIBS "Build vismo as a shared library" ON)
+# Shared by default, static when the parent (or the command line) says
+# BUILD_SHARED_LIBS=OFF; without defining BUILD_SHARED_LIBS for anyone else.
+if(DEFINED BUILD_SHARED_LIBS)
+  set(vismo_shared_default ${BUILD_SHARED_LIBS})
+else()
+  set(vismo_shared_default ON)
+endif()
+option(VISMO_BUILD_SHARED "Build vismo as a shared library (default: BUILD_SHARED_LIBS, else ON)"
+       ${vismo_shared_default})
+if(VISMO_BUILD_SHARED)
+  set(VISMO_LIBRARY_TYPE SHARED)
+else()
+  set(VISMO_LIBRARY_TYPE STATIC)
+endif()
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(GNUInstallDirs)
 include(VismoWarnings)
@@ -55,4 +76,6 @@ if(VISMO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
-include(VismoInstall)
+if(VISMO_INSTALL)
+  include(VismoInstall)
+endif()

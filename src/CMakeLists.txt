@@ -1,6 +1,6 @@
 # The vismo library: header-mostly kernels plus the compiled pipeline,
 # backends and image output.
-add_library(vismo
+add_library(vismo ${VISMO_LIBRARY_TYPE}
   backends.cpp
   backend_scalar.cpp
   colormap.cpp
@@ -13,6 +13,8 @@ add_library(vismo
   thread_count.cpp
   transfer_function.cpp)
 add_library(vismo::vismo ALIAS vismo)
+# Position-independent so that a parent's shared library can take in a static vismo.
+set_target_properties(vismo PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_features(vismo PUBLIC cxx_std_17)
 target_include_directories(vismo
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

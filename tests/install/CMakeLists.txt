@@ -1,3 +1,7 @@
+# Only where vismo generates install rules (VISMO_INSTALL, on when it is the top-level project).
+if(NOT VISMO_INSTALL)
+  return()
+endif()
 # A CTest test that installs the built vismo into a staging prefix and builds and runs a separate
 # consumer project against it with find_package(vismo), as a user of the installed package would.
 add_test(NAME install_consumer
