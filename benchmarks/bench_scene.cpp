@@ -44,7 +44,7 @@ void BM_Scene(benchmark::State& state, vismo::Backend backend) {
   scene.options.backend = backend;
   scene.options.threads = static_cast<int>(state.range(0));
   // Second argument: block-skipping macro cell size, 0 = march every voxel
-  // (the kernel-bound case the backend ratio of issue 3 is measured on).
+  // (the kernel-bound case the backends' speed ratios are measured on).
   scene.options.block_size = static_cast<int>(state.range(1));
   vismo::StageTimes stages;
   vismo::RenderStats last;

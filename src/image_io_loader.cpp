@@ -2,8 +2,8 @@
 // video stacks among them) are loaded only when a process first writes an
 // image, from the module libvismo_image_io next to libvismo. Ranks that
 // never write (all but rank 0 of a distributed render) and every test that
-// only renders start without them: loading them took about 0.9 s per
-// process here.
+// only renders start without them: loading them costs most of a second per
+// process (docs/architecture.md, "Image output as a module").
 #include "vismo/image_io.hpp"
 
 #include <string>

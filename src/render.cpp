@@ -563,7 +563,7 @@ void flatten_onto_background(Image& image, Color background, int threads) {
   float* rgba = image.rgba();
   const float bg[3] = {background.r, background.g, background.b};
   const std::size_t n = image.pixel_count();
-  // Bands of pixels: 3 ms for 2048x1024 on one core.
+  // Bands of pixels on the render's threads: one thread alone is slow on 40 MB.
   detail::run_in_bands(detail::resolve_thread_count(threads), n, std::size_t{1} << 16,
                        [&](std::size_t begin, std::size_t end) {
                          for (std::size_t p = begin; p < end; ++p) {

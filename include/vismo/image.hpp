@@ -20,8 +20,8 @@ class Image {
   Image() = default;
   /// Throws InvalidArgument for a zero or negative size or one too large to index.
   Image(int width, int height) : Image(width, height, 1) {}
-  /// As Image(width, height), clearing the pixels on `threads` threads: a
-  /// 2048x1024 image is 40 MB to clear, 3 ms on one core here.
+  /// As Image(width, height), clearing the pixels on `threads` threads (a
+  /// 2048x1024 image is 40 MB to clear).
   Image(int width, int height, int threads);
 
   int width() const { return width_; }

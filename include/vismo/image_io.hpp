@@ -13,9 +13,9 @@ struct ImageWriteOptions {
   int png_compression = 1;
   /// PNG row filters libpng may choose from (its PNG_FILTER_* bits: 8 none,
   /// 16 sub, 32 up, 64 average, 128 Paeth); 0 leaves libpng's default
-  /// (adaptive over all five). Rendered images are mostly flat background:
-  /// "none" at level 1 wrote the 2048x1024 sphere image in 32 ms (410 kB)
-  /// against 79 ms (376 kB) for the default filters (docs/performance.md).
+  /// (adaptive over all five). Rendered images are mostly flat background,
+  /// where "none" writes about as small a file in a fraction of the time
+  /// (docs/performance.md, "Image output").
   int png_filter = 8;
   /// Write the alpha channel too (8-bit formats); float formats such as EXR
   /// always get R, G, B, A and Z (depth).

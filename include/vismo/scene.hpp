@@ -151,7 +151,7 @@ enum class HitArithmetic {
   /// opaque and of one field, with no volume and no translucent slice
   /// (InvalidArgument naming options.hit_arithmetic otherwise); opaque
   /// slices keep their pixels, and a hit re-solved behind one keeps its
-  /// float value. About 0.4-0.5 us of one core per hit pixel here.
+  /// float value. Costs time per hit pixel (docs/accuracy.md).
   float64,
 };
 
@@ -169,7 +169,7 @@ struct RenderOptions {
   HitArithmetic hit_arithmetic = HitArithmetic::float32;
   /// Edge of the macro cells, in grid cells, whose value ranges decide where
   /// rays march (block skipping); 0 turns skipping off. [0, 1024]. 4 by
-  /// measurement (docs/performance.md, session 7): against 8 it saves most
+  /// measurement (docs/performance.md): against 8 it saves most
   /// where many small features leave gaps, and costs a few percent where
   /// one or two big ones fill the view.
   int block_size = 4;

@@ -1,7 +1,7 @@
 // An allocator for compositing's image-sized buffers that keeps freed
-// blocks for the next frame: on the machines measured, faulting in fresh
-// pages (~5 ms per MB at 4 KiB, often no better with huge-page advice under
-// memory pressure) cost several times the compositing itself.
+// blocks for the next frame: faulting in fresh pages (often no faster with
+// huge-page advice under memory pressure) can cost several times the
+// compositing itself (docs/performance.md, "Memory").
 #pragma once
 
 #include <cstddef>
@@ -59,7 +59,7 @@ struct CachedAllocator {
 
 /// CachedAllocator whose containers default-initialise their elements:
 /// resize() leaves floats as they are, for buffers that their owner fills
-/// itself (in parallel: a single thread filling 40 MB takes 3 ms).
+/// itself (in parallel, where one thread filling 40 MB would be slow).
 template <class T>
 struct UninitializedCachedAllocator : CachedAllocator<T> {
   UninitializedCachedAllocator() = default;
