@@ -53,10 +53,10 @@ include(VismoDependencies)
 if(VISMO_SANITIZE)
   add_compile_options(-fsanitize=${VISMO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${VISMO_SANITIZE})
-  # Instrumented, the Highway kernels took over 15 minutes per target set to
-  # compile. Sanitizers look for memory and UB errors, which do not depend
-  # on the SIMD target: such builds compile AVX-512 (this machine's) and the
-  # scalar fallback only; optimised builds test every target.
+  # Instrumented, the Highway kernels compile several times slower per
+  # target. Sanitizers look for memory and UB errors, which do not depend
+  # on the SIMD target: such builds compile AVX-512 and the scalar fallback
+  # only; optimised builds test every target.
   add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4|HWY_AVX2)")
 endif()
 

@@ -1,26 +1,43 @@
 #!/usr/bin/env bash
-# Runs the whole test suite twice: an optimised build (with benchmarks
-# compiled, not run), then the same tests under AddressSanitizer and
-# UndefinedBehaviorSanitizer. Build trees: build/ci-release, build/ci-asan.
+# The test suite. By default: an optimised build (Release, warnings as errors, benchmarks
+# compiled but not run) and every test registered with CTest, in build/ci-release.
+# With --sanitize (CI runs it so): then the same tests again under AddressSanitizer and
+# UndefinedBehaviorSanitizer in build/ci-asan, but for the packaging tests (label
+# "install": installing, subprojects), which compiler instrumentation cannot change.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="$(nproc)"
+sanitize=0
+for arg in "$@"; do
+  case "$arg" in
+    --sanitize) sanitize=1 ;;
+    -h|--help) sed -n '2,6p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "run_tests.sh: unknown argument $arg (try --help)" >&2; exit 2 ;;
+  esac
+done
 
+# run_suite NAME "CTEST ARGS" CMAKE ARGS...: configure, build and test one tree.
 run_suite() {
-  local name="$1"; shift
+  local name="$1" ctest_args="$2"; shift 2
   local dir="$root/build/ci-$name"
   echo "=== $name: configure and build ==="
   cmake -S "$root" -B "$dir" -G Ninja -DVISMO_WARNINGS_AS_ERRORS=ON "$@"
   cmake --build "$dir" -j "$jobs"
   echo "=== $name: tests ==="
-  (cd "$dir" && ctest --output-on-failure -j "$jobs" --timeout 600)
+  # shellcheck disable=SC2086  # ctest_args is a list of words
+  (cd "$dir" && ctest --output-on-failure -j "$jobs" --timeout 600 $ctest_args)
 }
 
-run_suite release -DCMAKE_BUILD_TYPE=Release
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
-export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-# -O1 -g1: what the sanitizers need (line tables for their reports) at a third
-# of the compile time of -O2 -g on the SIMD kernels.
-run_suite asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
-  -DVISMO_SANITIZE=address,undefined -DVISMO_BUILD_BENCHMARKS=OFF
+SECONDS=0
+run_suite release "" -DCMAKE_BUILD_TYPE=Release
+echo "=== release: ${SECONDS} s ==="
+if [ "$sanitize" -eq 1 ]; then
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+  # -O1 -g1: what the sanitizers need (line tables for their reports) at a third
+  # of the compile time of -O2 -g on the SIMD kernels.
+  run_suite asan "-LE install" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" \
+    -DVISMO_SANITIZE=address,undefined -DVISMO_BUILD_BENCHMARKS=OFF
+  echo "=== release and sanitizers: ${SECONDS} s ==="
+fi
 echo "=== all suites passed ==="

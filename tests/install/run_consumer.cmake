@@ -32,13 +32,14 @@ endif()
 # static package must bring its private dependencies (OpenImageIO, Threads) to the consumer.
 if(VISMO_SOURCE_DIR)
   file(REMOVE_RECURSE "${VISMO_BUILD_DIR}")
-  # One Highway target (the compiler's baseline) instead of every attainable one: packaging does not
-  # depend on the SIMD targets, which the suite's own build tests, and compiling each kernel once
-  # instead of five times took this test from over four minutes, the longest of the CI run, to 1.5.
+  # One Highway target (the compiler's baseline) instead of every attainable one, and no VE backend:
+  # packaging depends on neither (the VE objects bring no dependency; Highway's, which the package
+  # must recreate, is there with one target as with five), the suite's own build tests both, and
+  # their kernels are most of the library's compile time.
   run_step("configure a static vismo"
            ${CMAKE_COMMAND} -S "${VISMO_SOURCE_DIR}" -B "${VISMO_BUILD_DIR}" -G "${GENERATOR}" ${make_program_arg}
            "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" -DBUILD_SHARED_LIBS=OFF
-           -DCMAKE_CXX_FLAGS=-DHWY_COMPILE_ONLY_STATIC
+           -DCMAKE_CXX_FLAGS=-DHWY_COMPILE_ONLY_STATIC -DVISMO_WITH_VE=OFF
            -DVISMO_BUILD_TESTS=OFF -DVISMO_BUILD_BENCHMARKS=OFF -DVISMO_BUILD_APPS=OFF
            "-DVISMO_SANITIZE=${SANITIZE}" "-DVISMO_WARNINGS_AS_ERRORS=${WARNINGS_AS_ERRORS}")
   # Everything the install step installs (the library and, with MPI, the vismo::mpi component).
