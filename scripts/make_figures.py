@@ -228,7 +228,7 @@ def find_app(explicit):
 
 
 GALLERY = [
-    ("16 isosurfaces (K = 2, s = 0.5), oblique view", ["--K", "2", "--s", "0.5", "--view", "oblique"]),
+    ("an isosurface: 16 spheres (K = 2, s = 0.5), oblique view", ["--K", "2", "--s", "0.5", "--view", "oblique"]),
     ("opaque slice z = 0.5, viridis", ["--slice", "z=0.5", "--colormap", "viridis", "--range", "0,2"]),
     ("16 spheres and the slice z = 0.5 (coolwarm), oblique", ["--K", "2", "--slice", "z=0.5", "--level", "1.0",
                                               "--colormap", "coolwarm", "--range", "0,2", "--view", "oblique"]),
