@@ -44,6 +44,9 @@ if(VISMO_BUILD_SHARED)
 else()
   set(VISMO_LIBRARY_TYPE STATIC)
 endif()
+# Libraries added below without a type follow the same choice: a normal variable of this
+# directory's scope, so a parent's BUILD_SHARED_LIBS (or its absence) stays as it was.
+set(BUILD_SHARED_LIBS ${VISMO_BUILD_SHARED})
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 include(GNUInstallDirs)
