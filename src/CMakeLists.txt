@@ -66,3 +66,6 @@ add_subdirectory(composite)
 if(VISMO_WITH_MPI)
   add_subdirectory(mpi)
 endif()
+
+# The in-situ Renderer and its YAML configuration: target vismo::insitu.
+add_subdirectory(insitu)

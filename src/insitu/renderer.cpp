@@ -1,0 +1,319 @@
+// vismo::Renderer: configuration, triggers, one publish of every due scene
+// and view, and the hand-over of images to the output queue.
+#include "vismo/renderer.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "config.hpp"
+#include "config_file.hpp"
+#include "field_registry.hpp"
+#include "output_queue.hpp"
+#include "shared_statistics.hpp"
+#include "vismo/composite.hpp"
+#include "vismo/render.hpp"
+
+namespace vismo {
+namespace {
+
+constexpr const char* kTextSourceName = "<configuration text>";
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Marks the renderer busy for one call; a second thread entering throws.
+class CallGuard {
+ public:
+  CallGuard(std::atomic<bool>& busy, const char* call) : busy_(busy) {
+    if (busy_.exchange(true))
+      throw Error(std::string("vismo::Renderer::") + call +
+                  ": another call of this renderer is still running (one call at a time: see renderer.hpp)");
+  }
+  ~CallGuard() { busy_ = false; }
+  CallGuard(const CallGuard&) = delete;
+  CallGuard& operator=(const CallGuard&) = delete;
+
+ private:
+  std::atomic<bool>& busy_;
+};
+
+std::string joined_path(const std::string& directory, const std::string& name) {
+  return (std::filesystem::path(directory) / name).string();
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  Communicator* comm = nullptr;  // null: one process
+  SerialCommunicator serial;
+  ConfigSource source;
+  std::string text;
+  std::string file_name;
+  detail::FileStamp stamp;
+  detail::FileStamp rejected_stamp;  // the last bad edit, reported once
+  detail::RendererConfig config;
+  std::vector<detail::TriggerState> trigger_states;
+  detail::FieldRegistry fields;
+  std::unique_ptr<detail::OutputQueue> queue;
+  LogCallback log;
+  mutable std::atomic<bool> busy{false};
+
+  explicit Impl(Communicator* c, const ConfigSource& s) : comm(c), source(s) {
+    file_name = source.is_file() ? source.value() : kTextSourceName;
+    log = [this](LogLevel level, const std::string& message) {
+      if (rank() == 0) std::fprintf(stderr, "vismo: %s%s\n", level == LogLevel::warning ? "warning: " : "", message.c_str());
+    };
+    std::optional<std::string> initial = source.value();
+    if (source.is_file()) initial = read_on_rank0();
+    install(detail::parse_config(*initial, file_name), *initial);
+  }
+
+  int rank() const { return comm ? comm->rank() : 0; }
+  Communicator& communicator() { return comm ? *comm : serial; }
+
+  // Rank 0 reads the file; every rank gets its text (or its failure).
+  std::string read_on_rank0() {
+    std::optional<std::string> text_here;
+    std::string failure;
+    if (rank() == 0) {
+      stamp = detail::stamp_of(source.value());
+      text_here = detail::read_config_file(source.value(), failure);
+    }
+    return *detail::share_from_rank0(comm, text_here, failure, file_name);
+  }
+
+  void install(detail::RendererConfig next, const std::string& next_text) {
+    const bool same_output = queue && config.output.asynchronous == next.output.asynchronous &&
+                             config.output.writer_threads == next.output.writer_threads &&
+                             config.output.queue_depth == next.output.queue_depth &&
+                             config.output.when_full == next.output.when_full;
+    std::vector<detail::TriggerState> states;
+    for (const detail::SceneConfig& s : next.scenes) {
+      detail::TriggerState state;
+      for (std::size_t i = 0; i < config.scenes.size(); ++i)
+        if (config.scenes[i].name == s.name) state = trigger_states[i];
+      states.push_back(state);
+    }
+    if (!same_output) {
+      std::string pending;
+      if (queue) {
+        queue->wait_until_idle();
+        pending = queue->take_error();
+      }
+      const int threads = next.output.asynchronous ? next.output.writer_threads : 0;
+      queue = std::make_unique<detail::OutputQueue>(threads, next.output.queue_depth, next.output.when_full);
+      if (!pending.empty()) queue->keep_error(pending);
+    }
+    prepare_directory(next.output.directory);
+    config = std::move(next);
+    trigger_states = std::move(states);
+    text = next_text;
+  }
+
+  // Rank 0 makes the output folder; a failure shows as the first write error.
+  void prepare_directory(const std::string& directory) const {
+    if (rank() != 0) return;
+    std::error_code ec;
+    std::filesystem::create_directories(directory, ec);
+  }
+
+  // Before a publish: rank 0 looks at the file; a changed one is re-read and
+  // parsed on every rank; a bad edit keeps the configuration in use.
+  void reload_if_changed() {
+    if (!source.is_file()) return;
+    std::optional<std::string> text_here;
+    std::string failure;
+    if (rank() == 0) {
+      const detail::FileStamp now = detail::stamp_of(source.value());
+      if (!(now == stamp) && !(now == rejected_stamp)) {
+        text_here = detail::read_config_file(source.value(), failure);
+        if (text_here && *text_here == text) {
+          stamp = now;  // touched, not changed
+          text_here.reset();
+        } else {
+          rejected_stamp = now;  // until it parses
+        }
+      }
+    }
+    try {
+      const std::optional<std::string> changed = detail::share_from_rank0(comm, text_here, failure, file_name);
+      if (!changed) return;
+      install(detail::parse_config(*changed, file_name), *changed);
+      if (rank() == 0) {
+        stamp = rejected_stamp;
+        rejected_stamp = {};
+      }
+      log(LogLevel::info, "re-read the configuration " + file_name);
+    } catch (const ConfigError& e) {
+      log(LogLevel::warning, std::string(e.what()) + " (keeping the last good configuration)");
+    }
+  }
+
+  // A write error of an earlier image, on every rank.
+  void surface_write_errors() {
+    const std::string local = queue->take_error();
+    if (comm) {
+      agree_and_gather(*comm, local, {});
+    } else if (!local.empty()) {
+      throw IoError(local);
+    }
+  }
+
+  // Gives empty element field names the first registered field, and checks
+  // that every named field is registered (the same on every rank).
+  Scene bind_fields(const detail::SceneConfig& sc, std::size_t index) const {
+    const std::string key = "scenes[" + std::to_string(index) + "] '" + sc.name + "'";
+    if (fields.empty()) throw InvalidArgument(key + ": no field is registered (Renderer::add_field)");
+    const std::string first = fields.field_sets().empty() ? "" : field_name(fields.field_sets().front().front());
+    Scene scene = sc.scene;
+    const auto bind = [&](std::string& name, const std::string& element) {
+      if (name.empty()) name = first;
+      if (!fields.has(name))
+        throw InvalidArgument(key + "." + element + ": no field '" + name + "' is registered (registered: " +
+                              fields.names() + ")");
+    };
+    for (std::size_t i = 0; i < scene.isosurfaces.size(); ++i)
+      bind(scene.isosurfaces[i].field, "isosurfaces[" + std::to_string(i) + "].field");
+    for (std::size_t i = 0; i < scene.slices.size(); ++i)
+      bind(scene.slices[i].field, "slices[" + std::to_string(i) + "].field");
+    if (scene.volume) bind(scene.volume->field, "volume.field");
+    return scene;
+  }
+
+  // The world box of every rank's blocks (one reduction).
+  Box3 domain() {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    double ends[6] = {kInf, kInf, kInf, kInf, kInf, kInf};
+    for (const FieldSet& set : fields.field_sets()) {
+      const Box3 b = field_bounds(set.front());
+      for (int a = 0; a < 3; ++a) {
+        ends[a] = std::min(ends[a], b.lo[a]);
+        ends[3 + a] = std::min(ends[3 + a], -b.hi[a]);
+      }
+    }
+    communicator().allreduce(ends, 6, ReduceOp::min);
+    if (!(ends[0] < kInf)) throw InvalidArgument("vismo::Renderer::publish: no rank registered any block");
+    return {{ends[0], ends[1], ends[2]}, {-ends[3], -ends[4], -ends[5]}};
+  }
+
+  bool condition_holds(const detail::FieldCondition& c, detail::SharedStatistics& statistics) {
+    using Statistic = detail::FieldCondition::Statistic;
+    if (c.statistic == Statistic::mean) return c.holds(statistics.moments(c.field).mean);
+    const ValueRange range = statistics.extrema(c.field);
+    return c.holds(c.statistic == Statistic::min ? range.lo : range.hi);
+  }
+
+  RenderStats render_view(const Scene& scene, const detail::ViewSpec& view, const Box3& box,
+                          const std::vector<FieldSet>& sets, const std::string& path) {
+    Scene s = scene;
+    s.camera = detail::view_camera(view, box);
+    s.output.clear();
+    RenderResult result;
+    if (comm) {
+      DistributedRenderResult r = render_distributed(*comm, sets, s);
+      result.image = std::move(r.image);
+      result.stats = r.stats;
+    } else {
+      result = render_blocks(sets, s);
+    }
+    if (result.image.width() > 0) {
+      const auto start = std::chrono::steady_clock::now();
+      queue->push({std::move(result.image), path, config.output.write_options});
+      result.stats.stages.output = seconds_since(start);
+    }
+    return result.stats;
+  }
+
+  PublishReport publish(std::int64_t step, double time) {
+    const auto start = std::chrono::steady_clock::now();
+    reload_if_changed();
+    surface_write_errors();
+    PublishReport report;
+    std::vector<std::size_t> due_scenes;
+    for (std::size_t i = 0; i < config.scenes.size(); ++i)
+      if (detail::cadence_allows(config.scenes[i].trigger, trigger_states[i], step, time)) due_scenes.push_back(i);
+    if (!due_scenes.empty()) {
+      const Box3 box = domain();
+      const std::vector<FieldSet> sets = fields.field_sets();
+      detail::SharedStatistics statistics(communicator(), fields);
+      for (const std::size_t i : due_scenes) {
+        const detail::SceneConfig& sc = config.scenes[i];
+        const Scene bound = bind_fields(sc, i);
+        if (sc.trigger.condition) {
+          detail::FieldCondition c = *sc.trigger.condition;
+          if (!fields.has(c.field))
+            throw InvalidArgument("scenes[" + std::to_string(i) + "].trigger.condition.field: no field '" +
+                                  c.field + "' is registered (registered: " + fields.names() + ")");
+          if (!condition_holds(c, statistics)) continue;
+        }
+        detail::record_firing(sc.trigger, trigger_states[i], time);
+        const Scene resolved = statistics.resolve(bound, "scenes[" + std::to_string(i) + "]");
+        for (const detail::ViewSpec& view : sc.views) {
+          PublishedImage image;
+          image.scene = sc.name;
+          image.view = view.name;
+          image.path = joined_path(config.output.directory,
+                                   config.output.name.expand(sc.name, view.name, step, time) + "." +
+                                       config.output.format);
+          image.stats = render_view(resolved, view, box, sets, image.path);
+          report.images.push_back(std::move(image));
+        }
+      }
+    }
+    report.dropped_images = queue->dropped();
+    report.queued_images = queue->queued();
+    report.queued_bytes = queue->bytes_held();
+    report.blocking_seconds = seconds_since(start);
+    return report;
+  }
+
+  void close() {
+    queue->wait_until_idle();
+    surface_write_errors();
+  }
+};
+
+Renderer::Renderer(const ConfigSource& source) : impl_(std::make_unique<Impl>(nullptr, source)) {}
+
+Renderer::Renderer(Communicator& comm, const ConfigSource& source)
+    : impl_(std::make_unique<Impl>(&comm, source)) {}
+
+Renderer::~Renderer() {
+  impl_->queue->wait_until_idle();
+  const std::string failure = impl_->queue->take_error();
+  if (!failure.empty() && impl_->log) impl_->log(LogLevel::warning, "an image was not written: " + failure);
+}
+
+void Renderer::add_field(const std::string& name, const std::vector<AnyField>& blocks) {
+  CallGuard guard(impl_->busy, "add_field");
+  impl_->fields.add(name, blocks);
+}
+
+bool Renderer::due(std::int64_t step, double time) const {
+  CallGuard guard(impl_->busy, "due");
+  for (std::size_t i = 0; i < impl_->config.scenes.size(); ++i)
+    if (detail::cadence_allows(impl_->config.scenes[i].trigger, impl_->trigger_states[i], step, time)) return true;
+  return false;
+}
+
+PublishReport Renderer::publish(std::int64_t step, double time) {
+  CallGuard guard(impl_->busy, "publish");
+  return impl_->publish(step, time);
+}
+
+void Renderer::close() {
+  CallGuard guard(impl_->busy, "close");
+  impl_->close();
+}
+
+void Renderer::set_log(LogCallback log) {
+  CallGuard guard(impl_->busy, "set_log");
+  impl_->log = std::move(log);
+}
+
+const std::string& Renderer::configuration_text() const { return impl_->text; }
+
+}  // namespace vismo

@@ -1,0 +1,3 @@
+# expect: needs at least one scene
+# at: 3:9
+scenes: []

@@ -1,0 +1,5 @@
+# expect: draws nothing
+# at: 4:5
+scenes:
+  - name: a
+    views: [{name: v}]

@@ -1,0 +1,4 @@
+# expect: tab in indentation
+# at: 4:1
+scenes:
+	- name: a

@@ -1,0 +1,3 @@
+# expect: expected a mapping of keys, got a sequence
+# at: 3:1
+- scenes

@@ -1,0 +1,3 @@
+# expect: expected a mapping of keys, got 'hello'
+# at: 3:1
+hello

@@ -1,0 +1,3 @@
+# expect: YAML syntax
+# at: 3:1
+scenes: [{name: a, views: [{name: v

@@ -1,0 +1,3 @@
+# expect: expected a sequence
+# at: 3:9
+scenes: "abc

@@ -1,0 +1,162 @@
+// The configuration: every example of docs/config.md parses, every key the
+// schema accepts is documented there, and broken files give their errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "config_schema.hpp"
+#include "vismo/renderer.hpp"
+
+namespace {
+
+std::string read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string config_doc() { return read(std::filesystem::path(VISMO_SOURCE_DIR) / "docs" / "config.md"); }
+
+// The ```yaml blocks of a Markdown text.
+std::vector<std::string> yaml_blocks(const std::string& markdown) {
+  std::vector<std::string> blocks;
+  const std::string open = "```yaml\n", close = "```";
+  for (std::size_t at = markdown.find(open); at != std::string::npos; at = markdown.find(open, at)) {
+    const std::size_t begin = at + open.size();
+    const std::size_t end = markdown.find(close, begin);
+    blocks.push_back(markdown.substr(begin, end - begin));
+    at = end;
+  }
+  return blocks;
+}
+
+vismo::ConfigError parse_error(const std::string& text, const std::string& file = "broken.yaml") {
+  try {
+    vismo::detail::parse_config(text, file);
+  } catch (const vismo::ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "parsed without error:\n" << text.substr(0, 400);
+  return vismo::ConfigError("", 0, 0, "", "no error");
+}
+
+TEST(ConfigDoc, EveryYamlExampleParses) {
+  const std::vector<std::string> blocks = yaml_blocks(config_doc());
+  ASSERT_GE(blocks.size(), 3u);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    SCOPED_TRACE("docs/config.md yaml example " + std::to_string(i + 1) + ":\n" + blocks[i]);
+    EXPECT_NO_THROW(vismo::detail::parse_config(blocks[i], "config.md"));
+  }
+}
+
+TEST(ConfigDoc, EveryAcceptedKeyIsDocumented) {
+  const std::string doc = config_doc();
+  const std::vector<std::string> paths = vismo::detail::schema_key_paths(vismo::detail::config_schema());
+  ASSERT_GT(paths.size(), 60u);
+  for (const std::string& path : paths)
+    EXPECT_NE(doc.find("`" + path + "`"), std::string::npos) << "docs/config.md does not document `" << path << "`";
+}
+
+TEST(ConfigErrors, NameFileLineColumnAndKeyPath) {
+  const vismo::ConfigError e = parse_error(
+      "scenes:\n"
+      "  - name: a\n"
+      "    isosurfaces: [{level: 1}]\n"
+      "    views: [{name: v, fov: 200}]\n",
+      "run.yaml");
+  EXPECT_EQ(e.file(), "run.yaml");
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.column(), 28);
+  EXPECT_EQ(e.key_path(), "scenes[0].views[0].fov");
+  EXPECT_NE(std::string(e.what()).find("run.yaml:4:28: scenes[0].views[0].fov: 200 is outside (0, 180)"),
+            std::string::npos)
+      << e.what();
+}
+
+TEST(ConfigErrors, MisspeltKeySuggestsTheIntendedOne) {
+  const vismo::ConfigError e = parse_error("scenes:\n  - name: a\n    isosurface: [{level: 1}]\n    views: [{name: v}]\n");
+  EXPECT_EQ(e.key_path(), "scenes[0].isosurface");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'isosurfaces'?"), std::string::npos) << e.what();
+}
+
+TEST(ConfigParse, OrbitRingExpandsIntoNamedViews) {
+  const vismo::detail::RendererConfig c = vismo::detail::parse_config(
+      "scenes:\n  - name: a\n    isosurfaces: [{level: 1}]\n"
+      "    views: [{name: ring, count: 6, elevation: 20}, {name: top, eye: [0, 0, 5]}]\n",
+      "x");
+  ASSERT_EQ(c.scenes.at(0).views.size(), 7u);
+  EXPECT_EQ(c.scenes[0].views[5].name, "ring_5");
+  EXPECT_DOUBLE_EQ(c.scenes[0].views[5].azimuth_deg, 300.0);
+  EXPECT_DOUBLE_EQ(c.scenes[0].views[5].elevation_deg, 20.0);
+  EXPECT_TRUE(c.scenes[0].views[6].eye.has_value());
+}
+
+// Each file of tests/insitu/broken starts with "# expect: TEXT" (what the
+// message must contain) and "# at: LINE:COLUMN" (0:0 for no place).
+TEST(ConfigErrors, BrokenCorpusGivesEachStatedError) {
+  const std::filesystem::path dir = std::filesystem::path(VISMO_SOURCE_DIR) / "tests" / "insitu" / "broken";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string text = read(entry.path());
+    const std::regex header("^# expect: ([^\n]*)\n# at: (\\d+):(\\d+)\n");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(text, m, header)) << entry.path() << " lacks its '# expect:' and '# at:' lines";
+    SCOPED_TRACE(entry.path().filename().string());
+    const vismo::ConfigError e = parse_error(text, entry.path().filename().string());
+    EXPECT_NE(std::string(e.what()).find(m[1].str()), std::string::npos) << "got: " << e.what();
+    EXPECT_EQ(e.line(), std::stoi(m[2].str())) << e.what();
+    EXPECT_EQ(e.column(), std::stoi(m[3].str())) << e.what();
+    ++files;
+  }
+  EXPECT_GE(files, 30);
+}
+
+TEST(ConfigErrors, EmptyFile) {
+  EXPECT_NE(std::string(parse_error("").what()).find("is empty"), std::string::npos);
+  EXPECT_NE(std::string(parse_error("# only a comment\n").what()).find("is empty"), std::string::npos);
+}
+
+TEST(ConfigErrors, TenMegabyteFile) {
+  const std::string big = "scenes: []\n" + std::string(10 << 20, '#');
+  EXPECT_NE(std::string(parse_error(big).what()).find("more than the 1048576"), std::string::npos);
+}
+
+TEST(ConfigErrors, TenThousandDeepNesting) {
+  const std::string deep_flow = "scenes: " + std::string(10000, '[') + std::string(10000, ']') + "\n";
+  EXPECT_NE(std::string(parse_error(deep_flow).what()).find("YAML syntax"), std::string::npos);
+  std::string deep_block = "scenes:\n";
+  for (int i = 0; i < 10000; ++i) deep_block += "- ";
+  deep_block += "x\n";
+  const vismo::ConfigError e = parse_error(deep_block);
+  EXPECT_EQ(e.line() > 0 || std::string(e.what()).find("YAML") != std::string::npos, true) << e.what();
+}
+
+TEST(ConfigErrors, BinaryGarbage) {
+  std::string garbage;
+  std::uint32_t x = 12345;
+  for (int i = 0; i < 4096; ++i) {
+    x = x * 1664525u + 1013904223u;
+    garbage += static_cast<char>(x >> 24);
+  }
+  EXPECT_NE(std::string(parse_error(garbage).what()).find("is not text"), std::string::npos);
+}
+
+TEST(ConfigErrors, TruncatedAtEveryByteNeverCrashes) {
+  const std::string good = yaml_blocks(config_doc()).at(0);
+  for (std::size_t n = 0; n < good.size(); n += 7) {
+    try {
+      vismo::detail::parse_config(good.substr(0, n), "cut.yaml");
+    } catch (const vismo::ConfigError&) {
+      // the expected outcome for most cuts
+    }
+  }
+}
+
+}  // namespace

@@ -1,0 +1,278 @@
+// vismo::Renderer on one process: publishing every due scene and view,
+// triggers, asynchronous output, write errors, reloads and thread rules.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <thread>
+
+#include "spheres.hpp"
+#include "vismo/render.hpp"
+#include "vismo/renderer.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A fresh folder per test under the build tree's temporary directory.
+fs::path fresh_folder(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("vismo_renderer_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Two 16^3 subdomains of the spheres dataset: small enough for every build.
+struct SmallSpheres {
+  vismo::spheres::Dataset data{vismo::spheres::with_size(16, 1, 1.0)};
+};
+
+std::string config(const fs::path& dir, const std::string& scenes, const std::string& output_extra = "") {
+  return "image: {width: 48, height: 24}\n"
+         "output: {directory: \"" + dir.string() + "\", name: \"{scene}_{view}_{step:4}\"" + output_extra + "}\n"
+         "scenes:\n" + scenes;
+}
+
+const std::string kTwoScenes =
+    "  - name: surface\n"
+    "    isosurfaces: [{field: distance, level: 1}]\n"
+    "    views: [{name: ring, count: 3, elevation: 20}]\n"
+    "  - name: cut\n"
+    "    trigger: {every_steps: 2}\n"
+    "    slices: [{field: distance, point: [1, 0.5, 0.5], normal: [0, 0, 1]}]\n"
+    "    views: [{name: top, eye: [1, 0.5, 4]}]\n";
+
+TEST(Renderer, PublishesEveryViewOfEveryDueSceneAndCloseWritesThemAll) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("publish");
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, kTwoScenes)));
+  r.add_field("distance", s.data.blocks);
+  const vismo::PublishReport step1 = r.publish(1, 0.1);
+  ASSERT_EQ(step1.images.size(), 3u);  // "cut" fires on even steps only
+  EXPECT_EQ(step1.images[2].view, "ring_2");
+  EXPECT_EQ(step1.images[2].path, (dir / "surface_ring_2_0001.png").string());
+  EXPECT_EQ(step1.images[0].stats.pixels, 48u * 24u);
+  const vismo::PublishReport step2 = r.publish(2, 0.2);
+  ASSERT_EQ(step2.images.size(), 4u);
+  r.close();
+  for (const auto& report : {step1, step2})
+    for (const vismo::PublishedImage& image : report.images)
+      EXPECT_GT(fs::file_size(image.path), 0u) << image.path;
+  EXPECT_GT(step2.blocking_seconds, 0.0);
+}
+
+TEST(Renderer, DueFollowsEveryTriggerKind) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("due");
+  const std::string scenes =
+      "  - name: by_steps\n    trigger: {every_steps: 5}\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n"
+      "  - name: by_time\n    trigger: {every_time: 0.5}\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n"
+      "  - name: listed\n    trigger: {at_steps: [7]}\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scenes)));
+  r.add_field("distance", s.data.blocks);
+  EXPECT_TRUE(r.due(0, 0.0));   // first time slot
+  EXPECT_EQ(r.publish(0, 0.0).images.size(), 2u);  // by_steps and by_time
+  EXPECT_FALSE(r.due(1, 0.3));  // same half-unit slot, not a multiple of 5, not listed
+  EXPECT_TRUE(r.due(5, 0.4));
+  EXPECT_TRUE(r.due(7, 0.45));
+  EXPECT_TRUE(r.due(3, 0.6));   // a new slot
+  EXPECT_EQ(r.publish(3, 0.6).images.size(), 1u);
+  EXPECT_FALSE(r.due(4, 0.9));
+  r.close();
+}
+
+TEST(Renderer, ConditionOnAFieldStatisticDecides) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("condition");
+  // The distance field's maximum is about sqrt(3) * 0.5 / 0.4 = 2.17.
+  const std::string scenes =
+      "  - name: high\n    trigger: {condition: {field: distance, statistic: max, above: 2}}\n"
+      "    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n"
+      "  - name: low\n    trigger: {condition: {field: distance, statistic: min, below: 0}}\n"
+      "    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scenes)));
+  r.add_field("distance", s.data.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  ASSERT_EQ(report.images.size(), 1u);
+  EXPECT_EQ(report.images[0].scene, "high");
+}
+
+// What publish hands the writers is the image, not the field: the
+// simulation may overwrite its arrays as soon as publish returns.
+TEST(Renderer, ArraysMayChangeOncePublishReturns) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("arrays");
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [1, 0.5, 4]}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene)));
+  r.add_field("distance", s.data.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  const std::vector<float> original = s.data.values;
+  std::fill(s.data.values.begin(), s.data.values.end(), 0.0f);  // the simulation moves on
+  r.close();
+
+  // The same image rendered and written directly from the original values.
+  s.data.values = original;
+  vismo::Scene direct;
+  direct.isosurfaces.push_back({});
+  direct.isosurfaces[0].level = 1.0;
+  direct.width = 48;
+  direct.height = 24;
+  // The view's defaults: the domain's centre, and x up where z (the axis) is the view direction.
+  direct.camera = vismo::Camera::perspective({1, 0.5, 4}, {1, 0.5, 0.5}, {1, 0, 0}, 30);
+  direct.output = (dir / "direct.png").string();
+  vismo::render_blocks(s.data.blocks, direct);
+  EXPECT_EQ(read(report.images.at(0).path), read(direct.output));
+}
+
+TEST(Renderer, SynchronousAndAsynchronousOutputWriteTheSameFiles) {
+  SmallSpheres s;
+  const fs::path async_dir = fresh_folder("async"), sync_dir = fresh_folder("sync");
+  vismo::Renderer a(vismo::ConfigSource::text(config(async_dir, kTwoScenes, ", writer_threads: 2")));
+  vismo::Renderer b(vismo::ConfigSource::text(config(sync_dir, kTwoScenes, ", asynchronous: false")));
+  a.add_field("distance", s.data.blocks);
+  b.add_field("distance", s.data.blocks);
+  const vismo::PublishReport ra = a.publish(2, 0), rb = b.publish(2, 0);
+  EXPECT_EQ(rb.queued_images, 0u);  // written before publish returned
+  a.close();
+  ASSERT_EQ(ra.images.size(), rb.images.size());
+  for (std::size_t i = 0; i < ra.images.size(); ++i)
+    EXPECT_EQ(read(ra.images[i].path), read(rb.images[i].path)) << ra.images[i].path;
+}
+
+TEST(Renderer, AFailedWriteSurfacesOnTheNextPublishAndOnClose) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("failed");
+  const fs::path not_a_folder = dir / "plain_file";
+  std::ofstream(not_a_folder) << "x";
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(not_a_folder, scene)));
+  r.add_field("distance", s.data.blocks);
+  r.publish(0, 0);
+  const auto throws_naming = [](const std::function<void()>& call, const std::string& path) {
+    try {
+      call();
+      ADD_FAILURE() << "no write error reported for " << path;
+    } catch (const vismo::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  };
+  // The next publish reports step 0's failed write (before rendering anything).
+  throws_naming([&] { r.publish(1, 0); }, (not_a_folder / "s_v_0000.png").string());
+  r.publish(2, 0);
+  throws_naming([&] { r.close(); }, (not_a_folder / "s_v_0002.png").string());
+  EXPECT_NO_THROW(r.close());  // each error is reported once
+}
+
+TEST(Renderer, DropOldestCountsEveryImageItDoesNotWrite) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("drop");
+  vismo::Renderer r(vismo::ConfigSource::text(
+      config(dir, kTwoScenes, ", queue_depth: 1, when_full: drop_oldest")));
+  r.add_field("distance", s.data.blocks);
+  std::size_t published = 0;
+  vismo::PublishReport last;
+  for (int step = 0; step < 6; ++step) {
+    last = r.publish(step, step);
+    published += last.images.size();
+  }
+  r.close();
+  std::size_t written = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) written += entry.path().extension() == ".png";
+  EXPECT_EQ(written + last.dropped_images, published);
+}
+
+TEST(Renderer, UnknownFieldIsNamedWithItsScene) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("unknown_field");
+  const std::string scene = "  - name: s\n    isosurfaces: [{field: density, level: 1}]\n    views: [{name: v}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene)));
+  r.add_field("distance", s.data.blocks);
+  try {
+    r.publish(0, 0);
+    FAIL();
+  } catch (const vismo::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("scenes[0] 's'.isosurfaces[0].field: no field 'density'"), std::string::npos)
+        << e.what();
+  }
+}
+
+void write_file(const fs::path& path, const std::string& text, int seconds_later) {
+  std::ofstream(path, std::ios::trunc) << text;
+  // A distinct modification time even on file systems with coarse clocks.
+  fs::last_write_time(path, fs::file_time_type::clock::now() + std::chrono::seconds(seconds_later));
+}
+
+TEST(Renderer, ReReadsAChangedFileAndKeepsTheLastGoodOneOnABadEdit) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("reload");
+  const fs::path file = dir / "vismo.yaml";
+  const auto scene = [](const std::string& name) {
+    return "  - name: " + name + "\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  };
+  write_file(file, config(dir, scene("first")), 0);
+  vismo::Renderer r(vismo::ConfigSource::file(file.string()));
+  std::vector<std::string> warnings;
+  r.set_log([&](vismo::LogLevel level, const std::string& m) {
+    if (level == vismo::LogLevel::warning) warnings.push_back(m);
+  });
+  r.add_field("distance", s.data.blocks);
+  EXPECT_EQ(r.publish(0, 0).images.at(0).scene, "first");
+  write_file(file, config(dir, scene("second")), 2);
+  EXPECT_EQ(r.publish(1, 0).images.at(0).scene, "second");
+  write_file(file, config(dir, scene("third")) + "    fov: 30\n", 4);  // a key where none belongs
+  EXPECT_EQ(r.publish(2, 0).images.at(0).scene, "second");
+  EXPECT_EQ(r.publish(3, 0).images.at(0).scene, "second");
+  ASSERT_EQ(warnings.size(), 1u);  // reported once
+  EXPECT_NE(warnings[0].find("vismo.yaml:"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("keeping the last good configuration"), std::string::npos) << warnings[0];
+  write_file(file, config(dir, scene("fourth")), 6);
+  EXPECT_EQ(r.publish(4, 0).images.at(0).scene, "fourth");
+}
+
+TEST(Renderer, ACallFromInsideAnotherCallIsRefused) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("reentry");
+  const fs::path file = dir / "vismo.yaml";
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  write_file(file, config(dir, scene), 0);
+  vismo::Renderer r(vismo::ConfigSource::file(file.string()));
+  r.add_field("distance", s.data.blocks);
+  r.set_log([&](vismo::LogLevel, const std::string&) { (void)r.due(0, 0); });
+  write_file(file, config(dir, scene) + "bogus: 1\n", 2);  // publish logs a warning
+  try {
+    r.publish(0, 0);
+    FAIL() << "the nested call was not refused";
+  } catch (const vismo::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Renderer::due: another call"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Renderer, MayBeHandedToAnotherThreadBetweenCalls) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("handover");
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene)));
+  r.add_field("distance", s.data.blocks);
+  std::size_t images = 0;
+  std::thread other([&] { images = r.publish(0, 0).images.size(); });
+  other.join();
+  r.close();
+  EXPECT_EQ(images, 1u);
+}
+
+TEST(Renderer, ABadConfigurationIsAConfigError) {
+  EXPECT_THROW(vismo::Renderer(vismo::ConfigSource::text("scenes: 3\n")), vismo::ConfigError);
+  EXPECT_THROW(vismo::Renderer(vismo::ConfigSource::file("/nonexistent/vismo.yaml")), vismo::ConfigError);
+}
+
+}  // namespace
