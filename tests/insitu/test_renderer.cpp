@@ -149,27 +149,42 @@ TEST(Renderer, SynchronousAndAsynchronousOutputWriteTheSameFiles) {
     EXPECT_EQ(read(ra.images[i].path), read(rb.images[i].path)) << ra.images[i].path;
 }
 
-TEST(Renderer, AFailedWriteSurfacesOnTheNextPublishAndOnClose) {
+void expect_error_naming(const std::function<void()>& call, const std::string& path) {
+  try {
+    call();
+    ADD_FAILURE() << "no write error reported for " << path;
+  } catch (const vismo::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+// output.directory names a plain file, so every write fails.
+struct UnwritableOutput {
+  fs::path dir = fresh_folder("failed");
+  fs::path not_a_folder = dir / "plain_file";
+  UnwritableOutput() { std::ofstream(not_a_folder) << "x"; }
+  std::string config(const std::string& extra) const {
+    return ::config(not_a_folder, "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n", extra);
+  }
+};
+
+TEST(Renderer, AFailedWriteSurfacesOnTheNextPublish) {
   SmallSpheres s;
-  const fs::path dir = fresh_folder("failed");
-  const fs::path not_a_folder = dir / "plain_file";
-  std::ofstream(not_a_folder) << "x";
-  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
-  vismo::Renderer r(vismo::ConfigSource::text(config(not_a_folder, scene)));
+  const UnwritableOutput out;
+  // Synchronous: the write of step 0 has failed when publish(0) returns.
+  vismo::Renderer r(vismo::ConfigSource::text(out.config(", asynchronous: false")));
   r.add_field("distance", s.data.blocks);
   r.publish(0, 0);
-  const auto throws_naming = [](const std::function<void()>& call, const std::string& path) {
-    try {
-      call();
-      ADD_FAILURE() << "no write error reported for " << path;
-    } catch (const vismo::Error& e) {
-      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-    }
-  };
-  // The next publish reports step 0's failed write (before rendering anything).
-  throws_naming([&] { r.publish(1, 0); }, (not_a_folder / "s_v_0000.png").string());
-  r.publish(2, 0);
-  throws_naming([&] { r.close(); }, (not_a_folder / "s_v_0002.png").string());
+  expect_error_naming([&] { r.publish(1, 0); }, (out.not_a_folder / "s_v_0000.png").string());
+}
+
+TEST(Renderer, AFailedAsynchronousWriteSurfacesOnCloseOnce) {
+  SmallSpheres s;
+  const UnwritableOutput out;
+  vismo::Renderer r(vismo::ConfigSource::text(out.config("")));
+  r.add_field("distance", s.data.blocks);
+  r.publish(0, 0);
+  expect_error_naming([&] { r.close(); }, (out.not_a_folder / "s_v_0000.png").string());
   EXPECT_NO_THROW(r.close());  // each error is reported once
 }
 
