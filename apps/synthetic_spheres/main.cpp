@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "config_run.hpp"
 #include "distributed.hpp"
 #include "slice_flags.hpp"
 #include "spheres.hpp"
@@ -101,6 +102,11 @@ Output and reporting:
   --table1        the paper's Table 1 (K = 1..4 x s = 1, 1/2, 1/4), stage breakdown,
                   section 3.3 cases and compositing per strategy (median of --repeat, default 3)
   --composite-table  only the compositing-per-strategy part of --table1
+  --config FILE   scenes, views, triggers and output from a vismo::Renderer YAML file
+                  (docs/config.md); the dataset from the flags above, its field named
+                  'distance'. Publishes --steps steps (time = step) and prints, per
+                  step, the images and how long publish blocked
+  --steps N       publishes with --config (default 1)
   --help          this text
 )";
 
@@ -129,6 +135,8 @@ struct Options {
   double tf_width = 0.1, tf_opacity = 6.0;
   bool volume_shading = false;
   std::string composite_used = "none";  // what ran: "none" for one process
+  std::string config;                   // --config FILE: the Renderer path
+  int steps = 1;
 };
 
 struct UsageError : std::runtime_error {
@@ -248,10 +256,15 @@ Options parse(int argc, char** argv) {
     else if (flag == "--png-level")
       o.output_options.png_compression = parse_number<int>(flag, value);
     else if (flag == "--repeat") o.repeat = parse_number<int>(flag, value);
+    else if (flag == "--config") o.config = value;
+    else if (flag == "--steps") o.steps = parse_number<int>(flag, value);
     else throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
   }
   if (o.eye.has_value() != o.target.has_value()) throw UsageError("--eye and --target go together");
   if (o.repeat < 1) throw UsageError("--repeat: need at least 1");
+  if (o.steps < 1) throw UsageError("--steps: need at least 1");
+  if (!o.config.empty() && (o.table1 || o.composite_table || o.sweep || o.accuracy))
+    throw UsageError("--config: renders what the file says; --table1, --sweep and --accuracy do not go with it");
   if (!(o.tf_width > 0.0) || !std::isfinite(o.tf_width)) throw UsageError("--tf-width: must be positive");
   if (!(o.tf_opacity >= 0.0) || !std::isfinite(o.tf_opacity)) throw UsageError("--tf-opacity: must be >= 0");
   if (o.scene != "isosurface" && (o.accuracy || o.table1 || o.composite_table))
@@ -471,6 +484,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
                               : vismo::parse_composite_strategy(o.composite));
   }
   vismo::spheres::validate(o.data);
+  if (!o.config.empty()) return vismo::spheres::run_config(group, o.data, {o.config, o.steps, o.json});
   parse_slice_flags(o);
   vismo::CompositeOptions composite;
   composite.strategy = vismo::parse_composite_strategy(o.composite);

@@ -11,6 +11,7 @@
 
 #include "config.hpp"
 #include "config_schema.hpp"
+#include "markdown_yaml.hpp"
 #include "vismo/renderer.hpp"
 
 namespace {
@@ -23,19 +24,6 @@ std::string read(const std::filesystem::path& path) {
 }
 
 std::string config_doc() { return read(std::filesystem::path(VISMO_SOURCE_DIR) / "docs" / "config.md"); }
-
-// The ```yaml blocks of a Markdown text.
-std::vector<std::string> yaml_blocks(const std::string& markdown) {
-  std::vector<std::string> blocks;
-  const std::string open = "```yaml\n", close = "```";
-  for (std::size_t at = markdown.find(open); at != std::string::npos; at = markdown.find(open, at)) {
-    const std::size_t begin = at + open.size();
-    const std::size_t end = markdown.find(close, begin);
-    blocks.push_back(markdown.substr(begin, end - begin));
-    at = end;
-  }
-  return blocks;
-}
 
 vismo::ConfigError parse_error(const std::string& text, const std::string& file = "broken.yaml") {
   try {
