@@ -2,6 +2,7 @@
 # configuration, views, triggers, output queue. The only target that uses
 # yaml-cpp, privately: consumers of the shared library never see it.
 add_library(vismo_insitu
+  cinema_database.cpp
   config_error.cpp
   config_file.cpp
   config_parse.cpp

@@ -5,8 +5,11 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <map>
 
+#include "cinema_database.hpp"
 #include "config.hpp"
 #include "config_file.hpp"
 #include "field_registry.hpp"
@@ -44,6 +47,16 @@ std::string joined_path(const std::string& directory, const std::string& name) {
   return (std::filesystem::path(directory) / name).string();
 }
 
+// Cinema's phi and theta (degrees): an orbit's azimuth and elevation; for an
+// explicit view, the direction from the target to the eye around world z.
+std::pair<double, double> cinema_angles(const detail::ViewSpec& view, const Camera& camera) {
+  if (!view.eye) return {view.azimuth_deg, view.elevation_deg};
+  constexpr double kDegrees = 180.0 / 3.14159265358979323846;
+  const Vec3d back = -camera.forward();
+  // + 0.0 turns a negative zero into the 0 a table should show.
+  return {std::atan2(back.y, back.x) * kDegrees + 0.0, std::asin(std::clamp(back.z, -1.0, 1.0)) * kDegrees + 0.0};
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -57,6 +70,7 @@ struct Renderer::Impl {
   detail::RendererConfig config;
   std::vector<detail::TriggerState> trigger_states;
   detail::FieldRegistry fields;
+  std::map<std::string, detail::CinemaDatabase> cinema;  // by scene name
   std::unique_ptr<detail::OutputQueue> queue;
   LogCallback log;
   mutable std::atomic<bool> busy{false};
@@ -69,6 +83,15 @@ struct Renderer::Impl {
     std::optional<std::string> initial = source.value();
     if (source.is_file()) initial = read_on_rank0();
     install(detail::parse_config(*initial, file_name), *initial);
+    // The writer loads OpenImageIO on first use (about a second): pay that
+    // here, at set-up, rather than inside the first publish.
+    if (rank() == 0) {
+      try {
+        load_image_writer();
+      } catch (const Error& e) {
+        queue->keep_error(e.what());
+      }
+    }
   }
 
   int rank() const { return comm ? comm->rank() : 0; }
@@ -206,10 +229,10 @@ struct Renderer::Impl {
     return c.holds(c.statistic == Statistic::min ? range.lo : range.hi);
   }
 
-  RenderStats render_view(const Scene& scene, const detail::ViewSpec& view, const Box3& box,
-                          const std::vector<FieldSet>& sets, const std::string& path) {
+  RenderStats render_view(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& sets,
+                          const std::string& path) {
     Scene s = scene;
-    s.camera = detail::view_camera(view, box);
+    s.camera = camera;
     s.output.clear();
     RenderResult result;
     if (comm) {
@@ -225,6 +248,39 @@ struct Renderer::Impl {
       result.stats.stages.output = seconds_since(start);
     }
     return result.stats;
+  }
+
+  // Every view of one scene; a Cinema scene's images go into NAME.cdb.
+  void render_scene(const detail::SceneConfig& sc, const Scene& resolved, const Box3& box,
+                    const std::vector<FieldSet>& sets, std::int64_t step, double time, PublishReport& report) {
+    std::string folder = config.output.directory;
+    detail::CinemaDatabase* database = nullptr;
+    if (sc.cinema) {
+      folder = joined_path(folder, sc.name + ".cdb");
+      database = &cinema.try_emplace(sc.name, folder).first->second;
+      prepare_directory(folder);
+    }
+    for (const detail::ViewSpec& view : sc.views) {
+      const Camera camera = detail::view_camera(view, box);
+      const std::string file = config.output.name.expand(sc.name, view.name, step, time) + "." + config.output.format;
+      PublishedImage image;
+      image.scene = sc.name;
+      image.view = view.name;
+      image.path = joined_path(folder, file);
+      image.stats = render_view(resolved, camera, sets, image.path);
+      report.images.push_back(std::move(image));
+      if (database) {
+        const auto [phi, theta] = cinema_angles(view, camera);
+        database->add(time, phi, theta, step, view.name, file);
+      }
+    }
+    if (database && rank() == 0) {
+      try {
+        database->write();
+      } catch (const Error& e) {
+        queue->keep_error(e.what());  // reported on every rank by the next publish or close
+      }
+    }
   }
 
   PublishReport publish(std::int64_t step, double time) {
@@ -251,16 +307,7 @@ struct Renderer::Impl {
         }
         detail::record_firing(sc.trigger, trigger_states[i], time);
         const Scene resolved = statistics.resolve(bound, "scenes[" + std::to_string(i) + "]");
-        for (const detail::ViewSpec& view : sc.views) {
-          PublishedImage image;
-          image.scene = sc.name;
-          image.view = view.name;
-          image.path = joined_path(config.output.directory,
-                                   config.output.name.expand(sc.name, view.name, step, time) + "." +
-                                       config.output.format);
-          image.stats = render_view(resolved, view, box, sets, image.path);
-          report.images.push_back(std::move(image));
-        }
+        render_scene(sc, resolved, box, sets, step, time, report);
       }
     }
     report.dropped_images = queue->dropped();

@@ -285,6 +285,30 @@ TEST(Renderer, MayBeHandedToAnotherThreadBetweenCalls) {
   EXPECT_EQ(images, 1u);
 }
 
+TEST(Renderer, CinemaSceneWritesADatabaseRowPerImage) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("cinema");
+  const std::string scene =
+      "  - name: db\n    cinema: true\n    isosurfaces: [{level: 1}]\n"
+      "    views: [{name: ring, count: 4, elevation: 30}, {name: side, eye: [1, -3, 0.5]}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene)));
+  r.add_field("distance", s.data.blocks);
+  r.publish(0, 0.0);
+  r.publish(1, 0.5);
+  r.close();
+  std::istringstream table(read(dir / "db.cdb" / "data.csv"));
+  std::string line;
+  std::getline(table, line);
+  EXPECT_EQ(line, "time,phi,theta,step,view,FILE");
+  std::vector<std::string> rows;
+  while (std::getline(table, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 10u);
+  EXPECT_EQ(rows[1], "0,90,30,0,ring_1,db_ring_1_0000.png");
+  EXPECT_EQ(rows[9], "0.5,-90,0,1,side,db_side_0001.png");  // the eye straight along -y of the target
+  for (const std::string& row : rows)
+    EXPECT_TRUE(fs::exists(dir / "db.cdb" / row.substr(row.rfind(',') + 1))) << row;
+}
+
 TEST(Renderer, ABadConfigurationIsAConfigError) {
   EXPECT_THROW(vismo::Renderer(vismo::ConfigSource::text("scenes: 3\n")), vismo::ConfigError);
   EXPECT_THROW(vismo::Renderer(vismo::ConfigSource::file("/nonexistent/vismo.yaml")), vismo::ConfigError);
