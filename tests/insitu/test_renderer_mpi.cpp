@@ -1,0 +1,174 @@
+// vismo::Renderer across MPI ranks: one subdomain of the spheres per rank,
+// images written once, and every error (configuration, write, bad edit)
+// reported alike on every rank.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "spheres.hpp"
+#include "vismo/mpi/communicator.hpp"
+#include "vismo/renderer.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+vismo::Communicator* g_comm = nullptr;
+vismo::Communicator& comm() { return *g_comm; }
+
+// One folder for every rank: rank 0 makes it and tells the others.
+fs::path shared_folder(const std::string& name) {
+  std::string path;
+  if (comm().rank() == 0) {
+    path = (fs::temp_directory_path() / ("vismo_renderer_mpi_" + name + "_" + std::to_string(::getpid()))).string();
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  vismo::ByteBuffer message(path.size());
+  std::memcpy(message.data(), path.data(), path.size());
+  comm().broadcast(message, 0);
+  comm().barrier();
+  return std::string(reinterpret_cast<const char*>(message.data()), message.size());
+}
+
+// This rank's subdomain of P = ranks spheres subdomains of 16^3 nodes.
+struct RankSpheres {
+  vismo::spheres::Params params = [] {
+    vismo::spheres::Params p = vismo::spheres::with_size(16, 1, 1.0);
+    p.P = comm().size();
+    return p;
+  }();
+  std::vector<float> values = vismo::spheres::make_subdomain(params);
+  std::vector<vismo::AnyField> blocks{vismo::spheres::subdomain_view(values, params, comm().rank())};
+};
+
+std::string config(const fs::path& dir, const std::string& output_extra = "") {
+  return "image: {width: 40, height: 20}\n"
+         "output: {directory: \"" + dir.string() + "\"" + output_extra + "}\n"
+         "scenes:\n  - name: s\n    isosurfaces: [{field: distance, level: 1}]\n"
+         "    views: [{name: ring, count: 3}]\n";
+}
+
+// Every rank's message, so a test can check they agree.
+std::vector<std::string> every_rank(const std::string& mine) {
+  vismo::ByteBuffer message(mine.size());
+  std::memcpy(message.data(), mine.data(), mine.size());
+  std::vector<std::string> out;
+  for (const vismo::ByteBuffer& b : comm().allgather(message))
+    out.emplace_back(reinterpret_cast<const char*>(b.data()), b.size());
+  return out;
+}
+
+void expect_same_everywhere(const std::string& mine, const std::string& expected_part) {
+  EXPECT_NE(mine.find(expected_part), std::string::npos) << mine;
+  for (const std::string& other : every_rank(mine)) EXPECT_EQ(other, mine);
+}
+
+TEST(RendererMpi, EveryRankPublishesTheSameImagesAndRankZeroWritesThem) {
+  RankSpheres s;
+  const fs::path dir = shared_folder("publish");
+  vismo::Renderer r(comm(), vismo::ConfigSource::text(config(dir)));
+  r.add_field("distance", s.blocks);
+  const vismo::PublishReport report = r.publish(3, 0.5);
+  r.close();
+  ASSERT_EQ(report.images.size(), 3u);
+  expect_same_everywhere(report.images[2].path, "s_ring_2_000003.png");
+  if (comm().rank() == 0) {
+    for (const vismo::PublishedImage& image : report.images) EXPECT_TRUE(fs::exists(image.path)) << image.path;
+  }
+}
+
+TEST(RendererMpi, ABadConfigurationIsTheSameConfigErrorOnEveryRank) {
+  std::string message;
+  try {
+    vismo::Renderer r(comm(), vismo::ConfigSource::text("scenes:\n  - name: s\n    isosurface: []\n"));
+  } catch (const vismo::ConfigError& e) {
+    message = e.what();
+  }
+  expect_same_everywhere(message, "did you mean 'isosurfaces'?");
+}
+
+TEST(RendererMpi, AMissingFileIsTheSameConfigErrorOnEveryRank) {
+  std::string message;
+  try {
+    vismo::Renderer r(comm(), vismo::ConfigSource::file("/nonexistent-vismo/vismo.yaml"));
+  } catch (const vismo::ConfigError& e) {
+    message = e.what();
+  }
+  expect_same_everywhere(message, "/nonexistent-vismo/vismo.yaml: cannot be opened");
+}
+
+TEST(RendererMpi, AFailedWriteOnRankZeroReachesEveryRank) {
+  RankSpheres s;
+  const fs::path dir = shared_folder("failed");
+  if (comm().rank() == 0) std::ofstream(dir / "plain_file") << "x";
+  comm().barrier();
+  vismo::Renderer r(comm(), vismo::ConfigSource::text(config(dir / "plain_file", ", asynchronous: false")));
+  r.add_field("distance", s.blocks);
+  r.publish(0, 0);
+  std::string message;
+  try {
+    r.publish(1, 0);
+  } catch (const vismo::Error& e) {
+    message = e.what();
+  }
+  expect_same_everywhere(message, "rank 0 of " + std::to_string(comm().size()) + ": ");
+  EXPECT_NE(message.find((dir / "plain_file" / "s_ring_0_000000.png").string()), std::string::npos) << message;
+}
+
+TEST(RendererMpi, ABadEditIsReportedOnceOnEveryRank) {
+  RankSpheres s;
+  const fs::path dir = shared_folder("edit");
+  const fs::path file = dir / "vismo.yaml";
+  if (comm().rank() == 0) std::ofstream(file) << config(dir);
+  comm().barrier();
+  vismo::Renderer r(comm(), vismo::ConfigSource::file(file.string()));
+  int warnings = 0;
+  r.set_log([&](vismo::LogLevel level, const std::string&) { warnings += level == vismo::LogLevel::warning; });
+  r.add_field("distance", s.blocks);
+  if (comm().rank() == 0) {
+    std::ofstream(file, std::ios::trunc) << config(dir) << "    fov: 1\n";
+    fs::last_write_time(file, fs::file_time_type::clock::now() + std::chrono::seconds(2));
+  }
+  comm().barrier();
+  EXPECT_EQ(r.publish(0, 0).images.size(), 3u);  // the last good configuration
+  EXPECT_EQ(r.publish(1, 0).images.size(), 3u);
+  r.close();
+  EXPECT_EQ(warnings, 1);
+}
+
+class RankFailurePrinter : public ::testing::EmptyTestEventListener {
+ public:
+  explicit RankFailurePrinter(int r) : rank_(r) {}
+  void OnTestPartResult(const ::testing::TestPartResult& result) override {
+    if (result.failed())
+      std::cerr << "[rank " << rank_ << "] " << (result.file_name() ? result.file_name() : "?") << ":"
+                << result.line_number() << ": " << result.summary() << "\n";
+  }
+
+ private:
+  int rank_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  vismo::MpiSession session(argc, argv);
+  int status = 0;
+  {
+    vismo::MpiCommunicator world(MPI_COMM_WORLD);
+    g_comm = &world;
+    ::testing::InitGoogleTest(&argc, argv);
+    if (world.rank() != 0) {
+      auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+      delete listeners.Release(listeners.default_result_printer());
+      listeners.Append(new RankFailurePrinter(world.rank()));
+    }
+    status = RUN_ALL_TESTS();
+    g_comm = nullptr;
+  }
+  return status;
+}
