@@ -21,5 +21,14 @@ set_target_properties(vismo_insitu PROPERTIES EXPORT_NAME insitu VERSION ${PROJE
                                               SOVERSION ${PROJECT_VERSION_MAJOR})
 target_compile_features(vismo_insitu PUBLIC cxx_std_17)
 target_include_directories(vismo_insitu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vismo_insitu PUBLIC vismo::vismo PRIVATE vismo::yaml-cpp Threads::Threads)
+target_link_libraries(vismo_insitu PUBLIC vismo::vismo PRIVATE yaml-cpp Threads::Threads)
 vismo_set_warnings(vismo_insitu)
+
+# Installed as the "insitu" component: find_package(vismo COMPONENTS insitu).
+# yaml-cpp is private to the shared library; a static one needs it found.
+include(GNUInstallDirs)
+install(TARGETS vismo_insitu EXPORT vismoInsituTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT vismoInsituTargets NAMESPACE vismo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vismo)
