@@ -10,13 +10,14 @@
 #include <iostream>
 
 #include "spheres.hpp"
+#include "mpi_test_main.hpp"
 #include "vismo/mpi/communicator.hpp"
 #include "vismo/renderer.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-vismo::Communicator* g_comm = nullptr;
+vismo::MpiCommunicator* g_comm = nullptr;
 vismo::Communicator& comm() { return *g_comm; }
 
 // One folder for every rank: rank 0 makes it and tells the others.
@@ -140,35 +141,6 @@ TEST(RendererMpi, ABadEditIsReportedOnceOnEveryRank) {
   EXPECT_EQ(warnings, 1);
 }
 
-class RankFailurePrinter : public ::testing::EmptyTestEventListener {
- public:
-  explicit RankFailurePrinter(int r) : rank_(r) {}
-  void OnTestPartResult(const ::testing::TestPartResult& result) override {
-    if (result.failed())
-      std::cerr << "[rank " << rank_ << "] " << (result.file_name() ? result.file_name() : "?") << ":"
-                << result.line_number() << ": " << result.summary() << "\n";
-  }
-
- private:
-  int rank_;
-};
-
 }  // namespace
 
-int main(int argc, char** argv) {
-  vismo::MpiSession session(argc, argv);
-  int status = 0;
-  {
-    vismo::MpiCommunicator world(MPI_COMM_WORLD);
-    g_comm = &world;
-    ::testing::InitGoogleTest(&argc, argv);
-    if (world.rank() != 0) {
-      auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
-      delete listeners.Release(listeners.default_result_printer());
-      listeners.Append(new RankFailurePrinter(world.rank()));
-    }
-    status = RUN_ALL_TESTS();
-    g_comm = nullptr;
-  }
-  return status;
-}
+int main(int argc, char** argv) { return vismo::testing::run_mpi_tests(argc, argv, g_comm); }
