@@ -21,6 +21,9 @@ class FieldRegistry {
   /// Registered names in registration order, quoted and comma-separated.
   std::string names() const;
   bool empty() const { return fields_.empty(); }
+  /// The first registered field's name (what an element without `field`
+  /// means), also on a rank that holds no blocks of it. Empty when none.
+  std::string first_name() const { return fields_.empty() ? std::string() : fields_.front().first; }
   /// This rank's blocks of `name` (which must be registered).
   const std::vector<AnyField>& blocks(const std::string& name) const;
   /// Block b of every field, as the sets the render calls take.

@@ -190,7 +190,7 @@ struct Renderer::Impl {
   Scene bind_fields(const detail::SceneConfig& sc, std::size_t index) const {
     const std::string key = "scenes[" + std::to_string(index) + "] '" + sc.name + "'";
     if (fields.empty()) throw InvalidArgument(key + ": no field is registered (Renderer::add_field)");
-    const std::string first = fields.field_sets().empty() ? "" : field_name(fields.field_sets().front().front());
+    const std::string first = fields.first_name();
     Scene scene = sc.scene;
     const auto bind = [&](std::string& name, const std::string& element) {
       if (name.empty()) name = first;

@@ -2,6 +2,7 @@
 // schema accepts is documented there, and broken files give their errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -12,6 +13,7 @@
 #include "config.hpp"
 #include "config_schema.hpp"
 #include "markdown_yaml.hpp"
+#include "views.hpp"
 #include "vismo/renderer.hpp"
 
 namespace {
@@ -84,6 +86,49 @@ TEST(ConfigParse, OrbitRingExpandsIntoNamedViews) {
   EXPECT_DOUBLE_EQ(c.scenes[0].views[5].azimuth_deg, 300.0);
   EXPECT_DOUBLE_EQ(c.scenes[0].views[5].elevation_deg, 20.0);
   EXPECT_TRUE(c.scenes[0].views[6].eye.has_value());
+}
+
+// Orbit eyes against their closed form: centre + distance * (cos el (cos az e1
+// + sin az e2) + sin el axis), e1 the axis after `axis`, e2 = axis x e1.
+TEST(Views, OrbitEyesLieWhereAzimuthElevationAndDistanceSay) {
+  const vismo::Box3 domain{{0, 0, 0}, {2, 1, 1}};
+  vismo::detail::ViewSpec v;
+  v.azimuth_deg = 90;
+  v.elevation_deg = 0;
+  v.distance = 3;
+  const vismo::Camera around_z = vismo::detail::view_camera(v, domain);
+  EXPECT_NEAR(around_z.eye().x, 1.0, 1e-12);
+  EXPECT_NEAR(around_z.eye().y, 3.5, 1e-12);
+  EXPECT_NEAR(around_z.eye().z, 0.5, 1e-12);
+  EXPECT_NEAR(around_z.up().z, 1.0, 1e-12);
+  v.axis = 0;  // around x: azimuth 0 along y, 90 along z
+  v.azimuth_deg = 0;
+  v.elevation_deg = 30;
+  v.center = vismo::Vec3d{0, 0, 0};
+  const vismo::Camera around_x = vismo::detail::view_camera(v, domain);
+  EXPECT_NEAR(around_x.eye().x, 3 * 0.5, 1e-12);
+  EXPECT_NEAR(around_x.eye().y, 3 * std::sqrt(0.75), 1e-12);
+  EXPECT_NEAR(around_x.eye().z, 0.0, 1e-12);
+}
+
+TEST(Views, DefaultDistanceFitsTheBoundingSphereInTheFov) {
+  const vismo::Box3 domain{{0, 0, 0}, {2, 1, 1}};
+  vismo::detail::ViewSpec v;
+  v.fov_deg = 40;
+  const vismo::Camera c = vismo::detail::view_camera(v, domain);
+  const double radius = 0.5 * std::sqrt(6.0);
+  EXPECT_NEAR(vismo::length(c.eye() - vismo::Vec3d{1, 0.5, 0.5}), 1.1 * radius / std::sin(20 * M_PI / 180), 1e-9);
+}
+
+TEST(Views, StraightDownTheAxisStillHasAnUp) {
+  vismo::detail::ViewSpec v;
+  v.elevation_deg = 90;
+  EXPECT_NO_THROW(vismo::detail::view_camera(v, {{0, 0, 0}, {1, 1, 1}}));
+  v.elevation_deg = -90;
+  EXPECT_NO_THROW(vismo::detail::view_camera(v, {{0, 0, 0}, {1, 1, 1}}));
+  vismo::detail::ViewSpec explicit_view;
+  explicit_view.eye = vismo::Vec3d{0.5, 0.5, 5};  // straight down z, the default up
+  EXPECT_NO_THROW(vismo::detail::view_camera(explicit_view, {{0, 0, 0}, {1, 1, 1}}));
 }
 
 // Each file of tests/insitu/broken starts with "# expect: TEXT" (what the

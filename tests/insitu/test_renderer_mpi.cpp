@@ -82,6 +82,22 @@ TEST(RendererMpi, EveryRankPublishesTheSameImagesAndRankZeroWritesThem) {
   }
 }
 
+// The last rank registers the field without blocks; elements that name no
+// field still mean it there, so every rank renders alike.
+TEST(RendererMpi, ARankWithoutBlocksPublishesWithTheOthers) {
+  RankSpheres s;
+  const fs::path dir = shared_folder("no_blocks");
+  const std::string text = "output: {directory: \"" + dir.string() + "\"}\nimage: {width: 40, height: 20}\n"
+                           "scenes:\n  - name: s\n    isosurfaces: [{sigmas: 0}]\n    views: [{name: v}]\n";
+  vismo::Renderer r(comm(), vismo::ConfigSource::text(text));
+  const bool last = comm().rank() == comm().size() - 1;
+  r.add_field("distance", last ? std::vector<vismo::AnyField>{} : s.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  r.close();
+  ASSERT_EQ(report.images.size(), 1u);
+  expect_same_everywhere(report.images[0].path, "s_v_000000.png");
+}
+
 TEST(RendererMpi, ABadConfigurationIsTheSameConfigErrorOnEveryRank) {
   std::string message;
   try {
