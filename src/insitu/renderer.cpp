@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "cinema_database.hpp"
 #include "config.hpp"
@@ -175,7 +176,7 @@ struct Renderer::Impl {
     }
   }
 
-  // A write error of an earlier image, on every rank.
+  // A write error of an image not yet reported, on every rank.
   void surface_write_errors() {
     const std::string local = queue->take_error();
     if (comm) {
@@ -283,28 +284,46 @@ struct Renderer::Impl {
     }
   }
 
+  // Scene `i` with its fields bound, when its cadence allows (step, time).
+  std::optional<Scene> bind_if_due(std::size_t i, std::int64_t step, double time) const {
+    const detail::SceneConfig& sc = config.scenes[i];
+    if (!detail::cadence_allows(sc.trigger, trigger_states[i], step, time)) return std::nullopt;
+    if (sc.trigger.condition && !fields.has(sc.trigger.condition->field))
+      throw InvalidArgument("scenes[" + std::to_string(i) + "].trigger.condition.field: no field '" +
+                            sc.trigger.condition->field + "' is registered (registered: " + fields.names() + ")");
+    return bind_fields(sc, i);
+  }
+
+  // The scenes due now, bound to the fields. A problem on any rank (an
+  // earlier write error, a field this rank did not register) is thrown on
+  // every rank here, before any collective of the rendering.
+  std::vector<std::pair<std::size_t, Scene>> due_scenes(std::int64_t step, double time) {
+    std::string problem = queue->take_error();
+    if (!comm && !problem.empty()) throw IoError(problem);
+    std::vector<std::pair<std::size_t, Scene>> due;
+    try {
+      for (std::size_t i = 0; i < config.scenes.size(); ++i)
+        if (std::optional<Scene> bound = bind_if_due(i, step, time)) due.emplace_back(i, std::move(*bound));
+    } catch (const std::exception& e) {
+      if (!comm) throw;
+      if (problem.empty()) problem = e.what();
+    }
+    if (comm) agree_and_gather(*comm, problem, {});
+    return due;
+  }
+
   PublishReport publish(std::int64_t step, double time) {
     const auto start = std::chrono::steady_clock::now();
     reload_if_changed();
-    surface_write_errors();
     PublishReport report;
-    std::vector<std::size_t> due_scenes;
-    for (std::size_t i = 0; i < config.scenes.size(); ++i)
-      if (detail::cadence_allows(config.scenes[i].trigger, trigger_states[i], step, time)) due_scenes.push_back(i);
-    if (!due_scenes.empty()) {
+    const std::vector<std::pair<std::size_t, Scene>> due = due_scenes(step, time);
+    if (!due.empty()) {
       const Box3 box = domain();
       const std::vector<FieldSet> sets = fields.field_sets();
       detail::SharedStatistics statistics(communicator(), fields);
-      for (const std::size_t i : due_scenes) {
+      for (const auto& [i, bound] : due) {
         const detail::SceneConfig& sc = config.scenes[i];
-        const Scene bound = bind_fields(sc, i);
-        if (sc.trigger.condition) {
-          detail::FieldCondition c = *sc.trigger.condition;
-          if (!fields.has(c.field))
-            throw InvalidArgument("scenes[" + std::to_string(i) + "].trigger.condition.field: no field '" +
-                                  c.field + "' is registered (registered: " + fields.names() + ")");
-          if (!condition_holds(c, statistics)) continue;
-        }
+        if (sc.trigger.condition && !condition_holds(*sc.trigger.condition, statistics)) continue;
         detail::record_firing(sc.trigger, trigger_states[i], time);
         const Scene resolved = statistics.resolve(bound, "scenes[" + std::to_string(i) + "]");
         render_scene(sc, resolved, box, sets, step, time, report);

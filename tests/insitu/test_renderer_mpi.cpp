@@ -98,6 +98,21 @@ TEST(RendererMpi, ARankWithoutBlocksPublishesWithTheOthers) {
   expect_same_everywhere(report.images[0].path, "s_v_000000.png");
 }
 
+// A field registered on some ranks only: every rank throws, none waits.
+TEST(RendererMpi, AFieldMissingOnOneRankIsAnErrorOnEveryRank) {
+  RankSpheres s;
+  const fs::path dir = shared_folder("missing_field");
+  vismo::Renderer r(comm(), vismo::ConfigSource::text(config(dir)));
+  if (comm().rank() != 1) r.add_field("distance", s.blocks);
+  std::string message;
+  try {
+    r.publish(0, 0);
+  } catch (const vismo::Error& e) {
+    message = e.what();
+  }
+  expect_same_everywhere(message, "rank 1 of " + std::to_string(comm().size()) + ": scenes[0] 's'");
+}
+
 TEST(RendererMpi, ABadConfigurationIsTheSameConfigErrorOnEveryRank) {
   std::string message;
   try {
