@@ -18,9 +18,11 @@ std::unique_ptr<Renderer> make_renderer(ProcessGroup& group, const std::string& 
 
 void print_step_json(const PublishReport& r, std::int64_t step, bool first) {
   std::printf("%s{\"step\": %lld, \"images\": %zu, \"blocking_seconds\": %.6f, \"queued_images\": %zu, "
-              "\"queued_bytes\": %llu, \"dropped_images\": %llu, \"render_seconds\": [",
+              "\"queued_bytes\": %llu, \"held_bytes\": %llu, \"field_bytes\": %llu, \"dropped_images\": %llu, "
+              "\"render_seconds\": [",
               first ? "" : ", ", static_cast<long long>(step), r.images.size(), r.blocking_seconds,
               r.queued_images, static_cast<unsigned long long>(r.queued_bytes),
+              static_cast<unsigned long long>(r.held_bytes), static_cast<unsigned long long>(r.field_bytes),
               static_cast<unsigned long long>(r.dropped_images));
   for (std::size_t i = 0; i < r.images.size(); ++i) std::printf("%s%.6f", i ? ", " : "", r.images[i].stats.total);
   std::printf("]}");
@@ -44,8 +46,9 @@ int run_config(ProcessGroup& group, const Params& data, const ConfigRunSettings&
     if (settings.json) {
       print_step_json(r, step, step == 0);
     } else {
-      std::printf("step %d: %zu images, publish blocked %.1f ms, %zu queued\n", step, r.images.size(),
-                  1e3 * r.blocking_seconds, r.queued_images);
+      std::printf("step %d: %zu images, publish blocked %.1f ms, %zu queued, vismo holds %.1f MB (fields %.1f MB)\n",
+                  step, r.images.size(), 1e3 * r.blocking_seconds, r.queued_images, 1e-6 * r.held_bytes,
+                  1e-6 * r.field_bytes);
       for (const PublishedImage& image : r.images)
         std::printf("  %-12s %-12s %7.1f ms  %s\n", image.scene.c_str(), image.view.c_str(), 1e3 * image.stats.total,
                     image.path.c_str());

@@ -77,6 +77,14 @@ struct PublishReport {
   std::size_t queued_images = 0;
   /// Bytes of images this rank holds for output when publish returned.
   std::uint64_t queued_bytes = 0;
+  /// Bytes vismo holds on this rank when publish returned: queued_bytes plus
+  /// the image-sized buffers and survey tables kept for the next frame
+  /// (up to 512 MiB; release_composite_buffers() frees them). Block tables,
+  /// ray queues and batches of a render are freed when it ends.
+  std::uint64_t held_bytes = 0;
+  /// Bytes of the registered fields' values on this rank (interior and
+  /// ghost nodes), to set held_bytes against.
+  std::uint64_t field_bytes = 0;
 };
 
 /// How serious a log message is.

@@ -17,6 +17,7 @@
 #include "output_queue.hpp"
 #include "shared_statistics.hpp"
 #include "vismo/composite.hpp"
+#include "vismo/detail/block_cache.hpp"
 #include "vismo/render.hpp"
 
 namespace vismo {
@@ -332,6 +333,8 @@ struct Renderer::Impl {
     report.dropped_images = queue->dropped();
     report.queued_images = queue->queued();
     report.queued_bytes = queue->bytes_held();
+    report.held_bytes = report.queued_bytes + detail::BlockCache::cached_bytes();
+    report.field_bytes = fields.field_bytes();
     report.blocking_seconds = seconds_since(start);
     return report;
   }

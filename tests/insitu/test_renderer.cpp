@@ -69,6 +69,8 @@ TEST(Renderer, PublishesEveryViewOfEveryDueSceneAndCloseWritesThemAll) {
     for (const vismo::PublishedImage& image : report.images)
       EXPECT_GT(fs::file_size(image.path), 0u) << image.path;
   EXPECT_GT(step2.blocking_seconds, 0.0);
+  EXPECT_EQ(step2.field_bytes, 2u * 16 * 16 * 16 * sizeof(float));
+  EXPECT_GE(step2.held_bytes, step2.queued_bytes);
 }
 
 TEST(Renderer, DueFollowsEveryTriggerKind) {
