@@ -1,4 +1,5 @@
 // Renders a tiny sphere through the installed vismo package and checks a few pixels and an error.
+#include <vismo/renderer.hpp>
 #include <vismo/vismo.hpp>
 
 #include <cmath>
@@ -51,10 +52,20 @@ int main() {
     io_error_ok = std::string(e.what()).find("no-such-directory") != std::string::npos;
   }
 
-  std::printf("vismo %s: centre %s, corner %s, error %s, png %s, io error %s\n", VISMO_VERSION_STRING,
-              centre_ok ? "ok" : "WRONG", corner_ok ? "ok" : "WRONG", error_ok ? "ok" : "WRONG",
-              png_ok ? "ok" : "WRONG", io_error_ok ? "ok" : "WRONG");
-  if (!(centre_ok && corner_ok && error_ok && png_ok && io_error_ok)) return 1;
+  // The in-situ component (vismo::insitu) parses its configuration with a yaml-cpp the consumer
+  // never sees; its errors arrive as vismo::ConfigError with their place.
+  bool config_error_ok = false;
+  try {
+    vismo::Renderer renderer(vismo::ConfigSource::text("scenes: 3\n"));
+  } catch (const vismo::ConfigError& e) {
+    config_error_ok = e.line() == 1 && e.key_path() == "scenes";
+  }
+
+  std::printf("vismo %s: centre %s, corner %s, error %s, png %s, io error %s, config error %s\n",
+              VISMO_VERSION_STRING, centre_ok ? "ok" : "WRONG", corner_ok ? "ok" : "WRONG",
+              error_ok ? "ok" : "WRONG", png_ok ? "ok" : "WRONG", io_error_ok ? "ok" : "WRONG",
+              config_error_ok ? "ok" : "WRONG");
+  if (!(centre_ok && corner_ok && error_ok && png_ok && io_error_ok && config_error_ok)) return 1;
   std::printf("vismo consumer: ok\n");
   return 0;
 }
