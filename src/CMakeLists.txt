@@ -68,3 +68,8 @@ add_subdirectory(composite)
 if(VISMO_WITH_MPI)
   add_subdirectory(mpi)
 endif()
+
+# The in-situ Renderer and its YAML configuration: target vismo::insitu.
+if(VISMO_WITH_INSITU)
+  add_subdirectory(insitu)
+endif()
