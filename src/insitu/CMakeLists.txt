@@ -26,9 +26,11 @@ vismo_set_warnings(vismo_insitu)
 
 # Installed as the "insitu" component: find_package(vismo COMPONENTS insitu).
 # yaml-cpp is private to the shared library; a static one needs it found.
-include(GNUInstallDirs)
-install(TARGETS vismo_insitu EXPORT vismoInsituTargets
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(EXPORT vismoInsituTargets NAMESPACE vismo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vismo)
+if(VISMO_INSTALL)
+  include(GNUInstallDirs)
+  install(TARGETS vismo_insitu EXPORT vismoInsituTargets
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT vismoInsituTargets NAMESPACE vismo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vismo)
+endif()
