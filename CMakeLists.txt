@@ -1,6 +1,6 @@
 # vismo: in-situ ray-casting visualization of scalar fields on Cartesian grids.
 cmake_minimum_required(VERSION 3.21)
-project(vismo VERSION 0.1.0 LANGUAGES CXX
+project(vismo VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "In-situ ray-casting of isosurfaces, slices and volumes")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -43,6 +43,8 @@ configure_file(include/vismo/version.hpp.in
                "${PROJECT_BINARY_DIR}/include/vismo/version.hpp" @ONLY)
 
 add_subdirectory(src)
+# The C interface (include/vismo/vismo.h) over the in-situ Renderer.
+add_subdirectory(bindings/c)
 
 if(VISMO_BUILD_APPS OR VISMO_BUILD_TESTS OR VISMO_BUILD_BENCHMARKS)
   add_subdirectory(apps/synthetic_spheres)

@@ -35,9 +35,10 @@ if(VISMO_WITH_HIGHWAY)
 endif()
 
 if(VISMO_WITH_MPI)
-  find_package(MPI QUIET COMPONENTS CXX)
-  if(NOT MPI_CXX_FOUND)
-    vismo_missing("MPI for C++" "libopenmpi-dev openmpi-bin")
+  # C for the C interface's MPI_Comm entry points (bindings/c).
+  find_package(MPI QUIET COMPONENTS C CXX)
+  if(NOT MPI_CXX_FOUND OR NOT MPI_C_FOUND)
+    vismo_missing("MPI for C and C++" "libopenmpi-dev openmpi-bin")
   endif()
 endif()
 

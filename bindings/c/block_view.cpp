@@ -1,0 +1,81 @@
+// Checks a C block description against itself and lays it onto a FieldView:
+// the strides of the allocated array, the data pointer moved to the first
+// node the view keeps.
+#include "block_view.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
+namespace vismo::detail {
+namespace {
+
+const char* const kAxisName[3] = {"x", "y", "z"};
+
+[[noreturn]] void refuse(const std::string& field, const std::string& what) {
+  throw InvalidArgument("field '" + field + "' " + what);
+}
+
+// Product of the extents, refusing any that are not positive or whose
+// product overflows.
+std::int64_t allocated_elements(const vismo_block& block, const std::string& field) {
+  std::int64_t product = 1;
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::int64_t n = block.allocated[axis];
+    if (n <= 0) refuse(field, std::string("has allocated extent ") + std::to_string(n) + " along " + kAxisName[axis]);
+    if (product > std::numeric_limits<std::int64_t>::max() / n) refuse(field, "has extents too large to address");
+    product *= n;
+  }
+  return product;
+}
+
+void check_ghosts(const vismo_block& block, const std::string& field) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::int64_t low = block.ghost_low[axis], high = block.ghost_high[axis];
+    if (low < 0 || high < 0) refuse(field, std::string("has a negative ghost width along ") + kAxisName[axis]);
+    const std::int64_t owned = block.allocated[axis] - low - high;
+    if (owned < 2)
+      refuse(field, std::string("has ") + std::to_string(owned) + " owned nodes along " + kAxisName[axis] +
+                        " (allocated " + std::to_string(block.allocated[axis]) + ", ghosts " +
+                        std::to_string(low) + " + " + std::to_string(high) + "); it needs at least 2");
+  }
+}
+
+template <class T>
+FieldView<T> view_of(const vismo_block& block, const std::string& field) {
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(block.allocated[0]);
+  const std::ptrdiff_t sz = sy * static_cast<std::ptrdiff_t>(block.allocated[1]);
+  const Strides3 strides{1, sy, sz};
+  int kept_ghost = std::numeric_limits<int>::max();
+  for (int axis = 0; axis < 3; ++axis) kept_ghost = std::min({kept_ghost, block.ghost_low[axis], block.ghost_high[axis]});
+  // The view's first element is node (-kept_ghost, -kept_ghost, -kept_ghost)
+  // of the owned range, which sits ghost_low - kept_ghost into the array.
+  std::ptrdiff_t skip = 0;
+  for (int axis = 0; axis < 3; ++axis) skip += (block.ghost_low[axis] - kept_ghost) * strides[axis];
+  const Dims3 owned{block.allocated[0] - block.ghost_low[0] - block.ghost_high[0],
+                    block.allocated[1] - block.ghost_low[1] - block.ghost_high[1],
+                    block.allocated[2] - block.ghost_low[2] - block.ghost_high[2]};
+  const T* first = static_cast<const T*>(block.data) + skip;
+  return FieldView<T>(first, owned, {block.origin[0], block.origin[1], block.origin[2]},
+                      {block.spacing[0], block.spacing[1], block.spacing[2]}, FieldLayout{kept_ghost, strides},
+                      field);
+}
+
+}  // namespace
+
+AnyField block_view(const vismo_block& block, const std::string& field) {
+  if (block.data == nullptr) refuse(field, "has a null data pointer");
+  if (block.type != VISMO_FLOAT32 && block.type != VISMO_FLOAT64)
+    refuse(field, "has element type " + std::to_string(static_cast<int>(block.type)) +
+                      " (VISMO_FLOAT32 or VISMO_FLOAT64 expected)");
+  const std::int64_t expected = allocated_elements(block, field);
+  if (block.element_count != expected)
+    refuse(field, "holds " + std::to_string(block.element_count) + " elements but its allocated extents " +
+                      std::to_string(block.allocated[0]) + "x" + std::to_string(block.allocated[1]) + "x" +
+                      std::to_string(block.allocated[2]) + " make " + std::to_string(expected));
+  check_ghosts(block, field);
+  if (block.type == VISMO_FLOAT32) return view_of<float>(block, field);
+  return view_of<double>(block, field);
+}
+
+}  // namespace vismo::detail
