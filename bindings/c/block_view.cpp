@@ -22,8 +22,10 @@ std::int64_t allocated_elements(const vismo_block& block, const std::string& fie
   std::int64_t product = 1;
   for (int axis = 0; axis < 3; ++axis) {
     const std::int64_t n = block.allocated[axis];
-    if (n <= 0) refuse(field, std::string("has allocated extent ") + std::to_string(n) + " along " + kAxisName[axis]);
-    if (product > std::numeric_limits<std::int64_t>::max() / n) refuse(field, "has extents too large to address");
+    if (n <= 0)
+      refuse(field, std::string("has allocated extent ") + std::to_string(n) + " along " + kAxisName[axis]);
+    if (product > std::numeric_limits<std::int64_t>::max() / n)
+      refuse(field, "has extents too large to address");
     product *= n;
   }
   return product;
@@ -32,7 +34,8 @@ std::int64_t allocated_elements(const vismo_block& block, const std::string& fie
 void check_ghosts(const vismo_block& block, const std::string& field) {
   for (int axis = 0; axis < 3; ++axis) {
     const std::int64_t low = block.ghost_low[axis], high = block.ghost_high[axis];
-    if (low < 0 || high < 0) refuse(field, std::string("has a negative ghost width along ") + kAxisName[axis]);
+    if (low < 0 || high < 0)
+      refuse(field, std::string("has a negative ghost width along ") + kAxisName[axis]);
     const std::int64_t owned = block.allocated[axis] - low - high;
     if (owned < 2)
       refuse(field, std::string("has ") + std::to_string(owned) + " owned nodes along " + kAxisName[axis] +
@@ -47,7 +50,8 @@ FieldView<T> view_of(const vismo_block& block, const std::string& field) {
   const std::ptrdiff_t sz = sy * static_cast<std::ptrdiff_t>(block.allocated[1]);
   const Strides3 strides{1, sy, sz};
   int kept_ghost = std::numeric_limits<int>::max();
-  for (int axis = 0; axis < 3; ++axis) kept_ghost = std::min({kept_ghost, block.ghost_low[axis], block.ghost_high[axis]});
+  for (int axis = 0; axis < 3; ++axis)
+    kept_ghost = std::min({kept_ghost, block.ghost_low[axis], block.ghost_high[axis]});
   // The view's first element is node (-kept_ghost, -kept_ghost, -kept_ghost)
   // of the owned range, which sits ghost_low - kept_ghost into the array.
   std::ptrdiff_t skip = 0;
@@ -57,8 +61,8 @@ FieldView<T> view_of(const vismo_block& block, const std::string& field) {
                     block.allocated[2] - block.ghost_low[2] - block.ghost_high[2]};
   const T* first = static_cast<const T*>(block.data) + skip;
   return FieldView<T>(first, owned, {block.origin[0], block.origin[1], block.origin[2]},
-                      {block.spacing[0], block.spacing[1], block.spacing[2]}, FieldLayout{kept_ghost, strides},
-                      field);
+                      {block.spacing[0], block.spacing[1], block.spacing[2]},
+                      FieldLayout{kept_ghost, strides}, field);
 }
 
 }  // namespace

@@ -15,18 +15,20 @@ void create_renderer(std::unique_ptr<Communicator> comm, const ConfigSource& sou
   *out = nullptr;
   auto handle = std::make_unique<vismo_renderer>();
   handle->comm = std::move(comm);
-  handle->renderer = handle->comm ? std::make_unique<Renderer>(*handle->comm, source)
-                                  : std::make_unique<Renderer>(source);
+  handle->renderer =
+      handle->comm ? std::make_unique<Renderer>(*handle->comm, source) : std::make_unique<Renderer>(source);
   *out = handle.release();
 }
 
 vismo::Renderer& renderer_of(vismo_renderer* handle, const char* call) {
-  if (handle == nullptr || !handle->renderer) throw InvalidArgument(std::string(call) + ": the renderer is null");
+  if (handle == nullptr || !handle->renderer)
+    throw InvalidArgument(std::string(call) + ": the renderer is null");
   return *handle->renderer;
 }
 
 const vismo::Renderer& renderer_of(const vismo_renderer* handle, const char* call) {
-  if (handle == nullptr || !handle->renderer) throw InvalidArgument(std::string(call) + ": the renderer is null");
+  if (handle == nullptr || !handle->renderer)
+    throw InvalidArgument(std::string(call) + ": the renderer is null");
   return *handle->renderer;
 }
 
@@ -50,14 +52,16 @@ const char* vismo_version(int* major, int* minor, int* patch) {
 
 vismo_status vismo_create_from_file(const char* path, vismo_renderer** renderer) {
   return guarded_call([&] {
-    create_renderer(nullptr, vismo::ConfigSource::file(required_text(path, "vismo_create_from_file: the path")),
+    create_renderer(nullptr,
+                    vismo::ConfigSource::file(required_text(path, "vismo_create_from_file: the path")),
                     renderer);
   });
 }
 
 vismo_status vismo_create_from_text(const char* yaml, vismo_renderer** renderer) {
   return guarded_call([&] {
-    create_renderer(nullptr, vismo::ConfigSource::text(required_text(yaml, "vismo_create_from_text: the text")),
+    create_renderer(nullptr,
+                    vismo::ConfigSource::text(required_text(yaml, "vismo_create_from_text: the text")),
                     renderer);
   });
 }
@@ -68,8 +72,9 @@ vismo_status vismo_add_field(vismo_renderer* renderer, const char* name, const v
     vismo::Renderer& r = renderer_of(renderer, "vismo_add_field");
     const std::string field = required_text(name, "vismo_add_field: the field name");
     if (block_count < 0 || (block_count > 0 && blocks == nullptr))
-      throw vismo::InvalidArgument("field '" + field + "': vismo_add_field got " + std::to_string(block_count) +
-                                   " blocks" + (blocks == nullptr ? " and a null block array" : ""));
+      throw vismo::InvalidArgument("field '" + field + "': vismo_add_field got " +
+                                   std::to_string(block_count) + " blocks" +
+                                   (blocks == nullptr ? " and a null block array" : ""));
     std::vector<vismo::AnyField> views;
     views.reserve(static_cast<std::size_t>(block_count));
     for (int b = 0; b < block_count; ++b) views.push_back(block_view(blocks[b], field));

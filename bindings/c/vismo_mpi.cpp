@@ -14,7 +14,8 @@ namespace {
 static_assert(sizeof(MPI_Fint) == sizeof(int), "vismo.h passes MPI_Fint as int");
 
 std::unique_ptr<vismo::Communicator> duplicate(MPI_Comm comm, const char* call) {
-  if (comm == MPI_COMM_NULL) throw vismo::InvalidArgument(std::string(call) + ": the communicator is MPI_COMM_NULL");
+  if (comm == MPI_COMM_NULL)
+    throw vismo::InvalidArgument(std::string(call) + ": the communicator is MPI_COMM_NULL");
   return std::make_unique<vismo::MpiCommunicator>(comm);
 }
 
@@ -31,20 +32,24 @@ using vismo::detail::required_text;
 extern "C" {
 
 vismo_status vismo_create_from_file_comm(MPI_Comm comm, const char* path, vismo_renderer** renderer) {
-  if (path == nullptr) return vismo::detail::fail(VISMO_ERROR_INVALID_ARGUMENT, "vismo_create: the path is null");
+  if (path == nullptr)
+    return vismo::detail::fail(VISMO_ERROR_INVALID_ARGUMENT, "vismo_create: the path is null");
   return create(comm, vismo::ConfigSource::file(path), renderer, "vismo_create_from_file_comm");
 }
 
 vismo_status vismo_create_from_text_comm(MPI_Comm comm, const char* yaml, vismo_renderer** renderer) {
-  if (yaml == nullptr) return vismo::detail::fail(VISMO_ERROR_INVALID_ARGUMENT, "vismo_create: the text is null");
+  if (yaml == nullptr)
+    return vismo::detail::fail(VISMO_ERROR_INVALID_ARGUMENT, "vismo_create: the text is null");
   return create(comm, vismo::ConfigSource::text(yaml), renderer, "vismo_create_from_text_comm");
 }
 
-vismo_status vismo_create_from_file_fortran_comm(int fortran_comm, const char* path, vismo_renderer** renderer) {
+vismo_status vismo_create_from_file_fortran_comm(int fortran_comm, const char* path,
+                                                 vismo_renderer** renderer) {
   return vismo_create_from_file_comm(MPI_Comm_f2c(fortran_comm), path, renderer);
 }
 
-vismo_status vismo_create_from_text_fortran_comm(int fortran_comm, const char* yaml, vismo_renderer** renderer) {
+vismo_status vismo_create_from_text_fortran_comm(int fortran_comm, const char* yaml,
+                                                 vismo_renderer** renderer) {
   return vismo_create_from_text_comm(MPI_Comm_f2c(fortran_comm), yaml, renderer);
 }
 

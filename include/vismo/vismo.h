@@ -76,9 +76,9 @@ vismo_status vismo_create_from_text(const char* yaml, vismo_renderer** renderer)
  *  works on a duplicate of the communicator. For an MPI_Comm, see
  *  vismo/mpi/vismo_mpi.h. */
 vismo_status vismo_create_from_file_fortran_comm(int fortran_comm, const char* path,
-                                                  vismo_renderer** renderer);
+                                                 vismo_renderer** renderer);
 vismo_status vismo_create_from_text_fortran_comm(int fortran_comm, const char* yaml,
-                                                  vismo_renderer** renderer);
+                                                 vismo_renderer** renderer);
 
 /** Registers (or replaces) this rank's `block_count` blocks of field `name`
  *  (the name the configuration uses; block_count may be 0). Views only: the

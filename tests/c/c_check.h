@@ -8,13 +8,13 @@
 
 #include "vismo/vismo.h"
 
-#define CHECK(condition)                                                                      \
-  do {                                                                                        \
-    if (!(condition)) {                                                                       \
-      fprintf(stderr, "%s:%d: CHECK(%s) failed (last error: %s)\n", __FILE__, __LINE__,       \
-              #condition, vismo_last_error());                                                \
-      return 1;                                                                               \
-    }                                                                                         \
+#define CHECK(condition)                                                                            \
+  do {                                                                                              \
+    if (!(condition)) {                                                                             \
+      fprintf(stderr, "%s:%d: CHECK(%s) failed (last error: %s)\n", __FILE__, __LINE__, #condition, \
+              vismo_last_error());                                                                  \
+      return 1;                                                                                     \
+    }                                                                                               \
   } while (0)
 
 #define CHECK_OK(call) CHECK((call) == VISMO_OK)

@@ -11,7 +11,8 @@
 /* A block of `allocated` nodes with the given ghosts, the first owned node
  * at `origin`, spacing 1 along every axis. */
 static inline vismo_block test_block(const void* data, vismo_type type, const int64_t allocated[3],
-                              const int32_t ghost_low[3], const int32_t ghost_high[3], const double origin[3]) {
+                                     const int32_t ghost_low[3], const int32_t ghost_high[3],
+                                     const double origin[3]) {
   vismo_block b;
   int axis;
   b.data = data;
@@ -30,7 +31,7 @@ static inline vismo_block test_block(const void* data, vismo_type type, const in
 /* Distance of each node's world position from `centre` (ghosts included),
  * as doubles, into `values` (allocated[0] x allocated[1] x allocated[2]). */
 static inline void fill_distance(double* values, const int64_t allocated[3], const int32_t ghost_low[3],
-                          const double origin[3], const double centre[3]) {
+                                 const double origin[3], const double centre[3]) {
   int64_t i, j, k;
   for (k = 0; k < allocated[2]; ++k)
     for (j = 0; j < allocated[1]; ++j)

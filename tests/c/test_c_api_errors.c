@@ -9,7 +9,8 @@
 
 static const char* const kConfig =
     "image: {width: 8, height: 8}\n"
-    "output: {directory: " VISMO_C_TEST_OUTPUT "/errors}\n"
+    "output: {directory: " VISMO_C_TEST_OUTPUT
+    "/errors}\n"
     "scenes:\n"
     "  - name: s\n"
     "    isosurfaces: [{field: rho, level: 1}]\n"
@@ -136,7 +137,8 @@ static int last_error_is_per_thread(void) {
 
 int main(void) {
   vismo_renderer* r = NULL;
-  if (version_is_reported() || bad_configuration_names_line_and_key() || null_renderer_is_refused_by_every_call())
+  if (version_is_reported() || bad_configuration_names_line_and_key() ||
+      null_renderer_is_refused_by_every_call())
     return 1;
   CHECK_OK(vismo_create_from_text(kConfig, &r));
   CHECK(r != NULL);

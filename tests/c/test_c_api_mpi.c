@@ -13,7 +13,8 @@
 
 static const char* const kConfig =
     "image: {width: 24, height: 16}\n"
-    "output: {directory: " VISMO_C_TEST_OUTPUT "/mpi, name: \"{scene}_{view}_{step}\"}\n"
+    "output: {directory: " VISMO_C_TEST_OUTPUT
+    "/mpi, name: \"{scene}_{view}_{step}\"}\n"
     "scenes:\n"
     "  - name: ball\n"
     "    trigger: {every_steps: 2}\n"
@@ -62,15 +63,16 @@ int main(int argc, char** argv) {
   if (!failed) failed = vismo_destroy(r) != VISMO_OK;
 
   r = NULL;
-  if (!failed) failed = vismo_create_from_text_fortran_comm(MPI_Comm_c2f(MPI_COMM_WORLD), kConfig, &r) != VISMO_OK;
+  if (!failed)
+    failed = vismo_create_from_text_fortran_comm(MPI_Comm_c2f(MPI_COMM_WORLD), kConfig, &r) != VISMO_OK;
   if (!failed) failed = render_split_ball(r, rank, ranks);
   if (!failed) failed = vismo_destroy(r) != VISMO_OK;
 
   /* Every rank gets the configuration error with its place in the text. */
   if (!failed) {
     r = (vismo_renderer*)&r;
-    failed = vismo_create_from_text_comm(MPI_COMM_WORLD, "scenes: 3\n", &r) != VISMO_ERROR_CONFIG || r != NULL ||
-             !last_error_mentions("scenes");
+    failed = vismo_create_from_text_comm(MPI_COMM_WORLD, "scenes: 3\n", &r) != VISMO_ERROR_CONFIG ||
+             r != NULL || !last_error_mentions("scenes");
   }
   if (!failed)
     failed = vismo_create_from_text_comm(MPI_COMM_NULL, kConfig, &r) != VISMO_ERROR_INVALID_ARGUMENT ||

@@ -16,7 +16,8 @@
 
 static const char* const kScenes =
     "image: {width: 24, height: 16}\n"
-    "output: {directory: " VISMO_C_TEST_OUTPUT "/scenes, name: \"{scene}_{view}\", asynchronous: false}\n"
+    "output: {directory: " VISMO_C_TEST_OUTPUT
+    "/scenes, name: \"{scene}_{view}\", asynchronous: false}\n"
     "scenes:\n"
     "  - name: surface\n"
     "    isosurfaces: [{field: distance, level: 3}]\n"
