@@ -11,6 +11,19 @@ option(VISMO_BUILD_APPS "Build apps/synthetic_spheres" ${PROJECT_IS_TOP_LEVEL})
 option(VISMO_WITH_HIGHWAY "Compile the Highway SIMD backend" ON)
 option(VISMO_WITH_VE "Compile the VE long-loop backend (also builds with the host compiler)" ON)
 option(VISMO_WITH_MPI "Compile the MPI renderer" ON)
+# The Fortran module (bindings/fortran) when a Fortran compiler is there;
+# C++-only users need none.
+include(CheckLanguage)
+check_language(Fortran)
+if(CMAKE_Fortran_COMPILER)
+  set(vismo_fortran_default ON)
+else()
+  set(vismo_fortran_default OFF)
+endif()
+option(VISMO_WITH_FORTRAN "Compile the Fortran module vismo over the C interface" ${vismo_fortran_default})
+if(VISMO_WITH_FORTRAN)
+  enable_language(Fortran)
+endif()
 option(VISMO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(VISMO_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
 set(VISMO_BACKEND "highway" CACHE STRING "Default backend: scalar, highway or ve")
@@ -43,8 +56,12 @@ configure_file(include/vismo/version.hpp.in
                "${PROJECT_BINARY_DIR}/include/vismo/version.hpp" @ONLY)
 
 add_subdirectory(src)
-# The C interface (include/vismo/vismo.h) over the in-situ Renderer.
+# The C interface (include/vismo/vismo.h) over the in-situ Renderer, and
+# the Fortran module over it.
 add_subdirectory(bindings/c)
+if(VISMO_WITH_FORTRAN)
+  add_subdirectory(bindings/fortran)
+endif()
 
 if(VISMO_BUILD_APPS OR VISMO_BUILD_TESTS OR VISMO_BUILD_BENCHMARKS)
   add_subdirectory(apps/synthetic_spheres)

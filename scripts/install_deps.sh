@@ -4,7 +4,8 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libhwy-dev              # Highway SIMD
-  libopenmpi-dev openmpi-bin  # MPI
+  libopenmpi-dev openmpi-bin  # MPI (with its Fortran bindings)
+  gfortran                # the Fortran module and its tests
   libopenimageio-dev      # image output
   libgtest-dev libgmock-dev   # tests
   libbenchmark-dev        # benchmarks
