@@ -36,6 +36,9 @@ endif()
 option(BUILD_SHARED_LIBS "Build vismo as a shared library" ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Installed libraries find the vismo libraries they link next to them, so
+# that a program linking -lvismo_c (pkg-config) alone runs from the prefix.
+set(CMAKE_INSTALL_RPATH "$ORIGIN")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(GNUInstallDirs)

@@ -14,3 +14,17 @@ target_compile_options(vismo_fortran PRIVATE -std=f2008 -Wall -Wextra)
 if(VISMO_WARNINGS_AS_ERRORS)
   target_compile_options(vismo_fortran PRIVATE -Werror)
 endif()
+
+# Installed as the "fortran" component: find_package(vismo COMPONENTS
+# fortran), and the pkg-config module vismo-fortran. The module file goes to
+# include/vismo/fortran, the source to share/vismo/fortran.
+install(TARGETS vismo_fortran EXPORT vismoFortranTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES "${vismo_fortran_module_dir}/vismo.mod" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vismo/fortran)
+install(FILES vismo.f90 DESTINATION ${CMAKE_INSTALL_DATADIR}/vismo/fortran)
+install(EXPORT vismoFortranTargets NAMESPACE vismo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vismo)
+set(VISMO_FORTRAN_COMPILER "${CMAKE_Fortran_COMPILER_ID} ${CMAKE_Fortran_COMPILER_VERSION}")
+configure_file(vismo-fortran.pc.in "${PROJECT_BINARY_DIR}/pkgconfig/vismo-fortran.pc" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/pkgconfig/vismo-fortran.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

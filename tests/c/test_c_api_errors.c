@@ -33,7 +33,7 @@ static int bad_configuration_names_line_and_key(void) {
   CHECK(r == NULL);
   CHECK(last_error_mentions("3:5"));
   CHECK(last_error_mentions("scenes[0].isosurface"));
-  CHECK(vismo_create_from_file("/nonexistent/vismo.yaml", &r) != VISMO_OK);
+  CHECK(vismo_create_from_file("/nonexistent/vismo.yaml", &r) == VISMO_ERROR_CONFIG);
   CHECK(last_error_mentions("/nonexistent/vismo.yaml"));
   CHECK(vismo_create_from_text(NULL, &r) == VISMO_ERROR_INVALID_ARGUMENT);
   CHECK(vismo_create_from_text(kConfig, NULL) == VISMO_ERROR_INVALID_ARGUMENT);
@@ -110,8 +110,8 @@ static int publish_without_the_field_names_it(vismo_renderer* r) {
   CHECK_OK(vismo_due(r, 0, 0.0, &due));
   CHECK(due == 1);
   CHECK(vismo_due(r, 0, 0.0, NULL) == VISMO_ERROR_INVALID_ARGUMENT);
-  CHECK(vismo_publish(r, 0, 0.0, NULL) != VISMO_OK);
-  CHECK(last_error_mentions("'rho'"));
+  CHECK(vismo_publish(r, 0, 0.0, NULL) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("no field 'rho' is registered"));
   return 0;
 }
 

@@ -110,3 +110,48 @@ message(STATUS "install_consumer: ${out}")
 if(NOT rc EQUAL 0 OR NOT out MATCHES "vismo consumer: ok")
   message(FATAL_ERROR "install_consumer: the consumer failed (${rc}):\n${out}\n${err}")
 endif()
+
+# The C interface and the Fortran module, as the codes they serve build: a plain Makefile with
+# pkg-config (vismo.pc, vismo-fortran.pc) for a C and a Fortran program, and a Fortran CMake project
+# with find_package(vismo COMPONENTS fortran). With the shared library only: the static package's
+# CMake side is what install_consumer_static checks.
+if(NOT VISMO_SOURCE_DIR AND EXISTS "${STAGING_DIR}/include/vismo/vismo.h")
+  file(GLOB_RECURSE pc_files "${STAGING_DIR}/*/pkgconfig/vismo.pc")
+  list(GET pc_files 0 pc_file)
+  get_filename_component(pc_dir "${pc_file}" DIRECTORY)
+  set(make_dir "${CONSUMER_BINARY_DIR}/make")
+  file(MAKE_DIRECTORY "${make_dir}")
+  get_filename_component(install_tests_dir "${CONSUMER_SOURCE_DIR}" DIRECTORY)
+  set(targets c_consumer)
+  if(EXISTS "${pc_dir}/vismo-fortran.pc")
+    list(APPEND targets fortran_consumer)
+  endif()
+  run_step("make ${targets} with pkg-config"
+           ${CMAKE_COMMAND} -E env "PKG_CONFIG_PATH=${pc_dir}"
+           make -C "${make_dir}" -f "${install_tests_dir}/consumer_make/Makefile"
+           "SRC_DIR=${install_tests_dir}/consumer_make" "EXTRA_FLAGS=${consumer_flags}" ${targets})
+  foreach(program ${targets})
+    execute_process(COMMAND "${make_dir}/${program}" WORKING_DIRECTORY "${make_dir}"
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    message(STATUS "install_consumer: ${out}")
+    if(NOT rc EQUAL 0 OR NOT out MATCHES "consumer: ok")
+      message(FATAL_ERROR "install_consumer: ${program} failed (${rc}):\n${out}\n${err}")
+    endif()
+  endforeach()
+
+  if(EXISTS "${pc_dir}/vismo-fortran.pc")
+    set(fortran_dir "${CONSUMER_BINARY_DIR}/fortran")
+    run_step("configure the Fortran consumer"
+             ${CMAKE_COMMAND} -S "${install_tests_dir}/consumer_fortran" -B "${fortran_dir}" -G "${GENERATOR}"
+             ${make_program_arg} "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" "-DCMAKE_PREFIX_PATH=${STAGING_DIR}"
+             "-DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF" "-DCMAKE_Fortran_FLAGS=${consumer_flags}"
+             "-DCMAKE_EXE_LINKER_FLAGS=${consumer_flags}" "-DCONSUMER_WARNINGS_AS_ERRORS=${WARNINGS_AS_ERRORS}")
+    run_step("build the Fortran consumer" ${CMAKE_COMMAND} --build "${fortran_dir}" ${config_args})
+    execute_process(COMMAND "${fortran_dir}/vismo_fortran_consumer" WORKING_DIRECTORY "${fortran_dir}"
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    message(STATUS "install_consumer: ${out}")
+    if(NOT rc EQUAL 0 OR NOT out MATCHES "vismo fortran consumer: ok")
+      message(FATAL_ERROR "install_consumer: the Fortran consumer failed (${rc}):\n${out}\n${err}")
+    endif()
+  endif()
+endif()
