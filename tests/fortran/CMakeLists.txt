@@ -71,3 +71,16 @@ $<TARGET_FILE:test_fortran_stop> shape 2>&1; echo exit $?")
   set_tests_properties(${mpi_tests} PROPERTIES TIMEOUT 300 ENVIRONMENT "${fortran_mpi_env}")
   set_tests_properties(fortran_mpi_np1 fortran_mpi_np2 PROPERTIES RESOURCE_LOCK vismo_fortran_mpi)
 endif()
+
+# The demo (apps/fortran_demo), built with traps armed, at 2 and 4 ranks.
+if(TARGET fortran_demo)
+  foreach(ranks 2 4)
+    add_test(NAME fortran_demo_np${ranks}
+             COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:fortran_demo> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                     -DRANKS=${ranks} -DCONFIG=${PROJECT_SOURCE_DIR}/apps/fortran_demo/fortran_demo.yaml
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/demo_np${ranks}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fortran_demo.cmake)
+    set_tests_properties(fortran_demo_np${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 300
+                         ENVIRONMENT "${fortran_mpi_env}")
+  endforeach()
+endif()

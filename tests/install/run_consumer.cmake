@@ -153,5 +153,21 @@ if(NOT VISMO_SOURCE_DIR AND EXISTS "${STAGING_DIR}/include/vismo/vismo.h")
     if(NOT rc EQUAL 0 OR NOT out MATCHES "vismo fortran consumer: ok")
       message(FATAL_ERROR "install_consumer: the Fortran consumer failed (${rc}):\n${out}\n${err}")
     endif()
+
+    # The Fortran demo's own Makefile (mpifort and pkg-config), as its README line builds it; the
+    # fortran_demo tests run the CMake-built one.
+    get_filename_component(demo_source "${install_tests_dir}/../../apps/fortran_demo" ABSOLUTE)
+    find_program(MPIFORT mpifort)
+    if(MPIFORT AND EXISTS "${demo_source}/Makefile")
+      set(demo_dir "${CONSUMER_BINARY_DIR}/fortran_demo")
+      file(MAKE_DIRECTORY "${demo_dir}")
+      run_step("make the Fortran demo with pkg-config"
+               ${CMAKE_COMMAND} -E env "PKG_CONFIG_PATH=${pc_dir}"
+               make -C "${demo_dir}" -f "${demo_source}/Makefile" "SRC_DIR=${demo_source}"
+               "EXTRA_FLAGS=${consumer_flags}")
+      if(NOT EXISTS "${demo_dir}/fortran_demo")
+        message(FATAL_ERROR "install_consumer: the demo's Makefile made no ${demo_dir}/fortran_demo")
+      endif()
+    endif()
   endif()
 endif()
