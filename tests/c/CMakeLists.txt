@@ -13,6 +13,12 @@ function(vismo_add_c_test name)
 endfunction()
 
 vismo_add_c_test(test_c_api_errors Threads::Threads)
+# vismo.h as C++, with only its own include folder (no other vismo header).
+add_library(vismo_h_as_cxx OBJECT vismo_h_as_cxx.cpp)
+target_include_directories(vismo_h_as_cxx PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_features(vismo_h_as_cxx PRIVATE cxx_std_17)
+vismo_set_warnings(vismo_h_as_cxx)
+add_dependencies(test_c_api_errors vismo_h_as_cxx)
 add_test(NAME c_api_errors COMMAND test_c_api_errors)
 
 vismo_add_c_test(test_c_api_scenes)

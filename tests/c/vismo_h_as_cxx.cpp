@@ -1,0 +1,6 @@
+// vismo.h compiles as C++ on its own (no vismo C++ header behind it): this
+// file is built, warning-free, as part of the C interface's tests.
+#include "vismo/vismo.h"
+
+static_assert(VISMO_OK == 0, "VISMO_OK is 0 in C and C++");
+static_assert(sizeof(vismo_block) > 0, "vismo_block is a complete type");
