@@ -19,37 +19,53 @@ std::unique_ptr<vismo::Communicator> duplicate(MPI_Comm comm, const char* call) 
   return std::make_unique<vismo::MpiCommunicator>(comm);
 }
 
-vismo_status create(MPI_Comm comm, const vismo::ConfigSource& source, vismo_renderer** renderer,
+// A renderer over `comm` from a file (`is_file`) or text named by `value`.
+vismo_status create(MPI_Comm comm, const char* value, bool is_file, vismo_renderer** renderer,
                     const char* call) {
-  return vismo::detail::guarded_call(
-      [&] { vismo::detail::create_renderer(duplicate(comm, call), source, renderer); });
+  return vismo::detail::guarded_call([&] {
+    const std::string what = std::string(call) + (is_file ? ": the path" : ": the text");
+    const char* text = vismo::detail::required_text(value, what.c_str());
+    const vismo::ConfigSource source =
+        is_file ? vismo::ConfigSource::file(text) : vismo::ConfigSource::text(text);
+    vismo::detail::create_renderer(duplicate(comm, call), source, renderer);
+  });
+}
+
+// MPI_Comm_f2c needs MPI between MPI_Init and MPI_Finalize.
+bool mpi_is_running() {
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
+  MPI_Finalized(&finalized);
+  return initialized != 0 && finalized == 0;
+}
+
+vismo_status not_running(const char* call, vismo_renderer** renderer) {
+  if (renderer != nullptr) *renderer = nullptr;
+  return vismo::detail::fail(VISMO_ERROR_RUNTIME,
+                             std::string(call) + ": MPI is not initialised (or already finalised)");
 }
 
 }  // namespace
 
-using vismo::detail::required_text;
-
 extern "C" {
 
 vismo_status vismo_create_from_file_comm(MPI_Comm comm, const char* path, vismo_renderer** renderer) {
-  if (path == nullptr)
-    return vismo::detail::fail(VISMO_ERROR_INVALID_ARGUMENT, "vismo_create: the path is null");
-  return create(comm, vismo::ConfigSource::file(path), renderer, "vismo_create_from_file_comm");
+  return create(comm, path, true, renderer, "vismo_create_from_file_comm");
 }
 
 vismo_status vismo_create_from_text_comm(MPI_Comm comm, const char* yaml, vismo_renderer** renderer) {
-  if (yaml == nullptr)
-    return vismo::detail::fail(VISMO_ERROR_INVALID_ARGUMENT, "vismo_create: the text is null");
-  return create(comm, vismo::ConfigSource::text(yaml), renderer, "vismo_create_from_text_comm");
+  return create(comm, yaml, false, renderer, "vismo_create_from_text_comm");
 }
 
 vismo_status vismo_create_from_file_fortran_comm(int fortran_comm, const char* path,
                                                  vismo_renderer** renderer) {
+  if (!mpi_is_running()) return not_running("vismo_create_from_file_fortran_comm", renderer);
   return vismo_create_from_file_comm(MPI_Comm_f2c(fortran_comm), path, renderer);
 }
 
 vismo_status vismo_create_from_text_fortran_comm(int fortran_comm, const char* yaml,
                                                  vismo_renderer** renderer) {
+  if (!mpi_is_running()) return not_running("vismo_create_from_text_fortran_comm", renderer);
   return vismo_create_from_text_comm(MPI_Comm_f2c(fortran_comm), yaml, renderer);
 }
 
