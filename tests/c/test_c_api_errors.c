@@ -36,10 +36,10 @@ static int bad_configuration_names_line_and_key(void) {
   CHECK(vismo_create_from_file("/nonexistent/vismo.yaml", &r) == VISMO_ERROR_CONFIG);
   CHECK(last_error_mentions("/nonexistent/vismo.yaml"));
   CHECK(vismo_create_from_text(NULL, &r) == VISMO_ERROR_INVALID_ARGUMENT);
-  /* This program never initialises MPI. */
+  /* This program never initialises MPI (and vismo may be built without it). */
   CHECK(vismo_create_from_text_fortran_comm(0, kConfig, &r) == VISMO_ERROR_RUNTIME);
   CHECK(r == NULL);
-  CHECK(last_error_mentions("MPI is not initialised"));
+  CHECK(last_error_mentions("MPI is not initialised") || last_error_mentions("built without MPI"));
   CHECK(vismo_create_from_text(kConfig, NULL) == VISMO_ERROR_INVALID_ARGUMENT);
   return 0;
 }
