@@ -1,6 +1,6 @@
 # vismo: in-situ ray-casting visualization of scalar fields on Cartesian grids.
 cmake_minimum_required(VERSION 3.21)
-project(vismo VERSION 0.1.0 LANGUAGES CXX
+project(vismo VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "In-situ ray-casting of isosurfaces, slices and volumes")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -13,6 +13,19 @@ option(VISMO_WITH_VE "Compile the VE long-loop backend (also builds with the hos
 option(VISMO_WITH_MPI "Compile the MPI renderer" ON)
 option(VISMO_WITH_INSITU "Build the in-situ layer (Renderer, YAML configuration), which needs yaml-cpp" ON)
 option(VISMO_INSTALL "Generate vismo's install rules and CMake package" ${PROJECT_IS_TOP_LEVEL})
+# The Fortran module (bindings/fortran) when a Fortran compiler is there;
+# C++-only users need none.
+include(CheckLanguage)
+check_language(Fortran)
+if(CMAKE_Fortran_COMPILER)
+  set(vismo_fortran_default ON)
+else()
+  set(vismo_fortran_default OFF)
+endif()
+option(VISMO_WITH_FORTRAN "Compile the Fortran module vismo over the C interface" ${vismo_fortran_default})
+if(VISMO_WITH_FORTRAN)
+  enable_language(Fortran)
+endif()
 option(VISMO_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(VISMO_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
 set(VISMO_BACKEND "highway" CACHE STRING "Default backend: scalar, highway or ve")
@@ -48,6 +61,10 @@ endif()
 # directory's scope, so a parent's BUILD_SHARED_LIBS (or its absence) stays as it was.
 set(BUILD_SHARED_LIBS ${VISMO_BUILD_SHARED})
 set(CMAKE_CXX_EXTENSIONS OFF)
+# Installed libraries find the vismo libraries they link next to them, so
+# that a program linking -lvismo_c (pkg-config) alone runs from the prefix.
+# A variable of this directory's scope: a parent's own RPATH stays as it was.
+set(CMAKE_INSTALL_RPATH "$ORIGIN")
 
 include(GNUInstallDirs)
 include(VismoWarnings)
@@ -67,9 +84,20 @@ configure_file(include/vismo/version.hpp.in
                "${PROJECT_BINARY_DIR}/include/vismo/version.hpp" @ONLY)
 
 add_subdirectory(src)
+# The C interface (include/vismo/vismo.h) over the in-situ Renderer, and
+# the Fortran module over it.
+if(VISMO_WITH_INSITU)
+  add_subdirectory(bindings/c)
+  if(VISMO_WITH_FORTRAN)
+    add_subdirectory(bindings/fortran)
+  endif()
+endif()
 
 if(VISMO_BUILD_APPS OR VISMO_BUILD_TESTS OR VISMO_BUILD_BENCHMARKS)
   add_subdirectory(apps/synthetic_spheres)
+endif()
+if((VISMO_BUILD_APPS OR VISMO_BUILD_TESTS) AND TARGET vismo::fortran AND VISMO_WITH_MPI)
+  add_subdirectory(apps/fortran_demo)
 endif()
 if(VISMO_BUILD_TESTS)
   enable_testing()
