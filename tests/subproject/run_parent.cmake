@@ -1,6 +1,6 @@
-# Run by the subproject tests (cmake -P): configures tests/subproject/parent twice, with vismo's
-# optional parts on and with the in-situ layer and MPI off, and checks what the generated build
-# would install.
+# Run by the subproject tests (cmake -P): configures tests/subproject/parent, with vismo's optional
+# parts on (VARIANT default) or with the in-situ layer and MPI off (VARIANT lean; without VARIANT,
+# both in turn), and checks what the generated build would install.
 foreach(var VISMO_SOURCE_DIR PARENT_SOURCE_DIR PARENT_BINARY_DIR HOW GENERATOR CXX_COMPILER)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "run_parent.cmake: -D${var}=... is required")
@@ -16,6 +16,10 @@ set(variants "default" "lean:-DVISMO_WITH_INSITU=OFF,-DVISMO_WITH_MPI=OFF")
 foreach(variant ${variants})
   string(REGEX REPLACE "[:,]" ";" parts "${variant}")
   list(POP_FRONT parts name)
+  if(VARIANT AND NOT name STREQUAL VARIANT)
+    continue()
+  endif()
+  set(configured TRUE)
   set(binary_dir "${PARENT_BINARY_DIR}/${name}")
   set(expect_insitu ON)
   if(name STREQUAL "lean")
@@ -44,3 +48,6 @@ foreach(variant ${variants})
     endif()
   endforeach()
 endforeach()
+if(NOT configured)
+  message(FATAL_ERROR "run_parent.cmake: no variant named '${VARIANT}'")
+endif()
