@@ -36,10 +36,16 @@ if(VISMO_SOURCE_DIR)
   # packaging depends on neither (the VE objects bring no dependency; Highway's, which the package
   # must recreate, is there with one target as with five), the suite's own build tests both, and
   # their kernels are most of the library's compile time.
+  # Optimised at -O1: the package's configuration-specific files are those of BUILD_TYPE all the same,
+  # and the kernels compile in less than half the time of -O3.
+  set(optimisation_arg)
+  if(BUILD_TYPE STREQUAL "Release")
+    set(optimisation_arg "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG")
+  endif()
   run_step("configure a static vismo"
            ${CMAKE_COMMAND} -S "${VISMO_SOURCE_DIR}" -B "${VISMO_BUILD_DIR}" -G "${GENERATOR}" ${make_program_arg}
            "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" -DBUILD_SHARED_LIBS=OFF
-           -DCMAKE_CXX_FLAGS=-DHWY_COMPILE_ONLY_STATIC -DVISMO_WITH_VE=OFF
+           -DCMAKE_CXX_FLAGS=-DHWY_COMPILE_ONLY_STATIC -DVISMO_WITH_VE=OFF ${optimisation_arg}
            -DVISMO_BUILD_TESTS=OFF -DVISMO_BUILD_BENCHMARKS=OFF -DVISMO_BUILD_APPS=OFF
            "-DVISMO_SANITIZE=${SANITIZE}" "-DVISMO_WARNINGS_AS_ERRORS=${WARNINGS_AS_ERRORS}")
   # Everything the install step installs (the library and, with MPI, the vismo::mpi component).
