@@ -25,11 +25,11 @@ target_link_libraries(vismo PRIVATE Threads::Threads)
 # when it is static.
 get_target_property(vismo_library_type vismo TYPE)
 if(vismo_library_type STREQUAL "STATIC_LIBRARY")
-  target_sources(vismo PRIVATE image_io.cpp)
+  target_sources(vismo PRIVATE image_io.cpp atomic_file.cpp)
   target_link_libraries(vismo PRIVATE PkgConfig::OIIO)
   target_compile_definitions(vismo PRIVATE VISMO_IMAGE_IO_BUILTIN)
 else()
-  add_library(vismo_image_io MODULE image_io.cpp)
+  add_library(vismo_image_io MODULE image_io.cpp atomic_file.cpp)
   # vismo's headers only: the module is loaded into processes that already
   # hold libvismo, and must not depend on it at build time (vismo depends on it).
   target_include_directories(vismo_image_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include

@@ -4,6 +4,7 @@
 // first write (image_io_loader.cpp); compiled into a static libvismo.
 #include "image_io_oiio.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "atomic_file.hpp"
 #include "thread_count.hpp"
 #include "vismo/detail/block_cache.hpp"
 #include "vismo/error.hpp"
@@ -58,16 +60,16 @@ void to_bytes(const float* rgba, int channels, std::size_t n, std::uint8_t* out)
   for (auto& t : pool) t.join();
 }
 
-}  // namespace
-
-void write_image_oiio(const Image& image, const std::string& path, const ImageWriteOptions& options) {
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw IoError("write_image: no writer for '" + path + "': " + OIIO::geterror());
-  const bool float_format = out->format_name() == std::string("openexr");
+// Opens `out` on `name` and writes the image in the writer's format: float
+// R, G, B, A, Z for EXR, else bytes. Throws IoError naming `target`.
+void encode(OIIO::ImageOutput& out, const std::string& name, const Image& image, const ImageWriteOptions& options,
+            const std::string& target) {
   const int w = image.width(), h = image.height();
   const std::size_t n = image.pixel_count();
-
-  if (float_format) {
+  const auto check = [&](bool ok, const char* what) {
+    if (!ok) throw IoError("write_image: " + std::string(what) + " '" + target + "' failed: " + out.geterror());
+  };
+  if (out.format_name() == std::string("openexr")) {
     OIIO::ImageSpec spec(w, h, 5, OIIO::TypeDesc::FLOAT);
     spec.channelnames = {"R", "G", "B", "A", "Z"};
     spec.alpha_channel = 3;
@@ -77,9 +79,8 @@ void write_image_oiio(const Image& image, const std::string& path, const ImageWr
       std::copy_n(image.rgba() + 4 * p, 4, px.data() + 5 * p);
       px[5 * p + 4] = image.depth()[p];
     }
-    if (!out->open(path, spec)) throw IoError("write_image: cannot open '" + path + "': " + out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, px.data()))
-      throw IoError("write_image: writing '" + path + "' failed: " + out->geterror());
+    check(out.open(name, spec), "opening");
+    check(out.write_image(OIIO::TypeDesc::FLOAT, px.data()), "writing");
   } else {
     const int channels = options.alpha ? 4 : 3;
     OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::UINT8);
@@ -90,11 +91,31 @@ void write_image_oiio(const Image& image, const std::string& path, const ImageWr
     std::vector<std::uint8_t, detail::UninitializedCachedAllocator<std::uint8_t>> px(
         static_cast<std::size_t>(channels) * n);
     to_bytes(image.rgba(), channels, n, px.data());
-    if (!out->open(path, spec)) throw IoError("write_image: cannot open '" + path + "': " + out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::UINT8, px.data()))
-      throw IoError("write_image: writing '" + path + "' failed: " + out->geterror());
+    check(out.open(name, spec), "opening");
+    check(out.write_image(OIIO::TypeDesc::UINT8, px.data()), "writing");
   }
-  if (!out->close()) throw IoError("write_image: closing '" + path + "' failed: " + out->geterror());
+  check(out.close(), "closing");
+}
+
+}  // namespace
+
+// Formats OpenImageIO can write to memory (PNG, EXR, TIFF, ...) are encoded
+// there and written with every result checked: OpenImageIO's PNG writer
+// reports success on a full disk. The others write the temporary file
+// themselves, which still keeps a torn file from the target's name.
+void write_image_oiio(const Image& image, const std::string& path, const ImageWriteOptions& options) {
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw IoError("write_image: no writer for '" + path + "': " + OIIO::geterror());
+  ReplacementFile file(path);
+  // Kept per thread: its capacity serves the next frame without page faults.
+  thread_local std::vector<unsigned char> encoded;
+  encoded.clear();
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  const bool in_memory = out->set_ioproxy(&memory);
+  if (!in_memory) file.close_for_writer();
+  encode(*out, file.path(), image, options, path);
+  if (in_memory) file.write(encoded.data(), encoded.size());
+  file.commit();
 }
 
 }  // namespace detail

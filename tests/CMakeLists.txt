@@ -19,7 +19,7 @@ foreach(source ${VISMO_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   # Only the image tests read files back (through OpenImageIO); the others
   # start without it (see src/image_io_loader.cpp).
-  if(name STREQUAL "test_image_io")
+  if(name MATCHES "^test_image_io")
     vismo_add_gtest(${name} SOURCES ${source} LIBS PkgConfig::OIIO)
   else()
     vismo_add_gtest(${name} SOURCES ${source})

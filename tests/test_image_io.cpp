@@ -14,26 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "scratch_directory.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory per test (ctest runs tests in parallel), removed afterwards.
-class ImageIo : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() / ("vismo-image-io-" + std::to_string(::getpid()) + "-" + test);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+using ImageIo = vismo_test::ScratchDirectory;
 
 // A 7x5 image (odd sizes catch row-stride mistakes) whose every channel has its own byte value, each
 // stored as a linear value within 0.4/255 of byte/255 (so the rounding is unambiguous), some beyond

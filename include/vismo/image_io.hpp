@@ -25,6 +25,18 @@ struct ImageWriteOptions {
 /// Writes `image` (premultiplied colour, expected already flattened onto
 /// its background) to `path`. 8-bit formats get linear values times 255,
 /// rounded. Throws IoError naming the path when it cannot be written.
+///
+/// Atomic: the image goes to a hidden temporary file in the same folder
+/// (".<name>.<pid>-<n><extension>"), every write and the close checked (a
+/// full disk or a file-size limit is an IoError), then is renamed to `path`.
+/// A reader, or a process killed mid-write, finds at `path` the previous
+/// complete file or the new one, never a part; a killed process may leave
+/// its temporary file behind. The data reaches the operating system, not
+/// necessarily the disk (no fsync): a machine crash may lose the newest
+/// image. A `path` that exists and is no regular file (/dev/null, a FIFO)
+/// is written in place; a symbolic link's target is replaced, not the link.
+/// Safe to call from several threads at once, even for the same path (the
+/// last rename wins).
 void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options = {});
 
 /// Loads the image writer (OpenImageIO) now rather than on the first
