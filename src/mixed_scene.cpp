@@ -13,6 +13,11 @@
 namespace vismo::detail {
 namespace {
 
+// The narrowest value range a value table may span: its nodes per unit
+// value, 255 / span, must stay finite in float.
+constexpr double kSmallestTableSpan = 1e-30;
+
+
 bool translucent(const Slice& s) { return s.opacity < 1.0f; }
 
 // A colormap over values [lo, hi] on kValueTableSize nodes.
@@ -90,19 +95,23 @@ void validate_volume_and_slices(const Scene& scene) {
   if (!scene.volume) return;
   const TransferFunction& tf = scene.volume->transfer;
   const std::string key = "scene.volume.transfer";
-  require(std::isfinite(tf.unit_distance) && tf.unit_distance > 0.0, key + ".unit_distance must be finite and > 0");
+  require(std::isfinite(tf.unit_distance) && tf.unit_distance >= 1e-15 && tf.unit_distance <= 1e15, key + ".unit_distance must lie in [1e-15, 1e15]");
   require(std::isfinite(tf.range_lo) && std::isfinite(tf.range_hi) && tf.range_lo < tf.range_hi,
           key + ".range_lo/range_hi must be finite with range_lo < range_hi");
   for (std::size_t k = 0; k < tf.extinction.size(); ++k) {
     const ExtinctionStop& s = tf.extinction[k];
     const std::string stop = key + ".extinction[" + std::to_string(k) + "]";
     require(std::isfinite(s.value), stop + ".value must be finite");
-    require(std::isfinite(s.extinction) && s.extinction >= 0.0, stop + ".extinction must be finite and >= 0");
+    // Held in float and multiplied by colours, segment lengths and
+    // 1 / unit_distance: each factor at most 1e15 keeps every product finite
+    // (a segment at an optical depth of 1e15 is opaque to float anyway).
+    require(std::isfinite(s.extinction) && s.extinction >= 0.0 && s.extinction <= 1e15, stop + ".extinction must lie in [0, 1e15]");
     require(k == 0 || s.value >= tf.extinction[k - 1].value, stop + ".value must not be below the stop before it");
   }
   if (!tf.extinction.empty())
-    require(tf.extinction.back().value > tf.extinction.front().value,
-            key + ".extinction: the stops must span a value range (last value above the first)");
+    // The value table's nodes per unit value, 255 / span, is held in float.
+    require(tf.extinction.back().value - tf.extinction.front().value >= kSmallestTableSpan,
+            key + ".extinction: the stops must span a value range of at least 1e-30 (last value above the first)");
   require(scene.options.refinement != HitRefinement::exact,
           "options.refinement: exact is for isosurface-only scenes; a volume marches with fixed steps");
 }
@@ -133,6 +142,8 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
         std::visit([&](const auto& v) { min_max(v, lo, hi); }, select_field(set, s.field, key));
       if (!(hi > lo)) hi = lo + 1.0;  // a constant field maps to the colormap's start
     }
+    require(hi - lo >= kSmallestTableSpan, key + ".range: spans less than 1e-30 (given, or the field's values); "
+                                                 "rescale the field or widen the range");
     plan.slice_colors.emplace_back();
     fill_colors(plan.slice_colors.back(), s.colormap, lo, hi, lo, hi);
     plan.slice_planes.push_back({s.plane.point, s.plane.normal / length(s.plane.normal)});

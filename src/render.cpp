@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <string>
@@ -41,6 +42,7 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
 // (a few thousand rays) in cache while giving 2048 tiles for 2048x1024.
 constexpr int kTileWidth = 64;
 constexpr int kTileHeight = 16;
+constexpr float kSmallestStep = 1.0f / 1024.0f;
 
 using detail::require;
 
@@ -68,18 +70,28 @@ void validate_scene(const Scene& scene) {
     const Isosurface& s = scene.isosurfaces[k];
     const std::string key = "scene.isosurfaces[" + std::to_string(k) + "]";
     require(std::isfinite(s.level), key + ".level must be finite");
-    require(s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
+    require(std::isfinite(s.opacity) && s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
     for (float c : {s.color.r, s.color.g, s.color.b})
-      require(std::isfinite(c) && c >= 0.0f, key + ".color must be finite and non-negative");
+      require(std::isfinite(c) && c >= 0.0f && c <= 1e15f, key + ".color: each channel must lie in [0, 1e15]");
   }
   const RenderOptions& o = scene.options;
-  require(o.step > 0.0f && o.step <= 8.0f, "options.step must lie in (0, 8] voxels");
+  // A ray of a few thousand voxels takes a few million steps at the smallest
+  // step, and stays far from steps that float positions cannot advance by.
+  require(std::isfinite(o.step) && o.step >= kSmallestStep && o.step <= 8.0f,
+          "options.step must lie in [1/1024, 8] voxels (the smallest step that works is 1/1024 = 0.0009765625)");
   require(o.refine_iterations >= 0 && o.refine_iterations <= 16, "options.refine_iterations must lie in [0, 16]");
-  require(o.opaque_threshold > 0.0f && o.opaque_threshold <= 1.0f, "options.opaque_threshold must lie in (0, 1]");
+  require(std::isfinite(o.opaque_threshold) && o.opaque_threshold > 0.0f && o.opaque_threshold <= 1.0f, "options.opaque_threshold must lie in (0, 1]");
   require(o.threads >= 0 && o.threads <= 4096, "options.threads must lie in [0, 4096]");
   require(o.block_size >= 0 && o.block_size <= 1024, "options.block_size must lie in [0, 1024] cells");
-  require(std::isfinite(scene.lighting.ambient) && std::isfinite(scene.lighting.diffuse),
-          "scene.lighting must be finite");
+  // Colours and lighting multiply each other and sums of samples: bounded
+  // far below float's maximum so no product or sum can overflow.
+  constexpr float kLargestTerm = 1e15f;
+  // isfinite first: comparing a NaN raises FE_INVALID in a host that traps it.
+  const auto term = [&](float v) { return std::isfinite(v) && v >= 0.0f && v <= kLargestTerm; };
+  require(term(scene.lighting.ambient) && term(scene.lighting.diffuse),
+          "scene.lighting.ambient/diffuse must lie in [0, 1e15]");
+  require(term(scene.background.r) && term(scene.background.g) && term(scene.background.b),
+          "scene.background: each channel must lie in [0, 1e15]");
   detail::validate_slices(scene);
 }
 
@@ -313,6 +325,18 @@ void require_common_grid(const FieldSet& set) {
     require(same_grid(set.front(), set[k]), "field '" + field_name(set[k]) +
                                                 "': every field of a block must share its dims, origin and "
                                                 "spacing (those of '" + field_name(set.front()) + "')");
+  // Rays march in index space at world-length t, in float: direction
+  // components scale as 1 / spacing and steps as spacing. Within these
+  // bounds every product stays inside float's normal range (the run search
+  // treats components below 1e-30 as 1e-30).
+  const Vec3d spacing = std::visit([](const auto& v) { return v.spacing(); }, set.front());
+  for (int a = 0; a < 3; ++a) {
+    if (std::isfinite(spacing[a]) && spacing[a] >= 1e-20 && spacing[a] <= 1e20) continue;
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", spacing[a]);
+    throw InvalidArgument("field '" + field_name(set.front()) + "': spacing " + value + " along " + "xyz"[a] +
+                          " is outside [1e-20, 1e20]; rescale the coordinates (and the camera with them)");
+  }
 }
 
 Camera default_camera(const Box3& box, int width, int height) {
@@ -353,7 +377,8 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
 }
 
 RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& scene) {
-  return detail::render_local_in_domain(field_sets, scene, nullptr);
+  return detail::with_memory_errors_named(
+      "render_local", [&] { return detail::render_local_in_domain(field_sets, scene, nullptr); });
 }
 
 RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_sets, const Scene& scene,

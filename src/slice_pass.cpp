@@ -11,6 +11,7 @@
 
 #include "require.hpp"
 #include "thread_count.hpp"
+#include "vismo/block_table.hpp"
 #include "vismo/error.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/ray_batch.hpp"
@@ -295,6 +296,10 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
   const std::size_t first_local = domain.first_local, local_count = blocks.size();
   const int band_count = (height + kBandRows - 1) / kBandRows;
   std::atomic<int> next_band{0};
+  // A NaN sample: some node it reads is NaN or infinite. With the slices'
+  // ranges given nothing else reads the field, so this names the node.
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::atomic<std::size_t> non_finite_list{kNone};
 
   run_workers(threads, [&](int thread_index) {
     std::vector<PointList> lists(grids.size());
@@ -355,6 +360,7 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
             grids[g]);
         const SliceColoring& coloring = colorings[g % slice_count];
         for (std::size_t i = 0; i < l.count; ++i) {
+          if (std::isnan(l.value[i])) non_finite_list.store(g);
           const Color c = coloring.at(l.value[i]);
           if (marching) {
             out.push_back(Texel{l.pixel[i], l.depth[i], c.r, c.g, c.b});
@@ -371,6 +377,16 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
       }
     }
   });
+  if (non_finite_list.load() != kNone) {
+    const std::size_t g = non_finite_list.load(), k = opaque[g % slice_count];
+    std::visit(
+        [&](const auto& v) {
+          throw_if_non_finite_nodes(v);
+          throw_if_non_finite_ghost_nodes(v);
+        },
+        select_field(blocks[g / slice_count], scene.slices[k].field, slice_key(k)));
+    throw InvalidArgument(slice_key(k) + ": its field gave a NaN sample");
+  }
 }
 
 void OpaqueSlices::blend_under(Image& image, int threads) const {

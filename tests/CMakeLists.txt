@@ -3,15 +3,33 @@
 # (backends, MPI, installation).
 include(GoogleTest)
 
+# Every test executable can run with floating-point traps armed
+# (VISMO_TRAP_FP=1, fp_trap_environment.cpp); vismo_trap_fp registers it once more that way.
+add_library(vismo_fp_trap_environment OBJECT fp_trap_environment.cpp)
+vismo_set_warnings(vismo_fp_trap_environment)
+
 # vismo_add_gtest(name SOURCES ... [LIBS ...]): a test executable registered with CTest.
 function(vismo_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:vismo_fp_trap_environment>)
   target_link_libraries(${name} PRIVATE vismo::vismo vismo_spheres GTest::gtest GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_features(${name} PRIVATE cxx_std_20)
   vismo_set_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# vismo_trap_fp(name): the tests of executable `name` once more, named TrappedFp.*, with
+# FE_INVALID, FE_DIVBYZERO and FE_OVERFLOW trapping: no vismo call may raise one (a host
+# simulation built with -ffpe-trap would die of SIGFPE).
+# An optional FILTER (a gtest filter) leaves out cases known to trap (docs/reliability.md).
+function(vismo_trap_fp name)
+  cmake_parse_arguments(ARG "" "FILTER" "" ${ARGN})
+  if(NOT ARG_FILTER)
+    set(ARG_FILTER "*")
+  endif()
+  gtest_discover_tests(${name} TEST_PREFIX "TrappedFp." TEST_FILTER "${ARG_FILTER}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "VISMO_TRAP_FP=1")
 endfunction()
 
 file(GLOB VISMO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -25,6 +43,16 @@ foreach(source ${VISMO_TEST_SOURCES})
     vismo_add_gtest(${name} SOURCES ${source})
   endif()
 endforeach()
+
+# Rendering (isosurfaces, slices, volumes, mixed scenes, stepping, hit arithmetic, extremes,
+# threads) under traps; statistics and compositing in tests/mpi, backends in tests/backends.
+foreach(name test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode test_hit_arithmetic
+             test_quadratic_correction test_threads)
+  vismo_trap_fp(${name})
+endforeach()
+# Slices except the cases that read a non-finite node on purpose, or agree across backends
+# (the ve backend's batch of 3 still traps, docs/reliability.md).
+vismo_trap_fp(test_slices FILTER "-SliceValidation.*:SliceBackends.EveryBackendAgreesWithScalar")
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${VISMO_TEST_SUBDIRS})

@@ -100,11 +100,14 @@ TEST_F(RenderErrors, ImageTooLargeThrows) {
   expect_error<vismo::InvalidArgument>([&] { render(); }, "2^31");
 }
 
-TEST_F(RenderErrors, StepOutsideZeroToEightThrows) {
-  for (const float step : {0.0f, -1.0f, 8.001f, kNaNf, std::numeric_limits<float>::infinity()}) {
+TEST_F(RenderErrors, StepOutsideItsRangeThrowsNamingTheSmallestStepThatWorks) {
+  // 1e-30 and denormal steps never finished (float ray positions stop advancing): refused.
+  for (const float step : {0.0f, -1.0f, 8.001f, kNaNf, std::numeric_limits<float>::infinity(), 1e-30f, 1e-40f,
+                           0.999f / 1024.0f}) {
     SCOPED_TRACE("step " + std::to_string(step));
     scene_.options.step = step;
     expect_error<vismo::InvalidArgument>([&] { render(); }, "options.step");
+    expect_error<vismo::InvalidArgument>([&] { render(); }, "1/1024");
   }
   for (const float step : {8.0f, 0.01f}) {
     scene_.options.step = step;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "image_compare.hpp"
@@ -101,6 +102,45 @@ TEST_F(Determinism, BatchSizesGiveTheSameCoverageAndDepth) {
 
 TEST_F(Determinism, DefaultBatchSizeIsTheDocumentedOne) {
   EXPECT_EQ(render(1, 0).stats.batch_size, vismo::kDefaultBatchSize);
+}
+
+}  // namespace
+
+namespace {
+
+// render.hpp's thread-safety contract: calls from several host threads at once (each with its own
+// workers) give each the image it gives alone, whether they share the field and scene or not.
+TEST_F(Determinism, ConcurrentRendersOfTheSameSceneMatchARenderAlone) {
+  const vismo::RenderResult alone = render(2, 0);
+  std::vector<vismo::RenderResult> results(4);
+  std::vector<std::thread> callers;
+  for (std::size_t t = 0; t < results.size(); ++t) callers.emplace_back([&, t] { results[t] = render(2, 0); });
+  for (std::thread& c : callers) c.join();
+  for (const vismo::RenderResult& r : results) EXPECT_IMAGES_BITWISE_EQUAL(alone.image, r.image);
+}
+
+TEST_F(Determinism, ConcurrentRendersOfDifferentFieldsMatchRendersAlone) {
+  // A second field: the same spheres scaled (other levels cross them elsewhere), and a view each.
+  std::vector<float> scaled(values_);
+  for (float& v : scaled) v *= 1.25f;
+  const std::vector<vismo::AnyField> other = vismo::spheres::subdomain_views(scaled, params_);
+  const auto render_other = [&] {
+    vismo::Scene scene;
+    scene.isosurfaces.push_back({1.5, {0.3f, 1.0f, 0.3f}, 1.0f});
+    scene.width = 120;
+    scene.height = 60;
+    scene.camera = vismo::spheres::view_camera("inside", params_);
+    scene.options.threads = 2;
+    return vismo::render_blocks(other, scene);
+  };
+  const vismo::RenderResult first_alone = render(2, 0), second_alone = render_other();
+  vismo::RenderResult first, second;
+  std::thread a([&] { first = render(2, 0); }), b([&] { second = render_other(); });
+  a.join();
+  b.join();
+  EXPECT_IMAGES_BITWISE_EQUAL(first_alone.image, first.image);
+  EXPECT_IMAGES_BITWISE_EQUAL(second_alone.image, second.image);
+  EXPECT_GT(vismo_test::hit_pixels(second.image), 0u);
 }
 
 }  // namespace

@@ -52,7 +52,10 @@ HWY_INLINE AxisLanes make_axis(VF o, VF d, int cells, std::int32_t stride, float
   a.moving = hn::Or(up, down);
   a.forward = hn::IfThenElseZero(hn::RebindMask(di, up), hn::Set(di, 1));
   a.step = hn::IfThenElse(hn::RebindMask(di, down), hn::Set(di, -1), a.forward);
-  a.inv_d = hn::IfThenElseZero(a.moving, hn::Div(hn::Set(df, 1.0f), d));
+  // away_from_zero's reciprocal, and no division by 0 for axes not moving.
+  const VF tiny = hn::Set(df, 1e-30f);
+  const VF away = hn::IfThenElse(hn::Lt(hn::Abs(d), tiny), hn::CopySign(tiny, d), d);
+  a.inv_d = hn::IfThenElseZero(a.moving, hn::Div(hn::Set(df, 1.0f), hn::IfThenElse(a.moving, away, hn::Set(df, 1.0f))));
   a.face_step = hn::Mul(hn::ConvertTo(df, a.step), hn::Set(df, B));
   a.last = hn::Set(di, cells - 1);
   a.stride = hn::Set(di, stride);
@@ -68,9 +71,10 @@ HWY_INLINE VI locate_on(AxisLanes& a, VF t, MF m, float B, float inv_B) {
   const DF df;
   const DI di;
   const VF p = hn::Add(a.o, hn::Mul(t, a.d));
-  const VI cell = hn::Min(
-      hn::Max(hn::ConvertTo(di, first_min(hn::Mul(p, hn::Set(df, inv_B)), hn::Set(df, 1e9f))), hn::Zero(di)),
-      a.last);
+  // Clamped to [-1, 1e9] as floats first: converting a float beyond int32
+  // raises FE_INVALID.
+  const VF scaled = first_max(first_min(hn::Mul(p, hn::Set(df, inv_B)), hn::Set(df, 1e9f)), hn::Set(df, -1.0f));
+  const VI cell = hn::Min(hn::Max(hn::ConvertTo(di, scaled), hn::Zero(di)), a.last);
   const VF face = hn::Mul(hn::ConvertTo(df, hn::Add(cell, a.forward)), hn::Set(df, B));
   const VF next = hn::IfThenElse(a.moving, hn::Mul(hn::Sub(face, a.o), a.inv_d),
                                  hn::Set(df, std::numeric_limits<float>::infinity()));
@@ -123,13 +127,15 @@ HWY_INLINE MF along_columns(const GridConstants& c, const Walk& w) {
 HWY_INLINE void start_walk(const ActiveGrid& grid, const GridConstants& c, const RunQueries& q, std::size_t k,
                            std::size_t valid, Walk& w) {
   const DF df;
-  w.ax = make_axis(hn::LoadU(df, q.ox + k), hn::LoadU(df, q.dx + k), grid.cells[0], 1, c.B);
-  w.ay = make_axis(hn::LoadU(df, q.oy + k), hn::LoadU(df, q.dy + k), grid.cells[1], grid.cells[0], c.B);
-  w.az = make_axis(hn::LoadU(df, q.oz + k), hn::LoadU(df, q.dz + k), grid.cells[2],
-                   grid.cells[0] * grid.cells[1], c.B);
-  w.t_exit = hn::LoadU(df, q.t_exit + k);
-  w.t = hn::LoadU(df, q.t_from + k);
   const MF all = hn::FirstN(df, valid);
+  // Padding lanes hold whatever the queue's arrays hold there: zeros
+  // instead, so no arithmetic on them can raise a floating-point exception.
+  const auto load = [&](const float* from) { return hn::IfThenElseZero(all, hn::LoadU(df, from + k)); };
+  w.ax = make_axis(load(q.ox), load(q.dx), grid.cells[0], 1, c.B);
+  w.ay = make_axis(load(q.oy), load(q.dy), grid.cells[1], grid.cells[0], c.B);
+  w.az = make_axis(load(q.oz), load(q.dz), grid.cells[2], grid.cells[0] * grid.cells[1], c.B);
+  w.t_exit = load(q.t_exit);
+  w.t = load(q.t_from);
   w.m = hn::Add(hn::Add(locate_on(w.ax, w.t, all, c.B, c.inv_B), locate_on(w.ay, w.t, all, c.B, c.inv_B)),
                 locate_on(w.az, w.t, all, c.B, c.inv_B));
   // Padding lanes and empty intervals are done before they start.

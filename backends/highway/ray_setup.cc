@@ -70,7 +70,9 @@ void setup_row_rays_simd(const Camera& camera, int width, int height, const Bloc
       const V lo = hn::Set(d, block.box.lo[a]), hi = hn::Set(d, block.box.hi[a]);
       const auto parallel = hn::Eq(dir[a], zero);
       outside = hn::Or(outside, hn::And(parallel, hn::Or(hn::Lt(o, lo), hn::Gt(o, hi))));
-      const V ta = hn::Div(hn::Sub(lo, o), dir[a]), tb = hn::Div(hn::Sub(hi, o), dir[a]);
+      // Parallel lanes divide by 1, not 0 (no FE_DIVBYZERO); their times are not used.
+      const V divisor = hn::IfThenElse(parallel, hn::Set(d, 1.0), dir[a]);
+      const V ta = hn::Div(hn::Sub(lo, o), divisor), tb = hn::Div(hn::Sub(hi, o), divisor);
       const auto swapped = hn::Gt(ta, tb);
       const V t_lo = hn::IfThenElse(swapped, tb, ta), t_hi = hn::IfThenElse(swapped, ta, tb);
       // std::max(t_near, t_lo) and std::min(t_far, t_hi), NaN cases included.
@@ -85,13 +87,16 @@ void setup_row_rays_simd(const Camera& camera, int width, int height, const Bloc
     float* dir_out[3] = {rows.dx, rows.dy, rows.dz};
     V index_dir[3];
     for (int a = 0; a < 3; ++a) {
-      const V entry = hn::Mul(hn::Sub(hn::Add(hn::Set(d, eye[a]), hn::Mul(dir[a], t_near)), hn::Set(d, block.origin[a])),
-                              inv_spacing[a]);
+      // Lanes that miss the box keep 0 (the reference leaves them unset): their
+      // entry may lie beyond float's range, whose conversion would overflow.
+      const V entry = hn::IfThenElseZero(
+          hit, hn::Mul(hn::Sub(hn::Add(hn::Set(d, eye[a]), hn::Mul(dir[a], t_near)), hn::Set(d, block.origin[a])),
+                       inv_spacing[a]));
       index_dir[a] = hn::Mul(dir[a], inv_spacing[a]);
       hn::StoreU(hn::DemoteTo(df, entry), df, entry_out[a] + k);
       hn::StoreU(hn::DemoteTo(df, index_dir[a]), df, dir_out[a] + k);
     }
-    hn::StoreU(hn::DemoteTo(df, hn::Sub(t_far, t_near)), df, rows.t_exit + k);
+    hn::StoreU(hn::DemoteTo(df, hn::IfThenElseZero(hit, hn::Sub(t_far, t_near))), df, rows.t_exit + k);
     const V index_len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(index_dir[0], index_dir[0]), hn::Mul(index_dir[1], index_dir[1])),
                                          hn::Mul(index_dir[2], index_dir[2])));
     hn::StoreU(hn::DemoteTo(df, hn::Div(step, index_len)), df, rows.dt + k);

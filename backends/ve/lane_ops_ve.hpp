@@ -17,10 +17,19 @@ namespace vismo::ve {
 struct VeLaneOps : ScalarLaneOps {
   using M = std::int32_t;  ///< 0 or 1; combined with & and |, not && and ||
 
-  static VISMO_INLINE M lt(F a, F b) { return a < b; }
-  static VISMO_INLINE M le(F a, F b) { return a <= b; }
-  static VISMO_INLINE M gt(F a, F b) { return a > b; }
-  static VISMO_INLINE M ge(F a, F b) { return a >= b; }
+  // NaN lanes (a fresh lane's previous sample) must raise no FE_INVALID.
+  // Vectorised for SSE, <, <= and even std::isless become its signalling
+  // compares, which raise it for any NaN; so the compares see NaN-free
+  // copies (NaN read as 0) and a quiet == (false for NaN) clears those
+  // lanes: the same masks as IEEE comparisons.
+  static VISMO_INLINE F tame(F v) { return v == v ? v : 0.0f; }
+  static VISMO_INLINE M ordered(F a, F b) { return static_cast<M>(a == a) & static_cast<M>(b == b); }
+  static VISMO_INLINE M lt(F a, F b) { return ordered(a, b) & static_cast<M>(tame(a) < tame(b)); }
+  static VISMO_INLINE M le(F a, F b) { return ordered(a, b) & static_cast<M>(tame(a) <= tame(b)); }
+  static VISMO_INLINE M gt(F a, F b) { return ordered(a, b) & static_cast<M>(tame(a) > tame(b)); }
+  static VISMO_INLINE M ge(F a, F b) { return ordered(a, b) & static_cast<M>(tame(a) >= tame(b)); }
+  static VISMO_INLINE F min(F a, F b) { return lt(b, a) != 0 ? b : a; }
+  static VISMO_INLINE F max(F a, F b) { return lt(a, b) != 0 ? b : a; }
   static VISMO_INLINE M ne(F a, F b) { return a != b; }
   static VISMO_INLINE M mask_and(M a, M b) { return a & b; }
   static VISMO_INLINE M mask_or(M a, M b) { return a | b; }

@@ -62,6 +62,27 @@ void throw_if_non_finite_nodes(const FieldView<T>& field) {
       }
 }
 
+/// Throws InvalidArgument naming the field and its first ghost node (the
+/// layers around the interior, which samples and gradients near the
+/// block's faces read) whose value is NaN or infinite in float arithmetic.
+/// Reads the shell only: a few layers against the survey's whole block.
+template <class T>
+void throw_if_non_finite_ghost_nodes(const FieldView<T>& field) {
+  const std::int64_t g = field.ghost();
+  if (g == 0) return;
+  const Dims3 n = field.dims();
+  const auto check = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    const T v = field(i, j, k);
+    if (!std::isfinite(static_cast<float>(v)))
+      throw_non_finite_node(field.name(), i, j, k, " (a ghost node: " + std::to_string(v) + " in float arithmetic)");
+  };
+  for (std::int64_t k = -g; k < n.z + g; ++k)
+    for (std::int64_t j = -g; j < n.y + g; ++j) {
+      const bool ghost_row = k < 0 || k >= n.z || j < 0 || j >= n.y;
+      for (std::int64_t i = -g; i < n.x + g; i = (ghost_row || i != -1) ? i + 1 : n.x) check(i, j, k);
+    }
+}
+
 /// The survey found a value the kernels cannot use: names the first
 /// non-finite node, or else the overflow of float differences.
 template <class T>
@@ -258,10 +279,15 @@ void survey_slabs(const FieldView<T>& field, BlockTable& table, int threads, Sur
           table.max[table.index(a, b, c)] = cell_hi;
           // Kernels interpolate differences of neighbouring values in float:
           // a range wider than float holds would turn them into inf - inf.
-          if (cell_poison != 0.0f || !std::isfinite(cell_hi - cell_lo)) bad.store(true, std::memory_order_relaxed);
+          // (The width in double: in float it could overflow, raising FE_OVERFLOW.)
+          const double width = static_cast<double>(cell_hi) - static_cast<double>(cell_lo);
+          if (cell_poison != 0.0f || !std::islessequal(width, std::numeric_limits<float>::max()))
+            bad.store(true, std::memory_order_relaxed);
         }
       }
-      slab_done(c, worker);
+      // A slab with a bad cell makes the survey throw: its differences
+      // (which overflow float) are not read, nor any slab's after it.
+      if (!bad.load(std::memory_order_relaxed)) slab_done(c, worker);
     }
   };
   const int workers = std::max(1, std::min(threads, mz));
@@ -270,6 +296,7 @@ void survey_slabs(const FieldView<T>& field, BlockTable& table, int threads, Sur
   survey(0);
   for (auto& t : pool) t.join();
   if (bad.load()) throw_first_non_finite(field);
+  throw_if_non_finite_ghost_nodes(field);
 }
 
 /// Whether some level lies in [lo, hi].
@@ -503,6 +530,16 @@ BlockTable survey_active_cells(const FieldView<T>& field, int block_size, const 
   return table;
 }
 
+/// `d` moved out to at least 1e-30 in magnitude, keeping its sign: the
+/// reciprocal of a direction component then stays below 1e30, and face
+/// times (at most a grid's extent times that) finite, so a ray nearly along
+/// a face raises no overflow; it meets that face at 1e30 per cell rather
+/// than later, far beyond any ray's exit.
+inline float away_from_zero(float d) {
+  constexpr float kSmallest = 1e-30f;
+  return std::fabs(d) >= kSmallest ? d : std::copysign(kSmallest, d);
+}
+
 /// Finds the first run of consecutive active macro cells that the ray
 /// o + t d (index space, t world) meets in [t_from, t_exit]: returns false if
 /// none, else its interval [t_start, t_end]. A 3D DDA over the macro grid;
@@ -530,7 +567,8 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
   };
   const auto make_axis = [&](float oa, float da, int cells, std::ptrdiff_t stride) {
     const int step = da > 0.0f ? 1 : (da < 0.0f ? -1 : 0);
-    return Axis{oa, da, step != 0 ? 1.0f / da : 0.0f, static_cast<float>(step) * B, step, cells - 1, stride};
+    return Axis{oa, da, step != 0 ? 1.0f / away_from_zero(da) : 0.0f, static_cast<float>(step) * B, step,
+                cells - 1, stride};
   };
   Axis ax = make_axis(o.x, d.x, grid.cells[0], 1);
   Axis ay = make_axis(o.y, d.y, grid.cells[1], grid.cells[0]);
@@ -538,7 +576,7 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
   const auto locate_on = [&](Axis& a, float t) {
     // Truncation is floor for p >= 0; a p slightly below 0 clamps to 0 either way.
     const float p = a.o + t * a.d;
-    a.cell = std::clamp(static_cast<int>(std::min(p * inv_B, 1e9f)), 0, a.last);
+    a.cell = std::clamp(static_cast<int>(std::clamp(p * inv_B, -1.0f, 1e9f)), 0, a.last);
     a.face = static_cast<float>(a.cell + (a.step > 0 ? 1 : 0)) * B;
     a.next = a.step != 0 ? (a.face - a.o) * a.inv_d : kNever;
     return a.cell * a.stride;

@@ -28,8 +28,11 @@ struct ScalarLaneOps {
   static VISMO_INLINE I set_int(std::int32_t v) { return v; }
 
   static VISMO_INLINE F mul_add(F a, F b, F c) { return a * b + c; }
-  static VISMO_INLINE F min(F a, F b) { return b < a ? b : a; }
-  static VISMO_INLINE F max(F a, F b) { return a < b ? b : a; }
+  // Quiet comparisons (std::isless, ...): false for NaN like < and >, but
+  // without raising FE_INVALID, which x86's ordered compares do for any NaN
+  // (lanes carry NaN on purpose: a fresh lane's previous sample).
+  static VISMO_INLINE F min(F a, F b) { return std::isless(b, a) ? b : a; }
+  static VISMO_INLINE F max(F a, F b) { return std::isless(a, b) ? b : a; }
   static VISMO_INLINE F floor(F a) { return std::floor(a); }
   static VISMO_INLINE F abs(F a) { return std::fabs(a); }
   static VISMO_INLINE F sqrt(F a) { return std::sqrt(a); }
@@ -38,10 +41,10 @@ struct ScalarLaneOps {
   /// Exact for the integral values in int32 range that kernels pass.
   static VISMO_INLINE I to_int(F a) { return static_cast<I>(a); }
 
-  static VISMO_INLINE M lt(F a, F b) { return a < b; }
-  static VISMO_INLINE M le(F a, F b) { return a <= b; }
-  static VISMO_INLINE M gt(F a, F b) { return a > b; }
-  static VISMO_INLINE M ge(F a, F b) { return a >= b; }
+  static VISMO_INLINE M lt(F a, F b) { return std::isless(a, b); }
+  static VISMO_INLINE M le(F a, F b) { return std::islessequal(a, b); }
+  static VISMO_INLINE M gt(F a, F b) { return std::isgreater(a, b); }
+  static VISMO_INLINE M ge(F a, F b) { return std::isgreaterequal(a, b); }
   static VISMO_INLINE M ne(F a, F b) { return a != b; }
   static VISMO_INLINE M mask_and(M a, M b) { return a && b; }
   static VISMO_INLINE M mask_or(M a, M b) { return a || b; }

@@ -12,6 +12,24 @@
 
 namespace vismo {
 
+// Threads and the caller's arrays, for every call below:
+// - Any number of host threads may render at once, the same scene and
+//   field or different ones: a call shares no mutable state with another
+//   (each starts its own workers; recycled buffers are per thread or
+//   locked), and each returns the image it would return alone, bit for bit.
+// - A call reads the caller's arrays in place, never copies them, from its
+//   start until it returns (the survey reads them first, the marching again
+//   later). They must not change meanwhile: that is a data race, and a
+//   value written after the survey checked it (a NaN, say) may reach the
+//   image unchecked. Between calls the simulation may write them freely;
+//   nothing is kept from one call to the next.
+// - On error every call throws a vismo::Error (InvalidArgument for bad
+//   input, IoError for output that cannot be written, Error for memory that
+//   cannot be had); an image file it writes holds the previous complete
+//   image or the new one, never a part (write_image).
+//   No call raises FE_INVALID, FE_DIVBYZERO or FE_OVERFLOW, so a host that
+//   traps them (gfortran -ffpe-trap=invalid,zero,overflow) is not stopped.
+
 /// An image and how it was made.
 struct RenderResult {
   Image image;

@@ -158,7 +158,8 @@ enum class HitArithmetic {
 /// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
 struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
-  /// Smaller finds thinner features and costs proportionally more. (0, 8].
+  /// Smaller finds thinner features and costs proportionally more.
+  /// [1/1024, 8]: smaller steps are refused (a render must end in bounded time).
   float step = 1.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;

@@ -2,6 +2,7 @@
 # images, operators, moments, every strategy on threads); test_mpi_render
 # runs under mpirun at 1, 2, 3, 4, 5 and 8 ranks, one CTest case each.
 vismo_add_gtest(test_composite_units SOURCES test_composite_units.cpp)
+vismo_trap_fp(test_composite_units)
 
 if(VISMO_WITH_MPI)
   add_executable(test_mpi_render test_mpi_render.cpp)

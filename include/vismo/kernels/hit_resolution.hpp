@@ -109,6 +109,16 @@ VISMO_INLINE typename O::M differ_in_sign(typename O::F a, typename O::F b) {
   return O::ne(O::select(O::lt(a, zero), one, zero), O::select(O::lt(b, zero), one, zero));
 }
 
+/// d0 / (d0 - d1), the secant's fraction of a bracket, where d0 != d1; 0
+/// where they are equal (a bracket collapsed on an exact crossing, whose
+/// ends are both 0), which every caller then ignores: dividing there
+/// would raise FE_INVALID (0 / 0) in a host that traps it.
+template <class O>
+VISMO_INLINE typename O::F secant_fraction(typename O::F d0, typename O::F d1) {
+  const typename O::M distinct = O::ne(d0, d1);
+  return O::select(distinct, d0 / O::select(distinct, d0 - d1, O::set(1.0f)), O::set(0.0f));
+}
+
 /// One Illinois or bisection iteration on the hits [h, h + kLanes): each
 /// lane whose bracket still narrows samples its new point and keeps the end
 /// on the other side of the level. Returns how many lanes sampled.
@@ -120,7 +130,7 @@ inline std::size_t narrow_brackets(const ::vismo::GridAccess<T>& g, HitList<N>& 
   const F t0 = O::load(hits.t0 + h), d0 = O::load(hits.d0 + h);
   const F t1 = O::load(hits.t1 + h), d1 = O::load(hits.d1 + h);
   const F zero = O::set(0.0f), half = O::set(0.5f);
-  const F tm = illinois ? t0 + (t1 - t0) * (d0 / (d0 - d1)) : half * (t0 + t1);
+  const F tm = illinois ? t0 + (t1 - t0) * secant_fraction<O>(d0, d1) : half * (t0 + t1);
   M samples = O::mask_and(O::first_n(hits.count - h), O::mask_and(O::gt(tm, t0), O::lt(tm, t1)));
   if (illinois) samples = O::mask_and(samples, O::ne(d0, d1));
   const std::size_t sampled = O::count_true(samples);
@@ -155,7 +165,7 @@ inline std::size_t narrow_brackets(const ::vismo::GridAccess<T>& g, HitList<N>& 
 template <class O>
 VISMO_INLINE typename O::F final_crossing(typename O::F t0, typename O::F d0, typename O::F t1,
                                           typename O::F d1) {
-  const typename O::F t = t0 + (t1 - t0) * (d0 / (d0 - d1));
+  const typename O::F t = t0 + (t1 - t0) * secant_fraction<O>(d0, d1);
   const typename O::F clamped = O::select(O::lt(t, t0), t0, O::select(O::gt(t, t1), t1, t));
   return O::select(O::ne(d0, d1), clamped, O::set(0.5f) * (t0 + t1));
 }
@@ -190,10 +200,17 @@ VISMO_INLINE void hit_normals(const ::vismo::GridAccess<T>& g, const ::vismo::Is
     }
   }
   for (int a = 0; a < 3; ++a) grad[a] = grad[a] * O::set(g.inv_spacing[a]);
-  const F len = O::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
+  // Scaled by the largest component before squaring (as gradient_normal):
+  // extreme spacing or values then neither overflow nor underflow the length.
+  const F largest = O::max(O::max(O::abs(grad[0]), O::abs(grad[1])), O::abs(grad[2]));
   const typename O::M usable =
-      O::mask_and(O::gt(len, zero), O::lt(len, O::set(::std::numeric_limits<float>::infinity())));
-  for (int a = 0; a < 3; ++a) n[a] = O::select(usable, grad[a] / len, facing_light[a]);
+      O::mask_and(O::gt(largest, zero), O::lt(largest, O::set(::std::numeric_limits<float>::infinity())));
+  const F divisor = O::select(usable, largest, O::set(1.0f));
+  F u[3];
+  for (int a = 0; a < 3; ++a) u[a] = grad[a] / divisor;
+  const F len = O::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  const F len_divisor = O::select(usable, len, O::set(1.0f));
+  for (int a = 0; a < 3; ++a) n[a] = O::select(usable, u[a] / len_divisor, facing_light[a]);
 }
 
 /// The field at t along lane i's ray (one lane, scalar ops).
@@ -230,10 +247,15 @@ VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::GridAccess<T>& g
   const F index_length = O::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   sampled = O::gt(index_length, zero);
   // A zero direction samples at t itself (no NaN points reach the gathers).
-  const F half_voxel = O::select(sampled, O::set(0.5f) / index_length, zero);  // world t per half voxel
+  // Every division by a value that may be 0 divides by 1 instead where it
+  // is, and the lane is not taken: no FE_DIVBYZERO or FE_INVALID.
+  const F one = O::set(1.0f);
+  const F half_voxel = O::select(sampled, O::set(0.5f) / O::select(sampled, index_length, one), zero);  // world t per half voxel
   const F slope = (sample_rays<O>(g, t + half_voxel, o, d) - sample_rays<O>(g, t - half_voxel, o, d)) /
-                  (O::set(2.0f) * half_voxel);
-  const F offset = O::set(-1.0f) * correction / slope;  // exact negation, then the scalar -C / slope
+                  O::select(sampled, O::set(2.0f) * half_voxel, one);
+  const typename O::M sloped = O::ne(slope, zero);
+  // exact negation, then the scalar -C / slope; 0 on a plateau (slope 0), whose 0 / 0 was not taken either
+  const F offset = O::select(sloped, O::set(-1.0f) * correction / O::select(sloped, slope, one), zero);
   // The world direction is d over inv_spacing (t is world distance).
   const F cosine = n[0] * d[0] / O::set(g.inv_spacing[0]) + n[1] * d[1] / O::set(g.inv_spacing[1]) +
                    n[2] * d[2] / O::set(g.inv_spacing[2]);
@@ -243,7 +265,7 @@ VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::GridAccess<T>& g
       O::mask_and(O::le(along_voxels, O::set(1.0f)), O::le(along_voxels * O::abs(cosine), O::set(0.125f)));
   const F moved = t + offset;
   const typename O::M inside = O::mask_and(O::ge(moved, zero), O::le(moved, t_exit));
-  return O::select(O::mask_and(O::mask_and(sampled, small_move), inside), offset, zero);
+  return O::select(O::mask_and(O::mask_and(O::mask_and(sampled, sloped), small_move), inside), offset, zero);
 }
 
 /// quadratic_hit_offsets for lane i's hit at t alone (one lane, scalar ops):

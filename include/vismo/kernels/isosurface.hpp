@@ -74,10 +74,20 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
     const F dx = O::load(b.dx + i), dy = O::load(b.dy + i), dz = O::load(b.dz + i);
     F step = O::load(b.dt + i);
     if (kAdaptive) {
-      F gap = O::abs(f_old - O::set(iso.level[0]));
-      for (int k = 1; k < iso.count; ++k) gap = O::min(gap, O::abs(f_old - O::set(iso.level[k])));
+      // A fresh lane's NaN f_old is read as the first level (gap 0: a
+      // fixed step, as NaN gives): min of a NaN raises FE_INVALID.
+      // (x86's "not equal" is false for NaN; an ordered compare is the test.)
+      const F f_known = O::select(O::ge(f_old, f_old), f_old, O::set(iso.level[0]));
+      F gap = O::abs(f_known - O::set(iso.level[0]));
+      for (int k = 1; k < iso.count; ++k) gap = O::min(gap, O::abs(f_known - O::set(iso.level[k])));
       const F slope = O::mul_add(O::abs(dx), diff_x, O::mul_add(O::abs(dy), diff_y, O::abs(dz) * diff_z));
-      const F leap = gap / slope;
+      // gap / slope, without dividing by a zero slope (FE_DIVBYZERO): inf
+      // where the gap is positive, NaN (a fixed step) where it is not.
+      const F zero = O::set(0.0f);
+      const M sloped = O::gt(slope, zero);
+      const F flat = O::select(O::gt(gap, zero), O::set(::std::numeric_limits<float>::infinity()),
+                               O::set(::std::numeric_limits<float>::quiet_NaN()));
+      const F leap = O::select(sloped, gap / O::select(sloped, slope, O::set(1.0f)), flat);
       // False for a NaN leap (a fresh lane's NaN f_old, or 0 / 0): fixed step.
       step = O::select(O::gt(leap, step), leap, step);
     }
@@ -198,9 +208,13 @@ inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::v
     samples += 6;  // what they stand for: six trilinear samples' worth
   }
   const ::vismo::Vec3f w{gx * g.inv_spacing[0], gy * g.inv_spacing[1], gz * g.inv_spacing[2]};
-  const float len = std::sqrt(::vismo::dot(w, w));
-  if (!(len > 0.0f) || !std::isfinite(len)) return -light;
-  return w / len;
+  // Scaled by its largest component before squaring (as hit_normals): tiny
+  // spacing or values then neither overflow nor underflow the length.
+  const float largest = ::std::max(::std::max(::std::fabs(w.x), ::std::fabs(w.y)), ::std::fabs(w.z));
+  if (!(largest > 0.0f) || !(largest < ::std::numeric_limits<float>::infinity())) return -light;
+  const ::vismo::Vec3f u{w.x / largest, w.y / largest, w.z / largest};
+  const float len = std::sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
+  return {u.x / len, u.y / len, u.z / len};
 }
 
 /// Blends a finished lane "under" its pixel (blocks arrive front to back).

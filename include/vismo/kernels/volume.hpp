@@ -74,10 +74,16 @@ VISMO_INLINE void volume_sample(const ::vismo::GridAccess<T>& g, const ::vismo::
   const F gx = (trilinear<O>(g, x + one, y, z) - trilinear<O>(g, x - one, y, z)) * O::set(g.inv_spacing[0]);
   const F gy = (trilinear<O>(g, x, y + one, z) - trilinear<O>(g, x, y - one, z)) * O::set(g.inv_spacing[1]);
   const F gz = (trilinear<O>(g, x, y, z + one) - trilinear<O>(g, x, y, z - one)) * O::set(g.inv_spacing[2]);
-  const F length2 = O::mul_add(gx, gx, O::mul_add(gy, gy, gz * gz));
-  const F along = O::mul_add(gx, O::set(p.iso.light.x), O::mul_add(gy, O::set(p.iso.light.y), gz * O::set(p.iso.light.z)));
-  const F tiny = O::set(1e-30f);
-  const F facing = O::select(O::gt(length2, tiny), O::abs(along) / O::sqrt(O::max(length2, tiny)), one);
+  // Scaled by the largest component first: extreme spacing or values then
+  // neither overflow nor underflow the squares.
+  const F largest = O::max(O::max(O::abs(gx), O::abs(gy)), O::abs(gz));
+  const auto usable =
+      O::mask_and(O::gt(largest, O::set(0.0f)), O::lt(largest, O::set(::std::numeric_limits<float>::infinity())));
+  const F scale = one / O::select(usable, largest, one);
+  const F ux = gx * scale, uy = gy * scale, uz = gz * scale;
+  const F length2 = O::mul_add(ux, ux, O::mul_add(uy, uy, uz * uz));
+  const F along = O::mul_add(ux, O::set(p.iso.light.x), O::mul_add(uy, O::set(p.iso.light.y), uz * O::set(p.iso.light.z)));
+  const F facing = O::select(usable, O::abs(along) / O::sqrt(O::select(usable, length2, one)), one);
   const F shade = O::mul_add(O::set(p.iso.diffuse), facing, O::set(p.iso.ambient));
   red = red * shade;
   green = green * shade;
