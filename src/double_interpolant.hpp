@@ -22,11 +22,10 @@ template <class T>
 class DoubleInterpolant {
  public:
   explicit DoubleInterpolant(const FieldView<T>& view) : view_(view) {
-    const std::int64_t ghost = view.ghost();
     for (int a = 0; a < 3; ++a) {
       // The cells the float kernels sample (GridAccess::cell_lo, cell_hi).
-      cell_lo_[a] = -ghost;
-      cell_hi_[a] = view.dims()[a] - 2 + ghost;
+      cell_lo_[a] = -view.ghost_below(a);
+      cell_hi_[a] = view.dims()[a] - 2 + view.ghost_above(a);
     }
   }
 

@@ -336,7 +336,7 @@ Scene default_scene(const AnyField& field) {
           for (std::int64_t j = 0; j < d.y; ++j)
             for (std::int64_t i = 0; i < d.x; ++i) {
               const double x = static_cast<double>(v(i, j, k));
-              if (!std::isfinite(x)) throw_non_finite_node(v.name(), i, j, k);
+              if (!std::isfinite(x)) throw_non_finite_node(v, i, j, k);
               mn = std::min(mn, x);
               mx = std::max(mx, x);
             }

@@ -157,7 +157,7 @@ ValueRange view_extrema(const FieldView<T>& v, int threads) {
     for (std::int64_t k = 0; k < d.z; ++k)
       for (std::int64_t j = 0; j < d.y; ++j)
         for (std::int64_t i = 0; i < d.x; ++i)
-          if (!std::isfinite(static_cast<double>(v(i, j, k)))) throw_non_finite_node(v.name(), i, j, k);
+          if (!std::isfinite(static_cast<double>(v(i, j, k)))) throw_non_finite_node(v, i, j, k);
   return out;
 }
 

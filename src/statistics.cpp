@@ -33,7 +33,8 @@ namespace {
 template <class T>
 Moments view_moments(const FieldView<T>& v) {
   Moments total;
-  const Dims3 d = v.dims();
+  // Owned nodes only: a disjoint block's gap node is its neighbour's.
+  const Dims3 d = v.owned_dims();
   const std::int64_t nx = d.x;
   const std::ptrdiff_t sx = v.strides().x;
   for (std::int64_t k = 0; k < d.z; ++k) {
@@ -44,7 +45,7 @@ Moments view_moments(const FieldView<T>& v) {
       for (std::int64_t i = 0; i < nx; ++i) sum += static_cast<double>(row[i * sx]);
       if (!std::isfinite(sum)) {
         for (std::int64_t i = 0; i < nx; ++i)
-          if (!std::isfinite(static_cast<double>(row[i * sx]))) throw_non_finite_node(v.name(), i, j, k);
+          if (!std::isfinite(static_cast<double>(row[i * sx]))) throw_non_finite_node(v, i, j, k);
         throw InvalidArgument("field '" + v.name() + "': the values of row (j, k) = (" + std::to_string(j) + ", " +
                               std::to_string(k) + ") overflow a double sum");
       }

@@ -58,7 +58,7 @@ void throw_if_non_finite_nodes(const FieldView<T>& field) {
       for (std::int64_t i = 0; i < n.x; ++i) {
         const T v = field(i, j, k);
         if (!std::isfinite(static_cast<float>(v)))
-          throw_non_finite_node(field.name(), i, j, k, " (" + std::to_string(v) + " in float arithmetic)");
+          throw_non_finite_node(field, i, j, k, " (" + std::to_string(v) + " in float arithmetic)");
       }
 }
 

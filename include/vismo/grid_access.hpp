@@ -2,6 +2,7 @@
 // int32 strides and the clamp range of cells.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -14,7 +15,8 @@ namespace vismo {
 /// Kernel-side access to a field: node (i, j, k) is first[i*sx + j*sy + k*sz].
 /// A sample at index-space point x uses cell floor(x) clamped to
 /// [cell_lo, cell_hi] per axis, so every sample reads memory that exists
-/// (ghost nodes widen the range; interior-only blocks clamp to [0, n-2]).
+/// (ghost nodes beyond the rendered ones widen the range, each side by its
+/// own width; blocks without ghosts clamp to [0, n-2]).
 template <class T>
 struct GridAccess {
   const T* corner[8] = {};  ///< first node + offset of each cell corner (x bit 0, y bit 1, z bit 2)
@@ -33,9 +35,9 @@ GridAccess<T> make_grid_access(const FieldView<T>& field) {
     throw InvalidArgument("field '" + field.name() + "' has no data (a default-constructed view)");
   const Dims3 n = field.dims();
   const Strides3 s = field.strides();
-  const std::int64_t g = field.ghost();
-  const std::int64_t reach = std::llabs(s.x) * (n.x + g) + std::llabs(s.y) * (n.y + g) +
-                             std::llabs(s.z) * (n.z + g);
+  std::int64_t reach = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    reach += std::llabs(s[axis]) * (n[axis] + std::max(field.ghost_below(axis), field.ghost_above(axis)));
   if (reach > std::numeric_limits<std::int32_t>::max())
     throw InvalidArgument("field '" + field.name() +
                           "' is too large for one block (int32 offsets); split it into blocks");
@@ -46,8 +48,8 @@ GridAccess<T> make_grid_access(const FieldView<T>& field) {
   for (int c = 0; c < 8; ++c)
     a.corner[c] = field.first_node() + ((c & 1) ? s.x : 0) + ((c & 2) ? s.y : 0) + ((c & 4) ? s.z : 0);
   for (int axis = 0; axis < 3; ++axis) {
-    a.cell_lo[axis] = static_cast<float>(-g);
-    a.cell_hi[axis] = static_cast<float>(n[axis] - 2 + g);
+    a.cell_lo[axis] = static_cast<float>(-field.ghost_below(axis));
+    a.cell_hi[axis] = static_cast<float>(n[axis] - 2 + field.ghost_above(axis));
     a.inv_spacing[axis] = static_cast<float>(1.0 / field.spacing()[axis]);
   }
   return a;

@@ -29,7 +29,7 @@ struct Moments {
 /// update). Deterministic: the same inputs in the same order give the same bits.
 Moments merge_moments(const Moments& a, const Moments& b);
 
-/// The moments of every interior node of `block` (ghost layers excluded):
+/// The moments of every node `block` owns (ghost layers and a disjoint block's gap node excluded):
 /// two passes per x-row (mean, then squared deviations), rows merged with
 /// merge_moments. Throws InvalidArgument naming the field and the node when
 /// a value is not finite.

@@ -1,0 +1,140 @@
+// Images of disjoint-ownership decompositions (ghost layers, uneven splits
+// along one, two and three axes, periodic axes, cell-centred values) against
+// the one-process image of the assembled grid, the band of pixels whose rays
+// cross a block boundary checked on its own. Every block renders in this
+// process, as each rank renders its own; compositing those layers across
+// ranks equals render_blocks bitwise (tests/mpi).
+#include <gtest/gtest.h>
+
+#include "decomposition_fixture.hpp"
+#include "mpi/distributed_fixture.hpp"
+
+namespace {
+
+using namespace vismo;
+using vismo::testing::BlockShape;
+using vismo::testing::DecomposedField;
+using vismo::testing::even_cuts;
+
+constexpr int kWidth = 96, kHeight = 64;
+
+struct Layout {
+  std::string name;
+  std::array<int, 3> nodes;
+  std::array<int, 3> parts;
+  int ghost_lo, ghost_hi;
+  bool periodic_x;
+};
+
+// 2, 3, 4 and 8 blocks; 1-D, 2-D and 3-D; uneven splits (37 over 3,
+// 25 over 2); ghost 1, 2 and asymmetric; periodic along x or not.
+const std::vector<Layout>& layouts() {
+  static const std::vector<Layout> all{
+      {"1-D x2 ghost 1", {33, 25, 25}, {2, 1, 1}, 1, 1, false},
+      {"1-D x3 uneven ghost 2", {37, 25, 25}, {3, 1, 1}, 2, 2, false},
+      {"1-D x4 ghost 1/2", {33, 25, 25}, {4, 1, 1}, 1, 2, false},
+      {"1-D x8 ghost 2 periodic", {40, 24, 24}, {8, 1, 1}, 2, 2, true},
+      {"2-D 2x2 uneven ghost 2/1", {33, 25, 25}, {2, 2, 1}, 2, 1, false},
+      {"2-D 3x2 ghost 2 periodic", {37, 25, 25}, {3, 2, 1}, 2, 2, true},
+      {"3-D 2x2x2 ghost 1 periodic", {33, 25, 25}, {2, 2, 2}, 1, 1, true},
+      {"3-D 2x2x2 ghost 2", {33, 25, 25}, {2, 2, 2}, 2, 2, false},
+  };
+  return all;
+}
+
+DecomposedField make_field(const Layout& l, Centring centring = Centring::node) {
+  BlockShape shape;
+  for (int a = 0; a < 3; ++a) {
+    shape.cuts[static_cast<std::size_t>(a)] = even_cuts(l.nodes[static_cast<std::size_t>(a)], l.parts[static_cast<std::size_t>(a)]);
+    shape.ghosts.lo[a] = l.ghost_lo;
+    shape.ghosts.hi[a] = l.ghost_hi;
+  }
+  shape.periodic = {l.periodic_x, false, false};
+  shape.centring = centring;
+  return DecomposedField(l.nodes, shape);
+}
+
+vismo::testing::SeamDifference compare(const DecomposedField& f, const Scene& scene) {
+  const Image whole = render_blocks({f.reference()}, scene).image;
+  const Image split = render_blocks(f.blocks(), scene).image;
+  const auto band = vismo::testing::crossing_band(*scene.camera, kWidth, kHeight, f.block_boxes());
+  return vismo::testing::seam_difference(split, whole, band);
+}
+
+std::string describe(const vismo::testing::SeamDifference& d) {
+  return std::to_string(d.differing) + " of " + std::to_string(d.pixels) + " pixels differ (max " +
+         std::to_string(d.max_levels) + "/255), " + std::to_string(d.band_differing) + " of " +
+         std::to_string(d.band_pixels) + " in the crossing band (max " + std::to_string(d.band_max_levels) +
+         "/255), coverage differs at " + std::to_string(d.coverage);
+}
+
+Scene slice_scene() {
+  Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
+  s.isosurfaces.clear();
+  s.slices.push_back({Plane{{1.0, 0.5, 0.5}, {0.3, 1.0, 0.6}}, "", Colormap::named("viridis"), ValueRange{0.0, 3.0}});
+  return s;
+}
+
+Scene volume_scene() {
+  Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
+  s.isosurfaces.clear();
+  s.volume = Volume{"", TransferFunction::gaussian(1.0, 0.15, 6.0, Colormap::named("viridis"), 0.0, 2.0), false};
+  return s;
+}
+
+// No block leaves a slab, strip or cross uncovered: every pixel the
+// assembled grid covers, the blocks cover, and no other.
+TEST(DisjointDecomposition, CoversWhatTheAssembledGridCoversForEveryScene) {
+  for (const Layout& l : layouts()) {
+    const DecomposedField f = make_field(l);
+    for (const Scene& s : {vismo::testing::test_scene(false, kWidth, kHeight),
+                           vismo::testing::test_scene(true, kWidth, kHeight), slice_scene(), volume_scene()}) {
+      const auto d = compare(f, s);
+      EXPECT_GT(d.band_pixels, 100u) << l.name;
+      EXPECT_EQ(d.coverage, 0u) << l.name << ": " << describe(d);
+    }
+  }
+}
+
+// Opaque slices sample one point per pixel: the same nodes and weights, so
+// the same colour wherever the block boundary runs.
+TEST(DisjointDecomposition, SlicesMatchTheAssembledGridBitwise) {
+  for (const Layout& l : layouts()) {
+    const auto d = compare(make_field(l), slice_scene());
+    EXPECT_EQ(d.differing, 0u) << l.name << ": " << describe(d);
+  }
+}
+
+// Hits solved in double (HitArithmetic::float64) do not depend on where a
+// block's march starts; with two high ghost layers the central normals of
+// the gap cell read the nodes the assembled grid reads. Measured: at most
+// one pixel in a thousand of the crossing band differs (a grazing ray whose
+// float march finds the crossing in a different step).
+TEST(DisjointDecomposition, SolvedOpaqueHitsWithTwoGhostLayersMatchWithinOneLevel) {
+  for (const Layout& l : layouts()) {
+    if (l.ghost_hi < 2 || l.periodic_x) continue;
+    Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
+    s.options.hit_arithmetic = HitArithmetic::float64;
+    const auto d = compare(make_field(l), s);
+    EXPECT_LE(d.band_differing, d.band_pixels / 1000) << l.name << ": " << describe(d);
+    EXPECT_LE(d.differing - d.band_differing, 0u) << l.name << ": " << describe(d);
+  }
+}
+
+// Float marching restarts each ray at every block it enters, so sample
+// positions (and with them refined hits and "over" sums) move by rounding;
+// one high ghost layer leaves the gap cell's normals one-sided. Measured
+// bounds, so that a seam (a missing or doubled cell: 100-235/255 over
+// hundreds of pixels) cannot hide.
+TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
+  for (const Layout& l : layouts()) {
+    const DecomposedField f = make_field(l);
+    const auto opaque = compare(f, vismo::testing::test_scene(false, kWidth, kHeight));
+    EXPECT_LE(opaque.band_differing, opaque.band_pixels / 8) << l.name << ": " << describe(opaque);
+    const auto translucent = compare(f, vismo::testing::test_scene(true, kWidth, kHeight));
+    EXPECT_LE(translucent.band_differing, translucent.band_pixels / 2) << l.name << ": " << describe(translucent);
+    std::printf("%s: opaque %s; translucent %s\n", l.name.c_str(), describe(opaque).c_str(), describe(translucent).c_str());
+  }
+}
+
+}  // namespace
