@@ -162,7 +162,7 @@ struct SeamDifference {
   std::size_t pixels = 0, band_pixels = 0;
   std::size_t differing = 0, band_differing = 0;  ///< pixels with any 8-bit RGBA channel apart
   int max_levels = 0, band_max_levels = 0;        ///< largest 8-bit channel difference
-  std::size_t coverage = 0;                       ///< pixels covered (alpha > 0) in one image only
+  std::size_t coverage = 0;                       ///< pixels covered (8-bit alpha > 0) in one image only
 };
 
 inline int to_8bit(float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
@@ -175,7 +175,7 @@ inline SeamDifference seam_difference(const Image& got, const Image& want, const
     for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(to_8bit(got.rgba()[4 * p + c]) - to_8bit(want.rgba()[4 * p + c])));
     d.max_levels = std::max(d.max_levels, worst);
     d.differing += worst > 0 ? 1 : 0;
-    d.coverage += (got.rgba()[4 * p + 3] > 0.0f) != (want.rgba()[4 * p + 3] > 0.0f) ? 1 : 0;
+    d.coverage += (to_8bit(got.rgba()[4 * p + 3]) > 0) != (to_8bit(want.rgba()[4 * p + 3]) > 0) ? 1 : 0;
     if (!band[p]) continue;
     ++d.band_pixels;
     d.band_max_levels = std::max(d.band_max_levels, worst);

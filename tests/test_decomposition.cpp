@@ -54,9 +54,11 @@ DecomposedField make_field(const Layout& l, Centring centring = Centring::node) 
   return DecomposedField(l.nodes, shape);
 }
 
+// Layers before the background goes under them, so that coverage (alpha)
+// shows where a cell is missing.
 vismo::testing::SeamDifference compare(const DecomposedField& f, const Scene& scene) {
-  const Image whole = render_blocks({f.reference()}, scene).image;
-  const Image split = render_blocks(f.blocks(), scene).image;
+  const Image whole = render_local({f.reference()}, scene).image;
+  const Image split = render_local(f.blocks(), scene).image;
   const auto band = vismo::testing::crossing_band(*scene.camera, kWidth, kHeight, f.block_boxes());
   return vismo::testing::seam_difference(split, whole, band);
 }
