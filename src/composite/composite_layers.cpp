@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "box_overlap.hpp"
 #include "strategies.hpp"
 #include "vismo/visibility.hpp"
 #include "wire.hpp"
@@ -12,6 +13,8 @@
 namespace vismo {
 namespace {
 
+using detail::box_string;
+using detail::boxes_overlap;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -19,18 +22,6 @@ PixelRect union_rect(PixelRect a, PixelRect b) {
   if (a.empty()) return b;
   if (b.empty()) return a;
   return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
-}
-
-std::string box_string(const Box3& b) {
-  return "[" + std::to_string(b.lo.x) + ", " + std::to_string(b.hi.x) + "] x [" + std::to_string(b.lo.y) + ", " +
-         std::to_string(b.hi.y) + "] x [" + std::to_string(b.lo.z) + ", " + std::to_string(b.hi.z) + "]";
-}
-
-// Touching (up to rounding, as visibility_order sees it) is not overlapping.
-bool boxes_overlap(const Box3& a, const Box3& b) {
-  for (int axis = 0; axis < 3; ++axis)
-    if (ends_before(a, b, axis) || ends_before(b, a, axis)) return false;
-  return true;
 }
 
 // What every rank must agree on, and what each rank contributes.

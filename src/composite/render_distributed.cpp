@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "box_overlap.hpp"
 #include "slice_pass.hpp"
 #include "thread_count.hpp"
 #include "vismo/composite.hpp"
@@ -166,6 +167,21 @@ PixelRect union_rect(PixelRect a, PixelRect b) {
   return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
 
+// Blocks of different ranks may share a face but no cell, whatever the
+// scene: an overlap would be drawn twice (depth compositing hides that,
+// "over" could not order it). Disjoint blocks with a GridPlacement only
+// touch: each renders its owned cells plus the gap cell to the next.
+void require_disjoint_rank_blocks(const std::vector<Box3>& boxes, const std::vector<int>& rank) {
+  for (std::size_t a = 0; a < boxes.size(); ++a)
+    for (std::size_t b = a + 1; b < boxes.size(); ++b)
+      if (rank[a] != rank[b] && detail::boxes_overlap(boxes[a], boxes[b]))
+        throw InvalidArgument("render_distributed: a block of rank " + std::to_string(rank[a]) + " " +
+                              detail::box_string(boxes[a]) + " and a block of rank " + std::to_string(rank[b]) +
+                              " " + detail::box_string(boxes[b]) +
+                              " overlap; blocks of different ranks may share a face but no cell (ranks that own "
+                              "disjoint nodes give each block its GridPlacement, see docs/compositing.md)");
+}
+
 // Per-rank render statistics as they travel.
 struct WireStats {
   double block_survey, ray_queue, ray_casting, compaction, slices;
@@ -227,6 +243,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   std::vector<ValueRange> global_extrema(scene.slices.size(), ValueRange{std::numeric_limits<double>::infinity(),
                                                                          -std::numeric_limits<double>::infinity()});
   bool root_writes = false;
+  std::vector<int> block_rank;  // the rank of each of slice_domain.boxes
   for (int r = 0; r < ranks; ++r) {
     detail::ByteReader in(setups[static_cast<std::size_t>(r)], "render_distributed set-up");
     fingerprints.push_back(in.get_vector<double>());
@@ -235,7 +252,10 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     if (has_box) global_box = global_box ? union_box(*global_box, b) : b;
     // Rank order, then block order: the owner order of slice points.
     if (r == comm.rank()) slice_domain.first_local = slice_domain.boxes.size();
-    for (const Box3& block_box : in.get_vector<Box3>()) slice_domain.boxes.push_back(block_box);
+    for (const Box3& block_box : in.get_vector<Box3>()) {
+      slice_domain.boxes.push_back(block_box);
+      block_rank.push_back(r);
+    }
     // In rank order, block by block: the same merges as one process given
     // every rank's blocks in rank order, so the same bits.
     for (const Moments& m : in.get_vector<Moments>()) moments = merge_moments(moments, m);
@@ -249,6 +269,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   }
   // From here on every decision uses data every rank holds alike.
   require_same_scene(mine, fingerprints);
+  require_disjoint_rank_blocks(slice_domain.boxes, block_rank);
   if (!global_box) throw InvalidArgument("render_distributed: no rank has a block to render");
   Scene resolved = has_level_statistics(scene) ? resolve_level_statistics(scene, moments) : scene;
   resolved = detail::with_slice_ranges(resolved, global_extrema);

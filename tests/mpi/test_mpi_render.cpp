@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 
+#include "../decomposition_fixture.hpp"
 #include "distributed_fixture.hpp"
 #include "vismo/composite.hpp"
 #include "vismo/mpi/communicator.hpp"
@@ -238,6 +239,23 @@ TEST(GlobalStatistics, IdenticalOnEveryRankAndEqualToOneProcess) {
     expect_matches_single_process(field, 3, Deal::two_blocks_per_rank, scene, s);
 }
 
+// Ranks that own disjoint nodes with ghost layers (uneven, periodic along
+// x): the composited image equals one process rendering every block.
+TEST(DisjointOwnership, GhostLayersAndPeriodicAxisMatchSingleProcessBitwise) {
+  vismo::testing::BlockShape shape;
+  shape.cuts = {vismo::testing::even_cuts(37, ranks()), vismo::testing::even_cuts(25, 1), vismo::testing::even_cuts(25, 1)};
+  shape.ghosts = GhostWidths{{1, 1, 1}, {2, 2, 2}};
+  shape.periodic = {true, false, false};
+  const vismo::testing::DecomposedField field({37, 25, 25}, shape);
+  const std::vector<AnyField> all = field.blocks();
+  const Scene scene = vismo::testing::test_scene(false, 64, 40);
+  const DistributedRenderResult got =
+      render_distributed(comm(), {all[static_cast<std::size_t>(rank())]}, scene, CompositeOptions{});
+  if (rank() != 0) return;
+  const auto diff = compare_images(got.image, render_blocks(all, scene).image);
+  EXPECT_TRUE(diff.bitwise()) << diff.rgba_mismatches << " rgba and " << diff.depth_mismatches << " depth values differ";
+}
+
 // The rank that gets the bad input in the error tests.
 int bad_rank() { return ranks() > 2 ? 2 : ranks() - 1; }
 
@@ -302,6 +320,17 @@ TEST(Errors, DifferentSceneOnOneRankIsNamed) {
   expect_same_error_everywhere([&] { render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene); },
                                "rank " + std::to_string(bad_rank()) + " of " + std::to_string(ranks()) +
                                    " has scene.width = 33 where rank 0 has 32");
+}
+
+TEST(Errors, OverlappingBlocksOfTwoRanksAreRefusedForOpaqueScenes) {
+  if (ranks() < 2) GTEST_SKIP() << "needs two ranks";
+  const GlobalField field(33, 17, 17);
+  // Every rank passes the whole grid: each block overlaps every other rank's.
+  const std::vector<AnyField> blocks{field.view(field.all(), "rho")};
+  const Scene scene = vismo::testing::test_scene(false, 32, 16);
+  expect_same_error_everywhere([&] { render_distributed(comm(), blocks, scene); },
+                               "a block of rank 0 [0.000000, 2.000000] x [0.000000, 1.000000] x [0.000000, 1.000000] "
+                               "and a block of rank 1 ");
 }
 
 TEST(Errors, UnwritableOutputOnRankZeroReachesEveryRank) {
