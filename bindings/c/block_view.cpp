@@ -1,6 +1,5 @@
 // Checks a C block description against itself and lays it onto a FieldView:
-// the strides of the allocated array, the data pointer moved to the first
-// node the view keeps.
+// its allocated extents and its ghost widths on every side.
 #include "block_view.hpp"
 
 #include <algorithm>
@@ -46,23 +45,19 @@ void check_ghosts(const vismo_block& block, const std::string& field) {
 
 template <class T>
 FieldView<T> view_of(const vismo_block& block, const std::string& field) {
-  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(block.allocated[0]);
-  const std::ptrdiff_t sz = sy * static_cast<std::ptrdiff_t>(block.allocated[1]);
-  const Strides3 strides{1, sy, sz};
-  int kept_ghost = std::numeric_limits<int>::max();
-  for (int axis = 0; axis < 3; ++axis)
-    kept_ghost = std::min({kept_ghost, block.ghost_low[axis], block.ghost_high[axis]});
-  // The view's first element is node (-kept_ghost, -kept_ghost, -kept_ghost)
-  // of the owned range, which sits ghost_low - kept_ghost into the array.
-  std::ptrdiff_t skip = 0;
-  for (int axis = 0; axis < 3; ++axis) skip += (block.ghost_low[axis] - kept_ghost) * strides[axis];
+  FieldLayout layout;
+  layout.allocated = {block.allocated[0], block.allocated[1], block.allocated[2]};
+  GhostWidths ghosts;
+  for (int axis = 0; axis < 3; ++axis) {
+    ghosts.lo[axis] = block.ghost_low[axis];
+    ghosts.hi[axis] = block.ghost_high[axis];
+  }
+  layout.ghosts = ghosts;
   const Dims3 owned{block.allocated[0] - block.ghost_low[0] - block.ghost_high[0],
                     block.allocated[1] - block.ghost_low[1] - block.ghost_high[1],
                     block.allocated[2] - block.ghost_low[2] - block.ghost_high[2]};
-  const T* first = static_cast<const T*>(block.data) + skip;
-  return FieldView<T>(first, owned, {block.origin[0], block.origin[1], block.origin[2]},
-                      {block.spacing[0], block.spacing[1], block.spacing[2]},
-                      FieldLayout{kept_ghost, strides}, field);
+  return FieldView<T>(static_cast<const T*>(block.data), owned, {block.origin[0], block.origin[1], block.origin[2]},
+                      {block.spacing[0], block.spacing[1], block.spacing[2]}, layout, field);
 }
 
 }  // namespace

@@ -68,18 +68,24 @@ void throw_if_non_finite_nodes(const FieldView<T>& field) {
 /// Reads the shell only: a few layers against the survey's whole block.
 template <class T>
 void throw_if_non_finite_ghost_nodes(const FieldView<T>& field) {
-  const std::int64_t g = field.ghost();
-  if (g == 0) return;
   const Dims3 n = field.dims();
+  const std::int64_t lo[3] = {field.ghost_below(0), field.ghost_below(1), field.ghost_below(2)};
+  const std::int64_t hi[3] = {field.ghost_above(0), field.ghost_above(1), field.ghost_above(2)};
+  if (lo[0] + lo[1] + lo[2] + hi[0] + hi[1] + hi[2] == 0) return;
   const auto check = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
     const T v = field(i, j, k);
     if (!std::isfinite(static_cast<float>(v)))
-      throw_non_finite_node(field.name(), i, j, k, " (a ghost node: " + std::to_string(v) + " in float arithmetic)");
+      throw_non_finite_node(field, i, j, k, " (a ghost node: " + std::to_string(v) + " in float arithmetic)");
   };
-  for (std::int64_t k = -g; k < n.z + g; ++k)
-    for (std::int64_t j = -g; j < n.y + g; ++j) {
+  for (std::int64_t k = -lo[2]; k < n.z + hi[2]; ++k)
+    for (std::int64_t j = -lo[1]; j < n.y + hi[1]; ++j) {
       const bool ghost_row = k < 0 || k >= n.z || j < 0 || j >= n.y;
-      for (std::int64_t i = -g; i < n.x + g; i = (ghost_row || i != -1) ? i + 1 : n.x) check(i, j, k);
+      if (ghost_row) {
+        for (std::int64_t i = -lo[0]; i < n.x + hi[0]; ++i) check(i, j, k);
+      } else {  // an interior row: only its x ghosts
+        for (std::int64_t i = -lo[0]; i < 0; ++i) check(i, j, k);
+        for (std::int64_t i = n.x; i < n.x + hi[0]; ++i) check(i, j, k);
+      }
     }
 }
 

@@ -93,6 +93,12 @@ class FieldView {
   }
 
   const std::string& name() const { return name_; }
+  /// The same view (array, layout, placement) under another name.
+  FieldView renamed(std::string name) const {
+    FieldView copy = *this;
+    copy.name_ = std::move(name);
+    return copy;
+  }
   /// Nodes the block renders (owned nodes plus any gap node, see above).
   Dims3 dims() const { return dims_; }
   /// Nodes the block owns (what statistics count).

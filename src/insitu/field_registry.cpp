@@ -4,17 +4,10 @@
 namespace vismo::detail {
 namespace {
 
-// `field` under the name the configuration uses: the same array, dims,
-// placement and layout, so still a view of the simulation's data.
-template <class T>
-FieldView<T> renamed(const FieldView<T>& v, const std::string& name) {
-  const Strides3 s = v.strides();
-  const T* allocation_start = v.first_node() - v.ghost() * (s.x + s.y + s.z);
-  return FieldView<T>(allocation_start, v.dims(), v.origin(), v.spacing(), FieldLayout{v.ghost(), s}, name);
-}
-
+// `field` under the name the configuration uses: the same array, layout and
+// placement, so still a view of the simulation's data.
 AnyField renamed(const AnyField& field, const std::string& name) {
-  return std::visit([&](const auto& view) { return AnyField{renamed(view, name)}; }, field);
+  return std::visit([&](const auto& view) { return AnyField{view.renamed(name)}; }, field);
 }
 
 }  // namespace
@@ -70,8 +63,11 @@ std::uint64_t FieldRegistry::field_bytes() const {
     for (const AnyField& f : blocks)
       bytes += std::visit(
           [](const auto& v) {
-            const std::uint64_t g = 2 * static_cast<std::uint64_t>(v.ghost());
-            return (v.dims().x + g) * (v.dims().y + g) * (v.dims().z + g) * sizeof(typename std::decay_t<decltype(v)>::value_type);
+            // The nodes the renderer may read: rendered nodes and every ghost layer.
+            std::uint64_t nodes = 1;
+            for (int axis = 0; axis < 3; ++axis)
+              nodes *= static_cast<std::uint64_t>(v.dims()[axis] + v.ghost_below(axis) + v.ghost_above(axis));
+            return nodes * sizeof(typename std::decay_t<decltype(v)>::value_type);
           },
           f);
   return bytes;
