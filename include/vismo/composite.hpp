@@ -57,6 +57,10 @@ struct CompositeOptions {
   int radix_k = 4;
   /// Deliver the final image to every rank, not only rank 0.
   bool image_on_every_rank = false;
+  /// The rank that receives the final image (and writes scene.output), so
+  /// that the images of one step can be finished on different ranks.
+  /// [0, ranks).
+  int image_rank = 0;
 };
 
 /// What compositing did on this rank.
@@ -89,7 +93,7 @@ CompositeStrategy default_composite_strategy(int ranks);
 
 /// Composites every rank's layer into one width x height image (collective:
 /// every rank calls it with the same camera, size, operator and options).
-/// Returns the layer (not flattened) on rank 0, and on every rank when
+/// Returns the layer (not flattened) on options.image_rank, and on every rank when
 /// options.image_on_every_rank; an empty Image elsewhere. With `over` the
 /// ranks are ordered front to back by visibility_order of their boxes.
 /// Throws InvalidArgument on every rank (from data every rank has) when
@@ -105,8 +109,8 @@ struct DistributedRenderResult : RenderResult {
 /// The distributed form of render_blocks(), collective over `comm`: resolves
 /// level statistics over every rank's blocks, renders this rank's `blocks`
 /// (none is fine), composites, and flattens the image onto the background
-/// on rank 0 (every rank with image_on_every_rank), where it is returned;
-/// rank 0 writes scene.output. Every rank must pass the same scene and
+/// on options.image_rank (every rank with image_on_every_rank), where it is
+/// returned; that rank writes scene.output. Every rank must pass the same scene and
 /// options. When anything fails on any rank, every rank throws the same
 /// vismo::Error naming the failing rank; no rank is left waiting.
 /// stats: render stages are the maximum over ranks, counters the sums.

@@ -36,7 +36,7 @@ bool boxes_overlap(const Box3& a, const Box3& b) {
 // What every rank must agree on, and what each rank contributes.
 struct LayerInfo {
   std::int32_t width = 0, height = 0;
-  std::int32_t op = 0, strategy = 0, radix_k = 0, on_every_rank = 0;
+  std::int32_t op = 0, strategy = 0, radix_k = 0, on_every_rank = 0, image_rank = 0;
   PixelRect bounds;
   std::uint8_t has_box = 0;
   Box3 box{};
@@ -67,6 +67,7 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   info.strategy = static_cast<std::int32_t>(options.strategy);
   info.radix_k = options.radix_k;
   info.on_every_rank = options.image_on_every_rank ? 1 : 0;
+  info.image_rank = options.image_rank;
   const PixelRect full{0, 0, width, height};
   info.bounds = intersect(mine.bounds, full);
   if (info.bounds.empty()) info.bounds = PixelRect{};
@@ -81,6 +82,9 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
             std::to_string(height);
   else if (options.radix_k < 2 || options.radix_k > 64)
     error = "composite options.radix_k must lie in [2, 64], got " + std::to_string(options.radix_k);
+  else if (options.image_rank < 0 || options.image_rank >= comm.size())
+    error = "composite options.image_rank must lie in [0, " + std::to_string(comm.size()) + "), got " +
+            std::to_string(options.image_rank);
   detail::ByteWriter w;
   w.put(info);
   const std::vector<ByteBuffer> all = agree_and_gather(comm, error, w.take());
@@ -94,7 +98,7 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
     const LayerInfo& a = infos[0];
     const LayerInfo& b = infos[static_cast<std::size_t>(r)];
     if (a.width != b.width || a.height != b.height || a.op != b.op || a.strategy != b.strategy ||
-        a.radix_k != b.radix_k || a.on_every_rank != b.on_every_rank)
+        a.radix_k != b.radix_k || a.on_every_rank != b.on_every_rank || a.image_rank != b.image_rank)
       throw InvalidArgument("composite_layers: rank " + std::to_string(r) + " passed " + std::to_string(b.width) +
                             "x" + std::to_string(b.height) + ", operator " + std::to_string(b.op) + ", strategy " +
                             std::to_string(b.strategy) + ", radix_k " + std::to_string(b.radix_k) +
@@ -108,7 +112,7 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   stats.region = region;
   stats.strategy = options.strategy == CompositeStrategy::automatic ? default_composite_strategy(p) : options.strategy;
 
-  const bool receives_image = comm.rank() == 0 || options.image_on_every_rank;
+  const bool receives_image = comm.rank() == options.image_rank || options.image_on_every_rank;
   if (p == 1) {
     // Nothing to exchange: the layer is the image (empty outside its bounds).
     Image out = mine.layer.width() != 0 ? std::move(mine.layer) : Image(width, height);
@@ -170,14 +174,14 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   // Final gather of the shares (which partition the region).
   const Clock::time_point t_gather = Clock::now();
   ByteBuffer message = serialize_sparse_image(share);
-  if (comm.rank() != 0 || options.image_on_every_rank) {
+  if (comm.rank() != options.image_rank || options.image_on_every_rank) {
     stats.bytes_sent += message.size();
     stats.gather_bytes_sent += message.size();
     stats.messages_sent += 1;
     stats.active_pixels_sent += share.active_count();
   }
   const std::vector<ByteBuffer> shares =
-      options.image_on_every_rank ? comm.allgather(message) : comm.gather(message, 0);
+      options.image_on_every_rank ? comm.allgather(message) : comm.gather(message, options.image_rank);
   Image out;
   if (receives_image) {
     // Reuse this rank's layer. Where the composite is inactive every layer

@@ -339,11 +339,11 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   if (result.image.width() != 0) flatten_onto_background(result.image, scene.background, scene.options.threads);
   stats.stages.compositing = seconds_since(t_comp);
 
-  // 4. Output on rank 0, and agreement on whether it worked.
+  // 4. Output on the image's rank, and agreement on whether it worked.
   if (root_writes) {
     const Clock::time_point t_out = Clock::now();
     error.clear();
-    if (comm.rank() == 0) {
+    if (comm.rank() == options.image_rank) {
       try {
         write_image(result.image, scene.output, scene.output_options);
       } catch (...) {

@@ -24,6 +24,8 @@ struct OutputConfig {
   int queue_depth = 8;
   WhenFull when_full = WhenFull::wait;
   int writer_threads = 1;
+  /// Image k of a publish is composited onto and written by rank k mod ranks.
+  bool spread = true;
 };
 
 struct SceneConfig {

@@ -72,6 +72,7 @@ struct Builder {
     out.queue_depth = get<int>(n, "queue_depth", out.queue_depth);
     out.when_full = get<std::string>(n, "when_full", "wait") == "wait" ? WhenFull::wait : WhenFull::drop_oldest;
     out.writer_threads = get<int>(n, "writer_threads", out.writer_threads);
+    out.spread = get<bool>(n, "spread", out.spread);
     return out;
   }
 

@@ -79,7 +79,8 @@ SchemaNode output() {
               {"asynchronous", node(Kind::boolean)},
               {"queue_depth", integer(1, 1024)},
               {"when_full", choice({"wait", "drop_oldest"})},
-              {"writer_threads", integer(1, 16)}});
+              {"writer_threads", integer(1, 16)},
+              {"spread", node(Kind::boolean)}});
 }
 
 SchemaNode trigger() {

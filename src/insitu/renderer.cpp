@@ -86,13 +86,12 @@ struct Renderer::Impl {
     if (source.is_file()) initial = read_on_rank0();
     install(detail::parse_config(*initial, file_name), *initial);
     // The writer loads OpenImageIO on first use (about a second): pay that
-    // here, at set-up, rather than inside the first publish.
-    if (rank() == 0) {
-      try {
-        load_image_writer();
-      } catch (const Error& e) {
-        queue->keep_error(e.what());
-      }
+    // here, at set-up, rather than inside the first publish. Every rank may
+    // write (output.spread).
+    try {
+      load_image_writer();
+    } catch (const Error& e) {
+      queue->keep_error(e.what());
     }
   }
 
@@ -232,13 +231,15 @@ struct Renderer::Impl {
   }
 
   RenderStats render_view(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& sets,
-                          const std::string& path) {
+                          const std::string& path, int writer_rank) {
     Scene s = scene;
     s.camera = camera;
     s.output.clear();
     RenderResult result;
     if (comm) {
-      DistributedRenderResult r = render_distributed(*comm, sets, s);
+      CompositeOptions options;
+      options.image_rank = writer_rank;
+      DistributedRenderResult r = render_distributed(*comm, sets, s, options);
       result.image = std::move(r.image);
       result.stats = r.stats;
     } else {
@@ -269,7 +270,10 @@ struct Renderer::Impl {
       image.scene = sc.name;
       image.view = view.name;
       image.path = joined_path(folder, file);
-      image.stats = render_view(resolved, camera, sets, image.path);
+      // Spread: different images of one step finish (and encode) on different ranks.
+      const std::size_t ranks = comm ? static_cast<std::size_t>(comm->size()) : 1;
+      image.writer_rank = config.output.spread ? static_cast<int>(report.images.size() % ranks) : 0;
+      image.stats = render_view(resolved, camera, sets, image.path, image.writer_rank);
       report.images.push_back(std::move(image));
       if (database) {
         const auto [phi, theta] = cinema_angles(view, camera);

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "spheres.hpp"
+#include "vismo/composite.hpp"
 #include "mpi_test_main.hpp"
 #include "vismo/mpi/communicator.hpp"
 #include "vismo/renderer.hpp"
@@ -68,17 +69,24 @@ void expect_same_everywhere(const std::string& mine, const std::string& expected
   for (const std::string& other : every_rank(mine)) EXPECT_EQ(other, mine);
 }
 
-TEST(RendererMpi, EveryRankPublishesTheSameImagesAndRankZeroWritesThem) {
+TEST(RendererMpi, EveryRankPublishesTheSameImagesAndImageKIsWrittenByRankKModRanks) {
   RankSpheres s;
   const fs::path dir = shared_folder("publish");
-  vismo::Renderer r(comm(), vismo::ConfigSource::text(config(dir)));
+  // Synchronous, so that the rank writing an image spends output time on it.
+  vismo::Renderer r(comm(), vismo::ConfigSource::text(config(dir, ", asynchronous: false")));
   r.add_field("distance", s.blocks);
   const vismo::PublishReport report = r.publish(3, 0.5);
   r.close();
   ASSERT_EQ(report.images.size(), 3u);
   expect_same_everywhere(report.images[2].path, "s_ring_2_000003.png");
-  if (comm().rank() == 0) {
-    for (const vismo::PublishedImage& image : report.images) EXPECT_TRUE(fs::exists(image.path)) << image.path;
+  // Image k is finished and written by rank k mod ranks.
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(report.images[k].writer_rank, static_cast<int>(k) % comm().size());
+    const bool mine = comm().rank() == report.images[k].writer_rank;
+    EXPECT_EQ(report.images[k].stats.stages.output > 0, mine) << "image " << k << " on rank " << comm().rank();
+    if (mine) {
+      EXPECT_TRUE(fs::exists(report.images[k].path));
+    }
   }
 }
 
@@ -111,6 +119,24 @@ TEST(RendererMpi, AFieldMissingOnOneRankIsAnErrorOnEveryRank) {
     message = e.what();
   }
   expect_same_everywhere(message, "rank 1 of " + std::to_string(comm().size()) + ": scenes[0] 's'");
+}
+
+TEST(RendererMpi, AnImageRankOutsideTheRanksIsAnErrorOnEveryRank) {
+  RankSpheres s;
+  vismo::Scene scene;
+  scene.isosurfaces.push_back({});
+  scene.isosurfaces[0].level = 1.0;
+  scene.width = 16;
+  scene.height = 8;
+  vismo::CompositeOptions options;
+  options.image_rank = comm().size();
+  std::string message;
+  try {
+    vismo::render_distributed(comm(), s.blocks, scene, options);
+  } catch (const vismo::Error& e) {
+    message = e.what();
+  }
+  expect_same_everywhere(message, "composite options.image_rank must lie in [0, " + std::to_string(comm().size()));
 }
 
 TEST(RendererMpi, ABadConfigurationIsTheSameConfigErrorOnEveryRank) {
@@ -147,6 +173,7 @@ TEST(RendererMpi, AFailedWriteOnRankZeroReachesEveryRank) {
   } catch (const vismo::Error& e) {
     message = e.what();
   }
+  // Image 0 is rank 0's, the lowest failing rank, whose message all ranks see.
   expect_same_everywhere(message, "rank 0 of " + std::to_string(comm().size()) + ": ");
   EXPECT_NE(message.find((dir / "plain_file" / "s_ring_0_000000.png").string()), std::string::npos) << message;
 }
