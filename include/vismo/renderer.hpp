@@ -57,7 +57,8 @@ struct PublishedImage {
   std::string view;
   /// The file it goes to (output.directory joined with the name template).
   std::string path;
-  /// The rank that composites and writes it.
+  /// The rank that composites and writes it: image k of a publish on rank
+  /// k mod ranks (output.spread), else rank 0.
   int writer_rank = 0;
   RenderStats stats;
 };
