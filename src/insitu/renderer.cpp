@@ -80,18 +80,21 @@ struct Renderer::Impl {
   explicit Impl(Communicator* c, const ConfigSource& s) : comm(c), source(s) {
     file_name = source.is_file() ? source.value() : kTextSourceName;
     log = [this](LogLevel level, const std::string& message) {
-      if (rank() == 0) std::fprintf(stderr, "vismo: %s%s\n", level == LogLevel::warning ? "warning: " : "", message.c_str());
+      if (rank() != 0) return;
+      std::fprintf(stderr, "vismo: %s%s\n", level == LogLevel::warning ? "warning: " : "", message.c_str());
     };
     std::optional<std::string> initial = source.value();
     if (source.is_file()) initial = read_on_rank0();
     install(detail::parse_config(*initial, file_name), *initial);
     // The writer loads OpenImageIO on first use (about a second): pay that
-    // here, at set-up, rather than inside the first publish. Every rank may
-    // write (output.spread).
-    try {
-      load_image_writer();
-    } catch (const Error& e) {
-      queue->keep_error(e.what());
+    // here, at set-up, rather than inside the first publish; on every rank
+    // when images are spread over the ranks, else on rank 0 only.
+    if (rank() == 0 || config.output.spread) {
+      try {
+        load_image_writer();
+      } catch (const Error& e) {
+        queue->keep_error(e.what());
+      }
     }
   }
 
