@@ -80,14 +80,16 @@ struct Renderer::Impl {
   explicit Impl(Communicator* c, const ConfigSource& s) : comm(c), source(s) {
     file_name = source.is_file() ? source.value() : kTextSourceName;
     log = [this](LogLevel level, const std::string& message) {
-      if (rank() == 0) std::fprintf(stderr, "vismo: %s%s\n", level == LogLevel::warning ? "warning: " : "", message.c_str());
+      if (rank() != 0) return;
+      std::fprintf(stderr, "vismo: %s%s\n", level == LogLevel::warning ? "warning: " : "", message.c_str());
     };
     std::optional<std::string> initial = source.value();
     if (source.is_file()) initial = read_on_rank0();
     install(detail::parse_config(*initial, file_name), *initial);
     // The writer loads OpenImageIO on first use (about a second): pay that
-    // here, at set-up, rather than inside the first publish.
-    if (rank() == 0) {
+    // here, at set-up, rather than inside the first publish; on every rank
+    // when images are spread over the ranks, else on rank 0 only.
+    if (rank() == 0 || config.output.spread) {
       try {
         load_image_writer();
       } catch (const Error& e) {
@@ -232,13 +234,15 @@ struct Renderer::Impl {
   }
 
   RenderStats render_view(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& sets,
-                          const std::string& path) {
+                          const std::string& path, int writer_rank) {
     Scene s = scene;
     s.camera = camera;
     s.output.clear();
     RenderResult result;
     if (comm) {
-      DistributedRenderResult r = render_distributed(*comm, sets, s);
+      CompositeOptions options;
+      options.image_rank = writer_rank;
+      DistributedRenderResult r = render_distributed(*comm, sets, s, options);
       result.image = std::move(r.image);
       result.stats = r.stats;
     } else {
@@ -269,7 +273,10 @@ struct Renderer::Impl {
       image.scene = sc.name;
       image.view = view.name;
       image.path = joined_path(folder, file);
-      image.stats = render_view(resolved, camera, sets, image.path);
+      // Spread: different images of one step finish (and encode) on different ranks.
+      const std::size_t ranks = comm ? static_cast<std::size_t>(comm->size()) : 1;
+      image.writer_rank = config.output.spread ? static_cast<int>(report.images.size() % ranks) : 0;
+      image.stats = render_view(resolved, camera, sets, image.path, image.writer_rank);
       report.images.push_back(std::move(image));
       if (database) {
         const auto [phi, theta] = cinema_angles(view, camera);
