@@ -51,7 +51,7 @@ foreach(name test_smoke test_volume test_extremes test_adaptive_stepping test_ex
   vismo_trap_fp(${name})
 endforeach()
 # Slices except the cases that read a non-finite node on purpose, or agree across backends
-# (the ve backend's batch of 3 still traps, docs/reliability.md).
+# (batches of 3 still trap on the scalar and ve backends, docs/reliability.md).
 vismo_trap_fp(test_slices FILTER "-SliceValidation.*:SliceBackends.EveryBackendAgreesWithScalar")
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
