@@ -290,7 +290,7 @@ TEST(Errors, InvalidOptionOnOneRankFailsTheRenderEverywhere) {
   if (rank() == bad_rank()) scene.options.step = -1.0f;  // caught by this rank's render
   expect_same_error_everywhere(
       [&] { render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene); },
-      "rank " + std::to_string(bad_rank()) + " of " + std::to_string(ranks()) + ": options.step must lie in (0, 8]");
+      "rank " + std::to_string(bad_rank()) + " of " + std::to_string(ranks()) + ": options.step must lie in [1/1024, 8]");
 }
 
 TEST(Errors, DifferentSceneOnOneRankIsNamed) {
