@@ -50,9 +50,9 @@ foreach(name test_smoke test_volume test_extremes test_adaptive_stepping test_ex
              test_quadratic_correction test_threads)
   vismo_trap_fp(${name})
 endforeach()
-# Slices except the cases that read a non-finite node on purpose, or agree across backends
-# (batches of 3 still trap on the scalar and ve backends, docs/reliability.md).
-vismo_trap_fp(test_slices FILTER "-SliceValidation.*:SliceBackends.EveryBackendAgreesWithScalar")
+# Slices except the case that reads a non-finite node on purpose (its refusal still traps,
+# docs/reliability.md).
+vismo_trap_fp(test_slices FILTER "-SliceValidation.NonFiniteNodeIsNamedWhenTheRangeComesFromTheData")
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${VISMO_TEST_SUBDIRS})

@@ -3,7 +3,7 @@
 vismo_add_gtest(test_backend_differential SOURCES test_backend_differential.cpp)
 target_include_directories(test_backend_differential PRIVATE ${PROJECT_SOURCE_DIR}/src)
 vismo_add_gtest(test_backend_end_to_end SOURCES test_backend_end_to_end.cpp)
-vismo_trap_fp(test_backend_end_to_end FILTER "-*_N3")
+vismo_trap_fp(test_backend_end_to_end)
 
 if(VISMO_WITH_HIGHWAY)
   # HWY_IS_TEST compiles every attainable target (AVX3, AVX2, SSE4, SSSE3,

@@ -495,11 +495,12 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
 /// next run. Returns how many lanes finished. The common case, a lane that
 /// crosses one level, is resolved O::kLanes hits at a time
 /// (hit_resolution.hpp); lanes crossing several go one by one.
+/// `single` is the caller's list, zeroed once (see march_isosurfaces).
 template <class O, class T, std::size_t N>
 inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
-                                  const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
+                                  const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b, HitList<N>& single,
                                   const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
-  HitList<N> single;
+  single.count = 0;
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::kLaneLive) continue;
@@ -613,6 +614,12 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
     counters.compaction_ticks += ::vismo::detail::ticks() - t0;
   }
   std::size_t finished = 0;  // finished lanes still occupying the batch
+  // Zeroed once here, not per step: GCC's SLP vectoriser reads a hit's
+  // neighbours into spare lanes (shade_hits multiplies direction[a][h + 1]
+  // with ScalarLaneOps), so entries past `count` must hold finite values,
+  // never stack garbage (an sNaN there raised FE_INVALID). Later entries
+  // only ever hold real hits' finite values.
+  HitList<N> single{};
   while (b.size > 0) {
     if (!drain && next == queue.size() && (b.size < N || finished > 0)) {
       // Hand the lanes back for the caller's next queue, finished ones removed.
@@ -633,7 +640,7 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
       const float near = iso.quadratic_hits ? active.correction_bound : 0.0f;
       const std::size_t events = adaptive ? iso_step<O, true>(grid, iso, active.max_difference, near, b)
                                           : iso_step<O, false>(grid, iso, active.max_difference, near, b);
-      if (events > 0) finished += resolve_events<O>(grid, active, iso, b, sink, counters);
+      if (events > 0) finished += resolve_events<O>(grid, active, iso, b, single, sink, counters);
     }
     if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
       const std::uint64_t t0 = ::vismo::detail::ticks();
