@@ -1,11 +1,13 @@
-// A seeded, time-bounded fuzzer of render_blocks: random field shapes, strides, ghost widths and
+// A seeded fuzzer, bounded by a case count, of render_blocks: random field shapes, strides, ghost widths and
 // values (NaN, infinities, denormals, extremes, in the interior and the ghosts), random scenes
 // (isosurfaces, slices with and without ranges, volumes, lighting, background), options and cameras.
 // Every render must throw a vismo::Error or return an image without a NaN: no other exception, no
 // crash, no hang (CTest's timeout), no garbage.
 //
-// VISMO_FUZZ_SEED (default 18) and VISMO_FUZZ_SECONDS (default 6) choose the run; the seed of a
-// failing case is printed, and VISMO_FUZZ_SEED=<it> VISMO_FUZZ_CASES=1 replays it alone.
+// VISMO_FUZZ_SEED (default 18) and VISMO_FUZZ_CASES (default 2000) choose the run: cases seed,
+// seed + 1, ... are checked, the same ones on any machine at any load (a count, not a time budget,
+// so how fast the machine is never decides what is checked). The seed of a failing case is
+// printed, and VISMO_FUZZ_SEED=<it> VISMO_FUZZ_CASES=1 replays it alone.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -191,37 +193,52 @@ void make_scene(Rng& rng, Case& c, const std::vector<vismo::Backend>& backends) 
          << " backend " << vismo::backend_name(o.backend) << " image " << s.width << "x" << s.height;
 }
 
+// Renders case `case_seed`: true for a clear error, false for an image (which must hold no NaN);
+// any other exception fails the test.
+bool check_case(std::uint64_t case_seed, const std::vector<vismo::Backend>& backends, double& slowest) {
+  Rng rng(case_seed);
+  Case c;
+  c.what << "case seed " << case_seed << ": ";
+  const auto t0 = std::chrono::steady_clock::now();
+  bool refused = false;
+  try {
+    make_field(rng, c);
+    make_scene(rng, c, backends);
+    const vismo::RenderResult r = vismo::render_blocks({c.field()}, c.scene);
+    for (std::size_t p = 0; p < 4 * r.image.pixel_count(); ++p)
+      if (std::isnan(r.image.rgba()[p])) {
+        ADD_FAILURE() << c.what.str() << ": NaN in channel " << p % 4 << " of pixel " << p / 4;
+        break;
+      }
+  } catch (const vismo::Error&) {
+    refused = true;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << c.what.str() << ": not a vismo::Error: " << e.what();
+  }
+  slowest = std::max(slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return refused;
+}
+
 TEST(Fuzz, EveryRenderThrowsAVismoErrorOrReturnsAnImageWithoutNaN) {
   const auto seed = static_cast<std::uint64_t>(env_or("VISMO_FUZZ_SEED", 18));
-  const long max_cases = env_or("VISMO_FUZZ_CASES", 100000);
-  const auto budget = std::chrono::seconds(env_or("VISMO_FUZZ_SECONDS", 6));
+  const long cases = env_or("VISMO_FUZZ_CASES", 2000);
   const std::vector<vismo::Backend> backends = vismo::available_backends();
-  const auto start = std::chrono::steady_clock::now();
-  long cases = 0, errors = 0;
+  long errors = 0;
   double slowest = 0;
-  for (; cases < max_cases && std::chrono::steady_clock::now() - start < budget; ++cases) {
-    const std::uint64_t case_seed = seed + static_cast<std::uint64_t>(cases);
-    Rng rng(case_seed);
-    Case c;
-    c.what << "case seed " << case_seed << ": ";
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      make_field(rng, c);
-      make_scene(rng, c, backends);
-      const vismo::RenderResult r = vismo::render_blocks({c.field()}, c.scene);
-      for (std::size_t p = 0; p < 4 * r.image.pixel_count(); ++p)
-        ASSERT_FALSE(std::isnan(r.image.rgba()[p])) << c.what.str() << ": NaN in channel " << p % 4 << " of pixel " << p / 4;
-    } catch (const vismo::Error&) {
-      ++errors;
-    } catch (const std::exception& e) {
-      FAIL() << c.what.str() << ": not a vismo::Error: " << e.what();
-    }
-    slowest = std::max(slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
+  for (long n = 0; n < cases && !HasFailure(); ++n)
+    if (check_case(seed + static_cast<std::uint64_t>(n), backends, slowest)) ++errors;
   std::printf("fuzz: seed %llu, %ld cases, %ld clear errors, %ld images; slowest case %.3f s\n",
               static_cast<unsigned long long>(seed), cases, errors, cases - errors, slowest);
   RecordProperty("cases", static_cast<int>(cases));
-  EXPECT_GT(cases, 0);
+}
+
+// The cases the fuzzer found (docs/reliability.md), replayed whatever the seed and count above:
+// 2277 and 100838 (value tables narrower than float inverts), 108082 (a 3e38 node beside values
+// near 1, whose extrapolation a voxel beyond the grid overflowed float: NaN pixels).
+TEST(Fuzz, FoundCasesThrowAVismoErrorOrReturnAnImageWithoutNaN) {
+  const std::vector<vismo::Backend> backends = vismo::available_backends();
+  double slowest = 0;
+  for (const std::uint64_t found : {2277u, 100838u, 108082u}) check_case(found, backends, slowest);
 }
 
 }  // namespace

@@ -95,7 +95,7 @@ template <class T>
 [[noreturn]] void throw_first_non_finite(const FieldView<T>& field) {
   throw_if_non_finite_nodes(field);
   throw InvalidArgument("field '" + field.name() +
-                        "' has neighbouring values whose difference overflows float arithmetic; rescale it");
+                        "' has neighbouring values whose difference, extrapolated a voxel beyond the grid, overflows float arithmetic; rescale it");
 }
 
 /// Per-column accumulators of one macro-cell row of the survey.
@@ -283,11 +283,16 @@ void survey_slabs(const FieldView<T>& field, BlockTable& table, int threads, Sur
           }
           table.min[table.index(a, b, c)] = cell_lo;
           table.max[table.index(a, b, c)] = cell_hi;
-          // Kernels interpolate differences of neighbouring values in float:
-          // a range wider than float holds would turn them into inf - inf.
-          // (The width in double: in float it could overflow, raising FE_OVERFLOW.)
-          const double width = static_cast<double>(cell_hi) - static_cast<double>(cell_lo);
-          if (cell_poison != 0.0f || !std::islessequal(width, std::numeric_limits<float>::max()))
+          // Kernels interpolate differences of neighbouring values in float,
+          // and the gradients' samples a voxel beyond an edge cell extrapolate
+          // (weights in [-1, 2]): values reach [lo - width, hi + width], and
+          // differences of those 3 widths. Beyond float that is inf - inf: NaN
+          // pixels (fuzzer seed 108082: a 3e38 node beside values near 1).
+          // (In double: in float it could overflow, raising FE_OVERFLOW.)
+          const double lo = static_cast<double>(cell_lo), hi = static_cast<double>(cell_hi);
+          const double width = hi - lo, largest = std::numeric_limits<float>::max();
+          if (cell_poison != 0.0f || !std::islessequal(3.0 * width, largest) ||
+              !std::islessequal(hi + width, largest) || !std::isgreaterequal(lo - width, -largest))
             bad.store(true, std::memory_order_relaxed);
         }
       }
