@@ -45,9 +45,9 @@ foreach(source ${VISMO_TEST_SOURCES})
 endforeach()
 
 # Rendering (isosurfaces, slices, volumes, mixed scenes, stepping, hit arithmetic, extremes,
-# threads) under traps; statistics and compositing in tests/mpi, backends in tests/backends.
+# threads, the errors of bad keys) under traps; statistics and compositing in tests/mpi, backends in tests/backends.
 foreach(name test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode test_hit_arithmetic
-             test_quadratic_correction test_threads)
+             test_quadratic_correction test_threads test_errors)
   vismo_trap_fp(${name})
 endforeach()
 # Slices except the case that reads a non-finite node on purpose (its refusal still traps,

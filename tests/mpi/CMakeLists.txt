@@ -5,7 +5,7 @@ vismo_add_gtest(test_composite_units SOURCES test_composite_units.cpp)
 vismo_trap_fp(test_composite_units)
 
 if(VISMO_WITH_MPI)
-  add_executable(test_mpi_render test_mpi_render.cpp)
+  add_executable(test_mpi_render test_mpi_render.cpp $<TARGET_OBJECTS:vismo_fp_trap_environment>)
   target_link_libraries(test_mpi_render PRIVATE vismo::vismo vismo::mpi GTest::gtest)
   target_compile_features(test_mpi_render PRIVATE cxx_std_20)
   vismo_set_warnings(test_mpi_render)
@@ -22,5 +22,14 @@ if(VISMO_WITH_MPI)
     # PROCESSORS keeps ctest -j from starting more ranks than cores at once.
     set_tests_properties(mpi_render_np${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 300
                          ENVIRONMENT "${VISMO_MPI_TEST_ENV}")
+  endforeach()
+  # Once more with floating-point traps armed in every rank (fp_trap_environment.cpp), at rank
+  # counts whose compositing differs: one rank, a pair, an odd count and a power of two.
+  foreach(ranks 1 2 3 4)
+    add_test(NAME mpi_render_trapped_np${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --allow-run-as-root
+                     -x VISMO_TRAP_FP=1 ${MPIEXEC_PREFLAGS} $<TARGET_FILE:test_mpi_render> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties(mpi_render_trapped_np${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 300
+                         ENVIRONMENT "${VISMO_MPI_TEST_ENV};VISMO_TRAP_FP=1")
   endforeach()
 endif()
