@@ -40,6 +40,13 @@ std::vector<AnyField> rank_blocks(const ProcessGroup& group, const std::vector<f
   return blocks;
 }
 
+std::vector<DisjointBlock> rank_disjoint_blocks(const ProcessGroup& group, const Params& params, int ghost) {
+  const auto [first, last] = rank_subdomains(params.P, group.rank(), group.size());
+  std::vector<DisjointBlock> blocks;
+  for (int r = first; r < last; ++r) blocks.push_back(make_disjoint_block(params, r, ghost));
+  return blocks;
+}
+
 Frame render_frame(ProcessGroup& group, const std::vector<AnyField>& blocks, const Scene& scene,
                    const CompositeOptions& options) {
   if (!group.distributed()) {

@@ -39,6 +39,10 @@ std::pair<int, int> rank_subdomains(int P, int rank, int ranks);
 /// Views of this rank's subdomains (every subdomain holds the same values).
 std::vector<AnyField> rank_blocks(const ProcessGroup& group, const std::vector<float>& values, const Params& params);
 
+/// This rank's subdomains held with disjoint ownership and `ghost` layers
+/// (see DisjointBlock); their views are each block's view().
+std::vector<DisjointBlock> rank_disjoint_blocks(const ProcessGroup& group, const Params& params, int ghost);
+
 struct Frame {
   Image image;  ///< on rank 0 only when distributed
   RenderStats stats;

@@ -36,6 +36,11 @@ Dataset (../shared/specs/synthetic-spheres.md):
                   2, 16, 54, 128 spheres for P = 2 (default 1)
   --s X           radius factor, radius = s * 0.4 / K (default 1; paper: 1, 0.5, 0.25)
   --level X       isosurface level (default 1.0, the sphere surfaces)
+  --ownership M   shared | disjoint (default shared: neighbouring subdomains share
+                  their face nodes; disjoint: each owns its nodes alone and keeps
+                  --ghost layers filled from the analytic field, as finite-difference
+                  codes hold their data; docs/compositing.md)
+  --ghost G       ghost layers of --ownership disjoint (default 1; 0 for shared)
 
 View:
   --view NAME     front | oblique | inside (default front)
@@ -139,6 +144,9 @@ struct Options {
   std::string composite_used = "none";  // what ran: "none" for one process
   std::string config;                   // --config FILE: the Renderer path
   int steps = 1;
+  bool disjoint = false;  // --ownership disjoint
+  int ghost = 0;          // --ghost (1 by default when disjoint)
+  bool ghost_given = false;
 };
 
 struct UsageError : std::runtime_error {
@@ -232,6 +240,11 @@ Options parse(int argc, char** argv) {
     else if (flag == "--level") { o.level = parse_number<double>(flag, value); o.level_given = true; }
     else if (flag == "--slice" || flag == "--slice-plane" || flag == "--colormap" || flag == "--range")
       o.slice_flags.emplace_back(flag, value);
+    else if (flag == "--ownership") {
+      if (value != "shared" && value != "disjoint")
+        throw UsageError("--ownership: expected shared or disjoint, got '" + std::string(value) + "'");
+      o.disjoint = value == "disjoint";
+    } else if (flag == "--ghost") { o.ghost = parse_number<int>(flag, value); o.ghost_given = true; }
     else if (flag == "--view") o.view = value;
     else if (flag == "--eye") o.eye = parse_vec3(flag, value);
     else if (flag == "--target") o.target = parse_vec3(flag, value);
@@ -359,6 +372,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"data_generation_s\": " << data_s << ", \"out\": " << json_string(o.out)
     << ", \"png_level\": " << o.output_options.png_compression
     << ", \"composite\": " << json_string(o.composite_used) << ", \"scene\": " << json_string(scene_name(o))
+    << ", \"ownership\": " << json_string(o.disjoint ? "disjoint" : "shared") << ", \"ghost\": " << o.ghost
     << ", \"slice_pixels\": " << st.slice_pixels << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
   if (o.scene != "isosurface")
     j << ", \"tf_centre\": " << tf_centre(o) << ", \"tf_width\": " << o.tf_width << ", \"tf_opacity\": " << o.tf_opacity;
@@ -486,6 +500,11 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
                               : vismo::parse_composite_strategy(o.composite));
   }
   vismo::spheres::validate(o.data);
+  if (o.ghost_given && !o.disjoint && o.ghost != 0)
+    throw UsageError("--ghost: only with --ownership disjoint (shared faces keep no ghost layers)");
+  if (o.disjoint && !o.ghost_given) o.ghost = 1;
+  if (o.disjoint && (o.table1 || o.composite_table || !o.config.empty()))
+    throw UsageError("--ownership disjoint: not with --table1, --composite-table or --config (they build their own data)");
 #ifdef VISMO_SPHERES_WITH_INSITU
   if (!o.config.empty()) return vismo::spheres::run_config(group, o.data, {o.config, o.steps, o.json});
 #else
@@ -510,8 +529,18 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<float> values = vismo::spheres::make_subdomain(o.data);
-  const std::vector<vismo::AnyField> blocks = vismo::spheres::rank_blocks(group, values, o.data);
+  // Shared faces: one array every subdomain's view reads. Disjoint: an
+  // array per subdomain, ghosts included.
+  std::vector<float> values;
+  std::vector<vismo::spheres::DisjointBlock> disjoint_blocks;
+  std::vector<vismo::AnyField> blocks;
+  if (o.disjoint) {
+    disjoint_blocks = vismo::spheres::rank_disjoint_blocks(group, o.data, o.ghost);
+    for (const auto& b : disjoint_blocks) blocks.emplace_back(b.view());
+  } else {
+    values = vismo::spheres::make_subdomain(o.data);
+    blocks = vismo::spheres::rank_blocks(group, values, o.data);
+  }
   const double data_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   vismo::Scene scene;
@@ -565,6 +594,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
     // The range the library took: the data's extremes unless --range gave one.
     vismo::Scene measured = scene;
     if (!measured.slices[0].range) {
+      if (values.empty()) values = vismo::spheres::make_subdomain(o.data);  // disjoint: same owned values
       const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
       measured.slices[0].range = vismo::ValueRange{*lo, *hi};
     }

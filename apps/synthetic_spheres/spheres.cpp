@@ -57,6 +57,78 @@ FieldView<float> subdomain_view(const std::vector<float>& values, const Params& 
                           "spheres[" + std::to_string(r) + "]");
 }
 
+namespace {
+
+// Ghost layers of subdomain r along x: `ghost` towards a neighbour, none at
+// the domain's faces (y and z have no neighbours).
+GhostWidths disjoint_ghosts(const Params& p, int r, int ghost) {
+  GhostWidths g;
+  g.lo[0] = r > 0 ? ghost : 0;
+  g.hi[0] = r < p.P - 1 ? ghost : 0;
+  return g;
+}
+
+int owned_x(const Params& p, int r) { return r == p.P - 1 ? p.n : p.n - 1; }
+
+}  // namespace
+
+DisjointBlock make_disjoint_block(const Params& p, int r, int ghost) {
+  validate(p);
+  // A ghost layer deeper than a neighbour's owned nodes would need the
+  // neighbour's neighbour: no code holds that, so neither does this one.
+  if (ghost < 1 || ghost > p.n - 1)
+    throw InvalidArgument("--ghost: disjoint ownership needs 1 to n - 1 = " + std::to_string(p.n - 1) +
+                          " ghost layers, got " + std::to_string(ghost));
+  DisjointBlock b;
+  b.params = p;
+  b.r = r;
+  b.ghost = ghost;
+  const GhostWidths g = disjoint_ghosts(p, r, ghost);
+  const int n = p.n;
+  const std::size_t ax = static_cast<std::size_t>(owned_x(p, r) + g.lo[0] + g.hi[0]);
+  const std::size_t ayz = static_cast<std::size_t>(n);
+  b.values.resize(ax * ayz * ayz);
+  const double h = p.spacing(), rho = p.radius();
+  const int K = p.K;
+  // Offset from the lattice-cell centre of local node i, by make_subdomain()'s
+  // arithmetic; a ghost node maps to its owner's local index (every
+  // subdomain holds the same values), so ghosts are the neighbour's values.
+  auto offsets = [&](std::size_t count, int lo) {
+    std::vector<double> d(count);
+    for (std::size_t a = 0; a < count; ++a) {
+      int i = static_cast<int>(a) - lo;
+      if (i < 0) i += n - 1;
+      if (i > n - 1) i -= n - 1;
+      const double q = static_cast<double>(i) * h;
+      const int cell = std::clamp(static_cast<int>(std::floor(q * K)), 0, K - 1);
+      d[a] = q - (cell + 0.5) / K;
+    }
+    return d;
+  };
+  const std::vector<double> dx = offsets(ax, g.lo[0]), dyz = offsets(ayz, 0);
+  for (std::size_t k = 0; k < ayz; ++k)
+    for (std::size_t j = 0; j < ayz; ++j) {
+      float* row = b.values.data() + ax * (j + ayz * k);
+      for (std::size_t i = 0; i < ax; ++i)
+        row[i] = static_cast<float>(std::sqrt(dx[i] * dx[i] + dyz[j] * dyz[j] + dyz[k] * dyz[k]) / rho);
+    }
+  return b;
+}
+
+FieldView<float> DisjointBlock::view() const {
+  const int n = params.n;
+  const GhostWidths g = disjoint_ghosts(params, r, ghost);
+  FieldLayout layout;
+  layout.ghosts = g;
+  layout.allocated = {owned_x(params, r) + g.lo[0] + g.hi[0], n, n};
+  const std::int64_t global_x = static_cast<std::int64_t>(params.P) * (n - 1) + 1;
+  layout.placement = GridPlacement{{static_cast<std::int64_t>(r) * (n - 1), 0, 0}, {global_x, n, n}, {false, false, false},
+                                   Ownership::disjoint};
+  const double h = params.spacing();
+  return FieldView<float>(values.data(), {owned_x(params, r), n, n}, {static_cast<double>(r), 0.0, 0.0}, {h, h, h},
+                          layout, "spheres[" + std::to_string(r) + "]");
+}
+
 Params with_size(int n, int K, double s) {
   Params p;
   p.n = n;

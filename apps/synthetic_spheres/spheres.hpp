@@ -40,6 +40,25 @@ FieldView<float> subdomain_view(const std::vector<float>& values, const Params& 
 /// whole dataset), in order r = 0..P-1.
 std::vector<AnyField> subdomain_views(const std::vector<float>& values, const Params& params);
 
+/// Subdomain r held as finite-difference codes hold it (`--ownership
+/// disjoint`): r owns the global nodes r * (n - 1) onwards, n - 1 of them
+/// (n for the last subdomain, which ends at the domain's last node), and
+/// keeps `ghost` layers towards each neighbour along x, holding exactly the
+/// neighbour's values. The domain's outer faces keep none: the shared layout
+/// has none there either, so both layouts read the same nodes at the domain
+/// boundary and differ only at the rank faces. Owned values are bitwise
+/// those of make_subdomain().
+struct DisjointBlock {
+  std::vector<float> values;  ///< the allocated nodes, ghosts included, x fastest
+  FieldView<float> view() const;
+  Params params;
+  int r = 0;
+  int ghost = 1;
+};
+
+/// Throws InvalidArgument naming --ghost for ghost < 1 or ghost > n - 1.
+DisjointBlock make_disjoint_block(const Params& params, int r, int ghost);
+
 /// Params with n, K and s set and the others at their defaults.
 Params with_size(int n, int K, double s);
 

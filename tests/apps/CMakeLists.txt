@@ -5,6 +5,54 @@ if(TARGET synthetic_spheres)
   add_test(NAME synthetic_spheres_json_keys
            COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:synthetic_spheres>
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_keys.cmake)
+  # --ownership disjoint renders what the shared layout renders: the same
+  # nodes, the same blocks' boxes, so the same marches and hits. Bitwise,
+  # float or double hits, wherever no surface meets a rank face (--s 1), and
+  # with unshaded surfaces cut by the face (--s 1.5 --normals none). Shaded,
+  # the cut surface's normals differ in the pixel columns straddling the
+  # face: there the field has a crease (each lattice cell's own sphere), the
+  # shared layout takes one-sided differences and disjoint ghosts central
+  # ones. The front view's face is 4 columns of 80 rows wide (320 pixels);
+  # measured 212 at ghost 2, 106 at ghost 1, up to 73/255, coverage equal.
+  add_executable(compare_ppm compare_ppm.cpp)
+  target_compile_features(compare_ppm PRIVATE cxx_std_20)
+  vismo_set_warnings(compare_ppm)
+  set(launches one)
+  if(TARGET vismo::mpi AND MPIEXEC_EXECUTABLE)
+    list(APPEND launches mpi2)
+  endif()
+  set(layout_cases
+      "iso_g1|1|0|0|--view oblique"
+      "iso_g2|2|0|0|--view oblique"
+      "iso_double_g2|2|0|0|--view oblique --arithmetic double"
+      "cut_unshaded_g2|2|0|0|--s 1.5 --view front --normals none --arithmetic double"
+      "cut_unshaded_g1|1|0|0|--s 1.5 --view front --normals none"
+      "cut_shaded_g2|2|320|78|--s 1.5 --view front"
+      "volume_g1|1|0|0|--s 1.5 --view oblique --volume"
+      "slice_g1|1|0|0|--s 1.5 --view oblique --slice z=0.5")
+  foreach(launch IN LISTS launches)
+    set(launcher "")
+    if(launch STREQUAL "mpi2")
+      set(launcher "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --allow-run-as-root")
+    endif()
+    foreach(c IN LISTS layout_cases)
+      string(REPLACE "|" ";" f "${c}")
+      list(GET f 0 name)
+      list(GET f 1 ghost)
+      list(GET f 2 max_pixels)
+      list(GET f 3 max_levels)
+      list(GET f 4 args)
+      set(test synthetic_spheres_layouts_${launch}_${name})
+      add_test(NAME ${test}
+               COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:synthetic_spheres> -DCOMPARE=$<TARGET_FILE:compare_ppm>
+                       "-DLAUNCH=${launcher}" "-DARGS=${args}" -DGHOST=${ghost} -DMAX_PIXELS=${max_pixels}
+                       -DMAX_LEVELS=${max_levels} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/${test}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_layouts.cmake)
+      if(launch STREQUAL "mpi2")
+        set_tests_properties(${test} PROPERTIES PROCESSORS 2)
+      endif()
+    endforeach()
+  endforeach()
   # The app initialises MPI when built with it, and OpenMPI leaks at exit
   # by design: the leak checker must not count that (as for the MPI tests).
   if(VISMO_SANITIZE AND TARGET vismo::mpi)

@@ -10,7 +10,7 @@ endif()
 set(keys total_s avg_live_lanes batch_size backend simd_target threads ranks width height P n K s
     spheres view step stepping hit_correction refine block_size arithmetic blocks pixels rays_queued
     batch_steps samples hits walk_queries walk_vector_steps walk_lane_steps repeat data_generation_s
-    out png_level composite scene slice_pixels jitter)
+    out png_level composite scene slice_pixels jitter ownership ghost)
 foreach(key IN LISTS keys)
   string(JSON value ERROR_VARIABLE missing GET "${out}" ${key})
   if(missing)
@@ -35,7 +35,8 @@ endforeach()
 # The values of the flags given, and counts that add up: every queued ray
 # had its first run searched for, and a walk step has at least one live lane.
 if(NOT json_width EQUAL 128 OR NOT json_height EQUAL 64 OR NOT json_n EQUAL 40 OR NOT json_K EQUAL 2
-   OR NOT json_spheres EQUAL 16 OR NOT json_pixels EQUAL 8192 OR NOT json_png_level EQUAL 0)
+   OR NOT json_spheres EQUAL 16 OR NOT json_pixels EQUAL 8192 OR NOT json_png_level EQUAL 0
+   OR NOT json_ownership STREQUAL "shared" OR NOT json_ghost EQUAL 0)
   message(FATAL_ERROR "--json does not report the scene asked for:\n${out}")
 endif()
 if(json_rays_queued LESS 1 OR json_hits LESS 1 OR json_walk_queries LESS json_rays_queued
