@@ -576,6 +576,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   stats.pixels = image.pixel_count();
   stats.batch_size = batch_size;
   stats.threads = threads;
+  stats.threads_per_rank = {threads};
   stats.ranks = 1;
   stats.blocks = static_cast<int>(blocks.size());
   stats.backend = backend->name;

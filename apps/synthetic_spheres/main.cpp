@@ -341,6 +341,12 @@ void add_scene_elements(const Options& o, vismo::Scene& scene) {
   }
 }
 
+std::string int_array(const std::vector<int>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
 void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
                 const std::optional<vismo::spheres::Accuracy>& acc,
                 const std::optional<vismo::spheres::SliceAccuracy>& slice_acc) {
@@ -354,6 +360,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"total_s\": " << st.total << ", \"avg_live_lanes\": " << st.avg_live_lanes()
     << ", \"batch_size\": " << st.batch_size << ", \"backend\": " << json_string(st.backend)
     << ", \"simd_target\": " << json_string(st.simd_target) << ", \"threads\": " << st.threads
+    << ", \"threads_used\": " << int_array(st.threads_per_rank)
     << ", \"ranks\": " << st.ranks << ", \"width\": " << o.width << ", \"height\": " << o.height
     << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K
     << ", \"s\": " << o.data.s << ", \"spheres\": " << o.data.sphere_count()

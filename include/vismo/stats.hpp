@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "vismo/walk_counters.hpp"
 
@@ -40,7 +41,13 @@ struct RenderStats {
   WalkCounters walk;
   std::uint64_t slice_pixels = 0; ///< pixels showing an opaque slice point this rank owns
   int batch_size = 0;
+  /// Worker threads the render ran on (the most of any rank when distributed).
   int threads = 0;
+  /// Worker threads each rank's render ran on, by rank (one entry for one
+  /// process): `RenderOptions::threads`, or with 0 the cores the rank's CPU
+  /// affinity mask allows, which is 1 under OpenMPI's default binding of a
+  /// rank to one core (docs/compositing.md, "Threads per rank").
+  std::vector<int> threads_per_rank;
   int ranks = 1;
   int blocks = 0;
   std::string backend;

@@ -312,6 +312,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   const std::vector<ByteBuffer> renders = agree_and_gather(comm, error, rendered.take());
 
   RenderStats& stats = result.stats;
+  stats.threads_per_rank.clear();  // the local render's entry; every rank's follows
   for (int r = 0; r < ranks; ++r) {
     detail::ByteReader in(renders[static_cast<std::size_t>(r)], "render_distributed statistics");
     const WireStats s = in.get<WireStats>();
@@ -331,6 +332,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     stats.walk.add(s.walk);
     stats.blocks += s.blocks;
     stats.threads = std::max(stats.threads, s.threads);
+    stats.threads_per_rank.push_back(s.threads);
     if (s.blocks > 0 && stats.backend.empty()) {
       stats.backend = backend;
       stats.simd_target = simd;

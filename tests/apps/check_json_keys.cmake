@@ -7,7 +7,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "synthetic_spheres failed (${rc}): ${err}")
 endif()
 
-set(keys total_s avg_live_lanes batch_size backend simd_target threads ranks width height P n K s
+set(keys total_s avg_live_lanes batch_size backend simd_target threads threads_used ranks width height P n K s
     spheres view step stepping hit_correction refine block_size arithmetic blocks pixels rays_queued
     batch_steps samples hits walk_queries walk_vector_steps walk_lane_steps repeat data_generation_s
     out png_level composite scene slice_pixels jitter ownership ghost)
@@ -38,6 +38,12 @@ if(NOT json_width EQUAL 128 OR NOT json_height EQUAL 64 OR NOT json_n EQUAL 40 O
    OR NOT json_spheres EQUAL 16 OR NOT json_pixels EQUAL 8192 OR NOT json_png_level EQUAL 0
    OR NOT json_ownership STREQUAL "shared" OR NOT json_ghost EQUAL 0)
   message(FATAL_ERROR "--json does not report the scene asked for:\n${out}")
+endif()
+# --threads 1 in one process: one rank, one worker thread.
+string(JSON threads_used_ranks LENGTH "${out}" threads_used)
+string(JSON threads_used_0 GET "${out}" threads_used 0)
+if(NOT threads_used_ranks EQUAL 1 OR NOT threads_used_0 EQUAL 1)
+  message(FATAL_ERROR "--json threads_used is not [1] for --threads 1 in one process:\n${out}")
 endif()
 if(json_rays_queued LESS 1 OR json_hits LESS 1 OR json_walk_queries LESS json_rays_queued
    OR json_walk_lane_steps LESS json_walk_vector_steps)
