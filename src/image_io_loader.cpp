@@ -16,6 +16,8 @@
 #include <dlfcn.h>
 
 #include <mutex>
+#include <system_error>
+#include <thread>
 
 #include "image_io_oiio.hpp"
 #endif
@@ -59,12 +61,27 @@ LoadedWriter load_writer() {
   return loaded;
 }
 
+// At namespace scope, so that they outlive `background` below (destroyed
+// in reverse order): a background load still running at exit is joined
+// before the writer it fills is destroyed.
+std::once_flag writer_once;
+LoadedWriter loaded_writer;
+
+// Concurrent callers wait in call_once for the one load, so a write that
+// comes while the background load runs waits for it rather than loading twice.
 const LoadedWriter& writer() {
-  static std::once_flag once;
-  static LoadedWriter loaded;
-  std::call_once(once, [] { loaded = load_writer(); });
-  return loaded;
+  std::call_once(writer_once, [] { loaded_writer = load_writer(); });
+  return loaded_writer;
 }
+
+struct BackgroundLoad {
+  std::once_flag started;
+  std::thread thread;
+  ~BackgroundLoad() {
+    if (thread.joinable()) thread.join();
+  }
+};
+BackgroundLoad background;
 #endif
 
 }  // namespace
@@ -73,6 +90,24 @@ void load_image_writer() {
 #ifndef VISMO_IMAGE_IO_BUILTIN
   const LoadedWriter& loaded = writer();
   if (loaded.write == nullptr) throw IoError(loaded.error);
+#endif
+}
+
+void load_image_writer_in_background() {
+#ifndef VISMO_IMAGE_IO_BUILTIN
+  std::call_once(background.started, [] {
+    try {
+      background.thread = std::thread([] {
+        // A failure is kept in loaded_writer and reported by the first write.
+        try {
+          writer();
+        } catch (...) {
+        }
+      });
+    } catch (const std::system_error&) {
+      // No thread to spare: the first write loads the writer itself.
+    }
+  });
 #endif
 }
 

@@ -45,4 +45,15 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
 /// IoError when it cannot be loaded.
 void load_image_writer();
 
+/// Starts loading the image writer on a background thread and returns at
+/// once, so that the load overlaps whatever the process does next (data set-up,
+/// rendering) instead of delaying the first write_image(), which waits only
+/// for what is left of it. A failure to load is reported by the first
+/// write_image() (or load_image_writer()). render_blocks() and
+/// render_distributed() call it themselves when the scene has an output
+/// path (on the rank that writes), so their first image's load overlaps its
+/// own render. Calling it again does nothing; a load still running at exit
+/// is waited for.
+void load_image_writer_in_background();
+
 }  // namespace vismo
