@@ -201,6 +201,9 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
                                            const Scene& scene, const CompositeOptions& options) {
   const Clock::time_point t_start = Clock::now();
   const int ranks = comm.size();
+  // The writer's first load (most of a second) overlaps this render and its
+  // compositing instead of delaying the write at the end.
+  if (!scene.output.empty() && comm.rank() == options.image_rank) load_image_writer_in_background();
 
   // 1. Set-up: what every rank must agree on, this rank's block boxes (the
   //    domain slices exist in), for levels given as statistics the moments
@@ -312,6 +315,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
   const std::vector<ByteBuffer> renders = agree_and_gather(comm, error, rendered.take());
 
   RenderStats& stats = result.stats;
+  stats.threads_per_rank.clear();  // the local render's entry; every rank's follows
   for (int r = 0; r < ranks; ++r) {
     detail::ByteReader in(renders[static_cast<std::size_t>(r)], "render_distributed statistics");
     const WireStats s = in.get<WireStats>();
@@ -331,6 +335,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     stats.walk.add(s.walk);
     stats.blocks += s.blocks;
     stats.threads = std::max(stats.threads, s.threads);
+    stats.threads_per_rank.push_back(s.threads);
     if (s.blocks > 0 && stats.backend.empty()) {
       stats.backend = backend;
       stats.simd_target = simd;
