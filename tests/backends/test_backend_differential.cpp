@@ -107,13 +107,14 @@ void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const 
   vismo::MarchCounters listed, lane_by_lane;
   auto batch = std::make_unique<vismo::RayBatch<N>>();
   auto copy = std::make_unique<vismo::RayBatch<N>>();
+  auto single = std::make_unique<vismo::kernels::HitList<N>>();  // zeroed, as march_isosurfaces keeps it
   for (const vismo::RayQueue& queue : problem.chunks) {
     std::size_t next = 0;
     batch->refill(queue, next);
     while (batch->size > 0) {
       vismo::kernels::iso_step<S, false>(grid, problem.iso, problem.active.max_difference, 0.0f, *batch);
       *copy = *batch;
-      vismo::kernels::resolve_events<S>(grid, problem.active, problem.iso, *batch, sink[0], listed);
+      vismo::kernels::resolve_events<S>(grid, problem.active, problem.iso, *batch, *single, sink[0], listed);
       for (std::size_t e = 0; e < copy->event_count; ++e) {
         const std::size_t i = static_cast<std::size_t>(copy->event_lane[e]);
         if (copy->state[i] != vismo::kLaneLive) continue;
