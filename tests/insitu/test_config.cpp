@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -133,19 +133,35 @@ TEST(Views, StraightDownTheAxisStillHasAnUp) {
 
 // Each file of tests/insitu/broken starts with "# expect: TEXT" (what the
 // message must contain) and "# at: LINE:COLUMN" (0:0 for no place).
+struct StatedError {
+  std::string text;
+  int line = 0, column = 0;
+};
+std::optional<StatedError> stated_error(const std::string& file_text) {
+  std::istringstream in(file_text);
+  std::string expect, at;
+  if (!std::getline(in, expect) || !std::getline(in, at)) return std::nullopt;
+  const std::string expect_tag = "# expect: ", at_tag = "# at: ";
+  if (expect.rfind(expect_tag, 0) != 0 || at.rfind(at_tag, 0) != 0) return std::nullopt;
+  StatedError stated{expect.substr(expect_tag.size())};
+  char colon = 0;
+  std::istringstream place(at.substr(at_tag.size()));
+  if (!(place >> stated.line >> colon >> stated.column) || colon != ':') return std::nullopt;
+  return stated;
+}
+
 TEST(ConfigErrors, BrokenCorpusGivesEachStatedError) {
   const std::filesystem::path dir = std::filesystem::path(VISMO_SOURCE_DIR) / "tests" / "insitu" / "broken";
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string text = read(entry.path());
-    const std::regex header("^# expect: ([^\n]*)\n# at: (\\d+):(\\d+)\n");
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(text, m, header)) << entry.path() << " lacks its '# expect:' and '# at:' lines";
+    const std::optional<StatedError> stated = stated_error(text);
+    ASSERT_TRUE(stated) << entry.path() << " lacks its '# expect:' and '# at:' lines";
     SCOPED_TRACE(entry.path().filename().string());
     const vismo::ConfigError e = parse_error(text, entry.path().filename().string());
-    EXPECT_NE(std::string(e.what()).find(m[1].str()), std::string::npos) << "got: " << e.what();
-    EXPECT_EQ(e.line(), std::stoi(m[2].str())) << e.what();
-    EXPECT_EQ(e.column(), std::stoi(m[3].str())) << e.what();
+    EXPECT_NE(std::string(e.what()).find(stated->text), std::string::npos) << "got: " << e.what();
+    EXPECT_EQ(e.line(), stated->line) << e.what();
+    EXPECT_EQ(e.column(), stated->column) << e.what();
     ++files;
   }
   EXPECT_GE(files, 30);
