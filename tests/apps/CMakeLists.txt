@@ -51,6 +51,10 @@ if(TARGET synthetic_spheres)
       if(launch STREQUAL "mpi2")
         set_tests_properties(${test} PROPERTIES PROCESSORS 2)
       endif()
+      # As below: the app initialises MPI, whose leaks at exit are by design.
+      if(VISMO_SANITIZE AND TARGET vismo::mpi)
+        set_tests_properties(${test} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+      endif()
     endforeach()
   endforeach()
   # The app initialises MPI when built with it, and OpenMPI leaks at exit
