@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace vismo::detail {
@@ -64,9 +65,13 @@ FieldView<T> view_of(const vismo_block& block, const std::string& field) {
 
 AnyField block_view(const vismo_block& block, const std::string& field) {
   if (block.data == nullptr) refuse(field, "has a null data pointer");
-  if (block.type != VISMO_FLOAT32 && block.type != VISMO_FLOAT64)
-    refuse(field, "has element type " + std::to_string(static_cast<int>(block.type)) +
-                      " (VISMO_FLOAT32 or VISMO_FLOAT64 expected)");
+  // Read as the int C stores: a C caller may pass any value, which would be
+  // no valid value of the C++ enumeration.
+  int type = 0;
+  static_assert(sizeof(type) == sizeof(block.type), "vismo_type is stored as an int");
+  std::memcpy(&type, &block.type, sizeof(type));
+  if (type != VISMO_FLOAT32 && type != VISMO_FLOAT64)
+    refuse(field, "has element type " + std::to_string(type) + " (VISMO_FLOAT32 or VISMO_FLOAT64 expected)");
   const std::int64_t expected = allocated_elements(block, field);
   if (block.element_count != expected)
     refuse(field, "holds " + std::to_string(block.element_count) + " elements but its allocated extents " +

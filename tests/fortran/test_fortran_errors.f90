@@ -77,6 +77,7 @@ program test_fortran_errors
   call vismo_publish(r, 5, 0.6d0, images, ierr)
   call check(ierr == VISMO_ERROR_INVALID_ARGUMENT, "a destroyed renderer is refused")
 
+  deallocate (rho, thin)  ! arrays of the main program outlive it: LeakSanitizer counts them
   if (failures > 0) error stop 1
   print '(a)', "fortran errors: ok"
 end program test_fortran_errors

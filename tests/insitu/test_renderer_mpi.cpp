@@ -30,7 +30,7 @@ fs::path shared_folder(const std::string& name) {
     fs::create_directories(path);
   }
   vismo::ByteBuffer message(path.size());
-  std::memcpy(message.data(), path.data(), path.size());
+  if (!path.empty()) std::memcpy(message.data(), path.data(), path.size());  // other ranks hold no bytes yet
   comm().broadcast(message, 0);
   comm().barrier();
   return std::string(reinterpret_cast<const char*>(message.data()), message.size());
