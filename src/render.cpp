@@ -609,9 +609,6 @@ RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& sce
 
 RenderResult render_blocks(const std::vector<FieldSet>& blocks, const Scene& scene) {
   const Clock::time_point t_start = Clock::now();
-  // The writer's first load (most of a second) overlaps this render instead
-  // of delaying the write at the end.
-  if (!scene.output.empty()) load_image_writer_in_background();
   RenderResult result = render_local(blocks, scene);
   RenderStats& stats = result.stats;
   // Blocks were blended front to back into the layer as their rays

@@ -49,11 +49,10 @@ void load_image_writer();
 /// once, so that the load overlaps whatever the process does next (data set-up,
 /// rendering) instead of delaying the first write_image(), which waits only
 /// for what is left of it. A failure to load is reported by the first
-/// write_image() (or load_image_writer()). render_blocks() and
-/// render_distributed() call it themselves when the scene has an output
-/// path (on the rank that writes), so their first image's load overlaps its
-/// own render. Calling it again does nothing; a load still running at exit
-/// is waited for.
+/// write_image() (or load_image_writer()). A simulation calls it at its
+/// set-up; the renderers do not start it themselves (a process that ends
+/// while the load runs would exit inside the loader's libraries). Calling it
+/// again does nothing; a load still running at exit is waited for.
 void load_image_writer_in_background();
 
 }  // namespace vismo

@@ -201,9 +201,6 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
                                            const Scene& scene, const CompositeOptions& options) {
   const Clock::time_point t_start = Clock::now();
   const int ranks = comm.size();
-  // The writer's first load (most of a second) overlaps this render and its
-  // compositing instead of delaying the write at the end.
-  if (!scene.output.empty() && comm.rank() == options.image_rank) load_image_writer_in_background();
 
   // 1. Set-up: what every rank must agree on, this rank's block boxes (the
   //    domain slices exist in), for levels given as statistics the moments
