@@ -11,7 +11,7 @@
 
 #include "backends.hpp"
 #include "spheres.hpp"
-#include "vismo/block_table.hpp"
+#include "vismo/detail/block_table.hpp"
 
 namespace {
 
@@ -20,10 +20,10 @@ void BM_BlockSurvey(benchmark::State& state) {
   const std::vector<float> values = vismo::spheres::make_subdomain(params);
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
   const int threads = static_cast<int>(state.range(0));
-  const vismo::SurveyRowsFloat rows = state.range(1) != 0 ? vismo::detail::rows_survey() : nullptr;
+  const vismo::detail::SurveyRowsFloat rows = state.range(1) != 0 ? vismo::detail::rows_survey() : nullptr;
   const int block = static_cast<int>(state.range(2));
   for (auto _ : state) {
-    vismo::BlockTable table = vismo::build_block_table(view, block, threads, rows);
+    vismo::detail::BlockTable table = vismo::detail::build_block_table(view, block, threads, rows);
     benchmark::DoNotOptimize(table.min.data());
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
@@ -41,24 +41,24 @@ void BM_SurveyStep(benchmark::State& state) {
   const int threads = 2;
   const std::vector<float> values = vismo::spheres::make_subdomain(params);
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
-  const vismo::BlockTable table = vismo::build_block_table(view, block, threads, vismo::detail::rows_survey());
+  const vismo::detail::BlockTable table = vismo::detail::build_block_table(view, block, threads, vismo::detail::rows_survey());
   const float level = 1.0f;
-  const std::vector<std::uint8_t> active = vismo::active_blocks(table, &level, 1);
+  const std::vector<std::uint8_t> active = vismo::detail::active_blocks(table, &level, 1);
   std::int64_t active_count = 0;
   for (std::uint8_t a : active) active_count += a;
-  const vismo::BoxDifferencesFloat boxes = vismo::detail::box_differences();
+  const vismo::detail::BoxDifferencesFloat boxes = vismo::detail::box_differences();
   for (auto _ : state) {
     float difference[3], second[3];
     std::vector<std::uint8_t> marks;
     switch (step) {
-      case kActiveMarks: benchmark::DoNotOptimize(vismo::active_blocks(table, &level, 1).data()); break;
-      case kSkipDistances: benchmark::DoNotOptimize(vismo::skip_distances(active, table.cells, 16).data()); break;
-      case kMaxDifference: vismo::active_max_difference(view, table, active, difference, threads, nullptr, boxes); break;
+      case kActiveMarks: benchmark::DoNotOptimize(vismo::detail::active_blocks(table, &level, 1).data()); break;
+      case kSkipDistances: benchmark::DoNotOptimize(vismo::detail::skip_distances(active, table.cells, 16).data()); break;
+      case kMaxDifference: vismo::detail::active_max_difference(view, table, active, difference, threads, nullptr, boxes); break;
       case kMaxAndSecondDifference:
-        vismo::active_max_difference(view, table, active, difference, threads, second, boxes);
+        vismo::detail::active_max_difference(view, table, active, difference, threads, second, boxes);
         break;
       case kOnePassSurvey:
-        benchmark::DoNotOptimize(vismo::survey_active_cells(view, block, &level, 1, marks, difference, nullptr, threads,
+        benchmark::DoNotOptimize(vismo::detail::survey_active_cells(view, block, &level, 1, marks, difference, nullptr, threads,
                                                             vismo::detail::rows_survey(), boxes)
                                      .min.data());
         break;

@@ -4,11 +4,12 @@
 #include <benchmark/benchmark.h>
 
 #include "vismo/composite.hpp"
-#include "vismo/sparse_image.hpp"
+#include "vismo/detail/sparse_image.hpp"
 
 namespace {
 
 using namespace vismo;
+using namespace vismo::detail;
 
 constexpr int kWidth = 2048, kHeight = 1024;
 

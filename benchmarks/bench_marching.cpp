@@ -11,12 +11,12 @@
 
 #include "backends.hpp"
 #include "spheres.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/iso_marcher.hpp"
-#include "vismo/block_table.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/render.hpp"
-#include "vismo/ticks.hpp"
+#include "vismo/detail/ticks.hpp"
 
 namespace {
 
@@ -29,30 +29,30 @@ struct Workload {
   vismo::spheres::Params params;
   std::vector<float> values;
   vismo::FieldView<float> block;
-  vismo::GridAccess<float> grid;
-  vismo::IsoParams iso;
-  std::vector<vismo::RayQueue> tiles;  // the renderer's 64x16 tiles, in its order
+  vismo::detail::GridAccess<float> grid;
+  vismo::detail::IsoParams iso;
+  std::vector<vismo::detail::RayQueue> tiles;  // the renderer's 64x16 tiles, in its order
   std::size_t rays = 0;
   // No block skipping: one active macro cell spanning the block, so every
   // ray marches its whole chord (the kernel's raw sampling rate).
   std::uint8_t one_cell_active = 1;
-  vismo::ActiveGrid active;
+  vismo::detail::ActiveGrid active;
 
   Workload() {
     values = vismo::spheres::make_subdomain(params);
     block = vismo::spheres::subdomain_view(values, params, 0);
-    grid = vismo::make_grid_access(block);
+    grid = vismo::detail::make_grid_access(block);
     const vismo::Camera camera = vismo::spheres::view_camera("front", params);
     iso.count = 1;
     iso.level[0] = 1.0f;
     iso.red[0] = iso.green[0] = iso.blue[0] = iso.opacity[0] = 1.0f;
     iso.light = vismo::vec_cast<float>(camera.forward());
-    const vismo::BlockFrame frame{block.bounds(), block.origin(), block.spacing()};
-    active = vismo::ActiveGrid{&one_cell_active, nullptr, {1, 1, 1}, static_cast<float>(params.n)};
+    const vismo::detail::BlockFrame frame{block.bounds(), block.origin(), block.spacing()};
+    active = vismo::detail::ActiveGrid{&one_cell_active, nullptr, {1, 1, 1}, static_cast<float>(params.n)};
     for (int y = 0; y < kHeight; y += 16)
       for (int x = 0; x < kWidth; x += 64) {
-        vismo::RayQueue q;
-        vismo::build_ray_queue(camera, kWidth, kHeight, vismo::PixelRect{x, y, x + 64, y + 16}, frame, active,
+        vismo::detail::RayQueue q;
+        vismo::detail::build_ray_queue(camera, kWidth, kHeight, vismo::detail::PixelRect{x, y, x + 64, y + 16}, frame, active,
                                1.0f, nullptr, nullptr, iso.opaque_threshold, q);
         rays += q.size();
         if (q.size() > 0) tiles.push_back(std::move(q));
@@ -73,22 +73,22 @@ void BM_March(benchmark::State& state, vismo::Backend id) {
   }
   const Workload& w = workload();
   const int batch = static_cast<int>(state.range(0));
-  std::unique_ptr<vismo::IsoMarcher> marcher = entry->make_iso_marcher(batch);
+  std::unique_ptr<vismo::detail::IsoMarcher> marcher = entry->make_iso_marcher(batch);
   std::vector<float> rgba(4 * static_cast<std::size_t>(kWidth) * kHeight);
   std::vector<float> depth(static_cast<std::size_t>(kWidth) * kHeight);
-  const vismo::PixelSink sink{rgba.data(), depth.data(), nullptr};
-  vismo::MarchCounters total;
+  const vismo::detail::PixelSink sink{rgba.data(), depth.data(), nullptr};
+  vismo::detail::MarchCounters total;
   std::uint64_t ticks = 0;
   for (auto _ : state) {
     std::fill(rgba.begin(), rgba.end(), 0.0f);
     std::fill(depth.begin(), depth.end(), std::numeric_limits<float>::infinity());
     const std::uint64_t k0 = vismo::detail::ticks();
-    vismo::MarchCounters c;
-    for (const vismo::RayQueue& q : w.tiles) {
+    vismo::detail::MarchCounters c;
+    for (const vismo::detail::RayQueue& q : w.tiles) {
       std::size_t next = 0;
       marcher->march(w.grid, w.active, w.iso, q, next, sink, false, c);
     }
-    const vismo::RayQueue none;
+    const vismo::detail::RayQueue none;
     std::size_t next = 0;
     marcher->march(w.grid, w.active, w.iso, none, next, sink, true, c);
     ticks += vismo::detail::ticks() - k0;

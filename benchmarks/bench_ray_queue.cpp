@@ -7,19 +7,19 @@
 
 #include "backends.hpp"
 #include "spheres.hpp"
-#include "vismo/block_table.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 namespace {
 
 struct QueueCase {
   vismo::spheres::Params params;
   std::vector<float> values;
-  vismo::BlockTable table;
+  vismo::detail::BlockTable table;
   std::vector<std::uint8_t> active, skip, columns, wide;
   std::vector<std::int32_t> skip_words;
-  vismo::ActiveGrid grid;
-  vismo::BlockFrame frame;
+  vismo::detail::ActiveGrid grid;
+  vismo::detail::BlockFrame frame;
   vismo::Camera camera;
 
   QueueCase(int K, double s, int block_size, bool leap, bool batched) {
@@ -27,18 +27,18 @@ struct QueueCase {
     params.s = s;
     values = vismo::spheres::make_subdomain(params);
     const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
-    table = vismo::build_block_table(view, block_size, 1);
+    table = vismo::detail::build_block_table(view, block_size, 1);
     const float level = 1.0f;
-    active = vismo::active_blocks(table, &level, 1);
-    skip = vismo::skip_distances(active, table.cells, 16);
-    grid = vismo::ActiveGrid{active.data(), leap ? skip.data() : nullptr,
+    active = vismo::detail::active_blocks(table, &level, 1);
+    skip = vismo::detail::skip_distances(active, table.cells, 16);
+    grid = vismo::detail::ActiveGrid{active.data(), leap ? skip.data() : nullptr,
                              {table.cells[0], table.cells[1], table.cells[2]}, static_cast<float>(block_size)};
     camera = vismo::spheres::view_camera("front", params);
-    frame = vismo::BlockFrame{view.bounds(), view.origin(), view.spacing()};
+    frame = vismo::detail::BlockFrame{view.bounds(), view.origin(), view.spacing()};
     // Leaping as the renderer does: cubes of empty cells and column runs.
-    const vismo::ColumnDirection direction = vismo::column_direction(camera.forward(), frame.spacing);
-    columns = vismo::column_runs(active, table.cells, direction.axis, direction.sign);
-    wide = vismo::wide_column_runs(active, table.cells, direction.axis, direction.sign);
+    const vismo::detail::ColumnDirection direction = vismo::detail::column_direction(camera.forward(), frame.spacing);
+    columns = vismo::detail::column_runs(active, table.cells, direction.axis, direction.sign);
+    wide = vismo::detail::wide_column_runs(active, table.cells, direction.axis, direction.sign);
     if (leap) {
       grid.column_run = columns.data();
       grid.wide_run = wide.data();
@@ -47,7 +47,7 @@ struct QueueCase {
     }
     if (batched) {
       skip_words.resize(skip.size());
-      vismo::pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), skip_words.data());
+      vismo::detail::pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), skip_words.data());
       grid.skip_words = skip_words.data();
       grid.search_runs = vismo::detail::active_run_search();
     }
@@ -58,11 +58,11 @@ void BM_RayQueue(benchmark::State& state) {
   const QueueCase c(static_cast<int>(state.range(0)), 1.0 / state.range(1), static_cast<int>(state.range(2)),
                     state.range(3) != 0, state.range(4) != 0);
   const int w = 2048, h = 1024;
-  const vismo::PixelRect rect = vismo::screen_footprint(c.camera, w, h, c.frame.box);
-  vismo::RayQueue queue;
+  const vismo::detail::PixelRect rect = vismo::detail::screen_footprint(c.camera, w, h, c.frame.box);
+  vismo::detail::RayQueue queue;
   for (auto _ : state) {
     queue.clear();
-    vismo::build_ray_queue(c.camera, w, h, rect, c.frame, c.grid, 1.0f, nullptr, nullptr, 1.0f, queue);
+    vismo::detail::build_ray_queue(c.camera, w, h, rect, c.frame, c.grid, 1.0f, nullptr, nullptr, 1.0f, queue);
     benchmark::DoNotOptimize(queue.pixel.data());
   }
   state.counters["pixels"] = static_cast<double>(rect.area());

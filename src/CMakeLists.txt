@@ -1,3 +1,10 @@
+# vismo's internal headers (src/include/vismo/detail: kernels, block tables,
+# ray queues, lane ops, compositing internals), in namespace vismo::detail.
+# For the library, its backends, and the tests, benchmarks and app that
+# exercise internals; never installed, never part of vismo's interface.
+add_library(vismo_internal_headers INTERFACE)
+target_include_directories(vismo_internal_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
 # The vismo library: header-mostly kernels plus the compiled pipeline,
 # backends and image output.
 add_library(vismo ${VISMO_LIBRARY_TYPE}
@@ -20,7 +27,7 @@ target_include_directories(vismo
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vismo PRIVATE Threads::Threads)
 # Image output: a module loaded on the first write when libvismo is shared
 # (so processes that never write images never load OpenImageIO), compiled in

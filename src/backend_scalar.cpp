@@ -1,9 +1,9 @@
 // The scalar backend: the kernels over ScalarLaneOps, the reference for all others.
 #include "backends.hpp"
-#include "vismo/kernels/iso_marcher_impl.hpp"
-#include "vismo/kernels/scene_marcher_impl.hpp"
-#include "vismo/kernels/slice.hpp"
-#include "vismo/lane_ops_scalar.hpp"
+#include "vismo/detail/kernels/iso_marcher_impl.hpp"
+#include "vismo/detail/kernels/scene_marcher_impl.hpp"
+#include "vismo/detail/kernels/slice.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
 
 namespace vismo::detail {
 

@@ -5,11 +5,11 @@
 #include <memory>
 #include <string>
 
-#include "vismo/block_table.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/iso_marcher.hpp"
-#include "vismo/ray_queue.hpp"
-#include "vismo/scene_marcher.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/ray_queue.hpp"
+#include "vismo/detail/scene_marcher.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {

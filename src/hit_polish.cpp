@@ -19,7 +19,7 @@
 #include "require.hpp"
 #include "thread_count.hpp"
 #include "vismo/error.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 namespace vismo::detail {
 namespace {

@@ -9,7 +9,7 @@
 #include "vismo/camera.hpp"
 #include "vismo/field.hpp"
 #include "vismo/image.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {

@@ -8,7 +8,7 @@
 #include "backends.hpp"
 #include "require.hpp"
 #include "vismo/error.hpp"
-#include "vismo/grid_access.hpp"
+#include "vismo/detail/grid_access.hpp"
 
 namespace vismo::detail {
 namespace {

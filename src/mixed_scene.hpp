@@ -8,11 +8,11 @@
 #include <variant>
 #include <vector>
 
-#include "vismo/block_table.hpp"
+#include "vismo/detail/block_table.hpp"
 #include "vismo/camera.hpp"
 #include "vismo/field_set.hpp"
-#include "vismo/kernels/scene_types.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/kernels/scene_types.hpp"
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {

@@ -19,17 +19,19 @@
 #include "require.hpp"
 #include "slice_pass.hpp"
 #include "thread_count.hpp"
-#include "vismo/block_table.hpp"
-#include "vismo/grid_access.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/grid_access.hpp"
 #include "vismo/image_io.hpp"
-#include "vismo/iso_marcher.hpp"
-#include "vismo/ray_queue.hpp"
-#include "vismo/scene_marcher.hpp"
+#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/ray_queue.hpp"
+#include "vismo/detail/scene_marcher.hpp"
 #include "vismo/statistics.hpp"
-#include "vismo/ticks.hpp"
-#include "vismo/visibility.hpp"
+#include "vismo/detail/ticks.hpp"
+#include "vismo/detail/visibility.hpp"
 
 namespace vismo {
+// The pipeline is made of the internals (src/include/vismo/detail).
+using namespace detail;
 namespace {
 
 using Clock = std::chrono::steady_clock;

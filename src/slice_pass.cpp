@@ -11,10 +11,10 @@
 
 #include "require.hpp"
 #include "thread_count.hpp"
-#include "vismo/block_table.hpp"
+#include "vismo/detail/block_table.hpp"
 #include "vismo/error.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/ray_batch.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/ray_batch.hpp"
 
 namespace vismo::detail {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/vismo.hpp"
 
 namespace vismo::testing {
@@ -150,7 +150,7 @@ inline std::vector<bool> crossing_band(const Camera& camera, int width, int heig
       int met = 0;
       for (const Box3& b : boxes) {
         double t0 = 0, t1 = 0;
-        if (intersect_box(ray, b, t0, t1) && t1 > t0) ++met;
+        if (detail::intersect_box(ray, b, t0, t1) && t1 > t0) ++met;
       }
       band[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] = met > 1;
     }

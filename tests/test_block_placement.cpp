@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include "vismo/grid_access.hpp"
+#include "vismo/detail/grid_access.hpp"
 #include "vismo/statistics.hpp"
 #include "vismo/vismo.hpp"
 
@@ -60,7 +60,7 @@ TEST(BlockPlacement, DisjointBlockRendersTheGapCellFromItsFirstHighGhost) {
   EXPECT_EQ(v.ghost_below(0), 1);
   EXPECT_DOUBLE_EQ(v.bounds().hi.x, 1.0 + 10 * 0.1);
   EXPECT_EQ(v.interior_node_count(), 10 * 8 * 6);
-  const vismo::GridAccess<float> g = vismo::make_grid_access(v);
+  const vismo::detail::GridAccess<float> g = vismo::detail::make_grid_access(v);
   EXPECT_EQ(g.cell_lo[0], -1.0f);
   EXPECT_EQ(g.cell_hi[0], 11.0f - 2.0f + 1.0f);
   EXPECT_EQ(g.cell_hi[1], 8.0f - 2.0f + 2.0f);

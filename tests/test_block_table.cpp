@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "spheres.hpp"
-#include "vismo/block_table.hpp"
+#include "vismo/detail/block_table.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -30,7 +30,7 @@ TEST(BlockTable, RangesCoverEveryNodeOfTheCellAndItsUpperFaces) {
   const std::vector<float> v = random_values(static_cast<std::size_t>(d.x * d.y * d.z), 1);
   const vismo::FieldView<float> f(v.data(), d);
   for (int block : {1, 3, 4, 8, 100}) {
-    const vismo::BlockTable t = vismo::build_block_table(f, block, 2);
+    const vismo::detail::BlockTable t = vismo::detail::build_block_table(f, block, 2);
     for (int c = 0; c < t.cells[2]; ++c)
       for (int b = 0; b < t.cells[1]; ++b)
         for (int a = 0; a < t.cells[0]; ++a) {
@@ -57,7 +57,7 @@ TEST(BlockTable, NonFiniteValueNamesFieldAndNode) {
     v[static_cast<std::size_t>(2 + 6 * (3 + 5 * 1))] = bad;
     const vismo::FieldView<float> f(v.data(), d, {0, 0, 0}, {1, 1, 1}, {}, "density");
     try {
-      vismo::build_block_table(f, 2);
+      vismo::detail::build_block_table(f, 2);
       FAIL() << "no error for " << bad;
     } catch (const vismo::InvalidArgument& e) {
       EXPECT_NE(std::string(e.what()).find("density"), std::string::npos) << e.what();
@@ -71,7 +71,7 @@ TEST(BlockTable, DoubleBeyondFloatRangeIsAnErrorNotGarbage) {
   std::vector<double> v(27, 1.0);
   v[13] = 1e300;
   const vismo::FieldView<double> f(v.data(), d, {0, 0, 0}, {1, 1, 1}, {}, "pressure");
-  EXPECT_THROW(vismo::build_block_table(f, 2), vismo::InvalidArgument);
+  EXPECT_THROW(vismo::detail::build_block_table(f, 2), vismo::InvalidArgument);
 }
 
 TEST(ActiveRuns, SkipDistancesAreChessboardDistancesToActiveCells) {
@@ -84,7 +84,7 @@ TEST(ActiveRuns, SkipDistancesAreChessboardDistancesToActiveCells) {
     const float density = 0.05f * u(rng);
     for (auto& a : active) a = u(rng) < density ? 1 : 0;
     const int cap = 5;
-    const std::vector<std::uint8_t> dist = vismo::skip_distances(active, cells, cap);
+    const std::vector<std::uint8_t> dist = vismo::detail::skip_distances(active, cells, cap);
     for (int c = 0; c < cells[2]; ++c)
       for (int b = 0; b < cells[1]; ++b)
         for (int a = 0; a < cells[0]; ++a) {
@@ -113,9 +113,9 @@ TEST(ActiveRuns, MatchDenseSamplingOfActiveCells) {
     std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
     const float density = u(rng);
     for (auto& a : active) a = u(rng) < density ? 1 : 0;
-    const std::vector<std::uint8_t> skip = vismo::skip_distances(active, cells, 16);
+    const std::vector<std::uint8_t> skip = vismo::detail::skip_distances(active, cells, 16);
     // Half the trials leap over empty cells with the distance map.
-    const vismo::ActiveGrid grid{active.data(), trial % 2 ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, B};
+    const vismo::detail::ActiveGrid grid{active.data(), trial % 2 ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, B};
     const vismo::Vec3f size{cells[0] * B, cells[1] * B, cells[2] * B};
     // A chord of the grid box between two random boundary-ish points; some
     // rays get an exactly zero direction component.
@@ -127,7 +127,7 @@ TEST(ActiveRuns, MatchDenseSamplingOfActiveCells) {
     const float t_exit = 2.0f;
     std::vector<std::pair<float, float>> runs;
     float from = 0.0f, start, end;
-    while (vismo::next_active_run(grid, p0, d, from, t_exit, start, end)) {
+    while (vismo::detail::next_active_run(grid, p0, d, from, t_exit, start, end)) {
       ASSERT_LE(start, end);
       ASSERT_GE(start, from);
       runs.push_back({start, end});
@@ -168,18 +168,18 @@ struct RandomMarks {
     active.resize(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
     const float density = u(rng) * u(rng);
     for (auto& a : active) a = u(rng) < density ? 1 : 0;
-    skip = vismo::skip_distances(active, cells, 16);
+    skip = vismo::detail::skip_distances(active, cells, 16);
   }
-  vismo::ActiveGrid grid(bool leap) const {
-    return vismo::ActiveGrid{
+  vismo::detail::ActiveGrid grid(bool leap) const {
+    return vismo::detail::ActiveGrid{
         active.data(), leap ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, block};
   }
   // With column runs along `axis` towards `sign` (kept in `columns`).
-  vismo::ActiveGrid grid_with_columns(bool leap, int axis, int sign, std::vector<std::uint8_t>& columns,
+  vismo::detail::ActiveGrid grid_with_columns(bool leap, int axis, int sign, std::vector<std::uint8_t>& columns,
                                       std::vector<std::uint8_t>& wide) const {
-    columns = vismo::column_runs(active, cells, axis, sign);
-    wide = vismo::wide_column_runs(active, cells, axis, sign);
-    vismo::ActiveGrid g = grid(leap);
+    columns = vismo::detail::column_runs(active, cells, axis, sign);
+    wide = vismo::detail::wide_column_runs(active, cells, axis, sign);
+    vismo::detail::ActiveGrid g = grid(leap);
     g.column_run = columns.data();
     g.wide_run = wide.data();
     g.run_axis = axis;
@@ -197,10 +197,10 @@ struct RandomMarks {
 using Runs = std::vector<std::pair<float, float>>;
 
 // Every run of `grid` along the ray, each search starting where the last run ended.
-Runs walk_runs(const vismo::ActiveGrid& grid, vismo::Vec3f o, vismo::Vec3f d, float t_exit) {
+Runs walk_runs(const vismo::detail::ActiveGrid& grid, vismo::Vec3f o, vismo::Vec3f d, float t_exit) {
   Runs runs;
   float from = 0.0f, start = 0.0f, end = 0.0f;
-  while (vismo::next_active_run(grid, o, d, from, t_exit, start, end)) {
+  while (vismo::detail::next_active_run(grid, o, d, from, t_exit, start, end)) {
     runs.push_back({start, end});
     if (end >= t_exit || runs.size() > 1000) break;
     from = end;
@@ -271,8 +271,8 @@ TEST(ActiveRuns, ColumnRunsCountEmptyCellsAlongTheirAxis) {
   // Along z at x = 0: empty, active, empty, empty, empty; x = 1 all empty.
   std::vector<std::uint8_t> active(10, 0);
   active[0 + 2 * 1] = 1;
-  const std::vector<std::uint8_t> down = vismo::column_runs(active, cells, 2, 1);
-  const std::vector<std::uint8_t> up = vismo::column_runs(active, cells, 2, -1);
+  const std::vector<std::uint8_t> down = vismo::detail::column_runs(active, cells, 2, 1);
+  const std::vector<std::uint8_t> up = vismo::detail::column_runs(active, cells, 2, -1);
   const auto at = [](const std::vector<std::uint8_t>& r, int x, int z) {
     return r[static_cast<std::size_t>(x + 2 * z)];
   };
@@ -284,10 +284,10 @@ TEST(ActiveRuns, ColumnRunsCountEmptyCellsAlongTheirAxis) {
     EXPECT_EQ(at(up, 1, z), z + 1) << "z " << z;
   }
   // Over the 3x3 columns (here 2x1, the grid's width): x = 1 sees x = 0's active cell.
-  const std::vector<std::uint8_t> wide_down = vismo::wide_column_runs(active, cells, 2, 1);
+  const std::vector<std::uint8_t> wide_down = vismo::detail::wide_column_runs(active, cells, 2, 1);
   for (int z = 0; z < 5; ++z) EXPECT_EQ(at(wide_down, 1, z), toward_plus[z]) << "z " << z;
   // Along x: the active cell's row.
-  const std::vector<std::uint8_t> right = vismo::column_runs(active, cells, 0, 1);
+  const std::vector<std::uint8_t> right = vismo::detail::column_runs(active, cells, 0, 1);
   EXPECT_EQ(at(right, 0, 1), 0);
   EXPECT_EQ(at(right, 1, 1), 1);
   EXPECT_EQ(at(right, 0, 0), 2);
@@ -306,8 +306,8 @@ TEST(ActiveRuns, ColumnRunsMatchCountingCellByCell) {
     };
     for (int axis = 0; axis < 3; ++axis)
       for (int sign : {-1, 1}) {
-        const std::vector<std::uint8_t> runs = vismo::column_runs(active, cells, axis, sign);
-        const std::vector<std::uint8_t> wide = vismo::wide_column_runs(active, cells, axis, sign);
+        const std::vector<std::uint8_t> runs = vismo::detail::column_runs(active, cells, axis, sign);
+        const std::vector<std::uint8_t> wide = vismo::detail::wide_column_runs(active, cells, axis, sign);
         const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
         // Active at c, or (wide) anywhere in the 3x3 cells across the axis.
         const auto blocked = [&](int(&c)[3], bool across) {
@@ -441,7 +441,7 @@ TEST(BlockTable, ActiveMaxDifferenceIsTheLargestNeighbourStepInsideTheActiveSpan
   std::mt19937 rng(2);
   for (int block : {1, 3, 8, 100})
     for (int threads : {1, 2}) {
-      const vismo::BlockTable t = vismo::build_block_table(f, block, 1);
+      const vismo::detail::BlockTable t = vismo::detail::build_block_table(f, block, 1);
       std::vector<std::uint8_t> active(t.size());
       for (auto& a : active) a = static_cast<std::uint8_t>(rng() % 3 == 0);
       // Brute force: every edge inside an active macro cell's span.
@@ -472,8 +472,8 @@ TEST(BlockTable, ActiveMaxDifferenceIsTheLargestNeighbourStepInsideTheActiveSpan
                 }
           }
       float got[3], got_second[3], alone[3];
-      vismo::active_max_difference(f, t, active, got, threads, got_second);
-      vismo::active_max_difference(f, t, active, alone, threads);
+      vismo::detail::active_max_difference(f, t, active, got, threads, got_second);
+      vismo::detail::active_max_difference(f, t, active, alone, threads);
       for (int axis = 0; axis < 3; ++axis) {
         EXPECT_EQ(got[axis], want[axis]) << "block " << block << " threads " << threads << " axis " << axis;
         EXPECT_EQ(alone[axis], want[axis]) << "block " << block << " threads " << threads << " axis " << axis;
@@ -481,9 +481,9 @@ TEST(BlockTable, ActiveMaxDifferenceIsTheLargestNeighbourStepInsideTheActiveSpan
       }
     }
   // No active cell: nothing bounds a leap, and none is taken (0 everywhere).
-  const vismo::BlockTable t = vismo::build_block_table(f, 4, 1);
+  const vismo::detail::BlockTable t = vismo::detail::build_block_table(f, 4, 1);
   float none[3];
-  vismo::active_max_difference(f, t, std::vector<std::uint8_t>(t.size(), 0), none);
+  vismo::detail::active_max_difference(f, t, std::vector<std::uint8_t>(t.size(), 0), none);
   EXPECT_EQ(none[0], 0.0f);
   EXPECT_EQ(none[1], 0.0f);
   EXPECT_EQ(none[2], 0.0f);
@@ -515,20 +515,20 @@ TEST(BlockTable, OnePassSurveyEqualsTableMarksAndDifferences) {
   const vismo::FieldLayout flipped_y{0, {1, -d.x, d.x * d.y}};
   const vismo::FieldView<float> flipped(mirrored.data() + (d.y - 1) * d.x, d, {0, 0, 0}, {1, 1, 1}, flipped_y);
   const float levels[2] = {0.35f, -0.8f};
-  const auto check = [&](const auto& f, vismo::SurveyRowsFloat rows, vismo::BoxDifferencesFloat boxes) {
+  const auto check = [&](const auto& f, vismo::detail::SurveyRowsFloat rows, vismo::detail::BoxDifferencesFloat boxes) {
     for (int block : {1, 3, 4, 8, 100})
       for (int threads : {1, 2, 3})
         for (int level_count : {1, 2}) {
           SCOPED_TRACE("block " + std::to_string(block) + " threads " + std::to_string(threads) + " levels " +
                        std::to_string(level_count));
-          const vismo::BlockTable want = vismo::build_block_table(f, block, threads, rows);
-          const std::vector<std::uint8_t> want_active = vismo::active_blocks(want, levels, level_count);
+          const vismo::detail::BlockTable want = vismo::detail::build_block_table(f, block, threads, rows);
+          const std::vector<std::uint8_t> want_active = vismo::detail::active_blocks(want, levels, level_count);
           float want_d[3], want_d2[3];
-          vismo::active_max_difference(f, want, want_active, want_d, threads, want_d2, boxes);
+          vismo::detail::active_max_difference(f, want, want_active, want_d, threads, want_d2, boxes);
           std::vector<std::uint8_t> active;
           float got_d[3], got_d2[3];
-          const vismo::BlockTable got =
-              vismo::survey_active_cells(f, block, levels, level_count, active, got_d, got_d2, threads, rows, boxes);
+          const vismo::detail::BlockTable got =
+              vismo::detail::survey_active_cells(f, block, levels, level_count, active, got_d, got_d2, threads, rows, boxes);
           ASSERT_EQ(got.size(), want.size());
           EXPECT_EQ(std::memcmp(got.min.data(), want.min.data(), want.size() * sizeof(float)), 0);
           EXPECT_EQ(std::memcmp(got.max.data(), want.max.data(), want.size() * sizeof(float)), 0);
@@ -537,18 +537,18 @@ TEST(BlockTable, OnePassSurveyEqualsTableMarksAndDifferences) {
           EXPECT_EQ(std::memcmp(got_d2, want_d2, sizeof(want_d2)), 0);
           // Without the slope bounds: the same table and marks.
           std::vector<std::uint8_t> marks_only;
-          const vismo::BlockTable ranges =
-              vismo::survey_active_cells(f, block, levels, level_count, marks_only, nullptr, nullptr, threads, rows);
+          const vismo::detail::BlockTable ranges =
+              vismo::detail::survey_active_cells(f, block, levels, level_count, marks_only, nullptr, nullptr, threads, rows);
           EXPECT_EQ(std::memcmp(ranges.min.data(), want.min.data(), want.size() * sizeof(float)), 0);
           EXPECT_EQ(marks_only, want_active);
         }
   };
   check(unit, nullptr, nullptr);
-  check(unit, vismo::survey_rows_float, vismo::box_differences_float);
+  check(unit, vismo::detail::survey_rows_float, vismo::detail::box_differences_float);
   check(doubles, nullptr, nullptr);
   check(skipping, nullptr, nullptr);
   check(flipped, nullptr, nullptr);
-  check(flipped, vismo::survey_rows_float, vismo::box_differences_float);
+  check(flipped, vismo::detail::survey_rows_float, vismo::detail::box_differences_float);
 }
 
 // A non-finite value stops the one-pass survey as it stops the table.
@@ -560,5 +560,5 @@ TEST(BlockTable, OnePassSurveyRejectsNonFiniteValues) {
   const float level = 0.5f;
   std::vector<std::uint8_t> active;
   float difference[3];
-  EXPECT_THROW(vismo::survey_active_cells(f, 2, &level, 1, active, difference, nullptr, 2), vismo::InvalidArgument);
+  EXPECT_THROW(vismo::detail::survey_active_cells(f, 2, &level, 1, active, difference, nullptr, 2), vismo::InvalidArgument);
 }

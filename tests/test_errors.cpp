@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "vismo/iso_marcher.hpp"
+#include "vismo/detail/iso_marcher.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -132,14 +132,14 @@ TEST_F(RenderErrors, BatchSizeNotInTheListThrows) {
     scene_.options.batch_size = batch;
     expect_error<vismo::InvalidArgument>([&] { render(); }, "options.batch_size");
   }
-  for (const int batch : vismo::kBatchSizes) {
+  for (const int batch : vismo::detail::kBatchSizes) {
     scene_.options.batch_size = batch;
     EXPECT_NO_THROW(render()) << "batch " << batch;
   }
 }
 
 TEST_F(RenderErrors, MoreThanEightIsosurfacesThrows) {
-  scene_.isosurfaces.assign(vismo::kMaxIsosurfaces, vismo::Isosurface{0.3});
+  scene_.isosurfaces.assign(vismo::detail::kMaxIsosurfaces, vismo::Isosurface{0.3});
   EXPECT_NO_THROW(render());
   scene_.isosurfaces.push_back({0.4});
   expect_error<vismo::InvalidArgument>([&] { render(); }, "scene.isosurfaces");

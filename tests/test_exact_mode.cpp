@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "spheres.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/exact_cell.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/exact_cell.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -173,10 +173,10 @@ TEST(ExactMode, ClosestTurnFindsWhereTheInterpolantTurnsAwayFromALevel) {
   // One cell with f = 1 - x - y + 2xy (any z): along x = y = s the
   // interpolant is 1 - 2s + 2s^2, lowest (0.5) at s = 0.5.
   const std::vector<float> v = {1, 0, 0, 1, 1, 0, 0, 1};
-  const vismo::GridAccess<float> g = vismo::make_grid_access(vismo::FieldView<float>(v.data(), {2, 2, 2}));
+  const vismo::detail::GridAccess<float> g = vismo::detail::make_grid_access(vismo::FieldView<float>(v.data(), {2, 2, 2}));
   const auto turn = [&](float s0, float s1, float level, float& t, float& gap) {
-    const vismo::CellSpan span = vismo::cell_span(g, {s0, s0, 0.5f}, {1, 1, 0}, 0.0f, s1 - s0);
-    return vismo::closest_turn(vismo::cell_cubic(g, span, level), t, gap);
+    const vismo::detail::CellSpan span = vismo::detail::cell_span(g, {s0, s0, 0.5f}, {1, 1, 0}, 0.0f, s1 - s0);
+    return vismo::detail::closest_turn(vismo::detail::cell_cubic(g, span, level), t, gap);
   };
   float t = -1, gap = -1;
   // Through the lowest point: an extremum inside the cell, 0.05 above 0.45.

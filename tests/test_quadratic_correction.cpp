@@ -9,15 +9,15 @@
 #include <vector>
 
 #include "spheres.hpp"
-#include "vismo/grid_access.hpp"
+#include "vismo/detail/grid_access.hpp"
 #include "vismo/vismo.hpp"
-#include "vismo/kernels/quadratic_correction.hpp"
-#include "vismo/lane_ops_scalar.hpp"
-#include "vismo/kernels/trilinear.hpp"
+#include "vismo/detail/kernels/quadratic_correction.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/kernels/trilinear.hpp"
 
 namespace {
 
-using Scalar = vismo::ScalarLaneOps;
+using Scalar = vismo::detail::ScalarLaneOps;
 
 template <class F>
 std::vector<float> sample_nodes(vismo::Dims3 d, F f) {
@@ -30,9 +30,9 @@ std::vector<float> sample_nodes(vismo::Dims3 d, F f) {
   return v;
 }
 
-float corrected(const vismo::GridAccess<float>& g, float x, float y, float z) {
-  return vismo::kernels::trilinear<Scalar>(g, x, y, z) +
-         vismo::kernels::quadratic_correction<Scalar>(g, x, y, z);
+float corrected(const vismo::detail::GridAccess<float>& g, float x, float y, float z) {
+  return vismo::detail::kernels::trilinear<Scalar>(g, x, y, z) +
+         vismo::detail::kernels::quadratic_correction<Scalar>(g, x, y, z);
 }
 
 }  // namespace
@@ -43,7 +43,7 @@ TEST(QuadraticCorrection, ExactForQuadraticFieldsEverywhereInTheGrid) {
   };
   const vismo::Dims3 d{7, 5, 6};
   const std::vector<float> v = sample_nodes(d, quadratic);
-  const vismo::GridAccess<float> g = vismo::make_grid_access(vismo::FieldView<float>(v.data(), d));
+  const vismo::detail::GridAccess<float> g = vismo::detail::make_grid_access(vismo::FieldView<float>(v.data(), d));
   std::mt19937 rng(4);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   for (int trial = 0; trial < 2000; ++trial) {
@@ -66,7 +66,7 @@ TEST(QuadraticCorrection, CentralDifferencesEqualSixTrilinearSamples) {
   for (const vismo::Dims3 d : {vismo::Dims3{7, 5, 6}, vismo::Dims3{2, 6, 4}, vismo::Dims3{5, 2, 2}}) {
     std::vector<float> v(static_cast<std::size_t>(d.x * d.y * d.z));
     for (float& x : v) x = value(rng);
-    const vismo::GridAccess<float> g = vismo::make_grid_access(vismo::FieldView<float>(v.data(), d));
+    const vismo::detail::GridAccess<float> g = vismo::detail::make_grid_access(vismo::FieldView<float>(v.data(), d));
     for (int trial = 0; trial < 3000; ++trial) {
       float p[3];
       const std::int64_t n[3] = {d.x, d.y, d.z};
@@ -76,14 +76,14 @@ TEST(QuadraticCorrection, CentralDifferencesEqualSixTrilinearSamples) {
         p[a] = trial % 4 == 0 ? std::min(last, std::floor(u(rng) * (last + 1))) : u(rng) * last;
       }
       float difference[3];
-      const float c = vismo::kernels::correction_and_differences<Scalar, true>(g, p[0], p[1], p[2], difference);
-      ASSERT_EQ(c, vismo::kernels::quadratic_correction<Scalar>(g, p[0], p[1], p[2]));
+      const float c = vismo::detail::kernels::correction_and_differences<Scalar, true>(g, p[0], p[1], p[2], difference);
+      ASSERT_EQ(c, vismo::detail::kernels::quadratic_correction<Scalar>(g, p[0], p[1], p[2]));
       for (int a = 0; a < 3; ++a) {
         float ahead[3] = {p[0], p[1], p[2]}, behind[3] = {p[0], p[1], p[2]};
         ahead[a] += 1.0f;
         behind[a] -= 1.0f;
-        const float want = vismo::kernels::trilinear<Scalar>(g, ahead[0], ahead[1], ahead[2]) -
-                           vismo::kernels::trilinear<Scalar>(g, behind[0], behind[1], behind[2]);
+        const float want = vismo::detail::kernels::trilinear<Scalar>(g, ahead[0], ahead[1], ahead[2]) -
+                           vismo::detail::kernels::trilinear<Scalar>(g, behind[0], behind[1], behind[2]);
         ASSERT_NEAR(difference[a], want, 1e-5f * 8.0f) << "axis " << a << " at " << p[0] << " " << p[1] << " " << p[2]
                                                        << " in " << d.x << "x" << d.y << "x" << d.z;
       }
@@ -97,8 +97,8 @@ TEST(QuadraticCorrection, ContinuousAcrossCellFacesAndZeroAtNodes) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   std::vector<float> v(static_cast<std::size_t>(d.x * d.y * d.z));
   for (float& x : v) x = u(rng);
-  const vismo::GridAccess<float> g = vismo::make_grid_access(vismo::FieldView<float>(v.data(), d));
-  EXPECT_EQ(vismo::kernels::quadratic_correction<Scalar>(g, 3.0f, 4.0f, 5.0f), 0.0f);
+  const vismo::detail::GridAccess<float> g = vismo::detail::make_grid_access(vismo::FieldView<float>(v.data(), d));
+  EXPECT_EQ(vismo::detail::kernels::quadratic_correction<Scalar>(g, 3.0f, 4.0f, 5.0f), 0.0f);
   for (int trial = 0; trial < 500; ++trial) {
     const float y = 4 + 3 * u(rng), z = 4 + 3 * u(rng);
     const float face = static_cast<float>(2 + trial % 5);
@@ -119,7 +119,7 @@ TEST(QuadraticCorrection, ShrinksTheSphereErrorOfTrilinearInterpolation) {
     return std::sqrt((x - 11.3) * (x - 11.3) + (y - 12.1) * (y - 12.1) + (z - 11.7) * (z - 11.7)) / rho;
   };
   const std::vector<float> v = sample_nodes(d, sphere);
-  const vismo::GridAccess<float> g = vismo::make_grid_access(vismo::FieldView<float>(v.data(), d));
+  const vismo::detail::GridAccess<float> g = vismo::detail::make_grid_access(vismo::FieldView<float>(v.data(), d));
   std::mt19937 rng(15);
   std::normal_distribution<double> n(0.0, 1.0);
   double worst_linear = 0, worst_corrected = 0;
@@ -129,7 +129,7 @@ TEST(QuadraticCorrection, ShrinksTheSphereErrorOfTrilinearInterpolation) {
     const float x = static_cast<float>(11.3 + rho * a / len), y = static_cast<float>(12.1 + rho * b / len),
                 z = static_cast<float>(11.7 + rho * c / len);
     // Distance error in voxels: value error times rho (|grad f| = 1 / rho).
-    worst_linear = std::max(worst_linear, std::fabs(vismo::kernels::trilinear<Scalar>(g, x, y, z) - 1.0) * rho);
+    worst_linear = std::max(worst_linear, std::fabs(vismo::detail::kernels::trilinear<Scalar>(g, x, y, z) - 1.0) * rho);
     worst_corrected = std::max(worst_corrected, std::fabs(corrected(g, x, y, z) - 1.0) * rho);
   }
   std::printf("sphere rho = 6 voxels, largest distance error: trilinear %.4f, corrected %.4f voxels\n", worst_linear,

@@ -13,13 +13,13 @@
 #include <type_traits>
 #include <vector>
 
-#include "vismo/ray_batch.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_batch.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 namespace {
 
-using vismo::RayBatch;
-using vismo::RayQueue;
+using vismo::detail::RayBatch;
+using vismo::detail::RayQueue;
 
 // Visiting order of RayBatch::for_each_field, for readable failure messages only.
 const char* const kFieldNames[] = {"pixel",  "ox", "oy", "oz",    "dx", "dy", "dz", "t_end", "t_exit", "dt", "t_base",
@@ -64,7 +64,7 @@ void fill_distinct(RayBatch<N>& batch, std::size_t size) {
     ++k;
   });
   batch.size = size;
-  std::fill(batch.state, batch.state + RayBatch<N>::kPadded, vismo::kLaneLive);
+  std::fill(batch.state, batch.state + RayBatch<N>::kPadded, vismo::detail::kLaneLive);
 }
 
 // The value of queue field `field` (1 = ox ... 11 = t_base, in RayQueue order: ox, oy, oz, dx, dy, dz,
@@ -100,7 +100,7 @@ void expect_fresh_ray(const RayBatch<N>& b, std::size_t lane, std::size_t q) {
   const float t_start = static_cast<float>(queue_value(7, q));
   EXPECT_EQ(b.t[lane], t_start - b.dt[lane]);
   EXPECT_TRUE(std::isnan(b.f[lane]));
-  EXPECT_EQ(b.state[lane], vismo::kLaneLive);
+  EXPECT_EQ(b.state[lane], vismo::detail::kLaneLive);
   EXPECT_EQ(b.r[lane], 0.0f);
   EXPECT_EQ(b.g[lane], 0.0f);
   EXPECT_EQ(b.b[lane], 0.0f);
@@ -156,7 +156,7 @@ class RayBatchTest : public ::testing::Test {
     fill_distinct(b, kBatchSize);
     const std::vector<bool> keep = survivor_mask(pattern, kBatchSize, rng_);
     for (std::size_t i = 0; i < kBatchSize; ++i)
-      b.state[i] = keep[i] ? vismo::kLaneLive : vismo::kLaneFinished;
+      b.state[i] = keep[i] ? vismo::detail::kLaneLive : vismo::detail::kLaneFinished;
     const Snapshot before = snapshot(b);
 
     const std::size_t removed = b.remove_finished();
@@ -206,7 +206,7 @@ TYPED_TEST(RayBatchTest, ForEachFieldVisitsEveryPerLaneArray) {
   const std::size_t accounted = visited_bytes + transient_bytes + 2 * sizeof(std::size_t);
   EXPECT_EQ(sizeof(typename TestFixture::Batch), (accounted + 63) / 64 * 64);
   EXPECT_EQ(arrays, std::size(kFieldNames));
-  EXPECT_EQ(TestFixture::Batch::kPadded % vismo::kMaxSimdLanes, 0u);
+  EXPECT_EQ(TestFixture::Batch::kPadded % vismo::detail::kMaxSimdLanes, 0u);
   EXPECT_GE(TestFixture::Batch::kPadded, TestFixture::kBatchSize);
 }
 
@@ -241,7 +241,7 @@ TYPED_TEST(RayBatchTest, RemoveFinishedIgnoresLanesPastSize) {
   auto& b = *this->batch_;
   const std::size_t live = TestFixture::kBatchSize / 2;
   fill_distinct(b, live);
-  std::fill(b.state + live, b.state + TestFixture::Batch::kPadded, vismo::kLaneFinished);
+  std::fill(b.state + live, b.state + TestFixture::Batch::kPadded, vismo::detail::kLaneFinished);
   EXPECT_EQ(b.remove_finished(), 0u);
   EXPECT_EQ(b.size, live);
 }
@@ -340,7 +340,7 @@ TYPED_TEST(RayBatchTest, CompactKeepsSurvivorsThenRefillsInQueueOrder) {
     const std::vector<bool> keep = survivor_mask(pattern, kN, this->rng_);
     std::vector<std::size_t> kept_lanes;
     for (std::size_t i = 0; i < kN; ++i) {
-      b.state[i] = keep[i] ? vismo::kLaneLive : vismo::kLaneFinished;
+      b.state[i] = keep[i] ? vismo::detail::kLaneLive : vismo::detail::kLaneFinished;
       if (keep[i]) kept_lanes.push_back(i);
     }
     const std::size_t room = kN - kept_lanes.size(), left = queue.size() - next;
@@ -352,7 +352,7 @@ TYPED_TEST(RayBatchTest, CompactKeepsSurvivorsThenRefillsInQueueOrder) {
     for (std::size_t j = 0; j < kept_lanes.size(); ++j) {
       EXPECT_EQ(b.pixel[j], queue_pixel(kept_lanes[j]));
       EXPECT_EQ(b.r[j], static_cast<float>(kept_lanes[j]) + 0.5f);
-      EXPECT_EQ(b.state[j], vismo::kLaneLive);
+      EXPECT_EQ(b.state[j], vismo::detail::kLaneLive);
     }
     for (std::size_t j = kept_lanes.size(); j < b.size; ++j)
       expect_fresh_ray(b, j, kN + (j - kept_lanes.size()));
@@ -375,7 +375,7 @@ TYPED_TEST(RayBatchTest, RandomCompactionSequenceMatchesModelQueue) {
     std::vector<std::size_t> survivors;
     for (std::size_t i = 0; i < b.size; ++i) {
       const bool finish = std::bernoulli_distribution(0.3)(this->rng_);
-      b.state[i] = finish ? vismo::kLaneFinished : vismo::kLaneLive;
+      b.state[i] = finish ? vismo::detail::kLaneFinished : vismo::detail::kLaneLive;
       if (!finish) survivors.push_back(model[i]);
     }
     b.compact(queue, next);

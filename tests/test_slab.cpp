@@ -8,14 +8,14 @@
 #include <string>
 
 #include "vismo/camera.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 namespace {
 
 using vismo::Box3;
 using vismo::Camera;
-using vismo::intersect_box;
-using vismo::PixelRect;
+using vismo::detail::intersect_box;
+using vismo::detail::PixelRect;
 using vismo::Ray;
 using vismo::Vec3d;
 
@@ -253,7 +253,7 @@ TEST(ScreenFootprint, ContainsEveryPixelWhoseRayMeetsTheBox) {
     const Camera camera = k % 3 == 2 ? Camera::orthographic(eye, target, {0, 1, 0}, view_height(rng))
                                      : Camera::perspective(eye, target, {0, 1, 0}, fov(rng));
     const int width = size(rng), height = size(rng);
-    const PixelRect rect = vismo::screen_footprint(camera, width, height, box);
+    const PixelRect rect = vismo::detail::screen_footprint(camera, width, height, box);
     SCOPED_TRACE("case " + std::to_string(k) + ", " + std::to_string(width) + "x" + std::to_string(height));
     EXPECT_GE(rect.x0, 0);
     EXPECT_GE(rect.y0, 0);
@@ -288,7 +288,7 @@ TEST(ScreenFootprint, CoversTheWholeImageWhenTheBoxReachesBehindTheEye) {
                                               {coord(rng), coord(rng), 5}, {0, 1, 0}, 40.0);
     if (!reaches_behind_eye(camera, box)) continue;
     ++behind;
-    const PixelRect rect = vismo::screen_footprint(camera, 17, 9, box);
+    const PixelRect rect = vismo::detail::screen_footprint(camera, 17, 9, box);
     EXPECT_EQ(rect.x0, 0);
     EXPECT_EQ(rect.y0, 0);
     EXPECT_EQ(rect.x1, 17);
@@ -299,7 +299,7 @@ TEST(ScreenFootprint, CoversTheWholeImageWhenTheBoxReachesBehindTheEye) {
 
 TEST(ScreenFootprint, EyeInsideTheBoxCoversTheWholeImage) {
   const Camera camera = Camera::perspective({0.5, 0.5, 0.5}, {0.5, 0.5, -3}, {0, 1, 0}, 30.0);
-  const PixelRect rect = vismo::screen_footprint(camera, 32, 16, kUnitBox);
+  const PixelRect rect = vismo::detail::screen_footprint(camera, 32, 16, kUnitBox);
   EXPECT_EQ(rect.area(), 32 * 16);
 }
 
@@ -307,7 +307,7 @@ TEST(ScreenFootprint, BoxInFrontIsBoundedByItsProjection) {
   // 90 degree fov, 64x64: the box's front face z = -2, |x|, |y| <= 0.5, projects to pixels [24, 40); the
   // back face is smaller. The rectangle may add about a pixel of margin each side, not more.
   const Camera camera = Camera::perspective({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 90.0);
-  const PixelRect rect = vismo::screen_footprint(camera, 64, 64, Box3{{-0.5, -0.5, -3}, {0.5, 0.5, -2}});
+  const PixelRect rect = vismo::detail::screen_footprint(camera, 64, 64, Box3{{-0.5, -0.5, -3}, {0.5, 0.5, -2}});
   EXPECT_LE(rect.x0, 24);
   EXPECT_GE(rect.x0, 21);
   EXPECT_GE(rect.x1, 40);
@@ -320,9 +320,9 @@ TEST(ScreenFootprint, BoxInFrontIsBoundedByItsProjection) {
 
 TEST(ScreenFootprint, BoxOutsideTheViewIsEmpty) {
   const Camera camera = Camera::perspective({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 30.0);
-  EXPECT_TRUE(vismo::screen_footprint(camera, 64, 32, Box3{{10, -0.5, -3}, {11, 0.5, -2}}).empty());
+  EXPECT_TRUE(vismo::detail::screen_footprint(camera, 64, 32, Box3{{10, -0.5, -3}, {11, 0.5, -2}}).empty());
   const Camera ortho = Camera::orthographic({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 2.0);
-  EXPECT_TRUE(vismo::screen_footprint(ortho, 64, 32, Box3{{-0.5, 3, -3}, {0.5, 4, -2}}).empty());
+  EXPECT_TRUE(vismo::detail::screen_footprint(ortho, 64, 32, Box3{{-0.5, 3, -3}, {0.5, 4, -2}}).empty());
 }
 
 }  // namespace

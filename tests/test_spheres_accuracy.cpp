@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "spheres.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/isosurface.hpp"
-#include "vismo/ray_batch.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/isosurface.hpp"
+#include "vismo/detail/ray_batch.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -310,9 +310,9 @@ TEST(Refinement, ConvergesToTheCrossingOfTheSampledField) {
   p.s = 0.5;
   const std::vector<float> values = vismo::spheres::make_subdomain(p);
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, p, 0);
-  const vismo::GridAccess<float> grid = vismo::make_grid_access(view);
+  const vismo::detail::GridAccess<float> grid = vismo::detail::make_grid_access(view);
   const double h = p.spacing();
-  auto batch = std::make_unique<vismo::RayBatch<1>>();
+  auto batch = std::make_unique<vismo::detail::RayBatch<1>>();
   std::mt19937 rng(3);
   std::normal_distribution<double> normal;
   constexpr int kMaxIterations = 10;
@@ -322,9 +322,9 @@ TEST(Refinement, ConvergesToTheCrossingOfTheSampledField) {
     const vismo::Vec3d origin{0.5 + 0.05 * normal(rng), 0.5 + 0.05 * normal(rng), -0.5};
     const vismo::Vec3d target{0.5 + 0.12 * normal(rng), 0.5 + 0.12 * normal(rng), 0.5};
     const vismo::Ray ray{origin, vismo::normalize(target - origin)};
-    vismo::RayQueue queue;
+    vismo::detail::RayQueue queue;
     double t0, t1;
-    if (!vismo::intersect_box(ray, view.bounds(), t0, t1)) continue;
+    if (!vismo::detail::intersect_box(ray, view.bounds(), t0, t1)) continue;
     const vismo::Vec3d entry = (ray.origin + ray.direction * t0 - view.origin()) * (1.0 / h);
     const vismo::Vec3d d = ray.direction * (1.0 / h);
     const vismo::Vec3f of = vismo::vec_cast<float>(entry), df = vismo::vec_cast<float>(d);
@@ -333,7 +333,7 @@ TEST(Refinement, ConvergesToTheCrossingOfTheSampledField) {
     batch->clear();
     std::size_t next = 0;
     batch->refill(queue, next);
-    const auto sample = [&](float t) { return vismo::kernels::sample_lane(grid, *batch, 0, t); };
+    const auto sample = [&](float t) { return vismo::detail::kernels::sample_lane(grid, *batch, 0, t); };
     const auto below = [](float value) { return value < 1.0f; };  // which side of the level
     // March one voxel at a time to the first sign change, as the kernel does.
     const float dt = batch->dt[0], t_end = batch->t_end[0];
@@ -351,10 +351,10 @@ TEST(Refinement, ConvergesToTheCrossingOfTheSampledField) {
         const double root = 0.5 * (static_cast<double>(lo) + hi);
         for (int it = 0; it <= kMaxIterations; ++it) {
           std::uint64_t samples = 0;
-          vismo::IsoParams iso;
+          vismo::detail::IsoParams iso;
           iso.refinement = static_cast<int>(vismo::HitRefinement::illinois);
           iso.refine_iterations = it;
-          const float t = vismo::kernels::refine_crossing(grid, *batch, 0, iso, 1.0f, ta, fa, tb, fb, samples);
+          const float t = vismo::detail::kernels::refine_crossing(grid, *batch, 0, iso, 1.0f, ta, fa, tb, fb, samples);
           EXPECT_GE(t, ta);
           EXPECT_LE(t, tb);
           sq_error[static_cast<std::size_t>(it)] += ((t - root) / h) * ((t - root) / h);

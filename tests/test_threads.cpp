@@ -9,7 +9,7 @@
 
 #include "image_compare.hpp"
 #include "spheres.hpp"
-#include "vismo/iso_marcher.hpp"
+#include "vismo/detail/iso_marcher.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -101,7 +101,7 @@ TEST_F(Determinism, BatchSizesGiveTheSameCoverageAndDepth) {
 }
 
 TEST_F(Determinism, DefaultBatchSizeIsTheDocumentedOne) {
-  EXPECT_EQ(render(1, 0).stats.batch_size, vismo::kDefaultBatchSize);
+  EXPECT_EQ(render(1, 0).stats.batch_size, vismo::detail::kDefaultBatchSize);
 }
 
 }  // namespace

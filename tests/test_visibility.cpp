@@ -13,9 +13,9 @@
 #include "image_compare.hpp"
 #include "spheres.hpp"
 #include "vismo/camera.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/render.hpp"
-#include "vismo/visibility.hpp"
+#include "vismo/detail/visibility.hpp"
 
 namespace {
 
@@ -86,7 +86,7 @@ void expect_order_matches_rays(const std::vector<Box3>& boxes, const Camera& cam
           ray = {camera.eye(), vismo::normalize(target - camera.eye())};
         }
         double ti0, ti1, tj0, tj1;
-        if (!vismo::intersect_box(ray, boxes[i], ti0, ti1) || !vismo::intersect_box(ray, boxes[j], tj0, tj1))
+        if (!vismo::detail::intersect_box(ray, boxes[i], ti0, ti1) || !vismo::detail::intersect_box(ray, boxes[j], tj0, tj1))
           continue;
         // Rays that enter both at one point (along a shared face or edge) do not order them.
         if (std::abs(ti0 - tj0) < 1e-9) continue;
@@ -121,7 +121,7 @@ TEST(VisibilityOrder, PerspectiveFromRandomEyesMatchesBruteForce) {
       const Camera camera = Camera::perspective(eye, eye + random_direction(rng), {0.3, 1, 0.2}, 60);
       SCOPED_TRACE("eye " + std::to_string(eye.x) + ", " + std::to_string(eye.y) + ", " +
                    std::to_string(eye.z));
-      expect_order_matches_rays(boxes, camera, vismo::visibility_order(boxes, camera), rng, checked);
+      expect_order_matches_rays(boxes, camera, vismo::detail::visibility_order(boxes, camera), rng, checked);
       if (HasFatalFailure()) return;
     }
     EXPECT_GT(checked.rays_through_two, 500) << "too few rays met two blocks to test anything";
@@ -148,7 +148,7 @@ TEST(VisibilityOrder, OrthographicFromRandomDirectionsMatchesBruteForce) {
       const Camera along = Camera::from_basis(vismo::Projection::orthographic, eye, direction, up, 5.0);
       SCOPED_TRACE("direction " + std::to_string(direction.x) + ", " + std::to_string(direction.y) + ", " +
                    std::to_string(direction.z));
-      expect_order_matches_rays(boxes, along, vismo::visibility_order(boxes, along), rng, checked);
+      expect_order_matches_rays(boxes, along, vismo::detail::visibility_order(boxes, along), rng, checked);
       if (HasFatalFailure()) return;
     }
     EXPECT_GT(checked.rays_through_two, 500) << "too few rays met two blocks to test anything";
@@ -171,7 +171,7 @@ TEST(VisibilityOrder, EyeOnCutPlanesAndGridVerticesMatchesBruteForce) {
     SCOPED_TRACE("eye " + std::to_string(eye.x) + ", " + std::to_string(eye.y) + ", " +
                  std::to_string(eye.z));
     const Camera camera = Camera::perspective(eye, eye + Vec3d{0.2, 0.1, -1}, {0, 1, 0}, 60);
-    expect_order_matches_rays(boxes, camera, vismo::visibility_order(boxes, camera), rng, checked);
+    expect_order_matches_rays(boxes, camera, vismo::detail::visibility_order(boxes, camera), rng, checked);
     if (HasFatalFailure()) return;
   }
   EXPECT_GT(checked.rays_through_two, 1000);
@@ -179,22 +179,22 @@ TEST(VisibilityOrder, EyeOnCutPlanesAndGridVerticesMatchesBruteForce) {
 
 TEST(VisibilityOrder, SingleBlockAndEmptyList) {
   const Camera camera = Camera::perspective({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30);
-  EXPECT_TRUE(vismo::visibility_order({}, camera).empty());
-  EXPECT_EQ(vismo::visibility_order({Box3{{0, 0, 0}, {1, 1, 1}}}, camera), (std::vector<std::size_t>{0}));
+  EXPECT_TRUE(vismo::detail::visibility_order({}, camera).empty());
+  EXPECT_EQ(vismo::detail::visibility_order({Box3{{0, 0, 0}, {1, 1, 1}}}, camera), (std::vector<std::size_t>{0}));
 }
 
 TEST(VisibilityOrder, TwoBlocksSwapWhenTheEyeCrossesTheSharedFace) {
   const std::vector<Box3> boxes{Box3{{0, 0, 0}, {1, 1, 1}}, Box3{{1, 0, 0}, {2, 1, 1}}};
   const Camera left = Camera::perspective({-3, 0.5, 0.5}, {1, 0.5, 0.5}, {0, 1, 0}, 30);
   const Camera right = Camera::perspective({5, 0.5, 0.5}, {1, 0.5, 0.5}, {0, 1, 0}, 30);
-  EXPECT_EQ(vismo::visibility_order(boxes, left), (std::vector<std::size_t>{0, 1}));
-  EXPECT_EQ(vismo::visibility_order(boxes, right), (std::vector<std::size_t>{1, 0}));
+  EXPECT_EQ(vismo::detail::visibility_order(boxes, left), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(vismo::detail::visibility_order(boxes, right), (std::vector<std::size_t>{1, 0}));
   // Just across the face, inside the right block, looking away from the left one: still right first.
   const Camera inside = Camera::perspective({1.001, 0.5, 0.5}, {5, 0.5, 0.5}, {0, 1, 0}, 30);
-  EXPECT_EQ(vismo::visibility_order(boxes, inside), (std::vector<std::size_t>{1, 0}));
+  EXPECT_EQ(vismo::detail::visibility_order(boxes, inside), (std::vector<std::size_t>{1, 0}));
   // Orthographic: only the view direction decides, not where the eye is.
   const Camera ortho = Camera::orthographic({10, 0.5, 0.5}, {11, 0.5, 0.5}, {0, 1, 0}, 2);
-  EXPECT_EQ(vismo::visibility_order(boxes, ortho), (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(vismo::detail::visibility_order(boxes, ortho), (std::vector<std::size_t>{0, 1}));
 }
 
 TEST(VisibilityOrder, BlocksOfA3DDecompositionRenderLikeOneBlock) {

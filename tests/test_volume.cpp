@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/render.hpp"
 
 namespace {
@@ -78,7 +78,7 @@ vismo::Scene volume_scene(vismo::TransferFunction tf, vismo::Backend backend) {
 double length_inside(const vismo::Scene& scene, int x, int y, double z0 = 0.0, double z1 = 1.0) {
   const vismo::Ray ray = scene.camera->ray(x + 0.5, y + 0.5, scene.width, scene.height);
   double t0, t1;
-  if (!vismo::intersect_box(ray, vismo::Box3{{0, 0, z0}, {1, 1, z1}}, t0, t1)) return 0.0;
+  if (!vismo::detail::intersect_box(ray, vismo::Box3{{0, 0, z0}, {1, 1, z1}}, t0, t1)) return 0.0;
   return t1 - t0;
 }
 

@@ -2,7 +2,8 @@
 # and the app that renders the paper's sphere scenes.
 add_library(vismo_spheres STATIC spheres.cpp)
 target_include_directories(vismo_spheres PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vismo_spheres PUBLIC vismo::vismo PRIVATE Threads::Threads)
+# Tests, benchmarks and the app link it, and with it vismo's internal headers.
+target_link_libraries(vismo_spheres PUBLIC vismo::vismo vismo_internal_headers PRIVATE Threads::Threads)
 target_compile_features(vismo_spheres PUBLIC cxx_std_17)
 vismo_set_warnings(vismo_spheres)
 

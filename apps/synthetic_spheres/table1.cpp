@@ -83,7 +83,7 @@ void composite_section(ProcessGroup& group, const Table1Settings& t, double fram
   if (!blocks.empty()) {
     local = render_local(blocks, scene);
     for (const AnyField& b : blocks) {
-      const PixelRect r = screen_footprint(camera, c.width, c.height, field_bounds(b));
+      const PixelRect r = detail::screen_footprint(camera, c.width, c.height, field_bounds(b));
       bounds = bounds.empty() ? r : PixelRect{std::min(bounds.x0, r.x0), std::min(bounds.y0, r.y0),
                                               std::max(bounds.x1, r.x1), std::max(bounds.y1, r.y1)};
       const Box3 fb = field_bounds(b);

@@ -6,6 +6,7 @@ target_include_directories(vismo_backend_highway PRIVATE
   ${PROJECT_SOURCE_DIR}            # "backends/highway/..." (HWY_TARGET_INCLUDE)
   ${PROJECT_SOURCE_DIR}/include
   ${PROJECT_BINARY_DIR}/include
+  ${PROJECT_SOURCE_DIR}/src/include   # vismo/detail/...
   ${PROJECT_SOURCE_DIR}/src)       # backends.hpp
 target_link_libraries(vismo_backend_highway PRIVATE hwy::hwy)
 target_compile_features(vismo_backend_highway PRIVATE cxx_std_17)

@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "backends.hpp"
-#include "vismo/active_run_search.hpp"
+#include "vismo/detail/active_run_search.hpp"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "backends/highway/active_runs.cc"
@@ -18,7 +18,7 @@
 #include "hwy/highway.h"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 namespace {
 
@@ -272,15 +272,14 @@ void next_active_runs_simd(const ActiveGrid& grid, std::size_t count, RunQueries
 }
 
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-namespace vismo {
+namespace vismo::detail {
 
 HWY_EXPORT(next_active_runs_simd);
 
-namespace detail {
 namespace {
 
 void dispatch_next_active_runs(const ActiveGrid& grid, std::size_t count, RunQueries& q) {
@@ -291,6 +290,5 @@ void dispatch_next_active_runs(const ActiveGrid& grid, std::size_t count, RunQue
 
 ActiveRunSearch active_run_search() { return &dispatch_next_active_runs; }
 
-}  // namespace detail
-}  // namespace vismo
+}  // namespace vismo::detail
 #endif  // HWY_ONCE

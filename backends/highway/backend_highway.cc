@@ -5,7 +5,7 @@
 #include <string>
 
 #include "backends.hpp"
-#include "vismo/iso_marcher.hpp"
+#include "vismo/detail/iso_marcher.hpp"
 
 // Re-includes this file once per target in HWY_TARGETS (foreach_target.h).
 #undef HWY_TARGET_INCLUDE
@@ -15,11 +15,11 @@
 #include "backends/highway/kernel_toggle.h"
 
 #include "backends/highway/lane_ops-inl.h"
-#include "vismo/kernels/iso_marcher_impl.hpp"
-#include "vismo/kernels/slice.hpp"
+#include "vismo/detail/kernels/iso_marcher_impl.hpp"
+#include "vismo/detail/kernels/slice.hpp"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 std::unique_ptr<IsoMarcher> make_highway_iso_marcher(int batch_size) {
@@ -39,18 +39,17 @@ void highway_sample_points_double(const GridAccess<double>& grid, const float* x
 }
 
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-namespace vismo {
+namespace vismo::detail {
 
 HWY_EXPORT(make_highway_iso_marcher);
 HWY_EXPORT(highway_target_name);
 HWY_EXPORT(highway_sample_points_float);
 HWY_EXPORT(highway_sample_points_double);
 
-namespace detail {
 
 const BackendEntry& highway_backend() {
   // Dispatch on every call, not once: tests switch targets in between
@@ -67,6 +66,5 @@ const BackendEntry& highway_backend() {
   return entry;
 }
 
-}  // namespace detail
-}  // namespace vismo
+}  // namespace vismo::detail
 #endif  // HWY_ONCE

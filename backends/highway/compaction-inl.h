@@ -12,10 +12,10 @@
 #include <cstdint>
 
 #include "hwy/highway.h"
-#include "vismo/ray_batch.hpp"
+#include "vismo/detail/ray_batch.hpp"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
@@ -54,7 +54,7 @@ HWY_INLINE std::size_t remove_finished_lanes(Batch& b) {
   std::size_t kept = 0;
   for (std::size_t v = 0; v < vectors; ++v) {
     const std::size_t i = v * kLanes;
-    live[v] = hn::And(hn::Eq(hn::LoadU(di, b.state + i), hn::Set(di, ::vismo::kLaneLive)),
+    live[v] = hn::And(hn::Eq(hn::LoadU(di, b.state + i), hn::Set(di, ::vismo::detail::kLaneLive)),
                       hn::FirstN(di, size - i));
     const std::size_t count = hn::CountTrue(di, live[v]);
     if (first_moved == vectors && count < kLanes) {
@@ -70,7 +70,7 @@ HWY_INLINE std::size_t remove_finished_lanes(Batch& b) {
 }
 
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #endif  // per-target include guard

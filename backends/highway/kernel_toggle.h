@@ -1,4 +1,4 @@
-// Makes the vismo kernel headers (include/vismo/kernels/) follow Highway's
+// Makes the vismo kernel headers (src/include/vismo/detail/kernels/) follow Highway's
 // per-target re-inclusion: include it right after "hwy/highway.h" in every
 // pass of a foreach_target translation unit. No include guard, on purpose.
 #if defined(HWY_TARGET_TOGGLE)
@@ -17,11 +17,11 @@
 #define VISMO_KERNEL_PER_HWY_TARGET
 #define VISMO_KERNEL_BEGIN  \
   HWY_BEFORE_NAMESPACE();   \
-  namespace vismo {         \
+  namespace vismo::detail { \
   namespace HWY_NAMESPACE {
 #define VISMO_KERNEL_END \
   }                      \
   }                      \
   HWY_AFTER_NAMESPACE();
-#define VISMO_KERNEL_NAMESPACE ::vismo::HWY_NAMESPACE
+#define VISMO_KERNEL_NAMESPACE ::vismo::detail::HWY_NAMESPACE
 #endif

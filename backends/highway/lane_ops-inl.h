@@ -14,11 +14,11 @@
 #include "backends/highway/compaction-inl.h"
 #include "hwy/contrib/math/math-inl.h"
 #include "hwy/highway.h"
-#include "vismo/grid_access.hpp"
-#include "vismo/ray_batch.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/ray_batch.hpp"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
@@ -50,7 +50,7 @@ struct HighwayLaneOps {
   using DF = hn::ScalableTag<float>;
   using DI = hn::RebindToSigned<DF>;
   static constexpr std::size_t kLanes = hn::MaxLanes(DF());
-  static_assert(::vismo::kMaxSimdLanes % kLanes == 0, "batch padding must hold whole vectors");
+  static_assert(::vismo::detail::kMaxSimdLanes % kLanes == 0, "batch padding must hold whole vectors");
 
   using F = hn::Vec<DF>;
   using I = hn::Vec<DI>;
@@ -124,18 +124,18 @@ struct HighwayLaneOps {
   }
 
   template <class T>
-  static HWY_INLINE void gather_each_corner(const ::vismo::GridAccess<T>& g, I index, F (&corner)[8]) {
+  static HWY_INLINE void gather_each_corner(const ::vismo::detail::GridAccess<T>& g, I index, F (&corner)[8]) {
     for (int c = 0; c < 8; ++c) corner[c] = gather(g.corner[c], index);
   }
   template <class T>
-  static HWY_INLINE void gather_corners(const ::vismo::GridAccess<T>& g, I index, F (&corner)[8]) {
+  static HWY_INLINE void gather_corners(const ::vismo::detail::GridAccess<T>& g, I index, F (&corner)[8]) {
     gather_each_corner(g, index, corner);
   }
 
 #if VISMO_HWY_FLOAT_CORNERS != VISMO_HWY_CORNER_GATHERS
   /// Float fields with x contiguous (corner 1 right after corner 0) fetch
   /// x-neighbour pairs; other layouts gather corner by corner.
-  static HWY_INLINE void gather_corners(const ::vismo::GridAccess<float>& g, I index, F (&corner)[8]) {
+  static HWY_INLINE void gather_corners(const ::vismo::detail::GridAccess<float>& g, I index, F (&corner)[8]) {
     if (g.sx != 1) {
       gather_each_corner(g, index, corner);
       return;
@@ -152,7 +152,7 @@ struct HighwayLaneOps {
 #endif
 
 #if VISMO_HWY_FLOAT_CORNERS == VISMO_HWY_PAIR_GATHERS
-  static HWY_INLINE void fetch_pairs(const ::vismo::GridAccess<float>& g, I index, F (&lo)[4], F (&hi)[4]) {
+  static HWY_INLINE void fetch_pairs(const ::vismo::detail::GridAccess<float>& g, I index, F (&lo)[4], F (&hi)[4]) {
     const DF df;
     const hn::Half<DI> dih;
     const hn::Repartition<std::int64_t, DF> di64;
@@ -167,7 +167,7 @@ struct HighwayLaneOps {
     }
   }
 #elif VISMO_HWY_FLOAT_CORNERS == VISMO_HWY_PAIR_LOADS
-  static HWY_INLINE void fetch_pairs(const ::vismo::GridAccess<float>& g, I index, F (&lo)[4], F (&hi)[4]) {
+  static HWY_INLINE void fetch_pairs(const ::vismo::detail::GridAccess<float>& g, I index, F (&lo)[4], F (&hi)[4]) {
     const DF df;
     const hn::Repartition<std::uint64_t, DF> du64;
     alignas(64) std::int32_t offset[kLanes];
@@ -186,12 +186,12 @@ struct HighwayLaneOps {
 
   template <class Batch>
   static HWY_INLINE std::size_t remove_finished(Batch& b) {
-    return ::vismo::HWY_NAMESPACE::remove_finished_lanes(b);
+    return ::vismo::detail::HWY_NAMESPACE::remove_finished_lanes(b);
   }
 };
 
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #endif  // per-target include guard

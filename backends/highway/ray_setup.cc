@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "backends.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "backends/highway/ray_setup.cc"
@@ -17,7 +17,7 @@
 #include "hwy/highway.h"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
@@ -104,15 +104,14 @@ void setup_row_rays_simd(const Camera& camera, int width, int height, const Bloc
 }
 
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-namespace vismo {
+namespace vismo::detail {
 
 HWY_EXPORT(setup_row_rays_simd);
 
-namespace detail {
 namespace {
 
 // Dispatches per call (one indirect call per row of a tile), as the
@@ -126,6 +125,5 @@ void dispatch_setup_row_rays(const Camera& camera, int width, int height, const 
 
 RowRaySetup row_ray_setup() { return &dispatch_setup_row_rays; }
 
-}  // namespace detail
-}  // namespace vismo
+}  // namespace vismo::detail
 #endif  // HWY_ONCE

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "backends.hpp"
-#include "vismo/scene_marcher.hpp"
+#include "vismo/detail/scene_marcher.hpp"
 
 // Re-includes this file once per target in HWY_TARGETS (foreach_target.h).
 #undef HWY_TARGET_INCLUDE
@@ -15,10 +15,10 @@
 #include "backends/highway/kernel_toggle.h"
 
 #include "backends/highway/lane_ops-inl.h"
-#include "vismo/kernels/scene_marcher_impl.hpp"
+#include "vismo/detail/kernels/scene_marcher_impl.hpp"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 std::unique_ptr<SceneMarcher> make_highway_scene_marcher(int batch_size) {
@@ -26,20 +26,18 @@ std::unique_ptr<SceneMarcher> make_highway_scene_marcher(int batch_size) {
 }
 
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-namespace vismo {
+namespace vismo::detail {
 
 HWY_EXPORT(make_highway_scene_marcher);
 
-namespace detail {
 
 std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_size) {
   return HWY_DYNAMIC_DISPATCH(make_highway_scene_marcher)(batch_size);
 }
 
-}  // namespace detail
-}  // namespace vismo
+}  // namespace vismo::detail
 #endif  // HWY_ONCE

@@ -11,7 +11,7 @@
 #include <limits>
 
 #include "backends.hpp"
-#include "vismo/block_table.hpp"
+#include "vismo/detail/block_table.hpp"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "backends/highway/survey_row.cc"
@@ -20,7 +20,7 @@
 #include "hwy/highway.h"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
@@ -132,16 +132,15 @@ void box_differences_simd(const float* origin, std::ptrdiff_t sy, std::ptrdiff_t
 }
 
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-namespace vismo {
+namespace vismo::detail {
 
 HWY_EXPORT(survey_rows_simd);
 HWY_EXPORT(box_differences_simd);
 
-namespace detail {
 namespace {
 
 void dispatch_survey_rows(const float* first, std::ptrdiff_t row_stride, std::size_t rows, std::size_t nx,
@@ -159,6 +158,5 @@ void dispatch_box_differences(const float* origin, std::ptrdiff_t sy, std::ptrdi
 SurveyRowsFloat rows_survey() { return &dispatch_survey_rows; }
 BoxDifferencesFloat box_differences() { return &dispatch_box_differences; }
 
-}  // namespace detail
-}  // namespace vismo
+}  // namespace vismo::detail
 #endif  // HWY_ONCE

@@ -6,6 +6,7 @@ target_include_directories(vismo_backend_ve PRIVATE
   ${PROJECT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/include
   ${PROJECT_BINARY_DIR}/include
+  ${PROJECT_SOURCE_DIR}/src/include   # vismo/detail/...
   ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(vismo_backend_ve PRIVATE VISMO_HAVE_VE)
 # Its objects go into libvismo, shared or static (and then perhaps into a parent's shared library).

@@ -5,9 +5,9 @@
 
 #include "backends.hpp"
 #include "backends/ve/lane_ops_ve.hpp"
-#include "vismo/kernels/iso_marcher_impl.hpp"
-#include "vismo/kernels/scene_marcher_impl.hpp"
-#include "vismo/kernels/slice.hpp"
+#include "vismo/detail/kernels/iso_marcher_impl.hpp"
+#include "vismo/detail/kernels/scene_marcher_impl.hpp"
+#include "vismo/detail/kernels/slice.hpp"
 
 namespace vismo::detail {
 

@@ -5,10 +5,10 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "vismo/macros.hpp"
-#include "vismo/ray_batch.hpp"
+#include "vismo/detail/macros.hpp"
+#include "vismo/detail/ray_batch.hpp"
 
-namespace vismo::ve {
+namespace vismo::detail::ve {
 
 /// RayBatch::remove_finished() with the loops in the shape of the paper's
 /// section 2.1.2 step 3: same result, lanes [0, size) in order.
@@ -33,4 +33,4 @@ std::size_t remove_finished_long_loops(Batch& b) {
   return removed;
 }
 
-}  // namespace vismo::ve
+}  // namespace vismo::detail::ve

@@ -7,10 +7,10 @@
 #include <cstdint>
 
 #include "backends/ve/compaction_ve.hpp"
-#include "vismo/lane_ops_scalar.hpp"
-#include "vismo/macros.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/macros.hpp"
 
-namespace vismo::ve {
+namespace vismo::detail::ve {
 
 /// Arithmetic, loads and gathers as ScalarLaneOps; masks and compaction
 /// in the vectoriser's preferred form.
@@ -52,4 +52,4 @@ struct VeLaneOps : ScalarLaneOps {
   }
 };
 
-}  // namespace vismo::ve
+}  // namespace vismo::detail::ve

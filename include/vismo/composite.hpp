@@ -11,15 +11,18 @@
 
 #include "vismo/camera.hpp"
 #include "vismo/communicator.hpp"
-#include "vismo/composite_operators.hpp"
+#include "vismo/detail/composite_operators.hpp"
 #include "vismo/field.hpp"
 #include "vismo/field_set.hpp"
 #include "vismo/image.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/render.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo {
+
+using detail::CompositeOperator;
+using detail::PixelRect;
 
 /// How the layers travel between ranks (docs/compositing.md compares them).
 enum class CompositeStrategy {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "vismo/visibility.hpp"
+#include "vismo/detail/visibility.hpp"
 
 namespace vismo::detail {
 

@@ -7,7 +7,7 @@
 
 #include "box_overlap.hpp"
 #include "strategies.hpp"
-#include "vismo/visibility.hpp"
+#include "vismo/detail/visibility.hpp"
 #include "wire.hpp"
 
 namespace vismo {
@@ -135,7 +135,7 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
       boxes.push_back(i.box);
       ranks_with_box.push_back(r);
     }
-    for (std::size_t k : visibility_order(boxes, camera)) group.rank_at.push_back(ranks_with_box[k]);
+    for (std::size_t k : detail::visibility_order(boxes, camera)) group.rank_at.push_back(ranks_with_box[k]);
     for (int r = 0; r < p; ++r)
       if (!infos[static_cast<std::size_t>(r)].has_box) group.rank_at.push_back(r);
   } else {
@@ -150,10 +150,10 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   }
 
   const Clock::time_point t_exchange = Clock::now();
-  SparseImage local(0, region.area());
+  detail::SparseImage local(0, region.area());
   if (mine.layer.width() != 0) local = encode_layer(mine.layer, region, info.bounds);
   else local.fill_rest_inactive();
-  SparseImage share;
+  detail::SparseImage share;
   switch (stats.strategy) {
     case CompositeStrategy::binary_swap: share = detail::binary_swap(group, std::move(local)); break;
     case CompositeStrategy::direct_send: share = detail::direct_send(group, std::move(local)); break;
@@ -164,7 +164,7 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
 
   // Final gather of the shares (which partition the region).
   const Clock::time_point t_gather = Clock::now();
-  ByteBuffer message = serialize_sparse_image(share);
+  ByteBuffer message = detail::serialize_sparse_image(share);
   if (comm.rank() != options.image_rank || options.image_on_every_rank) {
     stats.bytes_sent += message.size();
     stats.gather_bytes_sent += message.size();

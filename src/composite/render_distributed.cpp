@@ -284,7 +284,7 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
     if (!blocks.empty()) {
       local = detail::render_local_in_domain(blocks, resolved, &slice_domain);
       for (const Box3& b : block_boxes)
-        bounds = union_rect(bounds, screen_footprint(camera, scene.width, scene.height, b));
+        bounds = union_rect(bounds, detail::screen_footprint(camera, scene.width, scene.height, b));
     }
   } catch (...) {
     error = what_of(std::current_exception());

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <string>
 
-#include "vismo/composite_operators.hpp"
+#include "vismo/detail/composite_operators.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 namespace {
 
 // Walks the runs of one image.
@@ -74,4 +74,4 @@ SparseImage composite_sparse(const SparseImage& front, const SparseImage& back, 
   return merge(front, back, composite_over);
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -1,13 +1,13 @@
 // Encoding layers into run-length sparse images, cutting them into pieces,
 // putting them on the wire and writing them back into dense images.
-#include "vismo/sparse_image.hpp"
+#include "vismo/detail/sparse_image.hpp"
 
 #include <algorithm>
 #include <string>
 
 #include "wire.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 namespace {
 
 constexpr std::uint32_t kSparseMagic = 0x56534931;  // "VSI1"
@@ -242,4 +242,4 @@ SparseImage deserialize_sparse_image(const ByteBuffer& message) {
   return image;
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

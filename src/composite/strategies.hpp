@@ -7,7 +7,7 @@
 
 #include "vismo/communicator.hpp"
 #include "vismo/composite.hpp"
-#include "vismo/sparse_image.hpp"
+#include "vismo/detail/sparse_image.hpp"
 
 namespace vismo::detail {
 

@@ -20,7 +20,7 @@ add_library(vismo::insitu ALIAS vismo_insitu)
 set_target_properties(vismo_insitu PROPERTIES EXPORT_NAME insitu VERSION ${PROJECT_VERSION}
                                               SOVERSION ${PROJECT_VERSION_MAJOR})
 target_compile_features(vismo_insitu PUBLIC cxx_std_17)
-target_include_directories(vismo_insitu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(vismo_insitu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/include)
 target_link_libraries(vismo_insitu PUBLIC vismo::vismo PRIVATE yaml-cpp Threads::Threads)
 vismo_set_warnings(vismo_insitu)
 

@@ -17,11 +17,11 @@
 #include "backends.hpp"
 #include "vismo/camera.hpp"
 #include "vismo/field.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/iso_marcher.hpp"
-#include "vismo/kernels/march_types.hpp"
-#include "vismo/block_table.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/kernels/march_types.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 namespace vismo_test {
 
@@ -59,17 +59,17 @@ struct MarchCase {
   std::vector<float> float_storage;
   std::vector<double> double_storage;
   vismo::AnyField field;
-  vismo::IsoParams iso;
+  vismo::detail::IsoParams iso;
   vismo::Camera camera = vismo::Camera::perspective({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30);
   int width = 0, height = 0;
-  std::vector<vismo::RayQueue> chunks;
+  std::vector<vismo::detail::RayQueue> chunks;
   std::size_t rays = 0;
   // Block skipping with a random macro-cell size (1 = no skipping benefit,
   // large = one cell): the active runs every backend must march alike.
-  vismo::BlockTable table;
+  vismo::detail::BlockTable table;
   std::vector<std::uint8_t> active_cells, skip;
   std::vector<std::int32_t> skip_words;
-  vismo::ActiveGrid active;
+  vismo::detail::ActiveGrid active;
 };
 
 inline MarchCase make_case(const CaseSpec& spec) {
@@ -134,10 +134,10 @@ inline MarchCase make_case(const CaseSpec& spec) {
   c.height = integer(60, 100);
   const float step = static_cast<float>(uniform(0.3, 2.0));
 
-  c.table = std::visit([&](const auto& view) { return vismo::build_block_table(view, integer(1, 24), 1); }, c.field);
-  c.active_cells = vismo::active_blocks(c.table, c.iso.level, c.iso.count);
-  c.skip = vismo::skip_distances(c.active_cells, c.table.cells, 16);
-  c.active = vismo::ActiveGrid{c.active_cells.data(), c.skip.data(),
+  c.table = std::visit([&](const auto& view) { return vismo::detail::build_block_table(view, integer(1, 24), 1); }, c.field);
+  c.active_cells = vismo::detail::active_blocks(c.table, c.iso.level, c.iso.count);
+  c.skip = vismo::detail::skip_distances(c.active_cells, c.table.cells, 16);
+  c.active = vismo::detail::ActiveGrid{c.active_cells.data(), c.skip.data(),
                                {c.table.cells[0], c.table.cells[1], c.table.cells[2]},
                                static_cast<float>(c.table.block_size)};
   // Every other pair of seeds takes the library's batched (SIMD)
@@ -152,21 +152,21 @@ inline MarchCase make_case(const CaseSpec& spec) {
     // checks, as render() does by default.
     float second[3];
     std::visit([&](const auto& view) {
-      vismo::active_max_difference(view, c.table, c.active_cells, c.active.max_difference, 1, second);
+      vismo::detail::active_max_difference(view, c.table, c.active_cells, c.active.max_difference, 1, second);
     }, c.field);
-    c.active.correction_bound = vismo::quadratic_correction_bound(second);
+    c.active.correction_bound = vismo::detail::quadratic_correction_bound(second);
     c.iso.quadratic_hits = true;
   }
 
-  vismo::RayQueue all;
+  vismo::detail::RayQueue all;
   const vismo::Box3 box = vismo::field_bounds(c.field);
-  const vismo::BlockFrame frame{box, origin, spacing};
-  vismo::build_ray_queue(c.camera, c.width, c.height, vismo::PixelRect{0, 0, c.width, c.height}, frame, c.active,
+  const vismo::detail::BlockFrame frame{box, origin, spacing};
+  vismo::detail::build_ray_queue(c.camera, c.width, c.height, vismo::detail::PixelRect{0, 0, c.width, c.height}, frame, c.active,
                          step, nullptr, nullptr, c.iso.opaque_threshold, all);
   c.rays = all.size();
   for (std::size_t from = 0; from < all.size();) {
     const std::size_t take = std::min<std::size_t>(all.size() - from, static_cast<std::size_t>(integer(1, 300)));
-    vismo::RayQueue q;
+    vismo::detail::RayQueue q;
     for (std::size_t r = from; r < from + take; ++r)
       q.push_back(all.pixel[r], {all.ox[r], all.oy[r], all.oz[r]}, {all.dx[r], all.dy[r], all.dz[r]},
                   all.t_start[r], all.t_end[r], all.t_exit[r], all.dt[r], all.t_base[r]);
@@ -179,7 +179,7 @@ inline MarchCase make_case(const CaseSpec& spec) {
 /// The pixels a backend produced for a case, and its counters.
 struct MarchResult {
   std::vector<float> rgba, depth, normals;
-  vismo::MarchCounters counters;
+  vismo::detail::MarchCounters counters;
 };
 
 inline MarchResult march(const vismo::detail::BackendEntry& backend, int batch_size, const MarchCase& c) {
@@ -188,17 +188,17 @@ inline MarchResult march(const vismo::detail::BackendEntry& backend, int batch_s
   r.rgba.assign(4 * pixels, 0.0f);
   r.depth.assign(pixels, std::numeric_limits<float>::infinity());
   r.normals.assign(3 * pixels, 0.0f);
-  const vismo::PixelSink sink{r.rgba.data(), r.depth.data(), r.normals.data()};
-  std::unique_ptr<vismo::IsoMarcher> marcher = backend.make_iso_marcher(batch_size);
+  const vismo::detail::PixelSink sink{r.rgba.data(), r.depth.data(), r.normals.data()};
+  std::unique_ptr<vismo::detail::IsoMarcher> marcher = backend.make_iso_marcher(batch_size);
   std::visit(
       [&](const auto& view) {
-        const auto grid = vismo::make_grid_access(view);
-        for (const vismo::RayQueue& q : c.chunks) {
+        const auto grid = vismo::detail::make_grid_access(view);
+        for (const vismo::detail::RayQueue& q : c.chunks) {
           std::size_t next = 0;
           marcher->march(grid, c.active, c.iso, q, next, sink, false, r.counters);
           EXPECT_EQ(next, q.size()) << "a non-draining march must take the whole queue";
         }
-        const vismo::RayQueue none;
+        const vismo::detail::RayQueue none;
         std::size_t next = 0;
         marcher->march(grid, c.active, c.iso, none, next, sink, true, r.counters);
       },
@@ -270,7 +270,7 @@ inline void expect_close_to_reference(const MarchCase& c, const MarchResult& ref
 /// What the counters must satisfy whatever the backend: every ray steps at
 /// least once, no step has more live lanes than the batch, samples include
 /// every step, and compaction ran and was timed.
-inline void expect_consistent_counters(const vismo::MarchCounters& k, int batch_size, std::size_t rays) {
+inline void expect_consistent_counters(const vismo::detail::MarchCounters& k, int batch_size, std::size_t rays) {
   EXPECT_GE(k.lane_steps, rays);
   EXPECT_LE(k.lane_steps, k.batch_steps * static_cast<std::uint64_t>(batch_size));
   EXPECT_GE(k.samples, k.lane_steps);
@@ -312,7 +312,7 @@ inline void expect_modes_match(const vismo::detail::BackendEntry& scalar,
                                const std::vector<CaseSpec>& specs) {
   for (const CaseSpec& spec : specs) {
     MarchCase problem = make_case(spec);
-    for (int refinement = 0; refinement < vismo::kExactRefinement; ++refinement)
+    for (int refinement = 0; refinement < vismo::detail::kExactRefinement; ++refinement)
       for (int normals = 0; normals < 3; ++normals)
         for (int iterations : {1, 4}) {
           SCOPED_TRACE(case_name(spec) + " refinement " + std::to_string(refinement) + " normals " +

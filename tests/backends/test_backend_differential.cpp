@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "march_cases.hpp"
-#include "vismo/kernels/isosurface.hpp"
-#include "vismo/lane_ops_scalar.hpp"
+#include "vismo/detail/kernels/isosurface.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
 #include "vismo/render.hpp"
 #include "vismo/scene.hpp"
 
@@ -92,34 +92,34 @@ TEST_P(BackendDifferential, SameHitsAsScalarOneLaneInEveryMode) {
 // agree bit for bit, so the vector path is the scalar algorithm, not only
 // the same results on every backend.
 template <std::size_t N, class T>
-void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const vismo::GridAccess<T>& grid) {
-  using S = vismo::ScalarLaneOps;
+void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const vismo::detail::GridAccess<T>& grid) {
+  using S = vismo::detail::ScalarLaneOps;
   const std::size_t pixels =
       static_cast<std::size_t>(problem.width) * static_cast<std::size_t>(problem.height);
   std::vector<float> rgba[2], depth[2], normals[2];
-  vismo::PixelSink sink[2];
+  vismo::detail::PixelSink sink[2];
   for (int k = 0; k < 2; ++k) {
     rgba[k].assign(4 * pixels, 0.0f);
     depth[k].assign(pixels, std::numeric_limits<float>::infinity());
     normals[k].assign(3 * pixels, 0.0f);
     sink[k] = {rgba[k].data(), depth[k].data(), normals[k].data()};
   }
-  vismo::MarchCounters listed, lane_by_lane;
-  auto batch = std::make_unique<vismo::RayBatch<N>>();
-  auto copy = std::make_unique<vismo::RayBatch<N>>();
-  auto single = std::make_unique<vismo::kernels::HitList<N>>();  // zeroed, as march_isosurfaces keeps it
-  for (const vismo::RayQueue& queue : problem.chunks) {
+  vismo::detail::MarchCounters listed, lane_by_lane;
+  auto batch = std::make_unique<vismo::detail::RayBatch<N>>();
+  auto copy = std::make_unique<vismo::detail::RayBatch<N>>();
+  auto single = std::make_unique<vismo::detail::kernels::HitList<N>>();  // zeroed, as march_isosurfaces keeps it
+  for (const vismo::detail::RayQueue& queue : problem.chunks) {
     std::size_t next = 0;
     batch->refill(queue, next);
     while (batch->size > 0) {
-      vismo::kernels::iso_step<S, false>(grid, problem.iso, problem.active.max_difference, 0.0f, *batch);
+      vismo::detail::kernels::iso_step<S, false>(grid, problem.iso, problem.active.max_difference, 0.0f, *batch);
       *copy = *batch;
-      vismo::kernels::resolve_events<S>(grid, problem.active, problem.iso, *batch, *single, sink[0], listed);
+      vismo::detail::kernels::resolve_events<S>(grid, problem.active, problem.iso, *batch, *single, sink[0], listed);
       for (std::size_t e = 0; e < copy->event_count; ++e) {
         const std::size_t i = static_cast<std::size_t>(copy->event_lane[e]);
-        if (copy->state[i] != vismo::kLaneLive) continue;
-        vismo::kernels::resolve_lane_crossings<S>(grid, problem.iso, *copy, i, lane_by_lane);
-        vismo::kernels::finish_or_advance(problem.active, problem.iso, *copy, i, copy->dt[i], sink[1]);
+        if (copy->state[i] != vismo::detail::kLaneLive) continue;
+        vismo::detail::kernels::resolve_lane_crossings<S>(grid, problem.iso, *copy, i, lane_by_lane);
+        vismo::detail::kernels::finish_or_advance(problem.active, problem.iso, *copy, i, copy->dt[i], sink[1]);
       }
       std::vector<const void*> want;
       copy->for_each_field([&](auto* field) { want.push_back(field); });
@@ -142,7 +142,7 @@ void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const 
 TEST(HitResolution, ListedHitsResolveAsLaneByLaneInEveryMode) {
   for (const CaseSpec& spec : vismo_test::mode_case_specs(true)) {
     MarchCase problem = vismo_test::make_case(spec);
-    for (int refinement = 0; refinement < vismo::kExactRefinement; ++refinement)
+    for (int refinement = 0; refinement < vismo::detail::kExactRefinement; ++refinement)
       for (int normals = 0; normals < 3; ++normals) {
         SCOPED_TRACE(vismo_test::case_name(spec) + " refinement " + std::to_string(refinement) + " normals " +
                      std::to_string(normals));
@@ -151,7 +151,7 @@ TEST(HitResolution, ListedHitsResolveAsLaneByLaneInEveryMode) {
         problem.iso.refine_iterations = 4;
         std::visit(
             [&](const auto& view) {
-              const auto grid = vismo::make_grid_access(view);
+              const auto grid = vismo::detail::make_grid_access(view);
               expect_list_resolution_equals_lane_by_lane<3>(problem, grid);
               expect_list_resolution_equals_lane_by_lane<256>(problem, grid);
             },
@@ -172,7 +172,7 @@ void expect_samples_match_scalar(const vismo::detail::BackendEntry& backend,
   std::vector<T> data(static_cast<std::size_t>(dims.x * dims.y * dims.z));
   for (T& v : data) v = static_cast<T>(value(rng));
   const vismo::FieldView<T> view(data.data(), dims, {0, 0, 0}, {0.1, 0.2, 0.3}, {}, "random");
-  const vismo::GridAccess<T> grid = vismo::make_grid_access(view);
+  const vismo::detail::GridAccess<T> grid = vismo::detail::make_grid_access(view);
   for (std::size_t count : {std::size_t{16}, std::size_t{48}, std::size_t{272}}) {
     std::uniform_real_distribution<float> coord(-1.5f, 14.0f);
     std::vector<float> x(count), y(count), z(count), want(count), got(count);

@@ -7,8 +7,8 @@
 #include <tuple>
 
 #include "sphere_renders.hpp"
-#include "vismo/ray_batch.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_batch.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 namespace {
 
@@ -76,7 +76,7 @@ TEST_P(BackendEndToEnd, AccurateAndThreadCountInvariant) {
   if (compiled(Backend::highway)) {
     EXPECT_GT(w1.vector_steps, 0u);
     EXPECT_GE(w1.lane_steps, w1.vector_steps);
-    EXPECT_LE(w1.lane_steps, vismo::kMaxSimdLanes * w1.vector_steps);
+    EXPECT_LE(w1.lane_steps, vismo::detail::kMaxSimdLanes * w1.vector_steps);
   } else {
     EXPECT_EQ(w1.vector_steps, 0u);
     EXPECT_EQ(w1.lane_steps, 0u);
@@ -108,7 +108,7 @@ TEST(BackendCounters, RaysQueuedCountsRaysThatMeetABlock) {
     for (int y = 0; y < scene.height; ++y)
       for (int x = 0; x < scene.width; ++x) {
         double t0, t1;
-        meeting += vismo::intersect_box(scene.camera->ray(x + 0.5, y + 0.5, scene.width, scene.height),
+        meeting += vismo::detail::intersect_box(scene.camera->ray(x + 0.5, y + 0.5, scene.width, scene.height),
                                         vismo::field_bounds(block), t0, t1)
                        ? 1
                        : 0;

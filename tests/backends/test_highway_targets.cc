@@ -15,11 +15,11 @@
 
 #include "march_cases.hpp"
 #include "sphere_renders.hpp"
-#include "vismo/active_run_search.hpp"
+#include "vismo/detail/active_run_search.hpp"
 #include "vismo/field.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/lane_ops_scalar.hpp"
-#include "vismo/ray_batch.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/ray_batch.hpp"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "tests/backends/test_highway_targets.cc"
@@ -29,10 +29,10 @@
 
 #include "backends/highway/lane_ops-inl.h"
 #include "hwy/tests/hwy_gtest.h"
-#include "vismo/kernels/trilinear.hpp"
+#include "vismo/detail/kernels/trilinear.hpp"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 namespace {
 
@@ -161,11 +161,11 @@ void StoreLaneIndicesListsSetLanes() {
 
 }  // namespace
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-namespace vismo {
+namespace vismo::detail {
 namespace {
 
 class HighwayTargets : public hwy::TestWithParamTarget {};
@@ -436,5 +436,5 @@ TEST_P(HighwayTargets, SpheresAccurateAndThreadCountInvariant) {
 }
 
 }  // namespace
-}  // namespace vismo
+}  // namespace vismo::detail
 #endif  // HWY_ONCE

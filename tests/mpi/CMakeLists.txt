@@ -6,7 +6,7 @@ vismo_trap_fp(test_composite_units)
 
 if(VISMO_WITH_MPI)
   add_executable(test_mpi_render test_mpi_render.cpp $<TARGET_OBJECTS:vismo_fp_trap_environment>)
-  target_link_libraries(test_mpi_render PRIVATE vismo::vismo vismo::mpi GTest::gtest)
+  target_link_libraries(test_mpi_render PRIVATE vismo::vismo vismo_internal_headers vismo::mpi GTest::gtest)
   target_compile_features(test_mpi_render PRIVATE cxx_std_20)
   vismo_set_warnings(test_mpi_render)
 

@@ -9,13 +9,14 @@
 #include "distributed_fixture.hpp"
 #include "thread_communicator.hpp"
 #include "vismo/composite.hpp"
-#include "vismo/sparse_image.hpp"
+#include "vismo/detail/sparse_image.hpp"
 #include "vismo/statistics.hpp"
 #include "../../src/composite/strategies.hpp"
 
 namespace {
 
 using namespace vismo;
+using namespace vismo::detail;
 using vismo::testing::compare_images;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();

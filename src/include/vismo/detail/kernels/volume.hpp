@@ -20,15 +20,15 @@
 #include <cstdint>
 #include <limits>
 
-#include "vismo/block_table.hpp"
-#include "vismo/kernels/isosurface.hpp"
-#include "vismo/kernels/kernel_namespace.hpp"
-#include "vismo/kernels/scene_types.hpp"
-#include "vismo/kernels/trilinear.hpp"
-#include "vismo/lane_ops_scalar.hpp"
-#include "vismo/macros.hpp"
-#include "vismo/scene_batch.hpp"
-#include "vismo/ticks.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/kernels/isosurface.hpp"
+#include "vismo/detail/kernels/kernel_namespace.hpp"
+#include "vismo/detail/kernels/scene_types.hpp"
+#include "vismo/detail/kernels/trilinear.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/macros.hpp"
+#include "vismo/detail/scene_batch.hpp"
+#include "vismo/detail/ticks.hpp"
 
 VISMO_KERNEL_BEGIN
 
@@ -37,7 +37,7 @@ VISMO_KERNEL_BEGIN
 /// nodes; extinction is zero outside the table, as the transfer function is
 /// outside its stops.
 template <class O>
-VISMO_INLINE void table_lookup(const ::vismo::ValueTable& t, typename O::F value, typename O::F& red,
+VISMO_INLINE void table_lookup(const ::vismo::detail::ValueTable& t, typename O::F value, typename O::F& red,
                                typename O::F& green, typename O::F& blue, typename O::F* extinction) {
   using F = typename O::F;
   const F top = O::set(static_cast<float>(t.size - 1));
@@ -64,7 +64,7 @@ VISMO_INLINE void table_lookup(const ::vismo::ValueTable& t, typename O::F value
 /// extinction and emitted colour, lit by the headlight through the
 /// gradient when p.shading (six more samples; a zero gradient faces the light).
 template <class O, class T>
-VISMO_INLINE void volume_sample(const ::vismo::GridAccess<T>& g, const ::vismo::SceneParams& p, typename O::F value,
+VISMO_INLINE void volume_sample(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::SceneParams& p, typename O::F value,
                                 typename O::F x, typename O::F y, typename O::F z, typename O::F& sigma,
                                 typename O::F& red, typename O::F& green, typename O::F& blue) {
   using F = typename O::F;
@@ -117,7 +117,7 @@ VISMO_INLINE void absorb_segment(typename O::F s0, typename O::F r0, typename O:
 
 /// Signed index-space distance of lane points from slice s's plane.
 template <class O>
-VISMO_INLINE typename O::F plane_distance(const ::vismo::SliceParams& s, typename O::F x, typename O::F y,
+VISMO_INLINE typename O::F plane_distance(const ::vismo::detail::SliceParams& s, typename O::F x, typename O::F y,
                                           typename O::F z) {
   return O::mul_add(O::set(s.normal[0]), x, O::mul_add(O::set(s.normal[1]), y, O::mul_add(O::set(s.normal[2]), z, O::set(-s.offset))));
 }
@@ -128,8 +128,8 @@ VISMO_INLINE typename O::F plane_distance(const ::vismo::SliceParams& s, typenam
 /// isosurface or slice, reach their run's end or would turn opaque: those
 /// the resolve integrates in ray order. Returns their count.
 template <class O, class T, std::size_t N>
-VISMO_INLINE std::size_t scene_step(const ::vismo::SceneGrids<T>& grids, const ::vismo::SceneParams& p,
-                                    ::vismo::SceneBatch<N>& b) noexcept {
+VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::SceneParams& p,
+                                    ::vismo::detail::SceneBatch<N>& b) noexcept {
   using F = typename O::F;
   using M = typename O::M;
   const std::size_t n = b.size;
@@ -147,7 +147,7 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::SceneGrids<T>& grids, const :
     const F ox = O::load(b.ox + i), oy = O::load(b.oy + i), oz = O::load(b.oz + i);
     const F dx = O::load(b.dx + i), dy = O::load(b.dy + i), dz = O::load(b.dz + i);
     const F x = O::mul_add(t1, dx, ox), y = O::mul_add(t1, dy, oy), z = O::mul_add(t1, dz, oz);
-    F now[::vismo::kMaxSceneFields], before[::vismo::kMaxSceneFields];
+    F now[::vismo::detail::kMaxSceneFields], before[::vismo::detail::kMaxSceneFields];
     for (int k = 0; k < p.field_count; ++k) {
       now[k] = trilinear<O>(grids.field[k], x, y, z);
       before[k] = O::load(b.value(k) + i);
@@ -202,10 +202,10 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::SceneGrids<T>& grids, const :
 /// absorb_segment for one lane from t_from on, recording the depth as the
 /// vector step does.
 template <std::size_t N>
-inline void absorb_lane(::vismo::SceneBatch<N>& b, std::size_t i, float t_from, float s0, float r0, float g0,
+inline void absorb_lane(::vismo::detail::SceneBatch<N>& b, std::size_t i, float t_from, float s0, float r0, float g0,
                         float b0, float s1, float r1, float g1, float b1, float length, float inv_unit) {
   const float before = b.a[i];
-  absorb_segment<::vismo::ScalarLaneOps>(s0, r0, g0, b0, s1, r1, g1, b1, length, inv_unit, b.r[i], b.g[i], b.b[i],
+  absorb_segment<::vismo::detail::ScalarLaneOps>(s0, r0, g0, b0, s1, r1, g1, b1, length, inv_unit, b.r[i], b.g[i], b.b[i],
                                          b.a[i]);
   if (b.depth[i] == ::std::numeric_limits<float>::infinity() && b.a[i] > before) b.depth[i] = b.t_base[i] + t_from;
 }
@@ -213,9 +213,9 @@ inline void absorb_lane(::vismo::SceneBatch<N>& b, std::size_t i, float t_from, 
 /// Blends translucent slice s, crossed at t, into lane i: the colormap of
 /// its field there, with the slice's opacity (unlit).
 template <class T, std::size_t N>
-inline void blend_slice(const ::vismo::SceneGrids<T>& grids, const ::vismo::SliceParams& s,
-                        ::vismo::SceneBatch<N>& b, std::size_t i, float t, ::vismo::MarchCounters& counters) {
-  using S = ::vismo::ScalarLaneOps;
+inline void blend_slice(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::SliceParams& s,
+                        ::vismo::detail::SceneBatch<N>& b, std::size_t i, float t, ::vismo::detail::MarchCounters& counters) {
+  using S = ::vismo::detail::ScalarLaneOps;
   const float value = sample_lane(grids.field[s.field], b, i, t);
   ++counters.samples;
   float red, green, blue;
@@ -233,8 +233,8 @@ inline void blend_slice(const ::vismo::SceneGrids<T>& grids, const ::vismo::Slic
 /// (writing it under its pixel), or restarts it on its next active run.
 /// Returns true if it finished.
 template <std::size_t N>
-inline bool finish_or_next_run(const ::vismo::ActiveGrid& active, float opaque_threshold, ::vismo::SceneBatch<N>& b,
-                               std::size_t i, const ::vismo::PixelSink& sink) {
+inline bool finish_or_next_run(const ::vismo::detail::ActiveGrid& active, float opaque_threshold, ::vismo::detail::SceneBatch<N>& b,
+                               std::size_t i, const ::vismo::detail::PixelSink& sink) {
   bool done = b.a[i] >= opaque_threshold;
   if (!done && b.t[i] >= b.t_end[i]) {
     float run_start = 0.0f, run_end = 0.0f;
@@ -246,7 +246,7 @@ inline bool finish_or_next_run(const ::vismo::ActiveGrid& active, float opaque_t
   }
   if (done) {
     write_lane(b, i, sink);
-    b.state[i] = ::vismo::kLaneFinished;
+    b.state[i] = ::vismo::detail::kLaneFinished;
   }
   return done;
 }
@@ -256,16 +256,16 @@ inline bool finish_or_next_run(const ::vismo::ActiveGrid& active, float opaque_t
 /// crossing (each sub-segment sampled at its ends), then finish or next
 /// run. Returns how many lanes finished.
 template <class O, class T, std::size_t N>
-inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, const ::vismo::ActiveGrid& active,
-                                        const ::vismo::SceneParams& p, ::vismo::SceneBatch<N>& b,
-                                        const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
-  using S = ::vismo::ScalarLaneOps;
-  constexpr int kMaxEvents = ::vismo::kMaxIsosurfaces + ::vismo::kMaxTranslucentSlices;
+inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::ActiveGrid& active,
+                                        const ::vismo::detail::SceneParams& p, ::vismo::detail::SceneBatch<N>& b,
+                                        const ::vismo::detail::PixelSink& sink, ::vismo::detail::MarchCounters& counters) noexcept {
+  using S = ::vismo::detail::ScalarLaneOps;
+  constexpr int kMaxEvents = ::vismo::detail::kMaxIsosurfaces + ::vismo::detail::kMaxTranslucentSlices;
   const float threshold = p.iso.opaque_threshold;
   std::size_t finished = 0;
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
-    if (b.state[i] != ::vismo::kLaneLive) continue;
+    if (b.state[i] != ::vismo::detail::kLaneLive) continue;
     const float t0 = b.t_prev[i], t1 = b.t[i];
     float event_t[kMaxEvents];
     int event_id[kMaxEvents];  // isosurface k, or kMaxIsosurfaces + slice
@@ -287,7 +287,7 @@ inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, con
         const float d0 = plane_distance<S>(p.slice[s], x0, y0, z0), d1 = plane_distance<S>(p.slice[s], x1, y1, z1);
         if (!crosses<S>(d0, d1, 0.0f)) continue;
         const float t = ::std::fmin(::std::fmax(t0 + (t1 - t0) * (d0 / (d0 - d1)), t0), t1);
-        insert_in_ray_order(event_t, event_id, events, t, ::vismo::kMaxIsosurfaces + s);
+        insert_in_ray_order(event_t, event_id, events, t, ::vismo::detail::kMaxIsosurfaces + s);
       }
     }
     float at = t0;
@@ -297,7 +297,7 @@ inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, con
       if (p.has_volume) {
         const float x = S::mul_add(t, b.dx[i], b.ox[i]), y = S::mul_add(t, b.dy[i], b.oy[i]),
                     z = S::mul_add(t, b.dz[i], b.oz[i]);
-        const ::vismo::GridAccess<T>& g = grids.field[p.volume_field];
+        const ::vismo::detail::GridAccess<T>& g = grids.field[p.volume_field];
         float s1, r1, g1, b1;
         volume_sample<S>(g, p, trilinear<S>(g, x, y, z), x, y, z, s1, r1, g1, b1);
         counters.samples += p.shading ? 7 : 1;
@@ -307,10 +307,10 @@ inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, con
         if (b.a[i] >= threshold) break;
       }
       const int id = event_id[h];
-      if (id < ::vismo::kMaxIsosurfaces)
+      if (id < ::vismo::detail::kMaxIsosurfaces)
         shade_hit<O>(grids.field[p.iso_field[id]], p.iso, b, i, t, id, counters);
       else
-        blend_slice(grids, p.slice[id - ::vismo::kMaxIsosurfaces], b, i, t, counters);
+        blend_slice(grids, p.slice[id - ::vismo::detail::kMaxIsosurfaces], b, i, t, counters);
     }
     if (p.has_volume && b.a[i] < threshold)
       absorb_lane(b, i, at, s0, r0, g0, b0, b.sigma[i], b.er[i], b.eg[i], b.eb[i], t1 - at, p.inv_unit_distance);
@@ -323,10 +323,10 @@ inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, con
 /// march_isosurfaces does (same batch hand-over between queues, same
 /// compaction rule), with the mixed-scene step.
 template <class O, class T, std::size_t N>
-void march_scene(const ::vismo::SceneGrids<T>& grids, const ::vismo::ActiveGrid& active,
-                 const ::vismo::SceneParams& p, const ::vismo::RayQueue& queue, std::size_t& next,
-                 ::vismo::SceneBatch<N>& b, const ::vismo::PixelSink& sink, bool drain,
-                 ::vismo::MarchCounters& counters) noexcept {
+void march_scene(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::ActiveGrid& active,
+                 const ::vismo::detail::SceneParams& p, const ::vismo::detail::RayQueue& queue, std::size_t& next,
+                 ::vismo::detail::SceneBatch<N>& b, const ::vismo::detail::PixelSink& sink, bool drain,
+                 ::vismo::detail::MarchCounters& counters) noexcept {
   constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
   const std::uint64_t samples_per_step =
       static_cast<std::uint64_t>(p.field_count) + (p.has_volume && p.shading ? 6u : 0u);

@@ -7,10 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "vismo/grid_access.hpp"
-#include "vismo/macros.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/macros.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// The operations a kernel may use on lanes. A backend supplies the same
 /// names over its own vector types (see backends/highway/lane_ops-inl.h).
@@ -81,4 +81,4 @@ struct ScalarLaneOps {
   }
 };
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -3,10 +3,10 @@
 // slices in kernel form, in one block's index space.
 #pragma once
 
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/march_types.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/march_types.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// Distinct fields one mixed scene may sample at once (isosurfaces, the
 /// volume and translucent slices together).
@@ -79,4 +79,4 @@ inline float jitter_fraction(std::int32_t pixel) {
   return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

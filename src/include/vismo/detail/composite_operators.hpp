@@ -2,9 +2,9 @@
 // scenes, any order) and premultiplied "over" (translucent scenes, front first).
 #pragma once
 
-#include "vismo/sparse_image.hpp"
+#include "vismo/detail/sparse_image.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 enum class CompositeOperator {
   /// Keeps the pixel with the smaller depth (the front one on a tie). Exact
@@ -43,4 +43,4 @@ inline LayerPixel composite_pixel(const LayerPixel& front, const LayerPixel& bac
 /// pixel by pixel. Throws InvalidArgument when the ranges differ.
 SparseImage composite_sparse(const SparseImage& front, const SparseImage& back, CompositeOperator op);
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -7,7 +7,7 @@
 #include "vismo/vec3.hpp"
 #include "vismo/walk_counters.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// IsoParams::refinement value of HitRefinement::exact.
 inline constexpr int kExactRefinement = 3;
@@ -62,4 +62,4 @@ struct MarchCounters {
   }
 };
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -11,38 +11,38 @@
 #include <string>
 
 #include "vismo/error.hpp"
-#include "vismo/iso_marcher.hpp"
-#include "vismo/kernels/isosurface.hpp"
-#include "vismo/kernels/kernel_namespace.hpp"
+#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/kernels/isosurface.hpp"
+#include "vismo/detail/kernels/kernel_namespace.hpp"
 
 VISMO_KERNEL_BEGIN
 
 template <class O, std::size_t N>
-class IsoMarcherOf final : public ::vismo::IsoMarcher {
+class IsoMarcherOf final : public ::vismo::detail::IsoMarcher {
  public:
-  void march(const ::vismo::GridAccess<float>& grid, const ::vismo::ActiveGrid& active,
-             const ::vismo::IsoParams& iso,
-             const ::vismo::RayQueue& queue, std::size_t& next, const ::vismo::PixelSink& sink, bool drain,
-             ::vismo::MarchCounters& counters) override {
+  void march(const ::vismo::detail::GridAccess<float>& grid, const ::vismo::detail::ActiveGrid& active,
+             const ::vismo::detail::IsoParams& iso,
+             const ::vismo::detail::RayQueue& queue, std::size_t& next, const ::vismo::detail::PixelSink& sink, bool drain,
+             ::vismo::detail::MarchCounters& counters) override {
     march_isosurfaces<O>(grid, active, iso, queue, next, batch_, sink, drain, counters);
   }
-  void march(const ::vismo::GridAccess<double>& grid, const ::vismo::ActiveGrid& active,
-             const ::vismo::IsoParams& iso,
-             const ::vismo::RayQueue& queue, std::size_t& next, const ::vismo::PixelSink& sink, bool drain,
-             ::vismo::MarchCounters& counters) override {
+  void march(const ::vismo::detail::GridAccess<double>& grid, const ::vismo::detail::ActiveGrid& active,
+             const ::vismo::detail::IsoParams& iso,
+             const ::vismo::detail::RayQueue& queue, std::size_t& next, const ::vismo::detail::PixelSink& sink, bool drain,
+             ::vismo::detail::MarchCounters& counters) override {
     march_isosurfaces<O>(grid, active, iso, queue, next, batch_, sink, drain, counters);
   }
   std::size_t live() const override { return batch_.size; }
   int batch_size() const override { return static_cast<int>(N); }
 
  private:
-  ::vismo::RayBatch<N> batch_;
+  ::vismo::detail::RayBatch<N> batch_;
 };
 
-/// A marcher for `batch_size`, one of ::vismo::kBatchSizes; throws
+/// A marcher for `batch_size`, one of ::vismo::detail::kBatchSizes; throws
 /// InvalidArgument naming the key otherwise.
 template <class O>
-std::unique_ptr<::vismo::IsoMarcher> make_iso_marcher(int batch_size) {
+std::unique_ptr<::vismo::detail::IsoMarcher> make_iso_marcher(int batch_size) {
   switch (batch_size) {
     case 1: return std::make_unique<IsoMarcherOf<O, 1>>();
     case 3: return std::make_unique<IsoMarcherOf<O, 3>>();

@@ -10,7 +10,7 @@
 #include "vismo/camera.hpp"
 #include "vismo/vec3.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// -1 if box a is in front of box b for this camera, +1 if behind, 0 if
 /// neither can occlude the other or no face plane separates them
@@ -102,4 +102,4 @@ inline std::vector<std::size_t> visibility_order(const std::vector<Box3>& boxes,
   return order;
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -8,9 +8,9 @@
 #include <cstring>
 #include <limits>
 
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// Widest SIMD register in floats that any backend uses (AVX-512: 16).
 /// Batches are padded to a multiple of it so kernels never need remainder
@@ -151,4 +151,4 @@ struct RayBatch {
   }
 };
 
-}  // namespace vismo
+}  // namespace vismo::detail

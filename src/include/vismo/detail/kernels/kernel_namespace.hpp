@@ -9,10 +9,10 @@
 //   VISMO_KERNEL_BEGIN/END opening and closing its per-target namespace.
 #ifndef VISMO_KERNEL_BEGIN
 #define VISMO_KERNEL_BEGIN \
-  namespace vismo {        \
+  namespace vismo::detail { \
   namespace kernels {
 #define VISMO_KERNEL_END \
   }                      \
   }
-#define VISMO_KERNEL_NAMESPACE ::vismo::kernels
+#define VISMO_KERNEL_NAMESPACE ::vismo::detail::kernels
 #endif

@@ -10,7 +10,7 @@
 #include "vismo/error.hpp"
 #include "vismo/field.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// Kernel-side access to a field: node (i, j, k) is first[i*sx + j*sy + k*sz].
 /// A sample at index-space point x uses cell floor(x) clamped to
@@ -55,4 +55,4 @@ GridAccess<T> make_grid_access(const FieldView<T>& field) {
   return a;
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -10,9 +10,9 @@
 
 #include <cstdint>
 
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/kernel_namespace.hpp"
-#include "vismo/macros.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/kernel_namespace.hpp"
+#include "vismo/detail/macros.hpp"
 
 VISMO_KERNEL_BEGIN
 
@@ -40,7 +40,7 @@ VISMO_KERNEL_BEGIN
 /// beyond its edge cells. Equal up to rounding for points of the grid
 /// (hits are; beyond it, where x +- e_a may share x's cell, they differ).
 template <class O, bool kDifferences, class T>
-VISMO_INLINE typename O::F correction_and_differences(const ::vismo::GridAccess<T>& g, typename O::F x,
+VISMO_INLINE typename O::F correction_and_differences(const ::vismo::detail::GridAccess<T>& g, typename O::F x,
                                                       typename O::F y, typename O::F z,
                                                       typename O::F (&difference)[3]) {
   using F = typename O::F;
@@ -111,7 +111,7 @@ VISMO_INLINE typename O::F correction_and_differences(const ::vismo::GridAccess<
 
 /// C(x) alone (correction_and_differences).
 template <class O, class T>
-VISMO_INLINE typename O::F quadratic_correction(const ::vismo::GridAccess<T>& g, typename O::F x,
+VISMO_INLINE typename O::F quadratic_correction(const ::vismo::detail::GridAccess<T>& g, typename O::F x,
                                                 typename O::F y, typename O::F z) {
   typename O::F unused[3];
   return correction_and_differences<O, false>(g, x, y, z, unused);

@@ -10,23 +10,23 @@
 
 #include <cstddef>
 
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/kernel_namespace.hpp"
-#include "vismo/kernels/trilinear.hpp"
-#include "vismo/macros.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/kernel_namespace.hpp"
+#include "vismo/detail/kernels/trilinear.hpp"
+#include "vismo/detail/macros.hpp"
 
 VISMO_KERNEL_BEGIN
 
 /// out[i] = the trilinear interpolant of `grid` at index-space point
 /// (x[i], y[i], z[i]) for i in [0, count). `count` must be a multiple of
-/// ::vismo::kMaxSimdLanes (the caller pads with any finite points: a sample
+/// ::vismo::detail::kMaxSimdLanes (the caller pads with any finite points: a sample
 /// clamps to the grid's cells, so padding reads memory that exists).
 /// Opaque slices need no marching (a ray meets a plane once, found by
 /// intersection in set-up): this is the whole per-pixel field access.
 template <class O, class T>
-void sample_points(const ::vismo::GridAccess<T>& grid, const float* x, const float* y, const float* z,
+void sample_points(const ::vismo::detail::GridAccess<T>& grid, const float* x, const float* y, const float* z,
                    std::size_t count, float* out) noexcept {
-  const ::vismo::GridAccess<T> g = grid;  // kept in registers, as in iso_step
+  const ::vismo::detail::GridAccess<T> g = grid;  // kept in registers, as in iso_step
   VISMO_IVDEP
   for (std::size_t i = 0; i < count; i += O::kLanes)
     O::store(trilinear<O>(g, O::load(x + i), O::load(y + i), O::load(z + i)), out + i);

@@ -7,16 +7,16 @@
 #define VISMO_KERNELS_TRILINEAR_HPP_
 #endif
 
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/kernel_namespace.hpp"
-#include "vismo/macros.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/kernel_namespace.hpp"
+#include "vismo/detail/macros.hpp"
 
 VISMO_KERNEL_BEGIN
 
 /// The trilinear interpolant at index-space (x, y, z), one value per lane.
 /// Points outside the grid extrapolate the nearest (clamped) cell.
 template <class O, class T>
-VISMO_INLINE typename O::F trilinear(const ::vismo::GridAccess<T>& g, typename O::F x, typename O::F y,
+VISMO_INLINE typename O::F trilinear(const ::vismo::detail::GridAccess<T>& g, typename O::F x, typename O::F y,
                                      typename O::F z) {
   using F = typename O::F;
   using I = typename O::I;

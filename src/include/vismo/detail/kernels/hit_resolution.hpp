@@ -16,14 +16,14 @@
 #include <cstdint>
 #include <limits>
 
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/kernel_namespace.hpp"
-#include "vismo/kernels/march_types.hpp"
-#include "vismo/kernels/quadratic_correction.hpp"
-#include "vismo/kernels/trilinear.hpp"
-#include "vismo/lane_ops_scalar.hpp"
-#include "vismo/macros.hpp"
-#include "vismo/ray_batch.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/kernel_namespace.hpp"
+#include "vismo/detail/kernels/march_types.hpp"
+#include "vismo/detail/kernels/quadratic_correction.hpp"
+#include "vismo/detail/kernels/trilinear.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/macros.hpp"
+#include "vismo/detail/ray_batch.hpp"
 #include "vismo/vec3.hpp"
 
 VISMO_KERNEL_BEGIN
@@ -36,7 +36,7 @@ VISMO_KERNEL_BEGIN
 /// makes the final interpolation return t.
 template <std::size_t N>
 struct HitList {
-  static constexpr std::size_t kCapacity = ::vismo::RayBatch<N>::kPadded;
+  static constexpr std::size_t kCapacity = ::vismo::detail::RayBatch<N>::kPadded;
   alignas(64) std::int32_t lane[kCapacity];
   alignas(64) std::int32_t surface[kCapacity];  ///< index k of the level crossed
   alignas(64) float level[kCapacity];
@@ -53,12 +53,12 @@ struct HitList {
   /// Lists lane i's crossing of level k (whose value is `level_k`). The
   /// copies go lane by lane: cheaper than gathering a whole vector of each
   /// for the few hits of a step.
-  void add(const ::vismo::RayBatch<N>& b, std::size_t i, int k, float level_k) {
+  void add(const ::vismo::detail::RayBatch<N>& b, std::size_t i, int k, float level_k) {
     put(count++, b, i, k, level_k);
   }
 
   /// Repeats the last hit up to a multiple of `lanes`; returns that size.
-  std::size_t pad_to(const ::vismo::RayBatch<N>& b, std::size_t lanes) {
+  std::size_t pad_to(const ::vismo::detail::RayBatch<N>& b, std::size_t lanes) {
     std::size_t padded = count;
     for (; padded % lanes != 0; ++padded)
       put(padded, b, static_cast<std::size_t>(lane[count - 1]), surface[count - 1], level[count - 1]);
@@ -66,7 +66,7 @@ struct HitList {
   }
 
  private:
-  void put(std::size_t j, const ::vismo::RayBatch<N>& b, std::size_t i, int k, float level_k) {
+  void put(std::size_t j, const ::vismo::detail::RayBatch<N>& b, std::size_t i, int k, float level_k) {
     lane[j] = static_cast<std::int32_t>(i);
     surface[j] = k;
     level[j] = level_k;
@@ -86,7 +86,7 @@ struct HitList {
 
 /// The field at t along each lane's ray.
 template <class O, class T>
-VISMO_INLINE typename O::F sample_rays(const ::vismo::GridAccess<T>& g, typename O::F t,
+VISMO_INLINE typename O::F sample_rays(const ::vismo::detail::GridAccess<T>& g, typename O::F t,
                                        const typename O::F (&o)[3], const typename O::F (&d)[3]) {
   return trilinear<O>(g, O::mul_add(t, d[0], o[0]), O::mul_add(t, d[1], o[1]), O::mul_add(t, d[2], o[2]));
 }
@@ -123,7 +123,7 @@ VISMO_INLINE typename O::F secant_fraction(typename O::F d0, typename O::F d1) {
 /// lane whose bracket still narrows samples its new point and keeps the end
 /// on the other side of the level. Returns how many lanes sampled.
 template <class O, class T, std::size_t N>
-inline std::size_t narrow_brackets(const ::vismo::GridAccess<T>& g, HitList<N>& hits, std::size_t h,
+inline std::size_t narrow_brackets(const ::vismo::detail::GridAccess<T>& g, HitList<N>& hits, std::size_t h,
                                    bool illinois) {
   using F = typename O::F;
   using M = typename O::M;
@@ -176,7 +176,7 @@ VISMO_INLINE typename O::F final_crossing(typename O::F t0, typename O::F d0, ty
 /// the quadratic correction at p (quadratic_correction): central normals
 /// read it from the same 32 nodes (correction_and_differences).
 template <class O, class T>
-VISMO_INLINE void hit_normals(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
+VISMO_INLINE void hit_normals(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
                               const typename O::F (&p)[3], typename O::F level, typename O::F (&n)[3],
                               typename O::F* correction = nullptr) {
   using F = typename O::F;
@@ -215,9 +215,9 @@ VISMO_INLINE void hit_normals(const ::vismo::GridAccess<T>& g, const ::vismo::Is
 
 /// The field at t along lane i's ray (one lane, scalar ops).
 template <class T, std::size_t N>
-inline float sample_lane(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
+inline float sample_lane(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::RayBatch<N>& b, std::size_t i,
                          float t) {
-  using S = ::vismo::ScalarLaneOps;
+  using S = ::vismo::detail::ScalarLaneOps;
   return trilinear<S>(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
                       S::mul_add(t, b.dz[i], b.oz[i]));
 }
@@ -238,7 +238,7 @@ inline float sample_lane(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatc
 /// (hit_normals gives it). `sampled` is set where the step took its two
 /// samples (not for a ray of zero direction, which does not move).
 template <class O, class T>
-VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::GridAccess<T>& g, typename O::F t,
+VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::detail::GridAccess<T>& g, typename O::F t,
                                                  typename O::F t_exit, const typename O::F (&o)[3],
                                                  const typename O::F (&d)[3], const typename O::F (&n)[3],
                                                  typename O::F correction, typename O::M& sampled) {
@@ -271,9 +271,9 @@ VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::GridAccess<T>& g
 /// quadratic_hit_offsets for lane i's hit at t alone (one lane, scalar ops):
 /// the path of hits resolved one by one.
 template <class T, std::size_t N>
-inline float quadratic_hit_offset(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
+inline float quadratic_hit_offset(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::RayBatch<N>& b, std::size_t i,
                                   float t, ::vismo::Vec3f normal, float correction, std::uint64_t& samples) {
-  using S = ::vismo::ScalarLaneOps;
+  using S = ::vismo::detail::ScalarLaneOps;
   const float o[3] = {b.ox[i], b.oy[i], b.oz[i]}, d[3] = {b.dx[i], b.dy[i], b.dz[i]};
   const float n[3] = {normal.x, normal.y, normal.z};
   bool sampled = false;
@@ -286,7 +286,7 @@ inline float quadratic_hit_offset(const ::vismo::GridAccess<T>& g, const ::vismo
 /// into lane i (premultiplied); records the first hit's depth, moved by
 /// `depth_offset` (the hit correction's), and normal.
 template <std::size_t N>
-inline void blend_hit(const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b, std::size_t i, float t, int k,
+inline void blend_hit(const ::vismo::detail::IsoParams& iso, ::vismo::detail::RayBatch<N>& b, std::size_t i, float t, int k,
                       ::vismo::Vec3f normal, float shade, float depth_offset) {
   const float weight = (1.0f - b.a[i]) * iso.opacity[k];
   b.r[i] += weight * iso.red[k] * shade;
@@ -305,7 +305,7 @@ inline void blend_hit(const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b, st
 /// (only the first hit's depth is kept, so only it is corrected).
 /// `correction` is C at the hit (gradient_normal gives it).
 template <class T, std::size_t N>
-inline void accumulate_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
+inline void accumulate_hit(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso, ::vismo::detail::RayBatch<N>& b,
                            std::size_t i, float t, int k, ::vismo::Vec3f normal, float shade, float correction,
                            std::uint64_t& samples) {
   const bool corrected = iso.quadratic_hits && b.depth[i] == ::std::numeric_limits<float>::infinity();
@@ -317,8 +317,8 @@ inline void accumulate_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoPa
 /// shading and (for first hits) depth corrections as vectors and
 /// accumulates each into its lane. Returns the trilinear samples taken.
 template <class O, class T, std::size_t N>
-inline std::size_t shade_hits(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
-                              ::vismo::RayBatch<N>& b, const HitList<N>& hits, std::size_t h) {
+inline std::size_t shade_hits(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
+                              ::vismo::detail::RayBatch<N>& b, const HitList<N>& hits, std::size_t h) {
   using F = typename O::F;
   using M = typename O::M;
   const F t = final_crossing<O>(O::load(hits.t0 + h), O::load(hits.d0 + h), O::load(hits.t1 + h),
@@ -364,8 +364,8 @@ inline std::size_t shade_hits(const ::vismo::GridAccess<T>& g, const ::vismo::Is
 /// Refines (iso.refinement 0 linear, 1 Illinois, 2 bisection), shades and
 /// accumulates every hit of the list into its lane, O::kLanes at a time.
 template <class O, class T, std::size_t N>
-inline void resolve_hit_list(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
-                             ::vismo::RayBatch<N>& b, HitList<N>& hits, ::vismo::MarchCounters& counters) {
+inline void resolve_hit_list(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
+                             ::vismo::detail::RayBatch<N>& b, HitList<N>& hits, ::vismo::detail::MarchCounters& counters) {
   if (hits.count == 0) return;
   const std::size_t padded = hits.pad_to(b, O::kLanes);
   const int iterations = iso.refinement == 0 ? 0 : iso.refine_iterations;

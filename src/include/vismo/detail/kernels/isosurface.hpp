@@ -14,18 +14,18 @@
 #include <cstdint>
 #include <limits>
 
-#include "vismo/active_run_search.hpp"
-#include "vismo/block_table.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/kernel_namespace.hpp"
-#include "vismo/kernels/march_types.hpp"
-#include "vismo/kernels/exact_cell.hpp"
-#include "vismo/kernels/hit_resolution.hpp"
-#include "vismo/kernels/trilinear.hpp"
-#include "vismo/lane_ops_scalar.hpp"
-#include "vismo/macros.hpp"
-#include "vismo/ray_batch.hpp"
-#include "vismo/ticks.hpp"
+#include "vismo/detail/active_run_search.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/kernel_namespace.hpp"
+#include "vismo/detail/kernels/march_types.hpp"
+#include "vismo/detail/kernels/exact_cell.hpp"
+#include "vismo/detail/kernels/hit_resolution.hpp"
+#include "vismo/detail/kernels/trilinear.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/macros.hpp"
+#include "vismo/detail/ray_batch.hpp"
+#include "vismo/detail/ticks.hpp"
 
 VISMO_KERNEL_BEGIN
 
@@ -54,15 +54,15 @@ VISMO_INLINE typename O::M crosses(typename O::F f0, typename O::F f1, typename 
 /// near_margin of without crossing (a grazing ray: resolve_events checks
 /// the corrected interpolant there).
 template <class O, bool kAdaptive, class T, std::size_t N>
-VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vismo::IsoParams& iso,
+VISMO_INLINE std::size_t iso_step(const ::vismo::detail::GridAccess<T>& grid, const ::vismo::detail::IsoParams& iso,
                                   const float (&max_difference)[3], float near_margin,
-                                  ::vismo::RayBatch<N>& b) noexcept {
+                                  ::vismo::detail::RayBatch<N>& b) noexcept {
   using F = typename O::F;
   using M = typename O::M;
   const std::size_t n = b.size;
   // A local copy: the batch stores below cannot alias it, so the compiler
   // keeps corner pointers, strides and clamp bounds in registers.
-  const ::vismo::GridAccess<T> g = grid;
+  const ::vismo::detail::GridAccess<T> g = grid;
   const F diff_x = O::set(max_difference[0]), diff_y = O::set(max_difference[1]),
           diff_z = O::set(max_difference[2]);
   std::size_t events = 0;
@@ -127,8 +127,8 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::GridAccess<T>& grid, const ::vi
 /// refined as iso.refinement says, ending with the secant of the final
 /// bracket.
 template <class T, std::size_t N>
-inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i,
-                             const ::vismo::IsoParams& iso, float level, float t0, float f0, float t1, float f1,
+inline float refine_crossing(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::RayBatch<N>& b, std::size_t i,
+                             const ::vismo::detail::IsoParams& iso, float level, float t0, float f0, float t1, float f1,
                              std::uint64_t& samples) {
   float d0 = f0 - level, d1 = f1 - level;
   const int iterations = iso.refinement == 0 ? 0 : iso.refine_iterations;
@@ -182,10 +182,10 @@ inline float refine_crossing(const ::vismo::GridAccess<T>& g, const ::vismo::Ray
 /// `correction`, also the quadratic correction at the hit, which central
 /// normals read from the same nodes.
 template <class T, std::size_t N>
-inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b,
-                                      std::size_t i, float t, const ::vismo::IsoParams& iso, float level,
+inline ::vismo::Vec3f gradient_normal(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::RayBatch<N>& b,
+                                      std::size_t i, float t, const ::vismo::detail::IsoParams& iso, float level,
                                       std::uint64_t& samples, float* correction = nullptr) {
-  using S = ::vismo::ScalarLaneOps;
+  using S = ::vismo::detail::ScalarLaneOps;
   const ::vismo::Vec3f light = iso.light;
   const float x = S::mul_add(t, b.dx[i], b.ox[i]);
   const float y = S::mul_add(t, b.dy[i], b.oy[i]);
@@ -219,7 +219,7 @@ inline ::vismo::Vec3f gradient_normal(const ::vismo::GridAccess<T>& g, const ::v
 
 /// Blends a finished lane "under" its pixel (blocks arrive front to back).
 template <std::size_t N>
-inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vismo::PixelSink& sink) {
+inline void write_lane(const ::vismo::detail::RayBatch<N>& b, std::size_t i, const ::vismo::detail::PixelSink& sink) {
   if (!(b.a[i] > 0.0f)) return;
   const std::size_t p = static_cast<std::size_t>(b.pixel[i]);
   float* dst = sink.rgba + 4 * p;
@@ -243,8 +243,8 @@ inline void write_lane(const ::vismo::RayBatch<N>& b, std::size_t i, const ::vis
 /// by the hit correction if asked, unless t is already on the corrected
 /// surface) and normal.
 template <class O, class T, std::size_t N>
-inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
-                      std::size_t i, float t, int k, ::vismo::MarchCounters& counters,
+inline void shade_hit(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso, ::vismo::detail::RayBatch<N>& b,
+                      std::size_t i, float t, int k, ::vismo::detail::MarchCounters& counters,
                       bool on_corrected_surface = false) {
   float correction = 0.0f;
   const ::vismo::Vec3f normal =
@@ -261,10 +261,10 @@ inline void shade_hit(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams&
 /// The run of active cells after lane i's current one, before its exit
 /// from the block: false when there is none (block skipping).
 template <class Batch>
-inline bool lane_next_run(const ::vismo::ActiveGrid& active, const Batch& b, std::size_t i, float& run_start,
+inline bool lane_next_run(const ::vismo::detail::ActiveGrid& active, const Batch& b, std::size_t i, float& run_start,
                           float& run_end) {
   return b.t_end[i] < b.t_exit[i] &&
-         ::vismo::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i],
+         ::vismo::detail::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i],
                                   b.t_exit[i], run_start, run_end);
 }
 
@@ -272,7 +272,7 @@ inline bool lane_next_run(const ::vismo::ActiveGrid& active, const Batch& b, std
 /// (block skipping). `restart` is how far before the run start the lane's t
 /// goes (one step for fixed stepping: the next step lands on the run start).
 template <std::size_t N>
-inline void begin_next_run(::vismo::RayBatch<N>& b, std::size_t i, float run_start, float run_end, float restart) {
+inline void begin_next_run(::vismo::detail::RayBatch<N>& b, std::size_t i, float run_start, float run_end, float restart) {
   b.t[i] = run_start - restart;
   b.t_end[i] = run_end;
   // The lane's f belongs to the sample at the previous run's end, not to
@@ -285,18 +285,18 @@ inline void begin_next_run(::vismo::RayBatch<N>& b, std::size_t i, float run_sta
 
 /// Writes lane i under its pixel and marks it finished.
 template <std::size_t N>
-inline void finish_lane(::vismo::RayBatch<N>& b, std::size_t i, const ::vismo::PixelSink& sink) {
+inline void finish_lane(::vismo::detail::RayBatch<N>& b, std::size_t i, const ::vismo::detail::PixelSink& sink) {
   write_lane(b, i, sink);
-  b.state[i] = ::vismo::kLaneFinished;
+  b.state[i] = ::vismo::detail::kLaneFinished;
 }
 
 /// After lane i's hits: finishes it if opaque or past its last run (writing
 /// it under its pixel), or moves it on to the next active run (block
 /// skipping) with begin_next_run. Returns true if the lane finished.
 template <std::size_t N>
-inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::IsoParams& iso,
-                              ::vismo::RayBatch<N>& b, std::size_t i, float restart,
-                              const ::vismo::PixelSink& sink) {
+inline bool finish_or_advance(const ::vismo::detail::ActiveGrid& active, const ::vismo::detail::IsoParams& iso,
+                              ::vismo::detail::RayBatch<N>& b, std::size_t i, float restart,
+                              const ::vismo::detail::PixelSink& sink) {
   bool done = b.a[i] >= iso.opaque_threshold;
   if (!done && b.t[i] >= b.t_end[i]) {
     float run_start = 0.0f, run_end = 0.0f;
@@ -313,14 +313,14 @@ inline bool finish_or_advance(const ::vismo::ActiveGrid& active, const ::vismo::
 /// has it; their work is added to counters.walk). Returns how many lanes
 /// finished.
 template <std::size_t N>
-inline std::size_t finish_or_advance_events(const ::vismo::ActiveGrid& active, const ::vismo::IsoParams& iso,
-                                            ::vismo::RayBatch<N>& b, const ::vismo::PixelSink& sink,
-                                            ::vismo::MarchCounters& counters) {
-  ::vismo::RunQueries runs;
-  std::int32_t lane[::vismo::RunQueries::kMax];
+inline std::size_t finish_or_advance_events(const ::vismo::detail::ActiveGrid& active, const ::vismo::detail::IsoParams& iso,
+                                            ::vismo::detail::RayBatch<N>& b, const ::vismo::detail::PixelSink& sink,
+                                            ::vismo::detail::MarchCounters& counters) {
+  ::vismo::detail::RunQueries runs;
+  std::int32_t lane[::vismo::detail::RunQueries::kMax];
   std::size_t pending = 0, finished = 0;
   const auto search = [&] {
-    ::vismo::find_active_runs(active, pending, runs);
+    ::vismo::detail::find_active_runs(active, pending, runs);
     for (std::size_t q = 0; q < pending; ++q) {
       const std::size_t i = static_cast<std::size_t>(lane[q]);
       if (runs.found[q] != 0) {
@@ -334,11 +334,11 @@ inline std::size_t finish_or_advance_events(const ::vismo::ActiveGrid& active, c
   };
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
-    if (b.state[i] != ::vismo::kLaneLive) continue;
+    if (b.state[i] != ::vismo::detail::kLaneLive) continue;
     if (b.a[i] < iso.opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i]) {
       runs.set(pending, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i], b.t_exit[i]);
       lane[pending++] = static_cast<std::int32_t>(i);
-      if (pending == ::vismo::RunQueries::kMax) search();
+      if (pending == ::vismo::detail::RunQueries::kMax) search();
       continue;
     }
     finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
@@ -364,13 +364,13 @@ inline void insert_in_ray_order(float* hit_t, int* hit_k, int& count, float t, i
 /// while the lane is not opaque, one lane with scalar samples: the path of
 /// lanes that cross several levels in one step (or are already opaque).
 template <class O, class T, std::size_t N>
-inline void resolve_lane_crossings(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso,
-                                   ::vismo::RayBatch<N>& b, std::size_t i, ::vismo::MarchCounters& counters) {
-  float hit_t[::vismo::kMaxIsosurfaces];
-  int hit_k[::vismo::kMaxIsosurfaces];
+inline void resolve_lane_crossings(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
+                                   ::vismo::detail::RayBatch<N>& b, std::size_t i, ::vismo::detail::MarchCounters& counters) {
+  float hit_t[::vismo::detail::kMaxIsosurfaces];
+  int hit_k[::vismo::detail::kMaxIsosurfaces];
   int hits = 0;
   for (int k = 0; k < iso.count; ++k) {
-    if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
+    if (!crosses<::vismo::detail::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
     const float t = refine_crossing(g, b, i, iso, iso.level[k], b.t_prev[i], b.f_prev[i], b.t[i], b.f[i],
                                     counters.samples);
     insert_in_ray_order(hit_t, hit_k, hits, t, k);
@@ -382,9 +382,9 @@ inline void resolve_lane_crossings(const ::vismo::GridAccess<T>& g, const ::vism
 /// The corrected field (trilinear plus quadratic correction) minus `level`
 /// at t along lane i's ray.
 template <class T, std::size_t N>
-inline float corrected_gap(const ::vismo::GridAccess<T>& g, const ::vismo::RayBatch<N>& b, std::size_t i, float t,
+inline float corrected_gap(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::RayBatch<N>& b, std::size_t i, float t,
                            float level) {
-  using S = ::vismo::ScalarLaneOps;
+  using S = ::vismo::detail::ScalarLaneOps;
   const float x = S::mul_add(t, b.dx[i], b.ox[i]), y = S::mul_add(t, b.dy[i], b.oy[i]),
               z = S::mul_add(t, b.dz[i], b.oz[i]);
   return trilinear<S>(g, x, y, z) + quadratic_correction<S>(g, x, y, z) - level;
@@ -400,9 +400,9 @@ inline float corrected_gap(const ::vismo::GridAccess<T>& g, const ::vismo::RayBa
 /// with value f_low, and the search reaches at least to t_after (a stepped
 /// ray: its last two samples).
 template <class O, class T, std::size_t N>
-inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, float margin,
-                              ::vismo::RayBatch<N>& b, std::size_t i, float t_low, float f_low, float t_after,
-                              ::vismo::MarchCounters& counters) {
+inline void resolve_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso, float margin,
+                              ::vismo::detail::RayBatch<N>& b, std::size_t i, float t_low, float f_low, float t_after,
+                              ::vismo::detail::MarchCounters& counters) {
   for (int k = 0; k < iso.count; ++k) {
     const float level = iso.level[k];
     const float gap = f_low - level;
@@ -497,16 +497,16 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
 /// (hit_resolution.hpp); lanes crossing several go one by one.
 /// `single` is the caller's list, zeroed once (see march_isosurfaces).
 template <class O, class T, std::size_t N>
-inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
-                                  const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b, HitList<N>& single,
-                                  const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
+inline std::size_t resolve_events(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::ActiveGrid& active,
+                                  const ::vismo::detail::IsoParams& iso, ::vismo::detail::RayBatch<N>& b, HitList<N>& single,
+                                  const ::vismo::detail::PixelSink& sink, ::vismo::detail::MarchCounters& counters) noexcept {
   single.count = 0;
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
-    if (b.state[i] != ::vismo::kLaneLive) continue;
+    if (b.state[i] != ::vismo::detail::kLaneLive) continue;
     int crossed = 0, surface = 0;
     for (int k = 0; k < iso.count; ++k) {
-      if (!crosses<::vismo::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
+      if (!crosses<::vismo::detail::ScalarLaneOps>(b.f_prev[i], b.f[i], iso.level[k])) continue;
       ++crossed;
       surface = k;
     }
@@ -530,12 +530,12 @@ inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo
 /// the lowest sample of a stepped ray.
 /// `cubics` are the cell's cell_cubic per level.
 template <class O, class T, std::size_t N>
-inline void exact_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoParams& iso, float margin,
-                            const ::vismo::CellCubic* cubics, ::vismo::RayBatch<N>& b, std::size_t i,
-                            ::vismo::MarchCounters& counters) {
+inline void exact_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso, float margin,
+                            const ::vismo::detail::CellCubic* cubics, ::vismo::detail::RayBatch<N>& b, std::size_t i,
+                            ::vismo::detail::MarchCounters& counters) {
   for (int k = 0; k < iso.count; ++k) {
     float t_turn = 0.0f, gap = 0.0f;
-    if (!::vismo::closest_turn(cubics[k], t_turn, gap) || !(::std::fabs(gap) < margin)) continue;
+    if (!::vismo::detail::closest_turn(cubics[k], t_turn, gap) || !(::std::fabs(gap) < margin)) continue;
     const float alpha = b.a[i];
     resolve_near_miss<O>(g, iso, margin, b, i, t_turn, iso.level[k] + gap, t_turn, counters);
     if (b.a[i] != alpha) return;
@@ -549,28 +549,28 @@ inline void exact_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::IsoP
 /// The lane's f holds the t up to which crossings are already taken (NaN:
 /// fresh lane, a crossing exactly at its entry counts).
 template <class O, class T, std::size_t N>
-inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
-                              const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b,
-                              const ::vismo::PixelSink& sink, ::vismo::MarchCounters& counters) noexcept {
+inline std::size_t exact_step(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::ActiveGrid& active,
+                              const ::vismo::detail::IsoParams& iso, ::vismo::detail::RayBatch<N>& b,
+                              const ::vismo::detail::PixelSink& sink, ::vismo::detail::MarchCounters& counters) noexcept {
   std::size_t finished = 0;
   for (std::size_t i = 0; i < b.size; ++i) {
-    if (b.state[i] != ::vismo::kLaneLive) continue;
+    if (b.state[i] != ::vismo::detail::kLaneLive) continue;
     // A fresh lane starts one step before its run (fixed-step convention).
     if (b.f[i] != b.f[i]) b.t[i] = ::std::min(b.t[i] + b.dt[i], b.t_end[i]);
     const float t0 = ::std::max(b.t[i], 0.0f);
-    const ::vismo::CellSpan cell =
-        ::vismo::cell_span(g, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, t0, b.t_end[i]);
+    const ::vismo::detail::CellSpan cell =
+        ::vismo::detail::cell_span(g, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, t0, b.t_end[i]);
     const bool fresh = b.f[i] != b.f[i];
     const float taken = fresh ? -::std::numeric_limits<float>::infinity() : b.f[i];
     // Each level's cubic serves both the crossing search and the near-miss check.
-    ::vismo::CellCubic cubics[::vismo::kMaxIsosurfaces];
-    float hits_t[::vismo::kMaxIsosurfaces];
-    int hits_k[::vismo::kMaxIsosurfaces];
+    ::vismo::detail::CellCubic cubics[::vismo::detail::kMaxIsosurfaces];
+    float hits_t[::vismo::detail::kMaxIsosurfaces];
+    int hits_k[::vismo::detail::kMaxIsosurfaces];
     int hits = 0;
     for (int k = 0; k < iso.count; ++k) {
       float t_hit;
-      cubics[k] = ::vismo::cell_cubic(g, cell, iso.level[k]);
-      if (!::vismo::first_cell_crossing(cubics[k], cell, fresh, taken, t_hit)) continue;
+      cubics[k] = ::vismo::detail::cell_cubic(g, cell, iso.level[k]);
+      if (!::vismo::detail::first_cell_crossing(cubics[k], cell, fresh, taken, t_hit)) continue;
       insert_in_ray_order(hits_t, hits_k, hits, t_hit, k);
     }
     if (hits > 0 && b.a[i] < iso.opaque_threshold) {
@@ -578,7 +578,7 @@ inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::Ac
       // same cell next step (translucent surfaces).
       shade_hit<O>(g, iso, b, i, hits_t[0], hits_k[0], counters);
       b.t[i] = hits_t[0];
-      b.f[i] = ::vismo::crossing_guard(cell, hits_t[0]);
+      b.f[i] = ::vismo::detail::crossing_guard(cell, hits_t[0]);
     } else {
       if (active.correction_bound > 0.0f && iso.quadratic_hits && b.a[i] < iso.opaque_threshold)
         exact_near_miss<O>(g, iso, active.correction_bound, cubics, b, i, counters);
@@ -601,10 +601,10 @@ inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::Ac
 /// `drain`, returns when every ray has finished. Compaction (the paper's
 /// dynamic loop reconstruction) runs once at least N/16 lanes finished.
 template <class O, class T, std::size_t N>
-void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::ActiveGrid& active,
-                       const ::vismo::IsoParams& iso,
-                       const ::vismo::RayQueue& queue, std::size_t& next, ::vismo::RayBatch<N>& b,
-                       const ::vismo::PixelSink& sink, bool drain, ::vismo::MarchCounters& counters) noexcept {
+void march_isosurfaces(const ::vismo::detail::GridAccess<T>& grid, const ::vismo::detail::ActiveGrid& active,
+                       const ::vismo::detail::IsoParams& iso,
+                       const ::vismo::detail::RayQueue& queue, std::size_t& next, ::vismo::detail::RayBatch<N>& b,
+                       const ::vismo::detail::PixelSink& sink, bool drain, ::vismo::detail::MarchCounters& counters) noexcept {
   constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
   const bool adaptive = std::isfinite(active.max_difference[0]) && std::isfinite(active.max_difference[1]) &&
                         std::isfinite(active.max_difference[2]) && iso.count > 0;
@@ -634,7 +634,7 @@ void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::Active
     ++counters.batch_steps;
     counters.lane_steps += b.size - finished;
     counters.samples += b.size - finished;
-    if (iso.refinement == ::vismo::kExactRefinement) {
+    if (iso.refinement == ::vismo::detail::kExactRefinement) {
       finished += exact_step<O>(grid, active, iso, b, sink, counters);
     } else {
       const float near = iso.quadratic_hits ? active.correction_bound : 0.0f;

@@ -11,36 +11,36 @@
 #include <string>
 
 #include "vismo/error.hpp"
-#include "vismo/kernels/kernel_namespace.hpp"
-#include "vismo/kernels/volume.hpp"
-#include "vismo/scene_marcher.hpp"
+#include "vismo/detail/kernels/kernel_namespace.hpp"
+#include "vismo/detail/kernels/volume.hpp"
+#include "vismo/detail/scene_marcher.hpp"
 
 VISMO_KERNEL_BEGIN
 
 template <class O, std::size_t N>
-class SceneMarcherOf final : public ::vismo::SceneMarcher {
+class SceneMarcherOf final : public ::vismo::detail::SceneMarcher {
  public:
-  void march(const ::vismo::SceneGrids<float>& grids, const ::vismo::ActiveGrid& active,
-             const ::vismo::SceneParams& params, const ::vismo::RayQueue& queue, std::size_t& next,
-             const ::vismo::PixelSink& sink, bool drain, ::vismo::MarchCounters& counters) override {
+  void march(const ::vismo::detail::SceneGrids<float>& grids, const ::vismo::detail::ActiveGrid& active,
+             const ::vismo::detail::SceneParams& params, const ::vismo::detail::RayQueue& queue, std::size_t& next,
+             const ::vismo::detail::PixelSink& sink, bool drain, ::vismo::detail::MarchCounters& counters) override {
     march_scene<O>(grids, active, params, queue, next, batch_, sink, drain, counters);
   }
-  void march(const ::vismo::SceneGrids<double>& grids, const ::vismo::ActiveGrid& active,
-             const ::vismo::SceneParams& params, const ::vismo::RayQueue& queue, std::size_t& next,
-             const ::vismo::PixelSink& sink, bool drain, ::vismo::MarchCounters& counters) override {
+  void march(const ::vismo::detail::SceneGrids<double>& grids, const ::vismo::detail::ActiveGrid& active,
+             const ::vismo::detail::SceneParams& params, const ::vismo::detail::RayQueue& queue, std::size_t& next,
+             const ::vismo::detail::PixelSink& sink, bool drain, ::vismo::detail::MarchCounters& counters) override {
     march_scene<O>(grids, active, params, queue, next, batch_, sink, drain, counters);
   }
   std::size_t live() const override { return batch_.size; }
   int batch_size() const override { return static_cast<int>(N); }
 
  private:
-  ::vismo::SceneBatch<N> batch_;
+  ::vismo::detail::SceneBatch<N> batch_;
 };
 
-/// A marcher for `batch_size`, one of ::vismo::kBatchSizes; throws
+/// A marcher for `batch_size`, one of ::vismo::detail::kBatchSizes; throws
 /// InvalidArgument naming the key otherwise.
 template <class O>
-std::unique_ptr<::vismo::SceneMarcher> make_scene_marcher(int batch_size) {
+std::unique_ptr<::vismo::detail::SceneMarcher> make_scene_marcher(int batch_size) {
   switch (batch_size) {
     case 1: return std::make_unique<SceneMarcherOf<O, 1>>();
     case 3: return std::make_unique<SceneMarcherOf<O, 3>>();

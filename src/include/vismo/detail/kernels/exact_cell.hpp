@@ -7,10 +7,10 @@
 #include <cmath>
 #include <limits>
 
-#include "vismo/grid_access.hpp"
+#include "vismo/detail/grid_access.hpp"
 #include "vismo/vec3.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// The part [t0, t1] of a ray that lies in grid cell (ix, iy, iz).
 struct CellSpan {
@@ -186,4 +186,4 @@ inline float crossing_guard(const CellSpan& s, float t_hit) {
   return t_hit + std::max(1e-4f * (s.t1 - s.t0), 1e-6f * std::fabs(t_hit));
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

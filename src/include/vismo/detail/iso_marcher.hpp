@@ -5,12 +5,12 @@
 #include <cstddef>
 #include <memory>
 
-#include "vismo/block_table.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/kernels/march_types.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/march_types.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// Batch sizes (the paper's vector length N) that every backend compiles.
 inline constexpr int kBatchSizes[] = {1, 3, 16, 64, 255, 256, 1024};
@@ -29,4 +29,4 @@ class IsoMarcher {
   virtual int batch_size() const = 0;
 };
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -5,12 +5,12 @@
 
 #include <cstddef>
 
-#include "vismo/block_table.hpp"
-#include "vismo/kernels/march_types.hpp"
-#include "vismo/kernels/scene_types.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/kernels/march_types.hpp"
+#include "vismo/detail/kernels/scene_types.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 class SceneMarcher {
  public:
@@ -26,4 +26,4 @@ class SceneMarcher {
   virtual int batch_size() const = 0;
 };
 
-}  // namespace vismo
+}  // namespace vismo::detail

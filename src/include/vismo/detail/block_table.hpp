@@ -18,9 +18,9 @@
 #include "vismo/detail/block_cache.hpp"
 #include "vismo/error.hpp"
 #include "vismo/field.hpp"
-#include "vismo/macros.hpp"
+#include "vismo/detail/macros.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// Value ranges of a field over macro cells of `block_size`^3 grid cells.
 /// Macro cell (a, b, c) spans index-space [a*B, (a+1)*B] x ... and its range
@@ -197,8 +197,6 @@ inline void box_differences_float(const float* origin, std::ptrdiff_t sy, std::p
   fold_box_differences(origin, std::integral_constant<std::ptrdiff_t, 1>{}, sy, sz, box, seconds, maxima);
 }
 
-namespace detail {
-
 /// The block table's macro-cell counts for `field`, its ranges unset
 /// (survey_slabs writes every one).
 template <class T>
@@ -373,8 +371,6 @@ inline void merge_maxima(const std::vector<std::array<float, 6>>& partial, int f
     for (const auto& p : partial) out[q] = std::max(out[q], p[static_cast<std::size_t>(first + q)]);
   }
 }
-
-}  // namespace detail
 
 /// Macro cells of `block_size` cells along each axis; a block size at least
 /// as large as the field makes a single macro cell (no skipping). Throws
@@ -726,8 +722,6 @@ Marks column_runs(const Marks& active, const int cells[3], int axis, int sign) {
   return run;
 }
 
-namespace detail {
-
 /// out = `in` grown by one cell both ways along `axis`: each cell ORs its
 /// neighbours along it that lie within the grid. One pass, x fastest.
 inline void grow_along(const std::uint8_t* VISMO_RESTRICT in, std::uint8_t* VISMO_RESTRICT out,
@@ -761,8 +755,6 @@ inline void grow_along(const std::uint8_t* VISMO_RESTRICT in, std::uint8_t* VISM
         to[a] = static_cast<std::uint8_t>(here[a] | lower[a] | upper[a]);
     }
 }
-
-}  // namespace detail
 
 /// The axis and way (+1 or -1) column runs best take for a view looking
 /// along `forward` (world) over a grid of `spacing`: the axis it moves along
@@ -835,4 +827,4 @@ Marks skip_distances(const Marks& active, const int cells[3], int cap = 16) {
   return dist;
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -10,9 +10,9 @@
 
 #include "vismo/communicator.hpp"
 #include "vismo/image.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// One pixel of a layer as compositing moves it: premultiplied linear RGBA
 /// and depth (world distance, +inf where nothing was hit).
@@ -92,4 +92,4 @@ std::vector<SparseImage> split_sparse_image(const SparseImage& image, const std:
 ByteBuffer serialize_sparse_image(const SparseImage& image);
 SparseImage deserialize_sparse_image(const ByteBuffer& message);
 
-}  // namespace vismo
+}  // namespace vismo::detail

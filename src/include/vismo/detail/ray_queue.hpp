@@ -10,12 +10,12 @@
 #include <limits>
 #include <vector>
 
-#include "vismo/active_run_search.hpp"
-#include "vismo/block_table.hpp"
+#include "vismo/detail/active_run_search.hpp"
+#include "vismo/detail/block_table.hpp"
 #include "vismo/camera.hpp"
 #include "vismo/vec3.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// Rays in structure-of-arrays layout, in the order they will be marched.
 /// Index-space fields as in RayBatch; [t_start, t_end] is the first run of
@@ -300,4 +300,4 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
   queue.walk.add(runs.walk);
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

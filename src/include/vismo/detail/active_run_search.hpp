@@ -7,11 +7,11 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "vismo/block_table.hpp"
+#include "vismo/detail/block_table.hpp"
 #include "vismo/vec3.hpp"
 #include "vismo/walk_counters.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 /// Up to kMax rays of one batched search, structure of arrays padded so
 /// that SIMD implementations need no remainder loop. Inputs and outputs
@@ -61,4 +61,4 @@ inline void find_active_runs(const ActiveGrid& grid, std::size_t count, RunQueri
     next_active_runs(grid, count, q);
 }
 
-}  // namespace vismo
+}  // namespace vismo::detail

@@ -7,10 +7,10 @@
 #include <cstddef>
 #include <limits>
 
-#include "vismo/kernels/scene_types.hpp"
-#include "vismo/ray_batch.hpp"
+#include "vismo/detail/kernels/scene_types.hpp"
+#include "vismo/detail/ray_batch.hpp"
 
-namespace vismo {
+namespace vismo::detail {
 
 template <std::size_t N>
 struct SceneBatch : RayBatch<N> {
@@ -97,4 +97,4 @@ struct SceneBatch : RayBatch<N> {
   }
 };
 
-}  // namespace vismo
+}  // namespace vismo::detail
