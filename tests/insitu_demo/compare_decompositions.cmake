@@ -1,0 +1,52 @@
+# Run by insitu_demo_decompositions_agree (cmake -P): the images of steps 0 and 10 that
+# apps/insitu_demo made at 2 ranks (2x1x1 blocks, FIRST) and at 4 (2x2x1, SECOND). The simulation's
+# values are bitwise the same under both (each node's update reads only its neighbours, the ghosts
+# are exact copies, the velocities come from global indices), so every difference is the renderer's
+# handling of the block faces, bounded by what docs/compositing.md ("Decompositions") states for
+# disjoint ownership with one ghost layer:
+# - slices: bitwise equal. An opaque slice samples one point per pixel from the same nodes with the
+#   same weights wherever the block faces run.
+# - volume: within 1/255 everywhere. Each block's march restarts at its entry point, which moves the
+#   samples by rounding, and a third and fourth rank reassociate the "over" blend (within 1/255 of
+#   one process); both are far below one 8-bit level, so a pixel may round either way, never more.
+# - isosurface: float marching restarts at each block face, so rays that cross a face differ by
+#   rounding and, on grazing silhouette rays, by a whole hit (the docs measure up to 102/255 on a
+#   few silhouette pixels); with one ghost layer the gap cells' normals are one-sided, so a surface
+#   lying across a face is shaded differently there. The docs bound this at an eighth of the pixels
+#   whose rays cross a face; here nearly every covered pixel's ray crosses one (the faces cut the
+#   domain through its middle), and the bound is a quarter of the covered pixels, at most 2% of them
+#   covered in only one image (measured on this grid: up to 16% and 0.7%). A seam (a missing or
+#   doubled cell, or stale ghosts) changes coverage along whole block faces.
+foreach(var COMPARE FIRST SECOND)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "compare_decompositions.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/images.cmake)
+set(failed "")
+foreach(kind slices volume surface)
+  if(kind STREQUAL "slices")
+    set(bounds 0 0 0)
+  elseif(kind STREQUAL "volume")
+    set(bounds 1 1 1)
+  else()
+    set(bounds 0.25 255 0.02)
+  endif()
+  set(pairs "")
+  foreach(image IN LISTS INSITU_DEMO_IMAGES)
+    if(image MATCHES "^${kind}_")
+      foreach(step 0000 0010)
+        list(APPEND pairs "${FIRST}/${image}_${step}.png" "${SECOND}/${image}_${step}.png")
+      endforeach()
+    endif()
+  endforeach()
+  execute_process(COMMAND "${COMPARE}" agree ${bounds} ${pairs} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  message(STATUS "${out}${err}")
+  if(NOT rc EQUAL 0)
+    list(APPEND failed "${kind} (bounds ${bounds})")
+  endif()
+endforeach()
+if(failed)
+  message(FATAL_ERROR "the 2-rank and 4-rank images disagree beyond the stated bounds: ${failed}")
+endif()
