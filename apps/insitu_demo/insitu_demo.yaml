@@ -25,7 +25,7 @@ scenes:
       field: tracer
       colormap: plasma
       range: [0, 1]
-      extinction: [[0, 0], [0.05, 0.5], [1, 6]]
+      extinction: [[0, 0], [0.1, 0], [0.4, 2], [1, 8]]
     views:
       - {name: top, eye: [3.14159, 3.14159, 20], target: [3.14159, 3.14159, 3.14159], up: [0, 1, 0]}
       - {name: side, eye: [3.14159, -14, 5], target: [3.14159, 3.14159, 3.14159], up: [0, 0, 1]}

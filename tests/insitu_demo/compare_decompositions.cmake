@@ -6,9 +6,12 @@
 # disjoint ownership with one ghost layer:
 # - slices: bitwise equal. An opaque slice samples one point per pixel from the same nodes with the
 #   same weights wherever the block faces run.
-# - volume: within 1/255 everywhere. Each block's march restarts at its entry point, which moves the
-#   samples by rounding, and a third and fourth rank reassociate the "over" blend (within 1/255 of
-#   one process); both are far below one 8-bit level, so a pixel may round either way, never more.
+# - volume: within 8/255, coverage the same but for 0.5% of the covered pixels. Each block's
+#   march starts at the block's entry point, so the samples along a ray sit elsewhere when the
+#   ray crosses other faces (the volume integral's quadrature changes, not its value), and a third
+#   and fourth rank reassociate the "over" blend (within 1/255 of one process). Measured with
+#   insitu_demo.yaml's transfer function: up to 4/255, no coverage change; stale ghosts or a
+#   missing gap cell give 24-189/255 (and fail the slices and the isosurface too).
 # - isosurface: float marching restarts at each block face, so rays that cross a face differ by
 #   rounding and, on grazing silhouette rays, by a whole hit (the docs measure up to 102/255 on a
 #   few silhouette pixels); with one ghost layer the gap cells' normals are one-sided, so a surface
@@ -28,7 +31,7 @@ foreach(kind slices volume surface)
   if(kind STREQUAL "slices")
     set(bounds 0 0 0)
   elseif(kind STREQUAL "volume")
-    set(bounds 1 1 1)
+    set(bounds 1 8 0.005)
   else()
     set(bounds 0.25 255 0.02)
   endif()
