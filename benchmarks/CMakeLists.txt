@@ -8,3 +8,13 @@ foreach(source ${VISMO_BENCH_SOURCES})
   target_compile_features(${name} PRIVATE cxx_std_20)
   vismo_set_warnings(${name})
 endforeach()
+
+# One in-situ step against standalone render calls of the same images
+# (docs/performance.md, "In-situ publish against standalone renders").
+if(TARGET vismo::insitu)
+  add_executable(publish_against_render publish_against_render.cpp)
+  target_link_libraries(publish_against_render PRIVATE vismo::insitu vismo_spheres)
+  target_include_directories(publish_against_render PRIVATE ${PROJECT_SOURCE_DIR}/src/insitu)
+  target_compile_features(publish_against_render PRIVATE cxx_std_20)
+  vismo_set_warnings(publish_against_render)
+endif()
