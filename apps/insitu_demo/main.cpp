@@ -9,6 +9,7 @@
 #include <fenv.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
