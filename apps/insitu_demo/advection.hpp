@@ -2,10 +2,12 @@
 // array with a uniform drift along z, on the periodic cube [0, 2 pi)^3,
 //   u = U sin x cos y cos z,  v = -U cos x sin y cos z,  w = W,
 // stepped by the donor-cell (first-order upwind, flux form) scheme over
-// the control volumes around the nodes. The face velocities are exactly
-// divergence-free on the grid, so the tracer's total is conserved to
-// rounding and it stays within its initial range (the scheme is monotone
-// for Courant numbers up to 1).
+// the control volumes around the nodes. The face velocities are
+// divergence-free on the grid up to rounding (the differences of sin across
+// a cell cancel in the sum), and each face's flux leaves one node and enters
+// the next, so the tracer's total is conserved to rounding; and
+// while no node sends out more than it holds in a step (Courant number
+// dt (|u| + |v| + |w|) / h at most 1) it stays within its initial range.
 #pragma once
 
 #include <array>
