@@ -11,7 +11,7 @@
 #   ray crosses other faces (the volume integral's quadrature changes, not its value), and a third
 #   and fourth rank reassociate the "over" blend (within 1/255 of one process). Measured with
 #   insitu_demo.yaml's transfer function: up to 4/255, no coverage change; stale ghosts or a
-#   missing gap cell give 24-189/255 (and fail the slices and the isosurface too).
+#   missing gap cell give 10-189/255 (and fail the slices and the isosurface too).
 # - isosurface: float marching restarts at each block face, so rays that cross a face differ by
 #   rounding and, on grazing silhouette rays, by a whole hit (the docs measure up to 102/255 on a
 #   few silhouette pixels); with one ghost layer the gap cells' normals are one-sided, so a surface
