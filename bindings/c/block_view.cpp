@@ -1,5 +1,6 @@
 // Checks a C block description against itself and lays it onto a FieldView:
-// its allocated extents and its ghost widths on every side.
+// its allocated extents, its ghost widths on every side and, when given, its
+// place in the global grid.
 #include "block_view.hpp"
 
 #include <algorithm>
@@ -44,9 +45,42 @@ void check_ghosts(const vismo_block& block, const std::string& field) {
   }
 }
 
+// The C enumeration read as the int a C caller stores: any value may come,
+// and one outside the enumeration is no valid C++ value of it.
+template <class Enum>
+int stored_value(const Enum& value) {
+  int stored = 0;
+  static_assert(sizeof(stored) == sizeof(value), "C enumerations are stored as an int");
+  std::memcpy(&stored, &value, sizeof(stored));
+  return stored;
+}
+
+GridPlacement grid_placement(const vismo_block_placement& p, const std::string& field) {
+  GridPlacement g;
+  const int ownership = stored_value(p.ownership);
+  if (ownership == VISMO_OWNERSHIP_DISJOINT)
+    g.ownership = Ownership::disjoint;
+  else if (ownership == VISMO_OWNERSHIP_SHARED_FACES)
+    g.ownership = Ownership::shared_faces;
+  else
+    refuse(field, "has placement ownership " + std::to_string(ownership) +
+                      " (VISMO_OWNERSHIP_DISJOINT or VISMO_OWNERSHIP_SHARED_FACES expected)");
+  for (int axis = 0; axis < 3; ++axis) {
+    if (p.periodic[axis] != 0 && p.periodic[axis] != 1)
+      refuse(field, std::string("has placement periodic flag ") + std::to_string(p.periodic[axis]) + " along " +
+                        kAxisName[axis] + " (0 or 1 expected)");
+    g.periodic[axis] = p.periodic[axis] == 1;
+  }
+  // The ranges are FieldView's to check, with the owned nodes at hand.
+  g.offset = {p.global_offset[0], p.global_offset[1], p.global_offset[2]};
+  g.global = {p.global_dims[0], p.global_dims[1], p.global_dims[2]};
+  return g;
+}
+
 template <class T>
-FieldView<T> view_of(const vismo_block& block, const std::string& field) {
+FieldView<T> view_of(const vismo_block& block, const vismo_block_placement* placement, const std::string& field) {
   FieldLayout layout;
+  if (placement != nullptr) layout.placement = grid_placement(*placement, field);
   layout.allocated = {block.allocated[0], block.allocated[1], block.allocated[2]};
   GhostWidths ghosts;
   for (int axis = 0; axis < 3; ++axis) {
@@ -63,13 +97,9 @@ FieldView<T> view_of(const vismo_block& block, const std::string& field) {
 
 }  // namespace
 
-AnyField block_view(const vismo_block& block, const std::string& field) {
+AnyField block_view(const vismo_block& block, const vismo_block_placement* placement, const std::string& field) {
   if (block.data == nullptr) refuse(field, "has a null data pointer");
-  // Read as the int C stores: a C caller may pass any value, which would be
-  // no valid value of the C++ enumeration.
-  int type = 0;
-  static_assert(sizeof(type) == sizeof(block.type), "vismo_type is stored as an int");
-  std::memcpy(&type, &block.type, sizeof(type));
+  const int type = stored_value(block.type);
   if (type != VISMO_FLOAT32 && type != VISMO_FLOAT64)
     refuse(field, "has element type " + std::to_string(type) + " (VISMO_FLOAT32 or VISMO_FLOAT64 expected)");
   const std::int64_t expected = allocated_elements(block, field);
@@ -78,8 +108,8 @@ AnyField block_view(const vismo_block& block, const std::string& field) {
                       std::to_string(block.allocated[0]) + "x" + std::to_string(block.allocated[1]) + "x" +
                       std::to_string(block.allocated[2]) + " make " + std::to_string(expected));
   check_ghosts(block, field);
-  if (block.type == VISMO_FLOAT32) return view_of<float>(block, field);
-  return view_of<double>(block, field);
+  if (type == VISMO_FLOAT32) return view_of<float>(block, placement, field);
+  return view_of<double>(block, placement, field);
 }
 
 }  // namespace vismo::detail

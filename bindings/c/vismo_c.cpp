@@ -37,6 +37,22 @@ const char* required_text(const char* text, const char* what) {
   return text;
 }
 
+// The body of vismo_add_field and vismo_add_field_placed (null `placements`:
+// blocks without a place in the global grid).
+void add_blocks(vismo_renderer* renderer, const char* call, const char* name, const vismo_block* blocks,
+                const vismo_block_placement* placements, int block_count) {
+  vismo::Renderer& r = renderer_of(renderer, call);
+  const std::string field = required_text(name, (std::string(call) + ": the field name").c_str());
+  if (block_count < 0 || (block_count > 0 && blocks == nullptr))
+    throw vismo::InvalidArgument("field '" + field + "': " + call + " got " + std::to_string(block_count) +
+                                 " blocks" + (blocks == nullptr ? " and a null block array" : ""));
+  std::vector<vismo::AnyField> views;
+  views.reserve(static_cast<std::size_t>(block_count));
+  for (int b = 0; b < block_count; ++b)
+    views.push_back(block_view(blocks[b], placements == nullptr ? nullptr : &placements[b], field));
+  r.add_field(field, views);
+}
+
 }  // namespace vismo::detail
 
 using namespace vismo::detail;
@@ -68,18 +84,13 @@ vismo_status vismo_create_from_text(const char* yaml, vismo_renderer** renderer)
 
 vismo_status vismo_add_field(vismo_renderer* renderer, const char* name, const vismo_block* blocks,
                              int block_count) {
-  return guarded_call([&] {
-    vismo::Renderer& r = renderer_of(renderer, "vismo_add_field");
-    const std::string field = required_text(name, "vismo_add_field: the field name");
-    if (block_count < 0 || (block_count > 0 && blocks == nullptr))
-      throw vismo::InvalidArgument("field '" + field + "': vismo_add_field got " +
-                                   std::to_string(block_count) + " blocks" +
-                                   (blocks == nullptr ? " and a null block array" : ""));
-    std::vector<vismo::AnyField> views;
-    views.reserve(static_cast<std::size_t>(block_count));
-    for (int b = 0; b < block_count; ++b) views.push_back(block_view(blocks[b], field));
-    r.add_field(field, views);
-  });
+  return guarded_call([&] { add_blocks(renderer, "vismo_add_field", name, blocks, nullptr, block_count); });
+}
+
+vismo_status vismo_add_field_placed(vismo_renderer* renderer, const char* name, const vismo_block* blocks,
+                                    const vismo_block_placement* placements, int block_count) {
+  return guarded_call(
+      [&] { add_blocks(renderer, "vismo_add_field_placed", name, blocks, placements, block_count); });
 }
 
 vismo_status vismo_due(const vismo_renderer* renderer, int64_t step, double time, int* due) {

@@ -14,6 +14,7 @@ module vismo
   public :: vismo_renderer, vismo_create, vismo_add_field, vismo_due, vismo_publish, vismo_close, vismo_destroy
   public :: vismo_version, vismo_last_error
   public :: VISMO_OK, VISMO_ERROR_INVALID_ARGUMENT, VISMO_ERROR_CONFIG, VISMO_ERROR_IO, VISMO_ERROR_RUNTIME
+  public :: VISMO_OWNERSHIP_DISJOINT, VISMO_OWNERSHIP_SHARED_FACES
 
   ! The status codes of vismo.h.
   integer, parameter :: VISMO_OK = 0
@@ -23,6 +24,11 @@ module vismo
   integer, parameter :: VISMO_ERROR_RUNTIME = 4
 
   integer(c_int), parameter :: VISMO_FLOAT32 = 1, VISMO_FLOAT64 = 2
+
+  ! vismo.h's vismo_ownership: who renders the nodes two neighbouring blocks
+  ! both hold (the ownership= of vismo_add_field).
+  integer, parameter :: VISMO_OWNERSHIP_DISJOINT = 1
+  integer, parameter :: VISMO_OWNERSHIP_SHARED_FACES = 2
 
   !> A renderer: made by vismo_create, freed by vismo_destroy.
   type :: vismo_renderer
@@ -42,8 +48,19 @@ module vismo
     real(c_double) :: spacing(3) = 1
   end type c_block
 
+  ! vismo.h's vismo_block_placement, field for field.
+  type, bind(c) :: c_placement
+    integer(c_int64_t) :: global_offset(3) = 0
+    integer(c_int64_t) :: global_dims(3) = 0
+    integer(c_int32_t) :: periodic(3) = 0
+    integer(c_int) :: ownership = 0
+  end type c_placement
+
   !> Registers (or replaces) this rank's block of a field: a rank-3 real32
-  !> or real64 array, x fastest, whose shape must be owned + ghosts.
+  !> or real64 array, x fastest, whose shape must be owned + ghosts; with
+  !> global_offset= (0-based global index of the first owned node) and
+  !> global_dims=, and optionally periodic= and ownership= (default
+  !> VISMO_OWNERSHIP_DISJOINT), placed in the global grid.
   interface vismo_add_field
     module procedure add_field_real32, add_field_real64
   end interface vismo_add_field
@@ -104,6 +121,16 @@ module vismo
       integer(c_int), value :: block_count
       integer(c_int) :: status
     end function c_add_field
+    function c_add_field_placed(renderer, name, blocks, placements, block_count) &
+        bind(c, name="vismo_add_field_placed") result(status)
+      import :: c_block, c_char, c_int, c_placement, c_ptr
+      type(c_ptr), value :: renderer
+      character(kind=c_char), intent(in) :: name(*)
+      type(c_block), intent(in) :: blocks(*)
+      type(c_placement), intent(in) :: placements(*)
+      integer(c_int), value :: block_count
+      integer(c_int) :: status
+    end function c_add_field_placed
     function c_due(renderer, step, time, due) bind(c, name="vismo_due") result(status)
       import :: c_double, c_int, c_int64_t, c_ptr
       type(c_ptr), value :: renderer
@@ -186,40 +213,45 @@ contains
     call report(status, "vismo_create", ierr)
   end subroutine vismo_create
 
-  subroutine add_field_real32(renderer, name, array, owned, origin, spacing, ghosts, ghost_low, ghost_high, ierr)
+  subroutine add_field_real32(renderer, name, array, owned, origin, spacing, ghosts, ghost_low, ghost_high, &
+                             global_offset, global_dims, periodic, ownership, ierr)
     type(vismo_renderer), intent(in) :: renderer
     character(len=*), intent(in) :: name
     real(real32), intent(in), target :: array(:, :, :)
     integer, intent(in) :: owned(3)
     real(real64), intent(in) :: origin(3), spacing(3)
-    integer, intent(in), optional :: ghosts, ghost_low(3), ghost_high(3)
+    integer, intent(in), optional :: ghosts, ghost_low(3), ghost_high(3), global_offset(3), global_dims(3), ownership
+    logical, intent(in), optional :: periodic(3)
     integer, intent(out), optional :: ierr
     type(c_block) :: block
     block%element_type = VISMO_FLOAT32
     if (size(array) > 0 .and. is_contiguous(array)) block%data = c_loc(array)
     call add_block(renderer, name, shape(array, int64), is_contiguous(array), block, owned, origin, spacing, &
-                   ghosts, ghost_low, ghost_high, ierr)
+                   ghosts, ghost_low, ghost_high, global_offset, global_dims, periodic, ownership, ierr)
   end subroutine add_field_real32
 
-  subroutine add_field_real64(renderer, name, array, owned, origin, spacing, ghosts, ghost_low, ghost_high, ierr)
+  subroutine add_field_real64(renderer, name, array, owned, origin, spacing, ghosts, ghost_low, ghost_high, &
+                             global_offset, global_dims, periodic, ownership, ierr)
     type(vismo_renderer), intent(in) :: renderer
     character(len=*), intent(in) :: name
     real(real64), intent(in), target :: array(:, :, :)
     integer, intent(in) :: owned(3)
     real(real64), intent(in) :: origin(3), spacing(3)
-    integer, intent(in), optional :: ghosts, ghost_low(3), ghost_high(3)
+    integer, intent(in), optional :: ghosts, ghost_low(3), ghost_high(3), global_offset(3), global_dims(3), ownership
+    logical, intent(in), optional :: periodic(3)
     integer, intent(out), optional :: ierr
     type(c_block) :: block
     block%element_type = VISMO_FLOAT64
     if (size(array) > 0 .and. is_contiguous(array)) block%data = c_loc(array)
     call add_block(renderer, name, shape(array, int64), is_contiguous(array), block, owned, origin, spacing, &
-                   ghosts, ghost_low, ghost_high, ierr)
+                   ghosts, ghost_low, ghost_high, global_offset, global_dims, periodic, ownership, ierr)
   end subroutine add_field_real64
 
   ! Checks the array against the declared owned nodes and ghosts, completes
-  ! `block` (data and type already set) and registers it.
+  ! `block` (data and type already set) and registers it, placed in the
+  ! global grid when global_offset= and global_dims= are given.
   subroutine add_block(renderer, name, array_shape, contiguous, block, owned, origin, spacing, ghosts, ghost_low, &
-                       ghost_high, ierr)
+                       ghost_high, global_offset, global_dims, periodic, ownership, ierr)
     type(vismo_renderer), intent(in) :: renderer
     character(len=*), intent(in) :: name
     integer(int64), intent(in) :: array_shape(3)
@@ -227,9 +259,11 @@ contains
     type(c_block), intent(inout) :: block
     integer, intent(in) :: owned(3)
     real(real64), intent(in) :: origin(3), spacing(3)
-    integer, intent(in), optional :: ghosts, ghost_low(3), ghost_high(3)
+    integer, intent(in), optional :: ghosts, ghost_low(3), ghost_high(3), global_offset(3), global_dims(3), ownership
+    logical, intent(in), optional :: periodic(3)
     integer, intent(out), optional :: ierr
     integer :: low(3), high(3)
+    type(c_placement) :: placement
     if (present(ghosts) .and. (present(ghost_low) .or. present(ghost_high))) then
       call fail_here(VISMO_ERROR_INVALID_ARGUMENT, "vismo_add_field: field '" // name // &
                      "': give ghosts= or ghost_low=/ghost_high=, not both", ierr)
@@ -261,7 +295,23 @@ contains
     block%ghost_high = int(high, c_int32_t)
     block%origin = origin
     block%spacing = spacing
-    call report(c_add_field(renderer%handle, to_c_string(name), [block], 1_c_int), "vismo_add_field", ierr)
+    if (.not. (present(global_offset) .or. present(global_dims) .or. present(periodic) .or. present(ownership))) then
+      call report(c_add_field(renderer%handle, to_c_string(name), [block], 1_c_int), "vismo_add_field", ierr)
+      return
+    end if
+    if (.not. (present(global_offset) .and. present(global_dims))) then
+      call fail_here(VISMO_ERROR_INVALID_ARGUMENT, "vismo_add_field: field '" // name // &
+                     "': a placement needs both global_offset= and global_dims= (periodic= and ownership= " // &
+                     "are optional)", ierr)
+      return
+    end if
+    placement%global_offset = global_offset
+    placement%global_dims = global_dims
+    placement%ownership = VISMO_OWNERSHIP_DISJOINT
+    if (present(ownership)) placement%ownership = int(ownership, c_int)
+    if (present(periodic)) placement%periodic = merge(1_c_int32_t, 0_c_int32_t, periodic)
+    call report(c_add_field_placed(renderer%handle, to_c_string(name), [block], [placement], 1_c_int), &
+                "vismo_add_field", ierr)
   end subroutine add_block
 
   logical function due_int32(renderer, step, time, ierr) result(due)

@@ -59,6 +59,32 @@ typedef struct vismo_block {
   double spacing[3];
 } vismo_block;
 
+/** Who renders the nodes two neighbouring blocks both hold
+ *  (docs/compositing.md). 0 is neither, so a placement left zeroed is
+ *  refused rather than read as one of them. */
+typedef enum vismo_ownership {
+  /** Every global node is owned by exactly one block, which keeps ghost
+   *  layers copied from its neighbours (finite differences): a block
+   *  renders the cell from its last owned node to the next block's first
+   *  from its first high ghost layer, so it needs one on each axis with a
+   *  neighbour above (or a periodic wrap). */
+  VISMO_OWNERSHIP_DISJOINT = 1,
+  /** Neighbours share the nodes of their common face. */
+  VISMO_OWNERSHIP_SHARED_FACES = 2
+} vismo_ownership;
+
+/** Where a block's owned nodes sit in the global grid. `global_offset` is
+ *  the global index (0-based) of the first owned node along x, y, z,
+ *  `global_dims` the global node count (the wrap copy of a periodic axis not
+ *  counted); `periodic[a]` is 1 when the last node of axis a is followed by
+ *  node 0, else 0. */
+typedef struct vismo_block_placement {
+  int64_t global_offset[3];
+  int64_t global_dims[3];
+  int32_t periodic[3];
+  vismo_ownership ownership;
+} vismo_block_placement;
+
 /** The version of the library, "MAJOR.MINOR.PATCH", and its parts
  *  (any pointer may be null). */
 const char* vismo_version(int* major, int* minor, int* patch);
@@ -85,6 +111,15 @@ vismo_status vismo_create_from_text_fortran_comm(int fortran_comm, const char* y
  *  arrays must stay allocated and unchanged during each publish. */
 vismo_status vismo_add_field(vismo_renderer* renderer, const char* name, const vismo_block* blocks,
                              int block_count);
+
+/** As vismo_add_field, with the place of each block in the global grid:
+ *  `placements[b]` belongs to `blocks[b]` (null `placements` is
+ *  vismo_add_field). Checked against the block: the owned nodes inside the
+ *  global grid, a high ghost layer where a disjoint block renders the cell
+ *  to its neighbour or across a periodic wrap; the message names the field
+ *  and the global node. */
+vismo_status vismo_add_field_placed(vismo_renderer* renderer, const char* name, const vismo_block* blocks,
+                                    const vismo_block_placement* placements, int block_count);
 
 /** Sets *due to 1 when any scene may be drawn at (step, time), else 0; the
  *  same answer on every rank, without communication. */

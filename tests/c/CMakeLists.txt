@@ -30,6 +30,13 @@ add_test(NAME c_api_scenes_trapped COMMAND test_c_api_scenes --traps)
 # Both write the same images.
 set_tests_properties(c_api_scenes c_api_scenes_trapped PROPERTIES RESOURCE_LOCK vismo_c_api_scenes)
 
+# Placed blocks (vismo_add_field_placed) draw what one block of the whole
+# grid draws; again with traps armed.
+vismo_add_c_test(test_c_api_placement)
+add_test(NAME c_api_placement COMMAND test_c_api_placement)
+add_test(NAME c_api_placement_trapped COMMAND test_c_api_placement --traps)
+set_tests_properties(c_api_placement c_api_placement_trapped PROPERTIES RESOURCE_LOCK vismo_c_api_placement)
+
 if(VISMO_WITH_MPI)
   # OpenMPI leaks at exit by design; the sanitizers must not count that.
   set(c_mpi_test_env "OMPI_MCA_rmaps_base_oversubscribe=1")

@@ -103,6 +103,84 @@ static int bad_blocks_name_the_field(vismo_renderer* r) {
   return 0;
 }
 
+/* The 6x5x4 block with one ghost layer (4x3x2 owned nodes) placed in
+ * global grids it does or does not fit, each refusal naming the field; on a
+ * renderer of its own, as some placements are accepted. */
+static int bad_placements_name_the_field(void) {
+  static double values[6 * 5 * 4];
+  const int64_t allocated[3] = {6, 5, 4};
+  const int32_t one[3] = {1, 1, 1}, none[3] = {0, 0, 0};
+  const double origin[3] = {0, 0, 0};
+  vismo_block b = test_block(values, VISMO_FLOAT64, allocated, one, one, origin);
+  const vismo_block_placement fits = {{2, 0, 0}, {8, 3, 2}, {1, 0, 0}, VISMO_OWNERSHIP_DISJOINT};
+  vismo_block_placement p = fits;
+  vismo_renderer* r = NULL;
+
+  CHECK_OK(vismo_create_from_text(kConfig, &r));
+  CHECK_OK(vismo_add_field_placed(r, "rho", &b, &p, 1));
+  CHECK_OK(vismo_add_field_placed(r, "rho", &b, NULL, 1)); /* no placement, as vismo_add_field */
+
+  memset(&p, 0, sizeof p); /* a placement left zeroed is no ownership */
+  CHECK(vismo_add_field_placed(r, "rho", &b, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("field 'rho' has placement ownership 0"));
+
+  p = fits;
+  p.periodic[1] = 2;
+  CHECK(vismo_add_field_placed(r, "rho", &b, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("field 'rho' has placement periodic flag 2 along y (0 or 1 expected)"));
+
+  p = fits;
+  p.global_offset[0] = 5; /* owned nodes 5..8 of 8 */
+  CHECK(vismo_add_field_placed(r, "rho", &b, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("field 'rho' lies outside the global grid along x: owned nodes 5..8 of 8"));
+
+  p = fits;
+  p.global_offset[2] = -1;
+  CHECK(vismo_add_field_placed(r, "rho", &b, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("field 'rho' lies outside the global grid along z"));
+
+  /* Disjoint with a neighbour above along x but no high ghost layer there. */
+  p = fits;
+  p.periodic[0] = 0;
+  b = test_block(values, VISMO_FLOAT64, allocated, one, one, origin);
+  b.ghost_low[0] = 2;
+  b.ghost_high[0] = 0;
+  CHECK(vismo_add_field_placed(r, "rho", &b, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("field 'rho' needs a high ghost layer along x"));
+  CHECK(last_error_mentions("block's first node"));
+
+  /* The last block of a periodic axis renders the wrap cell from its ghost. */
+  p.global_offset[0] = 4;
+  p.periodic[0] = 1;
+  CHECK(vismo_add_field_placed(r, "rho", &b, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("field 'rho' needs a high ghost layer along x"));
+  CHECK(last_error_mentions("periodic wrap"));
+  p.periodic[0] = 0; /* not periodic: the last block needs no ghost above */
+  CHECK_OK(vismo_add_field_placed(r, "rho", &b, &p, 1));
+
+  /* Shared faces: only a periodic axis's last block needs one. */
+  b = test_block(values, VISMO_FLOAT64, allocated, none, none, origin);
+  p = fits;
+  p.ownership = VISMO_OWNERSHIP_SHARED_FACES;
+  p.periodic[0] = 0;
+  p.global_offset[0] = 0;
+  p.global_dims[1] = 5;
+  p.global_dims[2] = 4;
+  CHECK_OK(vismo_add_field_placed(r, "rho", &b, &p, 1));
+  p.global_offset[0] = 2; /* the last block along x of 8 nodes */
+  p.periodic[0] = 1;
+  CHECK(vismo_add_field_placed(r, "rho", &b, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("periodic wrap"));
+
+  p = fits;
+  CHECK(vismo_add_field_placed(NULL, "rho", &b, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("vismo_add_field_placed: the renderer is null"));
+  CHECK(vismo_add_field_placed(r, "rho", NULL, &p, 1) == VISMO_ERROR_INVALID_ARGUMENT);
+  CHECK(last_error_mentions("field 'rho': vismo_add_field_placed got 1 blocks and a null block array"));
+  CHECK_OK(vismo_destroy(r));
+  return 0;
+}
+
 static int publish_without_the_field_names_it(vismo_renderer* r) {
   static double values[3 * 3 * 3];
   const int64_t allocated[3] = {3, 3, 3};
@@ -146,7 +224,8 @@ int main(void) {
     return 1;
   CHECK_OK(vismo_create_from_text(kConfig, &r));
   CHECK(r != NULL);
-  if (bad_blocks_name_the_field(r) || publish_without_the_field_names_it(r)) return 1;
+  if (bad_blocks_name_the_field(r) || publish_without_the_field_names_it(r) || bad_placements_name_the_field())
+    return 1;
   CHECK_OK(vismo_destroy(r));
   if (last_error_is_per_thread()) return 1;
   printf("c api errors: ok\n");

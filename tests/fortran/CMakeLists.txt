@@ -1,6 +1,6 @@
 # The Fortran module's tests, built with the floating-point traps the codes
-# it serves arm (-ffpe-trap=invalid,zero,overflow); the MPI ones run under
-# mpirun at 1 and 2 ranks.
+# it serves arm (-ffpe-trap=invalid,zero,overflow); the MPI ones (including
+# the placements of test_fortran_placement) run under mpirun at 1 and 2 ranks.
 if(NOT TARGET vismo_fortran)
   return()
 endif()
@@ -38,9 +38,14 @@ if(VISMO_WITH_MPI AND MPI_Fortran_FOUND)
 
   vismo_add_fortran_test(test_fortran_mpi MPI::MPI_Fortran)
   vismo_add_fortran_test(test_fortran_stop MPI::MPI_Fortran)
+  vismo_add_fortran_test(test_fortran_placement MPI::MPI_Fortran)
   set(mpi_tests)
   foreach(ranks 1 2)
     add_test(NAME fortran_mpi_np${ranks} COMMAND ${mpirun} ${ranks} ${mpirun_flags} $<TARGET_FILE:test_fortran_mpi>)
+    add_test(NAME fortran_placement_np${ranks}
+             COMMAND ${mpirun} ${ranks} ${mpirun_flags} $<TARGET_FILE:test_fortran_placement>)
+    list(APPEND mpi_tests fortran_placement_np${ranks})
+    set_tests_properties(fortran_placement_np${ranks} PROPERTIES PROCESSORS ${ranks})
     # A failure without ierr stops every rank with the message (and mpirun fails).
     add_test(NAME fortran_stop_config_np${ranks}
              COMMAND sh -c "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --allow-run-as-root \
@@ -72,13 +77,21 @@ $<TARGET_FILE:test_fortran_stop> shape 2>&1; echo exit $?")
   set_tests_properties(fortran_mpi_np1 fortran_mpi_np2 PROPERTIES RESOURCE_LOCK vismo_fortran_mpi)
 endif()
 
-# The demo (apps/fortran_demo), built with traps armed, at 2 and 4 ranks.
+# The demo (apps/fortran_demo), built with traps armed, at 2 and 4 ranks; its
+# images of step 5 are checked against the C++ Renderer's of the fields it
+# wrote at that step (check_demo_images.cpp, run_fortran_demo.cmake says
+# what each comparison allows and why).
 if(TARGET fortran_demo)
+  add_executable(check_demo_images check_demo_images.cpp)
+  target_link_libraries(check_demo_images PRIVATE vismo::insitu PkgConfig::OIIO)
+  target_compile_features(check_demo_images PRIVATE cxx_std_20)
+  vismo_set_warnings(check_demo_images)
   foreach(ranks 2 4)
     add_test(NAME fortran_demo_np${ranks}
              COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:fortran_demo> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                      -DRANKS=${ranks} -DCONFIG=${PROJECT_SOURCE_DIR}/apps/fortran_demo/fortran_demo.yaml
                      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/demo_np${ranks}
+                     -DCHECK=$<TARGET_FILE:check_demo_images>
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fortran_demo.cmake)
     set_tests_properties(fortran_demo_np${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 300
                          ENVIRONMENT "${fortran_mpi_env}")

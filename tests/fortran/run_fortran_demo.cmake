@@ -1,14 +1,15 @@
 # Run by the fortran_demo_np* tests (cmake -P): runs apps/fortran_demo under mpirun in a fresh folder
 # for 10 steps of a 16^3 grid and checks that every image of steps 0, 5 and 10 is there and that the
-# images change as the density moves.
-foreach(var DEMO MPIEXEC RANKS CONFIG WORK_DIR)
+# images change as the density moves; then CHECK (check_demo_images) renders the fields the demo wrote
+# at step 5 through the C++ Renderer in one process and compares the images of that step.
+foreach(var DEMO MPIEXEC RANKS CONFIG WORK_DIR CHECK)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "run_fortran_demo.cmake: -D${var}=... is required")
   endif()
 endforeach()
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
-execute_process(COMMAND ${MPIEXEC} -np ${RANKS} --oversubscribe --allow-run-as-root "${DEMO}" "${CONFIG}" 10 16
+execute_process(COMMAND ${MPIEXEC} -np ${RANKS} --oversubscribe --allow-run-as-root "${DEMO}" "${CONFIG}" 10 16 5
                 WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fortran_demo at ${RANKS} ranks failed (${rc}):\n${out}\n${err}")
@@ -29,3 +30,33 @@ foreach(image blob_orbit_0 cloud_top)
     message(FATAL_ERROR "fortran_demo at ${RANKS} ranks: ${image} did not change from step 0 to step 10")
   endif()
 endforeach()
+
+# check_demo_images CONFIG DEMO_DIR MODE [SCENE:MAX_PIXELS:MAX_LEVELS ...]; each run also requires the
+# same pixels covered as the demo's images (a seam is a missing cell, so missing pixels).
+function(check_images mode)
+  execute_process(COMMAND "${CHECK}" "${CONFIG}" "${WORK_DIR}" ${mode} ${ARGN}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "${mode}:\n${out}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "fortran_demo at ${RANKS} ranks: its images of step 5 differ from the C++ renderer's "
+                        "(${mode}, ${rc}):\n${out}\n${err}")
+  endif()
+endfunction()
+
+# The same blocks (owned nodes, ghost layer, placement) in one process: the same rays over the same
+# blocks, the same image. Bitwise: isosurface and slice (depth compositing is exact), and the volume
+# too (its `over` compositing is exact at 2 ranks; at 4, measured bitwise as well).
+check_images(blocks)
+
+# The global grid as one periodic block, as one rank of the demo registers it (bitwise equal to
+# `mpirun -np 1`). The pixels covered must be the same. The shading differs where the isosurface
+# crosses a rank face along x (x = 0.5): with one ghost layer the normals of the cell between two
+# ranks' nodes are one-sided differences, central ones within one block (docs/compositing.md; with
+# `options: {normals: none}` these images are bitwise equal). Measured: 32 pixels up to 21/255 and
+# 15 up to 27/255 at 2 and 4 ranks. At 4 ranks the side view of the volume looks across the rank
+# face at y = 0.5, where each block's march starts afresh at its own entry point: 235 pixels by 1/255.
+set(assembled_tolerances "blob:40:32")
+if(RANKS GREATER 2)
+  list(APPEND assembled_tolerances "cloud:300:1")
+endif()
+check_images(assembled ${assembled_tolerances})
