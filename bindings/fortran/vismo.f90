@@ -263,7 +263,6 @@ contains
     logical, intent(in), optional :: periodic(3)
     integer, intent(out), optional :: ierr
     integer :: low(3), high(3)
-    type(c_placement) :: placement
     if (present(ghosts) .and. (present(ghost_low) .or. present(ghost_high))) then
       call fail_here(VISMO_ERROR_INVALID_ARGUMENT, "vismo_add_field: field '" // name // &
                      "': give ghosts= or ghost_low=/ghost_high=, not both", ierr)
@@ -297,22 +296,29 @@ contains
     block%spacing = spacing
     if (.not. (present(global_offset) .or. present(global_dims) .or. present(periodic) .or. present(ownership))) then
       call report(c_add_field(renderer%handle, to_c_string(name), [block], 1_c_int), "vismo_add_field", ierr)
-      return
-    end if
-    if (.not. (present(global_offset) .and. present(global_dims))) then
+    else if (present(global_offset) .and. present(global_dims)) then
+      call report(c_add_field_placed(renderer%handle, to_c_string(name), [block], &
+                                     [placement_of(global_offset, global_dims, periodic, ownership)], 1_c_int), &
+                  "vismo_add_field", ierr)
+    else
       call fail_here(VISMO_ERROR_INVALID_ARGUMENT, "vismo_add_field: field '" // name // &
                      "': a placement needs both global_offset= and global_dims= (periodic= and ownership= " // &
                      "are optional)", ierr)
-      return
     end if
+  end subroutine add_block
+
+  ! The C placement of vismo_add_field's arguments: no axis periodic and
+  ! disjoint ownership unless given. The C library checks the values.
+  type(c_placement) function placement_of(global_offset, global_dims, periodic, ownership) result(placement)
+    integer, intent(in) :: global_offset(3), global_dims(3)
+    logical, intent(in), optional :: periodic(3)
+    integer, intent(in), optional :: ownership
     placement%global_offset = global_offset
     placement%global_dims = global_dims
     placement%ownership = VISMO_OWNERSHIP_DISJOINT
     if (present(ownership)) placement%ownership = int(ownership, c_int)
     if (present(periodic)) placement%periodic = merge(1_c_int32_t, 0_c_int32_t, periodic)
-    call report(c_add_field_placed(renderer%handle, to_c_string(name), [block], [placement], 1_c_int), &
-                "vismo_add_field", ierr)
-  end subroutine add_block
+  end function placement_of
 
   logical function due_int32(renderer, step, time, ierr) result(due)
     type(vismo_renderer), intent(in) :: renderer
