@@ -4,3 +4,7 @@
 
 static_assert(VISMO_OK == 0, "VISMO_OK is 0 in C and C++");
 static_assert(sizeof(vismo_block) > 0, "vismo_block is a complete type");
+// The Fortran module declares vismo_block_placement member for member
+// (bind(c)): three int64 offsets, three int64 counts, three int32 flags and
+// the int of the enumeration, without padding.
+static_assert(sizeof(vismo_block_placement) == 64, "vismo_block_placement has the layout vismo.f90 declares");
