@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "vismo/composite.hpp"
+#include "vismo/detail/composite_operators.hpp"
 #include "vismo/detail/sparse_image.hpp"
 
 namespace {

@@ -52,7 +52,7 @@ struct Workload {
     for (int y = 0; y < kHeight; y += 16)
       for (int x = 0; x < kWidth; x += 64) {
         vismo::detail::RayQueue q;
-        vismo::detail::build_ray_queue(camera, kWidth, kHeight, vismo::detail::PixelRect{x, y, x + 64, y + 16}, frame, active,
+        vismo::detail::build_ray_queue(camera, kWidth, kHeight, vismo::PixelRect{x, y, x + 64, y + 16}, frame, active,
                                1.0f, nullptr, nullptr, iso.opaque_threshold, q);
         rays += q.size();
         if (q.size() > 0) tiles.push_back(std::move(q));

@@ -58,7 +58,7 @@ void BM_RayQueue(benchmark::State& state) {
   const QueueCase c(static_cast<int>(state.range(0)), 1.0 / state.range(1), static_cast<int>(state.range(2)),
                     state.range(3) != 0, state.range(4) != 0);
   const int w = 2048, h = 1024;
-  const vismo::detail::PixelRect rect = vismo::detail::screen_footprint(c.camera, w, h, c.frame.box);
+  const vismo::PixelRect rect = vismo::detail::screen_footprint(c.camera, w, h, c.frame.box);
   vismo::detail::RayQueue queue;
   for (auto _ : state) {
     queue.clear();

@@ -15,7 +15,7 @@ namespace {
 using vismo::Box3;
 using vismo::Camera;
 using vismo::detail::intersect_box;
-using vismo::detail::PixelRect;
+using vismo::PixelRect;
 using vismo::Ray;
 using vismo::Vec3d;
 

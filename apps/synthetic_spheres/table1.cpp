@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/vismo.hpp"
 
 namespace vismo::spheres {

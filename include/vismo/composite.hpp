@@ -11,18 +11,24 @@
 
 #include "vismo/camera.hpp"
 #include "vismo/communicator.hpp"
-#include "vismo/detail/composite_operators.hpp"
 #include "vismo/field.hpp"
 #include "vismo/field_set.hpp"
 #include "vismo/image.hpp"
-#include "vismo/detail/ray_queue.hpp"
+#include "vismo/pixel_rect.hpp"
 #include "vismo/render.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo {
 
-using detail::CompositeOperator;
-using detail::PixelRect;
+/// Which operator merges two layers.
+enum class CompositeOperator {
+  /// Keeps the pixel with the smaller depth (the front one on a tie). Exact
+  /// for opaque surfaces whatever the order of the ranks.
+  depth,
+  /// front + (1 - front.alpha) * back on premultiplied colour, depth of the
+  /// front where it shows anything. Needs the ranks in visibility order.
+  over,
+};
 
 /// How the layers travel between ranks (docs/compositing.md compares them).
 enum class CompositeStrategy {

@@ -151,7 +151,7 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
 
   const Clock::time_point t_exchange = Clock::now();
   detail::SparseImage local(0, region.area());
-  if (mine.layer.width() != 0) local = encode_layer(mine.layer, region, info.bounds);
+  if (mine.layer.width() != 0) local = detail::encode_layer(mine.layer, region, info.bounds);
   else local.fill_rest_inactive();
   detail::SparseImage share;
   switch (stats.strategy) {

@@ -7,6 +7,7 @@
 
 #include "vismo/communicator.hpp"
 #include "vismo/composite.hpp"
+#include "vismo/detail/composite_operators.hpp"
 #include "vismo/detail/sparse_image.hpp"
 
 namespace vismo::detail {

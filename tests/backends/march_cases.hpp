@@ -161,7 +161,7 @@ inline MarchCase make_case(const CaseSpec& spec) {
   vismo::detail::RayQueue all;
   const vismo::Box3 box = vismo::field_bounds(c.field);
   const vismo::detail::BlockFrame frame{box, origin, spacing};
-  vismo::detail::build_ray_queue(c.camera, c.width, c.height, vismo::detail::PixelRect{0, 0, c.width, c.height}, frame, c.active,
+  vismo::detail::build_ray_queue(c.camera, c.width, c.height, vismo::PixelRect{0, 0, c.width, c.height}, frame, c.active,
                          step, nullptr, nullptr, c.iso.opaque_threshold, all);
   c.rays = all.size();
   for (std::size_t from = 0; from < all.size();) {

@@ -9,6 +9,7 @@
 #include "distributed_fixture.hpp"
 #include "thread_communicator.hpp"
 #include "vismo/composite.hpp"
+#include "vismo/detail/composite_operators.hpp"
 #include "vismo/detail/sparse_image.hpp"
 #include "vismo/statistics.hpp"
 #include "../../src/composite/strategies.hpp"

@@ -1,19 +1,12 @@
-// The two ways to merge the layers of two ranks: nearest depth (opaque
-// scenes, any order) and premultiplied "over" (translucent scenes, front first).
+// The per-pixel and sparse-image forms of the two CompositeOperators
+// (composite.hpp): nearest depth (opaque scenes, any order) and
+// premultiplied "over" (translucent scenes, front first).
 #pragma once
 
+#include "vismo/composite.hpp"
 #include "vismo/detail/sparse_image.hpp"
 
 namespace vismo::detail {
-
-enum class CompositeOperator {
-  /// Keeps the pixel with the smaller depth (the front one on a tie). Exact
-  /// for opaque surfaces whatever the order of the ranks.
-  depth,
-  /// front + (1 - front.alpha) * back on premultiplied colour, depth of the
-  /// front where it shows anything. Needs the ranks in visibility order.
-  over,
-};
 
 /// Nearest of two pixels; `front` wins ties so that results do not depend
 /// on floating-point noise between equal depths.

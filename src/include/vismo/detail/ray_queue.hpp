@@ -13,6 +13,7 @@
 #include "vismo/detail/active_run_search.hpp"
 #include "vismo/detail/block_table.hpp"
 #include "vismo/camera.hpp"
+#include "vismo/pixel_rect.hpp"
 #include "vismo/vec3.hpp"
 
 namespace vismo::detail {
@@ -102,17 +103,6 @@ inline bool intersect_box(const Ray& ray, const Box3& box, double& t_enter, doub
   t_enter = t_near;
   t_exit = t_far;
   return true;
-}
-
-/// A half-open rectangle of pixels [x0, x1) x [y0, y1).
-struct PixelRect {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool empty() const { return x1 <= x0 || y1 <= y0; }
-  std::int64_t area() const { return empty() ? 0 : std::int64_t{x1 - x0} * (y1 - y0); }
-};
-
-inline PixelRect intersect(PixelRect a, PixelRect b) {
-  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
 }
 
 /// A conservative pixel rectangle containing every pixel whose ray can meet

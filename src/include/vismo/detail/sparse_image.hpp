@@ -10,7 +10,7 @@
 
 #include "vismo/communicator.hpp"
 #include "vismo/image.hpp"
-#include "vismo/detail/ray_queue.hpp"
+#include "vismo/pixel_rect.hpp"
 
 namespace vismo::detail {
 
