@@ -11,6 +11,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   backends.cpp
   backend_scalar.cpp
   colormap.cpp
+  common_grid.cpp
   hit_polish.cpp
   image.cpp
   image_io_loader.cpp

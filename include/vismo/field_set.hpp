@@ -36,10 +36,6 @@ inline std::vector<AnyField> select_fields(const std::vector<FieldSet>& blocks, 
   return out;
 }
 
-/// Throws InvalidArgument naming the field when the fields of `set` do not
-/// share one grid (dims, origin, spacing).
-void require_common_grid(const FieldSet& set);
-
 /// Each field as a block of its own set: the single-field form of the calls.
 inline std::vector<FieldSet> one_field_per_block(const std::vector<AnyField>& blocks) {
   std::vector<FieldSet> out;

@@ -1,6 +1,8 @@
 // Registration of the simulation's fields.
 #include "field_registry.hpp"
 
+#include "vismo/detail/common_grid.hpp"
+
 namespace vismo::detail {
 namespace {
 
