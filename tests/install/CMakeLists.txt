@@ -2,12 +2,19 @@
 if(NOT VISMO_INSTALL)
   return()
 endif()
+# What include/ may hold once installed, and what it must.
+include(VismoPublicHeaders)
+set(public_files ${VISMO_PUBLIC_HEADERS} ${VISMO_PUBLIC_HEADERS_C} ${VISMO_PUBLIC_HEADERS_MPI}
+    ${VISMO_PUBLIC_HEADERS_C_MPI} ${VISMO_PUBLIC_FORTRAN_MODULES})
+string(REPLACE ";" "," public_files "${public_files}")
+string(REPLACE ";" "," core_headers "${VISMO_PUBLIC_HEADERS}")
 # A CTest test that installs the built vismo into a staging prefix and builds and runs a separate
 # consumer project against it with find_package(vismo), as a user of the installed package would.
 add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND}
                  -DVISMO_BUILD_DIR=${PROJECT_BINARY_DIR}
                  -DVISMO_VERSION=${PROJECT_VERSION}
+                 "-DPUBLIC_FILES=${public_files}" "-DCORE_HEADERS=${core_headers}"
                  -DSTAGING_DIR=${CMAKE_CURRENT_BINARY_DIR}/staging
                  -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DCONSUMER_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-build
@@ -27,6 +34,7 @@ add_test(NAME install_consumer_static
                  -DVISMO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DVISMO_BUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}/static-build
                  -DVISMO_VERSION=${PROJECT_VERSION}
+                 "-DPUBLIC_FILES=${public_files}" "-DCORE_HEADERS=${core_headers}"
                  -DSTAGING_DIR=${CMAKE_CURRENT_BINARY_DIR}/static-staging
                  -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DCONSUMER_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/static-consumer-build

@@ -1,7 +1,8 @@
 # Run by the install_consumer tests (cmake -P): installs a build tree into a staging prefix, checks
 # that the installed headers stay free of the optional dependencies, then configures, builds and runs
 # tests/install/consumer against that prefix with the same generator and compiler.
-foreach(var VISMO_BUILD_DIR VISMO_VERSION STAGING_DIR CONSUMER_SOURCE_DIR CONSUMER_BINARY_DIR GENERATOR CXX_COMPILER)
+foreach(var VISMO_BUILD_DIR VISMO_VERSION STAGING_DIR CONSUMER_SOURCE_DIR CONSUMER_BINARY_DIR GENERATOR CXX_COMPILER
+            PUBLIC_FILES CORE_HEADERS)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "run_consumer.cmake: -D${var}=... is required")
   endif()
@@ -79,6 +80,33 @@ if(offenders)
 endif()
 list(LENGTH installed_headers header_count)
 message(STATUS "install_consumer: ${header_count} installed headers free of Highway, MPI, yaml-cpp, OpenImageIO")
+
+# include/ holds the public headers (cmake/VismoPublicHeaders.cmake) and nothing else: no internal
+# header (src/include/vismo/detail) is installed, and every core header is.
+cmake_policy(SET CMP0057 NEW)  # if(... IN_LIST ...)
+string(REPLACE "," ";" public_files "${PUBLIC_FILES}")
+string(REPLACE "," ";" core_headers "${CORE_HEADERS}")
+file(GLOB_RECURSE installed_files RELATIVE "${STAGING_DIR}/include" "${STAGING_DIR}/include/*")
+# The entries of list variable `names` that list variable `allowed` lacks, one line each.
+function(paths_outside out names allowed)
+  set(lines "")
+  foreach(name ${${names}})
+    if(NOT name IN_LIST ${allowed})
+      string(APPEND lines "\n  include/${name}")
+    endif()
+  endforeach()
+  set(${out} "${lines}" PARENT_SCOPE)
+endfunction()
+paths_outside(not_public installed_files public_files)
+if(not_public)
+  message(FATAL_ERROR "install_consumer: installed files that are not public headers:${not_public}")
+endif()
+paths_outside(missing core_headers installed_files)
+if(missing)
+  message(FATAL_ERROR "install_consumer: public headers not installed:${missing}")
+endif()
+list(LENGTH installed_files file_count)
+message(STATUS "install_consumer: include/ holds ${file_count} files, all public")
 
 # A sanitized libvismo needs the sanitizer runtime in the executable that loads it, so the consumer is
 # compiled and linked with the same -fsanitize flags as the build under test.
