@@ -1,6 +1,6 @@
 // Cost of the block survey of one subdomain of the paper's scene (n = 240,
 // macro cells of 8 cells, the default, or 4) on 1 and 2 threads, with the
-// portable row fold and the backend's SIMD one (detail::rows_survey()). The
+// portable row fold and the default backend's SIMD one (its survey_rows). The
 // bytes/s counter compares it with reading the field once.
 // BM_SurveyStep times the steps after the range fold, and the whole one-pass
 // survey of prepare_block, on Table 1 scenes (K spheres per axis, radius
@@ -15,12 +15,14 @@
 
 namespace {
 
+const vismo::detail::BackendOps& default_backend() { return *vismo::detail::find_backend(vismo::Backend::automatic); }
+
 void BM_BlockSurvey(benchmark::State& state) {
   vismo::spheres::Params params;
   const std::vector<float> values = vismo::spheres::make_subdomain(params);
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
   const int threads = static_cast<int>(state.range(0));
-  const vismo::SurveyRowsFloat rows = state.range(1) != 0 ? vismo::detail::rows_survey() : nullptr;
+  const vismo::SurveyRowsFloat rows = state.range(1) != 0 ? default_backend().survey_rows : nullptr;
   const int block = static_cast<int>(state.range(2));
   for (auto _ : state) {
     vismo::BlockTable table = vismo::build_block_table(view, block, threads, rows);
@@ -41,12 +43,12 @@ void BM_SurveyStep(benchmark::State& state) {
   const int threads = 2;
   const std::vector<float> values = vismo::spheres::make_subdomain(params);
   const vismo::FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
-  const vismo::BlockTable table = vismo::build_block_table(view, block, threads, vismo::detail::rows_survey());
+  const vismo::BlockTable table = vismo::build_block_table(view, block, threads, default_backend().survey_rows);
   const float level = 1.0f;
   const std::vector<std::uint8_t> active = vismo::active_blocks(table, &level, 1);
   std::int64_t active_count = 0;
   for (std::uint8_t a : active) active_count += a;
-  const vismo::BoxDifferencesFloat boxes = vismo::detail::box_differences();
+  const vismo::BoxDifferencesFloat boxes = default_backend().box_differences;
   for (auto _ : state) {
     float difference[3], second[3];
     std::vector<std::uint8_t> marks;
@@ -59,7 +61,7 @@ void BM_SurveyStep(benchmark::State& state) {
         break;
       case kOnePassSurvey:
         benchmark::DoNotOptimize(vismo::survey_active_cells(view, block, &level, 1, marks, difference, nullptr, threads,
-                                                            vismo::detail::rows_survey(), boxes)
+                                                            default_backend().survey_rows, boxes)
                                      .min.data());
         break;
     }

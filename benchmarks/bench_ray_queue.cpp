@@ -49,7 +49,7 @@ struct QueueCase {
       skip_words.resize(skip.size());
       vismo::pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), skip_words.data());
       grid.skip_words = skip_words.data();
-      grid.search_runs = vismo::detail::active_run_search();
+      grid.search_runs = vismo::detail::find_backend(vismo::Backend::automatic)->active_run_search;
     }
   }
 };

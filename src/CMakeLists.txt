@@ -4,6 +4,17 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   backends.cpp
   backend_scalar.cpp
   colormap.cpp
+  frame/agree.cpp
+  frame/composite.cpp
+  frame/fingerprint.cpp
+  frame/layer.cpp
+  frame/march.cpp
+  frame/merge.cpp
+  frame/output.cpp
+  frame/plan.cpp
+  frame/queue.cpp
+  frame/survey.cpp
+  frame/validation.cpp
   hit_polish.cpp
   image.cpp
   image_io_loader.cpp
@@ -49,17 +60,28 @@ vismo_set_warnings(vismo)
 
 # Backends beyond scalar: object libraries whose code goes into libvismo, so
 # the installed target needs none of their dependencies (Highway) in consumers.
+# Each adds its table to the registry below: a generated translation unit of
+# libvismo itself, so a static libvismo keeps every backend it lists.
+set(vismo_backend_includes "")
+set(vismo_backend_entries "")
 if(VISMO_WITH_HIGHWAY)
   add_subdirectory(${PROJECT_SOURCE_DIR}/backends/highway ${PROJECT_BINARY_DIR}/backends/highway)
   target_sources(vismo PRIVATE $<TARGET_OBJECTS:vismo_backend_highway>)
   target_link_libraries(vismo PRIVATE hwy::hwy)
-  target_compile_definitions(vismo PRIVATE VISMO_HAVE_HIGHWAY)
+  string(APPEND vismo_backend_includes "#include \"backends/highway/backend_highway.hpp\"\n")
+  string(APPEND vismo_backend_entries ", &highway_backend_ops()")
 endif()
 if(VISMO_WITH_VE)
   add_subdirectory(${PROJECT_SOURCE_DIR}/backends/ve ${PROJECT_BINARY_DIR}/backends/ve)
   target_sources(vismo PRIVATE $<TARGET_OBJECTS:vismo_backend_ve>)
-  target_compile_definitions(vismo PRIVATE VISMO_HAVE_VE)
+  string(APPEND vismo_backend_includes "#include \"backends/ve/backend_ve.hpp\"\n")
+  string(APPEND vismo_backend_entries ", &ve_backend_ops()")
 endif()
+set(VISMO_BACKEND_INCLUDES "${vismo_backend_includes}")
+set(VISMO_BACKEND_ENTRIES "${vismo_backend_entries}")
+configure_file(backend_registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/backend_registry.cpp @ONLY)
+target_sources(vismo PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/backend_registry.cpp)
+target_include_directories(vismo PRIVATE ${PROJECT_SOURCE_DIR})
 
 # Level statistics and distributed rendering (MPI-free: any vismo::Communicator),
 # and the MPI transport as its own target vismo::mpi.

@@ -1,4 +1,5 @@
-// The scalar backend: the kernels over ScalarLaneOps, the reference for all others.
+// The scalar backend: the kernels over ScalarLaneOps and the portable ray
+// set-up, run search and survey folds, the reference for all others.
 #include "backends.hpp"
 #include "vismo/kernels/iso_marcher_impl.hpp"
 #include "vismo/kernels/scene_marcher_impl.hpp"
@@ -7,14 +8,20 @@
 
 namespace vismo::detail {
 
-const BackendEntry& scalar_backend() {
-  static const BackendEntry entry{
-      Backend::scalar, "scalar",
-      [](int batch_size) { return kernels::make_iso_marcher<ScalarLaneOps>(batch_size); },
-      [] { return std::string("none"); }, kernels::sample_points<ScalarLaneOps, float>,
+const BackendOps& scalar_backend_ops() {
+  static const BackendOps ops{
+      Backend::scalar,
+      "scalar",
+      [] { return std::string("none"); },
+      &survey_rows_float,
+      &box_differences_float,
+      &setup_row_rays,
+      &next_active_runs,
+      kernels::sample_points<ScalarLaneOps, float>,
       kernels::sample_points<ScalarLaneOps, double>,
+      [](int batch_size) { return kernels::make_iso_marcher<ScalarLaneOps>(batch_size); },
       [](int batch_size) { return kernels::make_scene_marcher<ScalarLaneOps>(batch_size); }};
-  return entry;
+  return ops;
 }
 
 }  // namespace vismo::detail

@@ -1,7 +1,6 @@
 // Looking up compiled backends by id and name.
 #include "backends.hpp"
 
-#include <algorithm>
 #include <vector>
 
 #include "vismo/error.hpp"
@@ -15,39 +14,21 @@ namespace vismo {
 
 namespace {
 
-std::vector<const detail::BackendEntry*> compiled_backends() {
-  std::vector<const detail::BackendEntry*> all{&detail::scalar_backend()};
-#if defined(VISMO_HAVE_HIGHWAY)
-  all.push_back(&detail::highway_backend());
-#endif
-#if defined(VISMO_HAVE_VE)
-  all.push_back(&detail::ve_backend());
-#endif
-  return all;
-}
-
 Backend configured_default() {
   const Backend wanted = Backend::VISMO_DEFAULT_BACKEND;
-  for (const auto* e : compiled_backends())
-    if (e->id == wanted) return wanted;
+  for (const auto* ops : detail::compiled_backends())
+    if (ops->id == wanted) return wanted;
   return Backend::scalar;
 }
 
 }  // namespace
 
-const detail::BackendEntry* detail::find_backend(Backend backend) {
+const detail::BackendOps* detail::find_backend(Backend backend) {
   if (backend == Backend::automatic) backend = configured_default();
-  for (const auto* e : compiled_backends())
-    if (e->id == backend) return e;
+  for (const auto* ops : compiled_backends())
+    if (ops->id == backend) return ops;
   return nullptr;
 }
-
-#if !defined(VISMO_HAVE_HIGHWAY)
-RowRaySetup detail::row_ray_setup() { return &setup_row_rays; }
-ActiveRunSearch detail::active_run_search() { return &next_active_runs; }
-SurveyRowsFloat detail::rows_survey() { return &survey_rows_float; }
-BoxDifferencesFloat detail::box_differences() { return &box_differences_float; }
-#endif
 
 const char* backend_name(Backend backend) {
   switch (backend) {
@@ -67,8 +48,8 @@ Backend parse_backend(const std::string& name) {
 
 std::vector<Backend> available_backends() {
   std::vector<Backend> out{configured_default()};
-  for (const auto* e : compiled_backends())
-    if (e->id != out.front()) out.push_back(e->id);
+  for (const auto* ops : detail::compiled_backends())
+    if (ops->id != out.front()) out.push_back(ops->id);
   return out;
 }
 

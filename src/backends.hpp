@@ -1,10 +1,17 @@
-// The table of compiled backends the renderer chooses from at run time.
+// The backend interface: every operation of a frame that a backend may do
+// its own way, as one table per backend. A render looks its table up once
+// (the plan) and hands it down, so the backend it names is the only one
+// whose code runs. Backends define their tables (backends/*), the generated
+// registry (backend_registry.cpp.in) lists the ones compiled in, and the
+// library core only reads them.
 #pragma once
 
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "vismo/active_run_search.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/iso_marcher.hpp"
@@ -20,45 +27,46 @@ template <class T>
 using SamplePoints = void (*)(const GridAccess<T>& grid, const float* x, const float* y, const float* z,
                               std::size_t count, float* out);
 
-struct BackendEntry {
+/// One backend's operations. Those of the ray queue and the block survey
+/// must agree bit for bit with the scalar reference (the per-target tests
+/// hold them to it), so every backend builds the same queue and the same
+/// block tables; the marchers and slice samples are the backends' own.
+struct BackendOps {
   Backend id;
   const char* name;
-  /// A marcher at the given batch size (one of kBatchSizes).
-  std::unique_ptr<IsoMarcher> (*make_iso_marcher)(int batch_size);
   /// The instruction set the backend runs on this CPU.
   std::string (*simd_target)();
+
+  /// Block survey: the rows fold and the neighbour-difference fold over
+  /// unit-stride float nodes (survey_rows_float, box_differences_float).
+  SurveyRowsFloat survey_rows;
+  BoxDifferencesFloat box_differences;
+
+  /// Ray queue: a tile row's ray set-up (setup_row_rays) and the batched
+  /// traversal of the active macro cells (next_active_runs), which the
+  /// marchers also use through ActiveGrid::search_runs.
+  RowRaySetup row_ray_setup;
+  ActiveRunSearch active_run_search;
+
   /// Opaque slices: kernels::sample_points over the backend's lane ops.
   SamplePoints<float> sample_points_float;
   SamplePoints<double> sample_points_double;
-  /// The mixed-scene (volume, several fields, translucent slices) marcher.
+
+  /// Marchers at the given batch size (one of kBatchSizes): isosurfaces of
+  /// one field, and mixed scenes (volume, several fields, translucent slices).
+  std::unique_ptr<IsoMarcher> (*make_iso_marcher)(int batch_size);
   std::unique_ptr<SceneMarcher> (*make_scene_marcher)(int batch_size);
 };
 
-/// nullptr when `backend` is not compiled into this build.
-const BackendEntry* find_backend(Backend backend);
+/// The scalar backend, the reference for all others (part of the core).
+const BackendOps& scalar_backend_ops();
 
-// Each compiled backend defines its entry.
-const BackendEntry& scalar_backend();
-#if defined(VISMO_HAVE_HIGHWAY)
-const BackendEntry& highway_backend();
-/// The Highway scene marcher for the best target of this CPU.
-std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_size);
-#endif
+/// Every backend compiled into this build, scalar first. Defined by the
+/// registry that the build generates from the backends it compiles.
+const std::vector<const BackendOps*>& compiled_backends();
 
-/// The fastest ray-queue set-up compiled in (every backend uses it: it
-/// agrees bit for bit with setup_row_rays, so the queue is the same).
-RowRaySetup row_ray_setup();
-/// The fastest batched traversal of the active macro cells compiled in
-/// (agrees bit for bit with next_active_runs).
-ActiveRunSearch active_run_search();
-/// The fastest block-survey rows fold compiled in (agrees with
-/// survey_rows_float as SurveyRowsFloat requires).
-SurveyRowsFloat rows_survey();
-/// The fastest neighbour-difference fold of active_max_difference compiled
-/// in (agrees bit for bit with box_differences_float).
-BoxDifferencesFloat box_differences();
-#if defined(VISMO_HAVE_VE)
-const BackendEntry& ve_backend();
-#endif
+/// The table of `backend` (automatic: the configured default); nullptr
+/// when it is not compiled into this build.
+const BackendOps* find_backend(Backend backend);
 
 }  // namespace vismo::detail

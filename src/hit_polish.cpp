@@ -256,26 +256,6 @@ AnyPolishBlock polish_block(const AnyField& any) {
 
 }  // namespace
 
-void validate_hit_arithmetic(const Scene& scene) {
-  const HitArithmetic arithmetic = scene.options.hit_arithmetic;
-  require(arithmetic == HitArithmetic::float32 || arithmetic == HitArithmetic::float64,
-          "options.hit_arithmetic must be float32 or float64");
-  if (arithmetic == HitArithmetic::float32) return;
-  const std::string why =
-      "options.hit_arithmetic: float64 re-solves the first hit of opaque isosurfaces only; ";
-  require(!scene.volume, why + "scene.volume blends a volume in (use float32)");
-  for (std::size_t k = 0; k < scene.slices.size(); ++k)
-    require(scene.slices[k].opacity >= 1.0f,
-            why + "scene.slices[" + std::to_string(k) + "] is translucent (use float32)");
-  for (std::size_t k = 0; k < scene.isosurfaces.size(); ++k) {
-    const Isosurface& s = scene.isosurfaces[k];
-    const std::string key = "scene.isosurfaces[" + std::to_string(k) + "]";
-    require(s.opacity >= 1.0f, why + key + " is translucent (use float32)");
-    require(s.field == scene.isosurfaces.front().field,
-            why + key + " names another field than scene.isosurfaces[0] (use float32)");
-  }
-}
-
 FirstHitPolish::FirstHitPolish(const std::vector<AnyField>& blocks, const Scene& scene, const Camera& camera,
                                const float* clip_depth, Image& image, int threads)
     : blocks_(blocks),

@@ -14,12 +14,6 @@
 
 namespace vismo::detail {
 
-/// Throws InvalidArgument naming options.hit_arithmetic for a value that is
-/// not an enumerator, or for float64 with a scene it does not apply to: a
-/// volume, a translucent slice or isosurface, or isosurfaces of several
-/// fields (pixels there blend several layers, not one opaque hit).
-void validate_hit_arithmetic(const Scene& scene);
-
 /// With options.hit_arithmetic float64 (else nothing: float32 costs no
 /// pass and no memory), solves again in double the first hits of this
 /// rank's layer `image`, block by block as they are marched, each in the

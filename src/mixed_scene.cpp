@@ -5,20 +5,12 @@
 #include <cmath>
 #include <limits>
 
-#include "backends.hpp"
 #include "require.hpp"
 #include "vismo/error.hpp"
 #include "vismo/grid_access.hpp"
 
 namespace vismo::detail {
 namespace {
-
-// The narrowest value range a value table may span: its nodes per unit
-// value, 255 / span, must stay finite in float.
-constexpr double kSmallestTableSpan = 1e-30;
-
-
-bool translucent(const Slice& s) { return s.opacity < 1.0f; }
 
 // A colormap over values [lo, hi] on kValueTableSize nodes.
 void fill_colors(OwnedValueTable& t, const Colormap& map, double map_lo, double map_hi, double lo, double hi) {
@@ -72,48 +64,6 @@ bool needs_scene_marcher(const Scene& scene) {
   for (const Isosurface& s : scene.isosurfaces)
     if (s.field != scene.isosurfaces.front().field) return true;
   return false;
-}
-
-void validate_volume_and_slices(const Scene& scene) {
-  int translucent_count = 0;
-  for (std::size_t k = 0; k < scene.slices.size(); ++k) {
-    const Slice& s = scene.slices[k];
-    const std::string key = "scene.slices[" + std::to_string(k) + "]";
-    require(s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
-    if (!translucent(s)) continue;
-    ++translucent_count;
-    const Vec3d n = s.plane.normal, p = s.plane.point;
-    require(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z), key + ".plane.point must be finite");
-    require(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && length(n) > 0.0,
-            key + ".plane.normal must be finite and non-zero");
-    if (s.range)
-      require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo <= s.range->hi,
-              key + ".range must be finite with lo <= hi");
-  }
-  require(translucent_count <= kMaxTranslucentSlices,
-          "scene.slices: at most " + std::to_string(kMaxTranslucentSlices) + " translucent slices (opacity < 1)");
-  if (!scene.volume) return;
-  const TransferFunction& tf = scene.volume->transfer;
-  const std::string key = "scene.volume.transfer";
-  require(std::isfinite(tf.unit_distance) && tf.unit_distance >= 1e-15 && tf.unit_distance <= 1e15, key + ".unit_distance must lie in [1e-15, 1e15]");
-  require(std::isfinite(tf.range_lo) && std::isfinite(tf.range_hi) && tf.range_lo < tf.range_hi,
-          key + ".range_lo/range_hi must be finite with range_lo < range_hi");
-  for (std::size_t k = 0; k < tf.extinction.size(); ++k) {
-    const ExtinctionStop& s = tf.extinction[k];
-    const std::string stop = key + ".extinction[" + std::to_string(k) + "]";
-    require(std::isfinite(s.value), stop + ".value must be finite");
-    // Held in float and multiplied by colours, segment lengths and
-    // 1 / unit_distance: each factor at most 1e15 keeps every product finite
-    // (a segment at an optical depth of 1e15 is opaque to float anyway).
-    require(std::isfinite(s.extinction) && s.extinction >= 0.0 && s.extinction <= 1e15, stop + ".extinction must lie in [0, 1e15]");
-    require(k == 0 || s.value >= tf.extinction[k - 1].value, stop + ".value must not be below the stop before it");
-  }
-  if (!tf.extinction.empty())
-    // The value table's nodes per unit value, 255 / span, is held in float.
-    require(tf.extinction.back().value - tf.extinction.front().value >= kSmallestTableSpan,
-            key + ".extinction: the stops must span a value range of at least 1e-30 (last value above the first)");
-  require(scene.options.refinement != HitRefinement::exact,
-          "options.refinement: exact is for isosurface-only scenes; a volume marches with fixed steps");
 }
 
 ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, const IsoParams& iso) {
@@ -184,7 +134,8 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
   return plan;
 }
 
-MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int block_size, int threads) {
+MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int block_size, int threads,
+                               SurveyRowsFloat survey_rows) {
   const SceneParams& p = plan.params;
   std::vector<AnyField> fields;
   for (std::size_t k = 0; k < plan.field_names.size(); ++k) {
@@ -206,7 +157,7 @@ MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int b
         for (std::size_t k = 0; k < fields.size(); ++k) {
           const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
           grids.field[k] = make_grid_access(view);
-          tables.push_back(build_block_table(view, edge, threads, detail::rows_survey()));
+          tables.push_back(build_block_table(view, edge, threads, survey_rows));
         }
         b.grids = grids;
         b.frame = BlockFrame{first.bounds(), first.origin(), first.spacing()};

@@ -17,13 +17,17 @@
 
 namespace vismo::detail {
 
+/// The narrowest value range a value table may span: its nodes per unit
+/// value, 255 / span, must stay finite in float.
+inline constexpr double kSmallestTableSpan = 1e-30;
+
+/// A slice the mixed-scene marcher meets (opaque ones are drawn before).
+inline bool translucent(const Slice& s) { return s.opacity < 1.0f; }
+
 /// True when the scene needs the mixed-scene marcher: a volume, a
 /// translucent slice, or isosurfaces naming different fields. Other scenes
 /// keep the isosurface-only path.
 bool needs_scene_marcher(const Scene& scene);
-
-/// Throws InvalidArgument naming the key for a bad volume or translucent slice.
-void validate_volume_and_slices(const Scene& scene);
 
 /// A ValueTable with its storage.
 struct OwnedValueTable {
@@ -64,7 +68,9 @@ struct MixedBlock {
 
 /// The block survey of a mixed scene: a block table per field, OR-ed into
 /// the macro cells the scene must march (a level in range, a non-zero
-/// extinction in range, a slice plane through the cell).
-MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int block_size, int threads);
+/// extinction in range, a slice plane through the cell). `survey_rows` is
+/// the backend's rows fold.
+MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int block_size, int threads,
+                               SurveyRowsFloat survey_rows);
 
 }  // namespace vismo::detail

@@ -204,20 +204,6 @@ SliceDomain local_slice_domain(const std::vector<FieldSet>& blocks) {
   return d;
 }
 
-void validate_slices(const Scene& scene) {
-  for (std::size_t k = 0; k < scene.slices.size(); ++k) {
-    const Slice& s = scene.slices[k];
-    const std::string key = slice_key(k);
-    require(is_finite(s.plane.point), key + ".plane.point must be finite");
-    require(is_finite(s.plane.normal) && (s.plane.normal.x != 0.0 || s.plane.normal.y != 0.0 || s.plane.normal.z != 0.0),
-            key + ".plane.normal must be finite and non-zero");
-    require(s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
-    if (s.range)
-      require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo <= s.range->hi,
-              key + ".range must be finite with lo <= hi");
-  }
-}
-
 std::vector<ValueRange> slice_field_extrema(const Scene& scene, const std::vector<FieldSet>& blocks, int threads) {
   std::vector<ValueRange> out;
   for (std::size_t k = 0; k < scene.slices.size(); ++k) {
@@ -251,7 +237,7 @@ Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extre
 }
 
 OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
-                           const SliceDomain& domain, const BackendEntry& backend, int threads, bool marching,
+                           const SliceDomain& domain, const BackendOps& backend, int threads, bool marching,
                            Image& image) {
   // Only opaque slices: translucent ones are met while marching.
   std::vector<std::size_t> opaque;  // their indices in scene.slices

@@ -12,7 +12,6 @@
 #include "vismo/detail/block_cache.hpp"
 #include "vismo/field_set.hpp"
 #include "vismo/image.hpp"
-#include "vismo/render.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
@@ -27,12 +26,6 @@ struct SliceDomain {
 
 /// The domain of one process: its blocks in block order.
 SliceDomain local_slice_domain(const std::vector<FieldSet>& blocks);
-
-/// Throws InvalidArgument naming the key ("scene.slices[k].plane.normal",
-/// ...) for a zero or non-finite normal, a non-finite point, opacity outside
-/// [0, 1], or a range that is not finite with lo <= hi. (Translucent slices,
-/// opacity below 1, are met while marching; this pass draws the opaque ones.)
-void validate_slices(const Scene& scene);
 
 /// Per slice: the minimum and maximum of its field over interior nodes of
 /// `blocks` (lo = +inf, hi = -inf when there are none), or its own range when
@@ -55,7 +48,7 @@ class OpaqueSlices {
   /// marches (`marching`) it keeps clip_depth() and the colours for
   /// blend_under(); otherwise it writes them straight into the empty `image`.
   OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
-               const SliceDomain& domain, const BackendEntry& backend, int threads, bool marching, Image& image);
+               const SliceDomain& domain, const BackendOps& backend, int threads, bool marching, Image& image);
 
   /// Per pixel, row-major: world distance along the pixel's ray to the
   /// nearest opaque slice point inside the domain, +inf where there is none
@@ -83,10 +76,5 @@ class OpaqueSlices {
   std::vector<std::vector<Texel, CachedAllocator<Texel>>> texels_;
   std::vector<std::uint64_t> written_;  // per worker thread: pixels written straight into the image
 };
-
-/// render_local() with the slices' domain given (nullptr: these blocks);
-/// render_distributed passes every rank's boxes.
-RenderResult render_local_in_domain(const std::vector<FieldSet>& blocks, const Scene& scene,
-                                    const SliceDomain* slice_domain);
 
 }  // namespace vismo::detail

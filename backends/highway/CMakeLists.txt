@@ -12,7 +12,6 @@ target_compile_features(vismo_backend_highway PRIVATE cxx_std_17)
 # Its objects go into libvismo, shared or static (and then perhaps into a parent's shared library).
 set_target_properties(vismo_backend_highway PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vismo_set_warnings(vismo_backend_highway)
-target_compile_definitions(vismo_backend_highway PRIVATE VISMO_HAVE_HIGHWAY)
 # The ray set-up and the macro-cell traversal must round exactly as their
 # scalar references do: no multiply-add contraction on the targets that
 # have FMA.

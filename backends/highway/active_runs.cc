@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "backends.hpp"
+#include "backends/highway/backend_highway.hpp"
 #include "vismo/active_run_search.hpp"
 
 #undef HWY_TARGET_INCLUDE
@@ -289,7 +289,7 @@ void dispatch_next_active_runs(const ActiveGrid& grid, std::size_t count, RunQue
 
 }  // namespace
 
-ActiveRunSearch active_run_search() { return &dispatch_next_active_runs; }
+ActiveRunSearch highway_active_run_search() { return &dispatch_next_active_runs; }
 
 }  // namespace detail
 }  // namespace vismo

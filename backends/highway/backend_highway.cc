@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "backends.hpp"
+#include "backends/highway/backend_highway.hpp"
 #include "vismo/iso_marcher.hpp"
 
 // Re-includes this file once per target in HWY_TARGETS (foreach_target.h).
@@ -52,19 +52,24 @@ HWY_EXPORT(highway_sample_points_double);
 
 namespace detail {
 
-const BackendEntry& highway_backend() {
+const BackendOps& highway_backend_ops() {
   // Dispatch on every call, not once: tests switch targets in between
   // (hwy::SetSupportedTargetsForTest) and the cost is one indirect call.
-  static const BackendEntry entry{
-      Backend::highway, "highway",
-      [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size); },
+  static const BackendOps ops{
+      Backend::highway,
+      "highway",
       [] { return std::string(HWY_DYNAMIC_DISPATCH(highway_target_name)()); },
+      highway_survey_rows(),
+      highway_box_differences(),
+      highway_row_ray_setup(),
+      highway_active_run_search(),
       [](const GridAccess<float>& grid, const float* x, const float* y, const float* z, std::size_t count,
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, out); },
       [](const GridAccess<double>& grid, const float* x, const float* y, const float* z, std::size_t count,
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); },
+      [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size); },
       &make_highway_scene_marcher_dispatched};
-  return entry;
+  return ops;
 }
 
 }  // namespace detail

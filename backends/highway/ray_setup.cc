@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "backends.hpp"
+#include "backends/highway/backend_highway.hpp"
 #include "vismo/ray_queue.hpp"
 
 #undef HWY_TARGET_INCLUDE
@@ -124,7 +124,7 @@ void dispatch_setup_row_rays(const Camera& camera, int width, int height, const 
 
 }  // namespace
 
-RowRaySetup row_ray_setup() { return &dispatch_setup_row_rays; }
+RowRaySetup highway_row_ray_setup() { return &dispatch_setup_row_rays; }
 
 }  // namespace detail
 }  // namespace vismo

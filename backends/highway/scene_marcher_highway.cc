@@ -4,7 +4,7 @@
 // two halves then compile in parallel.
 #include <memory>
 
-#include "backends.hpp"
+#include "backends/highway/backend_highway.hpp"
 #include "vismo/scene_marcher.hpp"
 
 // Re-includes this file once per target in HWY_TARGETS (foreach_target.h).

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "backends.hpp"
+#include "backends/highway/backend_highway.hpp"
 #include "vismo/block_table.hpp"
 
 #undef HWY_TARGET_INCLUDE
@@ -156,8 +156,8 @@ void dispatch_box_differences(const float* origin, std::ptrdiff_t sy, std::ptrdi
 
 }  // namespace
 
-SurveyRowsFloat rows_survey() { return &dispatch_survey_rows; }
-BoxDifferencesFloat box_differences() { return &dispatch_box_differences; }
+SurveyRowsFloat highway_survey_rows() { return &dispatch_survey_rows; }
+BoxDifferencesFloat highway_box_differences() { return &dispatch_box_differences; }
 
 }  // namespace detail
 }  // namespace vismo

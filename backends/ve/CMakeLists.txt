@@ -7,7 +7,6 @@ target_include_directories(vismo_backend_ve PRIVATE
   ${PROJECT_SOURCE_DIR}/include
   ${PROJECT_BINARY_DIR}/include
   ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(vismo_backend_ve PRIVATE VISMO_HAVE_VE)
 # Its objects go into libvismo, shared or static (and then perhaps into a parent's shared library).
 set_target_properties(vismo_backend_ve PROPERTIES POSITION_INDEPENDENT_CODE ON)
 vismo_set_warnings(vismo_backend_ve)

@@ -3,7 +3,7 @@
 #include <memory>
 #include <string>
 
-#include "backends.hpp"
+#include "backends/ve/backend_ve.hpp"
 #include "backends/ve/lane_ops_ve.hpp"
 #include "vismo/kernels/iso_marcher_impl.hpp"
 #include "vismo/kernels/scene_marcher_impl.hpp"
@@ -11,9 +11,13 @@
 
 namespace vismo::detail {
 
-const BackendEntry& ve_backend() {
-  static const BackendEntry entry{
-      Backend::ve, "ve", [](int batch_size) { return kernels::make_iso_marcher<ve::VeLaneOps>(batch_size); },
+// The ray queue and the block survey take the portable reference: NEC's
+// compiler vectorises their loops, and a backend of its own for them would
+// have to agree with it bit for bit anyway.
+const BackendOps& ve_backend_ops() {
+  static const BackendOps ops{
+      Backend::ve,
+      "ve",
       [] {
 #if defined(__ve__) || defined(__NEC__)
         return std::string("VE");
@@ -21,9 +25,15 @@ const BackendEntry& ve_backend() {
         return std::string("host auto-vectorisation");
 #endif
       },
-      kernels::sample_points<ve::VeLaneOps, float>, kernels::sample_points<ve::VeLaneOps, double>,
+      &survey_rows_float,
+      &box_differences_float,
+      &setup_row_rays,
+      &next_active_runs,
+      kernels::sample_points<ve::VeLaneOps, float>,
+      kernels::sample_points<ve::VeLaneOps, double>,
+      [](int batch_size) { return kernels::make_iso_marcher<ve::VeLaneOps>(batch_size); },
       [](int batch_size) { return kernels::make_scene_marcher<ve::VeLaneOps>(batch_size); }};
-  return entry;
+  return ops;
 }
 
 }  // namespace vismo::detail

@@ -130,7 +130,7 @@ inline void survey_row_float(const float* row, std::size_t nx, const SurveyColum
 /// Folds `rows` unit-stride rows of float nodes, `row_stride` apart, into
 /// the columns as survey_row_float does one row after another: lo and hi
 /// bit for bit, poison NaN in the same columns. Backends supply SIMD
-/// implementations (detail::rows_survey()) that take the rows' range in
+/// implementations (detail::BackendOps::survey_rows) that take the rows' range in
 /// registers and touch the columns once; the result cannot differ, since
 /// the first least value of a sequence is the first least of its parts'
 /// first least values (and likewise for the greatest).
@@ -186,7 +186,7 @@ void fold_box_differences(const T* origin, Stride sx, std::ptrdiff_t sy, std::pt
 }
 
 /// fold_box_differences over float nodes with unit x stride. SIMD
-/// implementations (detail::box_differences()) must agree with it bit for
+/// implementations (detail::BackendOps::box_differences) must agree with it bit for
 /// bit; they can, since a maximum does not depend on the order it is taken in.
 using BoxDifferencesFloat = void (*)(const float* origin, std::ptrdiff_t sy, std::ptrdiff_t sz,
                                      const DifferenceBox& box, bool seconds, float* maxima);

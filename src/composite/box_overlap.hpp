@@ -1,7 +1,8 @@
-// Whether two blocks' boxes share cells (touching faces do not), and how
-// error messages print a box.
+// Whether two blocks' boxes share cells (touching faces do not), the box
+// around both, and how error messages print a box.
 #pragma once
 
+#include <algorithm>
 #include <string>
 
 #include "vismo/visibility.hpp"
@@ -13,6 +14,16 @@ inline bool boxes_overlap(const Box3& a, const Box3& b) {
   for (int axis = 0; axis < 3; ++axis)
     if (ends_before(a, b, axis) || ends_before(b, a, axis)) return false;
   return true;
+}
+
+/// The smallest box holding both.
+inline Box3 union_box(const Box3& a, const Box3& b) {
+  Box3 out = a;
+  for (int axis = 0; axis < 3; ++axis) {
+    out.lo[axis] = std::min(a.lo[axis], b.lo[axis]);
+    out.hi[axis] = std::max(a.hi[axis], b.hi[axis]);
+  }
+  return out;
 }
 
 inline std::string box_string(const Box3& b) {

@@ -6,6 +6,9 @@ vismo_add_gtest(test_backend_end_to_end SOURCES test_backend_end_to_end.cpp)
 vismo_trap_fp(test_backend_end_to_end)
 
 if(VISMO_WITH_HIGHWAY)
+  # options.backend scalar runs no Highway code (Highway's dispatch hook).
+  vismo_add_gtest(test_backend_isolation SOURCES test_backend_isolation.cc LIBS hwy::hwy)
+
   # HWY_IS_TEST compiles every attainable target (AVX3, AVX2, SSE4, SSSE3,
   # SCALAR on x86) and the suite runs each this CPU supports as its own case.
   vismo_add_gtest(test_highway_targets SOURCES test_highway_targets.cc LIBS hwy::hwy)

@@ -140,12 +140,12 @@ inline MarchCase make_case(const CaseSpec& spec) {
   c.active = vismo::ActiveGrid{c.active_cells.data(), c.skip.data(),
                                {c.table.cells[0], c.table.cells[1], c.table.cells[2]},
                                static_cast<float>(c.table.block_size)};
-  // Every other pair of seeds takes the library's batched (SIMD)
+  // Every other pair of seeds takes the default backend's batched (SIMD)
   // traversal, the others the reference: the marchers must not care.
   if (spec.seed / 2 % 2 == 1) {
     c.skip_words.assign(c.skip.begin(), c.skip.end());
     c.active.skip_words = c.skip_words.data();
-    c.active.search_runs = vismo::detail::active_run_search();
+    c.active.search_runs = vismo::detail::find_backend(vismo::Backend::automatic)->active_run_search;
   }
   if (spec.adaptive) {
     // The adaptive cases also take the hit correction and its near-miss
@@ -182,7 +182,7 @@ struct MarchResult {
   vismo::MarchCounters counters;
 };
 
-inline MarchResult march(const vismo::detail::BackendEntry& backend, int batch_size, const MarchCase& c) {
+inline MarchResult march(const vismo::detail::BackendOps& backend, int batch_size, const MarchCase& c) {
   const std::size_t pixels = static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height);
   MarchResult r;
   r.rgba.assign(4 * pixels, 0.0f);
@@ -307,8 +307,8 @@ inline std::vector<CaseSpec> mode_case_specs(bool exact_fields) {
 /// backend at `batch` against the scalar one-lane result of the same mode,
 /// bit for bit if `exact`. The checkerboard must reach the zero-gradient
 /// fallback, or it tests nothing.
-inline void expect_modes_match(const vismo::detail::BackendEntry& scalar,
-                               const vismo::detail::BackendEntry& backend, int batch, bool exact,
+inline void expect_modes_match(const vismo::detail::BackendOps& scalar,
+                               const vismo::detail::BackendOps& backend, int batch, bool exact,
                                const std::vector<CaseSpec>& specs) {
   for (const CaseSpec& spec : specs) {
     MarchCase problem = make_case(spec);

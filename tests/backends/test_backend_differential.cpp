@@ -26,7 +26,7 @@ using vismo_test::CaseSpec;
 using vismo_test::MarchCase;
 using vismo_test::MarchResult;
 
-const vismo::detail::BackendEntry& scalar() { return *vismo::detail::find_backend(Backend::scalar); }
+const vismo::detail::BackendOps& scalar() { return *vismo::detail::find_backend(Backend::scalar); }
 
 struct Reference {
   MarchCase problem;
@@ -49,7 +49,7 @@ class BackendDifferential : public ::testing::TestWithParam<std::tuple<Backend, 
 
 TEST_P(BackendDifferential, SameHitsAsScalarOneLane) {
   const auto [id, batch] = GetParam();
-  const vismo::detail::BackendEntry* backend = vismo::detail::find_backend(id);
+  const vismo::detail::BackendOps* backend = vismo::detail::find_backend(id);
   if (backend == nullptr) GTEST_SKIP() << vismo::backend_name(id) << " is not compiled into this build";
   // Highway with FMA rounds differently from scalar code; the others run the
   // scalar arithmetic in the same order, so they must agree bit for bit.
@@ -79,7 +79,7 @@ TEST_P(BackendDifferential, SameHitsAsScalarOneLane) {
 // fuse multiply-adds, so it runs the smooth fields within tolerances.
 TEST_P(BackendDifferential, SameHitsAsScalarOneLaneInEveryMode) {
   const auto [id, batch] = GetParam();
-  const vismo::detail::BackendEntry* backend = vismo::detail::find_backend(id);
+  const vismo::detail::BackendOps* backend = vismo::detail::find_backend(id);
   if (backend == nullptr) GTEST_SKIP() << vismo::backend_name(id) << " is not compiled into this build";
   const bool exact = id != Backend::highway;
   vismo_test::expect_modes_match(scalar(), *backend, batch, exact, vismo_test::mode_case_specs(exact));
@@ -164,8 +164,8 @@ TEST(HitResolution, ListedHitsResolveAsLaneByLaneInEveryMode) {
 // nearest cell), for a float and a double copy of one random field; lists of
 // several lengths so that partial vectors at the end are covered.
 template <class T>
-void expect_samples_match_scalar(const vismo::detail::BackendEntry& backend,
-                                 vismo::detail::SamplePoints<T> (vismo::detail::BackendEntry::*kernel)) {
+void expect_samples_match_scalar(const vismo::detail::BackendOps& backend,
+                                 vismo::detail::SamplePoints<T> (vismo::detail::BackendOps::*kernel)) {
   const vismo::Dims3 dims{13, 9, 7};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> value(-2.0, 3.0);
@@ -194,10 +194,10 @@ void expect_samples_match_scalar(const vismo::detail::BackendEntry& backend,
 class SliceKernelDifferential : public ::testing::TestWithParam<Backend> {};
 
 TEST_P(SliceKernelDifferential, SamplesMatchScalarLaneByLane) {
-  const vismo::detail::BackendEntry* backend = vismo::detail::find_backend(GetParam());
+  const vismo::detail::BackendOps* backend = vismo::detail::find_backend(GetParam());
   if (backend == nullptr) GTEST_SKIP() << vismo::backend_name(GetParam()) << " is not compiled into this build";
-  expect_samples_match_scalar<float>(*backend, &vismo::detail::BackendEntry::sample_points_float);
-  expect_samples_match_scalar<double>(*backend, &vismo::detail::BackendEntry::sample_points_double);
+  expect_samples_match_scalar<float>(*backend, &vismo::detail::BackendOps::sample_points_float);
+  expect_samples_match_scalar<double>(*backend, &vismo::detail::BackendOps::sample_points_double);
 }
 
 std::string backend_param_name(const ::testing::TestParamInfo<Backend>& info) {

@@ -63,17 +63,17 @@ TEST_P(BackendEndToEnd, AccurateAndThreadCountInvariant) {
   // The searches for runs: the same work whatever the thread count, at
   // least one search per queued ray (its first run), and about the scalar
   // backend's (the queue's searches are the same; restarts follow the few
-  // hits that differ). The SIMD search, which every backend uses where the
-  // build has Highway, counts its walk's steps, with 1 to kMaxSimdLanes live
-  // lanes each (how many steps depends on how the threads group the
-  // searches, the lanes stepped do not).
+  // hits that differ). The Highway backend's SIMD search counts its walk's
+  // steps, with 1 to kMaxSimdLanes live lanes each (how many steps depends
+  // on how the threads group the searches, the lanes stepped do not); the
+  // other backends search with the portable walk, which counts none.
   const vismo::WalkCounters& w1 = r1.stats.walk;
   EXPECT_EQ(w1.queries, r2.stats.walk.queries);
   EXPECT_EQ(w1.lane_steps, r2.stats.walk.lane_steps);
   EXPECT_GE(w1.queries, r1.stats.rays_queued);
   EXPECT_NEAR(static_cast<double>(w1.queries), static_cast<double>(ref.stats.walk.queries),
               2.0 + 1e-3 * static_cast<double>(ref.stats.walk.queries));
-  if (compiled(Backend::highway)) {
+  if (backend == Backend::highway) {
     EXPECT_GT(w1.vector_steps, 0u);
     EXPECT_GE(w1.lane_steps, w1.vector_steps);
     EXPECT_LE(w1.lane_steps, vismo::kMaxSimdLanes * w1.vector_steps);

@@ -178,7 +178,7 @@ HWY_EXPORT_AND_TEST_P(HighwayTargets, StoreLaneIndicesListsSetLanes);
 // the scalar backend bit for bit.
 bool fused(std::int64_t target) { return (target & (HWY_AVX2 | HWY_AVX3 | HWY_AVX3_DL)) != 0; }
 
-const detail::BackendEntry& highway() { return *detail::find_backend(Backend::highway); }
+const detail::BackendOps& highway() { return *detail::find_backend(Backend::highway); }
 
 // The library's own dispatch follows the target under test
 // (SetSupportedTargetsForTest), so this runs the shipped code per target.
@@ -187,7 +187,7 @@ TEST_P(HighwayTargets, LibraryDispatchesToTargetUnderTest) {
 }
 
 TEST_P(HighwayTargets, MarchMatchesScalarAtEveryBatchSize) {
-  const detail::BackendEntry& scalar = *detail::find_backend(Backend::scalar);
+  const detail::BackendOps& scalar = *detail::find_backend(Backend::scalar);
   for (const vismo_test::CaseSpec& spec : vismo_test::all_case_specs()) {
     SCOPED_TRACE(vismo_test::case_name(spec));
     const vismo_test::MarchCase problem = vismo_test::make_case(spec);
@@ -211,7 +211,7 @@ TEST_P(HighwayTargets, MarchMatchesScalarAtEveryBatchSize) {
 // fields whose samples land exactly on the level or whose gradients vanish
 // where the target rounds as the scalar backend does.
 TEST_P(HighwayTargets, EveryModeMatchesScalar) {
-  const detail::BackendEntry& scalar = *detail::find_backend(Backend::scalar);
+  const detail::BackendOps& scalar = *detail::find_backend(Backend::scalar);
   const bool exact = !fused(GetParam());
   for (int batch : vismo_test::kTestBatchSizes) {
     SCOPED_TRACE("N = " + std::to_string(batch));
@@ -239,7 +239,7 @@ TEST_P(HighwayTargets, RowRaySetupEqualsReferenceBitForBit) {
       {Camera::perspective({1e6 + 1, -3e5 + 0.5, 2e4 + 5}, {1e6 + 1, -3e5 + 0.5, 2e4}, {0, 1, 0}, 30.0), far_box, 129, 65},
       {Camera::orthographic({0.5, 0.5, 3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 1.5), unit, 33, 17},
   };
-  const RowRaySetup simd = detail::row_ray_setup();
+  const RowRaySetup simd = highway().row_ray_setup;
   for (const View& view : views) {
     const BlockFrame frame{view.box, view.box.lo, {(view.box.hi.x - view.box.lo.x) / 239, 1.0 / 239, 1.0 / 239}};
     for (int y = 0; y < view.height; ++y)
@@ -266,7 +266,7 @@ TEST_P(HighwayTargets, RowRaySetupEqualsReferenceBitForBit) {
 // vector), 1 to 10 rows, random values with signed zeros and ties; a
 // non-finite value poisons its column alike.
 TEST_P(HighwayTargets, RowsSurveyEqualsReferenceBitForBit) {
-  const SurveyRowsFloat simd = detail::rows_survey();
+  const SurveyRowsFloat simd = highway().survey_rows;
   std::mt19937 rng(29);
   std::uniform_int_distribution<int> pick(-4, 4);
   for (std::size_t nx : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{16}, std::size_t{17},
@@ -313,7 +313,7 @@ TEST_P(HighwayTargets, RowsSurveyEqualsReferenceBitForBit) {
 // at the field's faces (where second differences lose a neighbour) and
 // inside, with and without second differences, folding into earlier maxima.
 TEST_P(HighwayTargets, BoxDifferencesEqualReferenceBitForBit) {
-  const BoxDifferencesFloat simd = detail::box_differences();
+  const BoxDifferencesFloat simd = highway().box_differences;
   const Dims3 n{41, 7, 6};
   std::mt19937 rng(31);
   std::uniform_real_distribution<float> value(-3.0f, 3.0f);
@@ -347,7 +347,7 @@ TEST_P(HighwayTargets, BoxDifferencesEqualReferenceBitForBit) {
 // exactly on cell faces, empty and reversed intervals, and every query
 // count up to a full batch (padding lanes).
 TEST_P(HighwayTargets, ActiveRunSearchEqualsNextActiveRunBitForBit) {
-  const ActiveRunSearch simd = detail::active_run_search();
+  const ActiveRunSearch simd = highway().active_run_search;
   std::mt19937 rng(37);
   const int dims[][3] = {{30, 30, 30}, {1, 1, 1}, {5, 3, 7}, {17, 2, 9}};
   for (const auto& cells : dims)

@@ -1,0 +1,114 @@
+// Agreement of a distributed frame's inputs over every rank.
+#include "frame/agree.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "composite/box_overlap.hpp"
+#include "composite/wire.hpp"
+#include "frame/fingerprint.hpp"
+#include "frame/plan.hpp"
+#include "thread_count.hpp"
+#include "vismo/error.hpp"
+
+namespace vismo::detail {
+namespace {
+
+// Blocks of different ranks may share a face but no cell, whatever the
+// scene: an overlap would be drawn twice (depth compositing hides that,
+// "over" could not order it). Disjoint blocks with a GridPlacement only
+// touch: each renders its owned cells plus the gap cell to the next.
+void require_disjoint_rank_blocks(const std::vector<Box3>& boxes, const std::vector<int>& rank) {
+  for (std::size_t a = 0; a < boxes.size(); ++a)
+    for (std::size_t b = a + 1; b < boxes.size(); ++b)
+      if (rank[a] != rank[b] && boxes_overlap(boxes[a], boxes[b]))
+        throw InvalidArgument("render_distributed: a block of rank " + std::to_string(rank[a]) + " " +
+                              box_string(boxes[a]) + " and a block of rank " + std::to_string(rank[b]) +
+                              " " + box_string(boxes[b]) +
+                              " overlap; blocks of different ranks may share a face but no cell (ranks that own "
+                              "disjoint nodes give each block its GridPlacement, see docs/compositing.md)");
+}
+
+ByteBuffer summary_message(const Fingerprint& mine, const FrameSummary& summary, const Scene& scene) {
+  ByteWriter out;
+  out.put_vector(mine.values);
+  out.put_vector(summary.block_boxes);
+  out.put<std::uint64_t>(summary.level_moments.size());
+  for (const std::vector<Moments>& m : summary.level_moments) out.put_vector(m);
+  out.put_vector(summary.slice_extrema);
+  out.put<std::uint8_t>(scene.output.empty() ? 0 : 1);
+  return out.take();
+}
+
+// Every rank's summary merged in rank order (each rank's blocks in block
+// order): the same as one process given every rank's blocks in rank order,
+// so the same bits. Checks that the scenes agree before anything else.
+FrameSummary merge_summaries(Communicator& comm, const Fingerprint& mine, const std::vector<ByteBuffer>& messages,
+                             const Scene& scene, AgreedFrame& agreed) {
+  FrameSummary merged;
+  merged.level_moments.resize(scene.isosurfaces.size());
+  merged.slice_extrema.assign(scene.slices.size(), ValueRange{std::numeric_limits<double>::infinity(),
+                                                              -std::numeric_limits<double>::infinity()});
+  std::vector<std::vector<double>> fingerprints;
+  std::vector<int> block_rank;  // the rank of each of merged.block_boxes
+  for (int r = 0; r < comm.size(); ++r) {
+    ByteReader in(messages[static_cast<std::size_t>(r)], "render_distributed set-up");
+    fingerprints.push_back(in.get_vector<double>());
+    if (r == comm.rank()) agreed.slice_domain.first_local = merged.block_boxes.size();
+    for (const Box3& box : in.get_vector<Box3>()) {
+      merged.block_boxes.push_back(box);
+      block_rank.push_back(r);
+    }
+    const std::uint64_t surfaces = in.get<std::uint64_t>();
+    for (std::uint64_t k = 0; k < surfaces; ++k) {
+      const std::vector<Moments> moments = in.get_vector<Moments>();
+      if (k < merged.level_moments.size())
+        merged.level_moments[k].insert(merged.level_moments[k].end(), moments.begin(), moments.end());
+    }
+    const std::vector<ValueRange> extrema = in.get_vector<ValueRange>();
+    for (std::size_t k = 0; k < std::min(extrema.size(), merged.slice_extrema.size()); ++k) {
+      merged.slice_extrema[k].lo = std::min(merged.slice_extrema[k].lo, extrema[k].lo);
+      merged.slice_extrema[k].hi = std::max(merged.slice_extrema[k].hi, extrema[k].hi);
+    }
+    const bool writes = in.get<std::uint8_t>() != 0;
+    if (r == 0) agreed.root_writes = writes;
+  }
+  // From here on every decision uses data every rank holds alike.
+  require_same_scene(mine, fingerprints);
+  require_disjoint_rank_blocks(merged.block_boxes, block_rank);
+  agreed.slice_domain.boxes = merged.block_boxes;
+  return merged;
+}
+
+}  // namespace
+
+std::string what_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return x.what()[0] != '\0' ? x.what() : "unnamed error";
+  } catch (...) {
+    return "an exception that is not a std::exception";
+  }
+}
+
+AgreedFrame agree_frame(Communicator& comm, const std::vector<FieldSet>& blocks, const Scene& scene,
+                        const CompositeOptions& options) {
+  const Fingerprint mine = fingerprint(scene, options);
+  FrameSummary summary;
+  std::string error;
+  try {
+    summary = summarize_blocks(blocks, scene, resolve_thread_count(scene.options.threads));
+  } catch (...) {
+    error = what_of(std::current_exception());
+  }
+  AgreedFrame agreed;
+  for (const Box3& b : summary.block_boxes) agreed.box = agreed.box ? union_box(*agreed.box, b) : b;
+  const std::vector<ByteBuffer> messages = agree_and_gather(comm, error, summary_message(mine, summary, scene));
+  const FrameSummary merged = merge_summaries(comm, mine, messages, scene, agreed);
+  if (merged.block_boxes.empty()) throw InvalidArgument("render_distributed: no rank has a block to render");
+  agreed.scene = resolve_scene(scene, merged);
+  return agreed;
+}
+
+}  // namespace vismo::detail

@@ -1,0 +1,104 @@
+// The plan of a frame: summary of the data, resolved scene, one validation,
+// the backend and the other choices of the stages that follow.
+#include "frame/plan.hpp"
+
+#include <string>
+
+#include "composite/box_overlap.hpp"
+#include "frame/validation.hpp"
+#include "mixed_scene.hpp"
+#include "require.hpp"
+#include "thread_count.hpp"
+#include "vismo/render.hpp"
+
+namespace vismo::detail {
+namespace {
+
+IsoParams make_iso_params(const Scene& scene, const Camera& camera) {
+  IsoParams p;
+  p.count = static_cast<int>(scene.isosurfaces.size());
+  for (int k = 0; k < p.count; ++k) {
+    const Isosurface& s = scene.isosurfaces[static_cast<std::size_t>(k)];
+    p.level[k] = static_cast<float>(s.level);
+    p.red[k] = s.color.r;
+    p.green[k] = s.color.g;
+    p.blue[k] = s.color.b;
+    p.opacity[k] = s.opacity;
+  }
+  p.ambient = scene.lighting.ambient;
+  p.diffuse = scene.lighting.diffuse;
+  p.light = vec_cast<float>(camera.forward());
+  p.refine_iterations = scene.options.refine_iterations;
+  p.refinement = static_cast<int>(scene.options.refinement);
+  p.normals = static_cast<int>(scene.options.normals);
+  p.quadratic_hits = scene.options.hit_correction == HitCorrection::quadratic;
+  p.opaque_threshold = scene.options.opaque_threshold;
+  return p;
+}
+
+std::string isosurface_key(std::size_t k) { return "scene.isosurfaces[" + std::to_string(k) + "]"; }
+
+}  // namespace
+
+FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads) {
+  FrameSummary summary;
+  const std::string iso_field = scene.isosurfaces.empty() ? std::string() : scene.isosurfaces.front().field;
+  for (const AnyField& b : select_fields(blocks, iso_field, isosurface_key(0))) summary.block_boxes.push_back(field_bounds(b));
+  summary.level_moments.resize(scene.isosurfaces.size());
+  for (std::size_t k = 0; k < scene.isosurfaces.size(); ++k) {
+    const Isosurface& s = scene.isosurfaces[k];
+    if (!s.statistic) continue;
+    for (const AnyField& b : select_fields(blocks, s.field, isosurface_key(k)))
+      summary.level_moments[k].push_back(field_moments(b));
+  }
+  const FrameClock::time_point t_ranges = FrameClock::now();
+  summary.slice_extrema = slice_field_extrema(scene, blocks, threads);
+  summary.slice_range_seconds = seconds_since(t_ranges);
+  return summary;
+}
+
+Scene resolve_scene(const Scene& scene, const FrameSummary& summary) {
+  Scene out = scene;
+  for (std::size_t k = 0; k < scene.isosurfaces.size(); ++k) {
+    if (!scene.isosurfaces[k].statistic) continue;
+    Moments total;
+    for (const Moments& m : summary.level_moments.at(k)) total = merge_moments(total, m);
+    Scene one = scene;
+    one.isosurfaces = {scene.isosurfaces[k]};
+    out.isosurfaces[k] = resolve_level_statistics(one, total).isosurfaces.front();
+  }
+  out = with_slice_ranges(out, summary.slice_extrema);
+  if (!out.camera && !summary.block_boxes.empty()) {
+    Box3 box = summary.block_boxes.front();
+    for (const Box3& b : summary.block_boxes) box = union_box(box, b);
+    out.camera = default_camera(box, scene.width, scene.height);
+  }
+  return out;
+}
+
+FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain) {
+  FramePlan plan;
+  plan.start = FrameClock::now();
+  plan.field_sets = &blocks;
+  require(!blocks.empty(), "render: no blocks to render");
+  plan.threads = resolve_thread_count(scene.options.threads);
+  const FrameSummary summary = summarize_blocks(blocks, scene, plan.threads);
+  plan.slice_range_seconds = summary.slice_range_seconds;
+  plan.scene = resolve_scene(scene, summary);
+  validate_frame(plan.scene, blocks);
+  const Scene& s = plan.scene;
+  plan.camera = *s.camera;
+  const std::string iso_field = s.isosurfaces.empty() ? std::string() : s.isosurfaces.front().field;
+  plan.blocks = select_fields(blocks, iso_field, isosurface_key(0));
+  plan.slice_domain = domain ? *domain : local_slice_domain(blocks);
+  plan.backend = find_backend(s.options.backend);
+  require(plan.backend != nullptr, std::string("options.backend: '") + backend_name(s.options.backend) +
+                                       "' is not compiled into this build");
+  plan.batch_size = s.options.batch_size == 0 ? kDefaultBatchSize : s.options.batch_size;
+  plan.mixed = needs_scene_marcher(s);
+  plan.iso = make_iso_params(s, plan.camera);
+  plan.marches = plan.iso.count > 0 || plan.mixed;
+  return plan;
+}
+
+}  // namespace vismo::detail

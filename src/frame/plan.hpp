@@ -1,0 +1,80 @@
+// Stage 1 of a frame, the plan: what the data says about the scene
+// (summarize_blocks), the scene with its levels, slice ranges and camera
+// resolved from that (resolve_scene), validated once, and the choices the
+// later stages read: the backend, batch size, threads, which marcher.
+#pragma once
+
+#include <chrono>
+#include <vector>
+
+#include "backends.hpp"
+#include "slice_pass.hpp"
+#include "vismo/camera.hpp"
+#include "vismo/field_set.hpp"
+#include "vismo/kernels/march_types.hpp"
+#include "vismo/scene.hpp"
+#include "vismo/statistics.hpp"
+
+namespace vismo::detail {
+
+using FrameClock = std::chrono::steady_clock;
+
+/// Seconds from `start` to now.
+inline double seconds_since(FrameClock::time_point start) {
+  return std::chrono::duration<double>(FrameClock::now() - start).count();
+}
+
+/// What resolving a scene needs from the data: of this process's blocks
+/// (summarize_blocks), or of every rank's, merged in rank order (agree_frame).
+struct FrameSummary {
+  /// World box of each block, in block (then rank) order.
+  std::vector<Box3> block_boxes;
+  /// Per isosurface given as a statistic: the moments of its field in each
+  /// block, in block order (empty for the others). Merged in this order, so
+  /// one process and any split over ranks get the same bits.
+  std::vector<std::vector<Moments>> level_moments;
+  /// Per slice: its field's extrema, or its own range (slice_field_extrema).
+  std::vector<ValueRange> slice_extrema;
+  /// Seconds spent on slice_extrema (the slices stage's value ranges).
+  double slice_range_seconds = 0;
+};
+
+/// The summary of these blocks. Throws InvalidArgument naming the key of a
+/// field no block has, or the field and node of a non-finite value.
+FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads);
+
+/// `scene` with its statistic levels, absent slice ranges and (when none
+/// is given) the camera resolved from `summary`.
+Scene resolve_scene(const Scene& scene, const FrameSummary& summary);
+
+/// Everything the later stages of one layer read.
+struct FramePlan {
+  FrameClock::time_point start;
+  const std::vector<FieldSet>* field_sets = nullptr;
+  /// Resolved and validated: levels, slice ranges and camera set.
+  Scene scene;
+  Camera camera;
+  /// The isosurfaces' field of each block.
+  std::vector<AnyField> blocks;
+  /// Where slice points may lie: these blocks, or every rank's.
+  SliceDomain slice_domain;
+  const BackendOps* backend = nullptr;
+  int batch_size = 0;
+  int threads = 1;
+  /// The mixed-scene marcher draws it (a volume, translucent slices,
+  /// isosurfaces of several fields), else the isosurface one.
+  bool mixed = false;
+  /// Anything to march (else only opaque slices are drawn).
+  bool marches = false;
+  IsoParams iso;
+  double slice_range_seconds = 0;
+};
+
+/// The plan of this process's layer of `scene` over `blocks`: resolved
+/// from these blocks' summary (a scene the distributed renderer resolved
+/// from every rank's leaves nothing to resolve), in `domain` (null: these
+/// blocks'). Throws InvalidArgument naming the key of the first value that
+/// cannot be drawn.
+FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain);
+
+}  // namespace vismo::detail

@@ -1,0 +1,53 @@
+// Stage 2 of a frame, the block survey: per block its value ranges per
+// macro cell, the cells the scene can be seen in (active), their skip
+// distances and column runs, and the visibility order of the blocks.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <variant>
+#include <vector>
+
+#include "frame/plan.hpp"
+#include "mixed_scene.hpp"
+#include "vismo/block_table.hpp"
+#include "vismo/detail/block_cache.hpp"
+#include "vismo/grid_access.hpp"
+#include "vismo/ray_queue.hpp"
+
+namespace vismo::detail {
+
+using AnyGrid = std::variant<GridAccess<float>, GridAccess<double>>;
+
+/// One surveyed block, as the ray queue and the marchers read it.
+struct PreparedBlock {
+  AnyGrid grid;
+  BlockFrame frame;
+  BlockTable table;
+  CellMarks active_cells;
+  CellMarks skip;
+  CellMarks column_run, wide_run;
+  std::vector<std::int32_t, UninitializedCachedAllocator<std::int32_t>> skip_words;
+  /// Its run search is the plan's backend's.
+  ActiveGrid active;
+  std::int64_t active_count = 0;
+  /// Set for scenes the mixed-scene marcher draws (then `grid` is unused).
+  std::optional<AnySceneGrids> scene_grids;
+  SceneParams scene_params;
+};
+
+struct SurveyedBlocks {
+  /// Of a mixed scene: what its blocks share.
+  std::optional<ScenePlan> scene_plan;
+  /// Per block of the plan (none when nothing marches).
+  std::vector<PreparedBlock> blocks;
+  /// Block indices front to back.
+  std::vector<std::size_t> order;
+};
+
+/// The survey of every block of `plan`, on its threads, through its
+/// backend's survey folds.
+SurveyedBlocks survey_blocks(const FramePlan& plan);
+
+}  // namespace vismo::detail
