@@ -287,7 +287,7 @@ void FirstHitPolish::after_block(std::size_t block, PixelRect footprint) {
         // Pixels this block gave their first hit: a depth now, none before.
         if (handled_[p] != 0 || !std::isfinite(depth[p])) continue;
         handled_[p] = 1;
-        // Opaque surfaces only (validate_hit_arithmetic): a hit pixel is opaque.
+        // Opaque surfaces only (validate_frame): a hit pixel is opaque.
         if (rgba[4 * p + 3] != 1.0f) continue;
         const Ray ray = camera_.ray(x + 0.5, y + 0.5, width, height);
         const auto hit =

@@ -196,6 +196,9 @@ struct PointList {
 // cache and gives 128 bands to share out for a 1024-row image.
 constexpr int kBandRows = 8;
 
+// No point list (of those a band fills).
+constexpr std::size_t kNoList = std::numeric_limits<std::size_t>::max();
+
 }  // namespace
 
 SliceDomain local_slice_domain(const std::vector<FieldSet>& blocks) {
@@ -236,115 +239,165 @@ Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extre
   return out;
 }
 
-OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
-                           const SliceDomain& domain, const BackendOps& backend, int threads, bool marching,
-                           Image& image) {
-  // Only opaque slices: translucent ones are met while marching.
-  std::vector<std::size_t> opaque;  // their indices in scene.slices
-  for (std::size_t k = 0; k < scene.slices.size(); ++k)
-    if (scene.slices[k].opacity == 1.0f) opaque.push_back(k);
-  const std::size_t slice_count = opaque.size();
-  texels_.resize(static_cast<std::size_t>(threads));
-  written_.assign(static_cast<std::size_t>(threads), 0);
-  if (slice_count == 0) return;
+namespace {
+
+// The opaque slices of a scene in set-up form, in scene order.
+struct OpaqueSet {
+  std::vector<std::size_t> index;  // in scene.slices
   std::vector<PlaneSetup> planes;
   std::vector<SliceColoring> colorings;
-  for (std::size_t k : opaque) {
+};
+
+OpaqueSet opaque_set(const Scene& scene) {
+  OpaqueSet set;
+  // Only opaque slices: translucent ones are met while marching.
+  for (std::size_t k = 0; k < scene.slices.size(); ++k) {
     const Slice& s = scene.slices[k];
+    if (s.opacity != 1.0f) continue;
     require(s.range.has_value(), slice_key(k) + ".range: unresolved (with_slice_ranges first)");
-    planes.push_back(plane_setup(s.plane));
+    set.index.push_back(k);
+    set.planes.push_back(plane_setup(s.plane));
     const double span = s.range->hi - s.range->lo;
-    colorings.push_back(SliceColoring{ColormapLookup(s.colormap), s.range->lo, span > 0.0 ? 1.0 / span : 0.0,
-                                      !(span > 0.0)});
+    set.colorings.push_back(SliceColoring{ColormapLookup(s.colormap), s.range->lo, span > 0.0 ? 1.0 / span : 0.0,
+                                          !(span > 0.0)});
   }
-  // Per local block: where its index space sits, and each slice's field in it.
-  struct BlockFrameSetup {
+  return set;
+}
+
+// Per local block: where its index space sits, and each opaque slice's
+// field in it (grids[block * slices + slice]).
+struct LocalFields {
+  struct Frame {
     Vec3d origin, inv_spacing;
   };
-  std::vector<BlockFrameSetup> frames;
-  std::vector<AnyGridAccess> grids;  // [block * slice_count + slice]
+  std::vector<Frame> frames;
+  std::vector<AnyGridAccess> grids;
+};
+
+LocalFields local_fields(const Scene& scene, const std::vector<FieldSet>& blocks, const OpaqueSet& opaque) {
+  LocalFields out;
   for (const FieldSet& set : blocks) {
     std::visit(
         [&](const auto& v) {
-          frames.push_back({v.origin(), Vec3d{1.0 / v.spacing().x, 1.0 / v.spacing().y, 1.0 / v.spacing().z}});
+          out.frames.push_back({v.origin(), Vec3d{1.0 / v.spacing().x, 1.0 / v.spacing().y, 1.0 / v.spacing().z}});
         },
         set.front());
-    for (std::size_t k : opaque)
-      std::visit([&](const auto& v) { grids.emplace_back(make_grid_access(v)); },
+    for (std::size_t k : opaque.index)
+      std::visit([&](const auto& v) { out.grids.emplace_back(make_grid_access(v)); },
                  select_field(set, scene.slices[k].field, slice_key(k)));
   }
+  return out;
+}
 
-  const int width = scene.width, height = scene.height;
-  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+// The nearest opaque slice point along a ray inside the domain (t = +inf: none).
+struct SlicePoint {
+  double t = kInf;
+  std::size_t slice = 0, box = 0;
+  Vec3d point;
+};
+
+SlicePoint nearest_slice_point(const Ray& ray, const std::vector<PlaneSetup>& planes, const SliceDomain& domain) {
+  SlicePoint best;
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    const PlaneSetup& plane = planes[k];
+    // A ray in (or parallel to) the plane has denom 0 and meets no
+    // slice; t = 0 (the eye on the plane) is no hit either.
+    const double denom = dot(ray.direction, plane.normal);
+    if (denom == 0.0) continue;
+    const double t = dot(plane.point - ray.origin, plane.normal) / denom;
+    if (!(t > 0.0 && t < best.t)) continue;
+    Vec3d point = ray.origin + ray.direction * t;
+    if (plane.axis >= 0) point[plane.axis] = plane.point[plane.axis];
+    // The owner: the first box in the agreed order that holds it.
+    std::size_t box = 0;
+    while (box < domain.boxes.size() && !box_contains(domain.boxes[box], point)) ++box;
+    if (box == domain.boxes.size()) continue;
+    best = SlicePoint{t, k, box, point};
+  }
+  return best;
+}
+
+// What listing a band's slice points reads.
+struct BandSetup {
+  const Scene& scene;
+  const Camera& camera;
+  const SliceDomain& domain;
+  const std::vector<PlaneSetup>& planes;
+  const std::vector<LocalFields::Frame>& frames;
+  std::size_t local_count;
+};
+
+// Every pixel of band `band`: its nearest slice point (its depth into
+// `clip`, when given) and, when a local block owns it, the point in that
+// block's index space on the list of its block and slice.
+void list_band_points(const BandSetup& b, int band, std::vector<PointList>& lists, float* clip) {
+  const int width = b.scene.width, height = b.scene.height;
+  const std::size_t slice_count = b.planes.size();
+  const int y1 = std::min(height, (band + 1) * kBandRows);
+  for (int y = band * kBandRows; y < y1; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                            static_cast<std::size_t>(x);
+      const SlicePoint best = nearest_slice_point(b.camera.ray(x + 0.5, y + 0.5, width, height), b.planes, b.domain);
+      if (clip != nullptr) clip[p] = static_cast<float>(best.t);
+      if (best.t == kInf || best.box < b.domain.first_local || best.box >= b.domain.first_local + b.local_count)
+        continue;
+      const std::size_t block = best.box - b.domain.first_local;
+      // Index space of the owner, from the double point: the same
+      // precision rule as the ray queue.
+      const Vec3f q = vec_cast<float>(mul(best.point - b.frames[block].origin, b.frames[block].inv_spacing));
+      lists[block * slice_count + best.slice].push(static_cast<std::int32_t>(p), static_cast<float>(best.t), q);
+    }
+}
+
+// A point list's field values through the backend.
+void sample_list(const BackendOps& backend, const AnyGridAccess& grid, PointList& l) {
+  const std::size_t n = l.padded();
+  std::visit(
+      [&](const auto& g) {
+        using T = std::remove_cv_t<std::remove_reference_t<decltype(*g.corner[0])>>;
+        if constexpr (std::is_same_v<T, float>)
+          backend.sample_points_float(g, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
+        else
+          backend.sample_points_double(g, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
+      },
+      grid);
+}
+
+}  // namespace
+
+OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
+                           const SliceDomain& domain, const BackendOps& backend, int threads, bool marching,
+                           Image& image) {
+  const OpaqueSet opaque = opaque_set(scene);
+  texels_.resize(static_cast<std::size_t>(threads));
+  written_.assign(static_cast<std::size_t>(threads), 0);
+  if (opaque.index.empty()) return;
+  const LocalFields fields = local_fields(scene, blocks, opaque);
+  const std::size_t pixels = static_cast<std::size_t>(scene.width) * static_cast<std::size_t>(scene.height);
   if (marching) clip_.resize(pixels);
-  float* rgba = image.rgba();
-  float* image_depth = image.depth();
-  const std::size_t first_local = domain.first_local, local_count = blocks.size();
-  const int band_count = (height + kBandRows - 1) / kBandRows;
+  const int band_count = (scene.height + kBandRows - 1) / kBandRows;
   std::atomic<int> next_band{0};
   // A NaN sample: some node it reads is NaN or infinite. With the slices'
   // ranges given nothing else reads the field, so this names the node.
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  std::atomic<std::size_t> non_finite_list{kNone};
-
+  std::atomic<std::size_t> non_finite_list{kNoList};
+  const BandSetup setup{scene, camera, domain, opaque.planes, fields.frames, blocks.size()};
+  float* rgba = image.rgba();
+  float* image_depth = image.depth();
   run_workers(threads, [&](int thread_index) {
-    std::vector<PointList> lists(grids.size());
-    for (PointList& l : lists) l.reserve(static_cast<std::size_t>(width) * kBandRows);
+    std::vector<PointList> lists(fields.grids.size());
+    for (PointList& l : lists) l.reserve(static_cast<std::size_t>(scene.width) * kBandRows);
     auto& out = texels_[static_cast<std::size_t>(thread_index)];
     if (marching) out.reserve(pixels);
     std::uint64_t& written = written_[static_cast<std::size_t>(thread_index)];
     for (int band = next_band++; band < band_count; band = next_band++) {
       for (PointList& l : lists) l.count = 0;
-      const int y1 = std::min(height, (band + 1) * kBandRows);
-      for (int y = band * kBandRows; y < y1; ++y)
-        for (int x = 0; x < width; ++x) {
-          const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                                static_cast<std::size_t>(x);
-          const Ray ray = camera.ray(x + 0.5, y + 0.5, width, height);
-          double best_t = kInf;
-          std::size_t best_slice = 0, best_box = 0;
-          Vec3d best_point;
-          for (std::size_t k = 0; k < slice_count; ++k) {
-            const PlaneSetup& plane = planes[k];
-            // A ray in (or parallel to) the plane has denom 0 and meets no
-            // slice; t = 0 (the eye on the plane) is no hit either.
-            const double denom = dot(ray.direction, plane.normal);
-            if (denom == 0.0) continue;
-            const double t = dot(plane.point - ray.origin, plane.normal) / denom;
-            if (!(t > 0.0 && t < best_t)) continue;
-            Vec3d point = ray.origin + ray.direction * t;
-            if (plane.axis >= 0) point[plane.axis] = plane.point[plane.axis];
-            // The owner: the first box in the agreed order that holds it.
-            std::size_t box = 0;
-            while (box < domain.boxes.size() && !box_contains(domain.boxes[box], point)) ++box;
-            if (box == domain.boxes.size()) continue;
-            best_t = t;
-            best_slice = k;
-            best_box = box;
-            best_point = point;
-          }
-          if (marching) clip_[p] = static_cast<float>(best_t);
-          if (best_t == kInf || best_box < first_local || best_box >= first_local + local_count) continue;
-          const std::size_t b = best_box - first_local;
-          // Index space of the owner, from the double point: the same
-          // precision rule as the ray queue.
-          const Vec3f q = vec_cast<float>(mul(best_point - frames[b].origin, frames[b].inv_spacing));
-          lists[b * slice_count + best_slice].push(static_cast<std::int32_t>(p), static_cast<float>(best_t), q);
-        }
+      list_band_points(setup, band, lists, marching ? clip_.data() : nullptr);
       for (std::size_t g = 0; g < lists.size(); ++g) {
         PointList& l = lists[g];
         if (l.count == 0) continue;
-        const std::size_t n = l.padded();
-        std::visit(
-            [&](const auto& grid) {
-              using T = std::remove_cv_t<std::remove_reference_t<decltype(*grid.corner[0])>>;
-              if constexpr (std::is_same_v<T, float>)
-                backend.sample_points_float(grid, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
-              else
-                backend.sample_points_double(grid, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
-            },
-            grids[g]);
-        const SliceColoring& coloring = colorings[g % slice_count];
+        sample_list(backend, fields.grids[g], l);
+        const SliceColoring& coloring = opaque.colorings[g % opaque.planes.size()];
         for (std::size_t i = 0; i < l.count; ++i) {
           if (std::isnan(l.value[i])) non_finite_list.store(g);
           const Color c = coloring.at(l.value[i]);
@@ -363,14 +416,14 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
       }
     }
   });
-  if (non_finite_list.load() != kNone) {
-    const std::size_t g = non_finite_list.load(), k = opaque[g % slice_count];
+  if (non_finite_list.load() != kNoList) {
+    const std::size_t g = non_finite_list.load(), k = opaque.index[g % opaque.index.size()];
     std::visit(
         [&](const auto& v) {
           throw_if_non_finite_nodes(v);
           throw_if_non_finite_ghost_nodes(v);
         },
-        select_field(blocks[g / slice_count], scene.slices[k].field, slice_key(k)));
+        select_field(blocks[g / opaque.index.size()], scene.slices[k].field, slice_key(k)));
     throw InvalidArgument(slice_key(k) + ": its field gave a NaN sample");
   }
 }
