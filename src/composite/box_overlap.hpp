@@ -1,10 +1,11 @@
 // Whether two blocks' boxes share cells (touching faces do not), the box
-// around both, and how error messages print a box.
+// and the screen rectangle around two, and how error messages print a box.
 #pragma once
 
 #include <algorithm>
 #include <string>
 
+#include "vismo/ray_queue.hpp"
 #include "vismo/visibility.hpp"
 
 namespace vismo::detail {
@@ -24,6 +25,13 @@ inline Box3 union_box(const Box3& a, const Box3& b) {
     out.hi[axis] = std::max(a.hi[axis], b.hi[axis]);
   }
   return out;
+}
+
+/// The smallest rectangle holding both (an empty one holds nothing).
+inline PixelRect union_rect(PixelRect a, PixelRect b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
 
 inline std::string box_string(const Box3& b) {

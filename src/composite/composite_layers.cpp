@@ -18,12 +18,6 @@ using detail::boxes_overlap;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-PixelRect union_rect(PixelRect a, PixelRect b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
-}
-
 // What every rank must agree on, and what each rank contributes.
 struct LayerInfo {
   std::int32_t width = 0, height = 0;
@@ -43,14 +37,11 @@ CompositeStrategy default_composite_strategy(int ranks) {
   return CompositeStrategy::radix_k;
 }
 
-Image composite_layers(Communicator& comm, LayerContribution mine, const Camera& camera, int width, int height,
-                       CompositeOperator op, const CompositeOptions& options, CompositeStats* stats_out) {
-  const Clock::time_point t_start = Clock::now();
-  CompositeStats stats;
-  stats.op = op;
+namespace {
 
-  // Agree on sizes and options, and learn every rank's rectangle and box.
-  std::string error;
+// What this rank passes, and the first thing wrong with it (empty: nothing).
+LayerInfo layer_info(const Communicator& comm, const LayerContribution& mine, int width, int height,
+                     CompositeOperator op, const CompositeOptions& options, std::string& error) {
   LayerInfo info;
   info.width = width;
   info.height = height;
@@ -76,16 +67,21 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   else if (options.image_rank < 0 || options.image_rank >= comm.size())
     error = "composite options.image_rank must lie in [0, " + std::to_string(comm.size()) + "), got " +
             std::to_string(options.image_rank);
+  return info;
+}
+
+// Every rank's LayerInfo, after agreeing on errors; throws on every rank
+// alike when a rank passed other sizes or options than rank 0.
+std::vector<LayerInfo> agree_layer_infos(Communicator& comm, const LayerInfo& info, const std::string& error) {
   detail::ByteWriter w;
   w.put(info);
   const std::vector<ByteBuffer> all = agree_and_gather(comm, error, w.take());
-  const int p = comm.size();
   std::vector<LayerInfo> infos;
-  for (int r = 0; r < p; ++r) {
+  for (int r = 0; r < comm.size(); ++r) {
     detail::ByteReader in(all[static_cast<std::size_t>(r)], "composite_layers");
     infos.push_back(in.get<LayerInfo>());
   }
-  for (int r = 1; r < p; ++r) {
+  for (int r = 1; r < comm.size(); ++r) {
     const LayerInfo& a = infos[0];
     const LayerInfo& b = infos[static_cast<std::size_t>(r)];
     if (a.width != b.width || a.height != b.height || a.op != b.op || a.strategy != b.strategy ||
@@ -97,13 +93,102 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
                             ", operator " + std::to_string(a.op) + ", strategy " + std::to_string(a.strategy) +
                             ", radix_k " + std::to_string(a.radix_k) + "; every rank must pass the same");
   }
+  return infos;
+}
 
+// The ranks front to back by their boxes for "over" (ranks without a box
+// last), in rank order for depth.
+std::vector<int> compositing_order(const std::vector<LayerInfo>& infos, CompositeOperator op, const Camera& camera) {
+  const int p = static_cast<int>(infos.size());
+  std::vector<int> rank_at;
+  if (op != CompositeOperator::over) {
+    for (int r = 0; r < p; ++r) rank_at.push_back(r);
+    return rank_at;
+  }
+  std::vector<Box3> boxes;
+  std::vector<int> ranks_with_box;
+  for (int r = 0; r < p; ++r) {
+    const LayerInfo& i = infos[static_cast<std::size_t>(r)];
+    if (!i.has_box) continue;
+    for (std::size_t k = 0; k < boxes.size(); ++k)
+      if (boxes_overlap(boxes[k], i.box))
+        throw InvalidArgument("ordered compositing: the boxes of rank " + std::to_string(ranks_with_box[k]) + " " +
+                              box_string(boxes[k]) + " and rank " + std::to_string(r) + " " + box_string(i.box) +
+                              " overlap; 'over' needs each rank's blocks to form a box disjoint from the "
+                              "others' (depth compositing does not, for opaque scenes)");
+    boxes.push_back(i.box);
+    ranks_with_box.push_back(r);
+  }
+  for (std::size_t k : visibility_order(boxes, camera)) rank_at.push_back(ranks_with_box[k]);
+  for (int r = 0; r < p; ++r)
+    if (!infos[static_cast<std::size_t>(r)].has_box) rank_at.push_back(r);
+  return rank_at;
+}
+
+// The group the strategies exchange in: order, positions, bounds in the region.
+detail::CompositeGroup composite_group(Communicator& comm, CompositeOperator op, const std::vector<LayerInfo>& infos,
+                                       PixelRect region, const Camera& camera, CompositeStats& stats) {
+  detail::CompositeGroup group;
+  group.comm = &comm;
+  group.op = op;
+  group.stats = &stats;
+  group.pixels = region.area();
+  group.region_width = std::max(1, region.x1 - region.x0);
+  group.rank_at = compositing_order(infos, op, camera);
+  for (int pos = 0; pos < comm.size(); ++pos) {
+    const int r = group.rank_at[static_cast<std::size_t>(pos)];
+    if (r == comm.rank()) group.position = pos;
+    PixelRect b = infos[static_cast<std::size_t>(r)].bounds;
+    if (!b.empty()) b = {b.x0 - region.x0, b.y0 - region.y0, b.x1 - region.x0, b.y1 - region.y0};
+    group.bounds_at.push_back(b);
+  }
+  return group;
+}
+
+// The final gather of the shares (which partition the region) into the
+// image, on the ranks that receive it (reusing this rank's `layer`).
+Image gather_shares(Communicator& comm, const SparseImage& share, PixelRect region, Image layer, int width,
+                    int height, const CompositeOptions& options, CompositeStats& stats) {
+  ByteBuffer message = serialize_sparse_image(share);
+  if (comm.rank() != options.image_rank || options.image_on_every_rank) {
+    stats.bytes_sent += message.size();
+    stats.gather_bytes_sent += message.size();
+    stats.messages_sent += 1;
+    stats.active_pixels_sent += share.active_count();
+  }
+  const std::vector<ByteBuffer> shares =
+      options.image_on_every_rank ? comm.allgather(message) : comm.gather(message, options.image_rank);
+  if (comm.rank() != options.image_rank && !options.image_on_every_rank) return Image();
+  // Where the composite is inactive every layer was, this one too
+  // (compositing keeps any active pixel active), so only the active pixels
+  // need writing; outside the region it is empty.
+  Image out = layer.width() != 0 ? std::move(layer) : Image(width, height);
+  for (std::size_t r = 0; r < shares.size(); ++r) {
+    try {
+      decode_into(deserialize_sparse_image(shares[r]), region, out, false);
+    } catch (const Error& e) {
+      throw Error("compositing: final share of rank " + std::to_string(r) + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Image composite_layers(Communicator& comm, LayerContribution mine, const Camera& camera, int width, int height,
+                       CompositeOperator op, const CompositeOptions& options, CompositeStats* stats_out) {
+  const Clock::time_point t_start = Clock::now();
+  CompositeStats stats;
+  stats.op = op;
+  // Agree on sizes and options, and learn every rank's rectangle and box.
+  std::string error;
+  const LayerInfo info = layer_info(comm, mine, width, height, op, options, error);
+  const std::vector<LayerInfo> infos = agree_layer_infos(comm, info, error);
   PixelRect region;
-  for (const LayerInfo& i : infos) region = union_rect(region, i.bounds);
+  for (const LayerInfo& i : infos) region = detail::union_rect(region, i.bounds);
   stats.region = region;
+  const int p = comm.size();
   stats.strategy = options.strategy == CompositeStrategy::automatic ? default_composite_strategy(p) : options.strategy;
-
-  const bool receives_image = comm.rank() == options.image_rank || options.image_on_every_rank;
   if (p == 1) {
     // Nothing to exchange: the layer is the image (empty outside its bounds).
     Image out = mine.layer.width() != 0 ? std::move(mine.layer) : Image(width, height);
@@ -111,43 +196,7 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
     if (stats_out) *stats_out = stats;
     return out;
   }
-
-  // Order: front to back by the rank boxes for "over"; rank order for depth.
-  detail::CompositeGroup group;
-  group.comm = &comm;
-  group.op = op;
-  group.stats = &stats;
-  group.pixels = region.area();
-  group.region_width = std::max(1, region.x1 - region.x0);
-  if (op == CompositeOperator::over) {
-    std::vector<Box3> boxes;
-    std::vector<int> ranks_with_box;
-    for (int r = 0; r < p; ++r) {
-      const LayerInfo& i = infos[static_cast<std::size_t>(r)];
-      if (!i.has_box) continue;
-      for (std::size_t k = 0; k < boxes.size(); ++k)
-        if (boxes_overlap(boxes[k], i.box))
-          throw InvalidArgument("ordered compositing: the boxes of rank " + std::to_string(ranks_with_box[k]) +
-                                " " + box_string(boxes[k]) + " and rank " + std::to_string(r) + " " +
-                                box_string(i.box) +
-                                " overlap; 'over' needs each rank's blocks to form a box disjoint from the "
-                                "others' (depth compositing does not, for opaque scenes)");
-      boxes.push_back(i.box);
-      ranks_with_box.push_back(r);
-    }
-    for (std::size_t k : visibility_order(boxes, camera)) group.rank_at.push_back(ranks_with_box[k]);
-    for (int r = 0; r < p; ++r)
-      if (!infos[static_cast<std::size_t>(r)].has_box) group.rank_at.push_back(r);
-  } else {
-    for (int r = 0; r < p; ++r) group.rank_at.push_back(r);
-  }
-  for (int pos = 0; pos < p; ++pos) {
-    const int r = group.rank_at[static_cast<std::size_t>(pos)];
-    if (r == comm.rank()) group.position = pos;
-    PixelRect b = infos[static_cast<std::size_t>(r)].bounds;
-    if (!b.empty()) b = {b.x0 - region.x0, b.y0 - region.y0, b.x1 - region.x0, b.y1 - region.y0};
-    group.bounds_at.push_back(b);
-  }
+  const detail::CompositeGroup group = composite_group(comm, op, infos, region, camera, stats);
 
   const Clock::time_point t_exchange = Clock::now();
   SparseImage local(0, region.area());
@@ -162,31 +211,8 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   }
   stats.exchange_seconds = seconds_since(t_exchange);
 
-  // Final gather of the shares (which partition the region).
   const Clock::time_point t_gather = Clock::now();
-  ByteBuffer message = serialize_sparse_image(share);
-  if (comm.rank() != options.image_rank || options.image_on_every_rank) {
-    stats.bytes_sent += message.size();
-    stats.gather_bytes_sent += message.size();
-    stats.messages_sent += 1;
-    stats.active_pixels_sent += share.active_count();
-  }
-  const std::vector<ByteBuffer> shares =
-      options.image_on_every_rank ? comm.allgather(message) : comm.gather(message, options.image_rank);
-  Image out;
-  if (receives_image) {
-    // Reuse this rank's layer. Where the composite is inactive every layer
-    // was, this one too (compositing keeps any active pixel active), so
-    // only the active pixels need writing; outside the region it is empty.
-    out = mine.layer.width() != 0 ? std::move(mine.layer) : Image(width, height);
-    for (std::size_t r = 0; r < shares.size(); ++r) {
-      try {
-        decode_into(deserialize_sparse_image(shares[r]), region, out, false);
-      } catch (const Error& e) {
-        throw Error("compositing: final share of rank " + std::to_string(r) + ": " + e.what());
-      }
-    }
-  }
+  Image out = gather_shares(comm, share, region, std::move(mine.layer), width, height, options, stats);
   stats.gather_seconds = seconds_since(t_gather);
   stats.seconds = seconds_since(t_start);
   if (stats_out) *stats_out = stats;

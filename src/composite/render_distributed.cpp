@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "box_overlap.hpp"
 #include "frame/agree.hpp"
 #include "frame/composite.hpp"
 #include "frame/layer.hpp"
@@ -20,18 +21,12 @@
 namespace vismo {
 namespace {
 
-PixelRect union_rect(PixelRect a, PixelRect b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
-}
-
 // The screen rectangle of this rank's blocks, outside which its layer is empty.
 PixelRect layer_bounds(const detail::AgreedFrame& agreed, std::size_t blocks) {
   PixelRect bounds;
   const Scene& scene = agreed.scene;
   for (std::size_t k = 0; k < blocks; ++k)
-    bounds = union_rect(bounds, screen_footprint(*scene.camera, scene.width, scene.height,
+    bounds = detail::union_rect(bounds, screen_footprint(*scene.camera, scene.width, scene.height,
                                                  agreed.slice_domain.boxes[agreed.slice_domain.first_local + k]));
   return bounds;
 }
