@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "vismo/active_run_search.hpp"
-#include "vismo/block_table.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/iso_marcher.hpp"
-#include "vismo/ray_queue.hpp"
-#include "vismo/scene_marcher.hpp"
+#include "vismo/detail/active_run_search.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/ray_queue.hpp"
+#include "vismo/detail/scene_marcher.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <string>
 
-#include "vismo/ray_queue.hpp"
-#include "vismo/visibility.hpp"
+#include "vismo/detail/ray_queue.hpp"
+#include "vismo/detail/visibility.hpp"
 
 namespace vismo::detail {
 

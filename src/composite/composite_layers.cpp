@@ -7,7 +7,7 @@
 
 #include "box_overlap.hpp"
 #include "strategies.hpp"
-#include "vismo/visibility.hpp"
+#include "vismo/detail/visibility.hpp"
 #include "wire.hpp"
 
 namespace vismo {
@@ -119,7 +119,7 @@ std::vector<int> compositing_order(const std::vector<LayerInfo>& infos, Composit
     boxes.push_back(i.box);
     ranks_with_box.push_back(r);
   }
-  for (std::size_t k : visibility_order(boxes, camera)) rank_at.push_back(ranks_with_box[k]);
+  for (std::size_t k : detail::visibility_order(boxes, camera)) rank_at.push_back(ranks_with_box[k]);
   for (int r = 0; r < p; ++r)
     if (!infos[static_cast<std::size_t>(r)].has_box) rank_at.push_back(r);
   return rank_at;
@@ -147,9 +147,9 @@ detail::CompositeGroup composite_group(Communicator& comm, CompositeOperator op,
 
 // The final gather of the shares (which partition the region) into the
 // image, on the ranks that receive it (reusing this rank's `layer`).
-Image gather_shares(Communicator& comm, const SparseImage& share, PixelRect region, Image layer, int width,
+Image gather_shares(Communicator& comm, const detail::SparseImage& share, PixelRect region, Image layer, int width,
                     int height, const CompositeOptions& options, CompositeStats& stats) {
-  ByteBuffer message = serialize_sparse_image(share);
+  ByteBuffer message = detail::serialize_sparse_image(share);
   if (comm.rank() != options.image_rank || options.image_on_every_rank) {
     stats.bytes_sent += message.size();
     stats.gather_bytes_sent += message.size();
@@ -165,7 +165,7 @@ Image gather_shares(Communicator& comm, const SparseImage& share, PixelRect regi
   Image out = layer.width() != 0 ? std::move(layer) : Image(width, height);
   for (std::size_t r = 0; r < shares.size(); ++r) {
     try {
-      decode_into(deserialize_sparse_image(shares[r]), region, out, false);
+      decode_into(detail::deserialize_sparse_image(shares[r]), region, out, false);
     } catch (const Error& e) {
       throw Error("compositing: final share of rank " + std::to_string(r) + ": " + e.what());
     }
@@ -199,10 +199,10 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   const detail::CompositeGroup group = composite_group(comm, op, infos, region, camera, stats);
 
   const Clock::time_point t_exchange = Clock::now();
-  SparseImage local(0, region.area());
+  detail::SparseImage local(0, region.area());
   if (mine.layer.width() != 0) local = encode_layer(mine.layer, region, info.bounds);
   else local.fill_rest_inactive();
-  SparseImage share;
+  detail::SparseImage share;
   switch (stats.strategy) {
     case CompositeStrategy::binary_swap: share = detail::binary_swap(group, std::move(local)); break;
     case CompositeStrategy::direct_send: share = detail::direct_send(group, std::move(local)); break;

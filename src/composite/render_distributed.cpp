@@ -26,7 +26,7 @@ PixelRect layer_bounds(const detail::AgreedFrame& agreed, std::size_t blocks) {
   PixelRect bounds;
   const Scene& scene = agreed.scene;
   for (std::size_t k = 0; k < blocks; ++k)
-    bounds = detail::union_rect(bounds, screen_footprint(*scene.camera, scene.width, scene.height,
+    bounds = detail::union_rect(bounds, detail::screen_footprint(*scene.camera, scene.width, scene.height,
                                                  agreed.slice_domain.boxes[agreed.slice_domain.first_local + k]));
   return bounds;
 }

@@ -11,7 +11,7 @@
 #include "frame/queue.hpp"
 #include "hit_polish.hpp"
 #include "thread_count.hpp"
-#include "vismo/ticks.hpp"
+#include "vismo/detail/ticks.hpp"
 
 namespace vismo::detail {
 namespace {

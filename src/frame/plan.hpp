@@ -11,7 +11,7 @@
 #include "slice_pass.hpp"
 #include "vismo/camera.hpp"
 #include "vismo/field_set.hpp"
-#include "vismo/kernels/march_types.hpp"
+#include "vismo/detail/kernels/march_types.hpp"
 #include "vismo/scene.hpp"
 #include "vismo/statistics.hpp"
 

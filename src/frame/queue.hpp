@@ -9,7 +9,7 @@
 
 #include "frame/plan.hpp"
 #include "frame/survey.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 namespace vismo::detail {
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 
 #include "thread_count.hpp"
-#include "vismo/visibility.hpp"
+#include "vismo/detail/visibility.hpp"
 
 namespace vismo::detail {
 namespace {

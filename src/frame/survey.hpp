@@ -11,10 +11,10 @@
 
 #include "frame/plan.hpp"
 #include "mixed_scene.hpp"
-#include "vismo/block_table.hpp"
+#include "vismo/detail/block_table.hpp"
 #include "vismo/detail/block_cache.hpp"
-#include "vismo/grid_access.hpp"
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/ray_queue.hpp"
 
 namespace vismo::detail {
 

@@ -11,7 +11,7 @@
 #include "require.hpp"
 #include "vismo/error.hpp"
 #include "vismo/field_set.hpp"
-#include "vismo/kernels/scene_types.hpp"
+#include "vismo/detail/kernels/scene_types.hpp"
 
 namespace vismo {
 namespace detail {
