@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "vismo/ray_batch.hpp"
+#include "vismo/ray_fields.hpp"
 #include "vismo/ray_queue.hpp"
 
 namespace {
@@ -22,8 +24,8 @@ using vismo::RayBatch;
 using vismo::RayQueue;
 
 // Visiting order of RayBatch::for_each_field, for readable failure messages only.
-const char* const kFieldNames[] = {"pixel",  "ox", "oy", "oz",    "dx", "dy", "dz", "t_end", "t_exit", "dt", "t_base",
-                                   "t",      "f",  "state", "r", "g",  "b",  "a",  "depth", "nx",     "ny", "nz"};
+const char* const kFieldNames[] = {"ox", "oy", "oz",    "dx", "dy", "dz", "t_exit", "pixel", "t_end", "dt", "t_base",
+                                   "t",  "f",  "state", "r",  "g",  "b",  "a",      "depth", "nx",    "ny", "nz"};
 
 std::string field_name(std::size_t k) {
   return k < std::size(kFieldNames) ? kFieldNames[k] : "field #" + std::to_string(k);
@@ -174,9 +176,12 @@ class RayBatchTest : public ::testing::Test {
     expect_padding_finite_after_distinct_fill(b);
   }
 
-  // After fill_distinct() every value is finite and integral, and pixels are < 1024 * 2.
+  // After fill_distinct() every value is finite and integral, and pixels (field k) are below
+  // distinct_value(k + 1, 0).
   void expect_padding_finite_after_distinct_fill(const Batch& b) {
-    expect_padding_in_bounds(b, static_cast<std::int32_t>(distinct_value(1, 0)));
+    const std::size_t pixel_field = static_cast<std::size_t>(
+        std::find(std::begin(kFieldNames), std::end(kFieldNames), std::string("pixel")) - std::begin(kFieldNames));
+    expect_padding_in_bounds(b, static_cast<std::int32_t>(distinct_value(pixel_field + 1, 0)));
   }
 };
 
@@ -399,6 +404,41 @@ TYPED_TEST(RayBatchTest, ClearResetsSizeAndEveryLane) {
   for (std::size_t k = 0; k < s.fields.size(); ++k)
     for (double v : s.fields[k])
       ASSERT_EQ(v, field_name(k) == "depth" ? std::numeric_limits<double>::infinity() : 0.0) << field_name(k);
+}
+
+// The field lists must name every field the structures declare: a field
+// added to a structure but not to its list would be left behind by every
+// copy, compaction and refill. Lane arrays have no padding between them, so
+// the visited arrays' sizes add up to the structure's exactly when none is missing.
+template <class Visit, class Rays>
+std::size_t visited_bytes(Visit&& visit_fields, Rays& rays) {
+  std::size_t bytes = 0;
+  visit_fields([&](auto& field) { bytes += sizeof(field); }, rays);
+  return bytes;
+}
+
+TEST(RayFields, TheListsNameEveryDeclaredField) {
+  using Lanes = vismo::LaneArrays<vismo::kMaxSimdLanes>;
+  vismo::RaySegment<Lanes> segment{};
+  vismo::QueuedRayFields<Lanes> queued{};
+  EXPECT_EQ(visited_bytes([](auto&& v, auto& r) { vismo::for_each_segment_field(v, r); }, segment), sizeof(segment));
+  EXPECT_EQ(visited_bytes([](auto&& v, auto& r) { vismo::for_each_queued_field(v, r); }, queued), sizeof(queued));
+}
+
+TEST(RayFields, RefillCopiesEveryQueuedField) {
+  const RayQueue queue = make_queue(40);
+  auto batch = std::make_unique<RayBatch<16>>();
+  std::size_t next = 5;
+  batch->refill(queue, next);
+  ASSERT_EQ(batch->size, 16u);
+  std::size_t fields = 0;
+  vismo::for_each_queued_field(
+      [&](const auto& from, const auto& to) {
+        for (std::size_t lane = 0; lane < 16; ++lane) ASSERT_EQ(to[lane], from[5 + lane]) << "field " << fields;
+        ++fields;
+      },
+      queue, *batch);
+  EXPECT_EQ(fields, 11u);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "vismo/block_table.hpp"
+#include "vismo/ray_fields.hpp"
 #include "vismo/vec3.hpp"
 #include "vismo/walk_counters.hpp"
 
@@ -15,14 +16,12 @@ namespace vismo {
 
 /// Up to kMax rays of one batched search, structure of arrays padded so
 /// that SIMD implementations need no remainder loop. Inputs and outputs
-/// as next_active_run's.
-struct RunQueries {
-  static constexpr std::size_t kMax = 64;
-  static constexpr std::size_t kPadded = kMax + 16;
-  alignas(64) float ox[kPadded], oy[kPadded], oz[kPadded];  ///< in: origin, index space
-  alignas(64) float dx[kPadded], dy[kPadded], dz[kPadded];  ///< in: index-space displacement per unit t
+/// as next_active_run's: the ray's segment (in; t_exit: where the search
+/// ends) searched from t_from on.
+struct RunQueries : RaySegment<LaneArrays<64 + kMaxSimdLanes>> {
+  static constexpr std::size_t kPadded = FieldStorage::kLanes;
+  static constexpr std::size_t kMax = kPadded - kMaxSimdLanes;
   alignas(64) float t_from[kPadded];                        ///< in: where the search starts
-  alignas(64) float t_exit[kPadded];                        ///< in: where it ends
   alignas(64) float t_start[kPadded];                       ///< out: the run found (where found)
   alignas(64) float t_end[kPadded];
   alignas(64) std::int32_t found[kPadded];  ///< out: 1 where a run was found, else 0

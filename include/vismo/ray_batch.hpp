@@ -8,14 +8,10 @@
 #include <cstring>
 #include <limits>
 
+#include "vismo/ray_fields.hpp"
 #include "vismo/ray_queue.hpp"
 
 namespace vismo {
-
-/// Widest SIMD register in floats that any backend uses (AVX-512: 16).
-/// Batches are padded to a multiple of it so kernels never need remainder
-/// loops (lanes past size() hold harmless, in-bounds stale rays).
-inline constexpr std::size_t kMaxSimdLanes = 16;
 
 /// Lane state flag: a finished ray is removed by the next compaction.
 enum LaneState : std::int32_t { kLaneLive = 0, kLaneFinished = 1 };
@@ -41,27 +37,16 @@ std::size_t remove_finished_lanes_of(Batch& b) {
   return removed;
 }
 
-/// A batch of at most N rays being marched through one block.
+/// A batch of at most N rays being marched through one block: the queued
+/// rays' fields (QueuedRayFields) and their marching state, per lane.
 /// Positions and directions are in the block's index space (voxels); t is
 /// world distance from the ray's entry into the block.
 template <std::size_t N>
-struct RayBatch {
+struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   static_assert(N >= 1, "a batch holds at least one ray");
   static constexpr std::size_t kCapacity = N;
-  static constexpr std::size_t kPadded = (N + kMaxSimdLanes - 1) / kMaxSimdLanes * kMaxSimdLanes;
+  static constexpr std::size_t kPadded = padded_lanes(N);
 
-  // --- the ray, copied from the queue on refill ---
-  alignas(64) std::int32_t pixel[kPadded];  ///< image pixel index
-  alignas(64) float ox[kPadded];            ///< entry point, index space
-  alignas(64) float oy[kPadded];
-  alignas(64) float oz[kPadded];
-  alignas(64) float dx[kPadded];  ///< index-space displacement per unit world t
-  alignas(64) float dy[kPadded];
-  alignas(64) float dz[kPadded];
-  alignas(64) float t_end[kPadded];   ///< end of the run of active blocks being marched
-  alignas(64) float t_exit[kPadded];  ///< world length of the ray inside the block
-  alignas(64) float dt[kPadded];      ///< world step = step in voxels / |d|
-  alignas(64) float t_base[kPadded];  ///< world distance from the eye to the entry
   // --- marching state ---
   alignas(64) float t[kPadded];  ///< t of the latest sample
   alignas(64) float f[kPadded];  ///< field value at t
@@ -99,12 +84,14 @@ struct RayBatch {
   }
 
   /// Calls visit(array) for every per-lane array that lives across steps:
-  /// compaction, refill, copy and equality all go through it, so no field
-  /// can be forgotten. (The transient arrays are rewritten every step.)
+  /// the queued ray's fields (for_each_queued_field), then the marching
+  /// state. Compaction, copy and equality go through it, refill through
+  /// the queued fields' list, so no field can be forgotten. (The transient
+  /// arrays are rewritten every step.)
   template <class Visit>
   void for_each_field(Visit&& visit) {
-    visit(pixel); visit(ox); visit(oy); visit(oz); visit(dx); visit(dy); visit(dz);
-    visit(t_end); visit(t_exit); visit(dt); visit(t_base); visit(t); visit(f); visit(state);
+    for_each_queued_field(visit, *this);
+    visit(t); visit(f); visit(state);
     visit(r); visit(g); visit(b); visit(a); visit(depth); visit(nx); visit(ny); visit(nz);
   }
 
@@ -118,21 +105,12 @@ struct RayBatch {
     const std::size_t take = std::min(N - size, queue.size() - next);
     if (take == 0) return 0;
     const std::size_t s = size, q = next;
-    std::copy_n(queue.pixel.data() + q, take, pixel + s);
-    std::copy_n(queue.ox.data() + q, take, ox + s);
-    std::copy_n(queue.oy.data() + q, take, oy + s);
-    std::copy_n(queue.oz.data() + q, take, oz + s);
-    std::copy_n(queue.dx.data() + q, take, dx + s);
-    std::copy_n(queue.dy.data() + q, take, dy + s);
-    std::copy_n(queue.dz.data() + q, take, dz + s);
-    std::copy_n(queue.t_end.data() + q, take, t_end + s);
-    std::copy_n(queue.t_exit.data() + q, take, t_exit + s);
-    std::copy_n(queue.dt.data() + q, take, dt + s);
-    std::copy_n(queue.t_base.data() + q, take, t_base + s);
+    for_each_queued_field([&](const auto& from, auto* to) { std::copy_n(from.data() + q, take, to + s); }, queue,
+                          *this);
     for (std::size_t i = s; i < s + take; ++i) {
       // The first step lands on the start of the first active run; a NaN
       // "previous value" makes every crossing test of that step false.
-      t[i] = queue.t_start[q + (i - s)] - dt[i];
+      t[i] = queue.t_start[q + (i - s)] - this->dt[i];
       f[i] = std::numeric_limits<float>::quiet_NaN();
       state[i] = kLaneLive;
       r[i] = g[i] = b[i] = a[i] = 0.0f;

@@ -13,16 +13,16 @@
 #include "vismo/active_run_search.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/camera.hpp"
+#include "vismo/ray_fields.hpp"
 #include "vismo/vec3.hpp"
 
 namespace vismo {
 
-/// Rays in structure-of-arrays layout, in the order they will be marched.
-/// Index-space fields as in RayBatch; [t_start, t_end] is the first run of
-/// blocks the ray must march, t_exit where it leaves the block's box.
-struct RayQueue {
-  std::vector<std::int32_t> pixel;
-  std::vector<float> ox, oy, oz, dx, dy, dz, t_start, t_end, t_exit, dt, t_base;
+/// Rays in structure-of-arrays layout, in the order they will be marched:
+/// the fields a RayBatch takes (QueuedRayFields), and [t_start, t_end], the
+/// first run of active macro cells the ray must march.
+struct RayQueue : QueuedRayFields<VectorArrays> {
+  std::vector<float> t_start;
 
   /// Rays in the queue: entries [0, size()) of every array are valid (the
   /// arrays may be longer; they keep their capacity across clear()).
@@ -36,8 +36,8 @@ struct RayQueue {
   /// Makes room for `n` rays in total without reallocating while appending.
   void reserve(std::size_t n) {
     if (pixel.size() >= n) return;
-    for (auto* v : float_fields()) v->resize(n);
-    pixel.resize(n);
+    for_each_queued_field([n](auto& field) { field.resize(n); }, *this);
+    t_start.resize(n);
   }
   /// Appends one ray; reserve() must have made room.
   void append(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base) {
@@ -62,9 +62,6 @@ struct RayQueue {
   }
 
  private:
-  std::array<std::vector<float>*, 11> float_fields() {
-    return {&ox, &oy, &oz, &dx, &dy, &dz, &t_start, &t_end, &t_exit, &dt, &t_base};
-  }
   std::size_t count_ = 0;
 };
 
@@ -188,18 +185,16 @@ inline double distance_lower_bound(const Camera& camera, const Box3& box) {
 }
 
 /// The set-up of up to kMax candidate pixels of one image row: their camera
-/// rays, slab tests against the block's box and index-space start, as
-/// structure of arrays (padded, so SIMD code needs no remainder loop).
-struct RowRays {
-  static constexpr std::size_t kMax = 64;
-  static constexpr std::size_t kPadded = kMax + 16;
+/// rays, slab tests against the block's box and index-space segments
+/// (RaySegment, out), as structure of arrays (padded, so SIMD code needs no
+/// remainder loop).
+struct RowRays : RaySegment<LaneArrays<64 + kMaxSimdLanes>> {
+  static constexpr std::size_t kPadded = FieldStorage::kLanes;
+  static constexpr std::size_t kMax = kPadded - kMaxSimdLanes;
   alignas(64) std::int32_t x[kPadded];     ///< in: the pixels' columns
   alignas(64) std::int32_t hit[kPadded];   ///< out: 1 where the ray meets the box
   alignas(64) double t_enter[kPadded];     ///< out: world t of the entry (>= 0)
-  alignas(64) float ox[kPadded], oy[kPadded], oz[kPadded];  ///< entry, index space
-  alignas(64) float dx[kPadded], dy[kPadded], dz[kPadded];  ///< direction, index space per world t
-  alignas(64) float t_exit[kPadded];       ///< world length inside the box
-  alignas(64) float dt[kPadded];           ///< world step
+  alignas(64) float dt[kPadded];           ///< out: world step
 };
 
 /// Fills rays [0, count) of `rows` for image row y. Implementations must
