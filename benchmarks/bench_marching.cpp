@@ -12,7 +12,7 @@
 #include "backends.hpp"
 #include "spheres.hpp"
 #include "vismo/grid_access.hpp"
-#include "vismo/iso_marcher.hpp"
+#include "vismo/marcher.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/ray_queue.hpp"
 #include "vismo/render.hpp"
@@ -29,8 +29,9 @@ struct Workload {
   vismo::spheres::Params params;
   std::vector<float> values;
   vismo::FieldView<float> block;
-  vismo::GridAccess<float> grid;
+  vismo::SceneGrids<float> grids;
   vismo::IsoParams iso;
+  vismo::SceneParams params_of_march;
   std::vector<vismo::RayQueue> tiles;  // the renderer's 64x16 tiles, in its order
   std::size_t rays = 0;
   // No block skipping: one active macro cell spanning the block, so every
@@ -41,12 +42,14 @@ struct Workload {
   Workload() {
     values = vismo::spheres::make_subdomain(params);
     block = vismo::spheres::subdomain_view(values, params, 0);
-    grid = vismo::make_grid_access(block);
+    grids.field[0] = vismo::make_grid_access(block);
+    grids.count = 1;
     const vismo::Camera camera = vismo::spheres::view_camera("front", params);
     iso.count = 1;
     iso.level[0] = 1.0f;
     iso.red[0] = iso.green[0] = iso.blue[0] = iso.opacity[0] = 1.0f;
     iso.light = vismo::vec_cast<float>(camera.forward());
+    params_of_march.iso = iso;
     const vismo::BlockFrame frame{block.bounds(), block.origin(), block.spacing()};
     active = vismo::ActiveGrid{&one_cell_active, nullptr, {1, 1, 1}, static_cast<float>(params.n)};
     for (int y = 0; y < kHeight; y += 16)
@@ -73,7 +76,8 @@ void BM_March(benchmark::State& state, vismo::Backend id) {
   }
   const Workload& w = workload();
   const int batch = static_cast<int>(state.range(0));
-  std::unique_ptr<vismo::IsoMarcher> marcher = entry->make_iso_marcher(batch);
+  std::unique_ptr<vismo::Marcher> marcher = entry->make_marcher(batch, vismo::MarchKind::isosurfaces);
+  const vismo::BlockMarch<float> block{&w.grids, &w.active, &w.params_of_march};
   std::vector<float> rgba(4 * static_cast<std::size_t>(kWidth) * kHeight);
   std::vector<float> depth(static_cast<std::size_t>(kWidth) * kHeight);
   const vismo::PixelSink sink{rgba.data(), depth.data(), nullptr};
@@ -86,11 +90,11 @@ void BM_March(benchmark::State& state, vismo::Backend id) {
     vismo::MarchCounters c;
     for (const vismo::RayQueue& q : w.tiles) {
       std::size_t next = 0;
-      marcher->march(w.grid, w.active, w.iso, q, next, sink, false, c);
+      marcher->march(block, q, next, sink, false, c);
     }
     const vismo::RayQueue none;
     std::size_t next = 0;
-    marcher->march(w.grid, w.active, w.iso, none, next, sink, true, c);
+    marcher->march(block, none, next, sink, true, c);
     ticks += vismo::detail::ticks() - k0;
     total.add(c);
     benchmark::DoNotOptimize(rgba.data());

@@ -72,7 +72,7 @@ def draw_pipeline():
          "#e6f2e6"),
         ("ray queue", ["bin_active_footprints", "build_ray_queue", "setup_row_rays", "find_active_runs", "per 64x16 tile"],
          "#fdf3e1"),
-        ("ray casting", ["march_isosurfaces", "march_scene", "step, events, hits", "O::remove_finished", "+ RayBatch::refill"],
+        ("ray casting", ["march_block", "IsoSteps / SceneSteps", "step, events, hits", "O::remove_finished", "+ batch refill"],
          "#fbe7e7"),
         ("compositing", ["blocks front to back", "flatten_onto_background", "across ranks:", "render_distributed", "(radix-k, sparse)"],
          "#efe6f5"),

@@ -1,7 +1,7 @@
 // The scalar backend: the kernels over ScalarLaneOps, the reference for all others.
 #include "backends.hpp"
-#include "vismo/kernels/iso_marcher_impl.hpp"
-#include "vismo/kernels/scene_marcher_impl.hpp"
+#include "vismo/kernels/marcher_impl.hpp"
+#include "vismo/kernels/volume.hpp"
 #include "vismo/kernels/slice.hpp"
 #include "vismo/lane_ops_scalar.hpp"
 
@@ -10,10 +10,9 @@ namespace vismo::detail {
 const BackendEntry& scalar_backend() {
   static const BackendEntry entry{
       Backend::scalar, "scalar",
-      [](int batch_size) { return kernels::make_iso_marcher<ScalarLaneOps>(batch_size); },
+      [](int batch_size, MarchKind kind) { return kernels::make_any_marcher<ScalarLaneOps>(batch_size, kind); },
       [] { return std::string("none"); }, kernels::sample_points<ScalarLaneOps, float>,
-      kernels::sample_points<ScalarLaneOps, double>,
-      [](int batch_size) { return kernels::make_scene_marcher<ScalarLaneOps>(batch_size); }};
+      kernels::sample_points<ScalarLaneOps, double>};
   return entry;
 }
 

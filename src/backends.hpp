@@ -7,9 +7,8 @@
 
 #include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
-#include "vismo/iso_marcher.hpp"
+#include "vismo/marcher.hpp"
 #include "vismo/ray_queue.hpp"
-#include "vismo/scene_marcher.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
@@ -23,15 +22,13 @@ using SamplePoints = void (*)(const GridAccess<T>& grid, const float* x, const f
 struct BackendEntry {
   Backend id;
   const char* name;
-  /// A marcher at the given batch size (one of kBatchSizes).
-  std::unique_ptr<IsoMarcher> (*make_iso_marcher)(int batch_size);
+  /// A marcher for scenes of `kind` at the given batch size (one of kBatchSizes).
+  std::unique_ptr<Marcher> (*make_marcher)(int batch_size, MarchKind kind);
   /// The instruction set the backend runs on this CPU.
   std::string (*simd_target)();
   /// Opaque slices: kernels::sample_points over the backend's lane ops.
   SamplePoints<float> sample_points_float;
   SamplePoints<double> sample_points_double;
-  /// The mixed-scene (volume, several fields, translucent slices) marcher.
-  std::unique_ptr<SceneMarcher> (*make_scene_marcher)(int batch_size);
 };
 
 /// nullptr when `backend` is not compiled into this build.
@@ -41,8 +38,8 @@ const BackendEntry* find_backend(Backend backend);
 const BackendEntry& scalar_backend();
 #if defined(VISMO_HAVE_HIGHWAY)
 const BackendEntry& highway_backend();
-/// The Highway scene marcher for the best target of this CPU.
-std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_size);
+/// The Highway mixed-scene marcher for the best target of this CPU.
+std::unique_ptr<Marcher> make_highway_scene_marcher_dispatched(int batch_size);
 #endif
 
 /// The fastest ray-queue set-up compiled in (every backend uses it: it

@@ -176,6 +176,10 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
         plan.visible_values.emplace_back(from, to);
     }
     plan.params.has_volume = !plan.visible_values.empty();
+    if (plan.params.has_volume) {
+      plan.params.volume_lo = plan.visible_values.front().first;
+      plan.params.volume_hi = plan.visible_values.back().second;
+    }
     plan.params.transfer = t.view;
     plan.params.inv_unit_distance = static_cast<float>(1.0 / tf.unit_distance);
     plan.params.shading = scene.volume->shading;
@@ -184,7 +188,35 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
   return plan;
 }
 
-MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int block_size, int threads) {
+namespace {
+
+// SceneParams::max_difference of the fields the leaps read (isosurfaces'
+// and the volume's) over the block's active cells, and adaptive stepping on
+// when every one is finite.
+void read_leap_bounds(const std::vector<AnyField>& fields, const std::vector<BlockTable>& tables, SurveyedBlock& b,
+                      int threads) {
+  SceneParams& p = b.params;
+  bool read[kMaxSceneFields] = {};
+  for (int k = 0; k < p.iso.count; ++k) read[p.iso_field[k]] = true;
+  if (p.has_volume) read[p.volume_field] = true;
+  bool finite = true;
+  for (int k = 0; k < p.field_count; ++k) {
+    if (!read[k]) continue;
+    float(&out)[3] = p.max_difference[k];
+    std::visit(
+        [&](const auto& view) {
+          active_max_difference(view, tables[static_cast<std::size_t>(k)], b.active_cells, out, threads, nullptr,
+                                detail::box_differences());
+        },
+        fields[static_cast<std::size_t>(k)]);
+    finite = finite && std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
+  }
+  p.adaptive = finite;
+}
+
+}  // namespace
+
+SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options) {
   const SceneParams& p = plan.params;
   std::vector<AnyField> fields;
   for (std::size_t k = 0; k < plan.field_names.size(); ++k) {
@@ -194,31 +226,43 @@ MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int b
                 "' must have the element type (float or double) of '" + field_name(fields.front()) +
                 "': the fields of one scene are sampled together");
   }
-  MixedBlock b;
+  // Isosurfaces of one field alone read the bounds in the survey's own pass
+  // (over the cells their levels mark, which are then all the active ones).
+  const bool levels_alone = fields.size() == 1 && !p.has_volume && p.slice_count == 0;
+  const bool adaptive_alone = levels_alone && options.adaptive_step && p.iso.count > 0;
+  const bool near_misses = levels_alone && options.near_misses;
+  SurveyedBlock b;
   std::vector<BlockTable> tables;
+  float differences[3] = {}, second[3] = {};
   std::visit(
       [&](const auto& first) {
         using T = typename std::decay_t<decltype(first)>::value_type;
         const Dims3 n = first.dims();
-        const int edge = block_size > 0 ? block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
+        const int edge = options.block_size > 0 ? options.block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
         SceneGrids<T> grids;
         grids.count = static_cast<int>(fields.size());
+        CellMarks marks;
         for (std::size_t k = 0; k < fields.size(); ++k) {
           const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
           grids.field[k] = make_grid_access(view);
-          tables.push_back(build_block_table(view, edge, threads, detail::rows_survey()));
+          float levels[kMaxIsosurfaces];
+          int count = 0;
+          for (int s = 0; s < p.iso.count; ++s)
+            if (p.iso_field[s] == static_cast<int>(k)) levels[count++] = p.iso.level[s];
+          tables.push_back(survey_active_cells(view, edge, levels, count, marks,
+                                               adaptive_alone || near_misses ? differences : nullptr,
+                                               near_misses ? second : nullptr, options.threads, rows_survey(),
+                                               box_differences()));
+          if (k == 0)
+            b.active_cells = std::move(marks);
+          else
+            for (std::size_t m = 0; m < marks.size(); ++m) b.active_cells[m] |= marks[m];
         }
         b.grids = grids;
         b.frame = BlockFrame{first.bounds(), first.origin(), first.spacing()};
       },
       fields.front());
   b.table = tables.front();
-  b.active_cells.assign(b.table.size(), 0);
-  for (int k = 0; k < p.iso.count; ++k) {
-    const std::vector<std::uint8_t> hit =
-        active_blocks(tables[static_cast<std::size_t>(p.iso_field[k])], &p.iso.level[k], 1);
-    for (std::size_t m = 0; m < hit.size(); ++m) b.active_cells[m] |= hit[m];
-  }
   if (p.has_volume) {
     const BlockTable& t = tables[static_cast<std::size_t>(p.volume_field)];
     for (std::size_t m = 0; m < t.size(); ++m)
@@ -227,6 +271,8 @@ MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int b
   }
   b.params = p;
   const double B = b.table.block_size;
+  // Translucent slices' cells below are marked before the differences are
+  // read: a lane leaps by every field's bound in every cell it marches.
   for (int s = 0; s < p.slice_count; ++s) {
     const Plane& plane = plan.slice_planes[static_cast<std::size_t>(s)];
     SliceParams& sp = b.params.slice[s];
@@ -249,6 +295,13 @@ MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int b
           if (lo <= margin && hi >= -margin) b.active_cells[b.table.index(a, bb, c)] = 1;
         }
   }
+  if (adaptive_alone) {
+    std::copy(differences, differences + 3, b.params.max_difference[0]);
+    b.params.adaptive = true;
+  } else if (options.adaptive_step && !levels_alone) {
+    read_leap_bounds(fields, tables, b, options.threads);
+  }
+  if (near_misses) b.correction_bound = quadratic_correction_bound(second);
   return b;
 }
 

@@ -52,19 +52,35 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
 
 using AnySceneGrids = std::variant<SceneGrids<float>, SceneGrids<double>>;
 
-/// One block of a mixed scene: its fields, tables, active macro cells and
-/// the SceneParams with its slice planes in the block's index space.
-struct MixedBlock {
+/// What a block survey reads beyond the macro cells' ranges and marks.
+struct SurveyOptions {
+  int block_size = 4;          ///< macro cell edge in cells (0: the whole block)
+  bool adaptive_step = false;  ///< the fields' neighbour differences (adaptive stepping)
+  bool near_misses = false;    ///< isosurfaces of one field: second differences (the near-miss margin)
+  int threads = 1;
+};
+
+/// One block as surveyed: its fields, block table, active macro cells and
+/// the SceneParams with its slice planes in the block's index space and,
+/// for adaptive stepping, its bounds.
+struct SurveyedBlock {
   AnySceneGrids grids;
   BlockFrame frame;
   BlockTable table;  ///< of field 0, whose macro grid every field shares
   CellMarks active_cells;
   SceneParams params;
+  /// ActiveGrid::correction_bound (isosurfaces of one field, near_misses).
+  float correction_bound = 0.0f;
 };
 
-/// The block survey of a mixed scene: a block table per field, OR-ed into
-/// the macro cells the scene must march (a level in range, a non-zero
-/// extinction in range, a slice plane through the cell).
-MixedBlock prepare_mixed_block(const ScenePlan& plan, const FieldSet& set, int block_size, int threads);
+/// The block survey of any scene, driven by what it draws: per field one
+/// pass (survey_active_cells) for its block table and the macro cells
+/// where one of its isosurfaces' levels lies, OR-ed with the cells where
+/// the volume's field can have non-zero extinction and those a translucent
+/// slice's plane passes through. With options.adaptive_step, the
+/// neighbour differences over those cells of each field an isosurface or
+/// the volume reads (SceneParams::max_difference; isosurfaces of one field
+/// alone read them in the same pass, as the near-miss bound).
+SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options);
 
 }  // namespace vismo::detail

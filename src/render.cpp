@@ -22,9 +22,8 @@
 #include "vismo/block_table.hpp"
 #include "vismo/grid_access.hpp"
 #include "vismo/image_io.hpp"
-#include "vismo/iso_marcher.hpp"
+#include "vismo/marcher.hpp"
 #include "vismo/ray_queue.hpp"
-#include "vismo/scene_marcher.hpp"
 #include "vismo/statistics.hpp"
 #include "vismo/ticks.hpp"
 #include "vismo/visibility.hpp"
@@ -129,10 +128,11 @@ IsoParams make_iso_params(const Scene& scene, const Camera& camera) {
   return p;
 }
 
-using AnyGrid = std::variant<GridAccess<float>, GridAccess<double>>;
-
 struct PreparedBlock {
-  AnyGrid grid;
+  /// The fields the marcher samples (an isosurface-only scene: its one
+  /// field) and what it draws there.
+  detail::AnySceneGrids grids;
+  SceneParams params;
   BlockFrame frame;
   BlockTable table;
   CellMarks active_cells;
@@ -141,10 +141,12 @@ struct PreparedBlock {
   std::vector<std::int32_t, detail::UninitializedCachedAllocator<std::int32_t>> skip_words;
   ActiveGrid active;
   std::int64_t active_count = 0;
-  /// Set for scenes the mixed-scene marcher draws (then `grid` is unused).
-  std::optional<detail::AnySceneGrids> scene_grids;
-  SceneParams scene_params;
 };
+
+template <class T>
+BlockMarch<T> block_march(const PreparedBlock& b, const SceneGrids<T>& grids) {
+  return {&grids, &b.active, &b.params};
+}
 
 // The skip distances, column runs, traversal marks and count of a block's
 // active cells. The column runs go along the axis the view looks along most
@@ -169,44 +171,22 @@ void finish_active_marks(PreparedBlock& b, const Camera& camera) {
   for (std::uint8_t m : b.active_cells) b.active_count += m;
 }
 
-PreparedBlock prepare_mixed(const detail::ScenePlan& plan, const FieldSet& set, int block_size, int threads,
-                            const Camera& camera) {
-  detail::MixedBlock m = detail::prepare_mixed_block(plan, set, block_size, threads);
+// The block survey of one block (detail::survey_block: value ranges per
+// macro cell, the cells the scene must march, and the bounds adaptive
+// stepping and the near-miss checks need), then its traversal marks.
+PreparedBlock prepare_block(const detail::ScenePlan& plan, const FieldSet& set,
+                            const detail::SurveyOptions& options, const Camera& camera) {
+  detail::SurveyedBlock m = detail::survey_block(plan, set, options);
   PreparedBlock b;
   b.frame = m.frame;
   b.table = std::move(m.table);
   b.active_cells = std::move(m.active_cells);
-  b.scene_grids = m.grids;
-  b.scene_params = m.params;
+  b.grids = m.grids;
+  b.params = m.params;
   finish_active_marks(b, camera);
-  return b;
-}
-
-// The block survey: value ranges per macro cell, the cells the scene's
-// levels can cross, and for adaptive stepping and the near-miss checks
-// their slope and curvature bounds, in one pass. block_size 0 makes one
-// cell of the whole block.
-PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, bool adaptive_step,
-                            bool near_misses, int threads, const Camera& camera) {
-  PreparedBlock b;
-  // Adaptive stepping's slope bound and the near-miss margin need the
-  // active cells' differences (first, and second for the margin).
-  float differences[3], second[3];
-  std::visit(
-      [&](const auto& view) {
-        const Dims3 n = view.dims();
-        const int edge = block_size > 0 ? block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
-        b.grid = AnyGrid{make_grid_access(view)};
-        b.frame = BlockFrame{view.bounds(), view.origin(), view.spacing()};
-        b.table = survey_active_cells(view, edge, iso.level, iso.count, b.active_cells,
-                                      adaptive_step || near_misses ? differences : nullptr,
-                                      near_misses ? second : nullptr, threads,
-                                      detail::rows_survey(), detail::box_differences());
-      },
-      field);
-  finish_active_marks(b, camera);
-  if (adaptive_step) std::copy(differences, differences + 3, b.active.max_difference);
-  if (near_misses) b.active.correction_bound = quadratic_correction_bound(second);
+  // The isosurface kernel reads its bounds from the traversal's grid.
+  if (b.params.adaptive) std::copy(b.params.max_difference[0], b.params.max_difference[0] + 3, b.active.max_difference);
+  b.active.correction_bound = m.correction_bound;
   return b;
 }
 
@@ -430,38 +410,30 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
   const Clock::time_point t_survey = Clock::now();
   std::vector<PreparedBlock> prepared;
   std::vector<Box3> boxes;
-  std::vector<std::unique_ptr<IsoMarcher>> marchers;
-  std::vector<std::unique_ptr<SceneMarcher>> scene_marchers;
+  std::vector<std::unique_ptr<Marcher>> marchers;
   std::optional<detail::ScenePlan> plan;
   if (marches) {
-    if (mixed) plan = detail::plan_scene(ranged, field_sets, iso);
+    plan = detail::plan_scene(ranged, field_sets, iso);
     prepared.resize(blocks.size());
     // With a block for every thread, each block is surveyed whole on one
     // thread: its serial steps (skip distances, marks) then overlap the
     // other blocks' instead of leaving cores idle. Fewer blocks share the
     // threads among a block's macro layers.
     const bool block_per_thread = blocks.size() >= static_cast<std::size_t>(threads);
-    const int survey_threads = block_per_thread ? 1 : threads;
-    const auto prepare = [&](std::size_t k) {
-      prepared[k] =
-          mixed ? prepare_mixed(*plan, field_sets[k], scene.options.block_size, survey_threads, camera)
-                : prepare_block(blocks[k], iso, scene.options.block_size,
-                                scene.options.stepping == Stepping::adaptive &&
-                                    scene.options.refinement != HitRefinement::exact,
-                                scene.options.hit_correction == HitCorrection::quadratic, survey_threads,
-                                camera);
-    };
+    detail::SurveyOptions survey;
+    survey.block_size = scene.options.block_size;
+    survey.adaptive_step =
+        scene.options.stepping == Stepping::adaptive && scene.options.refinement != HitRefinement::exact;
+    survey.near_misses = scene.options.hit_correction == HitCorrection::quadratic;
+    survey.threads = block_per_thread ? 1 : threads;
+    const auto prepare = [&](std::size_t k) { prepared[k] = prepare_block(*plan, field_sets[k], survey, camera); };
     detail::run_in_bands(block_per_thread ? threads : 1, blocks.size(), 1,
                          [&](std::size_t begin, std::size_t end) {
                            for (std::size_t k = begin; k < end; ++k) prepare(k);
                          });
     for (const PreparedBlock& b : prepared) boxes.push_back(b.frame.box);
-    for (int t = 0; t < threads; ++t) {
-      if (mixed)
-        scene_marchers.push_back(backend->make_scene_marcher(batch_size));
-      else
-        marchers.push_back(backend->make_iso_marcher(batch_size));
-    }
+    for (int t = 0; t < threads; ++t)
+      marchers.push_back(backend->make_marcher(batch_size, mixed ? MarchKind::mixed_scene : MarchKind::isosurfaces));
   }
   const std::vector<std::size_t> order = visibility_order(boxes, camera);
   stats.stages.block_survey = seconds_between(t_survey, Clock::now());
@@ -498,8 +470,7 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
     detail::run_workers(threads, [&](int thread_index) {
       WorkerTimes& times = worker_times[static_cast<std::size_t>(thread_index)];
       const std::size_t worker = static_cast<std::size_t>(thread_index);
-      SceneMarcher* scene_marcher = mixed ? scene_marchers[worker].get() : nullptr;
-      IsoMarcher* iso_marcher = mixed ? nullptr : marchers[worker].get();
+      Marcher& marcher = *marchers[worker];
       RayQueue queue;
       queue.reserve(static_cast<std::size_t>(kTileWidth) * kTileHeight);
       std::vector<float> tile_bounds;
@@ -507,20 +478,11 @@ RenderResult detail::render_local_in_domain(const std::vector<FieldSet>& field_s
         std::size_t next = 0;
         const Clock::time_point m0 = Clock::now();
         const std::uint64_t k0 = detail::ticks();
-        if (scene_marcher != nullptr) {
-          std::visit(
-              [&](const auto& grids) {
-                scene_marcher->march(grids, block.active, block.scene_params, queue, next, sink, drain,
-                                     times.counters);
-              },
-              *block.scene_grids);
-        } else {
-          std::visit(
-              [&](const auto& grid) {
-                iso_marcher->march(grid, block.active, iso, queue, next, sink, drain, times.counters);
-              },
-              block.grid);
-        }
+        std::visit(
+            [&](const auto& grids) {
+              marcher.march(block_march(block, grids), queue, next, sink, drain, times.counters);
+            },
+            block.grids);
         times.marching_ticks += detail::ticks() - k0;
         times.marching += seconds_between(m0, Clock::now());
       };

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "vismo/iso_marcher.hpp"
+#include "vismo/marcher.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 
 #include "image_compare.hpp"
 #include "spheres.hpp"
-#include "vismo/iso_marcher.hpp"
+#include "vismo/marcher.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {

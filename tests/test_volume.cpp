@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -247,6 +250,60 @@ TEST(MixedScene, EveryBackendAgreesWithScalarAtEveryBatchSize) {
       if (scene.options.jitter) continue;
       EXPECT_LE(max_difference(vismo::render_blocks(blocks.sets, scene).image, reference), 1e-3f);
     }
+}
+
+// Renders `scene` with fixed, then adaptive stepping, and expects the same
+// image bit for bit (colour and depth); returns both renders' sample counts.
+struct SampleCounts {
+  std::uint64_t fixed = 0, adaptive = 0;
+};
+SampleCounts expect_adaptive_keeps_the_image(const Blocks& blocks, vismo::Scene scene) {
+  scene.options.stepping = vismo::Stepping::fixed;
+  const vismo::RenderResult fixed = vismo::render_blocks(blocks.sets, scene);
+  scene.options.stepping = vismo::Stepping::adaptive;
+  const vismo::RenderResult adaptive = vismo::render_blocks(blocks.sets, scene);
+  const std::size_t pixels = fixed.image.pixel_count();
+  EXPECT_EQ(std::memcmp(fixed.image.rgba(), adaptive.image.rgba(), 4 * pixels * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(fixed.image.depth(), adaptive.image.depth(), pixels * sizeof(float)), 0);
+  EXPECT_GT(fixed.stats.hits, 100u);
+  return {fixed.stats.samples, adaptive.stats.samples};
+}
+
+// Adaptive stepping in a mixed scene leaps only over samples that cannot
+// change the image (no level, slice plane or extinction within reach) and
+// keeps the others on the fixed-step lattice: the fixed-step image bit for
+// bit, from fewer samples.
+TEST(MixedScene, AdaptiveSteppingSkipsSamplesWithoutChangingTheImage) {
+  const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
+  for (vismo::Backend backend : vismo::available_backends())
+    for (bool jitter : {false, true}) {
+      SCOPED_TRACE(std::string(vismo::backend_name(backend)) + (jitter ? " jitter" : ""));
+      vismo::Scene scene = mixed_scene(backend);
+      scene.options.jitter = jitter;
+      scene.options.batch_size = 16;
+      const SampleCounts samples = expect_adaptive_keeps_the_image(blocks, scene);
+      // Few: the extinction is non-zero over most of the active cells.
+      EXPECT_LT(samples.adaptive, samples.fixed) << "adaptive stepping should skip samples";
+    }
+}
+
+// Without a volume (isosurfaces of two fields, with and without a
+// translucent slice) the leaps are longer, and still land where fixed
+// steps would.
+TEST(MixedScene, AdaptiveSteppingWithoutAVolumeKeepsTheImage) {
+  const Blocks blocks =
+      make_blocks(65, 1, {{"f", sphere_field}, {"g", [](Vec3d p) { return static_cast<float>(p.x + 0.5 * p.y); }}});
+  for (bool slice : {true, false}) {
+    SCOPED_TRACE(slice ? "with a slice" : "isosurfaces only");
+    vismo::Scene scene = mixed_scene(vismo::available_backends().front());
+    scene.volume.reset();
+    if (!slice) scene.slices.clear();
+    scene.isosurfaces.push_back(vismo::Isosurface{0.9, {0.2f, 0.6f, 1.0f}, 0.6f, std::nullopt, "g"});
+    const SampleCounts samples = expect_adaptive_keeps_the_image(blocks, scene);
+    std::printf("%s: %llu of %llu samples\n", slice ? "slice" : "no slice",
+                static_cast<unsigned long long>(samples.adaptive), static_cast<unsigned long long>(samples.fixed));
+    EXPECT_LT(samples.adaptive, samples.fixed);
+  }
 }
 
 TEST(MixedScene, JitterIsTheSameOnEveryRunAndThreadCount) {

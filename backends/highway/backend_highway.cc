@@ -5,7 +5,7 @@
 #include <string>
 
 #include "backends.hpp"
-#include "vismo/iso_marcher.hpp"
+#include "vismo/marcher.hpp"
 
 // Re-includes this file once per target in HWY_TARGETS (foreach_target.h).
 #undef HWY_TARGET_INCLUDE
@@ -15,15 +15,16 @@
 #include "backends/highway/kernel_toggle.h"
 
 #include "backends/highway/lane_ops-inl.h"
-#include "vismo/kernels/iso_marcher_impl.hpp"
+#include "vismo/kernels/isosurface.hpp"
+#include "vismo/kernels/marcher_impl.hpp"
 #include "vismo/kernels/slice.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace vismo {
 namespace HWY_NAMESPACE {
 
-std::unique_ptr<IsoMarcher> make_highway_iso_marcher(int batch_size) {
-  return make_iso_marcher<HighwayLaneOps>(batch_size);
+std::unique_ptr<Marcher> make_highway_iso_marcher(int batch_size) {
+  return make_marcher<HighwayLaneOps, MarchKind::isosurfaces>(batch_size);
 }
 
 const char* highway_target_name() { return hwy::TargetName(HWY_TARGET); }
@@ -57,13 +58,15 @@ const BackendEntry& highway_backend() {
   // (hwy::SetSupportedTargetsForTest) and the cost is one indirect call.
   static const BackendEntry entry{
       Backend::highway, "highway",
-      [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size); },
+      [](int batch_size, MarchKind kind) {
+        return kind == MarchKind::mixed_scene ? make_highway_scene_marcher_dispatched(batch_size)
+                                              : HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size);
+      },
       [] { return std::string(HWY_DYNAMIC_DISPATCH(highway_target_name)()); },
       [](const GridAccess<float>& grid, const float* x, const float* y, const float* z, std::size_t count,
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, out); },
       [](const GridAccess<double>& grid, const float* x, const float* y, const float* z, std::size_t count,
-         float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); },
-      &make_highway_scene_marcher_dispatched};
+         float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); }};
   return entry;
 }
 

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "backends.hpp"
-#include "vismo/scene_marcher.hpp"
+#include "vismo/marcher.hpp"
 
 // Re-includes this file once per target in HWY_TARGETS (foreach_target.h).
 #undef HWY_TARGET_INCLUDE
@@ -15,14 +15,15 @@
 #include "backends/highway/kernel_toggle.h"
 
 #include "backends/highway/lane_ops-inl.h"
-#include "vismo/kernels/scene_marcher_impl.hpp"
+#include "vismo/kernels/marcher_impl.hpp"
+#include "vismo/kernels/volume.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace vismo {
 namespace HWY_NAMESPACE {
 
-std::unique_ptr<SceneMarcher> make_highway_scene_marcher(int batch_size) {
-  return make_scene_marcher<HighwayLaneOps>(batch_size);
+std::unique_ptr<Marcher> make_highway_scene_marcher(int batch_size) {
+  return make_marcher<HighwayLaneOps, MarchKind::mixed_scene>(batch_size);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -36,7 +37,7 @@ HWY_EXPORT(make_highway_scene_marcher);
 
 namespace detail {
 
-std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_size) {
+std::unique_ptr<Marcher> make_highway_scene_marcher_dispatched(int batch_size) {
   return HWY_DYNAMIC_DISPATCH(make_highway_scene_marcher)(batch_size);
 }
 

@@ -5,15 +5,16 @@
 
 #include "backends.hpp"
 #include "backends/ve/lane_ops_ve.hpp"
-#include "vismo/kernels/iso_marcher_impl.hpp"
-#include "vismo/kernels/scene_marcher_impl.hpp"
+#include "vismo/kernels/marcher_impl.hpp"
+#include "vismo/kernels/volume.hpp"
 #include "vismo/kernels/slice.hpp"
 
 namespace vismo::detail {
 
 const BackendEntry& ve_backend() {
   static const BackendEntry entry{
-      Backend::ve, "ve", [](int batch_size) { return kernels::make_iso_marcher<ve::VeLaneOps>(batch_size); },
+      Backend::ve, "ve",
+      [](int batch_size, MarchKind kind) { return kernels::make_any_marcher<ve::VeLaneOps>(batch_size, kind); },
       [] {
 #if defined(__ve__) || defined(__NEC__)
         return std::string("VE");
@@ -21,8 +22,7 @@ const BackendEntry& ve_backend() {
         return std::string("host auto-vectorisation");
 #endif
       },
-      kernels::sample_points<ve::VeLaneOps, float>, kernels::sample_points<ve::VeLaneOps, double>,
-      [](int batch_size) { return kernels::make_scene_marcher<ve::VeLaneOps>(batch_size); }};
+      kernels::sample_points<ve::VeLaneOps, float>, kernels::sample_points<ve::VeLaneOps, double>};
   return entry;
 }
 

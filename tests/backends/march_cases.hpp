@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <random>
 #include <string>
 #include <variant>
@@ -18,8 +19,9 @@
 #include "vismo/camera.hpp"
 #include "vismo/field.hpp"
 #include "vismo/grid_access.hpp"
-#include "vismo/iso_marcher.hpp"
+#include "vismo/marcher.hpp"
 #include "vismo/kernels/march_types.hpp"
+#include "vismo/kernels/scene_types.hpp"
 #include "vismo/block_table.hpp"
 #include "vismo/ray_queue.hpp"
 
@@ -189,18 +191,24 @@ inline MarchResult march(const vismo::detail::BackendEntry& backend, int batch_s
   r.depth.assign(pixels, std::numeric_limits<float>::infinity());
   r.normals.assign(3 * pixels, 0.0f);
   const vismo::PixelSink sink{r.rgba.data(), r.depth.data(), r.normals.data()};
-  std::unique_ptr<vismo::IsoMarcher> marcher = backend.make_iso_marcher(batch_size);
+  std::unique_ptr<vismo::Marcher> marcher = backend.make_marcher(batch_size, vismo::MarchKind::isosurfaces);
+  vismo::SceneParams params;
+  params.iso = c.iso;
   std::visit(
       [&](const auto& view) {
-        const auto grid = vismo::make_grid_access(view);
+        using T = typename std::decay_t<decltype(view)>::value_type;
+        vismo::SceneGrids<T> grids;
+        grids.field[0] = vismo::make_grid_access(view);
+        grids.count = 1;
+        const vismo::BlockMarch<T> block{&grids, &c.active, &params};
         for (const vismo::RayQueue& q : c.chunks) {
           std::size_t next = 0;
-          marcher->march(grid, c.active, c.iso, q, next, sink, false, r.counters);
+          marcher->march(block, q, next, sink, false, r.counters);
           EXPECT_EQ(next, q.size()) << "a non-draining march must take the whole queue";
         }
         const vismo::RayQueue none;
         std::size_t next = 0;
-        marcher->march(grid, c.active, c.iso, none, next, sink, true, r.counters);
+        marcher->march(block, none, next, sink, true, r.counters);
       },
       c.field);
   EXPECT_EQ(marcher->live(), 0u) << "draining must finish every ray";

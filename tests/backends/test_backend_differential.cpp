@@ -107,7 +107,7 @@ void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const 
   vismo::MarchCounters listed, lane_by_lane;
   auto batch = std::make_unique<vismo::RayBatch<N>>();
   auto copy = std::make_unique<vismo::RayBatch<N>>();
-  auto single = std::make_unique<vismo::kernels::HitList<N>>();  // zeroed, as march_isosurfaces keeps it
+  auto single = std::make_unique<vismo::kernels::HitList<N>>();  // zeroed, as IsoSteps keeps it
   for (const vismo::RayQueue& queue : problem.chunks) {
     std::size_t next = 0;
     batch->refill(queue, next);

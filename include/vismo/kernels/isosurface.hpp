@@ -25,7 +25,6 @@
 #include "vismo/lane_ops_scalar.hpp"
 #include "vismo/macros.hpp"
 #include "vismo/ray_batch.hpp"
-#include "vismo/ticks.hpp"
 
 VISMO_KERNEL_BEGIN
 
@@ -495,7 +494,7 @@ inline void resolve_near_miss(const ::vismo::GridAccess<T>& g, const ::vismo::Is
 /// next run. Returns how many lanes finished. The common case, a lane that
 /// crosses one level, is resolved O::kLanes hits at a time
 /// (hit_resolution.hpp); lanes crossing several go one by one.
-/// `single` is the caller's list, zeroed once (see march_isosurfaces).
+/// `single` is the caller's list, zeroed once (see IsoSteps).
 template <class O, class T, std::size_t N>
 inline std::size_t resolve_events(const ::vismo::GridAccess<T>& g, const ::vismo::ActiveGrid& active,
                                   const ::vismo::IsoParams& iso, ::vismo::RayBatch<N>& b, HitList<N>& single,
@@ -594,64 +593,46 @@ inline std::size_t exact_step(const ::vismo::GridAccess<T>& g, const ::vismo::Ac
   return finished;
 }
 
-/// Marches the rays of `queue` from `next` on through one block with batch
-/// `b` (which may still hold live lanes from the previous queue of this
-/// block). Without `drain`, returns as soon as the queue is used up and the
-/// batch has room, handing back only live lanes for the caller's next queue; with
-/// `drain`, returns when every ray has finished. Compaction (the paper's
-/// dynamic loop reconstruction) runs once at least N/16 lanes finished.
+/// The isosurface-only scene's step for march_block: every lane one fixed
+/// or adaptive step (iso_step) and its events resolved (resolve_events), or
+/// one grid cell in the exact mode (exact_step).
 template <class O, class T, std::size_t N>
-void march_isosurfaces(const ::vismo::GridAccess<T>& grid, const ::vismo::ActiveGrid& active,
-                       const ::vismo::IsoParams& iso,
-                       const ::vismo::RayQueue& queue, std::size_t& next, ::vismo::RayBatch<N>& b,
-                       const ::vismo::PixelSink& sink, bool drain, ::vismo::MarchCounters& counters) noexcept {
-  constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
-  const bool adaptive = std::isfinite(active.max_difference[0]) && std::isfinite(active.max_difference[1]) &&
-                        std::isfinite(active.max_difference[2]) && iso.count > 0;
-  {
-    const std::uint64_t t0 = ::vismo::detail::ticks();
-    b.refill(queue, next);
-    counters.compaction_ticks += ::vismo::detail::ticks() - t0;
+class IsoSteps {
+ public:
+  IsoSteps(const ::vismo::GridAccess<T>& grid, const ::vismo::ActiveGrid& active, const ::vismo::IsoParams& iso,
+           const ::vismo::PixelSink& sink)
+      : grid_(grid),
+        active_(active),
+        iso_(iso),
+        sink_(sink),
+        adaptive_(std::isfinite(active.max_difference[0]) && std::isfinite(active.max_difference[1]) &&
+                  std::isfinite(active.max_difference[2]) && iso.count > 0),
+        near_(iso.quadratic_hits ? active.correction_bound : 0.0f) {}
+
+  void start(::vismo::RayBatch<N>&) const {}
+  static constexpr std::uint64_t samples_per_lane_step() { return 1; }
+
+  std::size_t step(::vismo::RayBatch<N>& b, ::vismo::MarchCounters& counters) noexcept {
+    if (iso_.refinement == ::vismo::kExactRefinement) return exact_step<O>(grid_, active_, iso_, b, sink_, counters);
+    const std::size_t events = adaptive_ ? iso_step<O, true>(grid_, iso_, active_.max_difference, near_, b)
+                                         : iso_step<O, false>(grid_, iso_, active_.max_difference, near_, b);
+    return events > 0 ? resolve_events<O>(grid_, active_, iso_, b, single_, sink_, counters) : 0;
   }
-  std::size_t finished = 0;  // finished lanes still occupying the batch
-  // Zeroed once here, not per step: GCC's SLP vectoriser reads a hit's
-  // neighbours into spare lanes (shade_hits multiplies direction[a][h + 1]
-  // with ScalarLaneOps), so entries past `count` must hold finite values,
-  // never stack garbage (an sNaN there raised FE_INVALID). Later entries
-  // only ever hold real hits' finite values.
-  HitList<N> single{};
-  while (b.size > 0) {
-    if (!drain && next == queue.size() && (b.size < N || finished > 0)) {
-      // Hand the lanes back for the caller's next queue, finished ones removed.
-      if (finished > 0) {
-        const std::uint64_t t0 = ::vismo::detail::ticks();
-        O::remove_finished(b);
-        counters.compaction_ticks += ::vismo::detail::ticks() - t0;
-        ++counters.compactions;
-      }
-      return;
-    }
-    ++counters.batch_steps;
-    counters.lane_steps += b.size - finished;
-    counters.samples += b.size - finished;
-    if (iso.refinement == ::vismo::kExactRefinement) {
-      finished += exact_step<O>(grid, active, iso, b, sink, counters);
-    } else {
-      const float near = iso.quadratic_hits ? active.correction_bound : 0.0f;
-      const std::size_t events = adaptive ? iso_step<O, true>(grid, iso, active.max_difference, near, b)
-                                          : iso_step<O, false>(grid, iso, active.max_difference, near, b);
-      if (events > 0) finished += resolve_events<O>(grid, active, iso, b, single, sink, counters);
-    }
-    if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
-      const std::uint64_t t0 = ::vismo::detail::ticks();
-      O::remove_finished(b);
-      b.refill(queue, next);
-      counters.compaction_ticks += ::vismo::detail::ticks() - t0;
-      ++counters.compactions;
-      finished = 0;
-    }
-  }
-}
+
+ private:
+  const ::vismo::GridAccess<T>& grid_;
+  const ::vismo::ActiveGrid& active_;
+  const ::vismo::IsoParams& iso_;
+  const ::vismo::PixelSink& sink_;
+  const bool adaptive_;
+  const float near_;
+  // Zeroed once per march, not per step: GCC's SLP vectoriser reads a
+  // hit's neighbours into spare lanes (shade_hits multiplies
+  // direction[a][h + 1] with ScalarLaneOps), so entries past `count` must
+  // hold finite values, never stack garbage (an sNaN there raised
+  // FE_INVALID). Later entries only ever hold real hits' finite values.
+  HitList<N> single_{};
+};
 
 VISMO_KERNEL_END
 

@@ -57,6 +57,17 @@ struct SceneParams {
   int slice_count = 0;
   SliceParams slice[kMaxTranslucentSlices];
   bool jitter = false;
+  /// Values outside [volume_lo, volume_hi] have no extinction (the hull of
+  /// the transfer function's visible values).
+  float volume_lo = 0.0f;
+  float volume_hi = 0.0f;
+  /// Adaptive stepping (Stepping::adaptive), set per block by the survey
+  /// when every bound it needs is finite: lanes leap over samples that
+  /// cannot change the image (kernels/volume.hpp, leap_on_lattice).
+  bool adaptive = false;
+  /// Per field, the largest |difference| of neighbouring nodes along x, y,
+  /// z over the block's active macro cells (active_max_difference).
+  float max_difference[kMaxSceneFields][3] = {};
 };
 
 /// The fields a mixed scene samples in one block (same grid, same element type).

@@ -28,7 +28,6 @@
 #include "vismo/lane_ops_scalar.hpp"
 #include "vismo/macros.hpp"
 #include "vismo/scene_batch.hpp"
-#include "vismo/ticks.hpp"
 
 VISMO_KERNEL_BEGIN
 
@@ -122,6 +121,104 @@ VISMO_INLINE typename O::F plane_distance(const ::vismo::SliceParams& s, typenam
   return O::mul_add(O::set(s.normal[0]), x, O::mul_add(O::set(s.normal[1]), y, O::mul_add(O::set(s.normal[2]), z, O::set(-s.offset))));
 }
 
+/// How far along t from a lane's sample `gap` (the sample's distance to
+/// what it must not reach) lasts at the rate `slope`: gap / slope, at most
+/// `limit` (also for a flat field), 0 for no gap; without dividing by zero
+/// or overflowing (the quotient is taken only where it is below `limit`).
+template <class O>
+VISMO_INLINE typename O::F reach_of(typename O::F gap, typename O::F slope, typename O::F limit) {
+  const typename O::F zero = O::set(0.0f);
+  const typename O::M positive = O::gt(gap, zero);
+  const typename O::M within = O::mask_and(positive, O::lt(gap, slope * limit));
+  const typename O::F quotient = gap / O::select(within, slope, O::set(1.0f));
+  return O::select(within, quotient, O::select(positive, limit, zero));
+}
+
+/// Adaptive stepping of a mixed scene, kept on the sampling lattice: from
+/// its sample at t0, a lane in `leaps` goes on past t_next (its next
+/// lattice point) by as many whole steps dt as stay within 3/4 of the reach
+/// in which no event can happen: no isosurface's field reaches its level,
+/// the volume's field stays outside the values of non-zero extinction (so
+/// the skipped segments would absorb nothing) and no translucent slice is
+/// met. Each field changes along the ray by at most sum |d_a| G_a per unit
+/// t (G: p.max_difference, the Lipschitz bound of the trilinear
+/// interpolant); a plane's distance changes linearly. The lattice points
+/// are reached by the same float additions fixed stepping makes, so the
+/// lane samples where fixed stepping would: only the samples that cannot
+/// change the image are skipped. (`gap` loses a rounding allowance of the
+/// values, so rounding of the samples cannot cross what exact arithmetic
+/// keeps apart.)
+template <class O, std::size_t N>
+VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::SceneParams& p, const ::vismo::SceneBatch<N>& b,
+                                           std::size_t i, typename O::M leaps, typename O::F t0,
+                                           typename O::F t_next, typename O::F dt, typename O::F x0,
+                                           typename O::F y0, typename O::F z0, typename O::F dx,
+                                           typename O::F dy, typename O::F dz) {
+  using F = typename O::F;
+  constexpr float kRounding = 1.0f / (1 << 20);
+  constexpr float kMostSteps = 32.0f;  // the additions a leap may take, per step
+  // The share of the reach a leap may take: the rest is a margin for the
+  // rounding of the sample positions and values.
+  constexpr float kShare = 0.75f;
+  const F ax = O::abs(dx), ay = O::abs(dy), az = O::abs(dz);
+  const auto slope = [&](int field) {
+    const float(&g)[3] = p.max_difference[field];
+    return O::mul_add(ax, O::set(g[0]), O::mul_add(ay, O::set(g[1]), az * O::set(g[2])));
+  };
+  const auto value = [&](int field) {
+    const F f = O::load(b.value(field) + i);
+    return O::select(leaps, f, O::set(0.0f));  // a fresh lane's NaN is not read
+  };
+  // Each constraint as a gap and the rate at which it can close; the volume
+  // first: where it absorbs (most of a volume's active cells) no lane leaps.
+  constexpr int kMostConstraints = 1 + ::vismo::kMaxIsosurfaces + ::vismo::kMaxTranslucentSlices;
+  F gap[kMostConstraints], rate[kMostConstraints];
+  int constraints = 0;
+  // The reach one step more than t_next needs: lanes short of it on any
+  // constraint take the fixed step, found with no division.
+  const F needed = O::set(1.0f / kShare) * ((t_next - t0) + dt);
+  typename O::M can = leaps;
+  const auto add = [&](F g, F r) {
+    gap[constraints] = g;
+    rate[constraints++] = r;
+    can = O::mask_and(can, O::gt(g, r * needed));
+  };
+  if (p.has_volume) {
+    const F f = value(p.volume_field), lo = O::set(p.volume_lo), hi = O::set(p.volume_hi);
+    add(O::max(lo - f, f - hi) - O::set(kRounding) * (O::abs(f) + O::max(O::abs(lo), O::abs(hi))),
+        slope(p.volume_field));
+    if (O::count_true(can) == 0) return t_next;
+  }
+  for (int k = 0; k < p.iso.count; ++k) {
+    const F f = value(p.iso_field[k]), level = O::set(p.iso.level[k]);
+    add(O::abs(f - level) - O::set(kRounding) * (O::abs(f) + O::abs(level)), slope(p.iso_field[k]));
+  }
+  for (int s = 0; s < p.slice_count; ++s) {
+    const ::vismo::SliceParams& slice = p.slice[s];
+    const F distance = O::abs(plane_distance<O>(slice, x0, y0, z0));
+    add(distance - O::set(kRounding) * (distance + O::abs(O::set(slice.offset))),
+        O::abs(O::mul_add(O::set(slice.normal[0]), dx,
+                          O::mul_add(O::set(slice.normal[1]), dy, O::set(slice.normal[2]) * dz))));
+  }
+  if (O::count_true(can) == 0) return t_next;
+  // Past the longest leap's reach, reach makes no difference.
+  const F limit = O::set(1.0f / kShare) * ((t_next - t0) + O::set(kMostSteps) * dt);
+  F reach = limit;
+  for (int c = 0; c < constraints; ++c) reach = O::min(reach, reach_of<O>(gap[c], rate[c], limit));
+  // Whole steps past t_next that stay within kShare of the reach. (Lanes
+  // outside `can`, padding among them, may hold dt = 0: not divided by.)
+  const F room = (O::set(kShare) * reach - (t_next - t0)) / O::select(can, dt, O::set(1.0f));
+  const F steps = O::select(O::mask_and(can, O::gt(room, O::set(1.0f))),
+                            O::floor(O::min(room, O::set(kMostSteps))), O::set(0.0f));
+  F t = t_next;
+  for (F taken = O::set(0.0f);; taken = taken + O::set(1.0f)) {
+    const typename O::M more = O::lt(taken, steps);
+    if (O::count_true(more) == 0) break;
+    t = O::select(more, t + dt, t);
+  }
+  return t;
+}
+
 /// Advances every lane one step (a fresh lane samples where it stands),
 /// samples every field, integrates the volume over the step for lanes with
 /// nothing else to do, and lists in b.event_lane the lanes that cross an
@@ -142,10 +239,17 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::SceneGrids<T>& grids, const :
     const M sampled = O::ge(f_old, f_old);
     const F step = O::load(b.next_dt + i);
     const F t_end = O::load(b.t_end + i);
-    const F t1 = O::select(sampled, O::min(t0 + step, t_end), t0);
-    O::store(O::select(sampled, O::load(b.dt + i), step), b.next_dt + i);
+    const F dt = O::load(b.dt + i);
     const F ox = O::load(b.ox + i), oy = O::load(b.oy + i), oz = O::load(b.oz + i);
     const F dx = O::load(b.dx + i), dy = O::load(b.dy + i), dz = O::load(b.dz + i);
+    F t_next = t0 + step;
+    if (p.adaptive) {
+      const M leaps = O::mask_and(sampled, O::first_n(n - i));
+      t_next = leap_on_lattice<O>(p, b, i, leaps, t0, t_next, dt, O::mul_add(t0, dx, ox), O::mul_add(t0, dy, oy),
+                                  O::mul_add(t0, dz, oz), dx, dy, dz);
+    }
+    const F t1 = O::select(sampled, O::min(t_next, t_end), t0);
+    O::store(O::select(sampled, dt, step), b.next_dt + i);
     const F x = O::mul_add(t1, dx, ox), y = O::mul_add(t1, dy, oy), z = O::mul_add(t1, dz, oz);
     F now[::vismo::kMaxSceneFields], before[::vismo::kMaxSceneFields];
     for (int k = 0; k < p.field_count; ++k) {
@@ -319,48 +423,35 @@ inline std::size_t resolve_scene_events(const ::vismo::SceneGrids<T>& grids, con
   return finished;
 }
 
-/// Marches the rays of `queue` from `next` on through one block, as
-/// march_isosurfaces does (same batch hand-over between queues, same
-/// compaction rule), with the mixed-scene step.
+/// The mixed scene's step for march_block: every lane one step of the
+/// volume, slices and isosurfaces (scene_step) and its events resolved in
+/// ray order (resolve_scene_events).
 template <class O, class T, std::size_t N>
-void march_scene(const ::vismo::SceneGrids<T>& grids, const ::vismo::ActiveGrid& active,
-                 const ::vismo::SceneParams& p, const ::vismo::RayQueue& queue, std::size_t& next,
-                 ::vismo::SceneBatch<N>& b, const ::vismo::PixelSink& sink, bool drain,
-                 ::vismo::MarchCounters& counters) noexcept {
-  constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
-  const std::uint64_t samples_per_step =
-      static_cast<std::uint64_t>(p.field_count) + (p.has_volume && p.shading ? 6u : 0u);
-  b.jitter = p.jitter;
-  {
-    const std::uint64_t t0 = ::vismo::detail::ticks();
-    b.refill(queue, next);
-    counters.compaction_ticks += ::vismo::detail::ticks() - t0;
+class SceneSteps {
+ public:
+  SceneSteps(const ::vismo::SceneGrids<T>& grids, const ::vismo::ActiveGrid& active, const ::vismo::SceneParams& p,
+             const ::vismo::PixelSink& sink)
+      : grids_(grids),
+        active_(active),
+        p_(p),
+        sink_(sink),
+        samples_per_step_(static_cast<std::uint64_t>(p.field_count) + (p.has_volume && p.shading ? 6u : 0u)) {}
+
+  /// The new lanes' first samples sit on the jittered lattice when asked.
+  void start(::vismo::SceneBatch<N>& b) const { b.jitter = p_.jitter; }
+  std::uint64_t samples_per_lane_step() const { return samples_per_step_; }
+
+  std::size_t step(::vismo::SceneBatch<N>& b, ::vismo::MarchCounters& counters) noexcept {
+    return scene_step<O>(grids_, p_, b) > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, sink_, counters) : 0;
   }
-  std::size_t finished = 0;
-  while (b.size > 0) {
-    if (!drain && next == queue.size() && (b.size < N || finished > 0)) {
-      if (finished > 0) {
-        const std::uint64_t t0 = ::vismo::detail::ticks();
-        O::remove_finished(b);
-        counters.compaction_ticks += ::vismo::detail::ticks() - t0;
-        ++counters.compactions;
-      }
-      return;
-    }
-    ++counters.batch_steps;
-    counters.lane_steps += b.size - finished;
-    counters.samples += (b.size - finished) * samples_per_step;
-    if (scene_step<O>(grids, p, b) > 0) finished += resolve_scene_events<O>(grids, active, p, b, sink, counters);
-    if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
-      const std::uint64_t t0 = ::vismo::detail::ticks();
-      O::remove_finished(b);
-      b.refill(queue, next);
-      counters.compaction_ticks += ::vismo::detail::ticks() - t0;
-      ++counters.compactions;
-      finished = 0;
-    }
-  }
-}
+
+ private:
+  const ::vismo::SceneGrids<T>& grids_;
+  const ::vismo::ActiveGrid& active_;
+  const ::vismo::SceneParams& p_;
+  const ::vismo::PixelSink& sink_;
+  const std::uint64_t samples_per_step_;
+};
 
 VISMO_KERNEL_END
 

@@ -1,0 +1,57 @@
+// The interface through which the renderer drives one backend's marching
+// kernels, for every kind of scene: one marcher per worker thread, holding
+// its batch between queues.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "vismo/block_table.hpp"
+#include "vismo/kernels/march_types.hpp"
+#include "vismo/kernels/scene_types.hpp"
+#include "vismo/ray_queue.hpp"
+
+namespace vismo {
+
+/// Batch sizes (the paper's vector length N) that every backend compiles.
+inline constexpr int kBatchSizes[] = {1, 3, 16, 64, 255, 256, 1024};
+inline constexpr int kDefaultBatchSize = 256;
+
+/// kBatchSizes as text for error messages: "1, 3, ..., 1024".
+inline std::string batch_size_list() {
+  std::string list;
+  for (int n : kBatchSizes) list += (list.empty() ? "" : ", ") + std::to_string(n);
+  return list;
+}
+
+/// What a scene's rays meet, and so which step and batch a marcher has:
+/// isosurfaces of one field only (the isosurface kernel and the plain
+/// RayBatch), or anything more (a volume, translucent slices, isosurfaces
+/// of several fields: the mixed-scene kernel and its SceneBatch).
+enum class MarchKind { isosurfaces, mixed_scene };
+
+/// One block as a marcher draws it: its fields (for isosurfaces only,
+/// grids->field[0] is theirs), its active macro cells and what the scene
+/// draws (params->iso: the isosurfaces).
+template <class T>
+struct BlockMarch {
+  const SceneGrids<T>* grids = nullptr;
+  const ActiveGrid* active = nullptr;
+  const SceneParams* params = nullptr;
+};
+
+class Marcher {
+ public:
+  virtual ~Marcher() = default;
+  /// Marches `queue` from `next` on through the block (see march_block).
+  virtual void march(const BlockMarch<float>& block, const RayQueue& queue, std::size_t& next,
+                     const PixelSink& sink, bool drain, MarchCounters& counters) = 0;
+  virtual void march(const BlockMarch<double>& block, const RayQueue& queue, std::size_t& next,
+                     const PixelSink& sink, bool drain, MarchCounters& counters) = 0;
+  /// Live lanes still in the batch.
+  virtual std::size_t live() const = 0;
+  virtual int batch_size() const = 0;
+  virtual MarchKind kind() const = 0;
+};
+
+}  // namespace vismo
