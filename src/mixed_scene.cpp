@@ -8,7 +8,7 @@
 #include "backends.hpp"
 #include "require.hpp"
 #include "vismo/error.hpp"
-#include "vismo/grid_access.hpp"
+#include "vismo/detail/grid_access.hpp"
 
 namespace vismo::detail {
 namespace {
@@ -298,7 +298,10 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   if (adaptive_alone) {
     std::copy(differences, differences + 3, b.params.max_difference[0]);
     b.params.adaptive = true;
-  } else if (options.adaptive_step && !levels_alone) {
+  } else if (options.adaptive_step && !levels_alone && !p.has_volume) {
+    // Not with a volume: its extinction is non-zero over most of the cells
+    // it marks, so lanes rarely leap there, and the bounds and the leap
+    // tests cost more than the samples saved (docs/performance.md).
     read_leap_bounds(fields, tables, b, options.threads);
   }
   if (near_misses) b.correction_bound = quadratic_correction_bound(second);

@@ -7,13 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "vismo/ray_queue.hpp"
+#include "vismo/detail/ray_queue.hpp"
 #include "vismo/render.hpp"
 
 namespace {
@@ -81,7 +80,7 @@ vismo::Scene volume_scene(vismo::TransferFunction tf, vismo::Backend backend) {
 double length_inside(const vismo::Scene& scene, int x, int y, double z0 = 0.0, double z1 = 1.0) {
   const vismo::Ray ray = scene.camera->ray(x + 0.5, y + 0.5, scene.width, scene.height);
   double t0, t1;
-  if (!vismo::intersect_box(ray, vismo::Box3{{0, 0, z0}, {1, 1, z1}}, t0, t1)) return 0.0;
+  if (!vismo::detail::intersect_box(ray, vismo::Box3{{0, 0, z0}, {1, 1, z1}}, t0, t1)) return 0.0;
   return t1 - t0;
 }
 
@@ -269,11 +268,9 @@ SampleCounts expect_adaptive_keeps_the_image(const Blocks& blocks, vismo::Scene 
   return {fixed.stats.samples, adaptive.stats.samples};
 }
 
-// Adaptive stepping in a mixed scene leaps only over samples that cannot
-// change the image (no level, slice plane or extinction within reach) and
-// keeps the others on the fixed-step lattice: the fixed-step image bit for
-// bit, from fewer samples.
-TEST(MixedScene, AdaptiveSteppingSkipsSamplesWithoutChangingTheImage) {
+// A scene with a volume keeps fixed steps under adaptive stepping (the
+// leaps do not pay there): the same image and the same samples.
+TEST(MixedScene, AdaptiveSteppingWithAVolumeKeepsFixedSteps) {
   const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
   for (vismo::Backend backend : vismo::available_backends())
     for (bool jitter : {false, true}) {
@@ -282,15 +279,16 @@ TEST(MixedScene, AdaptiveSteppingSkipsSamplesWithoutChangingTheImage) {
       scene.options.jitter = jitter;
       scene.options.batch_size = 16;
       const SampleCounts samples = expect_adaptive_keeps_the_image(blocks, scene);
-      // Few: the extinction is non-zero over most of the active cells.
-      EXPECT_LT(samples.adaptive, samples.fixed) << "adaptive stepping should skip samples";
+      EXPECT_EQ(samples.adaptive, samples.fixed);
     }
 }
 
-// Without a volume (isosurfaces of two fields, with and without a
-// translucent slice) the leaps are longer, and still land where fixed
-// steps would.
-TEST(MixedScene, AdaptiveSteppingWithoutAVolumeKeepsTheImage) {
+// Adaptive stepping in a mixed scene without a volume (isosurfaces of two
+// fields, with and without a translucent slice) leaps only over samples
+// that cannot change the image (no level or slice plane within reach) and
+// keeps the others on the fixed-step lattice: the fixed-step image bit for
+// bit, from fewer samples.
+TEST(MixedScene, AdaptiveSteppingSkipsSamplesWithoutChangingTheImage) {
   const Blocks blocks =
       make_blocks(65, 1, {{"f", sphere_field}, {"g", [](Vec3d p) { return static_cast<float>(p.x + 0.5 * p.y); }}});
   for (bool slice : {true, false}) {
@@ -300,9 +298,7 @@ TEST(MixedScene, AdaptiveSteppingWithoutAVolumeKeepsTheImage) {
     if (!slice) scene.slices.clear();
     scene.isosurfaces.push_back(vismo::Isosurface{0.9, {0.2f, 0.6f, 1.0f}, 0.6f, std::nullopt, "g"});
     const SampleCounts samples = expect_adaptive_keeps_the_image(blocks, scene);
-    std::printf("%s: %llu of %llu samples\n", slice ? "slice" : "no slice",
-                static_cast<unsigned long long>(samples.adaptive), static_cast<unsigned long long>(samples.fixed));
-    EXPECT_LT(samples.adaptive, samples.fixed);
+    EXPECT_LT(samples.adaptive, samples.fixed * 95 / 100) << "adaptive stepping should skip samples";
   }
 }
 

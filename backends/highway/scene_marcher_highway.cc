@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "backends.hpp"
-#include "vismo/marcher.hpp"
+#include "vismo/detail/marcher.hpp"
 
 // Re-includes this file once per target in HWY_TARGETS (foreach_target.h).
 #undef HWY_TARGET_INCLUDE
@@ -15,11 +15,11 @@
 #include "backends/highway/kernel_toggle.h"
 
 #include "backends/highway/lane_ops-inl.h"
-#include "vismo/kernels/marcher_impl.hpp"
-#include "vismo/kernels/volume.hpp"
+#include "vismo/detail/kernels/marcher_impl.hpp"
+#include "vismo/detail/kernels/volume.hpp"
 
 HWY_BEFORE_NAMESPACE();
-namespace vismo {
+namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 std::unique_ptr<Marcher> make_highway_scene_marcher(int batch_size) {
@@ -27,20 +27,18 @@ std::unique_ptr<Marcher> make_highway_scene_marcher(int batch_size) {
 }
 
 }  // namespace HWY_NAMESPACE
-}  // namespace vismo
+}  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-namespace vismo {
+namespace vismo::detail {
 
 HWY_EXPORT(make_highway_scene_marcher);
 
-namespace detail {
 
 std::unique_ptr<Marcher> make_highway_scene_marcher_dispatched(int batch_size) {
   return HWY_DYNAMIC_DISPATCH(make_highway_scene_marcher)(batch_size);
 }
 
-}  // namespace detail
-}  // namespace vismo
+}  // namespace vismo::detail
 #endif  // HWY_ONCE

@@ -1,0 +1,298 @@
+// The ray queue: only rays that meet a block's box (the paper's section 2.1.2
+// step 1), set up in the block's index space so far-away origins keep precision.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "vismo/detail/active_run_search.hpp"
+#include "vismo/detail/block_table.hpp"
+#include "vismo/camera.hpp"
+#include "vismo/detail/ray_fields.hpp"
+#include "vismo/vec3.hpp"
+
+namespace vismo::detail {
+
+/// Rays in structure-of-arrays layout, in the order they will be marched:
+/// the fields a RayBatch takes (QueuedRayFields), and [t_start, t_end], the
+/// first run of active macro cells the ray must march.
+struct RayQueue : QueuedRayFields<VectorArrays> {
+  std::vector<float> t_start;
+
+  /// Rays in the queue: entries [0, size()) of every array are valid (the
+  /// arrays may be longer; they keep their capacity across clear()).
+  std::size_t size() const { return count_; }
+  void clear() {
+    count_ = 0;
+    walk = {};
+  }
+  /// The first-run searches of the rays appended since clear().
+  WalkCounters walk;
+  /// Makes room for `n` rays in total without reallocating while appending.
+  void reserve(std::size_t n) {
+    if (pixel.size() >= n) return;
+    for_each_queued_field([n](auto& field) { field.resize(n); }, *this);
+    t_start.resize(n);
+  }
+  /// Appends one ray; reserve() must have made room.
+  void append(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base) {
+    const std::size_t i = count_++;
+    pixel[i] = p;
+    ox[i] = o.x;
+    oy[i] = o.y;
+    oz[i] = o.z;
+    dx[i] = d.x;
+    dy[i] = d.y;
+    dz[i] = d.z;
+    t_start[i] = start;
+    t_end[i] = end;
+    t_exit[i] = exit;
+    dt[i] = step;
+    t_base[i] = base;
+  }
+  /// reserve(size() + 1) then append(): for callers that do not know the count.
+  void push_back(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base) {
+    if (count_ == pixel.size()) reserve(2 * count_ + 16);
+    append(p, o, d, start, end, exit, step, base);
+  }
+
+ private:
+  std::size_t count_ = 0;
+};
+
+/// Where a block sits: world p maps to index space (p - origin) / spacing,
+/// and the block covers `box` (world).
+struct BlockFrame {
+  Box3 box;
+  Vec3d origin;
+  Vec3d spacing;
+};
+
+/// Intersects a ray with the closed box: on a hit, [t_enter, t_exit] is the
+/// world-t interval inside it, with t_enter >= 0 (a camera inside the box
+/// enters at 0). Robust to zero direction components (handled as "inside the
+/// slab or not"), rays in the plane of a face, and rays through edges or
+/// corners (a zero-length interval counts as a hit).
+inline bool intersect_box(const Ray& ray, const Box3& box, double& t_enter, double& t_exit) {
+  double t_near = 0.0;
+  double t_far = std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 3; ++axis) {
+    const double o = ray.origin[axis], d = ray.direction[axis];
+    const double lo = box.lo[axis], hi = box.hi[axis];
+    if (d == 0.0) {
+      if (o < lo || o > hi) return false;
+      continue;
+    }
+    // Division rather than a reciprocal: (lo - o) * (1/d) is NaN when d is
+    // subnormal and lo == o; (lo - o) / d is then 0.
+    double ta = (lo - o) / d, tb = (hi - o) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t_near = std::max(t_near, ta);
+    t_far = std::min(t_far, tb);
+  }
+  if (!(t_near <= t_far)) return false;
+  t_enter = t_near;
+  t_exit = t_far;
+  return true;
+}
+
+/// A half-open rectangle of pixels [x0, x1) x [y0, y1).
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+  std::int64_t area() const { return empty() ? 0 : std::int64_t{x1 - x0} * (y1 - y0); }
+};
+
+inline PixelRect intersect(PixelRect a, PixelRect b) {
+  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+}
+
+/// A conservative pixel rectangle containing every pixel whose ray can meet
+/// the box; the whole image when the box reaches behind the eye.
+inline PixelRect screen_footprint(const Camera& camera, int width, int height, const Box3& box) {
+  const PixelRect full{0, 0, width, height};
+  const double aspect = static_cast<double>(width) / height;
+  double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
+  double y_min = x_min, y_max = -x_min;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3d p{(corner & 1) ? box.hi.x : box.lo.x, (corner & 2) ? box.hi.y : box.lo.y,
+                  (corner & 4) ? box.hi.z : box.lo.z};
+    const Vec3d q = p - camera.eye();
+    double u = dot(q, camera.right()), v = dot(q, camera.up());
+    if (camera.projection() == Projection::perspective) {
+      const double z = dot(q, camera.forward());
+      if (!(z > 1e-12 * (1.0 + length(q)))) return full;
+      u /= z;
+      v /= z;
+    }
+    const double px = (u / (camera.half_height() * aspect) + 1.0) * 0.5 * width;
+    const double py = (1.0 - v / camera.half_height()) * 0.5 * height;
+    x_min = std::min(x_min, px);
+    x_max = std::max(x_max, px);
+    y_min = std::min(y_min, py);
+    y_max = std::max(y_max, py);
+  }
+  // One pixel of margin absorbs rounding; the slab test decides exactly.
+  const auto clamp_to = [](double v, int hi) {
+    return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi) + 1.0));
+  };
+  PixelRect r{clamp_to(std::floor(x_min) - 1, width), clamp_to(std::floor(y_min) - 1, height),
+              clamp_to(std::ceil(x_max) + 1, width), clamp_to(std::ceil(y_max) + 1, height)};
+  return intersect(r, full);
+}
+
+/// Lower bounds, per pixel of `rect` (row-major, `stride` floats a row), of
+/// the world distance from each pixel's ray origin to the nearest active
+/// macro cell its ray can meet; +inf where none can. Built from the cells'
+/// conservative screen rectangles (render.cpp): the first-run search starts
+/// there instead of walking the empty cells in front of the surface, and
+/// pixels at +inf are never set up.
+struct NearBounds {
+  const float* t = nullptr;
+  PixelRect rect;
+  int stride = 0;
+  float at(int x, int y) const {
+    return t[static_cast<std::size_t>(y - rect.y0) * static_cast<std::size_t>(stride) +
+             static_cast<std::size_t>(x - rect.x0)];
+  }
+};
+
+/// The world distance from the ray origin of every pixel to `box` is at
+/// least this (perspective: from the eye; orthographic: along the view axis
+/// from the image plane); 0 when the box holds the eye or reaches behind it.
+inline double distance_lower_bound(const Camera& camera, const Box3& box) {
+  if (camera.projection() == Projection::perspective) {
+    double squared = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double e = camera.eye()[axis];
+      const double gap = e < box.lo[axis] ? box.lo[axis] - e : (e > box.hi[axis] ? e - box.hi[axis] : 0.0);
+      squared += gap * gap;
+    }
+    return std::sqrt(squared);
+  }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3d p{(corner & 1) ? box.hi.x : box.lo.x, (corner & 2) ? box.hi.y : box.lo.y,
+                  (corner & 4) ? box.hi.z : box.lo.z};
+    nearest = std::min(nearest, dot(p - camera.eye(), camera.forward()));
+  }
+  return std::max(nearest, 0.0);
+}
+
+/// The set-up of up to kMax candidate pixels of one image row: their camera
+/// rays, slab tests against the block's box and index-space segments
+/// (RaySegment, out), as structure of arrays (padded, so SIMD code needs no
+/// remainder loop).
+struct RowRays : RaySegment<LaneArrays<64 + kMaxSimdLanes>> {
+  static constexpr std::size_t kPadded = FieldStorage::kLanes;
+  static constexpr std::size_t kMax = kPadded - kMaxSimdLanes;
+  alignas(64) std::int32_t x[kPadded];     ///< in: the pixels' columns
+  alignas(64) std::int32_t hit[kPadded];   ///< out: 1 where the ray meets the box
+  alignas(64) double t_enter[kPadded];     ///< out: world t of the entry (>= 0)
+  alignas(64) float dt[kPadded];           ///< out: world step
+};
+
+/// Fills rays [0, count) of `rows` for image row y. Implementations must
+/// agree bit for bit with setup_row_rays (the reference below): the queue,
+/// and so the image, must not depend on which one runs.
+using RowRaySetup = void (*)(const Camera& camera, int width, int height, const BlockFrame& block,
+                             float step_voxels, int y, std::size_t count, RowRays& rows);
+
+/// The reference set-up, one ray at a time in double precision.
+inline void setup_row_rays(const Camera& camera, int width, int height, const BlockFrame& block, float step_voxels,
+                           int y, std::size_t count, RowRays& rows) {
+  const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
+  for (std::size_t k = 0; k < count; ++k) {
+    const Ray ray = camera.ray(rows.x[k] + 0.5, y + 0.5, width, height);
+    double t0 = 0.0, t1 = 0.0;
+    rows.hit[k] = intersect_box(ray, block.box, t0, t1) ? 1 : 0;
+    if (rows.hit[k] == 0) continue;
+    // The entry point in double, then index space: far-away cameras and
+    // origins lose nothing before the float conversion.
+    const Vec3d entry = mul(ray.origin + ray.direction * t0 - block.origin, inv_spacing);
+    const Vec3d d = mul(ray.direction, inv_spacing);
+    rows.t_enter[k] = t0;
+    rows.ox[k] = static_cast<float>(entry.x);
+    rows.oy[k] = static_cast<float>(entry.y);
+    rows.oz[k] = static_cast<float>(entry.z);
+    rows.dx[k] = static_cast<float>(d.x);
+    rows.dy[k] = static_cast<float>(d.y);
+    rows.dz[k] = static_cast<float>(d.z);
+    rows.t_exit[k] = static_cast<float>(t1 - t0);
+    rows.dt[k] = static_cast<float>(step_voxels / length(d));
+  }
+}
+
+/// Appends to `queue` the rays of the pixels in `rect` that meet an active
+/// macro cell of the block (`active`; the whole box counts when it has one
+/// cell), skipping pixels whose `near` bound (when given, covering `rect`)
+/// is +inf and pixels whose alpha (from blocks in front) already reaches
+/// `opaque_threshold` when `rgba` is given. `step_voxels` sets each ray's
+/// world step so that one step advances that many voxels in index space.
+/// `setup` computes the rays (a SIMD one where the library has it).
+/// `clip_depth` (when given: per pixel, row-major over the image, world
+/// distance from the ray's origin, +inf for none) ends each ray there: opaque
+/// slices hide what lies behind them, and a ray clipped before it enters the
+/// block is not queued.
+inline void build_ray_queue(const Camera& camera, int width, int height, PixelRect rect,
+                            const BlockFrame& block, const ActiveGrid& active, float step_voxels,
+                            const NearBounds* near, const float* rgba, float opaque_threshold,
+                            RayQueue& queue, RowRaySetup setup = &setup_row_rays,
+                            const float* clip_depth = nullptr) {
+  queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
+  RowRays rows;
+  float t_near[RowRays::kMax];
+  static_assert(RunQueries::kMax >= RowRays::kMax, "a row's rays are searched in one batch");
+  RunQueries runs;
+  std::size_t ray[RowRays::kMax];  // the row ray of each query
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    for (int x_begin = rect.x0; x_begin < rect.x1; x_begin += static_cast<int>(RowRays::kMax)) {
+      const int x_end = std::min(rect.x1, x_begin + static_cast<int>(RowRays::kMax));
+      // Candidates first, so that the set-up runs over whole vectors of them.
+      std::size_t count = 0;
+      for (int x = x_begin; x < x_end; ++x) {
+        const float bound = near != nullptr ? near->at(x, y) : 0.0f;
+        if (bound == std::numeric_limits<float>::infinity()) continue;
+        if (rgba != nullptr && rgba[4 * (row + static_cast<std::size_t>(x)) + 3] >= opaque_threshold) continue;
+        rows.x[count] = x;
+        t_near[count++] = bound;
+      }
+      if (count == 0) continue;
+      setup(camera, width, height, block, step_voxels, y, count, rows);
+      // Then the first-run searches, all of the row's rays at once.
+      std::size_t queries = 0;
+      for (std::size_t k = 0; k < count; ++k) {
+        if (rows.hit[k] == 0) continue;
+        const std::size_t p = row + static_cast<std::size_t>(rows.x[k]);
+        float t_exit = rows.t_exit[k];
+        if (clip_depth != nullptr) {
+          const double clip = clip_depth[p];
+          if (!(clip > rows.t_enter[k])) continue;
+          t_exit = std::min(t_exit, static_cast<float>(clip - rows.t_enter[k]));
+        }
+        // The bound is a lower bound already (render.cpp leaves a margin);
+        // before the entry the search starts at the entry.
+        const float t_from = std::max(0.0f, static_cast<float>(static_cast<double>(t_near[k]) - rows.t_enter[k]));
+        runs.set(queries, {rows.ox[k], rows.oy[k], rows.oz[k]}, {rows.dx[k], rows.dy[k], rows.dz[k]}, t_from, t_exit);
+        ray[queries++] = k;
+      }
+      find_active_runs(active, queries, runs);
+      for (std::size_t q = 0; q < queries; ++q) {
+        if (runs.found[q] == 0) continue;
+        const std::size_t k = ray[q];
+        queue.append(static_cast<std::int32_t>(row + static_cast<std::size_t>(rows.x[k])),
+                     {rows.ox[k], rows.oy[k], rows.oz[k]}, {rows.dx[k], rows.dy[k], rows.dz[k]}, runs.t_start[q],
+                     runs.t_end[q], runs.t_exit[q], rows.dt[k], static_cast<float>(rows.t_enter[k]));
+      }
+    }
+  }
+  queue.walk.add(runs.walk);
+}
+
+}  // namespace vismo::detail
