@@ -1,8 +1,8 @@
 // The scalar backend: the kernels over ScalarLaneOps and the portable ray
 // set-up, run search and survey folds, the reference for all others.
 #include "backends.hpp"
-#include "vismo/detail/kernels/iso_marcher_impl.hpp"
-#include "vismo/detail/kernels/scene_marcher_impl.hpp"
+#include "vismo/detail/kernels/marcher_impl.hpp"
+#include "vismo/detail/kernels/volume.hpp"
 #include "vismo/detail/kernels/slice.hpp"
 #include "vismo/detail/lane_ops_scalar.hpp"
 
@@ -19,8 +19,7 @@ const BackendOps& scalar_backend_ops() {
       &next_active_runs,
       kernels::sample_points<ScalarLaneOps, float>,
       kernels::sample_points<ScalarLaneOps, double>,
-      [](int batch_size) { return kernels::make_iso_marcher<ScalarLaneOps>(batch_size); },
-      [](int batch_size) { return kernels::make_scene_marcher<ScalarLaneOps>(batch_size); }};
+      [](int batch_size, MarchKind kind) { return kernels::make_any_marcher<ScalarLaneOps>(batch_size, kind); }};
   return ops;
 }
 

@@ -14,9 +14,8 @@
 #include "vismo/detail/active_run_search.hpp"
 #include "vismo/detail/block_table.hpp"
 #include "vismo/detail/grid_access.hpp"
-#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/marcher.hpp"
 #include "vismo/detail/ray_queue.hpp"
-#include "vismo/detail/scene_marcher.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
@@ -52,10 +51,10 @@ struct BackendOps {
   SamplePoints<float> sample_points_float;
   SamplePoints<double> sample_points_double;
 
-  /// Marchers at the given batch size (one of kBatchSizes): isosurfaces of
-  /// one field, and mixed scenes (volume, several fields, translucent slices).
-  std::unique_ptr<IsoMarcher> (*make_iso_marcher)(int batch_size);
-  std::unique_ptr<SceneMarcher> (*make_scene_marcher)(int batch_size);
+  /// A marcher for scenes of `kind` at the given batch size (one of
+  /// kBatchSizes): isosurfaces of one field, or mixed scenes (volume,
+  /// several fields, translucent slices).
+  std::unique_ptr<Marcher> (*make_marcher)(int batch_size, MarchKind kind);
 };
 
 /// The scalar backend, the reference for all others (part of the core).

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/marcher.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {

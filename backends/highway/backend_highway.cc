@@ -5,7 +5,7 @@
 #include <string>
 
 #include "backends/highway/backend_highway.hpp"
-#include "vismo/detail/iso_marcher.hpp"
+#include "vismo/detail/marcher.hpp"
 
 // Re-includes this file once per target in HWY_TARGETS (foreach_target.h).
 #undef HWY_TARGET_INCLUDE
@@ -15,15 +15,16 @@
 #include "backends/highway/kernel_toggle.h"
 
 #include "backends/highway/lane_ops-inl.h"
-#include "vismo/detail/kernels/iso_marcher_impl.hpp"
+#include "vismo/detail/kernels/isosurface.hpp"
+#include "vismo/detail/kernels/marcher_impl.hpp"
 #include "vismo/detail/kernels/slice.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
-std::unique_ptr<IsoMarcher> make_highway_iso_marcher(int batch_size) {
-  return make_iso_marcher<HighwayLaneOps>(batch_size);
+std::unique_ptr<Marcher> make_highway_iso_marcher(int batch_size) {
+  return make_marcher<HighwayLaneOps, MarchKind::isosurfaces>(batch_size);
 }
 
 const char* highway_target_name() { return hwy::TargetName(HWY_TARGET); }
@@ -66,8 +67,10 @@ const BackendOps& highway_backend_ops() {
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, out); },
       [](const GridAccess<double>& grid, const float* x, const float* y, const float* z, std::size_t count,
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); },
-      [](int batch_size) { return HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size); },
-      &make_highway_scene_marcher_dispatched};
+      [](int batch_size, MarchKind kind) {
+        return kind == MarchKind::mixed_scene ? make_highway_scene_marcher_dispatched(batch_size)
+                                              : HWY_DYNAMIC_DISPATCH(make_highway_iso_marcher)(batch_size);
+      }};
   return ops;
 }
 

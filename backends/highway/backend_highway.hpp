@@ -17,6 +17,6 @@ RowRaySetup highway_row_ray_setup();
 ActiveRunSearch highway_active_run_search();
 SurveyRowsFloat highway_survey_rows();
 BoxDifferencesFloat highway_box_differences();
-std::unique_ptr<SceneMarcher> make_highway_scene_marcher_dispatched(int batch_size);
+std::unique_ptr<Marcher> make_highway_scene_marcher_dispatched(int batch_size);
 
 }  // namespace vismo::detail

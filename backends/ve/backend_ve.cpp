@@ -5,8 +5,8 @@
 
 #include "backends/ve/backend_ve.hpp"
 #include "backends/ve/lane_ops_ve.hpp"
-#include "vismo/detail/kernels/iso_marcher_impl.hpp"
-#include "vismo/detail/kernels/scene_marcher_impl.hpp"
+#include "vismo/detail/kernels/marcher_impl.hpp"
+#include "vismo/detail/kernels/volume.hpp"
 #include "vismo/detail/kernels/slice.hpp"
 
 namespace vismo::detail {
@@ -31,8 +31,7 @@ const BackendOps& ve_backend_ops() {
       &next_active_runs,
       kernels::sample_points<ve::VeLaneOps, float>,
       kernels::sample_points<ve::VeLaneOps, double>,
-      [](int batch_size) { return kernels::make_iso_marcher<ve::VeLaneOps>(batch_size); },
-      [](int batch_size) { return kernels::make_scene_marcher<ve::VeLaneOps>(batch_size); }};
+      [](int batch_size, MarchKind kind) { return kernels::make_any_marcher<ve::VeLaneOps>(batch_size, kind); }};
   return ops;
 }
 

@@ -11,6 +11,7 @@
 #include "frame/queue.hpp"
 #include "hit_polish.hpp"
 #include "thread_count.hpp"
+#include "vismo/detail/marcher.hpp"
 #include "vismo/detail/ticks.hpp"
 
 namespace vismo::detail {
@@ -26,41 +27,30 @@ struct WorkerTimes {
 };
 
 // One marcher per worker thread, of the kind the plan chose.
-struct Marchers {
-  std::vector<std::unique_ptr<IsoMarcher>> iso;
-  std::vector<std::unique_ptr<SceneMarcher>> scene;
+std::vector<std::unique_ptr<Marcher>> make_marchers(const FramePlan& plan) {
+  std::vector<std::unique_ptr<Marcher>> marchers;
+  if (!plan.marches) return marchers;
+  const MarchKind kind = plan.mixed ? MarchKind::mixed_scene : MarchKind::isosurfaces;
+  for (int t = 0; t < plan.threads; ++t) marchers.push_back(plan.backend->make_marcher(plan.batch_size, kind));
+  return marchers;
+}
 
-  explicit Marchers(const FramePlan& plan) {
-    if (!plan.marches) return;
-    for (int t = 0; t < plan.threads; ++t) {
-      if (plan.mixed)
-        scene.push_back(plan.backend->make_scene_marcher(plan.batch_size));
-      else
-        iso.push_back(plan.backend->make_iso_marcher(plan.batch_size));
-    }
-  }
-};
+template <class T>
+BlockMarch<T> block_march(const PreparedBlock& block, const SceneGrids<T>& grids) {
+  return {&grids, &block.active, &block.params};
+}
 
-// Marches `queue` from its start into `sink` with worker `worker`'s marcher.
-void march_queue(const Marchers& marchers, std::size_t worker, const PreparedBlock& block, const FramePlan& plan,
-                 const RayQueue& queue, const PixelSink& sink, bool drain, WorkerTimes& times) {
+// Marches `queue` from its start into `sink` with `marcher`.
+void march_queue(Marcher& marcher, const PreparedBlock& block, const RayQueue& queue, const PixelSink& sink,
+                 bool drain, WorkerTimes& times) {
   std::size_t next = 0;
   const FrameClock::time_point m0 = FrameClock::now();
   const std::uint64_t k0 = ticks();
-  if (plan.mixed) {
-    std::visit(
-        [&](const auto& grids) {
-          marchers.scene[worker]->march(grids, block.active, block.scene_params, queue, next, sink, drain,
-                                        times.counters);
-        },
-        *block.scene_grids);
-  } else {
-    std::visit(
-        [&](const auto& grid) {
-          marchers.iso[worker]->march(grid, block.active, plan.iso, queue, next, sink, drain, times.counters);
-        },
-        block.grid);
-  }
+  std::visit(
+      [&](const auto& grids) {
+        marcher.march(block_march(block, grids), queue, next, sink, drain, times.counters);
+      },
+      block.grids);
   times.marching_ticks += ticks() - k0;
   times.marching += seconds_since(m0);
 }
@@ -68,7 +58,7 @@ void march_queue(const Marchers& marchers, std::size_t worker, const PreparedBlo
 // The screen tiles of one block's footprint, taken dynamically by however
 // many workers start; each queues a tile and marches it, and drains its
 // batch when the tiles are gone.
-void march_block(const FramePlan& plan, const Marchers& marchers, const PreparedBlock& block,
+void march_block(const FramePlan& plan, const std::vector<std::unique_ptr<Marcher>>& marchers, const PreparedBlock& block,
                  const CellFootprints& footprints, PixelRect footprint, const float* opacity,
                  const float* clip_depth, const PixelSink& sink, std::vector<WorkerTimes>& worker_times) {
   const int tx0 = footprint.x0 / kTileWidth, tx1 = (footprint.x1 - 1) / kTileWidth + 1;
@@ -92,10 +82,10 @@ void march_block(const FramePlan& plan, const Marchers& marchers, const Prepared
       if (!queued) continue;
       times.rays_queued += queue.size();
       times.counters.walk.add(queue.walk);
-      march_queue(marchers, worker, block, plan, queue, sink, false, times);
+      march_queue(*marchers[worker], block, queue, sink, false, times);
     }
     queue.clear();
-    march_queue(marchers, worker, block, plan, queue, sink, true, times);
+    march_queue(*marchers[worker], block, queue, sink, true, times);
   });
 }
 
@@ -124,7 +114,7 @@ void add_worker_times(const std::vector<WorkerTimes>& worker_times, int threads,
 void march_blocks(const FramePlan& plan, const SurveyedBlocks& survey, const float* clip_depth, Image& image,
                   RenderStats& stats) {
   const Scene& scene = plan.scene;
-  const Marchers marchers(plan);
+  const std::vector<std::unique_ptr<Marcher>> marchers = make_marchers(plan);
   std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(plan.threads));
   const PixelSink sink{image.rgba(), image.depth(), image.has_normals() ? image.normals() : nullptr};
   CellFootprints footprints;

@@ -34,48 +34,25 @@ void finish_active_marks(PreparedBlock& b, const Camera& camera, ActiveRunSearch
   for (std::uint8_t m : b.active_cells) b.active_count += m;
 }
 
-PreparedBlock prepare_mixed(const ScenePlan& plan, const FieldSet& set, int block_size, int threads,
-                            const Camera& camera, const BackendOps& backend) {
-  MixedBlock m = prepare_mixed_block(plan, set, block_size, threads, backend.survey_rows);
+// The block survey of one block (survey_block: value ranges per macro
+// cell, the cells the scene must march, and the bounds adaptive stepping
+// and the near-miss checks need), then its traversal marks.
+PreparedBlock prepare_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options,
+                            const Camera& camera, ActiveRunSearch search_runs) {
+  SurveyedBlock m = survey_block(plan, set, options);
   PreparedBlock b;
   b.frame = m.frame;
   b.table = std::move(m.table);
   b.active_cells = std::move(m.active_cells);
-  b.scene_grids = m.grids;
-  b.scene_params = m.params;
-  finish_active_marks(b, camera, backend.active_run_search);
+  b.grids = m.grids;
+  b.params = m.params;
+  finish_active_marks(b, camera, search_runs);
+  // The isosurface kernel reads its bounds from the traversal's grid.
+  if (b.params.adaptive)
+    std::copy(b.params.max_difference[0], b.params.max_difference[0] + 3, b.active.max_difference);
+  b.active.correction_bound = m.correction_bound;
   return b;
 }
-
-// The block survey: value ranges per macro cell, the cells the scene's
-// levels can cross, and for adaptive stepping and the near-miss checks
-// their slope and curvature bounds, in one pass. block_size 0 makes one
-// cell of the whole block.
-PreparedBlock prepare_block(const AnyField& field, const IsoParams& iso, int block_size, bool adaptive_step,
-                            bool near_misses, int threads, const Camera& camera,
-                            const BackendOps& backend) {
-  PreparedBlock b;
-  // Adaptive stepping's slope bound and the near-miss margin need the
-  // active cells' differences (first, and second for the margin).
-  float differences[3], second[3];
-  std::visit(
-      [&](const auto& view) {
-        const Dims3 n = view.dims();
-        const int edge = block_size > 0 ? block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
-        b.grid = AnyGrid{make_grid_access(view)};
-        b.frame = BlockFrame{view.bounds(), view.origin(), view.spacing()};
-        b.table = survey_active_cells(view, edge, iso.level, iso.count, b.active_cells,
-                                      adaptive_step || near_misses ? differences : nullptr,
-                                      near_misses ? second : nullptr, threads,
-                                      backend.survey_rows, backend.box_differences);
-      },
-      field);
-  finish_active_marks(b, camera, backend.active_run_search);
-  if (adaptive_step) std::copy(differences, differences + 3, b.active.max_difference);
-  if (near_misses) b.active.correction_bound = quadratic_correction_bound(second);
-  return b;
-}
-
 
 }  // namespace
 
@@ -84,22 +61,24 @@ SurveyedBlocks survey_blocks(const FramePlan& plan) {
   if (plan.marches) {
     const Scene& scene = plan.scene;
     const std::vector<FieldSet>& field_sets = *plan.field_sets;
-    if (plan.mixed) out.scene_plan = plan_scene(scene, field_sets, plan.iso);
+    out.scene_plan = plan_scene(scene, field_sets, plan.iso);
     out.blocks.resize(plan.blocks.size());
     // With a block for every thread, each block is surveyed whole on one
     // thread: its serial steps (skip distances, marks) then overlap the
     // other blocks' instead of leaving cores idle. Fewer blocks share the
     // threads among a block's macro layers.
     const bool block_per_thread = plan.blocks.size() >= static_cast<std::size_t>(plan.threads);
-    const int survey_threads = block_per_thread ? 1 : plan.threads;
-    const bool adaptive_step =
+    SurveyOptions options;
+    options.block_size = scene.options.block_size;
+    options.adaptive_step =
         scene.options.stepping == Stepping::adaptive && scene.options.refinement != HitRefinement::exact;
-    const bool near_misses = scene.options.hit_correction == HitCorrection::quadratic;
+    options.near_misses = scene.options.hit_correction == HitCorrection::quadratic;
+    options.threads = block_per_thread ? 1 : plan.threads;
+    options.survey_rows = plan.backend->survey_rows;
+    options.box_differences = plan.backend->box_differences;
     const auto prepare = [&](std::size_t k) {
-      out.blocks[k] = plan.mixed ? prepare_mixed(*out.scene_plan, field_sets[k], scene.options.block_size,
-                                                 survey_threads, plan.camera, *plan.backend)
-                                 : prepare_block(plan.blocks[k], plan.iso, scene.options.block_size, adaptive_step,
-                                                 near_misses, survey_threads, plan.camera, *plan.backend);
+      out.blocks[k] =
+          prepare_block(*out.scene_plan, field_sets[k], options, plan.camera, plan.backend->active_run_search);
     };
     run_in_bands(block_per_thread ? plan.threads : 1, plan.blocks.size(), 1,
                  [&](std::size_t begin, std::size_t end) {

@@ -18,11 +18,12 @@
 
 namespace vismo::detail {
 
-using AnyGrid = std::variant<GridAccess<float>, GridAccess<double>>;
-
 /// One surveyed block, as the ray queue and the marchers read it.
 struct PreparedBlock {
-  AnyGrid grid;
+  /// The fields the marcher samples (an isosurface-only scene: its one
+  /// field) and what it draws there.
+  AnySceneGrids grids;
+  SceneParams params;
   BlockFrame frame;
   BlockTable table;
   CellMarks active_cells;
@@ -32,13 +33,10 @@ struct PreparedBlock {
   /// Its run search is the plan's backend's.
   ActiveGrid active;
   std::int64_t active_count = 0;
-  /// Set for scenes the mixed-scene marcher draws (then `grid` is unused).
-  std::optional<AnySceneGrids> scene_grids;
-  SceneParams scene_params;
 };
 
 struct SurveyedBlocks {
-  /// Of a mixed scene: what its blocks share.
+  /// What the blocks share: the fields, tables and parameters of the scene.
   std::optional<ScenePlan> scene_plan;
   /// Per block of the plan (none when nothing marches).
   std::vector<PreparedBlock> blocks;
