@@ -27,7 +27,7 @@ Colormap::Colormap(std::vector<ColorStop> stops) : stops_(std::move(stops)) {
 }
 
 Color Colormap::at(double u) const {
-  if (!(u > 0.0)) u = 0.0;  // NaN too
+  if (!std::isgreater(u, 0.0)) u = 0.0;  // NaN too, without raising FE_INVALID
   if (u > 1.0) u = 1.0;
   if (u <= stops_.front().position) return stops_.front().color;
   if (u >= stops_.back().position) return stops_.back().color;

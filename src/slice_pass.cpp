@@ -12,6 +12,7 @@
 #include "require.hpp"
 #include "thread_count.hpp"
 #include "vismo/detail/block_table.hpp"
+#include "vismo/detail/float_bits.hpp"
 #include "vismo/error.hpp"
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/detail/ray_batch.hpp"
@@ -38,7 +39,7 @@ class ColormapLookup {
   }
 
   Color at(double u) const {
-    if (!(u > 0.0)) u = 0.0;  // NaN too, as Colormap::at
+    if (!std::isgreater(u, 0.0)) u = 0.0;  // NaN too (a quiet compare), as Colormap::at
     if (u > 1.0) u = 1.0;
     if (u <= stops_.front().position) return stops_.front().color;
     if (u >= stops_.back().position) return stops_.back().color;
@@ -117,25 +118,24 @@ ValueRange view_extrema(const FieldView<T>& v, int threads) {
     for (int w = 0; w < kWays; ++w) {
       lo[w] = std::numeric_limits<T>::infinity();
       hi[w] = -lo[w];
-      poison[w] = 0;  // x * 0 is NaN exactly for NaN and infinities: no branch per node
+      poison[w] = 0;
     }
+    // A NaN or an infinity is folded as 0 and counted apart, tested on its
+    // bits: compared, it would raise FE_INVALID in a host that traps it.
+    const auto fold = [&](int w, T x) {
+      const bool finite = finite_bits(x);
+      const T safe = finite ? x : T(0);
+      lo[w] = std::min(lo[w], safe);
+      hi[w] = std::max(hi[w], safe);
+      poison[w] += finite ? T(0) : T(1);
+    };
     for (std::int64_t k = next_plane++; k < d.z; k = next_plane++)
       for (std::int64_t j = 0; j < d.y; ++j) {
         const T* row = v.first_node() + v.offset(0, j, k);
         std::int64_t i = 0;
         for (; s.x == 1 && i + kWays <= d.x; i += kWays)
-          for (int w = 0; w < kWays; ++w) {
-            const T x = row[i + w];
-            lo[w] = std::min(lo[w], x);
-            hi[w] = std::max(hi[w], x);
-            poison[w] += x * T(0);
-          }
-        for (; i < d.x; ++i) {
-          const T x = row[i * s.x];
-          lo[0] = std::min(lo[0], x);
-          hi[0] = std::max(hi[0], x);
-          poison[0] += x * T(0);
-        }
+          for (int w = 0; w < kWays; ++w) fold(w, row[i + w]);
+        for (; i < d.x; ++i) fold(0, row[i * s.x]);
       }
     ValueRange mine{kInf, -kInf};
     bool bad = false;

@@ -45,14 +45,14 @@ foreach(source ${VISMO_TEST_SOURCES})
 endforeach()
 
 # Rendering (isosurfaces, slices, volumes, mixed scenes, stepping, hit arithmetic, extremes,
-# threads, the errors of bad keys) under traps; statistics and compositing in tests/mpi, backends in tests/backends.
+# threads), bad input on its way to its error (keys, limits, non-finite and overflowing nodes,
+# cameras, colormaps, the survey, the slab test) under traps; statistics and compositing in
+# tests/mpi, backends in tests/backends.
 foreach(name test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode test_hit_arithmetic
-             test_quadratic_correction test_threads test_errors)
+             test_quadratic_correction test_threads test_errors test_slices test_limits test_block_table
+             test_slab test_camera test_colormap test_field test_field_set)
   vismo_trap_fp(${name})
 endforeach()
-# Slices except the case that reads a non-finite node on purpose (its refusal still traps,
-# docs/reliability.md).
-vismo_trap_fp(test_slices FILTER "-SliceValidation.NonFiniteNodeIsNamedWhenTheRangeComesFromTheData")
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${VISMO_TEST_SUBDIRS})

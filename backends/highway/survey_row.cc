@@ -33,6 +33,9 @@ void survey_rows_simd(const float* first, std::ptrdiff_t row_stride, std::size_t
   // Vectors cover [0, body); the reference folds the rest.
   const std::size_t body = nx / lanes * lanes;
   const auto none_lower = hn::Set(d, std::numeric_limits<float>::infinity());
+  const hn::RebindToSigned<decltype(d)> di;
+  const auto exponent = hn::Set(di, 0x7f800000);
+  const auto one = hn::Set(d, 1.0f);
   // The caller folds the macro rows of a plane in turn, each starting at the
   // last row of the one before: the reads wait on memory unless the rows
   // two macro rows on are asked for while these are folded. Prefetches
@@ -53,13 +56,17 @@ void survey_rows_simd(const float* first, std::ptrdiff_t row_stride, std::size_t
     // The rows' range of these columns in registers, from the empty range
     // (which no value fails to replace, and which an all-infinite column
     // leaves with the very bits it would have taken), then into the columns.
+    // A NaN or an infinity is folded as 0 and counted in the poison, tested
+    // on its bits as survey_row does: no compare or difference sees it.
     auto lo = none_lower, hi = hn::Neg(none_lower), poison = hn::Zero(d);
     const float* at = first + i;
     for (std::size_t r = 0; r < rows; ++r, at += row_stride) {
-      const auto v = hn::LoadU(d, at);
+      const auto node = hn::LoadU(d, at);
+      const auto finite = hn::RebindMask(d, hn::Ne(hn::And(hn::BitCast(di, node), exponent), exponent));
+      const auto v = hn::IfThenElseZero(finite, node);
       lo = hn::IfThenElse(hn::Lt(v, lo), v, lo);
       hi = hn::IfThenElse(hn::Gt(v, hi), v, hi);
-      poison = hn::Add(poison, hn::Sub(v, v));
+      poison = hn::Add(poison, hn::IfThenZeroElse(finite, one));
     }
     const auto col_lo = hn::LoadU(d, col.lo + i), col_hi = hn::LoadU(d, col.hi + i);
     hn::StoreU(hn::IfThenElse(hn::Lt(lo, col_lo), lo, col_lo), d, col.lo + i);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "vismo/error.hpp"
@@ -27,13 +28,13 @@ class Camera {
   /// direction, or any input is non-finite.
   static Camera perspective(Vec3d eye, Vec3d target, Vec3d up, double fov_y_deg) {
     require_finite(eye, target, up, "eye, target and up");
-    return perspective_along(eye, target - eye, up, fov_y_deg, "camera: eye equals target");
+    return perspective_along(eye, view_between(eye, target), up, fov_y_deg, "camera: eye equals target");
   }
 
   /// `view_height` is the world-space height the image spans.
   static Camera orthographic(Vec3d eye, Vec3d target, Vec3d up, double view_height) {
     require_finite(eye, target, up, "eye, target and up");
-    return orthographic_along(eye, target - eye, up, view_height, "camera: eye equals target");
+    return orthographic_along(eye, view_between(eye, target), up, view_height, "camera: eye equals target");
   }
 
   /// An explicit basis: `forward` is the view direction; right and up span
@@ -77,8 +78,20 @@ class Camera {
       throw InvalidArgument(std::string("camera: ") + names + " must be finite");
   }
 
+  /// target - eye, refused before it is computed when it would overflow (a
+  /// host that traps FE_OVERFLOW would die of the subtraction): halves
+  /// cannot overflow, and their difference shows whether the whole would.
+  static Vec3d view_between(Vec3d eye, Vec3d target) {
+    const double half_largest = 0.5 * std::numeric_limits<double>::max();
+    for (int axis = 0; axis < 3; ++axis)
+      if (std::fabs(0.5 * target[axis] - 0.5 * eye[axis]) > half_largest)
+        throw InvalidArgument("camera: eye and target are too far apart to be finite");
+    return target - eye;
+  }
+
   static Camera perspective_along(Vec3d eye, Vec3d view, Vec3d up, double fov_y_deg, const char* zero_view) {
-    if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0))
+    // Quiet compares: a NaN fov is refused without raising FE_INVALID.
+    if (!(std::isgreater(fov_y_deg, 0.0) && std::isless(fov_y_deg, 180.0)))
       throw InvalidArgument("camera: fov must lie in (0, 180) degrees, got " + std::to_string(fov_y_deg));
     Camera c = look_along(Projection::perspective, eye, view, up, zero_view);
     c.fov_y_deg_ = fov_y_deg;
@@ -88,7 +101,7 @@ class Camera {
 
   static Camera orthographic_along(Vec3d eye, Vec3d view, Vec3d up, double view_height,
                                    const char* zero_view) {
-    if (!(view_height > 0.0) || !std::isfinite(view_height))
+    if (!std::isfinite(view_height) || !(view_height > 0.0))
       throw InvalidArgument("camera: orthographic view height must be positive and finite");
     Camera c = look_along(Projection::orthographic, eye, view, up, zero_view);
     c.half_height_ = 0.5 * view_height;

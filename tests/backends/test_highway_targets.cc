@@ -263,8 +263,8 @@ TEST_P(HighwayTargets, RowRaySetupEqualsReferenceBitForBit) {
 
 // The library's SIMD survey rows fold gives the reference's bits on every
 // target: row lengths around the vector widths (tails, rows shorter than a
-// vector), 1 to 10 rows, random values with signed zeros and ties; a
-// non-finite value poisons its column alike.
+// vector), 1 to 10 rows, random values with signed zeros and ties; an
+// infinity and a NaN poison their columns alike.
 TEST_P(HighwayTargets, RowsSurveyEqualsReferenceBitForBit) {
   const SurveyRowsFloat simd = highway().survey_rows;
   std::mt19937 rng(29);
@@ -283,8 +283,10 @@ TEST_P(HighwayTargets, RowsSurveyEqualsReferenceBitForBit) {
       for (int pass = 0; pass < 2; ++pass) {  // the second folds into what the first left
         // Few distinct values (ties, -0 and +0) so selection order shows.
         for (float& v : plane) v = pick(rng) == 0 ? -0.0f : 0.25f * static_cast<float>(pick(rng));
-        if (nx > 5 && pass == 1)
+        if (nx > 5 && pass == 1) {
           plane[static_cast<std::size_t>(stride) * (rows - 1) + 5] = std::numeric_limits<float>::infinity();
+          plane[nx - 1] = std::numeric_limits<float>::quiet_NaN();
+        }
         for (std::size_t r = 0; r < rows; ++r)
           survey_row_float(plane.data() + static_cast<std::ptrdiff_t>(r) * stride, nx,
                            SurveyColumns{ref[0].data(), ref[1].data(), ref[2].data()});
@@ -292,7 +294,11 @@ TEST_P(HighwayTargets, RowsSurveyEqualsReferenceBitForBit) {
       }
       for (int c = 0; c < 2; ++c)
         ASSERT_EQ(std::memcmp(got[c].data(), ref[c].data(), nx * sizeof(float)), 0) << "column array " << c;
-      for (std::size_t i = 0; i < nx; ++i) ASSERT_EQ(std::isnan(got[2][i]), std::isnan(ref[2][i])) << "poison " << i;
+      for (std::size_t i = 0; i < nx; ++i) {
+        const bool bad = nx > 5 && (i == 5 || i == nx - 1);
+        ASSERT_EQ(ref[2][i] != 0.0f, bad) << "reference poison " << i;
+        ASSERT_EQ(got[2][i] != 0.0f, bad) << "poison " << i;
+      }
       // The same rows bottom up, through a negative stride (a flipped axis).
       const float* last_row = plane.data() + static_cast<std::ptrdiff_t>(rows - 1) * stride;
       for (std::size_t r = 0; r < rows; ++r)

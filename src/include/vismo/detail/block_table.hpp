@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "vismo/detail/block_cache.hpp"
+#include "vismo/detail/float_bits.hpp"
 #include "vismo/error.hpp"
 #include "vismo/field.hpp"
 #include "vismo/detail/macros.hpp"
@@ -57,7 +58,7 @@ void throw_if_non_finite_nodes(const FieldView<T>& field) {
     for (std::int64_t j = 0; j < n.y; ++j)
       for (std::int64_t i = 0; i < n.x; ++i) {
         const T v = field(i, j, k);
-        if (!std::isfinite(static_cast<float>(v)))
+        if (!holds_in_float(v))
           throw_non_finite_node(field, i, j, k, " (" + std::to_string(v) + " in float arithmetic)");
       }
 }
@@ -74,7 +75,7 @@ void throw_if_non_finite_ghost_nodes(const FieldView<T>& field) {
   if (lo[0] + lo[1] + lo[2] + hi[0] + hi[1] + hi[2] == 0) return;
   const auto check = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
     const T v = field(i, j, k);
-    if (!std::isfinite(static_cast<float>(v)))
+    if (!holds_in_float(v))
       throw_non_finite_node(field, i, j, k, " (a ghost node: " + std::to_string(v) + " in float arithmetic)");
   };
   for (std::int64_t k = -lo[2]; k < n.z + hi[2]; ++k)
@@ -102,7 +103,7 @@ template <class T>
 struct SurveyColumns {
   float* VISMO_RESTRICT lo;
   float* VISMO_RESTRICT hi;
-  float* VISMO_RESTRICT poison;  ///< NaN where a value is NaN or infinite
+  float* VISMO_RESTRICT poison;  ///< non-zero where a value is one float cannot hold
 };
 
 /// Folds one row of nodes into the columns' ranges. Independent lanes:
@@ -114,11 +115,15 @@ void survey_row(const T* row, Stride stride, std::size_t nx, const SurveyColumns
   float* VISMO_RESTRICT lo = col.lo;
   float* VISMO_RESTRICT hi = col.hi;
   float* VISMO_RESTRICT poison = col.poison;
+  // A value float cannot hold is folded as 0 and flagged in its column's
+  // poison: compares and differences with it would raise FE_INVALID or
+  // FE_OVERFLOW in a host that traps them (detail/float_bits.hpp).
   for (std::size_t i = 0; i < nx; ++i) {
-    const float v = static_cast<float>(row[static_cast<std::ptrdiff_t>(i) * stride]);
+    const T node = row[static_cast<std::ptrdiff_t>(i) * stride];
+    const float v = float_or_zero(node);
     lo[i] = v < lo[i] ? v : lo[i];
     hi[i] = v > hi[i] ? v : hi[i];
-    poison[i] += v - v;
+    poison[i] += holds_in_float(node) ? 0.0f : 1.0f;
   }
 }
 
@@ -129,7 +134,7 @@ inline void survey_row_float(const float* row, std::size_t nx, const SurveyColum
 
 /// Folds `rows` unit-stride rows of float nodes, `row_stride` apart, into
 /// the columns as survey_row_float does one row after another: lo and hi
-/// bit for bit, poison NaN in the same columns. Backends supply SIMD
+/// bit for bit, poison non-zero in the same columns. Backends supply SIMD
 /// implementations (detail::BackendOps::survey_rows) that take the rows' range in
 /// registers and touch the columns once; the result cannot differ, since
 /// the first least value of a sequence is the first least of its parts'

@@ -82,6 +82,16 @@ struct BlockFrame {
 /// enters at 0). Robust to zero direction components (handled as "inside the
 /// slab or not"), rays in the plane of a face, and rays through edges or
 /// corners (a zero-length interval counts as a hit).
+/// offset / d, or the infinity of its sign where that overflows (d
+/// subnormal), found without dividing: the division would raise FE_OVERFLOW
+/// in a host that traps it. |d| < 1 keeps |d| * max finite.
+inline double face_distance(double offset, double d) {
+  const bool overflows = std::fabs(d) < 1.0 && std::fabs(offset) > std::fabs(d) * std::numeric_limits<double>::max();
+  if (!overflows) return offset / d;
+  return (offset < 0.0) == (d < 0.0) ? std::numeric_limits<double>::infinity()
+                                     : -std::numeric_limits<double>::infinity();
+}
+
 inline bool intersect_box(const Ray& ray, const Box3& box, double& t_enter, double& t_exit) {
   double t_near = 0.0;
   double t_far = std::numeric_limits<double>::infinity();
@@ -94,7 +104,7 @@ inline bool intersect_box(const Ray& ray, const Box3& box, double& t_enter, doub
     }
     // Division rather than a reciprocal: (lo - o) * (1/d) is NaN when d is
     // subnormal and lo == o; (lo - o) / d is then 0.
-    double ta = (lo - o) / d, tb = (hi - o) / d;
+    double ta = face_distance(lo - o, d), tb = face_distance(hi - o, d);
     if (ta > tb) std::swap(ta, tb);
     t_near = std::max(t_near, ta);
     t_far = std::min(t_far, tb);
@@ -240,7 +250,9 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
                             RayQueue& queue, RowRaySetup setup = &setup_row_rays,
                             const float* clip_depth = nullptr) {
   queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
-  RowRays rows;
+  // Zeroed once per call (not per row): GCC cannot see that the set-up
+  // writes every ray read below (-Wmaybe-uninitialized).
+  RowRays rows{};
   float t_near[RowRays::kMax];
   static_assert(RunQueries::kMax >= RowRays::kMax, "a row's rays are searched in one batch");
   RunQueries runs;

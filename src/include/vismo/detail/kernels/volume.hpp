@@ -102,7 +102,10 @@ VISMO_INLINE void absorb_segment(typename O::F s0, typename O::F r0, typename O:
                                  typename O::F& blue, typename O::F& alpha) {
   using F = typename O::F;
   const F sum = s0 + s1;
-  const F tau = sum * (length * O::set(0.5f * inv_unit));
+  // Beyond an optical depth of 105, exp(-tau) is 0 in float, and Highway's
+  // expm1 converts tau / ln 2 to int32, which overflows (FE_INVALID) for
+  // depths of order 1e9 and more: the limit keeps every image and raises nothing.
+  const F tau = O::min(sum * (length * O::set(0.5f * inv_unit)), O::set(105.0f));
   const F opacity = O::set(0.0f) - O::expm1(O::set(0.0f) - tau);
   const F weight = O::select(O::gt(sum, O::set(0.0f)), O::set(1.0f) / O::max(sum, O::set(1e-30f)), O::set(0.0f));
   const F cr = O::mul_add(s0, r0, s1 * r1) * weight;
