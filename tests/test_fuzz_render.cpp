@@ -8,6 +8,7 @@
 // seed + 1, ... are checked, the same ones on any machine at any load (a count, not a time budget,
 // so how fast the machine is never decides what is checked). The seed of a failing case is
 // printed, and VISMO_FUZZ_SEED=<it> VISMO_FUZZ_CASES=1 replays it alone.
+#include <fenv.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -193,6 +194,23 @@ void make_scene(Rng& rng, Case& c, const std::vector<vismo::Backend>& backends) 
          << " backend " << vismo::backend_name(o.backend) << " image " << s.width << "x" << s.height;
 }
 
+// The fuzzer's own arithmetic on special values (NaN levels, 1e39 converted to float, ...) is
+// not vismo's: under VISMO_TRAP_FP=1 it runs with the traps off, and only the render with the
+// traps the environment armed, so a trapped run checks that no render raises one.
+class TrapsOffInScope {
+ public:
+  TrapsOffInScope() : armed_(fegetexcept()) { fedisableexcept(FE_ALL_EXCEPT); }
+  ~TrapsOffInScope() {
+    feclearexcept(FE_ALL_EXCEPT);
+    if (armed_ > 0) feenableexcept(armed_);
+  }
+  TrapsOffInScope(const TrapsOffInScope&) = delete;
+  TrapsOffInScope& operator=(const TrapsOffInScope&) = delete;
+
+ private:
+  int armed_;
+};
+
 // Renders case `case_seed`: true for a clear error, false for an image (which must hold no NaN);
 // any other exception fails the test.
 bool check_case(std::uint64_t case_seed, const std::vector<vismo::Backend>& backends, double& slowest) {
@@ -202,8 +220,11 @@ bool check_case(std::uint64_t case_seed, const std::vector<vismo::Backend>& back
   const auto t0 = std::chrono::steady_clock::now();
   bool refused = false;
   try {
-    make_field(rng, c);
-    make_scene(rng, c, backends);
+    {
+      const TrapsOffInScope tester_arithmetic;
+      make_field(rng, c);
+      make_scene(rng, c, backends);
+    }
     const vismo::RenderResult r = vismo::render_blocks({c.field()}, c.scene);
     for (std::size_t p = 0; p < 4 * r.image.pixel_count(); ++p)
       if (std::isnan(r.image.rgba()[p])) {
