@@ -1,6 +1,8 @@
-// Samples per second of the isosurface marching kernel per backend and
-// batch size N, and what compaction costs per ray, on the rays of the paper's
-// front view through one block of the 2-sphere dataset (one thread).
+// Samples per second of the marching kernels per backend and batch size N
+// (the isosurface step, BM_March, and the volume step alone, BM_MarchVolume:
+// the default translucent bump of `synthetic_spheres --volume`), and what
+// compaction costs per ray, on the rays of the paper's front view through one
+// block of the 2-sphere dataset (one thread).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -10,12 +12,14 @@
 #include <vector>
 
 #include "backends.hpp"
+#include "mixed_scene.hpp"
 #include "spheres.hpp"
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/detail/marcher.hpp"
 #include "vismo/detail/block_table.hpp"
 #include "vismo/detail/ray_queue.hpp"
 #include "vismo/render.hpp"
+#include "vismo/scene.hpp"
 #include "vismo/detail/ticks.hpp"
 
 namespace {
@@ -32,6 +36,9 @@ struct Workload {
   vismo::detail::SceneGrids<float> grids;
   vismo::detail::IsoParams iso;
   vismo::detail::SceneParams params_of_march;
+  // The volume of `synthetic_spheres --volume` (Gaussian extinction bump at
+  // 1.0, width 0.1, peak 6 per world unit), planned as the renderer plans it.
+  vismo::detail::ScenePlan volume_plan;
   std::vector<vismo::detail::RayQueue> tiles;  // the renderer's 64x16 tiles, in its order
   std::size_t rays = 0;
   // No block skipping: one active macro cell spanning the block, so every
@@ -50,6 +57,12 @@ struct Workload {
     iso.red[0] = iso.green[0] = iso.blue[0] = iso.opacity[0] = 1.0f;
     iso.light = vismo::vec_cast<float>(camera.forward());
     params_of_march.iso = iso;
+    vismo::Scene volume_scene;
+    const vismo::Colormap glow({{0.0, {0.35f, 0.02f, 0.02f}}, {0.5, {1.0f, 0.45f, 0.05f}}, {1.0, {1.0f, 0.95f, 0.6f}}});
+    volume_scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(1.0, 0.1, 6.0, glow, 0.6, 1.4), false};
+    vismo::detail::IsoParams no_isosurfaces = iso;
+    no_isosurfaces.count = 0;
+    volume_plan = vismo::detail::plan_scene(volume_scene, {vismo::FieldSet{vismo::AnyField(block)}}, no_isosurfaces);
     const vismo::detail::BlockFrame frame{block.bounds(), block.origin(), block.spacing()};
     active = vismo::detail::ActiveGrid{&one_cell_active, nullptr, {1, 1, 1}, static_cast<float>(params.n)};
     for (int y = 0; y < kHeight; y += 16)
@@ -68,7 +81,9 @@ const Workload& workload() {
   return w;
 }
 
-void BM_March(benchmark::State& state, vismo::Backend id) {
+// The marcher of `kind` over every tile of the workload, per backend and N.
+void march_tiles(benchmark::State& state, vismo::Backend id, vismo::detail::MarchKind kind,
+                 const vismo::detail::SceneParams& params) {
   const auto* entry = vismo::detail::find_backend(id);
   if (entry == nullptr) {
     state.SkipWithError("backend not compiled into this build");
@@ -76,8 +91,8 @@ void BM_March(benchmark::State& state, vismo::Backend id) {
   }
   const Workload& w = workload();
   const int batch = static_cast<int>(state.range(0));
-  std::unique_ptr<vismo::detail::Marcher> marcher = entry->make_marcher(batch, vismo::detail::MarchKind::isosurfaces);
-  const vismo::detail::BlockMarch<float> block{&w.grids, &w.active, &w.params_of_march};
+  std::unique_ptr<vismo::detail::Marcher> marcher = entry->make_marcher(batch, kind);
+  const vismo::detail::BlockMarch<float> block{&w.grids, &w.active, &params};
   std::vector<float> rgba(4 * static_cast<std::size_t>(kWidth) * kHeight);
   std::vector<float> depth(static_cast<std::size_t>(kWidth) * kHeight);
   const vismo::detail::PixelSink sink{rgba.data(), depth.data(), nullptr};
@@ -115,6 +130,14 @@ void BM_March(benchmark::State& state, vismo::Backend id) {
   state.SetLabel(std::string(entry->name) + " " + entry->simd_target());
 }
 
+void BM_March(benchmark::State& state, vismo::Backend id) {
+  march_tiles(state, id, vismo::detail::MarchKind::isosurfaces, workload().params_of_march);
+}
+
+void BM_MarchVolume(benchmark::State& state, vismo::Backend id) {
+  march_tiles(state, id, vismo::detail::MarchKind::mixed_scene, workload().volume_plan.params);
+}
+
 void batch_sizes(benchmark::internal::Benchmark* b) {
   for (int n : {1, 16, 64, 256, 1024}) b->Arg(n);
   b->ArgName("N")->Unit(benchmark::kMillisecond);
@@ -125,5 +148,8 @@ void batch_sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK_CAPTURE(BM_March, scalar, vismo::Backend::scalar)->Apply(batch_sizes);
 BENCHMARK_CAPTURE(BM_March, ve, vismo::Backend::ve)->Apply(batch_sizes);
 BENCHMARK_CAPTURE(BM_March, highway, vismo::Backend::highway)->Apply(batch_sizes);
+BENCHMARK_CAPTURE(BM_MarchVolume, scalar, vismo::Backend::scalar)->Apply(batch_sizes);
+BENCHMARK_CAPTURE(BM_MarchVolume, ve, vismo::Backend::ve)->Apply(batch_sizes);
+BENCHMARK_CAPTURE(BM_MarchVolume, highway, vismo::Backend::highway)->Apply(batch_sizes);
 
 BENCHMARK_MAIN();

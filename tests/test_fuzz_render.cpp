@@ -169,6 +169,7 @@ void make_scene(Rng& rng, Case& c, const std::vector<vismo::Backend>& backends) 
   }
   vismo::RenderOptions& o = s.options;
   o.step = chance(rng, 0.1) ? static_cast<float>(decades(rng, -40, 0)) : static_cast<float>(uniform(rng, 0.2, 2));
+  o.volume_step = o.step;
   o.stepping = chance(rng, 0.5) ? vismo::Stepping::fixed : vismo::Stepping::adaptive;
   o.refinement = static_cast<vismo::HitRefinement>(between(rng, 0, 3));
   o.hit_correction = chance(rng, 0.5) ? vismo::HitCorrection::none : vismo::HitCorrection::quadratic;

@@ -100,7 +100,7 @@ TEST(VolumeExact, ConstantFieldGivesClosedFormTransmittanceForAnyStep) {
             vismo::TransferFunction tf = constant_extinction(0.0, 1.0, kSigma, kColor);
             tf.unit_distance = unit;
             vismo::Scene scene = volume_scene(tf, backend);
-            scene.options.step = step;
+            scene.options.step = scene.options.volume_step = step;
             scene.options.jitter = jitter;
             scene.options.block_size = 4;
             const vismo::Image image = vismo::render_local(blocks.sets, scene).image;
@@ -136,7 +136,7 @@ TEST(VolumeExact, SlabConvergesToClosedFormAsTheStepShrinks) {
     double previous = 1.0;
     for (float step : {2.0f, 1.0f, 0.5f, 0.25f, 0.125f}) {
       vismo::Scene scene = volume_scene(constant_extinction(0.0, 1.0, kSigma, kColor), backend);
-      scene.options.step = step;
+      scene.options.step = scene.options.volume_step = step;
       const vismo::RenderResult r = vismo::render_local(blocks.sets, scene);
       double worst = 0.0;
       for (int y = 0; y < scene.height; ++y)
@@ -323,8 +323,39 @@ TEST(MixedScene, EarlyTerminationStopsAtTheThreshold) {
   float top = 0.0f;
   for (std::size_t p = 0; p < r.image.pixel_count(); ++p) top = std::max(top, r.image.rgba()[4 * p + 3]);
   EXPECT_GE(top, 0.9f);
-  // One step past the threshold at most: 1 - 0.1 exp(-40 dt) with dt one voxel.
-  EXPECT_LT(top, 1.0f - 0.1f * std::exp(-40.0f / 32.0f * 1.01f));
+  // One step past the threshold at most: 1 - 0.1 exp(-40 dt), dt the volume step (voxels of 1/32).
+  EXPECT_LT(top, 1.0f - 0.1f * std::exp(-40.0f / 32.0f * scene.options.volume_step * 1.01f));
+}
+
+// A volume without isosurfaces samples every options.volume_step voxels
+// and ignores options.step; a scene with an isosurface takes options.step.
+TEST(MixedScene, VolumeStepSetsTheStepOfVolumesWithoutIsosurfaces) {
+  const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
+  for (vismo::Backend backend : vismo::available_backends()) {
+    SCOPED_TRACE(vismo::backend_name(backend));
+    vismo::Scene volume = mixed_scene(backend);
+    volume.isosurfaces.clear();
+    volume.slices.clear();
+    const auto render = [&](vismo::Scene scene, float step, float volume_step) {
+      scene.options.step = step;
+      scene.options.volume_step = volume_step;
+      return vismo::render_blocks(blocks.sets, scene);
+    };
+    const vismo::RenderResult coarse = render(volume, 1.0f, 3.0f);
+    const vismo::RenderResult same = render(volume, 0.5f, 3.0f);
+    const vismo::RenderResult fine = render(volume, 3.0f, 1.0f);
+    const std::size_t bytes = 4 * coarse.image.pixel_count() * sizeof(float);
+    EXPECT_EQ(std::memcmp(coarse.image.rgba(), same.image.rgba(), bytes), 0);
+    EXPECT_EQ(coarse.stats.samples, same.stats.samples);
+    EXPECT_GT(fine.stats.samples, 2 * coarse.stats.samples);
+    EXPECT_GT(max_difference(fine.image, coarse.image), 0.0f);
+    EXPECT_LE(max_difference(fine.image, coarse.image), 0.05f);
+    const vismo::Scene mixed = mixed_scene(backend);
+    const vismo::RenderResult at_step = render(mixed, 1.0f, 3.0f);
+    const vismo::RenderResult volume_step_ignored = render(mixed, 1.0f, 1.0f);
+    EXPECT_EQ(std::memcmp(at_step.image.rgba(), volume_step_ignored.image.rgba(), bytes), 0);
+    EXPECT_EQ(at_step.stats.samples, volume_step_ignored.stats.samples);
+  }
 }
 
 TEST(MixedScene, ErrorsNameTheKey) {
@@ -341,6 +372,9 @@ TEST(MixedScene, ErrorsNameTheKey) {
   vismo::Scene scene = mixed_scene(vismo::Backend::scalar);
   scene.volume->transfer.unit_distance = 0.0;
   EXPECT_NE(message(scene).find("scene.volume.transfer.unit_distance"), std::string::npos) << message(scene);
+  scene = mixed_scene(vismo::Backend::scalar);
+  scene.options.volume_step = 0.0f;
+  EXPECT_NE(message(scene).find("options.volume_step must lie in [1/1024, 8]"), std::string::npos) << message(scene);
   scene = mixed_scene(vismo::Backend::scalar);
   scene.volume->transfer.extinction[3].extinction = -1.0;
   EXPECT_NE(message(scene).find("scene.volume.transfer.extinction[3].extinction"), std::string::npos);

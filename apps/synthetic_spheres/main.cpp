@@ -58,6 +58,9 @@ Rendering:
   --stepping M    fixed | adaptive (default adaptive: steps of --step near the level,
                   longer where the field's largest neighbour difference shows no
                   level can be reached, so a leap skips no crossing)
+  --volume-step X sampling step in voxels of a volume without isosurfaces (default 4:
+                  the transfer function's integral converges at second order; --step
+                  sets the step of scenes with isosurfaces, --mixed among them)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default
@@ -103,8 +106,9 @@ Output and reporting:
                   arithmetic settings (one varied at a time around the given ones) and print
                   time and accuracy per setting as a Markdown table, with the
                   Pareto front; --repeat sets renders per setting (default 1).
-                  With --volume or --mixed: steps 4 down to 0.25 voxels against a
-                  reference at step 0.0625 (largest and RMS colour difference)
+                  With --volume or --mixed: steps 8 down to 0.25 voxels (--step and
+                  --volume-step together) against a reference at step 0.0625
+                  (largest and RMS colour difference)
   --json          print one JSON object on stdout instead of the table
   --table1        the paper's Table 1 (K = 1..4 x s = 1, 1/2, 1/4), stage breakdown,
                   section 3.3 cases and compositing per strategy (median of --repeat, default 3)
@@ -255,6 +259,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--threads") o.render.threads = parse_number<int>(flag, value);
     else if (flag == "--batch") o.render.batch_size = parse_number<int>(flag, value);
     else if (flag == "--step") o.render.step = parse_number<float>(flag, value);
+    else if (flag == "--volume-step") o.render.volume_step = parse_number<float>(flag, value);
     else if (flag == "--hit-correction") o.render.hit_correction = parse_hit_correction(value);
     else if (flag == "--stepping") o.render.stepping = parse_stepping(value);
     else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
@@ -365,6 +370,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K
     << ", \"s\": " << o.data.s << ", \"spheres\": " << o.data.sphere_count()
     << ", \"view\": " << json_string(o.eye ? "custom" : o.view) << ", \"step\": " << o.render.step
+    << ", \"volume_step\": " << o.render.volume_step
     << ", \"stepping\": "
     << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")
     << ", \"hit_correction\": "
@@ -418,9 +424,9 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
   std::printf("synthetic spheres: P=%d n=%d K=%d s=%g (%d spheres), %s view, %dx%d\n", o.data.P, o.data.n,
               o.data.K, o.data.s, o.data.sphere_count(), o.eye ? "custom" : o.view.c_str(), o.width, o.height);
   std::printf(
-      "backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels, refine %d, block %d, "
+      "backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels (volume %g), refine %d, block %d, "
       "arithmetic %s\n",
-      st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step,
+      st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step, o.render.volume_step,
       o.render.refine_iterations, o.render.block_size, arithmetic_name(o.render.hit_arithmetic));
   if (st.ranks > 1) std::printf("%d MPI ranks (%d blocks), compositing %s\n", st.ranks, st.blocks, o.composite_used.c_str());
   if (o.scene != "isosurface")
@@ -472,12 +478,12 @@ void run_step_sweep(vismo::spheres::ProcessGroup& group, const std::vector<vismo
                     vismo::Scene scene, const vismo::CompositeOptions& composite, int repeat) {
   scene.output.clear();
   const float reference_step = 0.0625f;
-  scene.options.step = reference_step;
+  scene.options.step = scene.options.volume_step = reference_step;
   const vismo::Image reference = vismo::spheres::render_frame(group, blocks, scene, composite).image;
   std::printf("| step (voxels) | total s | ray casting s | samples | max error (1/255) | RMS error (1/255) |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  for (float step : {4.0f, 2.0f, 1.0f, 0.5f, 0.25f}) {
-    scene.options.step = step;
+  for (float step : {8.0f, 6.0f, 4.0f, 3.0f, 2.0f, 1.0f, 0.5f, 0.25f}) {
+    scene.options.step = scene.options.volume_step = step;
     std::vector<vismo::spheres::Frame> runs;
     for (int r = 0; r < repeat; ++r) runs.push_back(vismo::spheres::render_frame(group, blocks, scene, composite));
     std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.stats.total < b.stats.total; });

@@ -161,6 +161,12 @@ struct RenderOptions {
   /// Smaller finds thinner features and costs proportionally more.
   /// [1/1024, 8]: smaller steps are refused (a render must end in bounded time).
   float step = 1.0f;
+  /// The step of scenes that march a volume and no isosurface (translucent
+  /// slices are met exactly at any step), in voxels. [1/1024, 8]. A smooth
+  /// transfer function's integral converges at second order, so it can
+  /// step farther than an isosurface, whose grazing rays need `step`; the
+  /// default is chosen from the step/accuracy table of docs/accuracy.md.
+  float volume_step = 4.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;
   /// Samples spent refining each crossing (illinois, bisection). [0, 16].

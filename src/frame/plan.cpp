@@ -98,6 +98,7 @@ FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, co
   plan.mixed = needs_scene_marcher(s);
   plan.iso = make_iso_params(s, plan.camera);
   plan.marches = plan.iso.count > 0 || plan.mixed;
+  plan.step = s.volume && s.isosurfaces.empty() ? s.options.volume_step : s.options.step;
   return plan;
 }
 

@@ -67,6 +67,9 @@ struct FramePlan {
   /// Anything to march (else only opaque slices are drawn).
   bool marches = false;
   IsoParams iso;
+  /// Voxels between samples: options.volume_step for a volume without
+  /// isosurfaces, else options.step.
+  float step = 1.0f;
   double slice_range_seconds = 0;
 };
 

@@ -8,6 +8,56 @@
 #include "thread_count.hpp"
 
 namespace vismo::detail {
+namespace {
+
+// Which active cells a perspective ray from `eye` can meet first. A ray
+// meets its first active cell coming from an empty one or from outside the
+// block, through a face, edge or corner on the eye's side of the cell (a
+// ray from the eye enters a cell only through sides facing the eye): cells
+// whose neighbours on those sides are all active are met later, if at all,
+// along every ray, so binning them changes no pixel's set of candidates nor
+// lowers its bound. Deep inside a thick active region (a volume's shell is
+// tens of macro cells deep) this leaves only its surface facing the eye.
+class FirstMetCells {
+ public:
+  FirstMetCells(const PreparedBlock& b, const Camera& camera, double margin)
+      : b_(b), eye_(camera.eye()), margin_(margin) {
+    // An eye inside the block (or an orthographic camera, whose rays start on
+    // a plane) keeps every active cell.
+    bool inside = true;
+    for (int axis = 0; axis < 3; ++axis)
+      inside = inside && eye_[axis] >= b.frame.box.lo[axis] - margin && eye_[axis] <= b.frame.box.hi[axis] + margin;
+    all_ = inside || camera.projection() != Projection::perspective;
+  }
+
+  /// Whether active cell (a, bb, c), whose world box is `cell`, can be met first.
+  bool operator()(int a, int bb, int c, const Box3& cell) const {
+    if (all_) return true;
+    int from[3], to[3];  // neighbour offsets on the eye's side, per axis
+    for (int axis = 0; axis < 3; ++axis) {
+      from[axis] = eye_[axis] <= cell.lo[axis] + margin_ ? -1 : 0;
+      to[axis] = eye_[axis] >= cell.hi[axis] - margin_ ? 1 : 0;
+    }
+    const int* n = b_.table.cells;
+    for (int dc = from[2]; dc <= to[2]; ++dc)
+      for (int db = from[1]; db <= to[1]; ++db)
+        for (int da = from[0]; da <= to[0]; ++da) {
+          if (da == 0 && db == 0 && dc == 0) continue;
+          const int x = a + da, y = bb + db, z = c + dc;
+          if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) return true;
+          if (b_.active_cells[b_.table.index(x, y, z)] == 0) return true;
+        }
+    return false;
+  }
+
+ private:
+  const PreparedBlock& b_;
+  bool all_ = true;
+  Vec3d eye_;
+  double margin_;
+};
+
+}  // namespace
 
 void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int width, int height, int tx0,
                            int ty0, int tiles_x, int tiles_y, int threads, CellFootprints& out) {
@@ -21,14 +71,35 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
   // are written in layer order into one list (each layer from its own
   // offset, counted first; cells off screen keep an empty rectangle).
   const int layers = b.table.cells[2];
-  const std::size_t layer_cells = static_cast<std::size_t>(b.table.cells[0]) * b.table.cells[1];
+  const FirstMetCells first_met(b, camera, margin);
+  const auto cell_box = [&](int a, int bb, int c) {
+    Box3 cell;
+    const int idx[3] = {a, bb, c};
+    for (int axis = 0; axis < 3; ++axis) {
+      cell.lo[axis] = std::max(lo[axis], b.frame.origin[axis] + idx[axis] * B * h[axis]);
+      cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
+    }
+    return cell;
+  };
+  // The cells a ray can meet first, marked per layer on the render's threads.
+  std::vector<std::uint8_t> binned(b.active_cells.size(), 0);
   std::vector<std::size_t> layer_start(static_cast<std::size_t>(layers) + 1, 0);
-  for (std::size_t layer = 0; layer < static_cast<std::size_t>(layers); ++layer) {
-    const std::uint8_t* marks = b.active_cells.data() + layer * layer_cells;
-    layer_start[layer + 1] =
-        layer_start[layer] + static_cast<std::size_t>(std::count_if(marks, marks + layer_cells,
-                                                                    [](std::uint8_t m) { return m != 0; }));
-  }
+  run_in_bands(threads, static_cast<std::size_t>(layers), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t layer = begin; layer < end; ++layer) {
+      const int c = static_cast<int>(layer);
+      std::size_t count = 0;
+      for (int bb = 0; bb < b.table.cells[1]; ++bb)
+        for (int a = 0; a < b.table.cells[0]; ++a) {
+          const std::size_t m = b.table.index(a, bb, c);
+          if (b.active_cells[m] == 0 || !first_met(a, bb, c, cell_box(a, bb, c))) continue;
+          binned[m] = 1;
+          ++count;
+        }
+      layer_start[layer + 1] = count;
+    }
+  });
+  for (std::size_t layer = 0; layer < static_cast<std::size_t>(layers); ++layer)
+    layer_start[layer + 1] += layer_start[layer];
   out.cells.resize(layer_start.back());
   run_in_bands(threads, static_cast<std::size_t>(layers), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t layer = begin; layer < end; ++layer) {
@@ -36,13 +107,8 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
       CellFootprints::Cell* next = out.cells.data() + layer_start[layer];
       for (int bb = 0; bb < b.table.cells[1]; ++bb)
         for (int a = 0; a < b.table.cells[0]; ++a) {
-          if (b.active_cells[b.table.index(a, bb, c)] == 0) continue;
-          Box3 cell;
-          const int idx[3] = {a, bb, c};
-          for (int axis = 0; axis < 3; ++axis) {
-            cell.lo[axis] = std::max(lo[axis], b.frame.origin[axis] + idx[axis] * B * h[axis]);
-            cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
-          }
+          if (binned[b.table.index(a, bb, c)] == 0) continue;
+          const Box3 cell = cell_box(a, bb, c);
           const PixelRect r = screen_footprint(camera, width, height, cell);
           const double bound = r.empty() ? 0.0 : distance_lower_bound(camera, cell);
           *next++ = {r, static_cast<float>(std::max(0.0, bound * (1.0 - 1e-6) - margin))};
@@ -99,7 +165,7 @@ bool queue_tile(const FramePlan& plan, const PreparedBlock& block, const CellFoo
   NearBounds near;
   if (!fill_tile_bounds(footprints, tile, rect, tile_bounds, near)) return false;
   const Scene& scene = plan.scene;
-  build_ray_queue(plan.camera, scene.width, scene.height, rect, block.frame, block.active, scene.options.step, &near,
+  build_ray_queue(plan.camera, scene.width, scene.height, rect, block.frame, block.active, plan.step, &near,
                   opacity, scene.options.opaque_threshold, queue, plan.backend->row_ray_setup, clip_depth);
   return true;
 }

@@ -125,6 +125,7 @@ SchemaNode volume() {
 
 SchemaNode render_options() {
   return map({{"step", number(0, 8, true, false)},
+              {"volume_step", number(0, 8, true, false)},
               {"stepping", choice({"fixed", "adaptive"})},
               {"refinement", choice({"linear", "illinois", "bisection", "exact"})},
               {"refine_iterations", integer(0, 16)},
