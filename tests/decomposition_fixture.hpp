@@ -87,6 +87,8 @@ class DecomposedField {
   }
 
   double period(int axis) const { return n_[axis] * h_[axis]; }
+  double spacing(int axis) const { return h_[axis]; }
+  int nodes(int axis) const { return n_[axis]; }
   const AnyField& reference() const { return reference_.view; }
   std::vector<AnyField> blocks() const {
     std::vector<AnyField> out;
@@ -162,6 +164,7 @@ struct SeamDifference {
   std::size_t pixels = 0, band_pixels = 0;
   std::size_t differing = 0, band_differing = 0;  ///< pixels with any 8-bit RGBA channel apart
   int max_levels = 0, band_max_levels = 0;        ///< largest 8-bit channel difference
+  int rest_max_levels = 0;                        ///< the same outside the band
   std::size_t coverage = 0;                       ///< pixels covered (8-bit alpha > 0) in one image only
 };
 
@@ -176,7 +179,10 @@ inline SeamDifference seam_difference(const Image& got, const Image& want, const
     d.max_levels = std::max(d.max_levels, worst);
     d.differing += worst > 0 ? 1 : 0;
     d.coverage += (to_8bit(got.rgba()[4 * p + 3]) > 0) != (to_8bit(want.rgba()[4 * p + 3]) > 0) ? 1 : 0;
-    if (!band[p]) continue;
+    if (!band[p]) {
+      d.rest_max_levels = std::max(d.rest_max_levels, worst);
+      continue;
+    }
     ++d.band_pixels;
     d.band_max_levels = std::max(d.band_max_levels, worst);
     d.band_differing += worst > 0 ? 1 : 0;

@@ -67,7 +67,7 @@ std::string describe(const vismo::testing::SeamDifference& d) {
   return std::to_string(d.differing) + " of " + std::to_string(d.pixels) + " pixels differ (max " +
          std::to_string(d.max_levels) + "/255), " + std::to_string(d.band_differing) + " of " +
          std::to_string(d.band_pixels) + " in the crossing band (max " + std::to_string(d.band_max_levels) +
-         "/255), coverage differs at " + std::to_string(d.coverage);
+         "/255), outside it max " + std::to_string(d.rest_max_levels) + "/255, coverage differs at " + std::to_string(d.coverage);
 }
 
 Scene slice_scene() {
@@ -84,26 +84,74 @@ Scene volume_scene() {
   return s;
 }
 
+// Node-centred values, and cell-centred ones (samples at the cell centres,
+// the assembled grid's too): every test below runs both.
+constexpr Centring kCentrings[] = {Centring::node, Centring::cell};
+
+std::string name_of(const Layout& l, Centring c) {
+  return l.name + (c == Centring::cell ? " cell-centred" : " node-centred");
+}
+
 // No block leaves a slab, strip or cross uncovered: every pixel the
 // assembled grid covers, the blocks cover, and no other.
 TEST(DisjointDecomposition, CoversWhatTheAssembledGridCoversForEveryScene) {
-  for (const Layout& l : layouts()) {
-    const DecomposedField f = make_field(l);
-    for (const Scene& s : {vismo::testing::test_scene(false, kWidth, kHeight),
-                           vismo::testing::test_scene(true, kWidth, kHeight), slice_scene(), volume_scene()}) {
-      const auto d = compare(f, s);
-      EXPECT_GT(d.band_pixels, 100u) << l.name;
-      EXPECT_EQ(d.coverage, 0u) << l.name << ": " << describe(d);
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      const DecomposedField f = make_field(l, c);
+      for (const Scene& s : {vismo::testing::test_scene(false, kWidth, kHeight),
+                             vismo::testing::test_scene(true, kWidth, kHeight), slice_scene(), volume_scene()}) {
+        const auto d = compare(f, s);
+        EXPECT_GT(d.band_pixels, 100u) << name_of(l, c);
+        EXPECT_EQ(d.coverage, 0u) << name_of(l, c) << ": " << describe(d);
+      }
     }
-  }
 }
 
 // Opaque slices sample one point per pixel: the same nodes and weights, so
 // the same colour wherever the block boundary runs.
 TEST(DisjointDecomposition, SlicesMatchTheAssembledGridBitwise) {
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      const auto d = compare(make_field(l, c), slice_scene());
+      EXPECT_GT(d.band_pixels, 100u) << name_of(l, c);
+      EXPECT_EQ(d.differing, 0u) << name_of(l, c) << ": " << describe(d);
+    }
+}
+
+// What cell-centred blocks draw, from the geometry alone: the slice is
+// covered where it lies between the first and the last cell centre along
+// every axis (on a periodic axis up to the wrap cell's far end, the first
+// centre one period on), and not in the outer half-cell at a non-periodic
+// domain face. Pixels within a hundredth of a cell of that edge are left
+// out (rounding decides them).
+TEST(DisjointDecomposition, CellCentredBlocksDrawBetweenTheOuterCellCentres) {
+  const Scene scene = slice_scene();
+  const Slice& slice = scene.slices.front();
   for (const Layout& l : layouts()) {
-    const auto d = compare(make_field(l), slice_scene());
-    EXPECT_EQ(d.differing, 0u) << l.name << ": " << describe(d);
+    const DecomposedField f = make_field(l, Centring::cell);
+    const Image split = render_local(f.blocks(), scene).image;
+    std::size_t wrong = 0, half_cell = 0;
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x) {
+        const Ray ray = scene.camera->ray(x + 0.5, y + 0.5, kWidth, kHeight);
+        const Vec3d n = slice.plane.normal;
+        const double t = dot(slice.plane.point - ray.origin, n) / dot(ray.direction, n);
+        const Vec3d p = ray.origin + ray.direction * t;
+        bool inside = true, near_edge = false, in_nodes = true;
+        for (int a = 0; a < 3; ++a) {
+          const double h = f.spacing(a);
+          const double lo = 0.5 * h, hi = (f.nodes(a) - 0.5 + (a == 0 && l.periodic_x ? 1.0 : 0.0)) * h;
+          inside = inside && p[a] >= lo && p[a] <= hi;
+          near_edge = near_edge || std::fabs(p[a] - lo) < 0.01 * h || std::fabs(p[a] - hi) < 0.01 * h;
+          in_nodes = in_nodes && p[a] >= 0.0 && p[a] <= hi + 0.5 * h;
+        }
+        if (near_edge) continue;
+        const bool covered = vismo::testing::to_8bit(split.rgba()[4 * (static_cast<std::size_t>(y) * kWidth + x) + 3]) > 0;
+        wrong += covered != inside ? 1 : 0;
+        half_cell += in_nodes && !inside ? 1 : 0;
+      }
+    EXPECT_GT(half_cell, 10u) << l.name << ": the slice must cross the outer half-cells";
+    EXPECT_EQ(wrong, 0u) << l.name;
   }
 }
 
@@ -111,32 +159,42 @@ TEST(DisjointDecomposition, SlicesMatchTheAssembledGridBitwise) {
 // block's march starts; with two high ghost layers the central normals of
 // the gap cell read the nodes the assembled grid reads. Measured: at most
 // one pixel in a thousand of the crossing band differs (a grazing ray whose
-// float march finds the crossing in a different step).
+// float march finds the crossing in a different step), none outside it.
 TEST(DisjointDecomposition, SolvedOpaqueHitsWithTwoGhostLayersMatchWithinOneLevel) {
-  for (const Layout& l : layouts()) {
-    if (l.ghost_hi < 2 || l.periodic_x) continue;
-    Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
-    s.options.hit_arithmetic = HitArithmetic::float64;
-    const auto d = compare(make_field(l), s);
-    EXPECT_LE(d.band_differing, d.band_pixels / 1000) << l.name << ": " << describe(d);
-    EXPECT_LE(d.differing - d.band_differing, 0u) << l.name << ": " << describe(d);
-  }
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      if (l.ghost_hi < 2 || l.periodic_x) continue;
+      Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
+      s.options.hit_arithmetic = HitArithmetic::float64;
+      const auto d = compare(make_field(l, c), s);
+      EXPECT_LE(d.band_differing, d.band_pixels / 1000) << name_of(l, c) << ": " << describe(d);
+      EXPECT_EQ(d.differing - d.band_differing, 0u) << name_of(l, c) << ": " << describe(d);
+    }
 }
 
-// Float marching restarts each ray at every block it enters, so sample
-// positions (and with them refined hits and "over" sums) move by rounding;
-// one high ghost layer leaves the gap cell's normals one-sided. Measured
-// bounds, so that a seam (a missing or doubled cell: 100-235/255 over
-// hundreds of pixels) cannot hide.
+// Float marching restarts each ray at every block it enters, and at every
+// run of active macro cells, whose cells are counted from each block's own
+// first node: so sample positions (and with them refined hits and "over"
+// sums) move by rounding, in the crossing band and, less, outside it (rays
+// that stay in one block but start their runs elsewhere than in the
+// assembled grid). One high ghost layer leaves the gap cell's normals
+// one-sided. Measured bounds, the band and the rest each on its own, so that
+// a seam (a missing or doubled cell: 100-235/255 over hundreds of pixels)
+// cannot hide in either.
 TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
-  for (const Layout& l : layouts()) {
-    const DecomposedField f = make_field(l);
-    const auto opaque = compare(f, vismo::testing::test_scene(false, kWidth, kHeight));
-    EXPECT_LE(opaque.band_differing, opaque.band_pixels / 8) << l.name << ": " << describe(opaque);
-    const auto translucent = compare(f, vismo::testing::test_scene(true, kWidth, kHeight));
-    EXPECT_LE(translucent.band_differing, translucent.band_pixels / 2) << l.name << ": " << describe(translucent);
-    std::printf("%s: opaque %s; translucent %s\n", l.name.c_str(), describe(opaque).c_str(), describe(translucent).c_str());
-  }
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      const DecomposedField f = make_field(l, c);
+      const auto opaque = compare(f, vismo::testing::test_scene(false, kWidth, kHeight));
+      EXPECT_LE(opaque.band_differing, opaque.band_pixels / 8) << name_of(l, c) << ": " << describe(opaque);
+      EXPECT_LE(opaque.differing - opaque.band_differing, 4u) << name_of(l, c) << ": " << describe(opaque);  // measured: 2
+      const auto translucent = compare(f, vismo::testing::test_scene(true, kWidth, kHeight));
+      EXPECT_LE(translucent.band_differing, translucent.band_pixels / 2) << name_of(l, c) << ": " << describe(translucent);
+      EXPECT_LE(translucent.differing - translucent.band_differing, (translucent.pixels - translucent.band_pixels) / 16)
+          << name_of(l, c) << ": " << describe(translucent);
+      std::printf("%s: opaque %s; translucent %s\n", name_of(l, c).c_str(), describe(opaque).c_str(),
+                  describe(translucent).c_str());
+    }
 }
 
 }  // namespace
