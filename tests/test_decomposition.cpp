@@ -192,8 +192,16 @@ TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
       EXPECT_LE(translucent.band_differing, translucent.band_pixels / 2) << name_of(l, c) << ": " << describe(translucent);
       EXPECT_LE(translucent.differing - translucent.band_differing, (translucent.pixels - translucent.band_pixels) / 16)
           << name_of(l, c) << ": " << describe(translucent);
-      std::printf("%s: opaque %s; translucent %s\n", name_of(l, c).c_str(), describe(opaque).c_str(),
-                  describe(translucent).c_str());
+      // Volumes: outside the band every ray samples the same points as in
+      // the assembled grid (the sampling lattice is the ray's distance from
+      // the eye); in it, the step that straddles a block face is integrated
+      // as two pieces, one per block (measured: up to 5/255).
+      const auto volume = compare(f, volume_scene());
+      EXPECT_EQ(volume.differing, volume.band_differing) << name_of(l, c) << ": " << describe(volume);
+      EXPECT_LE(volume.band_max_levels, 6) << name_of(l, c) << ": " << describe(volume);
+      EXPECT_LE(volume.band_differing, volume.band_pixels / 4) << name_of(l, c) << ": " << describe(volume);
+      std::printf("%s: opaque %s; translucent %s; volume %s\n", name_of(l, c).c_str(), describe(opaque).c_str(),
+                  describe(translucent).c_str(), describe(volume).c_str());
     }
 }
 
