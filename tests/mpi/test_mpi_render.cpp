@@ -241,20 +241,25 @@ TEST(GlobalStatistics, IdenticalOnEveryRankAndEqualToOneProcess) {
 }
 
 // Ranks that own disjoint nodes with ghost layers (uneven, periodic along
-// x): the composited image equals one process rendering every block.
+// x), node- or cell-centred: the composited image equals one process
+// rendering every block.
 TEST(DisjointOwnership, GhostLayersAndPeriodicAxisMatchSingleProcessBitwise) {
-  vismo::testing::BlockShape shape;
-  shape.cuts = {vismo::testing::even_cuts(37, ranks()), vismo::testing::even_cuts(25, 1), vismo::testing::even_cuts(25, 1)};
-  shape.ghosts = GhostWidths{{1, 1, 1}, {2, 2, 2}};
-  shape.periodic = {true, false, false};
-  const vismo::testing::DecomposedField field({37, 25, 25}, shape);
-  const std::vector<AnyField> all = field.blocks();
-  const Scene scene = vismo::testing::test_scene(false, 64, 40);
-  const DistributedRenderResult got =
-      render_distributed(comm(), {all[static_cast<std::size_t>(rank())]}, scene, CompositeOptions{});
-  if (rank() != 0) return;
-  const auto diff = compare_images(got.image, render_blocks(all, scene).image);
-  EXPECT_TRUE(diff.bitwise()) << diff.rgba_mismatches << " rgba and " << diff.depth_mismatches << " depth values differ";
+  for (const Centring centring : {Centring::node, Centring::cell}) {
+    vismo::testing::BlockShape shape;
+    shape.cuts = {vismo::testing::even_cuts(37, ranks()), vismo::testing::even_cuts(25, 1), vismo::testing::even_cuts(25, 1)};
+    shape.ghosts = GhostWidths{{1, 1, 1}, {2, 2, 2}};
+    shape.periodic = {true, false, false};
+    shape.centring = centring;
+    const vismo::testing::DecomposedField field({37, 25, 25}, shape);
+    const std::vector<AnyField> all = field.blocks();
+    const Scene scene = vismo::testing::test_scene(false, 64, 40);
+    const DistributedRenderResult got =
+        render_distributed(comm(), {all[static_cast<std::size_t>(rank())]}, scene, CompositeOptions{});
+    if (rank() != 0) continue;
+    const auto diff = compare_images(got.image, render_blocks(all, scene).image);
+    EXPECT_TRUE(diff.bitwise()) << (centring == Centring::cell ? "cell" : "node") << "-centred: " << diff.rgba_mismatches
+                                << " rgba and " << diff.depth_mismatches << " depth values differ";
+  }
 }
 
 // The rank that gets the bad input in the error tests.
