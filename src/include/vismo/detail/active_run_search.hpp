@@ -29,14 +29,8 @@ struct RunQueries : RaySegment<LaneArrays<64 + kMaxSimdLanes>> {
 
   /// Query k: the ray o + t d searched over [t_from, t_exit].
   void set(std::size_t k, Vec3f o, Vec3f d, float from, float exit) {
-    ox[k] = o.x;
-    oy[k] = o.y;
-    oz[k] = o.z;
-    dx[k] = d.x;
-    dy[k] = d.y;
-    dz[k] = d.z;
+    set_segment(k, o, d, exit);
     t_from[k] = from;
-    t_exit[k] = exit;
   }
 };
 

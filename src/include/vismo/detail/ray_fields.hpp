@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "vismo/vec3.hpp"
+
 namespace vismo::detail {
 
 /// Widest SIMD register in floats that any backend uses (AVX-512: 16).
@@ -51,6 +53,18 @@ struct RaySegment {
   alignas(Storage::kAlignment) Array<float> dy;
   alignas(Storage::kAlignment) Array<float> dz;
   alignas(Storage::kAlignment) Array<float> t_exit;  ///< world length of the ray inside the block
+
+  /// Ray k's segment: it enters at `origin`, moves `direction` per unit
+  /// world t, and leaves the block after `exit`.
+  void set_segment(std::size_t k, Vec3f origin, Vec3f direction, float exit) {
+    ox[k] = origin.x;
+    oy[k] = origin.y;
+    oz[k] = origin.z;
+    dx[k] = direction.x;
+    dy[k] = direction.y;
+    dz[k] = direction.z;
+    t_exit[k] = exit;
+  }
 };
 
 /// A queued ray as the batch takes it: its segment, its pixel, the end of

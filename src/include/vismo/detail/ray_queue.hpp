@@ -43,16 +43,10 @@ struct RayQueue : QueuedRayFields<VectorArrays> {
   /// Appends one ray; reserve() must have made room.
   void append(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base) {
     const std::size_t i = count_++;
+    set_segment(i, o, d, exit);
     pixel[i] = p;
-    ox[i] = o.x;
-    oy[i] = o.y;
-    oz[i] = o.z;
-    dx[i] = d.x;
-    dy[i] = d.y;
-    dz[i] = d.z;
     t_start[i] = start;
     t_end[i] = end;
-    t_exit[i] = exit;
     dt[i] = step;
     t_base[i] = base;
   }
@@ -217,13 +211,7 @@ inline void setup_row_rays(const Camera& camera, int width, int height, const Bl
     const Vec3d entry = mul(ray.origin + ray.direction * t0 - block.origin, inv_spacing);
     const Vec3d d = mul(ray.direction, inv_spacing);
     rows.t_enter[k] = t0;
-    rows.ox[k] = static_cast<float>(entry.x);
-    rows.oy[k] = static_cast<float>(entry.y);
-    rows.oz[k] = static_cast<float>(entry.z);
-    rows.dx[k] = static_cast<float>(d.x);
-    rows.dy[k] = static_cast<float>(d.y);
-    rows.dz[k] = static_cast<float>(d.z);
-    rows.t_exit[k] = static_cast<float>(t1 - t0);
+    rows.set_segment(k, vec_cast<float>(entry), vec_cast<float>(d), static_cast<float>(t1 - t0));
     rows.dt[k] = static_cast<float>(step_voxels / length(d));
   }
 }
