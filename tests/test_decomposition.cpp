@@ -6,8 +6,14 @@
 // ranks equals render_blocks bitwise (tests/mpi).
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <random>
+
 #include "decomposition_fixture.hpp"
 #include "mpi/distributed_fixture.hpp"
+#include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/kernels/trilinear.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
 
 namespace {
 
@@ -153,6 +159,46 @@ TEST(DisjointDecomposition, CellCentredBlocksDrawBetweenTheOuterCellCentres) {
     EXPECT_GT(half_cell, 10u) << l.name << ": the slice must cross the outer half-cells";
     EXPECT_EQ(wrong, 0u) << l.name;
   }
+}
+
+// What a march shared by every block would rest on: a point given in
+// global grid units, minus the block's integer node offset, is exact, and
+// the block's trilinear sample there is bitwise the assembled grid's, at
+// every point the block can sample (its ghost layers included).
+TEST(DisjointDecomposition, GlobalPointMinusNodeOffsetSamplesTheAssembledGridBitwise) {
+  using Scalar = vismo::detail::ScalarLaneOps;
+  std::mt19937 random(19);
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      const DecomposedField f = make_field(l, c);
+      const auto whole = vismo::detail::make_grid_access(std::get<FieldView<float>>(f.reference()));
+      std::size_t points = 0, inexact = 0, differing = 0;
+      for (const AnyField& any : f.blocks()) {
+        const auto& block = std::get<FieldView<float>>(any);
+        const auto g = vismo::detail::make_grid_access(block);
+        float offset[3], lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+          offset[a] = static_cast<float>(block.placement()->offset[a]);
+          lo[a] = offset[a] + g.cell_lo[a];
+          hi[a] = offset[a] + g.cell_hi[a] + 1.0f;
+        }
+        for (int k = 0; k < 2000; ++k) {
+          float global[3], local[3];
+          for (int a = 0; a < 3; ++a) {
+            global[a] = std::uniform_real_distribution<float>(lo[a], hi[a])(random);
+            local[a] = global[a] - offset[a];
+            inexact += local[a] + offset[a] != global[a] ? 1 : 0;
+          }
+          // On an axis that wraps, the assembled grid's wrap cell is its ghost cell past the last node.
+          const float want = vismo::detail::kernels::trilinear<Scalar>(whole, global[0], global[1], global[2]);
+          const float got = vismo::detail::kernels::trilinear<Scalar>(g, local[0], local[1], local[2]);
+          differing += std::memcmp(&want, &got, sizeof want) != 0 ? 1 : 0;
+          ++points;
+        }
+      }
+      EXPECT_EQ(inexact, 0u) << name_of(l, c);
+      EXPECT_EQ(differing, 0u) << name_of(l, c) << ": of " << points;
+    }
 }
 
 // Hits solved in double (HitArithmetic::float64) do not depend on where a
