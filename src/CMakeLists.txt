@@ -25,6 +25,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   frame/validation.cpp
   hit_polish.cpp
   image.cpp
+  image_bytes.cpp
   image_io_loader.cpp
   mixed_scene.cpp
   render.cpp
@@ -53,7 +54,8 @@ else()
   add_library(vismo_image_io MODULE image_io.cpp atomic_file.cpp)
   # vismo's headers only: the module is loaded into processes that already
   # hold libvismo, and must not depend on it at build time (vismo depends on it).
-  target_include_directories(vismo_image_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include
+  target_include_directories(vismo_image_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                                    ${PROJECT_SOURCE_DIR}/include
                                                     ${PROJECT_BINARY_DIR}/include)
   target_compile_features(vismo_image_io PRIVATE cxx_std_17)
   target_link_libraries(vismo_image_io PRIVATE PkgConfig::OIIO)

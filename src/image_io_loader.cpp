@@ -39,6 +39,7 @@ std::string own_directory() {
 
 struct LoadedWriter {
   VismoImageIoWrite write = nullptr;
+  VismoImageIoWriteBytes write_bytes = nullptr;
   std::string error;
 };
 
@@ -54,8 +55,10 @@ LoadedWriter load_writer() {
       continue;
     }
     loaded.write = reinterpret_cast<VismoImageIoWrite>(dlsym(handle, "vismo_image_io_write"));
-    if (loaded.write != nullptr) return loaded;
-    tried += "\n  " + candidate + ": no entry point vismo_image_io_write";
+    loaded.write_bytes = reinterpret_cast<VismoImageIoWriteBytes>(dlsym(handle, "vismo_image_io_write_bytes"));
+    if (loaded.write != nullptr && loaded.write_bytes != nullptr) return loaded;
+    loaded = LoadedWriter{};
+    tried += "\n  " + candidate + ": no entry points vismo_image_io_write and vismo_image_io_write_bytes";
   }
   loaded.error = std::string("write_image: cannot load the image writer module ") + kModuleName + tried;
   return loaded;
@@ -119,6 +122,17 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
   const LoadedWriter& loaded = writer();
   if (loaded.write == nullptr) throw IoError(loaded.error + " (writing '" + path + "')");
   loaded.write(image, path, options);
+#endif
+}
+
+void detail::write_image_bytes(const ImageBytes& pixels, const std::string& path, const ImageWriteOptions& options) {
+  if (pixels.bytes.empty()) throw InvalidArgument("write_image: the image is empty ('" + path + "')");
+#ifdef VISMO_IMAGE_IO_BUILTIN
+  detail::write_image_bytes_oiio(pixels, path, options);
+#else
+  const LoadedWriter& loaded = writer();
+  if (loaded.write_bytes == nullptr) throw IoError(loaded.error + " (writing '" + path + "')");
+  loaded.write_bytes(pixels, path, options);
 #endif
 }
 

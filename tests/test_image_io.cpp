@@ -9,12 +9,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "scratch_directory.hpp"
+#include "vismo/detail/image_bytes.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -156,6 +158,39 @@ TEST_F(ImageIo, LosslessEightBitFormatsRoundTrip) {
       for (int c = 0; c < 3; ++c)
         ASSERT_EQ(px[3 * p + c], expected[4 * p + c]) << "pixel " << p << " channel " << c;
   }
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// What the in-situ output queue holds instead of the float image: its
+// 8-bit pixels, which write to the very file the image writes.
+TEST_F(ImageIo, EightBitPixelsWriteTheFileTheImageWrites) {
+  std::vector<std::uint8_t> expected;
+  const vismo::Image image = make_test_image(expected);
+  for (const bool alpha : {false, true}) {
+    for (const std::string ext : {".png", ".tif", ".jpg"}) {
+      SCOPED_TRACE(ext + (alpha ? " with alpha" : ""));
+      vismo::ImageWriteOptions options;
+      options.alpha = alpha;
+      const vismo::detail::ImageBytes pixels = vismo::detail::image_bytes(image, alpha ? 4 : 3);
+      ASSERT_EQ(pixels.bytes.size(), (alpha ? 4u : 3u) * image.pixel_count());
+      if (alpha) {
+        EXPECT_TRUE(std::equal(expected.begin(), expected.end(), pixels.bytes.begin()));
+      }
+      vismo::write_image(image, path("image" + ext), options);
+      vismo::detail::write_image_bytes(pixels, path("pixels" + ext), options);
+      const std::string written = file_bytes(path("image" + ext));
+      ASSERT_FALSE(written.empty());
+      EXPECT_EQ(file_bytes(path("pixels" + ext)), written);
+    }
+  }
+  EXPECT_THROW(vismo::detail::write_image_bytes(vismo::detail::image_bytes(image, 3), path("float.exr"), {}),
+               vismo::InvalidArgument);
+  EXPECT_THROW(vismo::detail::write_image_bytes(vismo::detail::ImageBytes{}, path("empty.png"), {}),
+               vismo::InvalidArgument);
 }
 
 TEST_F(ImageIo, JpegHasTheImageSize) {

@@ -202,6 +202,9 @@ Image composite_layers(Communicator& comm, LayerContribution mine, const Camera&
   detail::SparseImage local(0, region.area());
   if (mine.layer.width() != 0) local = detail::encode_layer(mine.layer, region, info.bounds);
   else local.fill_rest_inactive();
+  // A rank that does not receive the image needs its layer no longer: its
+  // pages go back to the block cache before the exchange's buffers are taken.
+  if (comm.rank() != options.image_rank && !options.image_on_every_rank) mine.layer = Image();
   detail::SparseImage share;
   switch (stats.strategy) {
     case CompositeStrategy::binary_swap: share = detail::binary_swap(group, std::move(local)); break;

@@ -20,15 +20,17 @@ OutputQueue::~OutputQueue() {
   for (std::thread& t : writers_) t.join();
 }
 
-std::uint64_t OutputQueue::bytes_of(const Image& image) {
+std::uint64_t OutputQueue::bytes_of(const OutputJob& job) {
+  const Image& image = job.image;
   const std::uint64_t per_pixel = (4 + 1 + (image.has_normals() ? 3 : 0)) * sizeof(float);
-  return per_pixel * image.pixel_count();
+  return per_pixel * image.pixel_count() + job.pixels.bytes.size();
 }
 
 void OutputQueue::write(OutputJob& job) {
   std::string failure;
   try {
-    write_image(job.image, job.path, job.options);
+    if (job.pixels.bytes.empty()) write_image(job.image, job.path, job.options);
+    else write_image_bytes(job.pixels, job.path, job.options);
   } catch (const std::exception& e) {
     failure = e.what();
   }
@@ -66,14 +68,14 @@ void OutputQueue::writer_loop() {
       job = std::move(jobs_.front());
       jobs_.pop_front();
       ++in_flight_;
-      in_flight_bytes_ += bytes_of(job.image);
+      in_flight_bytes_ += bytes_of(job);
     }
     room_or_idle_.notify_all();
     write(job);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       --in_flight_;
-      in_flight_bytes_ -= bytes_of(job.image);
+      in_flight_bytes_ -= bytes_of(job);
     }
     room_or_idle_.notify_all();
   }
@@ -112,7 +114,7 @@ std::size_t OutputQueue::queued() const {
 std::uint64_t OutputQueue::bytes_held() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::uint64_t bytes = in_flight_bytes_;
-  for (const OutputJob& j : jobs_) bytes += bytes_of(j.image);
+  for (const OutputJob& j : jobs_) bytes += bytes_of(j);
   return bytes;
 }
 

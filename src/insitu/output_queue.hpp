@@ -11,13 +11,16 @@
 #include <vector>
 
 #include "config.hpp"
+#include "vismo/detail/image_bytes.hpp"
 #include "vismo/image.hpp"
 #include "vismo/image_io.hpp"
 
 namespace vismo::detail {
 
-/// One image to write.
+/// One image to write: its 8-bit pixels for an 8-bit format, else (EXR,
+/// which stores float colour and depth) the image itself.
 struct OutputJob {
+  ImageBytes pixels;
   Image image;
   std::string path;
   ImageWriteOptions options;
@@ -56,7 +59,7 @@ class OutputQueue {
  private:
   void writer_loop();
   void write(OutputJob& job);
-  static std::uint64_t bytes_of(const Image& image);
+  static std::uint64_t bytes_of(const OutputJob& job);
 
   mutable std::mutex mutex_;
   std::condition_variable work_ready_;

@@ -18,6 +18,7 @@
 #include "shared_statistics.hpp"
 #include "vismo/composite.hpp"
 #include "vismo/detail/block_cache.hpp"
+#include "vismo/detail/image_bytes.hpp"
 #include "vismo/render.hpp"
 
 namespace vismo {
@@ -233,6 +234,22 @@ struct Renderer::Impl {
     return c.holds(c.statistic == Statistic::min ? range.lo : range.hi);
   }
 
+  // What the queue holds of an image: for an 8-bit format its 8-bit pixels
+  // (3 or 4 bytes a pixel), converted here so that the float image (20
+  // bytes a pixel) goes back to the block cache for the next view; for EXR
+  // the image, whose float colour and depth it writes.
+  detail::OutputJob output_job(Image image, const std::string& path) const {
+    detail::OutputJob job;
+    job.path = path;
+    job.options = config.output.write_options;
+    if (config.output.format == "exr") {
+      job.image = std::move(image);
+    } else {
+      job.pixels = detail::image_bytes(image, job.options.alpha ? 4 : 3);
+    }
+    return job;
+  }
+
   RenderStats render_view(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& sets,
                           const std::string& path, int writer_rank) {
     Scene s = scene;
@@ -250,7 +267,7 @@ struct Renderer::Impl {
     }
     if (result.image.width() > 0) {
       const auto start = std::chrono::steady_clock::now();
-      queue->push({std::move(result.image), path, config.output.write_options});
+      queue->push(output_job(std::move(result.image), path));
       result.stats.stages.output = seconds_since(start);
     }
     return result.stats;

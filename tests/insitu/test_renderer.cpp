@@ -9,6 +9,10 @@
 #include <sstream>
 #include <thread>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "spheres.hpp"
 #include "vismo/render.hpp"
 #include "vismo/renderer.hpp"
@@ -71,6 +75,62 @@ TEST(Renderer, PublishesEveryViewOfEveryDueSceneAndCloseWritesThemAll) {
   EXPECT_GT(step2.blocking_seconds, 0.0);
   EXPECT_EQ(step2.field_bytes, 2u * 16 * 16 * 16 * sizeof(float));
   EXPECT_GE(step2.held_bytes, step2.queued_bytes);
+}
+
+// A FIFO in place of an image file: its writer blocks in open() until
+// drain() (or the destructor) reads it, holding the images queued behind it.
+class BlockingImageFile {
+ public:
+  explicit BlockingImageFile(fs::path path) : path_(std::move(path)) {
+    if (::mkfifo(path_.c_str(), 0600) != 0) ADD_FAILURE() << "mkfifo " << path_;
+  }
+  ~BlockingImageFile() { drain(); }
+  BlockingImageFile(const BlockingImageFile&) = delete;
+  BlockingImageFile& operator=(const BlockingImageFile&) = delete;
+  // Reads the image to its end, which lets its writer go on.
+  std::size_t drain() {
+    if (drained_) return 0;
+    drained_ = true;
+    const int fd = ::open(path_.c_str(), O_RDONLY);
+    std::size_t bytes = 0;
+    char buffer[1 << 16];
+    for (ssize_t n; fd >= 0 && (n = ::read(fd, buffer, sizeof buffer)) > 0;) bytes += static_cast<std::size_t>(n);
+    if (fd >= 0) ::close(fd);
+    return bytes;
+  }
+
+ private:
+  fs::path path_;
+  bool drained_ = false;
+};
+
+// Memory: queued images hold their 8-bit pixels (3 bytes a pixel for PNG
+// without alpha, not the float image's 20), and what vismo keeps besides is
+// at most the one float image its views reuse (and the survey's tables,
+// bounded by the field). The first image's file is a FIFO that no one reads
+// yet, so all three images of the step are queued when publish returns.
+TEST(Renderer, QueuedImagesHoldEightBitPixelsAndViewsReuseOneFloatImage) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("memory");
+  constexpr std::uint64_t kWidth = 1024, kHeight = 512, kViews = 3;
+  const std::string text = "image: {width: 1024, height: 512}\n"
+                           "output: {directory: \"" + dir.string() + "\", name: \"{view}\", queue_depth: 8}\n"
+                           "scenes:\n  - name: s\n    isosurfaces: [{level: 1}]\n"
+                           "    views: [{name: ring, count: 3, elevation: 20}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(text));
+  BlockingImageFile first(dir / "ring_0.png");  // destroyed before the renderer, which waits for it
+  r.add_field("distance", s.data.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  ASSERT_EQ(report.images.size(), kViews);
+  ASSERT_EQ(report.queued_images, kViews);
+  const std::uint64_t pixels = kWidth * kHeight;
+  EXPECT_EQ(report.queued_bytes, kViews * 3 * pixels);
+  const std::uint64_t float_image = pixels * (4 + 1) * sizeof(float);
+  EXPECT_GE(report.held_bytes, report.queued_bytes);
+  EXPECT_LE(report.held_bytes, report.queued_bytes + float_image + report.field_bytes);
+  EXPECT_GT(first.drain(), 0u);
+  r.close();
+  EXPECT_EQ(read(dir / "ring_1.png").substr(1, 3), "PNG");
 }
 
 TEST(Renderer, DueFollowsEveryTriggerKind) {
