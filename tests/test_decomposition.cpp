@@ -87,6 +87,12 @@ Scene volume_scene() {
   Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
   s.isosurfaces.clear();
   s.volume = Volume{"", TransferFunction::gaussian(1.0, 0.15, 6.0, Colormap::named("viridis"), 0.0, 2.0), false};
+  // The bounds below were measured at one voxel (the default, set here so
+  // they stay tied to it): on this small grid the bump is a few voxels
+  // wide, and at a volume step of 4 the step that straddles a block face,
+  // integrated as two pieces, differs from the assembled grid's one by up
+  // to 73/255.
+  s.options.volume_step = 1.0f;
   return s;
 }
 

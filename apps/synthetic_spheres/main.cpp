@@ -58,9 +58,9 @@ Rendering:
   --stepping M    fixed | adaptive (default adaptive: steps of --step near the level,
                   longer where the field's largest neighbour difference shows no
                   level can be reached, so a leap skips no crossing)
-  --volume-step X sampling step in voxels of a volume without isosurfaces (default 4:
-                  the transfer function's integral converges at second order; --step
-                  sets the step of scenes with isosurfaces, --mixed among them)
+  --volume-step X sampling step in voxels of a volume without isosurfaces (default 1;
+                  the default bump keeps within 0.15/255 at 4, sharp opaque ones do
+                  not; --step sets the step of scenes with isosurfaces, --mixed among them)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default

@@ -164,9 +164,11 @@ struct RenderOptions {
   /// The step of scenes that march a volume and no isosurface (translucent
   /// slices are met exactly at any step), in voxels. [1/1024, 8]. A smooth
   /// transfer function's integral converges at second order, so it can
-  /// step farther than an isosurface, whose grazing rays need `step`; the
-  /// default is chosen from the step/accuracy table of docs/accuracy.md.
-  float volume_step = 4.0f;
+  /// step farther than an isosurface, whose grazing rays need `step` (the
+  /// default bump of docs/accuracy.md: 0.15/255 at 4 voxels); a sharp,
+  /// opaque one cannot (up to 220/255 at 4 on small features), hence the
+  /// default of one voxel.
+  float volume_step = 1.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;
   /// Samples spent refining each crossing (illinois, bisection). [0, 16].

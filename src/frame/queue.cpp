@@ -12,7 +12,8 @@ namespace {
 
 // Which active cells a perspective ray from `eye` can meet first. A ray
 // meets its first active cell coming from an empty one or from outside the
-// block, through a face, edge or corner on the eye's side of the cell (a
+// block (through the block's face, ghost cells beyond it being out of its
+// rays' reach), through a face, edge or corner on the eye's side of the cell (a
 // ray from the eye enters a cell only through sides facing the eye): cells
 // whose neighbours on those sides are all active are met later, if at all,
 // along every ray, so binning them changes no pixel's set of candidates nor
@@ -34,9 +35,15 @@ class FirstMetCells {
   bool operator()(int a, int bb, int c, const Box3& cell) const {
     if (all_) return true;
     int from[3], to[3];  // neighbour offsets on the eye's side, per axis
+    const Box3& box = b_.frame.box;
     for (int axis = 0; axis < 3; ++axis) {
       from[axis] = eye_[axis] <= cell.lo[axis] + margin_ ? -1 : 0;
       to[axis] = eye_[axis] >= cell.hi[axis] - margin_ ? 1 : 0;
+      // On the block's face the ray enters from outside the block, whatever
+      // the table holds beyond it (ghost layers' cells).
+      if ((from[axis] < 0 && cell.lo[axis] <= box.lo[axis] + margin_) ||
+          (to[axis] > 0 && cell.hi[axis] >= box.hi[axis] - margin_))
+        return true;
     }
     const int* n = b_.table.cells;
     for (int dc = from[2]; dc <= to[2]; ++dc)
