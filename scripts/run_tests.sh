@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
-# The test suite. By default: an optimised build (Release, warnings as errors, benchmarks
-# compiled but not run) and every test registered with CTest, in build/ci-release.
-# With --sanitize (CI runs it so): then the same tests again under AddressSanitizer and
-# UndefinedBehaviorSanitizer in build/ci-asan, but for the packaging tests (label
-# "install": installing, subprojects), which compiler instrumentation cannot change.
+# The test suite. By default: an optimised build (Release, warnings as errors) of the
+# library, apps and tests, and every test registered with CTest, in build/ci-release.
+# --benchmarks: compile the benchmark programs too (not run). CI passes it.
+# --sanitize: then the same tests again under AddressSanitizer and UndefinedBehaviorSanitizer
+# in build/ci-asan, but for the packaging tests (label "install": installing, subprojects),
+# which compiler instrumentation cannot change. CI passes it.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="$(nproc)"
 sanitize=0
+benchmarks=OFF
 for arg in "$@"; do
   case "$arg" in
     --sanitize) sanitize=1 ;;
-    -h|--help) sed -n '2,6p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --benchmarks) benchmarks=ON ;;
+    -h|--help) sed -n '2,7p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_tests.sh: unknown argument $arg (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -29,7 +32,7 @@ run_suite() {
 }
 
 SECONDS=0
-run_suite release "" -DCMAKE_BUILD_TYPE=Release
+run_suite release "" -DCMAKE_BUILD_TYPE=Release -DVISMO_BUILD_BENCHMARKS="$benchmarks"
 echo "=== release: ${SECONDS} s ==="
 if [ "$sanitize" -eq 1 ]; then
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"

@@ -4,54 +4,54 @@
 include(GoogleTest)
 
 # Every test executable can run with floating-point traps armed
-# (VISMO_TRAP_FP=1, fp_trap_environment.cpp); vismo_trap_fp registers it once more that way.
+# (VISMO_TRAP_FP=1, fp_trap_environment.cpp); those that vismo_add_gtest is
+# told TRAP_FP run so.
 add_library(vismo_fp_trap_environment OBJECT fp_trap_environment.cpp)
 vismo_set_warnings(vismo_fp_trap_environment)
 
-# vismo_add_gtest(name SOURCES ... [LIBS ...]): a test executable registered with CTest.
+# vismo_add_gtest(name SOURCES ... [LIBS ...] [TEST_PREFIX prefix] [TRAP_FP]): a test executable
+# registered with CTest, its tests named with the prefix (where two executables run the same
+# tests). TRAP_FP: its tests run with FE_INVALID, FE_DIVBYZERO and FE_OVERFLOW trapping, named
+# TrappedFp.*: no vismo call may raise one (a host simulation built with -ffpe-trap would die of
+# SIGFPE). Traps change no result, only stop at the first exception, so these tests check the
+# same images and values as they would untrapped, and run once.
 function(vismo_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "TRAP_FP" "TEST_PREFIX" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:vismo_fp_trap_environment>)
   target_link_libraries(${name} PRIVATE vismo::vismo vismo_spheres GTest::gtest GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_features(${name} PRIVATE cxx_std_20)
   vismo_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(ARG_TRAP_FP)
+    gtest_discover_tests(${name} TEST_PREFIX "TrappedFp.${ARG_TEST_PREFIX}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 300 ENVIRONMENT "VISMO_TRAP_FP=1")
+  else()
+    gtest_discover_tests(${name} TEST_PREFIX "${ARG_TEST_PREFIX}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
-# vismo_trap_fp(name): the tests of executable `name` once more, named TrappedFp.*, with
-# FE_INVALID, FE_DIVBYZERO and FE_OVERFLOW trapping: no vismo call may raise one (a host
-# simulation built with -ffpe-trap would die of SIGFPE).
-# An optional FILTER (a gtest filter) leaves out cases known to trap (docs/reliability.md).
-function(vismo_trap_fp name)
-  cmake_parse_arguments(ARG "" "FILTER" "" ${ARGN})
-  if(NOT ARG_FILTER)
-    set(ARG_FILTER "*")
-  endif()
-  gtest_discover_tests(${name} TEST_PREFIX "TrappedFp." TEST_FILTER "${ARG_FILTER}" DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300 ENVIRONMENT "VISMO_TRAP_FP=1")
-endfunction()
+# Rendering (isosurfaces, slices, volumes, mixed scenes, stepping, hit arithmetic, extremes,
+# threads), bad input on its way to its error (keys, limits, non-finite and overflowing nodes,
+# cameras, colormaps, the survey, the slab test): trapped. Statistics and compositing in
+# tests/mpi, backends in tests/backends.
+set(VISMO_TRAPPED_TESTS test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode
+    test_hit_arithmetic test_quadratic_correction test_threads test_errors test_slices test_limits
+    test_block_table test_slab test_camera test_colormap test_field test_field_set)
 
 file(GLOB VISMO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${VISMO_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   # Only the image tests read files back (through OpenImageIO); the others
   # start without it (see src/image_io_loader.cpp).
-  if(name MATCHES "^test_image_io")
-    vismo_add_gtest(${name} SOURCES ${source} LIBS PkgConfig::OIIO)
-  else()
-    vismo_add_gtest(${name} SOURCES ${source})
+  set(trap "")
+  if(name IN_LIST VISMO_TRAPPED_TESTS)
+    set(trap TRAP_FP)
   endif()
-endforeach()
-
-# Rendering (isosurfaces, slices, volumes, mixed scenes, stepping, hit arithmetic, extremes,
-# threads), bad input on its way to its error (keys, limits, non-finite and overflowing nodes,
-# cameras, colormaps, the survey, the slab test) under traps; statistics and compositing in
-# tests/mpi, backends in tests/backends.
-foreach(name test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode test_hit_arithmetic
-             test_quadratic_correction test_threads test_errors test_slices test_limits test_block_table
-             test_slab test_camera test_colormap test_field test_field_set)
-  vismo_trap_fp(${name})
+  if(name MATCHES "^test_image_io")
+    vismo_add_gtest(${name} SOURCES ${source} LIBS PkgConfig::OIIO ${trap})
+  else()
+    vismo_add_gtest(${name} SOURCES ${source} ${trap})
+  endif()
 endforeach()
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

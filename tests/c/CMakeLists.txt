@@ -1,6 +1,7 @@
 # The C interface's tests: plain C99 programs that return non-zero on a
-# failure. The scene test runs twice, the second time with the
-# floating-point traps (invalid, divide by zero, overflow) armed.
+# failure. The scene and placement tests run with the floating-point traps
+# (invalid, divide by zero, overflow) armed around every vismo call: traps
+# change no result, so that run checks the images too.
 if(NOT TARGET vismo::c)
   return()
 endif()
@@ -25,17 +26,12 @@ add_dependencies(test_c_api_errors vismo_h_as_cxx)
 add_test(NAME c_api_errors COMMAND test_c_api_errors)
 
 vismo_add_c_test(test_c_api_scenes)
-add_test(NAME c_api_scenes COMMAND test_c_api_scenes)
 add_test(NAME c_api_scenes_trapped COMMAND test_c_api_scenes --traps)
-# Both write the same images.
-set_tests_properties(c_api_scenes c_api_scenes_trapped PROPERTIES RESOURCE_LOCK vismo_c_api_scenes)
 
 # Placed blocks (vismo_add_field_placed) draw what one block of the whole
-# grid draws; again with traps armed.
+# grid draws, with traps armed.
 vismo_add_c_test(test_c_api_placement)
-add_test(NAME c_api_placement COMMAND test_c_api_placement)
 add_test(NAME c_api_placement_trapped COMMAND test_c_api_placement --traps)
-set_tests_properties(c_api_placement c_api_placement_trapped PROPERTIES RESOURCE_LOCK vismo_c_api_placement)
 
 if(VISMO_WITH_MPI)
   # OpenMPI leaks at exit by design; the sanitizers must not count that.

@@ -33,4 +33,5 @@ add_test(NAME public_headers
                  "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}" "-DC_COMPILER=${CMAKE_C_COMPILER}"
                  "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/compiled"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_public_headers.cmake)
-set_tests_properties(public_headers PROPERTIES TIMEOUT 600)
+# Compiles every header on its own: among the longest tests, started early (COST, as install_consumer).
+set_tests_properties(public_headers PROPERTIES TIMEOUT 600 COST 100)

@@ -45,7 +45,11 @@ add_test(NAME install_consumer_static
                  -DSANITIZE=${VISMO_SANITIZE}
                  -DWARNINGS_AS_ERRORS=${VISMO_WARNINGS_AS_ERRORS}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(install_consumer_static PROPERTIES TIMEOUT 900 LABELS install RESOURCE_LOCK vismo_install)
+# The longest test of the suite (it builds the library again): COST has ctest -j start it first,
+# in a fresh build tree too (later runs order by the times ctest recorded), so the other tests
+# run beside it instead of after it.
+set_tests_properties(install_consumer_static PROPERTIES TIMEOUT 900 LABELS install RESOURCE_LOCK vismo_install
+                     COST 1000)
 endif()
 # Configuring and building projects takes a while: one at a time.
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 900 LABELS install RESOURCE_LOCK vismo_install)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 900 LABELS install RESOURCE_LOCK vismo_install COST 100)

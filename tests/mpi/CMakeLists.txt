@@ -1,8 +1,7 @@
 # Distributed rendering tests. test_composite_units needs no MPI (sparse
 # images, operators, moments, every strategy on threads); test_mpi_render
-# runs under mpirun at 1, 2, 3, 4, 5 and 8 ranks, one CTest case each.
-vismo_add_gtest(test_composite_units SOURCES test_composite_units.cpp)
-vismo_trap_fp(test_composite_units)
+# runs under mpirun at 1, 2, 3, 4, 5 and 8 ranks, one CTest case each, with traps armed.
+vismo_add_gtest(test_composite_units SOURCES test_composite_units.cpp TRAP_FP)
 
 if(VISMO_WITH_MPI)
   add_executable(test_mpi_render test_mpi_render.cpp $<TARGET_OBJECTS:vismo_fp_trap_environment>)
@@ -15,21 +14,15 @@ if(VISMO_WITH_MPI)
   if(VISMO_SANITIZE)
     list(APPEND VISMO_MPI_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
   endif()
+  # Every rank with floating-point traps armed (fp_trap_environment.cpp): no result changes, and
+  # no vismo call on any rank may raise one. Rank counts whose compositing differs: one rank, a
+  # pair, odd counts, powers of two and more ranks than cores.
   foreach(ranks 1 2 3 4 5 8)
     add_test(NAME mpi_render_np${ranks}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --allow-run-as-root
-                     ${MPIEXEC_PREFLAGS} $<TARGET_FILE:test_mpi_render> ${MPIEXEC_POSTFLAGS})
+                     -x VISMO_TRAP_FP=1 ${MPIEXEC_PREFLAGS} $<TARGET_FILE:test_mpi_render> ${MPIEXEC_POSTFLAGS})
     # PROCESSORS keeps ctest -j from starting more ranks than cores at once.
     set_tests_properties(mpi_render_np${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 300
-                         ENVIRONMENT "${VISMO_MPI_TEST_ENV}")
-  endforeach()
-  # Once more with floating-point traps armed in every rank (fp_trap_environment.cpp), at rank
-  # counts whose compositing differs: one rank, a pair, an odd count and a power of two.
-  foreach(ranks 1 2 3 4)
-    add_test(NAME mpi_render_trapped_np${ranks}
-             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --allow-run-as-root
-                     -x VISMO_TRAP_FP=1 ${MPIEXEC_PREFLAGS} $<TARGET_FILE:test_mpi_render> ${MPIEXEC_POSTFLAGS})
-    set_tests_properties(mpi_render_trapped_np${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 300
                          ENVIRONMENT "${VISMO_MPI_TEST_ENV};VISMO_TRAP_FP=1")
   endforeach()
 endif()
