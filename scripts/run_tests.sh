@@ -19,16 +19,21 @@ for arg in "$@"; do
   esac
 done
 
-# run_suite NAME "CTEST ARGS" CMAKE ARGS...: configure, build and test one tree.
+# run_suite NAME "CTEST ARGS" CMAKE ARGS...: configure, build and test one tree, and say how
+# long each part took (docs/performance.md, "The test suite").
 run_suite() {
   local name="$1" ctest_args="$2"; shift 2
   local dir="$root/build/ci-$name"
+  local start=$SECONDS configured built
   echo "=== $name: configure and build ==="
   cmake -S "$root" -B "$dir" -G Ninja -DVISMO_WARNINGS_AS_ERRORS=ON "$@"
+  configured=$SECONDS
   cmake --build "$dir" -j "$jobs"
+  built=$SECONDS
   echo "=== $name: tests ==="
   # shellcheck disable=SC2086  # ctest_args is a list of words
   (cd "$dir" && ctest --output-on-failure -j "$jobs" --timeout 600 $ctest_args)
+  echo "=== $name: configure $((configured - start)) s, build $((built - configured)) s, tests $((SECONDS - built)) s ==="
 }
 
 SECONDS=0
