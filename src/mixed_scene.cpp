@@ -7,6 +7,7 @@
 
 #include "require.hpp"
 #include "vismo/error.hpp"
+#include "vismo/detail/float_bits.hpp"
 #include "vismo/detail/grid_access.hpp"
 
 namespace vismo::detail {
@@ -43,12 +44,15 @@ int field_index(ScenePlan& plan, const std::string& name, const std::string& key
   return static_cast<int>(plan.field_names.size()) - 1;
 }
 
+// The range of the values float holds: a NaN would raise FE_INVALID in the
+// compares, and the survey refuses the bad node, naming it, right after.
 template <class T>
 void min_max(const FieldView<T>& v, double& lo, double& hi) {
   const Dims3 d = v.dims();
   for (std::int64_t k = 0; k < d.z; ++k)
     for (std::int64_t j = 0; j < d.y; ++j)
       for (std::int64_t i = 0; i < d.x; ++i) {
+        if (!holds_in_float(v(i, j, k))) continue;
         const double x = static_cast<double>(v(i, j, k));
         lo = std::min(lo, x);
         hi = std::max(hi, x);
@@ -119,7 +123,9 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
     for (std::size_t k = 0; k + 1 < tf.extinction.size(); ++k) {
       const ExtinctionStop &a = tf.extinction[k], &b = tf.extinction[k + 1];
       if (!(a.extinction > 0.0 || b.extinction > 0.0)) continue;
-      const float from = static_cast<float>(a.value - cell), to = static_cast<float>(b.value + cell);
+      // Stops lie within float (validation), their margins may not: clamped,
+      // which compares with every value float holds as the infinity would.
+      const float from = float_clamped(a.value - cell), to = float_clamped(b.value + cell);
       if (!plan.visible_values.empty() && from <= plan.visible_values.back().second)
         plan.visible_values.back().second = to;
       else
@@ -162,6 +168,27 @@ void read_leap_bounds(const std::vector<AnyField>& fields, const std::vector<Blo
     finite = finite && std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
   }
   p.adaptive = finite;
+}
+
+// Whether the leaps' slopes and their products with a few steps stay in
+// float. A field changes along a ray by at most sum_a G_a / spacing_a per
+// unit t (G: max_difference per voxel), which tiny spacing or huge
+// differences take beyond float; the leap tests multiply it by up to ~44
+// steps of at most 8 voxels along an axis. Past that they would overflow
+// (FE_OVERFLOW in a host that traps it): such a block takes fixed steps.
+bool leap_slopes_hold_in_float(const SceneParams& p, Vec3d spacing) {
+  constexpr double kLargestSlope = std::numeric_limits<float>::max() / 4096.0;
+  for (int k = 0; k < p.field_count; ++k) {
+    const float(&g)[3] = p.max_difference[k];
+    double per_voxel = 0.0, per_unit_t = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      if (!holds_in_float(g[a])) return false;
+      per_voxel += g[a];
+      per_unit_t += g[a] / spacing[a];
+    }
+    if (!(per_voxel <= kLargestSlope && per_unit_t <= kLargestSlope)) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -254,6 +281,7 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
     // tests cost more than the samples saved (docs/performance.md).
     read_leap_bounds(fields, tables, b, options.threads, options.box_differences);
   }
+  if (b.params.adaptive && !leap_slopes_hold_in_float(b.params, b.frame.spacing)) b.params.adaptive = false;
   if (near_misses) b.correction_bound = quadratic_correction_bound(second);
   return b;
 }

@@ -350,6 +350,43 @@ void list_band_points(const BandSetup& b, int band, std::vector<PointList>& list
     }
 }
 
+// Whether the cell the kernel interpolates at index-space (x, y, z)
+// (kernels/trilinear.hpp: floor(x) clamped to the grid's cells) holds values
+// float arithmetic takes, spread so that no difference leaves float
+// (extrapolates_in_float, the survey's rule). Checked before the backend
+// samples: inf - inf or an overflowing difference would raise FE_INVALID or
+// FE_OVERFLOW in a host that traps them.
+template <class T>
+bool cell_interpolates(const GridAccess<T>& g, float x, float y, float z) {
+  const float q[3] = {x, y, z};
+  const std::int64_t stride[3] = {g.sx, g.sy, g.sz};
+  std::int64_t index = 0;
+  for (int a = 0; a < 3; ++a)
+    index += static_cast<std::int64_t>(std::min(std::max(std::floor(q[a]), g.cell_lo[a]), g.cell_hi[a])) * stride[a];
+  double lo = kInf, hi = -kInf;
+  for (const T* corner : g.corner) {
+    const T v = corner[index];
+    if (!holds_in_float(v)) return false;
+    const double f = static_cast<float>(v);
+    lo = std::min(lo, f);
+    hi = std::max(hi, f);
+  }
+  return extrapolates_in_float(lo, hi);
+}
+
+// Whether every cell a point list's samples (padding included) read passes
+// cell_interpolates.
+bool list_interpolates(const AnyGridAccess& grid, PointList& l) {
+  const std::size_t n = l.padded();
+  return std::visit(
+      [&](const auto& g) {
+        for (std::size_t i = 0; i < n; ++i)
+          if (!cell_interpolates(g, l.x[i], l.y[i], l.z[i])) return false;
+        return true;
+      },
+      grid);
+}
+
 // A point list's field values through the backend.
 void sample_list(const BackendOps& backend, const AnyGridAccess& grid, PointList& l) {
   const std::size_t n = l.padded();
@@ -378,8 +415,8 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
   if (marching) clip_.resize(pixels);
   const int band_count = (scene.height + kBandRows - 1) / kBandRows;
   std::atomic<int> next_band{0};
-  // A NaN sample: some node it reads is NaN or infinite. With the slices'
-  // ranges given nothing else reads the field, so this names the node.
+  // A list whose cells hold a value float arithmetic cannot take: with the
+  // slices' ranges given nothing else reads the field, so this names it.
   std::atomic<std::size_t> non_finite_list{kNoList};
   const BandSetup setup{scene, camera, domain, opaque.planes, fields.frames, blocks.size()};
   float* rgba = image.rgba();
@@ -396,10 +433,13 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
       for (std::size_t g = 0; g < lists.size(); ++g) {
         PointList& l = lists[g];
         if (l.count == 0) continue;
+        if (!list_interpolates(fields.grids[g], l)) {
+          non_finite_list.store(g);
+          continue;
+        }
         sample_list(backend, fields.grids[g], l);
         const SliceColoring& coloring = opaque.colorings[g % opaque.planes.size()];
         for (std::size_t i = 0; i < l.count; ++i) {
-          if (std::isnan(l.value[i])) non_finite_list.store(g);
           const Color c = coloring.at(l.value[i]);
           if (marching) {
             out.push_back(Texel{l.pixel[i], l.depth[i], c.r, c.g, c.b});
@@ -422,9 +462,9 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
         [&](const auto& v) {
           throw_if_non_finite_nodes(v);
           throw_if_non_finite_ghost_nodes(v);
+          throw_first_non_finite(v);  // the spread of neighbouring values
         },
         select_field(blocks[g / opaque.index.size()], scene.slices[k].field, slice_key(k)));
-    throw InvalidArgument(slice_key(k) + ": its field gave a NaN sample");
   }
 }
 

@@ -46,11 +46,11 @@ endforeach()
 
 # Rendering (isosurfaces, slices, volumes, mixed scenes, stepping, hit arithmetic, extremes,
 # threads), bad input on its way to its error (keys, limits, non-finite and overflowing nodes,
-# cameras, colormaps, the survey, the slab test) under traps; statistics and compositing in
-# tests/mpi, backends in tests/backends.
+# cameras, colormaps, the survey, the slab test) and the fuzzer's random cases under traps;
+# statistics and compositing in tests/mpi, backends in tests/backends.
 foreach(name test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode test_hit_arithmetic
              test_quadratic_correction test_threads test_errors test_slices test_limits test_block_table
-             test_slab test_camera test_colormap test_field test_field_set)
+             test_slab test_camera test_colormap test_field test_field_set test_fuzz_render)
   vismo_trap_fp(${name})
 endforeach()
 

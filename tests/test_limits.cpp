@@ -68,6 +68,17 @@ class Limits : public ::testing::Test {
     s.options.threads = 1;
     return s;
   }
+  // One slice through the middle alone, its range [0, 1] given.
+  vismo::Scene slice_scene(float opacity) const {
+    vismo::Scene s = iso_scene();
+    s.isosurfaces.clear();
+    vismo::Slice slice;
+    slice.plane.point = {0.5, 0.5, 0.5};
+    slice.range = vismo::ValueRange{0.0, 1.0};
+    slice.opacity = opacity;
+    s.slices.push_back(slice);
+    return s;
+  }
   vismo::Scene volume_scene(double sigma) const {
     vismo::Scene s = iso_scene();
     s.isosurfaces.clear();
@@ -154,14 +165,53 @@ TEST_F(Limits, SliceOnlySceneWithAGivenRangeRefusesANaNNode) {
   // Nothing marched and the range was given, so nothing read the values: the NaN took the first colour.
   fill(0);
   node(6, 6, 6) = kNaNf;
-  vismo::Scene s = iso_scene();
-  s.isosurfaces.clear();
-  vismo::Slice slice;
-  slice.plane.point = {0.5, 0.5, 0.5};
-  slice.range = vismo::ValueRange{0.0, 1.0};
-  s.slices.push_back(slice);
+  const vismo::Scene s = slice_scene(1.0f);
   expect_error_naming([&] { render(s); }, "node (6, 6, 6)");
   node(6, 6, 6) = 0.5f;
+  EXPECT_FALSE(has_nan(render(s).image));
+}
+
+TEST_F(Limits, SliceSamplesOfInfiniteOrOverflowingNodesAreRefusedBeforeTheyAreTaken) {
+  // With the range given nothing else reads the field: an infinity sampled was inf - inf (FE_INVALID
+  // under traps) or took the colormap's end, neighbours of +-3e38 a difference beyond float.
+  fill(1);
+  const vismo::Scene s = slice_scene(1.0f);
+  node(6, 6, 6) = kInff;
+  expect_error_naming([&] { render(s); }, "node (6, 6, 6)");
+  node(6, 6, 6) = 3e38f;
+  node(7, 6, 6) = -3e38f;
+  expect_error_naming([&] { render(s); }, "overflows float arithmetic");
+  fill(1);
+  node(6, 6, -1) = kInff;  // a ghost node no sample reads: the slice renders
+  EXPECT_FALSE(has_nan(render(s).image));
+}
+
+TEST_F(Limits, ValuesWhoseSecondDifferencesLeaveFloatAreRefused) {
+  // f(i+1) - 2 f(i) + f(i-1) of values near 1e38 overflowed float (FE_OVERFLOW under traps): a
+  // constant region passed the spread rule, and ghost nodes were checked for finiteness only.
+  fill(1);
+  node(-1, 5, 6) = 1e38f;
+  expect_error_naming([&] { render(iso_scene()); }, "node (-1, 5, 6)");
+  fill(0);
+  for (float& v : values_) v = 1e38f;
+  expect_error_naming([&] { render(iso_scene()); }, "beyond 4.2e37");
+  for (float& v : values_) v = 4e37f;  // within the bound: renders (nothing crosses 0.3)
+  EXPECT_FALSE(has_nan(render(iso_scene()).image));
+}
+
+TEST_F(Limits, LevelsStopsAndRangesFloatCannotHoldAreRefusedNamingTheKey) {
+  // Marched in float: a level of 1e39 became an infinity (FE_OVERFLOW under traps).
+  fill(0);
+  vismo::Scene s = iso_scene();
+  s.isosurfaces[0].level = 1e39;
+  expect_error_naming([&] { render(s); }, "scene.isosurfaces[0].level");
+  vismo::Scene v = volume_scene(2.0);
+  v.volume->transfer.extinction.front().value = -1e39;
+  expect_error_naming([&] { render(v); }, "scene.volume.transfer.extinction[0].value");
+  vismo::Scene t = slice_scene(0.5f);
+  t.slices[0].range = vismo::ValueRange{-1e39, 1.0};
+  expect_error_naming([&] { render(t); }, "scene.slices[0].range");
+  s.isosurfaces[0].level = 3e38;  // float holds it: no surface there, no error
   EXPECT_FALSE(has_nan(render(s).image));
 }
 

@@ -10,6 +10,7 @@
 #include "mixed_scene.hpp"
 #include "require.hpp"
 #include "vismo/detail/common_grid.hpp"
+#include "vismo/detail/float_bits.hpp"
 #include "vismo/error.hpp"
 #include "vismo/field_set.hpp"
 #include "vismo/detail/kernels/scene_types.hpp"
@@ -32,7 +33,9 @@ void validate_scene(const Scene& scene) {
   for (std::size_t k = 0; k < scene.isosurfaces.size(); ++k) {
     const Isosurface& s = scene.isosurfaces[k];
     const std::string key = "scene.isosurfaces[" + std::to_string(k) + "]";
-    require(std::isfinite(s.level), key + ".level must be finite");
+    // Levels are marched in float: one beyond it would become an infinity
+    // (FE_OVERFLOW in a host that traps it), and no node float holds lies there.
+    require(holds_in_float(s.level), key + ".level must be finite and within float's range (|level| <= 3.4e38)");
     require(std::isfinite(s.opacity) && s.opacity >= 0.0f && s.opacity <= 1.0f, key + ".opacity must lie in [0, 1]");
     for (float c : {s.color.r, s.color.g, s.color.b})
       require(std::isfinite(c) && c >= 0.0f && c <= 1e15f, key + ".color: each channel must lie in [0, 1e15]");
@@ -83,9 +86,10 @@ void validate_volume_and_slices(const Scene& scene) {
     require(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z), key + ".plane.point must be finite");
     require(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) && length(n) > 0.0,
             key + ".plane.normal must be finite and non-zero");
+    // Its colour table starts at lo in float (the field's values are floats).
     if (s.range)
-      require(std::isfinite(s.range->lo) && std::isfinite(s.range->hi) && s.range->lo <= s.range->hi,
-              key + ".range must be finite with lo <= hi");
+      require(holds_in_float(s.range->lo) && holds_in_float(s.range->hi) && s.range->lo <= s.range->hi,
+              key + ".range must be finite, within float's range (|lo|, |hi| <= 3.4e38), with lo <= hi");
   }
   require(translucent_count <= kMaxTranslucentSlices,
           "scene.slices: at most " + std::to_string(kMaxTranslucentSlices) + " translucent slices (opacity < 1)");
@@ -98,7 +102,8 @@ void validate_volume_and_slices(const Scene& scene) {
   for (std::size_t k = 0; k < tf.extinction.size(); ++k) {
     const ExtinctionStop& s = tf.extinction[k];
     const std::string stop = key + ".extinction[" + std::to_string(k) + "]";
-    require(std::isfinite(s.value), stop + ".value must be finite");
+    // The value table starts at the first stop's value in float.
+    require(holds_in_float(s.value), stop + ".value must be finite and within float's range (|value| <= 3.4e38)");
     // Held in float and multiplied by colours, segment lengths and
     // 1 / unit_distance: each factor at most 1e15 keeps every product finite
     // (a segment at an optical depth of 1e15 is opaque to float anyway).

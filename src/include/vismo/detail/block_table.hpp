@@ -48,6 +48,26 @@ struct BlockTable {
 /// marks accept std::vector<std::uint8_t> as well.
 using CellMarks = std::vector<std::uint8_t, detail::UninitializedCachedAllocator<std::uint8_t>>;
 
+/// The largest magnitude of a value the kernels read: the quadratic
+/// correction's second differences f(i+1) - 2 f(i) + f(i-1) reach four
+/// times it (a margin of two for rounding), which must stay in float.
+inline constexpr double kLargestNodeMagnitude = std::numeric_limits<float>::max() / 8.0;
+
+/// Whether a cell whose values span [lo, hi] (floats) interpolates in
+/// float arithmetic without leaving it: kernels take differences of
+/// neighbouring values, and the gradients' samples a voxel beyond an edge
+/// cell extrapolate (weights in [-1, 2]), so values reach
+/// [lo - width, hi + width] and differences 3 widths; second differences
+/// reach 4 magnitudes. Beyond float that is inf - inf: NaN pixels (fuzzer
+/// seed 108082: a 3e38 node beside values near 1), FE_OVERFLOW in a host
+/// that traps it. Taken in double, where it cannot overflow.
+inline bool extrapolates_in_float(double lo, double hi) {
+  const double width = hi - lo, largest = std::numeric_limits<float>::max();
+  return std::islessequal(3.0 * width, largest) && std::islessequal(hi + width, largest) &&
+         std::isgreaterequal(lo - width, -largest) && std::islessequal(hi, kLargestNodeMagnitude) &&
+         std::isgreaterequal(lo, -kLargestNodeMagnitude);
+}
+
 /// Throws InvalidArgument naming the field and its first interior node
 /// (x fastest) whose value is NaN or infinite, or whose float conversion
 /// overflows; does nothing when every value is finite.
@@ -65,8 +85,10 @@ void throw_if_non_finite_nodes(const FieldView<T>& field) {
 
 /// Throws InvalidArgument naming the field and its first ghost node (the
 /// layers around the interior, which samples and gradients near the
-/// block's faces read) whose value is NaN or infinite in float arithmetic.
-/// Reads the shell only: a few layers against the survey's whole block.
+/// block's faces read) whose value is NaN or infinite in float arithmetic,
+/// or beyond kLargestNodeMagnitude (the survey's spread rule covers the
+/// interior only). Reads the shell only: a few layers against the survey's
+/// whole block.
 template <class T>
 void throw_if_non_finite_ghost_nodes(const FieldView<T>& field) {
   const Dims3 n = field.dims();
@@ -77,6 +99,9 @@ void throw_if_non_finite_ghost_nodes(const FieldView<T>& field) {
     const T v = field(i, j, k);
     if (!holds_in_float(v))
       throw_non_finite_node(field, i, j, k, " (a ghost node: " + std::to_string(v) + " in float arithmetic)");
+    if (!(std::fabs(static_cast<double>(v)) <= kLargestNodeMagnitude))
+      throw InvalidArgument("field '" + field.name() + "' has a value beyond 4.2e37 in magnitude at " +
+                            field.node_text(i, j, k) + " (a ghost node: " + std::to_string(v) + "); rescale it");
   };
   for (std::int64_t k = -lo[2]; k < n.z + hi[2]; ++k)
     for (std::int64_t j = -lo[1]; j < n.y + hi[1]; ++j) {
@@ -96,7 +121,7 @@ template <class T>
 [[noreturn]] void throw_first_non_finite(const FieldView<T>& field) {
   throw_if_non_finite_nodes(field);
   throw InvalidArgument("field '" + field.name() +
-                        "' has neighbouring values whose difference, extrapolated a voxel beyond the grid, overflows float arithmetic; rescale it");
+                        "' has neighbouring values whose difference, extrapolated a voxel beyond the grid, overflows float arithmetic, or values beyond 4.2e37 in magnitude; rescale it");
 }
 
 /// Per-column accumulators of one macro-cell row of the survey.
@@ -286,16 +311,8 @@ void survey_slabs(const FieldView<T>& field, BlockTable& table, int threads, Sur
           }
           table.min[table.index(a, b, c)] = cell_lo;
           table.max[table.index(a, b, c)] = cell_hi;
-          // Kernels interpolate differences of neighbouring values in float,
-          // and the gradients' samples a voxel beyond an edge cell extrapolate
-          // (weights in [-1, 2]): values reach [lo - width, hi + width], and
-          // differences of those 3 widths. Beyond float that is inf - inf: NaN
-          // pixels (fuzzer seed 108082: a 3e38 node beside values near 1).
-          // (In double: in float it could overflow, raising FE_OVERFLOW.)
-          const double lo = static_cast<double>(cell_lo), hi = static_cast<double>(cell_hi);
-          const double width = hi - lo, largest = std::numeric_limits<float>::max();
-          if (cell_poison != 0.0f || !std::islessequal(3.0 * width, largest) ||
-              !std::islessequal(hi + width, largest) || !std::isgreaterequal(lo - width, -largest))
+          // A value float cannot hold, or a spread whose extrapolation leaves it.
+          if (cell_poison != 0.0f || !extrapolates_in_float(cell_lo, cell_hi))
             bad.store(true, std::memory_order_relaxed);
         }
       }

@@ -46,4 +46,12 @@ inline float float_or_zero(T v) {
   return static_cast<float>(safe);
 }
 
+/// A finite `v` in float, beyond float's range taken as its largest value
+/// of that sign (where the conversion would overflow): bounds that compare
+/// with every float as the infinity would.
+inline float float_clamped(double v) {
+  constexpr double largest = std::numeric_limits<float>::max();
+  return static_cast<float>(v < -largest ? -largest : (v > largest ? largest : v));
+}
+
 }  // namespace vismo::detail

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -24,6 +25,12 @@ struct GridAccess {
   float cell_lo[3] = {0, 0, 0};
   float cell_hi[3] = {0, 0, 0};
   float inv_spacing[3] = {1, 1, 1};  ///< index-space gradient -> world gradient
+  /// inv_spacing times the power of two that brings its largest component
+  /// into [0.5, 1): index-space gradient -> a world gradient's direction.
+  /// Normals take it so that differences near float's maximum over spacing
+  /// down to 1e-20 cannot overflow (FE_OVERFLOW in a host that traps it);
+  /// a power of two changes no bit of the direction.
+  float normal_scale[3] = {1, 1, 1};
 };
 
 /// Throws InvalidArgument naming the field when it has no data (a
@@ -52,6 +59,9 @@ GridAccess<T> make_grid_access(const FieldView<T>& field) {
     a.cell_hi[axis] = static_cast<float>(n[axis] - 2 + field.ghost_above(axis));
     a.inv_spacing[axis] = static_cast<float>(1.0 / field.spacing()[axis]);
   }
+  const double largest = std::max({1.0 / field.spacing().x, 1.0 / field.spacing().y, 1.0 / field.spacing().z});
+  for (int axis = 0; axis < 3; ++axis)
+    a.normal_scale[axis] = static_cast<float>(std::ldexp(1.0 / field.spacing()[axis], -(std::ilogb(largest) + 1)));
   return a;
 }
 

@@ -199,7 +199,7 @@ VISMO_INLINE void hit_normals(const ::vismo::detail::GridAccess<T>& g, const ::v
       grad[a] = trilinear<O>(g, ahead[0], ahead[1], ahead[2]) - level;
     }
   }
-  for (int a = 0; a < 3; ++a) grad[a] = grad[a] * O::set(g.inv_spacing[a]);
+  for (int a = 0; a < 3; ++a) grad[a] = grad[a] * O::set(g.normal_scale[a]);
   // Scaled by the largest component before squaring (as gradient_normal):
   // extreme spacing or values then neither overflow nor underflow the length.
   const F largest = O::max(O::max(O::abs(grad[0]), O::abs(grad[1])), O::abs(grad[2]));

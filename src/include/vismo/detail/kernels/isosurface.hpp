@@ -206,7 +206,7 @@ inline ::vismo::Vec3f gradient_normal(const ::vismo::detail::GridAccess<T>& g, c
     gz = difference[2];
     samples += 6;  // what they stand for: six trilinear samples' worth
   }
-  const ::vismo::Vec3f w{gx * g.inv_spacing[0], gy * g.inv_spacing[1], gz * g.inv_spacing[2]};
+  const ::vismo::Vec3f w{gx * g.normal_scale[0], gy * g.normal_scale[1], gz * g.normal_scale[2]};
   // Scaled by its largest component before squaring (as hit_normals): tiny
   // spacing or values then neither overflow nor underflow the length.
   const float largest = ::std::max(::std::max(::std::fabs(w.x), ::std::fabs(w.y)), ::std::fabs(w.z));

@@ -70,9 +70,9 @@ VISMO_INLINE void volume_sample(const ::vismo::detail::GridAccess<T>& g, const :
   table_lookup<O>(p.transfer, value, red, green, blue, &sigma);
   if (!p.shading) return;
   const F one = O::set(1.0f);
-  const F gx = (trilinear<O>(g, x + one, y, z) - trilinear<O>(g, x - one, y, z)) * O::set(g.inv_spacing[0]);
-  const F gy = (trilinear<O>(g, x, y + one, z) - trilinear<O>(g, x, y - one, z)) * O::set(g.inv_spacing[1]);
-  const F gz = (trilinear<O>(g, x, y, z + one) - trilinear<O>(g, x, y, z - one)) * O::set(g.inv_spacing[2]);
+  const F gx = (trilinear<O>(g, x + one, y, z) - trilinear<O>(g, x - one, y, z)) * O::set(g.normal_scale[0]);
+  const F gy = (trilinear<O>(g, x, y + one, z) - trilinear<O>(g, x, y - one, z)) * O::set(g.normal_scale[1]);
+  const F gz = (trilinear<O>(g, x, y, z + one) - trilinear<O>(g, x, y, z - one)) * O::set(g.normal_scale[2]);
   // Scaled by the largest component first: extreme spacing or values then
   // neither overflow nor underflow the squares.
   const F largest = O::max(O::max(O::abs(gx), O::abs(gy)), O::abs(gz));
