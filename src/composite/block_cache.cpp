@@ -15,6 +15,7 @@ namespace vismo::detail {
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
+constexpr std::size_t kSmallPage = std::size_t{4} << 10;
 
 // Under AddressSanitizer nothing is kept, so that a use after free inside a
 // recycled block is still caught.
@@ -50,12 +51,16 @@ Cache& cache() {
 
 void* BlockCache::take(std::size_t bytes) {
   Cache& c = cache();
+  // Huge pages for image-sized blocks only: a smaller one (the survey's
+  // tables and marks, a few hundred KB) in a huge page would hold 2 MiB of
+  // memory for what it uses.
+  const std::size_t granule = bytes >= kHugePage ? kHugePage : kSmallPage;
   {
     std::lock_guard<std::mutex> lock(c.mutex);
     std::size_t best = c.free.size();
     for (std::size_t i = 0; i < c.free.size(); ++i) {
       const std::size_t s = c.free[i].second;
-      if (s >= bytes && s <= 2 * bytes + kHugePage && (best == c.free.size() || s < c.free[best].second)) best = i;
+      if (s >= bytes && s <= 2 * bytes + granule && (best == c.free.size() || s < c.free[best].second)) best = i;
     }
     if (best != c.free.size()) {
       void* p = c.free[best].first;
@@ -64,11 +69,11 @@ void* BlockCache::take(std::size_t bytes) {
       return p;
     }
   }
-  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-  void* p = std::aligned_alloc(kHugePage, rounded);
+  const std::size_t rounded = (bytes + granule - 1) / granule * granule;
+  void* p = std::aligned_alloc(granule, rounded);
   if (p == nullptr) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  madvise(p, rounded, MADV_HUGEPAGE);  // advice only
+  if (granule == kHugePage) madvise(p, rounded, MADV_HUGEPAGE);  // advice only
 #endif
   std::lock_guard<std::mutex> lock(c.mutex);
   c.size_of[p] = rounded;

@@ -268,6 +268,19 @@ TEST(BlockCache, ReusesFreedBlocksAndReleasesThem) {
   (void)first;
 }
 
+// A block smaller than a huge page (the survey's tables and marks) keeps
+// what it asked for, in small pages: a huge page each would hold 2 MiB.
+TEST(BlockCache, KeepsASmallBlockAtItsOwnSize) {
+  release_composite_buffers();
+  constexpr std::size_t kSmall = 300 << 10;
+  { ByteBuffer small(kSmall); small[0] = std::byte{1}; }
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_GE(detail::BlockCache::cached_bytes(), kSmall);
+  EXPECT_LT(detail::BlockCache::cached_bytes(), kSmall + (std::size_t{64} << 10));
+#endif
+  release_composite_buffers();
+}
+
 TEST(RadixK, FactorsDivideTheRankCount) {
   EXPECT_EQ(detail::radix_k_factors(1, 4), std::vector<int>{});
   EXPECT_EQ(detail::radix_k_factors(8, 4), (std::vector<int>{4, 2}));
