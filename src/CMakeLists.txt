@@ -22,6 +22,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   frame/plan.cpp
   frame/queue.cpp
   frame/survey.cpp
+  frame/survey_cache.cpp
   frame/validation.cpp
   hit_polish.cpp
   image.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "frame/survey_cache.hpp"
 #include "require.hpp"
 #include "vismo/error.hpp"
 #include "vismo/detail/grid_access.hpp"
@@ -164,6 +165,23 @@ void read_leap_bounds(const std::vector<AnyField>& fields, const std::vector<Blo
   p.adaptive = finite;
 }
 
+// survey_active_cells of one field, or the publish's survey of it with
+// these levels and bounds (made on first use).
+template <class T>
+BlockTable survey_levels(const FieldView<T>& view, int edge, const float* levels, int count, CellMarks& marks,
+                         float* differences, float* second, const SurveyOptions& options) {
+  if (options.surveys == nullptr)
+    return survey_active_cells(view, edge, levels, count, marks, differences, second, options.threads,
+                               options.survey_rows, options.box_differences);
+  const LevelSurvey& s = options.surveys->level_survey(view, edge, levels, count, differences != nullptr,
+                                                       second != nullptr, options.threads, options.survey_rows,
+                                                       options.box_differences);
+  marks = s.active_cells;
+  if (differences != nullptr) std::copy(s.max_difference, s.max_difference + 3, differences);
+  if (second != nullptr) std::copy(s.second, s.second + 3, second);
+  return s.table;
+}
+
 }  // namespace
 
 SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options) {
@@ -199,10 +217,9 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
           int count = 0;
           for (int s = 0; s < p.iso.count; ++s)
             if (p.iso_field[s] == static_cast<int>(k)) levels[count++] = p.iso.level[s];
-          tables.push_back(survey_active_cells(view, edge, levels, count, marks,
-                                               adaptive_alone || near_misses ? differences : nullptr,
-                                               near_misses ? second : nullptr, options.threads,
-                                               options.survey_rows, options.box_differences));
+          tables.push_back(survey_levels(view, edge, levels, count, marks,
+                                         adaptive_alone || near_misses ? differences : nullptr,
+                                         near_misses ? second : nullptr, options));
           if (k == 0)
             b.active_cells = std::move(marks);
           else

@@ -17,6 +17,8 @@
 
 namespace vismo::detail {
 
+class SurveyCache;
+
 /// The narrowest value range a value table may span: its nodes per unit
 /// value, 255 / span, must stay finite in float.
 inline constexpr double kSmallestTableSpan = 1e-30;
@@ -65,6 +67,9 @@ struct SurveyOptions {
   /// The backend's survey folds (BackendOps::survey_rows, box_differences).
   SurveyRowsFloat survey_rows = nullptr;
   BoxDifferencesFloat box_differences = nullptr;
+  /// The surveys of the publish this frame belongs to (null: none), which
+  /// hold each field's survey for these levels once made.
+  SurveyCache* surveys = nullptr;
 };
 
 /// One block as surveyed: its fields, block table, active macro cells and

@@ -11,7 +11,9 @@
 #include "frame/layer.hpp"
 #include "frame/output.hpp"
 #include "frame/plan.hpp"
+#include "frame/survey_cache.hpp"
 #include "require.hpp"
+#include "vismo/detail/shared_surveys.hpp"
 
 namespace vismo {
 
@@ -52,9 +54,37 @@ RenderResult render_local(const std::vector<AnyField>& blocks, const Scene& scen
   return render_local(one_field_per_block(blocks), scene);
 }
 
+namespace detail {
+namespace {
+
+// render_local's layer; with `surveys` null each frame surveys its blocks itself.
+RenderResult render_local_surveyed(const std::vector<FieldSet>& field_sets, const Scene& scene,
+                                   SurveyCache* surveys) {
+  return with_memory_errors_named("render_local", [&] { return render_layer(field_sets, scene, nullptr, surveys); });
+}
+
+RenderResult render_blocks_surveyed(const std::vector<FieldSet>& blocks, const Scene& scene, SurveyCache* surveys) {
+  const FrameClock::time_point start = FrameClock::now();
+  RenderResult result = render_local_surveyed(blocks, scene, surveys);
+  RenderStats& stats = result.stats;
+  stats.stages.compositing += composite_background(result.image, scene);
+  stats.stages.output = write_output(result.image, scene);
+  stats.total = seconds_since(start);
+  return result;
+}
+
+}  // namespace
+
+std::shared_ptr<SurveyCache> make_survey_cache() { return std::make_shared<SurveyCache>(); }
+
+RenderResult render_blocks_sharing(const std::vector<FieldSet>& blocks, const Scene& scene, SurveyCache& surveys) {
+  return render_blocks_surveyed(blocks, scene, &surveys);
+}
+
+}  // namespace detail
+
 RenderResult render_local(const std::vector<FieldSet>& field_sets, const Scene& scene) {
-  return detail::with_memory_errors_named("render_local",
-                                          [&] { return detail::render_layer(field_sets, scene, nullptr); });
+  return detail::render_local_surveyed(field_sets, scene, nullptr);
 }
 
 RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& scene) {
@@ -62,13 +92,7 @@ RenderResult render_blocks(const std::vector<AnyField>& blocks, const Scene& sce
 }
 
 RenderResult render_blocks(const std::vector<FieldSet>& blocks, const Scene& scene) {
-  const detail::FrameClock::time_point start = detail::FrameClock::now();
-  RenderResult result = render_local(blocks, scene);
-  RenderStats& stats = result.stats;
-  stats.stages.compositing += detail::composite_background(result.image, scene);
-  stats.stages.output = detail::write_output(result.image, scene);
-  stats.total = detail::seconds_since(start);
-  return result;
+  return detail::render_blocks_surveyed(blocks, scene, nullptr);
 }
 
 }  // namespace vismo

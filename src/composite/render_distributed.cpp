@@ -17,6 +17,7 @@
 #include "frame/output.hpp"
 #include "frame/plan.hpp"
 #include "vismo/composite.hpp"
+#include "vismo/detail/shared_surveys.hpp"
 
 namespace vismo {
 namespace {
@@ -31,22 +32,17 @@ PixelRect layer_bounds(const detail::AgreedFrame& agreed, std::size_t blocks) {
   return bounds;
 }
 
-}  // namespace
-
-DistributedRenderResult render_distributed(Communicator& comm, const std::vector<AnyField>& blocks,
-                                           const Scene& scene, const CompositeOptions& options) {
-  return render_distributed(comm, one_field_per_block(blocks), scene, options);
-}
-
-DistributedRenderResult render_distributed(Communicator& comm, const std::vector<FieldSet>& blocks,
-                                           const Scene& scene, const CompositeOptions& options) {
+// With `surveys` null, each frame surveys its blocks itself.
+DistributedRenderResult render_distributed_surveyed(Communicator& comm, const std::vector<FieldSet>& blocks,
+                                                    const Scene& scene, const CompositeOptions& options,
+                                                    detail::SurveyCache* surveys) {
   const detail::FrameClock::time_point start = detail::FrameClock::now();
   const detail::AgreedFrame agreed = detail::agree_frame(comm, blocks, scene, options);
 
   RenderResult local;
   std::string error;
   try {
-    if (!blocks.empty()) local = detail::render_layer(blocks, agreed.scene, &agreed.slice_domain);
+    if (!blocks.empty()) local = detail::render_layer(blocks, agreed.scene, &agreed.slice_domain, surveys);
   } catch (...) {
     error = detail::what_of(std::current_exception());
   }
@@ -68,6 +64,24 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
       detail::write_output_on_rank(comm, result.image, scene, options.image_rank, agreed.root_writes);
   stats.total = detail::seconds_since(start);
   return result;
+}
+
+}  // namespace
+
+DistributedRenderResult render_distributed(Communicator& comm, const std::vector<AnyField>& blocks,
+                                           const Scene& scene, const CompositeOptions& options) {
+  return render_distributed(comm, one_field_per_block(blocks), scene, options);
+}
+
+DistributedRenderResult render_distributed(Communicator& comm, const std::vector<FieldSet>& blocks,
+                                           const Scene& scene, const CompositeOptions& options) {
+  return render_distributed_surveyed(comm, blocks, scene, options, nullptr);
+}
+
+DistributedRenderResult detail::render_distributed_sharing(Communicator& comm, const std::vector<FieldSet>& blocks,
+                                                           const Scene& scene, const CompositeOptions& options,
+                                                           SurveyCache& surveys) {
+  return render_distributed_surveyed(comm, blocks, scene, options, &surveys);
 }
 
 }  // namespace vismo

@@ -22,7 +22,8 @@ void set_frame_stats(const FramePlan& plan, const Image& image, RenderStats& sta
 
 }  // namespace
 
-RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain) {
+RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+                          SurveyCache* surveys) {
   const FramePlan plan = plan_frame(blocks, scene, domain);
   RenderResult result{Image(plan.scene.width, plan.scene.height, plan.threads), RenderStats{}};
   Image& image = result.image;
@@ -38,7 +39,7 @@ RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scen
   stats.stages.slices = plan.slice_range_seconds + seconds_since(t_slices);
 
   const FrameClock::time_point t_survey = FrameClock::now();
-  const SurveyedBlocks survey = survey_blocks(plan);
+  const SurveyedBlocks survey = survey_blocks(plan, surveys);
   stats.stages.block_survey = seconds_since(t_survey);
 
   march_blocks(plan, survey, clip_depth, image, stats);

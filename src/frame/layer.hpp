@@ -11,9 +11,13 @@
 
 namespace vismo::detail {
 
+class SurveyCache;
+
 /// render_local() with the slices' domain given (nullptr: these blocks);
 /// render_distributed passes every rank's boxes, and a scene it resolved
-/// over every rank.
-RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain);
+/// over every rank. `surveys` (may be null): the block surveys of the
+/// publish this frame belongs to.
+RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+                          SurveyCache* surveys = nullptr);
 
 }  // namespace vismo::detail

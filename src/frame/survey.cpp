@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "frame/survey_cache.hpp"
 #include "thread_count.hpp"
 #include "vismo/detail/visibility.hpp"
 
@@ -14,20 +15,30 @@ namespace {
 // The skip distances, column runs, traversal marks and count of a block's
 // active cells. The column runs go along the axis the view looks along most
 // (in the block's index space), the way it looks: most rays move that way.
-void finish_active_marks(PreparedBlock& b, const Camera& camera, ActiveRunSearch search_runs) {
-  b.skip = skip_distances(b.active_cells, b.table.cells, 16);
-  b.active.active = b.active_cells.data();
-  b.active.skip = b.skip.data();
+// With `surveys`, marks and a direction met earlier in the publish use what
+// was made for them there (which outlives the frame).
+void finish_active_marks(PreparedBlock& b, const Camera& camera, ActiveRunSearch search_runs, SurveyCache* surveys) {
   const ColumnDirection columns = column_direction(camera.forward(), b.frame.spacing);
+  b.active.active = b.active_cells.data();
   b.active.run_axis = columns.axis;
   b.active.run_sign = columns.sign;
-  b.column_run = column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
-  b.active.column_run = b.column_run.data();
-  b.wide_run = wide_column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
-  b.active.wide_run = b.wide_run.data();
-  b.skip_words.resize(b.skip.size());
-  pack_skip_words(b.skip.data(), b.column_run.data(), b.wide_run.data(), b.skip.size(), b.skip_words.data());
-  b.active.skip_words = b.skip_words.data();
+  if (surveys != nullptr) {
+    const MarkTraversal& t = surveys->traversal(b.active_cells, b.table.cells, columns);
+    b.active.skip = t.skip->data();
+    b.active.column_run = t.column_run.data();
+    b.active.wide_run = t.wide_run.data();
+    b.active.skip_words = t.skip_words.data();
+  } else {
+    b.skip = skip_distances(b.active_cells, b.table.cells, 16);
+    b.column_run = column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
+    b.wide_run = wide_column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
+    b.skip_words.resize(b.skip.size());
+    pack_skip_words(b.skip.data(), b.column_run.data(), b.wide_run.data(), b.skip.size(), b.skip_words.data());
+    b.active.skip = b.skip.data();
+    b.active.column_run = b.column_run.data();
+    b.active.wide_run = b.wide_run.data();
+    b.active.skip_words = b.skip_words.data();
+  }
   b.active.search_runs = search_runs;
   for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];
   b.active.block_size = static_cast<float>(b.table.block_size);
@@ -46,7 +57,7 @@ PreparedBlock prepare_block(const ScenePlan& plan, const FieldSet& set, const Su
   b.active_cells = std::move(m.active_cells);
   b.grids = m.grids;
   b.params = m.params;
-  finish_active_marks(b, camera, search_runs);
+  finish_active_marks(b, camera, search_runs, options.surveys);
   // The isosurface kernel reads its bounds from the traversal's grid.
   if (b.params.adaptive)
     std::copy(b.params.max_difference[0], b.params.max_difference[0] + 3, b.active.max_difference);
@@ -56,7 +67,7 @@ PreparedBlock prepare_block(const ScenePlan& plan, const FieldSet& set, const Su
 
 }  // namespace
 
-SurveyedBlocks survey_blocks(const FramePlan& plan) {
+SurveyedBlocks survey_blocks(const FramePlan& plan, SurveyCache* surveys) {
   SurveyedBlocks out;
   if (plan.marches) {
     const Scene& scene = plan.scene;
@@ -76,6 +87,7 @@ SurveyedBlocks survey_blocks(const FramePlan& plan) {
     options.threads = block_per_thread ? 1 : plan.threads;
     options.survey_rows = plan.backend->survey_rows;
     options.box_differences = plan.backend->box_differences;
+    options.surveys = surveys;
     const auto prepare = [&](std::size_t k) {
       out.blocks[k] =
           prepare_block(*out.scene_plan, field_sets[k], options, plan.camera, plan.backend->active_run_search);

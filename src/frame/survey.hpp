@@ -27,6 +27,8 @@ struct PreparedBlock {
   BlockFrame frame;
   BlockTable table;
   CellMarks active_cells;
+  /// The traversal marks `active` points at: these, or (a frame of a
+  /// publish) those of its SurveyCache.
   CellMarks skip;
   CellMarks column_run, wide_run;
   std::vector<std::int32_t, UninitializedCachedAllocator<std::int32_t>> skip_words;
@@ -45,7 +47,8 @@ struct SurveyedBlocks {
 };
 
 /// The survey of every block of `plan`, on its threads, through its
-/// backend's survey folds.
-SurveyedBlocks survey_blocks(const FramePlan& plan);
+/// backend's survey folds; with `surveys`, what the publish surveyed
+/// already is taken from there (the same tables and marks, bit for bit).
+SurveyedBlocks survey_blocks(const FramePlan& plan, SurveyCache* surveys = nullptr);
 
 }  // namespace vismo::detail

@@ -19,6 +19,7 @@
 #include "vismo/composite.hpp"
 #include "vismo/detail/block_cache.hpp"
 #include "vismo/detail/image_bytes.hpp"
+#include "vismo/detail/shared_surveys.hpp"
 #include "vismo/render.hpp"
 
 namespace vismo {
@@ -250,8 +251,10 @@ struct Renderer::Impl {
     return job;
   }
 
+  // One image, surveyed through the publish's `surveys`: it is the image
+  // render_blocks (render_distributed) makes of the same scene and camera.
   RenderStats render_view(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& sets,
-                          const std::string& path, int writer_rank) {
+                          const std::string& path, int writer_rank, detail::SurveyCache& surveys) {
     Scene s = scene;
     s.camera = camera;
     s.output.clear();
@@ -259,11 +262,11 @@ struct Renderer::Impl {
     if (comm) {
       CompositeOptions options;
       options.image_rank = writer_rank;
-      DistributedRenderResult r = render_distributed(*comm, sets, s, options);
+      DistributedRenderResult r = detail::render_distributed_sharing(*comm, sets, s, options, surveys);
       result.image = std::move(r.image);
       result.stats = r.stats;
     } else {
-      result = render_blocks(sets, s);
+      result = detail::render_blocks_sharing(sets, s, surveys);
     }
     if (result.image.width() > 0) {
       const auto start = std::chrono::steady_clock::now();
@@ -275,7 +278,8 @@ struct Renderer::Impl {
 
   // Every view of one scene; a Cinema scene's images go into NAME.cdb.
   void render_scene(const detail::SceneConfig& sc, const Scene& resolved, const Box3& box,
-                    const std::vector<FieldSet>& sets, std::int64_t step, double time, PublishReport& report) {
+                    const std::vector<FieldSet>& sets, std::int64_t step, double time, PublishReport& report,
+                    detail::SurveyCache& surveys) {
     std::string folder = config.output.directory;
     detail::CinemaDatabase* database = nullptr;
     if (sc.cinema) {
@@ -293,7 +297,7 @@ struct Renderer::Impl {
       // Spread: different images of one step finish (and encode) on different ranks.
       const std::size_t ranks = comm ? static_cast<std::size_t>(comm->size()) : 1;
       image.writer_rank = config.output.spread ? static_cast<int>(report.images.size() % ranks) : 0;
-      image.stats = render_view(resolved, camera, sets, image.path, image.writer_rank);
+      image.stats = render_view(resolved, camera, sets, image.path, image.writer_rank, surveys);
       report.images.push_back(std::move(image));
       if (database) {
         const auto [phi, theta] = cinema_angles(view, camera);
@@ -346,12 +350,15 @@ struct Renderer::Impl {
       const Box3 box = domain();
       const std::vector<FieldSet> sets = fields.field_sets();
       detail::SharedStatistics statistics(communicator(), fields);
+      // Surveys of this step's arrays: dropped when publish returns, since
+      // the simulation may change the arrays before the next one.
+      const std::shared_ptr<detail::SurveyCache> surveys = detail::make_survey_cache();
       for (const auto& [i, bound] : due) {
         const detail::SceneConfig& sc = config.scenes[i];
         if (sc.trigger.condition && !condition_holds(*sc.trigger.condition, statistics)) continue;
         detail::record_firing(sc.trigger, trigger_states[i], time);
         const Scene resolved = statistics.resolve(bound, "scenes[" + std::to_string(i) + "]");
-        render_scene(sc, resolved, box, sets, step, time, report);
+        render_scene(sc, resolved, box, sets, step, time, report, *surveys);
       }
     }
     report.dropped_images = queue->dropped();

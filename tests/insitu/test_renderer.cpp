@@ -36,6 +36,8 @@ fs::path fresh_folder(const std::string& name) {
   return dir;
 }
 
+using AnyFieldsByName = std::pair<std::string, std::vector<vismo::AnyField>>;
+
 // Two 16^3 subdomains of the spheres dataset: small enough for every build.
 struct SmallSpheres {
   vismo::spheres::Dataset data{vismo::spheres::with_size(16, 1, 1.0)};
@@ -194,6 +196,59 @@ TEST(Renderer, ArraysMayChangeOncePublishReturns) {
   direct.output = (dir / "direct.png").string();
   vismo::render_blocks(s.data.blocks, direct);
   EXPECT_EQ(read(report.images.at(0).path), read(direct.output));
+}
+
+// Scenes that share a field (and one that shares the levels on another
+// field), for the surveys one publish shares among its scenes and views.
+// Level 0.6 of distance (and 1 of shifted) is active in fewer macro cells
+// than level 1, and comes first: "near" handed their survey loses cells.
+const std::vector<std::string> kSharingScenes = {
+    "  - name: far\n    isosurfaces: [{field: distance, level: 0.6}]\n",
+    "  - name: moved\n    isosurfaces: [{field: shifted, level: 1}]\n",
+    "  - name: near\n    isosurfaces: [{field: distance, level: 1}]\n",
+    "  - name: both\n    isosurfaces: [{field: distance, level: 0.6}, {field: distance, level: 1, opacity: 0.5}]\n",
+    "  - name: glow\n    volume: {field: distance, colormap: plasma, range: [0, 2], "
+    "gaussian: {centre: 1.0, width: 0.1, peak: 6}, unit_distance: 0.1}\n",
+    "  - name: cut\n    slices: [{field: distance, point: [1, 0.5, 0.5], normal: [0, 0, 1]}]\n",
+};
+const std::vector<std::string> kSharingViews = {"{name: top, eye: [1, 0.5, 4]}", "{name: side, eye: [4, 1.5, 0.5]}",
+                                                "{name: low, eye: [1.2, -3, -1]}"};
+
+// Each image of the sharing scenes x views published by a Renderer of its
+// own (whose publish surveys nothing but it), into `dir`.
+void publish_one_by_one(const fs::path& dir, const std::vector<AnyFieldsByName>& fields) {
+  for (const std::string& scene : kSharingScenes)
+    for (const std::string& view : kSharingViews) {
+      vismo::Renderer alone(vismo::ConfigSource::text(config(dir, scene + "    views: [" + view + "]\n")));
+      for (const auto& [name, blocks] : fields) alone.add_field(name, blocks);
+      alone.publish(0, 0);
+      alone.close();
+    }
+}
+
+TEST(Renderer, ScenesSharingSurveysPublishTheImagesOfStandaloneRenders) {
+  SmallSpheres s;
+  std::vector<float> shifted = s.data.values;
+  for (float& v : shifted) v += 0.4f;  // level 1 of it is level 0.6 of distance
+  const std::vector<AnyFieldsByName> fields = {{"distance", s.data.blocks},
+                                               {"shifted", vismo::spheres::subdomain_views(shifted, s.data.params)}};
+  std::string scenes, views;
+  for (const std::string& view : kSharingViews) views += (views.empty() ? "" : ", ") + view;
+  for (const std::string& scene : kSharingScenes) scenes += scene + "    views: [" + views + "]\n";
+  const fs::path together = fresh_folder("sharing_together"), alone = fresh_folder("sharing_alone");
+  vismo::Renderer r(vismo::ConfigSource::text(config(together, scenes)));
+  for (const auto& [name, blocks] : fields) r.add_field(name, blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  r.close();
+  publish_one_by_one(alone, fields);
+  ASSERT_EQ(report.images.size(), kSharingScenes.size() * kSharingViews.size());
+  for (const vismo::PublishedImage& image : report.images) {
+    const fs::path file = fs::path(image.path).filename();
+    EXPECT_EQ(read(together / file), read(alone / file)) << file;
+  }
+  // The scenes differ: a survey handed to the wrong levels or field shows.
+  EXPECT_NE(read(together / "near_top_0000.png"), read(together / "far_top_0000.png"));
+  EXPECT_NE(read(together / "near_top_0000.png"), read(together / "moved_top_0000.png"));
 }
 
 TEST(Renderer, SynchronousAndAsynchronousOutputWriteTheSameFiles) {

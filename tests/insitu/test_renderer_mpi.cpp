@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "spheres.hpp"
 #include "vismo/composite.hpp"
@@ -87,6 +88,54 @@ TEST(RendererMpi, EveryRankPublishesTheSameImagesAndImageKIsWrittenByRankKModRan
     if (mine) {
       EXPECT_TRUE(fs::exists(report.images[k].path));
     }
+  }
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Level 0.6 is active in fewer macro cells than level 1 and comes first:
+// a survey handed to "near" for the wrong levels loses cells.
+const std::vector<std::string> kSharingScenes = {
+    "  - name: far\n    isosurfaces: [{field: distance, level: 0.6}]\n",
+    "  - name: near\n    isosurfaces: [{field: distance, level: 1}]\n",
+    "  - name: glow\n    volume: {field: distance, colormap: plasma, range: [0, 2], "
+    "gaussian: {centre: 1.0, width: 0.1, peak: 6}, unit_distance: 0.1}\n",
+};
+const std::vector<std::string> kSharingViews = {"{name: top, eye: [1, 0.5, 4]}", "{name: low, eye: [1.2, -3, -1]}"};
+
+std::string sharing_config(const fs::path& dir, const std::string& scenes) {
+  return "image: {width: 40, height: 20}\noutput: {directory: \"" + dir.string() +
+         "\", asynchronous: false}\nscenes:\n" + scenes;
+}
+
+TEST(RendererMpi, ScenesSharingSurveysPublishTheImagesOfStandaloneRenders) {
+  RankSpheres s;
+  const fs::path together = shared_folder("sharing_together"), alone = shared_folder("sharing_alone");
+  std::string scenes, views;
+  for (const std::string& view : kSharingViews) views += (views.empty() ? "" : ", ") + view;
+  for (const std::string& scene : kSharingScenes) scenes += scene + "    views: [" + views + "]\n";
+  vismo::Renderer r(comm(), vismo::ConfigSource::text(sharing_config(together, scenes)));
+  r.add_field("distance", s.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  r.close();
+  for (const std::string& scene : kSharingScenes)
+    for (const std::string& view : kSharingViews) {
+      vismo::Renderer one(comm(), vismo::ConfigSource::text(sharing_config(alone, scene + "    views: [" + view + "]\n")));
+      one.add_field("distance", s.blocks);
+      one.publish(0, 0);
+      one.close();
+    }
+  comm().barrier();
+  ASSERT_EQ(report.images.size(), kSharingScenes.size() * kSharingViews.size());
+  for (const vismo::PublishedImage& image : report.images) {
+    const fs::path file = fs::path(image.path).filename();
+    EXPECT_FALSE(read(together / file).empty()) << file;
+    EXPECT_EQ(read(together / file), read(alone / file)) << file;
   }
 }
 

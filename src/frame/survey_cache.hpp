@@ -1,0 +1,125 @@
+// The block surveys of one publish, shared by every scene and view that
+// asks for the same one: a survey's block table, active marks and
+// difference bounds depend only on the array, the macro cell size, the
+// levels and which bounds it reads; skip distances only on the active
+// marks, and column runs on them and the column direction (the one part a
+// camera chooses).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "vismo/detail/block_table.hpp"
+#include "vismo/field.hpp"
+
+namespace vismo::detail {
+
+/// Which array a survey read: the first node, the extent and the strides of
+/// its view, and the element size. The cache is dropped before the arrays
+/// may change (when publish returns), so equal identities mean equal values.
+struct FieldIdentity {
+  std::uintptr_t first = 0;
+  std::array<std::int64_t, 7> shape{};  // dims, strides, element size
+
+  template <class T>
+  static FieldIdentity of(const FieldView<T>& view) {
+    const Dims3 n = view.dims();
+    const Strides3 s = view.strides();
+    return {reinterpret_cast<std::uintptr_t>(view.first_node()), {n.x, n.y, n.z, s.x, s.y, s.z, sizeof(T)}};
+  }
+  bool operator<(const FieldIdentity& o) const { return std::tie(first, shape) < std::tie(o.first, o.shape); }
+};
+
+/// What survey_active_cells made of one block for one set of levels.
+struct LevelSurvey {
+  BlockTable table;
+  CellMarks active_cells;
+  float max_difference[3] = {0, 0, 0};
+  float second[3] = {0, 0, 0};
+};
+
+/// What the traversal derives from a block's active marks for one column
+/// direction: skip distances (of the marks alone, shared by every
+/// direction), column runs and their packed words. The frames of the
+/// publish point their ActiveGrid at them rather than copying them.
+struct MarkTraversal {
+  const CellMarks* skip = nullptr;
+  CellMarks column_run, wide_run;
+  std::vector<std::int32_t, UninitializedCachedAllocator<std::int32_t>> skip_words;
+};
+
+/// The surveys asked for by the frames of one publish. Blocks are surveyed
+/// on several threads at once: lookups and insertions are locked, the
+/// surveys themselves run outside the lock. Entries never move once stored.
+class SurveyCache {
+ public:
+  /// survey_active_cells of `view` with macro cells of `edge` nodes for
+  /// `levels`, with the first (`differences`) and second (`second`)
+  /// difference bounds when asked for; made on first use.
+  template <class T>
+  const LevelSurvey& level_survey(const FieldView<T>& view, int edge, const float* levels, int level_count,
+                                  bool differences, bool second, int threads, SurveyRowsFloat rows,
+                                  BoxDifferencesFloat boxes) {
+    LevelKey key{FieldIdentity::of(view), edge, reinterpret_cast<std::uintptr_t>(rows),
+                 reinterpret_cast<std::uintptr_t>(boxes), level_bits(levels, level_count), differences, second};
+    if (const LevelSurvey* found = find(key)) return *found;
+    // No levels and no bounds (a volume's field): only the table, which a
+    // survey of the same array for any levels made already.
+    if (level_count == 0 && !differences && !second)
+      if (std::optional<LevelSurvey> s = table_only(key)) return store(std::move(key), std::move(*s));
+    LevelSurvey s;
+    s.table = survey_active_cells(view, edge, levels, level_count, s.active_cells,
+                                  differences || second ? s.max_difference : nullptr, second ? s.second : nullptr,
+                                  threads, rows, boxes);
+    return store(std::move(key), std::move(s));
+  }
+
+  /// The traversal marks of `active` (of `cells` macro cells) for columns
+  /// along `columns`. Keyed by the marks themselves, so that any survey with
+  /// the same marks (another block, a scene of other levels) finds them.
+  const MarkTraversal& traversal(const CellMarks& active, const int cells[3], ColumnDirection columns);
+
+ private:
+  struct LevelKey {
+    FieldIdentity field;
+    int edge = 0;
+    std::uintptr_t rows = 0, boxes = 0;  // the backend's folds
+    std::vector<std::uint32_t> levels;   // the float bits the survey compares against
+    bool differences = false, second = false;
+    bool operator<(const LevelKey& o) const {
+      return std::tie(field, edge, rows, boxes, levels, differences, second) <
+             std::tie(o.field, o.edge, o.rows, o.boxes, o.levels, o.differences, o.second);
+    }
+  };
+  // Per set of marks (a few per publish: blocks x level sets), the skip
+  // distances (the same for every direction) and the traversal of each
+  // direction asked for.
+  struct MarksEntry {
+    std::array<int, 3> cells{};
+    CellMarks active;
+    CellMarks skip;
+    std::map<std::pair<int, int>, MarkTraversal> by_direction;
+  };
+
+  static std::vector<std::uint32_t> level_bits(const float* levels, int count);
+  const LevelSurvey* find(const LevelKey& key);
+  // The table of a stored survey of key's array, macro cells and rows fold,
+  // with no cell active; none when there is no such survey.
+  std::optional<LevelSurvey> table_only(const LevelKey& key);
+  const LevelSurvey& store(LevelKey key, LevelSurvey survey);
+  MarksEntry* find_marks(const CellMarks& active, const int cells[3]);  // with mutex_ held
+
+  std::mutex mutex_;
+  std::map<LevelKey, LevelSurvey> levels_;
+  std::vector<std::unique_ptr<MarksEntry>> marks_;
+};
+
+}  // namespace vismo::detail
