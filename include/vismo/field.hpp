@@ -237,7 +237,8 @@ class FieldView {
 };
 
 /// Throws the InvalidArgument for node (i, j, k) of `field` holding a value
-/// vismo cannot use (NaN or infinite), with its global index when the view
+/// vismo cannot use (NaN, infinite, or beyond float's largest / 8, whose
+/// differences would leave float), with its global index when the view
 /// has a placement; `detail` may say more.
 template <class T>
 [[noreturn]] void throw_non_finite_node(const FieldView<T>& field, std::int64_t i, std::int64_t j, std::int64_t k,

@@ -21,7 +21,9 @@ struct LevelStatistic {
   double sigmas = 0.0;
 };
 
-/// The surface where the field equals `level` (field units).
+/// The surface where the field equals `level` (field units). A level float
+/// cannot hold (beyond about 3.4e38) is refused naming its key: no node
+/// vismo renders lies there.
 struct Isosurface {
   double level = 0.0;
   Color color{1.0f, 0.8f, 0.3f};
