@@ -258,11 +258,12 @@ TEST(Fuzz, EveryRenderThrowsAVismoErrorOrReturnsAnImageWithoutNaN) {
 // 2277 and 100838 (value tables narrower than float inverts), 108082 (a 3e38 node beside values
 // near 1, whose extrapolation a voxel beyond the grid overflowed float: NaN pixels); trapped
 // (TrappedFp.Fuzz.*), 34 (a level beyond float), 42 (an opaque slice sampling an infinity), 150 (a
-// volume's stops beyond float) and 102796 (second differences of values near float's largest).
+// volume's stops beyond float) 102796 (second differences of values near float's largest) and 103823 (the
+// near-miss search's parabola over gaps near 1e36).
 TEST(Fuzz, FoundCasesThrowAVismoErrorOrReturnAnImageWithoutNaN) {
   const std::vector<vismo::Backend> backends = vismo::available_backends();
   double slowest = 0;
-  for (const std::uint64_t found : {2277u, 100838u, 108082u, 34u, 42u, 150u, 102796u})
+  for (const std::uint64_t found : {2277u, 100838u, 108082u, 34u, 42u, 150u, 102796u, 103823u})
     check_case(found, backends, slowest);
 }
 

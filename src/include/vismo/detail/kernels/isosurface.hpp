@@ -389,6 +389,23 @@ inline float corrected_gap(const ::vismo::detail::GridAccess<T>& g, const ::vism
   return trilinear<S>(g, x, y, z) + quadratic_correction<S>(g, x, y, z) - level;
 }
 
+/// The vertex of the parabola through (t0, g0), (t1, g1), (t2, g2) with
+/// t0 < t1 < t2 and positive gaps, clamped to [t0, t2]; false where the
+/// three points are not convex. The gaps are first scaled by a power of two
+/// (exact, so the vertex's bits are those of the unscaled formula) that
+/// brings the largest near 1: squared distances times gaps near float's
+/// largest would overflow (FE_OVERFLOW in a host that traps it).
+inline bool parabola_vertex(float t0, float g0, float t1, float g1, float t2, float g2, float& vertex) {
+  const int exponent = ::std::min(100, ::std::max(-100, ::std::ilogb(::std::max(g0, ::std::max(g1, g2)))));
+  const float scale = ::std::ldexp(1.0f, -exponent);
+  g0 *= scale, g1 *= scale, g2 *= scale;
+  const float p = (t1 - t0) * (g1 - g2), q = (t1 - t2) * (g1 - g0);
+  const float den = p - q;
+  if (!(den < 0.0f)) return false;
+  vertex = ::std::min(t2, ::std::max(t0, t1 - 0.5f * ((t1 - t0) * p - (t1 - t2) * q) / den));
+  return true;
+}
+
 /// A lane that passed within `margin` of a level without its samples
 /// crossing it: the corrected interpolant may cross where the trilinear one
 /// does not (small curved features, which trilinear interpolation shrinks),
@@ -436,10 +453,8 @@ inline void resolve_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::v
       g_across = g2;
     }
     for (int it = 0; it < 2 && t_across < 0.0f; ++it) {
-      const float p = (t1 - t0) * (g1 - g2), q = (t1 - t2) * (g1 - g0);
-      const float den = p - q;
-      if (!(den < 0.0f)) break;  // not convex: the minimum is at an end, which stayed across
-      const float tv = ::std::min(t2, ::std::max(t0, t1 - 0.5f * ((t1 - t0) * p - (t1 - t2) * q) / den));
+      float tv = 0.0f;
+      if (!parabola_vertex(t0, g0, t1, g1, t2, g2, tv)) break;  // not convex: the minimum is at an end, which stayed across
       const float gv = sign * corrected_gap(g, b, i, tv, level);
       ++samples;
       if (gv <= 0.0f) {
