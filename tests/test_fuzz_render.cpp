@@ -226,6 +226,9 @@ bool check_case(std::uint64_t case_seed, const std::vector<vismo::Backend>& back
       make_field(rng, c);
       make_scene(rng, c, backends);
     }
+    // VISMO_FUZZ_VERBOSE=1 names each case before its render: a case that ends the process (a
+    // trap in a host without the handler) is then the last one printed.
+    if (env_or("VISMO_FUZZ_VERBOSE", 0) != 0) std::fprintf(stderr, "%s\n", c.what.str().c_str());
     const vismo::RenderResult r = vismo::render_blocks({c.field()}, c.scene);
     for (std::size_t p = 0; p < 4 * r.image.pixel_count(); ++p)
       if (std::isnan(r.image.rgba()[p])) {
@@ -259,11 +262,14 @@ TEST(Fuzz, EveryRenderThrowsAVismoErrorOrReturnsAnImageWithoutNaN) {
 // near 1, whose extrapolation a voxel beyond the grid overflowed float: NaN pixels); trapped
 // (TrappedFp.Fuzz.*), 34 (a level beyond float), 42 (an opaque slice sampling an infinity), 150 (a
 // volume's stops beyond float) 102796 (second differences of values near float's largest) and 103823 (the
-// near-miss search's parabola over gaps near 1e36).
+// near-miss search's parabola over gaps near 1e36), 107192 (the survey's second differences reading
+// a NaN in the neighbouring slab before that slab was checked), 113630 (the parabola's squared
+// distances at spacing 1e19) and 119052 (the quadratic hit correction's slope per world unit, values
+// near 4e36 at spacing 1e-14).
 TEST(Fuzz, FoundCasesThrowAVismoErrorOrReturnAnImageWithoutNaN) {
   const std::vector<vismo::Backend> backends = vismo::available_backends();
   double slowest = 0;
-  for (const std::uint64_t found : {2277u, 100838u, 108082u, 34u, 42u, 150u, 102796u, 103823u})
+  for (const std::uint64_t found : {2277u, 100838u, 108082u, 34u, 42u, 150u, 102796u, 103823u, 107192u, 113630u, 119052u})
     check_case(found, backends, slowest);
 }
 

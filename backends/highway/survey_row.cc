@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "backends/highway/backend_highway.hpp"
@@ -95,6 +96,18 @@ HWY_INLINE void fold_max(D d, std::size_t count, const Term& term, hn::Vec<D>& a
   for (std::size_t i = 0; i < count; ++i) tail = std::max(tail, hn::GetLane(term(one, i)));
 }
 
+// The nodes at `at` as accepted_or_zero reads them, by lanes.
+template <class D>
+HWY_INLINE hn::Vec<D> accepted_or_zero_v(D d, const float* at) {
+  const hn::RebindToSigned<D> di;
+  const auto v = hn::LoadU(d, at);
+  const auto magnitude = hn::And(hn::BitCast(di, v), hn::Set(di, 0x7fffffff));
+  const float largest = static_cast<float>(kLargestNodeMagnitude);
+  std::int32_t largest_bits;
+  std::memcpy(&largest_bits, &largest, sizeof largest_bits);
+  return hn::IfThenZeroElse(hn::RebindMask(d, hn::Gt(magnitude, hn::Set(di, largest_bits))), v);
+}
+
 void box_differences_simd(const float* origin, std::ptrdiff_t sy, std::ptrdiff_t sz, const DifferenceBox& box,
                           bool seconds, float* maxima) {
   // Eight lanes: a run of one macro cell spans nine nodes, so wider
@@ -126,13 +139,28 @@ void box_differences_simd(const float* origin, std::ptrdiff_t sy, std::ptrdiff_t
                                  hn::LoadU(tag, at + i - stride)));
         };
       };
+      // The planes just outside the box along z belong to the neighbouring
+      // slabs of macro cells, which may not have been checked yet: their
+      // nodes are read as accepted_or_zero reads them.
+      const auto edge_bend = [](const float* at, std::ptrdiff_t stride) {
+        return [at, stride](auto tag, std::size_t i) {
+          const auto v = hn::LoadU(tag, at + i);
+          return hn::Abs(hn::Add(hn::Sub(accepted_or_zero_v(tag, at + i + stride), hn::Add(v, v)),
+                                 accepted_or_zero_v(tag, at + i - stride)));
+        };
+      };
       fold_max(d, nodes - 1, step(1), acc[0], tail[0]);
       if (j < box.hi[1]) fold_max(d, nodes, step(sy), acc[1], tail[1]);
       if (k < box.hi[2]) fold_max(d, nodes, step(sz), acc[2], tail[2]);
       if (!seconds) continue;
       fold_max(d, inner, bend(row + (inner0 - i0), 1), acc[3], tail[3]);
       if (j > 0 && j < box.last[1]) fold_max(d, nodes, bend(row, sy), acc[4], tail[4]);
-      if (k > 0 && k < box.last[2]) fold_max(d, nodes, bend(row, sz), acc[5], tail[5]);
+      if (k > 0 && k < box.last[2]) {
+        if (k == box.lo[2] || k == box.hi[2])
+          fold_max(d, nodes, edge_bend(row, sz), acc[5], tail[5]);
+        else
+          fold_max(d, nodes, bend(row, sz), acc[5], tail[5]);
+      }
     }
   for (int q = 0; q < 6; ++q)
     maxima[q] = std::max(maxima[q], std::max(tail[q], hn::GetLane(hn::MaxOfLanes(d, acc[q]))));

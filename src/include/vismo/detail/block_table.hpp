@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <thread>
 #include <type_traits>
@@ -52,6 +53,22 @@ using CellMarks = std::vector<std::uint8_t, detail::UninitializedCachedAllocator
 /// correction's second differences f(i+1) - 2 f(i) + f(i-1) reach four
 /// times it (a margin of two for rounding), which must stay in float.
 inline constexpr double kLargestNodeMagnitude = std::numeric_limits<float>::max() / 8.0;
+
+/// `v` in float when its magnitude is at most kLargestNodeMagnitude, else 0,
+/// tested on its bits so that a NaN, an infinity or a double beyond float
+/// raises nothing. For nodes a survey step reads before their own slab has
+/// been checked: a value this replaces makes that slab's check throw, so
+/// what the step computes from the 0 is never used.
+template <class T>
+inline float accepted_or_zero(T v) {
+  using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+  constexpr T largest = static_cast<T>(kLargestNodeMagnitude);
+  constexpr Bits magnitude = static_cast<Bits>(~Bits(0) >> 1);
+  Bits bits, largest_bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  std::memcpy(&largest_bits, &largest, sizeof largest_bits);
+  return (bits & magnitude) <= largest_bits ? static_cast<float>(v) : 0.0f;
+}
 
 /// Whether a cell whose values span [lo, hi] (floats) interpolates in
 /// float arithmetic without leaving it: kernels take differences of
@@ -189,6 +206,9 @@ template <class T, class Stride>
 void fold_box_differences(const T* origin, Stride sx, std::ptrdiff_t sy, std::ptrdiff_t sz, const DifferenceBox& box,
                           bool seconds, float* maxima) {
   const auto at = [&](const T* row, std::int64_t i) { return static_cast<float>(row[i * sx]); };
+  // The planes just outside the box along z belong to the neighbouring
+  // slabs of macro cells, which may not have been checked yet.
+  const auto outside = [&](const T* row, std::int64_t i) { return accepted_or_zero(row[i * sx]); };
   const std::int64_t i0 = box.lo[0], i1 = box.hi[0];
   // Second differences along x only where both x neighbours exist.
   const std::int64_t inner0 = std::max<std::int64_t>(i0, 1), inner1 = std::min(i1, box.last[0] - 1);
@@ -208,9 +228,14 @@ void fold_box_differences(const T* origin, Stride sx, std::ptrdiff_t sy, std::pt
       if (j > 0 && j < box.last[1])
         for (std::int64_t i = i0; i <= i1; ++i)
           d[4] = std::max(d[4], std::fabs(at(row + sy, i) - 2.0f * at(row, i) + at(row - sy, i)));
-      if (k > 0 && k < box.last[2])
-        for (std::int64_t i = i0; i <= i1; ++i)
-          d[5] = std::max(d[5], std::fabs(at(row + sz, i) - 2.0f * at(row, i) + at(row - sz, i)));
+      if (k > 0 && k < box.last[2]) {
+        const bool edge = k == box.lo[2] || k == box.hi[2];
+        for (std::int64_t i = i0; i <= i1; ++i) {
+          const float above = edge ? outside(row + sz, i) : at(row + sz, i);
+          const float below = edge ? outside(row - sz, i) : at(row - sz, i);
+          d[5] = std::max(d[5], std::fabs(above - 2.0f * at(row, i) + below));
+        }
+      }
     }
   std::copy(d, d + 6, maxima);
 }

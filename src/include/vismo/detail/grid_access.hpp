@@ -31,7 +31,12 @@ struct GridAccess {
   /// down to 1e-20 cannot overflow (FE_OVERFLOW in a host that traps it);
   /// a power of two changes no bit of the direction.
   float normal_scale[3] = {1, 1, 1};
+  /// The power of two that brings the largest inv_spacing into [0.5, 1):
+  /// a ray's direction in index units per world unit times it has a square
+  /// that stays in float at spacing down to 1e-20 (kernels::index_length).
+  float direction_scale = 1;
 };
+
 
 /// Throws InvalidArgument naming the field when it has no data (a
 /// default-constructed view) or its offsets do not fit the int32 indices
@@ -62,6 +67,7 @@ GridAccess<T> make_grid_access(const FieldView<T>& field) {
   const double largest = std::max({1.0 / field.spacing().x, 1.0 / field.spacing().y, 1.0 / field.spacing().z});
   for (int axis = 0; axis < 3; ++axis)
     a.normal_scale[axis] = static_cast<float>(std::ldexp(1.0 / field.spacing()[axis], -(std::ilogb(largest) + 1)));
+  a.direction_scale = static_cast<float>(std::ldexp(1.0, -(std::ilogb(largest) + 1)));
   return a;
 }
 

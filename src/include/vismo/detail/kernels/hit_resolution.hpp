@@ -222,6 +222,17 @@ inline float sample_lane(const ::vismo::detail::GridAccess<T>& g, const ::vismo:
                       S::mul_add(t, b.dz[i], b.oz[i]));
 }
 
+/// The length of d, a direction in index units per world unit, scaled by
+/// g.direction_scale before it is squared and unscaled after: exact, so its
+/// bits are those of sqrt(d . d), which overflows float at the smallest
+/// spacings (FE_OVERFLOW in a host that traps it).
+template <class O, class T>
+VISMO_INLINE typename O::F index_length(const ::vismo::detail::GridAccess<T>& g, const typename O::F (&d)[3]) {
+  const typename O::F scale = O::set(g.direction_scale);
+  const typename O::F x = d[0] * scale, y = d[1] * scale, z = d[2] * scale;
+  return O::sqrt(x * x + y * y + z * z) / scale;
+}
+
 /// How far each lane's hit at t moves along its ray (o, d) onto the crossing
 /// of the quadratic-corrected interpolant (HitCorrection::quadratic): one
 /// Newton step, -C(t) over the trilinear field's derivative along the ray
@@ -244,22 +255,27 @@ VISMO_INLINE typename O::F quadratic_hit_offsets(const ::vismo::detail::GridAcce
                                                  typename O::F correction, typename O::M& sampled) {
   using F = typename O::F;
   const F zero = O::set(0.0f);
-  const F index_length = O::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  sampled = O::gt(index_length, zero);
+  const F length = index_length<O>(g, d);
+  sampled = O::gt(length, zero);
   // A zero direction samples at t itself (no NaN points reach the gathers).
   // Every division by a value that may be 0 divides by 1 instead where it
   // is, and the lane is not taken: no FE_DIVBYZERO or FE_INVALID.
   const F one = O::set(1.0f);
-  const F half_voxel = O::select(sampled, O::set(0.5f) / O::select(sampled, index_length, one), zero);  // world t per half voxel
-  const F slope = (sample_rays<O>(g, t + half_voxel, o, d) - sample_rays<O>(g, t - half_voxel, o, d)) /
-                  O::select(sampled, O::set(2.0f) * half_voxel, one);
-  const typename O::M sloped = O::ne(slope, zero);
-  // exact negation, then the scalar -C / slope; 0 on a plateau (slope 0), whose 0 / 0 was not taken either
-  const F offset = O::select(sloped, O::set(-1.0f) * correction / O::select(sloped, slope, one), zero);
+  const F half_voxel = O::select(sampled, O::set(0.5f) / O::select(sampled, length, one), zero);  // world t per half voxel
+  // The field's change over the voxel around t. The Newton step moves
+  // -C / change voxels: only a move of at most one voxel is taken, so the
+  // step is divided only where |C| <= |change|, and no quotient can
+  // overflow (a slope per world unit would, for values near float's largest
+  // at small spacing).
+  const F change = sample_rays<O>(g, t + half_voxel, o, d) - sample_rays<O>(g, t - half_voxel, o, d);
+  const typename O::M sloped = O::mask_and(O::ne(change, zero), O::le(O::abs(correction), O::abs(change)));
+  // exact negation, then the scalar -C / change; 0 on a plateau (change 0), whose 0 / 0 was not taken either
+  const F voxels = O::select(sloped, O::set(-1.0f) * correction / O::select(sloped, change, one), zero);
+  const F offset = voxels * (O::set(2.0f) * half_voxel);
   // The world direction is d over inv_spacing (t is world distance).
   const F cosine = n[0] * d[0] / O::set(g.inv_spacing[0]) + n[1] * d[1] / O::set(g.inv_spacing[1]) +
                    n[2] * d[2] / O::set(g.inv_spacing[2]);
-  const F along_voxels = O::abs(offset) * index_length;
+  const F along_voxels = O::abs(offset) * length;
   // False for NaN too (0 / 0 on a plateau).
   const typename O::M small_move =
       O::mask_and(O::le(along_voxels, O::set(1.0f)), O::le(along_voxels * O::abs(cosine), O::set(0.125f)));

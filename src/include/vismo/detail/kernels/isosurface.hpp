@@ -389,20 +389,32 @@ inline float corrected_gap(const ::vismo::detail::GridAccess<T>& g, const ::vism
   return trilinear<S>(g, x, y, z) + quadratic_correction<S>(g, x, y, z) - level;
 }
 
+/// A power of two that brings `largest` (positive, finite) near 1, within
+/// [2^-100, 2^100]: scaling by it is exact.
+inline float unit_scale(float largest) {
+  const int exponent = ::std::min(100, ::std::max(-100, ::std::ilogb(largest)));
+  return ::std::ldexp(1.0f, -exponent);
+}
+
 /// The vertex of the parabola through (t0, g0), (t1, g1), (t2, g2) with
 /// t0 < t1 < t2 and positive gaps, clamped to [t0, t2]; false where the
-/// three points are not convex. The gaps are first scaled by a power of two
-/// (exact, so the vertex's bits are those of the unscaled formula) that
-/// brings the largest near 1: squared distances times gaps near float's
-/// largest would overflow (FE_OVERFLOW in a host that traps it).
+/// three points are not convex. The gaps and the distances from t1 are
+/// first scaled by powers of two (exact, so the vertex's bits are those of
+/// the unscaled formula) that bring the largest of each near 1: squared
+/// distances times gaps overflow float for gaps near float's largest, or for
+/// distances of 1e19 world units at the largest spacing a field may have
+/// (FE_OVERFLOW in a host that traps it).
 inline bool parabola_vertex(float t0, float g0, float t1, float g1, float t2, float g2, float& vertex) {
-  const int exponent = ::std::min(100, ::std::max(-100, ::std::ilogb(::std::max(g0, ::std::max(g1, g2)))));
-  const float scale = ::std::ldexp(1.0f, -exponent);
-  g0 *= scale, g1 *= scale, g2 *= scale;
-  const float p = (t1 - t0) * (g1 - g2), q = (t1 - t2) * (g1 - g0);
+  const float span = ::std::max(t1 - t0, t2 - t1);
+  if (!(span > 0.0f)) return false;  // the three points coincide
+  const float gap_scale = unit_scale(::std::max(g0, ::std::max(g1, g2)));
+  g0 *= gap_scale, g1 *= gap_scale, g2 *= gap_scale;
+  const float t_scale = unit_scale(span);
+  const float before = (t1 - t0) * t_scale, after = (t1 - t2) * t_scale;
+  const float p = before * (g1 - g2), q = after * (g1 - g0);
   const float den = p - q;
   if (!(den < 0.0f)) return false;
-  vertex = ::std::min(t2, ::std::max(t0, t1 - 0.5f * ((t1 - t0) * p - (t1 - t2) * q) / den));
+  vertex = ::std::min(t2, ::std::max(t0, t1 - 0.5f * (before * p - after * q) / den / t_scale));
   return true;
 }
 
@@ -430,7 +442,8 @@ inline void resolve_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::v
     // voxel or more away, and windows of a small step missed it (128
     // spheres R/4: 869 silhouette pixels lost at step 1/4, 115 at 1).
     constexpr float kGrazeReach = 2.0f;
-    const float voxel = 1.0f / ::std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i] + b.dz[i] * b.dz[i]);
+    const float d[3] = {b.dx[i], b.dy[i], b.dz[i]};
+    const float voxel = 1.0f / index_length<::vismo::detail::ScalarLaneOps>(g, d);
     const float reach = ::std::max(b.dt[i], kGrazeReach * voxel);
     const float lo = ::std::max(0.0f, t_low - reach),
                 hi = ::std::max(t_after, ::std::min(t_low + reach, b.t_end[i]));
