@@ -14,21 +14,32 @@
 namespace vismo::detail {
 namespace {
 
-// A colormap over values [lo, hi] on kValueTableSize nodes.
+// Channel c of a ValueTable's rows (0 red, 1 green, 2 blue, 3 extinction)
+// set to value(k) at node k, with each node's difference to the next (taken
+// in float, as interpolating between the two stored values would).
+template <class ValueAt>
+void fill_channel(OwnedValueTable& t, int channel, ValueAt value) {
+  std::vector<float> v(kValueTableSize);
+  for (int k = 0; k < kValueTableSize; ++k) v[static_cast<std::size_t>(k)] = value(k);
+  for (int k = 0; k < kValueTableSize; ++k) {
+    float* row = t.rows.data() + static_cast<std::size_t>(k) * kValueTableRow + 2 * channel;
+    row[0] = v[static_cast<std::size_t>(k)];
+    row[1] = k + 1 < kValueTableSize ? v[static_cast<std::size_t>(k) + 1] - row[0] : 0.0f;
+  }
+}
+
+// A colormap over values [lo, hi] on kValueTableSize nodes (no extinction).
 void fill_colors(OwnedValueTable& t, const Colormap& map, double map_lo, double map_hi, double lo, double hi) {
-  t.red.resize(kValueTableSize);
-  t.green.resize(kValueTableSize);
-  t.blue.resize(kValueTableSize);
+  t.rows.assign(static_cast<std::size_t>(kValueTableSize) * kValueTableRow, 0.0f);
+  std::vector<Color> c(kValueTableSize);
   for (int k = 0; k < kValueTableSize; ++k) {
     const double v = lo + (hi - lo) * k / (kValueTableSize - 1);
-    const Color c = map.at((v - map_lo) / (map_hi - map_lo));
-    t.red[static_cast<std::size_t>(k)] = c.r;
-    t.green[static_cast<std::size_t>(k)] = c.g;
-    t.blue[static_cast<std::size_t>(k)] = c.b;
+    c[static_cast<std::size_t>(k)] = map.at((v - map_lo) / (map_hi - map_lo));
   }
-  t.view.red = t.red.data();
-  t.view.green = t.green.data();
-  t.view.blue = t.blue.data();
+  fill_channel(t, 0, [&](int k) { return c[static_cast<std::size_t>(k)].r; });
+  fill_channel(t, 1, [&](int k) { return c[static_cast<std::size_t>(k)].g; });
+  fill_channel(t, 2, [&](int k) { return c[static_cast<std::size_t>(k)].b; });
+  t.view.rows = t.rows.data();
   t.view.size = kValueTableSize;
   t.view.lo = static_cast<float>(lo);
   t.view.nodes_per_value = static_cast<float>((kValueTableSize - 1) / (hi - lo));
@@ -113,11 +124,9 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
     const double lo = tf.extinction.front().value, hi = tf.extinction.back().value;
     OwnedValueTable& t = plan.transfer;
     fill_colors(t, tf.colormap, tf.range_lo, tf.range_hi, lo, hi);
-    t.extinction.resize(kValueTableSize);
-    for (int k = 0; k < kValueTableSize; ++k)
-      t.extinction[static_cast<std::size_t>(k)] =
-          static_cast<float>(tf.extinction_at(lo + (hi - lo) * k / (kValueTableSize - 1)));
-    t.view.extinction = t.extinction.data();
+    fill_channel(t, 3, [&](int k) {
+      return static_cast<float>(tf.extinction_at(lo + (hi - lo) * k / (kValueTableSize - 1)));
+    });
     // Where the table can be non-zero: between stops with extinction, widened
     // by one table cell (interpolation reaches that far).
     const double cell = (hi - lo) / (kValueTableSize - 1);

@@ -33,7 +33,7 @@ bool needs_scene_marcher(const Scene& scene);
 
 /// A ValueTable with its storage.
 struct OwnedValueTable {
-  std::vector<float> red, green, blue, extinction;
+  std::vector<float> rows;
   ValueTable view;
 };
 

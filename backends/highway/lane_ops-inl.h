@@ -97,9 +97,17 @@ struct HighwayLaneOps {
   /// Writes first_index + k for each lane k set in m, ascending, to out and
   /// returns how many: the event list of the block-skipping kernel. May
   /// write all kLanes entries (CompressStore), which the padded list absorbs.
+  /// Compressed in a register and stored whole (the contract allows kLanes
+  /// entries): AVX-512's compressing store to memory is microcoded on AMD
+  /// cores, and Highway's Iota fills a stack buffer lane by lane, which the
+  /// vector load then waits for.
   static HWY_INLINE std::size_t store_lane_indices(M m, std::int32_t first_index, std::int32_t* out) {
     const DI di;
-    return hn::CompressStore(hn::Iota(di, first_index), hn::RebindMask(di, m), di, out);
+    alignas(64) static constexpr std::int32_t kLaneNumbers[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    static_assert(kLanes <= 16, "lane numbers for up to 16 lanes");
+    const auto mask = hn::RebindMask(di, m);
+    hn::StoreU(hn::Compress(hn::Load(di, kLaneNumbers) + hn::Set(di, first_index), mask), di, out);
+    return hn::CountTrue(di, mask);
   }
   static HWY_INLINE F select(M m, F yes, F no) { return hn::IfThenElse(m, yes, no); }
 
@@ -183,6 +191,68 @@ struct HighwayLaneOps {
     }
   }
 #endif
+
+  /// Row `row` of a table of rows of 8 floats, as 4 pairs (ScalarLaneOps),
+  /// in place of two gathers per pair: AVX-512 loads each lane's whole row
+  /// and transposes; other vector targets load one 64-bit pair per lane
+  /// (as the corner fetch above) and split it into even and odd floats.
+  static HWY_INLINE void gather_row_pairs(const float* rows, I row, F (&even)[4], F (&odd)[4]) {
+    const DF df;
+#if HWY_TARGET == HWY_SCALAR
+    const I first = hn::ShiftLeft<3>(row);
+    for (int p = 0; p < 4; ++p) {
+      even[p] = hn::GatherIndex(df, rows, first + hn::Set(DI(), 2 * p));
+      odd[p] = hn::GatherIndex(df, rows, first + hn::Set(DI(), 2 * p + 1));
+    }
+#elif HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+    // One 256-bit load per lane (lane m in the lower half of vector m, lane
+    // m + 8 in its upper half), then an 8 x 8 transpose within each half,
+    // all in registers.
+    const hn::Half<DF> dh;
+    const hn::Repartition<double, DF> dd;
+    alignas(64) std::int32_t offset[kLanes];
+    hn::Store(hn::ShiftLeft<3>(row), DI(), offset);
+    F x[8];
+    for (int m = 0; m < 8; ++m) x[m] = hn::Combine(df, hn::LoadU(dh, rows + offset[m + 8]), hn::LoadU(dh, rows + offset[m]));
+    // Per 128-bit block: floats k of rows h..h+3 (lower half) and h+8..h+11.
+    const auto pairs_lower = [&](F a, F b) { return hn::BitCast(df, hn::InterleaveLower(dd, hn::BitCast(dd, a), hn::BitCast(dd, b))); };
+    const auto pairs_upper = [&](F a, F b) { return hn::BitCast(df, hn::InterleaveUpper(dd, hn::BitCast(dd, a), hn::BitCast(dd, b))); };
+    __m512 u[8];
+    for (int h = 0; h < 8; h += 4) {
+      const F t0 = hn::InterleaveLower(df, x[h], x[h + 1]), t1 = hn::InterleaveUpper(df, x[h], x[h + 1]);
+      const F t2 = hn::InterleaveLower(df, x[h + 2], x[h + 3]), t3 = hn::InterleaveUpper(df, x[h + 2], x[h + 3]);
+      u[h] = pairs_lower(t0, t2).raw;      // floats 0 and 4 of rows h..h+3
+      u[h + 1] = pairs_upper(t0, t2).raw;  // floats 1 and 5
+      u[h + 2] = pairs_lower(t1, t3).raw;  // floats 2 and 6
+      u[h + 3] = pairs_upper(t1, t3).raw;  // floats 3 and 7
+    }
+    const __m512i first_four = _mm512_setr_epi32(0, 1, 2, 3, 16, 17, 18, 19, 8, 9, 10, 11, 24, 25, 26, 27);
+    const __m512i last_four = _mm512_setr_epi32(4, 5, 6, 7, 20, 21, 22, 23, 12, 13, 14, 15, 28, 29, 30, 31);
+    F column[8];
+    for (int c = 0; c < 4; ++c) {
+      column[c] = F{_mm512_permutex2var_ps(u[c], first_four, u[c + 4])};
+      column[c + 4] = F{_mm512_permutex2var_ps(u[c], last_four, u[c + 4])};
+    }
+    for (int p = 0; p < 4; ++p) {
+      even[p] = column[2 * p];
+      odd[p] = column[2 * p + 1];
+    }
+#else
+    const hn::Repartition<std::uint64_t, DF> du64;
+    alignas(64) std::int32_t offset[kLanes];
+    hn::Store(hn::ShiftLeft<3>(row), DI(), offset);
+    alignas(64) std::uint64_t pairs[4][kLanes];
+    for (int p = 0; p < 4; ++p)
+      for (std::size_t l = 0; l < kLanes; ++l) std::memcpy(&pairs[p][l], rows + offset[l] + 2 * p, 8);
+    for (int p = 0; p < 4; ++p) {
+      const F lo = hn::BitCast(df, hn::Load(du64, pairs[p]));
+      const F hi = hn::BitCast(df, hn::Load(du64, pairs[p] + kLanes / 2));
+      // Little endian: a pair's first float is the even one.
+      even[p] = hn::ConcatEven(df, hi, lo);
+      odd[p] = hn::ConcatOdd(df, hi, lo);
+    }
+#endif
+  }
 
   template <class Batch>
   static HWY_INLINE std::size_t remove_finished(Batch& b) {

@@ -17,6 +17,7 @@
 #include "march_cases.hpp"
 #include "sphere_renders.hpp"
 #include "vismo/detail/active_run_search.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
 #include "vismo/field.hpp"
 #include "vismo/detail/ray_batch.hpp"
 
@@ -102,6 +103,34 @@ void StoreLaneIndicesListsSetLanes() {
   }
 }
 
+// The transfer function's row fetch: every lane its own row's 4 pairs,
+// rows repeated and in any order, as the scalar reference reads them.
+void GatherRowPairsMatchesScalar() {
+  using O = HighwayLaneOps;
+  constexpr int kRows = 37;
+  std::vector<float> rows(kRows * 8);
+  for (std::size_t k = 0; k < rows.size(); ++k) rows[k] = static_cast<float>(k) + 0.25f;
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<std::int32_t> any_row(0, kRows - 1);
+  for (int round = 0; round < 100; ++round) {
+    alignas(64) std::int32_t row[O::kLanes];
+    for (std::size_t l = 0; l < O::kLanes; ++l) row[l] = round == 0 ? kRows - 1 : any_row(rng);
+    O::F even[4], odd[4];
+    O::gather_row_pairs(rows.data(), O::load(row), even, odd);
+    for (int p = 0; p < 4; ++p) {
+      alignas(64) float got_even[O::kLanes], got_odd[O::kLanes];
+      O::store(even[p], got_even);
+      O::store(odd[p], got_odd);
+      for (std::size_t l = 0; l < O::kLanes; ++l) {
+        ::vismo::detail::ScalarLaneOps::F want_even[4], want_odd[4];
+        ::vismo::detail::ScalarLaneOps::gather_row_pairs(rows.data(), row[l], want_even, want_odd);
+        ASSERT_EQ(got_even[l], want_even[p]) << "pair " << p << ", lane " << l << ", row " << row[l];
+        ASSERT_EQ(got_odd[l], want_odd[p]) << "pair " << p << ", lane " << l << ", row " << row[l];
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace HWY_NAMESPACE
 }  // namespace vismo::detail
@@ -115,6 +144,7 @@ class HighwayTargets : public hwy::TestWithParamTarget {};
 HWY_TARGET_INSTANTIATE_TEST_SUITE_P(HighwayTargets);
 HWY_EXPORT_AND_TEST_P(HighwayTargets, RemoveFinishedEqualsScalar);
 HWY_EXPORT_AND_TEST_P(HighwayTargets, StoreLaneIndicesListsSetLanes);
+HWY_EXPORT_AND_TEST_P(HighwayTargets, GatherRowPairsMatchesScalar);
 
 // Targets whose MulAdd is a fused multiply-add; the others must reproduce
 // the scalar backend bit for bit.

@@ -66,6 +66,15 @@ struct ScalarLaneOps {
   static VISMO_INLINE F gather(const T* base, I index) {
     return static_cast<F>(base[index]);
   }
+  /// Row `row` of a table of rows of 8 floats, as 4 pairs: pair p's first
+  /// float (2p) in even[p], its second (2p + 1) in odd[p].
+  static VISMO_INLINE void gather_row_pairs(const float* rows, I row, F (&even)[4], F (&odd)[4]) {
+    const float* r = rows + 8 * static_cast<std::ptrdiff_t>(row);
+    for (int p = 0; p < 4; ++p) {
+      even[p] = r[2 * p];
+      odd[p] = r[2 * p + 1];
+    }
+  }
   /// The field at the 8 corners of each lane's cell (x bit 0, y bit 1, z bit
   /// 2 of the corner number); `index` is the offset of corner 0.
   template <class T>

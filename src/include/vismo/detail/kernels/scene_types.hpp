@@ -19,14 +19,20 @@ inline constexpr int kMaxTranslucentSlices = 4;
 /// error is at most |slope change| * h / 4 (h = table span / (size - 1)).
 inline constexpr int kValueTableSize = 4096;
 
+/// Floats per node of a ValueTable: red, green, blue and extinction, each
+/// as its value at the node and its difference to the next node.
+inline constexpr int kValueTableRow = 8;
+
 /// A function of the field value resampled on kValueTableSize equidistant
-/// nodes: node k holds the value at lo + k / nodes_per_value.
+/// nodes: node k holds the value at lo + k / nodes_per_value. Row k holds
+/// every channel's value at node k and its difference to node k + 1 (0 at
+/// the last node), so that one lookup fetches all four channels at both
+/// ends of a table cell as one contiguous row (kernels/volume.hpp,
+/// table_lookup).
 struct ValueTable {
-  const float* red = nullptr;
-  const float* green = nullptr;
-  const float* blue = nullptr;
-  /// Extinction per unit distance (transfer functions only; null for colormaps).
-  const float* extinction = nullptr;
+  /// size rows of kValueTableRow floats: red, d red, green, d green, blue,
+  /// d blue, extinction per unit distance, d extinction (colormaps: 0).
+  const float* rows = nullptr;
   int size = 0;
   float lo = 0.0f;
   float nodes_per_value = 1.0f;

@@ -32,9 +32,9 @@
 VISMO_KERNEL_BEGIN
 
 /// The table's colour (and, when `extinction` is given, extinction) at
-/// `value`, linearly interpolated between nodes. Colour clamps to the end
-/// nodes; extinction is zero outside the table, as the transfer function is
-/// outside its stops.
+/// `value`, linearly interpolated between nodes from one row per lane
+/// (ValueTable). Colour clamps to the end nodes; extinction is zero outside
+/// the table, as the transfer function is outside its stops.
 template <class O>
 VISMO_INLINE void table_lookup(const ::vismo::detail::ValueTable& t, typename O::F value, typename O::F& red,
                                typename O::F& green, typename O::F& blue, typename O::F* extinction) {
@@ -44,18 +44,14 @@ VISMO_INLINE void table_lookup(const ::vismo::detail::ValueTable& t, typename O:
   const F xc = O::min(O::max(x, O::set(0.0f)), top);
   const F cell = O::min(O::floor(xc), O::set(static_cast<float>(t.size - 2)));
   const F w = xc - cell;
-  const typename O::I i0 = O::to_int(cell);
-  const typename O::I i1 = i0 + O::set_int(1);
-  const auto lerp = [&](const float* table) {
-    const F a = O::gather(table, i0), b = O::gather(table, i1);
-    return O::mul_add(w, b - a, a);
-  };
-  red = lerp(t.red);
-  green = lerp(t.green);
-  blue = lerp(t.blue);
+  F at_node[4], to_next[4];
+  O::gather_row_pairs(t.rows, O::to_int(cell), at_node, to_next);
+  red = O::mul_add(w, to_next[0], at_node[0]);
+  green = O::mul_add(w, to_next[1], at_node[1]);
+  blue = O::mul_add(w, to_next[2], at_node[2]);
   if (extinction != nullptr) {
     const typename O::M inside = O::mask_and(O::ge(x, O::set(0.0f)), O::le(x, top));
-    *extinction = O::select(inside, lerp(t.extinction), O::set(0.0f));
+    *extinction = O::select(inside, O::mul_add(w, to_next[3], at_node[3]), O::set(0.0f));
   }
 }
 
