@@ -243,13 +243,32 @@ Surfaces surfaces_of(const Scene& scene, const Camera& camera) {
   return s;
 }
 
+// Where a block's crossings are searched: its box, and for a placed
+// block (whose lattice march keeps the hits its half-open region holds,
+// global_frame.hpp, whose crossing may lie just across its face) a voxel
+// beyond each face its ghost layers cover, within the global domain.
+template <class T>
+Box3 polish_box(const FieldView<T>& view) {
+  Box3 box = view.bounds();
+  if (!view.placement()) return box;
+  const GridPlacement& p = *view.placement();
+  for (int a = 0; a < 3; ++a) {
+    const double h = view.spacing()[a];
+    const double lo = view.origin()[a] - static_cast<double>(p.offset[a]) * h;
+    const double hi = lo + static_cast<double>(p.global[a] - 1 + (p.periodic[a] ? 1 : 0)) * h;
+    if (view.ghost_below(a) > 0) box.lo[a] = std::max(lo, box.lo[a] - h);
+    if (view.ghost_above(a) > 0) box.hi[a] = std::min(hi, box.hi[a] + h);
+  }
+  return box;
+}
+
 AnyPolishBlock polish_block(const AnyField& any) {
   return std::visit(
       [](const auto& view) -> AnyPolishBlock {
         using T = typename std::decay_t<decltype(view)>::value_type;
         const Vec3d h = view.spacing();
         return PolishBlock<T>{
-            view.bounds(), view.origin(), {1.0 / h.x, 1.0 / h.y, 1.0 / h.z}, DoubleInterpolant<T>(view)};
+            polish_box(view), view.origin(), {1.0 / h.x, 1.0 / h.y, 1.0 / h.z}, DoubleInterpolant<T>(view)};
       },
       any);
 }

@@ -1,6 +1,7 @@
 // Planning of mixed scenes: fields, transfer and colour tables, block survey.
 #include "mixed_scene.hpp"
 
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,6 +10,7 @@
 #include "require.hpp"
 #include "vismo/error.hpp"
 #include "vismo/detail/float_bits.hpp"
+#include "vismo/detail/global_frame.hpp"
 #include "vismo/detail/grid_access.hpp"
 
 namespace vismo::detail {
@@ -252,8 +254,11 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
           else
             for (std::size_t m = 0; m < marks.size(); ++m) b.active_cells[m] |= marks[m];
         }
-        b.grids = grids;
         b.frame = BlockFrame{first.bounds(), first.origin(), first.spacing()};
+        // Placed blocks of isosurface scenes march in the global frame.
+        if (levels_alone && first.placement())
+          enter_global_frame(first, p.iso.refinement != kExactRefinement, b.frame, grids.field[0]);
+        b.grids = grids;
       },
       fields.front());
   b.table = tables.front();

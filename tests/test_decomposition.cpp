@@ -224,15 +224,59 @@ TEST(DisjointDecomposition, SolvedOpaqueHitsWithTwoGhostLayersMatchWithinOneLeve
     }
 }
 
-// Float marching restarts each ray at every block it enters, and at every
-// run of active macro cells, whose cells are counted from each block's own
-// first node: so sample positions (and with them refined hits and "over"
-// sums) move by rounding, in the crossing band and, less, outside it (rays
-// that stay in one block but start their runs elsewhere than in the
-// assembled grid). One high ghost layer leaves the gap cell's normals
-// one-sided. Measured bounds, the band and the rest each on its own, so that
-// a seam (a missing or doubled cell: 100-235/255 over hundreds of pixels)
-// cannot hide in either.
+// Isosurface scenes of placed blocks (and of the assembled grid, whose
+// placement covers it) march the global lattice (global_frame.hpp): every
+// block samples a ray at the same points with the same float operations,
+// marches the step that straddles its face whole, and keeps the hits its
+// half-open region holds. With two high ghost layers (the samples of a
+// straddling step, and the gap cell's central normals) opaque and
+// translucent isosurfaces are those of the assembled grid, in the crossing
+// band and outside it; opaque ones bit for bit, colour and depth.
+// (Without the near-miss checks of HitCorrection::quadratic: see below.)
+TEST(DisjointDecomposition, LatticeMarchedIsosurfacesWithTwoHighGhostLayersMatchTheAssembledGrid) {
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      if (l.ghost_hi < 2) continue;
+      const DecomposedField f = make_field(l, c);
+      for (const bool translucent : {false, true}) {
+        Scene s = vismo::testing::test_scene(translucent, kWidth, kHeight);
+        s.options.hit_correction = HitCorrection::none;
+        const auto d = compare(f, s);
+        EXPECT_GT(d.band_pixels, 100u) << name_of(l, c);
+        EXPECT_EQ(d.differing, 0u) << name_of(l, c) << (translucent ? " translucent: " : " opaque: ") << describe(d);
+        if (translucent) continue;
+        const auto bits = vismo::testing::compare_images(render_local(f.blocks(), s).image,
+                                                         render_local({f.reference()}, s).image);
+        EXPECT_TRUE(bits.bitwise()) << name_of(l, c) << ": " << bits.rgba_mismatches << " channels, "
+                                    << bits.depth_mismatches << " depths differ";
+      }
+    }
+}
+
+// The near-miss checks of HitCorrection::quadratic (the default) are not
+// yet the assembled grid's: their margin is each block's own bound of the
+// correction over its active cells, and a check needs the sample before
+// it in the same run, whose runs differ between blocks. Measured on the
+// layouts with two high ghost layers: at most 3 pixels of an image, a
+// grazing ray's silhouette pixel, up to 17/255.
+TEST(DisjointDecomposition, NearMissChecksOfOpaqueIsosurfacesStayWithinMeasuredBounds) {
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      if (l.ghost_hi < 2) continue;
+      const auto d = compare(make_field(l, c), vismo::testing::test_scene(false, kWidth, kHeight));
+      EXPECT_LE(d.differing, 4u) << name_of(l, c) << ": " << describe(d);
+      EXPECT_LE(d.max_levels, 24) << name_of(l, c) << ": " << describe(d);
+    }
+}
+
+// What the lattice march cannot make equal, measured, the band and the
+// rest each on its own, so that a seam (a missing or doubled cell:
+// 100-235/255 over hundreds of pixels) cannot hide in either: one high
+// ghost layer leaves the straddling step's far sample and the gap cell's
+// normals one-sided (opaque: up to 11 % of the band); the near-miss checks
+// above (translucent scenes meet many grazing levels: up to 27 % of the
+// band, up to 61/255); volumes, which march in each block's own frame and
+// integrate the step that straddles a block face as two pieces.
 TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {

@@ -24,8 +24,9 @@ using vismo::detail::RayBatch;
 using vismo::detail::RayQueue;
 
 // Visiting order of RayBatch::for_each_field, for readable failure messages only.
-const char* const kFieldNames[] = {"ox", "oy", "oz",    "dx", "dy", "dz", "t_exit", "pixel", "t_end", "dt", "t_base",
-                                   "t",  "f",  "state", "r",  "g",  "b",  "a",      "depth", "nx",    "ny", "nz"};
+const char* const kFieldNames[] = {"ox", "oy", "oz", "dx",         "dy",    "dz", "t_exit", "pixel",
+                                   "t_end", "dt", "t_base", "t_stop", "t", "f", "step_index", "state",
+                                   "r",  "g",  "b",  "a",          "depth", "nx", "ny",     "nz"};
 
 std::string field_name(std::size_t k) {
   return k < std::size(kFieldNames) ? kFieldNames[k] : "field #" + std::to_string(k);
@@ -438,7 +439,7 @@ TEST(RayFields, RefillCopiesEveryQueuedField) {
         ++fields;
       },
       queue, *batch);
-  EXPECT_EQ(fields, 11u);
+  EXPECT_EQ(fields, 12u);
 }
 
 }  // namespace

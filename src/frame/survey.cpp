@@ -3,10 +3,12 @@
 // marks; blocks side by side on the threads when there are enough of them.
 #include "frame/survey.hpp"
 
+
 #include <algorithm>
 
 #include "frame/survey_cache.hpp"
 #include "thread_count.hpp"
+#include "vismo/detail/global_frame.hpp"
 #include "vismo/detail/visibility.hpp"
 
 namespace vismo::detail {
@@ -58,6 +60,7 @@ PreparedBlock prepare_block(const ScenePlan& plan, const FieldSet& set, const Su
   b.grids = m.grids;
   b.params = m.params;
   finish_active_marks(b, camera, search_runs, options.surveys);
+  if (b.frame.lattice) enter_global_frame(b.frame, b.active);
   // The isosurface kernel reads its bounds from the traversal's grid.
   if (b.params.adaptive)
     std::copy(b.params.max_difference[0], b.params.max_difference[0] + 3, b.active.max_difference);

@@ -6,9 +6,13 @@ if(TARGET synthetic_spheres)
            COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:synthetic_spheres>
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_keys.cmake)
   # --ownership disjoint renders what the shared layout renders: the same
-  # nodes, the same blocks' boxes, so the same marches and hits. Bitwise,
-  # float or double hits, wherever no surface meets a rank face (--s 1), and
-  # with unshaded surfaces cut by the face (--s 1.5 --normals none). Shaded,
+  # nodes, the same blocks' boxes. Its blocks have a placement, so their
+  # isosurfaces march the global lattice (docs/compositing.md) where the
+  # shared layout's march in each block's own frame: float hits move by
+  # rounding (iso_g*: measured 21 pixels of 5,686, up to 22/255, coverage
+  # equal, at ghost 1 and 2, in one process and at 2 ranks alike). Bitwise
+  # for hits solved in double, for volumes and slices, and for the unshaded
+  # surfaces cut by the face (--s 1.5 --normals none). Shaded,
   # the cut surface's normals differ in the pixel columns straddling the
   # face: there the field has a crease (each lattice cell's own sphere), the
   # shared layout takes one-sided differences and disjoint ghosts central
@@ -22,8 +26,8 @@ if(TARGET synthetic_spheres)
     list(APPEND launches mpi2)
   endif()
   set(layout_cases
-      "iso_g1|1|0|0|--view oblique"
-      "iso_g2|2|0|0|--view oblique"
+      "iso_g1|1|32|24|--view oblique"
+      "iso_g2|2|32|24|--view oblique"
       "iso_double_g2|2|0|0|--view oblique --arithmetic double"
       "cut_unshaded_g2|2|0|0|--s 1.5 --view front --normals none --arithmetic double"
       "cut_unshaded_g1|1|0|0|--s 1.5 --view front --normals none"

@@ -112,7 +112,7 @@ void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const 
     std::size_t next = 0;
     batch->refill(queue, next);
     while (batch->size > 0) {
-      vismo::detail::kernels::iso_step<S, false>(grid, problem.iso, problem.active.max_difference, 0.0f, *batch);
+      vismo::detail::kernels::iso_step<S, false, false>(grid, problem.iso, problem.active.max_difference, 0.0f, *batch);
       *copy = *batch;
       vismo::detail::kernels::resolve_events<S>(grid, problem.active, problem.iso, *batch, *single, sink[0], listed);
       for (std::size_t e = 0; e < copy->event_count; ++e) {

@@ -457,6 +457,11 @@ struct ActiveGrid {
   /// wide_run in bits 16-23 (pack_skip_words), which SIMD traversals
   /// gather (Highway gathers no bytes). Needed by `search_runs`.
   const std::int32_t* skip_words = nullptr;
+  /// A lattice march's rays have their origins in global grid units: the
+  /// block's first node is here (GridAccess::node_offset); 0 otherwise.
+  float node_offset[3] = {0, 0, 0};
+  /// The isosurface march steps on the global lattice (global_frame.hpp).
+  bool lattice = false;
   /// Optional: a batched next_active_run that agrees with it bit for bit
   /// (a SIMD one); find_active_runs() runs it when `skip_words` is set.
   ActiveRunSearch search_runs = nullptr;

@@ -31,7 +31,30 @@ struct GridAccess {
   /// down to 1e-20 cannot overflow (FE_OVERFLOW in a host that traps it);
   /// a power of two changes no bit of the direction.
   float normal_scale[3] = {1, 1, 1};
+  /// The block's first node in the global frame of a lattice march
+  /// (global_frame.hpp): points come in global grid units and lose this
+  /// integer offset before sampling, exactly (the trilinear weights are
+  /// the assembled grid's). 0 for a block marching in its own frame.
+  float node_offset[3] = {0, 0, 0};
+  /// The half-open region [own_lo, own_hi) in global grid units (infinite
+  /// at the global domain's faces) whose hits this block records in a
+  /// lattice march: a straddling step's hit is found by every block that
+  /// marches it, and kept by exactly one. Unused without `lattice`.
+  float own_lo[3] = {0, 0, 0};
+  float own_hi[3] = {0, 0, 0};
+  bool lattice = false;  ///< the isosurface march runs on the global lattice (global_frame.hpp)
 };
+
+/// Whether the block records a hit at global point (x, y, z): always in a
+/// block's own frame; in a lattice march, where its half-open region holds it.
+template <class T>
+inline bool owns_point(const GridAccess<T>& g, float x, float y, float z) {
+  if (!g.lattice) return true;
+  const float p[3] = {x, y, z};
+  for (int a = 0; a < 3; ++a)
+    if (!(p[a] >= g.own_lo[a] && p[a] < g.own_hi[a])) return false;
+  return true;
+}
 
 /// Throws InvalidArgument naming the field when it has no data (a
 /// default-constructed view) or its offsets do not fit the int32 indices

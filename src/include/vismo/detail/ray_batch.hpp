@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -50,6 +51,9 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   // --- marching state ---
   alignas(64) float t[kPadded];  ///< t of the latest sample
   alignas(64) float f[kPadded];  ///< field value at t
+  /// A lattice march's index k of the latest sample, t = fl(k * dt)
+  /// (global_frame.hpp); unused otherwise.
+  alignas(64) float step_index[kPadded];
   alignas(64) std::int32_t state[kPadded];
   // --- what the ray has gathered: premultiplied colour, first hit ---
   alignas(64) float r[kPadded];
@@ -91,7 +95,7 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   template <class Visit>
   void for_each_field(Visit&& visit) {
     for_each_queued_field(visit, *this);
-    visit(t); visit(f); visit(state);
+    visit(t); visit(f); visit(step_index); visit(state);
     visit(r); visit(g); visit(b); visit(a); visit(depth); visit(nx); visit(ny); visit(nz);
   }
 
@@ -111,6 +115,9 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
       // The first step lands on the start of the first active run; a NaN
       // "previous value" makes every crossing test of that step false.
       t[i] = queue.t_start[q + (i - s)] - this->dt[i];
+      // A lattice march's first sample is the last lattice point at or
+      // before the run's start (queue.t_start >= 0, dt > 0).
+      step_index[i] = std::floor(queue.t_start[q + (i - s)] / this->dt[i]) - 1.0f;
       f[i] = std::numeric_limits<float>::quiet_NaN();
       state[i] = kLaneLive;
       r[i] = g[i] = b[i] = a[i] = 0.0f;

@@ -78,6 +78,9 @@ struct QueuedRayFields : RaySegment<Storage> {
   alignas(Storage::kAlignment) Array<float> t_end;   ///< end of the run of active cells being marched
   alignas(Storage::kAlignment) Array<float> dt;      ///< world step = step in voxels / |d|
   alignas(Storage::kAlignment) Array<float> t_base;  ///< world distance from the eye to the entry
+  /// Where samples and hit corrections stop: t_exit, or in a lattice march
+  /// (global_frame.hpp) the ray's exit from the global domain.
+  alignas(Storage::kAlignment) Array<float> t_stop;
 };
 
 /// Calls visit(field of rays...) for each RaySegment field, the same field
@@ -102,6 +105,7 @@ void for_each_queued_field(Visit&& visit, Rays&... rays) {
   visit(rays.t_end...);
   visit(rays.dt...);
   visit(rays.t_base...);
+  visit(rays.t_stop...);
 }
 
 }  // namespace vismo::detail

@@ -40,8 +40,10 @@ struct RayQueue : QueuedRayFields<VectorArrays> {
     for_each_queued_field([n](auto& field) { field.resize(n); }, *this);
     t_start.resize(n);
   }
-  /// Appends one ray; reserve() must have made room.
-  void append(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base) {
+  /// Appends one ray; reserve() must have made room. `stop` is its t_stop
+  /// (NaN: its exit).
+  void append(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base,
+              float stop = std::numeric_limits<float>::quiet_NaN()) {
     const std::size_t i = count_++;
     set_segment(i, o, d, exit);
     pixel[i] = p;
@@ -49,11 +51,13 @@ struct RayQueue : QueuedRayFields<VectorArrays> {
     t_end[i] = end;
     dt[i] = step;
     t_base[i] = base;
+    t_stop[i] = stop == stop ? stop : exit;
   }
   /// reserve(size() + 1) then append(): for callers that do not know the count.
-  void push_back(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base) {
+  void push_back(std::int32_t p, Vec3f o, Vec3f d, float start, float end, float exit, float step, float base,
+                 float stop = std::numeric_limits<float>::quiet_NaN()) {
     if (count_ == pixel.size()) reserve(2 * count_ + 16);
-    append(p, o, d, start, end, exit, step, base);
+    append(p, o, d, start, end, exit, step, base, stop);
   }
 
  private:
@@ -61,11 +65,19 @@ struct RayQueue : QueuedRayFields<VectorArrays> {
 };
 
 /// Where a block sits: world p maps to index space (p - origin) / spacing,
-/// and the block covers `box` (world).
+/// and the block covers `box` (world). With `lattice` (a block with a
+/// GridPlacement in an isosurface scene) its rays are set up in the global
+/// frame instead (global_frame.hpp): origin at their entry into `domain`
+/// (the global grid's world box, whose low corner is global node 0), in
+/// global grid units, the block's first node being `node_offset` there.
 struct BlockFrame {
   Box3 box;
   Vec3d origin;
   Vec3d spacing;
+  bool lattice = false;
+  bool lattice_steps = false;  ///< and steps on the lattice (not the exact mode's cell walk)
+  Box3 domain{};
+  Vec3d node_offset{};
 };
 
 /// Intersects a ray with the closed box: on a hit, [t_enter, t_exit] is the
@@ -216,6 +228,46 @@ inline void setup_row_rays(const Camera& camera, int width, int height, const Bl
   }
 }
 
+/// What the lattice set-up adds to a row's rays (RowRays): the global
+/// origin, and where the ray enters the block and leaves the domain (t in
+/// the global frame).
+struct LatticeRows {
+  float ox[RowRays::kPadded], oy[RowRays::kPadded], oz[RowRays::kPadded];
+  float t_in[RowRays::kPadded];
+  float t_stop[RowRays::kPadded];
+};
+
+/// setup_row_rays in the global frame of `block` (BlockFrame::lattice,
+/// global_frame.hpp):
+/// rows' segments hold the block's own origin (O minus the node offset, as
+/// block_origin() takes it, for the run searches over its macro cells) and
+/// t_exit, the block's exit, in the global frame; t_enter is the world
+/// distance to the domain's entry (the rays' t_base). One ray at a time in
+/// double, for every block alike.
+inline void setup_lattice_rows(const Camera& camera, int width, int height, const BlockFrame& block,
+                               float step_voxels, int y, std::size_t count, RowRays& rows, LatticeRows& lattice) {
+  const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
+  for (std::size_t k = 0; k < count; ++k) {
+    const Ray ray = camera.ray(rows.x[k] + 0.5, y + 0.5, width, height);
+    double t0 = 0.0, t1 = 0.0, g0 = 0.0, g1 = 0.0;
+    rows.hit[k] = intersect_box(ray, block.box, t0, t1) && intersect_box(ray, block.domain, g0, g1) ? 1 : 0;
+    if (rows.hit[k] == 0) continue;
+    const Vec3f o = vec_cast<float>(mul(ray.origin + ray.direction * g0 - block.domain.lo, inv_spacing));
+    const Vec3d d = mul(ray.direction, inv_spacing);
+    const float stop = static_cast<float>(g1 - g0);
+    const Vec3f offset = vec_cast<float>(block.node_offset);
+    rows.t_enter[k] = g0;
+    rows.set_segment(k, {o.x - offset.x, o.y - offset.y, o.z - offset.z}, vec_cast<float>(d),
+                     std::min(static_cast<float>(t1 - g0), stop));
+    rows.dt[k] = static_cast<float>(step_voxels / length(d));
+    lattice.ox[k] = o.x;
+    lattice.oy[k] = o.y;
+    lattice.oz[k] = o.z;
+    lattice.t_in[k] = static_cast<float>(std::max(0.0, t0 - g0));
+    lattice.t_stop[k] = stop;
+  }
+}
+
 /// Appends to `queue` the rays of the pixels in `rect` that meet an active
 /// macro cell of the block (`active`; the whole box counts when it has one
 /// cell), skipping pixels whose `near` bound (when given, covering `rect`)
@@ -236,6 +288,7 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
   // Zeroed once per call (not per row): GCC cannot see that the set-up
   // writes every ray read below (-Wmaybe-uninitialized).
   RowRays rows{};
+  LatticeRows lattice{};  // a lattice frame's rays (block.lattice)
   float t_near[RowRays::kMax];
   static_assert(RunQueries::kMax >= RowRays::kMax, "a row's rays are searched in one batch");
   RunQueries runs;
@@ -254,7 +307,10 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
         t_near[count++] = bound;
       }
       if (count == 0) continue;
-      setup(camera, width, height, block, step_voxels, y, count, rows);
+      if (block.lattice)
+        setup_lattice_rows(camera, width, height, block, step_voxels, y, count, rows, lattice);
+      else
+        setup(camera, width, height, block, step_voxels, y, count, rows);
       // Then the first-run searches, all of the row's rays at once.
       std::size_t queries = 0;
       for (std::size_t k = 0; k < count; ++k) {
@@ -265,10 +321,14 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
           const double clip = clip_depth[p];
           if (!(clip > rows.t_enter[k])) continue;
           t_exit = std::min(t_exit, static_cast<float>(clip - rows.t_enter[k]));
+          // A lattice ray stops at the domain's exit or at the slice.
+          lattice.t_stop[k] = std::min(lattice.t_stop[k], static_cast<float>(clip - rows.t_enter[k]));
         }
         // The bound is a lower bound already (render.cpp leaves a margin);
         // before the entry the search starts at the entry.
-        const float t_from = std::max(0.0f, static_cast<float>(static_cast<double>(t_near[k]) - rows.t_enter[k]));
+        // (In a lattice frame t_enter is the domain's entry and the block's comes later.)
+        const float t_in = block.lattice ? lattice.t_in[k] : 0.0f;
+        const float t_from = std::max(t_in, static_cast<float>(static_cast<double>(t_near[k]) - rows.t_enter[k]));
         runs.set(queries, {rows.ox[k], rows.oy[k], rows.oz[k]}, {rows.dx[k], rows.dy[k], rows.dz[k]}, t_from, t_exit);
         ray[queries++] = k;
       }
@@ -276,9 +336,12 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       for (std::size_t q = 0; q < queries; ++q) {
         if (runs.found[q] == 0) continue;
         const std::size_t k = ray[q];
-        queue.append(static_cast<std::int32_t>(row + static_cast<std::size_t>(rows.x[k])),
-                     {rows.ox[k], rows.oy[k], rows.oz[k]}, {rows.dx[k], rows.dy[k], rows.dz[k]}, runs.t_start[q],
-                     runs.t_end[q], runs.t_exit[q], rows.dt[k], static_cast<float>(rows.t_enter[k]));
+        const Vec3f origin = block.lattice ? Vec3f{lattice.ox[k], lattice.oy[k], lattice.oz[k]}
+                                           : Vec3f{rows.ox[k], rows.oy[k], rows.oz[k]};
+        const float stop = block.lattice ? lattice.t_stop[k] : std::numeric_limits<float>::quiet_NaN();
+        queue.append(static_cast<std::int32_t>(row + static_cast<std::size_t>(rows.x[k])), origin,
+                     {rows.dx[k], rows.dy[k], rows.dz[k]}, runs.t_start[q], runs.t_end[q], runs.t_exit[q], rows.dt[k],
+                     static_cast<float>(rows.t_enter[k]), stop);
       }
     }
   }

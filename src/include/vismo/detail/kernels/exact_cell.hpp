@@ -29,13 +29,13 @@ CellSpan cell_span(const GridAccess<T>& g, Vec3f o, Vec3f d, float t0, float t_e
   s.t0 = t0;
   float t1 = t_end;
   for (int a = 0; a < 3; ++a) {
-    const float p = o[a] + t0 * d[a];
+    const float p = o[a] + t0 * d[a] - g.node_offset[a];
     float c = std::floor(p);
     if (d[a] < 0.0f && c == p) c -= 1.0f;
     c = std::clamp(c, g.cell_lo[a], g.cell_hi[a]);
     s.cell[a] = static_cast<int>(c);
     if (d[a] != 0.0f) {
-      const float face = d[a] > 0.0f ? c + 1.0f : c;
+      const float face = (d[a] > 0.0f ? c + 1.0f : c) + g.node_offset[a];
       t1 = std::min(t1, (face - o[a]) / d[a]);
     }
   }
@@ -83,7 +83,8 @@ CellCubic cell_cubic(const GridAccess<T>& g, const CellSpan& s, float level) {
   for (int k = 0; k < 8; ++k) q.c[k] = static_cast<double>(g.corner[k][index]) - level;
   q.span = static_cast<double>(s.t1) - s.t0;
   q.t0 = s.t0;
-  for (int a = 0; a < 3; ++a) q.cell[a] = s.cell[a];
+  // The cubic's cell in the rays' frame (global grid units in a lattice march).
+  for (int a = 0; a < 3; ++a) q.cell[a] = s.cell[a] + static_cast<int>(g.node_offset[a]);
   q.o = s.o;
   q.d = s.d;
   for (int k = 0; k < 4; ++k) q.y[k] = q.value(k);

@@ -232,6 +232,8 @@ inline float sample_lane(const ::vismo::detail::GridAccess<T>& g, const ::vismo:
 /// than a voxel along the ray, means a kink or a jump, where the quadratic
 /// model does not hold and the trilinear hit is the better guess: not
 /// taken; nor is one that leaves the block, [0, t_exit] along the ray
+/// (`t_exit`: the lane's t_stop; in a lattice march the domain's, so that
+/// every block takes the same offsets)
 /// (blocks are composited in visibility order, so a hit moved past the
 /// block's exit could hide a nearer hit of the next block in one
 /// decomposition and not in another). `correction` is C at the hit
@@ -277,7 +279,7 @@ inline float quadratic_hit_offset(const ::vismo::detail::GridAccess<T>& g, const
   const float o[3] = {b.ox[i], b.oy[i], b.oz[i]}, d[3] = {b.dx[i], b.dy[i], b.dz[i]};
   const float n[3] = {normal.x, normal.y, normal.z};
   bool sampled = false;
-  const float offset = quadratic_hit_offsets<S>(g, t, b.t_exit[i], o, d, n, correction, sampled);
+  const float offset = quadratic_hit_offsets<S>(g, t, b.t_stop[i], o, d, n, correction, sampled);
   samples += sampled ? 2 : 0;
   return offset;
 }
@@ -346,7 +348,7 @@ inline std::size_t shade_hits(const ::vismo::detail::GridAccess<T>& g, const ::v
                                             O::set(::std::numeric_limits<float>::infinity()))));
     if (O::count_true(first_hit) > 0) {
       M sampled;
-      offset = quadratic_hit_offsets<O>(g, t, O::gather(b.t_exit, lanes), o, d, n, correction, sampled);
+      offset = quadratic_hit_offsets<O>(g, t, O::gather(b.t_stop, lanes), o, d, n, correction, sampled);
       correction_samples = 2 * O::count_true(O::mask_and(first_hit, sampled));
     }
   }
@@ -354,8 +356,11 @@ inline std::size_t shade_hits(const ::vismo::detail::GridAccess<T>& g, const ::v
   for (int a = 0; a < 3; ++a) O::store(n[a], out[1 + a]);
   O::store(shade, out[4]);
   O::store(offset, out[5]);
+  alignas(64) float at[3][O::kLanes];  // the hits' points, for ownership in a lattice march
+  for (int a = 0; a < 3; ++a) O::store(p[a], at[a]);
   for (std::size_t l = 0; l < real; ++l)
-    blend_hit(iso, b, static_cast<std::size_t>(hits.lane[h + l]), out[0][l], hits.surface[h + l],
+    if (::vismo::detail::owns_point(g, at[0][l], at[1][l], at[2][l]))
+      blend_hit(iso, b, static_cast<std::size_t>(hits.lane[h + l]), out[0][l], hits.surface[h + l],
               {out[1][l], out[2][l], out[3][l]}, out[4][l], out[5][l]);
   const std::size_t per_hit = iso.normals == 2 ? 0 : (iso.normals == 1 ? 3 : 6);
   return per_hit * real + correction_samples;

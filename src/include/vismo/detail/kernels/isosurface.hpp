@@ -52,7 +52,14 @@ VISMO_INLINE typename O::M crosses(typename O::F f0, typename O::F f1, typename 
 /// a lane is also listed where it turns away from a level it passed within
 /// near_margin of without crossing (a grazing ray: resolve_events checks
 /// the corrected interpolant there).
-template <class O, bool kAdaptive, class T, std::size_t N>
+///
+/// With kLattice (a lattice march, global_frame.hpp; never adaptive) the
+/// lane's samples are the lattice points t = fl(k * dt) of its ray, k
+/// counted from its entry into the global domain, the last one at or after
+/// the run's end (not clamped to it: the step that straddles a block face
+/// is marched whole, from the same samples in every block), clamped only to
+/// t_stop, the ray's exit from the domain.
+template <class O, bool kAdaptive, bool kLattice, class T, std::size_t N>
 VISMO_INLINE std::size_t iso_step(const ::vismo::detail::GridAccess<T>& grid, const ::vismo::detail::IsoParams& iso,
                                   const float (&max_difference)[3], float near_margin,
                                   ::vismo::detail::RayBatch<N>& b) noexcept {
@@ -90,9 +97,17 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::detail::GridAccess<T>& grid, co
       // False for a NaN leap (a fresh lane's NaN f_old, or 0 / 0): fixed step.
       step = O::select(O::gt(leap, step), leap, step);
     }
-    const F t_next = t_old + step;
+    F t_next, t;
+    if (kLattice) {
+      const F k = O::load(b.step_index + i) + O::set(1.0f);
+      O::store(k, b.step_index + i);
+      t_next = k * step;
+      t = O::min(t_next, O::load(b.t_stop + i));
+    } else {
+      t_next = t_old + step;
+      t = O::min(t_next, t_end);
+    }
     const M last = O::ge(t_next, t_end);
-    const F t = O::min(t_next, t_end);
     const F x = O::mul_add(t, dx, O::load(b.ox + i));
     const F y = O::mul_add(t, dy, O::load(b.oy + i));
     const F z = O::mul_add(t, dz, O::load(b.oz + i));
@@ -245,6 +260,10 @@ template <class O, class T, std::size_t N>
 inline void shade_hit(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso, ::vismo::detail::RayBatch<N>& b,
                       std::size_t i, float t, int k, ::vismo::detail::MarchCounters& counters,
                       bool on_corrected_surface = false) {
+  using S = ::vismo::detail::ScalarLaneOps;
+  if (!::vismo::detail::owns_point(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
+                                   S::mul_add(t, b.dz[i], b.oz[i])))
+    return;  // another block's hit (a lattice march)
   float correction = 0.0f;
   const ::vismo::Vec3f normal =
       gradient_normal(g, b, i, t, iso, iso.level[k], counters.samples,
@@ -257,21 +276,42 @@ inline void shade_hit(const ::vismo::detail::GridAccess<T>& g, const ::vismo::de
   ++counters.hits;
 }
 
+/// Lane i's origin in the block's own index space, where its macro cells
+/// are (a lattice march keeps the global one; the difference need not be
+/// exact: the run ends are rounded out to lattice points).
+template <class Batch>
+inline ::vismo::Vec3f block_origin(const ::vismo::detail::ActiveGrid& active, const Batch& b, std::size_t i) {
+  return {b.ox[i] - active.node_offset[0], b.oy[i] - active.node_offset[1], b.oz[i] - active.node_offset[2]};
+}
+
 /// The run of active cells after lane i's current one, before its exit
 /// from the block: false when there is none (block skipping).
 template <class Batch>
 inline bool lane_next_run(const ::vismo::detail::ActiveGrid& active, const Batch& b, std::size_t i, float& run_start,
                           float& run_end) {
   return b.t_end[i] < b.t_exit[i] &&
-         ::vismo::detail::next_active_run(active, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i],
+         ::vismo::detail::next_active_run(active, block_origin(active, b, i), {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i],
                                   b.t_exit[i], run_start, run_end);
 }
 
 /// Lane i goes on at the active run [run_start, run_end] of its block
 /// (block skipping). `restart` is how far before the run start the lane's t
 /// goes (one step for fixed stepping: the next step lands on the run start).
+///
+/// In a lattice march the lane goes on from the last lattice point at or
+/// before the run's start, or, where that is not past its latest sample
+/// (the two runs' lattice steps meet), marches on without a restart.
 template <std::size_t N>
-inline void begin_next_run(::vismo::detail::RayBatch<N>& b, std::size_t i, float run_start, float run_end, float restart) {
+inline void begin_next_run(const ::vismo::detail::ActiveGrid& active, ::vismo::detail::RayBatch<N>& b, std::size_t i,
+                           float run_start, float run_end, float restart) {
+  if (active.lattice) {
+    const float first = ::std::floor(run_start / b.dt[i]);
+    b.t_end[i] = run_end;
+    if (first <= b.step_index[i]) return;
+    b.step_index[i] = first - 1.0f;
+    b.f[i] = ::std::numeric_limits<float>::quiet_NaN();
+    return;
+  }
   b.t[i] = run_start - restart;
   b.t_end[i] = run_end;
   // The lane's f belongs to the sample at the previous run's end, not to
@@ -300,7 +340,7 @@ inline bool finish_or_advance(const ::vismo::detail::ActiveGrid& active, const :
   if (!done && b.t[i] >= b.t_end[i]) {
     float run_start = 0.0f, run_end = 0.0f;
     done = !lane_next_run(active, b, i, run_start, run_end);
-    if (!done) begin_next_run(b, i, run_start, run_end, restart);
+    if (!done) begin_next_run(active, b, i, run_start, run_end, restart);
   }
   if (done) finish_lane(b, i, sink);
   return done;
@@ -323,7 +363,7 @@ inline std::size_t finish_or_advance_events(const ::vismo::detail::ActiveGrid& a
     for (std::size_t q = 0; q < pending; ++q) {
       const std::size_t i = static_cast<std::size_t>(lane[q]);
       if (runs.found[q] != 0) {
-        begin_next_run(b, i, runs.t_start[q], runs.t_end[q], b.dt[i]);
+        begin_next_run(active, b, i, runs.t_start[q], runs.t_end[q], b.dt[i]);
       } else {
         finish_lane(b, i, sink);
         ++finished;
@@ -335,7 +375,7 @@ inline std::size_t finish_or_advance_events(const ::vismo::detail::ActiveGrid& a
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::detail::kLaneLive) continue;
     if (b.a[i] < iso.opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i]) {
-      runs.set(pending, {b.ox[i], b.oy[i], b.oz[i]}, {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i], b.t_exit[i]);
+      runs.set(pending, block_origin(active, b, i), {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i], b.t_exit[i]);
       lane[pending++] = static_cast<std::int32_t>(i);
       if (pending == ::vismo::detail::RunQueries::kMax) search();
       continue;
@@ -432,8 +472,9 @@ inline void resolve_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::v
     constexpr float kGrazeReach = 2.0f;
     const float voxel = 1.0f / ::std::sqrt(b.dx[i] * b.dx[i] + b.dy[i] * b.dy[i] + b.dz[i] * b.dz[i]);
     const float reach = ::std::max(b.dt[i], kGrazeReach * voxel);
+    // A lattice march clips the window to the domain, not to the block's run.
     const float lo = ::std::max(0.0f, t_low - reach),
-                hi = ::std::max(t_after, ::std::min(t_low + reach, b.t_end[i]));
+                hi = ::std::max(t_after, ::std::min(t_low + reach, g.lattice ? b.t_stop[i] : b.t_end[i]));
     const float start = sign * corrected_gap(g, b, i, lo, level);
     if (!(start > 0.0f)) continue;  // already across at the bracket's start: not a graze
     // The minimum of sign * gap over [lo, hi] by successive parabolic
@@ -629,8 +670,9 @@ class IsoSteps {
 
   std::size_t step(::vismo::detail::RayBatch<N>& b, ::vismo::detail::MarchCounters& counters) noexcept {
     if (iso_.refinement == ::vismo::detail::kExactRefinement) return exact_step<O>(grid_, active_, iso_, b, sink_, counters);
-    const std::size_t events = adaptive_ ? iso_step<O, true>(grid_, iso_, active_.max_difference, near_, b)
-                                         : iso_step<O, false>(grid_, iso_, active_.max_difference, near_, b);
+    const std::size_t events = active_.lattice ? iso_step<O, false, true>(grid_, iso_, active_.max_difference, near_, b)
+                               : adaptive_     ? iso_step<O, true, false>(grid_, iso_, active_.max_difference, near_, b)
+                                               : iso_step<O, false, false>(grid_, iso_, active_.max_difference, near_, b);
     return events > 0 ? resolve_events<O>(grid_, active_, iso_, b, single_, sink_, counters) : 0;
   }
 

@@ -46,7 +46,8 @@ VISMO_INLINE typename O::F correction_and_differences(const ::vismo::detail::Gri
   using F = typename O::F;
   using I = typename O::I;
   using M = typename O::M;
-  const F p[3] = {x, y, z};
+  // Exact: see GridAccess::node_offset (0 in a block's own frame).
+  const F p[3] = {x - O::set(g.node_offset[0]), y - O::set(g.node_offset[1]), z - O::set(g.node_offset[2])};
   const std::int32_t stride[3] = {g.sx, g.sy, g.sz};
   const F zero = O::set(0.0f), one = O::set(1.0f), two = O::set(2.0f);
   F cell[3], w[3];

@@ -13,13 +13,17 @@
 
 VISMO_KERNEL_BEGIN
 
-/// The trilinear interpolant at index-space (x, y, z), one value per lane.
+/// The trilinear interpolant at index-space (x, y, z), one value per lane
+/// (in global grid units in a lattice march: GridAccess::node_offset).
 /// Points outside the grid extrapolate the nearest (clamped) cell.
 template <class O, class T>
-VISMO_INLINE typename O::F trilinear(const ::vismo::detail::GridAccess<T>& g, typename O::F x, typename O::F y,
-                                     typename O::F z) {
+VISMO_INLINE typename O::F trilinear(const ::vismo::detail::GridAccess<T>& g, typename O::F x_global, typename O::F y_global,
+                                     typename O::F z_global) {
   using F = typename O::F;
   using I = typename O::I;
+  // Exact: see GridAccess::node_offset (0 in a block's own frame).
+  const F x = x_global - O::set(g.node_offset[0]), y = y_global - O::set(g.node_offset[1]),
+          z = z_global - O::set(g.node_offset[2]);
   const F cx = O::min(O::max(O::floor(x), O::set(g.cell_lo[0])), O::set(g.cell_hi[0]));
   const F cy = O::min(O::max(O::floor(y), O::set(g.cell_lo[1])), O::set(g.cell_hi[1]));
   const F cz = O::min(O::max(O::floor(z), O::set(g.cell_lo[2])), O::set(g.cell_hi[2]));
