@@ -13,6 +13,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   colormap.cpp
   common_grid.cpp
   frame/agree.cpp
+  frame/band.cpp
   frame/composite.cpp
   frame/fingerprint.cpp
   frame/layer.cpp

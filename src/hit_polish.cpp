@@ -257,12 +257,13 @@ AnyPolishBlock polish_block(const AnyField& any) {
 }  // namespace
 
 FirstHitPolish::FirstHitPolish(const std::vector<AnyField>& blocks, const Scene& scene, const Camera& camera,
-                               const float* clip_depth, Image& image, int threads)
+                               const float* clip_depth, Image& image, const FrameBand& band, int threads)
     : blocks_(blocks),
       scene_(scene),
       camera_(camera),
       clip_depth_(clip_depth),
       image_(image),
+      band_(band),
       threads_(threads) {
   if (scene.options.hit_arithmetic == HitArithmetic::float64 && !scene.isosurfaces.empty())
     handled_.assign(image.pixel_count(), 0);
@@ -272,7 +273,7 @@ void FirstHitPolish::after_block(std::size_t block, PixelRect footprint) {
   if (handled_.empty()) return;
   const auto start = std::chrono::steady_clock::now();
   const Surfaces surfaces = surfaces_of(scene_, camera_);
-  const int width = image_.width(), height = image_.height();
+  const int width = band_.width, height = band_.height;
   float* rgba = image_.rgba();
   float* depth = image_.depth();
   float* normals = image_.has_normals() ? image_.normals() : nullptr;
@@ -283,7 +284,7 @@ void FirstHitPolish::after_block(std::size_t block, PixelRect footprint) {
     for (std::size_t r = row_begin; r < row_end; ++r)
       for (int x = footprint.x0; x < footprint.x1; ++x) {
         const int y = footprint.y0 + static_cast<int>(r);
-        const std::size_t p = image_.index(x, y);
+        const std::size_t p = image_.index(x, y - band_.y0);
         // Pixels this block gave their first hit: a depth now, none before.
         if (handled_[p] != 0 || !std::isfinite(depth[p])) continue;
         handled_[p] = 1;

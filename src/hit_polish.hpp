@@ -1,11 +1,13 @@
 // HitArithmetic::float64: the first hits the float march found, solved again
-// in double precision on each rank's layer before it is composited.
+// in double precision on each rank's layer (band by band) before it is
+// composited.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "vismo/detail/frame_band.hpp"
 #include "vismo/camera.hpp"
 #include "vismo/field.hpp"
 #include "vismo/image.hpp"
@@ -23,13 +25,15 @@ namespace vismo::detail {
 class FirstHitPolish {
  public:
   /// `blocks`: the isosurfaces' field of each block (world coordinates);
-  /// `clip_depth` (per pixel, or null): where opaque slices stop rays; a hit
-  /// re-solved behind it keeps its float value. On `threads` threads.
+  /// `image`: the layer of `band`; `clip_depth` (per pixel of the band, or
+  /// null): where opaque slices stop rays; a hit re-solved behind it keeps
+  /// its float value. On `threads` threads.
   FirstHitPolish(const std::vector<AnyField>& blocks, const Scene& scene, const Camera& camera,
-                 const float* clip_depth, Image& image, int threads);
+                 const float* clip_depth, Image& image, const FrameBand& band, int threads);
 
   /// After blocks[block] was marched: the pixels within its screen
-  /// `footprint` that it gave their first hit.
+  /// `footprint` (image coordinates, inside the band) that it gave their
+  /// first hit.
   void after_block(std::size_t block, PixelRect footprint);
 
   /// Wall-clock seconds spent so far.
@@ -41,6 +45,7 @@ class FirstHitPolish {
   const Camera& camera_;
   const float* clip_depth_;
   Image& image_;
+  FrameBand band_;
   int threads_;
   std::vector<std::uint8_t> handled_;  // per pixel: its first hit came from a block already marched
   double seconds_ = 0;

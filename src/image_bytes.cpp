@@ -47,11 +47,15 @@ void to_bytes(const float* rgba, int channels, std::size_t n, std::uint8_t* out)
   for (auto& t : pool) t.join();
 }
 
+void require_channels(int channels) {
+  if (channels != 3 && channels != 4)
+    throw InvalidArgument("image_bytes: channels must be 3 or 4, got " + std::to_string(channels));
+}
+
 }  // namespace
 
 ImageBytes image_bytes(const Image& image, int channels) {
-  if (channels != 3 && channels != 4)
-    throw InvalidArgument("image_bytes: channels must be 3 or 4, got " + std::to_string(channels));
+  require_channels(channels);
   ImageBytes out;
   out.width = image.width();
   out.height = image.height();
@@ -60,6 +64,20 @@ ImageBytes image_bytes(const Image& image, int channels) {
   out.bytes.resize(static_cast<std::size_t>(channels) * image.pixel_count());
   to_bytes(image.rgba(), channels, image.pixel_count(), out.bytes.data());
   return out;
+}
+
+void band_bytes(const FrameBand& band, const Image& pixels, int channels, ImageBytes& out) {
+  require_channels(channels);
+  if (out.bytes.empty()) {
+    out.width = band.width;
+    out.height = band.height;
+    out.channels = channels;
+    // Left uninitialised: the bands write every byte.
+    out.bytes.resize(static_cast<std::size_t>(channels) * static_cast<std::size_t>(band.width) *
+                     static_cast<std::size_t>(band.height));
+  }
+  to_bytes(pixels.rgba(), channels, pixels.pixel_count(),
+           out.bytes.data() + static_cast<std::size_t>(channels) * band.first_pixel());
 }
 
 }  // namespace vismo::detail

@@ -3,6 +3,7 @@
 #include "vismo/render.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -63,11 +64,30 @@ RenderResult render_local_surveyed(const std::vector<FieldSet>& field_sets, cons
   return with_memory_errors_named("render_local", [&] { return render_layer(field_sets, scene, nullptr, surveys); });
 }
 
+// The frame band by band, each flattened onto the background and handed to
+// `consume`; the result's image is empty.
+RenderResult render_blocks_in_bands(const std::vector<FieldSet>& blocks, const Scene& scene, SurveyCache* surveys,
+                                    const BandConsumer& consume) {
+  return with_memory_errors_named("render_blocks", [&] {
+    LayerFrame frame(blocks, scene, nullptr, surveys);
+    double background_seconds = 0;
+    for (const FrameBand& band : frame.bands()) {
+      Image pixels = frame.render_band(band);
+      background_seconds += composite_background(pixels, scene);
+      consume(band, std::move(pixels));
+    }
+    RenderResult result{Image(), frame.stats()};
+    result.stats.stages.compositing += background_seconds;
+    return result;
+  });
+}
+
 RenderResult render_blocks_surveyed(const std::vector<FieldSet>& blocks, const Scene& scene, SurveyCache* surveys) {
   const FrameClock::time_point start = FrameClock::now();
-  RenderResult result = render_local_surveyed(blocks, scene, surveys);
+  BandAssembly image;
+  RenderResult result = render_blocks_in_bands(blocks, scene, surveys, std::ref(image));
+  result.image = image.take();
   RenderStats& stats = result.stats;
-  stats.stages.compositing += composite_background(result.image, scene);
   stats.stages.output = write_output(result.image, scene);
   stats.total = seconds_since(start);
   return result;
@@ -77,8 +97,12 @@ RenderResult render_blocks_surveyed(const std::vector<FieldSet>& blocks, const S
 
 std::shared_ptr<SurveyCache> make_survey_cache() { return std::make_shared<SurveyCache>(); }
 
-RenderResult render_blocks_sharing(const std::vector<FieldSet>& blocks, const Scene& scene, SurveyCache& surveys) {
-  return render_blocks_surveyed(blocks, scene, &surveys);
+RenderResult render_blocks_sharing(const std::vector<FieldSet>& blocks, const Scene& scene, SurveyCache& surveys,
+                                   const BandConsumer& consume) {
+  const FrameClock::time_point start = FrameClock::now();
+  RenderResult result = render_blocks_in_bands(blocks, scene, &surveys, consume);
+  result.stats.total = seconds_since(start);
+  return result;
 }
 
 }  // namespace detail

@@ -327,16 +327,17 @@ struct BandSetup {
   std::size_t local_count;
 };
 
-// Every pixel of band `band`: its nearest slice point (its depth into
-// `clip`, when given) and, when a local block owns it, the point in that
-// block's index space on the list of its block and slice.
-void list_band_points(const BandSetup& b, int band, std::vector<PointList>& lists, float* clip) {
+// Every pixel of rows [y0, y1) of `frame_band`: its nearest slice point
+// (its depth into `clip`, when given) and, when a local block owns it, the
+// point in that block's index space on the list of its block and slice.
+// Pixels are numbered in the band's layer.
+void list_band_points(const BandSetup& b, const FrameBand& frame_band, int y0, int y1, std::vector<PointList>& lists,
+                      float* clip) {
   const int width = b.scene.width, height = b.scene.height;
   const std::size_t slice_count = b.planes.size();
-  const int y1 = std::min(height, (band + 1) * kBandRows);
-  for (int y = band * kBandRows; y < y1; ++y)
+  for (int y = y0; y < y1; ++y)
     for (int x = 0; x < width; ++x) {
-      const std::size_t p = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+      const std::size_t p = static_cast<std::size_t>(y - frame_band.y0) * static_cast<std::size_t>(width) +
                             static_cast<std::size_t>(x);
       const SlicePoint best = nearest_slice_point(b.camera.ray(x + 0.5, y + 0.5, width, height), b.planes, b.domain);
       if (clip != nullptr) clip[p] = static_cast<float>(best.t);
@@ -405,15 +406,15 @@ void sample_list(const BackendOps& backend, const AnyGridAccess& grid, PointList
 
 OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
                            const SliceDomain& domain, const BackendOps& backend, int threads, bool marching,
-                           Image& image) {
+                           const FrameBand& frame_band, Image& image) {
   const OpaqueSet opaque = opaque_set(scene);
   texels_.resize(static_cast<std::size_t>(threads));
   written_.assign(static_cast<std::size_t>(threads), 0);
   if (opaque.index.empty()) return;
   const LocalFields fields = local_fields(scene, blocks, opaque);
-  const std::size_t pixels = static_cast<std::size_t>(scene.width) * static_cast<std::size_t>(scene.height);
+  const std::size_t pixels = image.pixel_count();
   if (marching) clip_.resize(pixels);
-  const int band_count = (scene.height + kBandRows - 1) / kBandRows;
+  const int band_count = (frame_band.rows() + kBandRows - 1) / kBandRows;
   std::atomic<int> next_band{0};
   // A list whose cells hold a value float arithmetic cannot take: with the
   // slices' ranges given nothing else reads the field, so this names it.
@@ -429,7 +430,9 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
     std::uint64_t& written = written_[static_cast<std::size_t>(thread_index)];
     for (int band = next_band++; band < band_count; band = next_band++) {
       for (PointList& l : lists) l.count = 0;
-      list_band_points(setup, band, lists, marching ? clip_.data() : nullptr);
+      const int y0 = frame_band.y0 + band * kBandRows;
+      list_band_points(setup, frame_band, y0, std::min(frame_band.y1, y0 + kBandRows), lists,
+                       marching ? clip_.data() : nullptr);
       for (std::size_t g = 0; g < lists.size(); ++g) {
         PointList& l = lists[g];
         if (l.count == 0) continue;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "backends.hpp"
+#include "vismo/detail/frame_band.hpp"
 #include "vismo/camera.hpp"
 #include "vismo/detail/block_cache.hpp"
 #include "vismo/field_set.hpp"
@@ -42,21 +43,24 @@ Scene with_slice_ranges(const Scene& scene, const std::vector<ValueRange>& extre
 /// The opaque slices of one image on this rank.
 class OpaqueSlices {
  public:
-  /// Intersects every pixel's ray with the opaque slices (opacity 1) of
-  /// `scene`, whose ranges must be set (with_slice_ranges), and colours the
-  /// points this rank's `blocks` own. `backend` samples the fields. When something
-  /// marches (`marching`) it keeps clip_depth() and the colours for
-  /// blend_under(); otherwise it writes them straight into the empty `image`.
+  /// Intersects the ray of every pixel of `band` with the opaque slices
+  /// (opacity 1) of `scene`, whose ranges must be set (with_slice_ranges),
+  /// and colours the points this rank's `blocks` own. `backend` samples the
+  /// fields. When something marches (`marching`) it keeps clip_depth() and
+  /// the colours for blend_under(); otherwise it writes them straight into
+  /// the empty `image`, the band's layer.
   OpaqueSlices(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& blocks,
-               const SliceDomain& domain, const BackendOps& backend, int threads, bool marching, Image& image);
+               const SliceDomain& domain, const BackendOps& backend, int threads, bool marching,
+               const FrameBand& band, Image& image);
 
-  /// Per pixel, row-major: world distance along the pixel's ray to the
+  /// Per pixel of the band, row-major: world distance along the pixel's ray to the
   /// nearest opaque slice point inside the domain, +inf where there is none
   /// (rays march only up to it). Empty unless asked for, or when the scene
   /// has no opaque slice.
   const std::vector<float, CachedAllocator<float>>& clip_depth() const { return clip_; }
 
-  /// Blends each owned slice point's colour (opaque) under its pixel and
+  /// Blends each owned slice point's colour (opaque) under its pixel of the
+  /// band's layer `image` and
   /// sets the pixel's depth where it had no hit: after all blocks marched
   /// (nothing to do when nothing marched).
   void blend_under(Image& image, int threads) const;

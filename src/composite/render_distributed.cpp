@@ -1,11 +1,14 @@
-// render_distributed(): the stages of one process's frame with three steps
-// of agreement between them: agree (the inputs: scene, camera, levels and
-// slice ranges over every rank), render (this rank's layer, as one process
-// renders its own), merge (the statistics), then compositing and output on
-// the image's rank. Every step that can fail on one rank is followed by an
+// render_distributed(): the stages of one process's frame with steps of
+// agreement between them: agree (the inputs: scene, camera, levels and
+// slice ranges over every rank), plan and survey this rank's blocks once,
+// then band after band of the image render (this rank's layer of the band,
+// as one process renders its own) and composite it over the ranks, merge
+// (the statistics), and output on the image's rank. Every step that can fail on one rank is followed by an
 // agreement, so an error anywhere reaches every rank instead of leaving
 // some in a collective.
 #include <exception>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,37 +35,94 @@ PixelRect layer_bounds(const detail::AgreedFrame& agreed, std::size_t blocks) {
   return bounds;
 }
 
-// With `surveys` null, each frame surveys its blocks itself.
+// What compositing did over the bands of a frame: the sums, and the region
+// in image coordinates.
+void add_band_composite(CompositeStats& total, const CompositeStats& band_stats, const detail::FrameBand& band) {
+  total.strategy = band_stats.strategy;
+  total.op = band_stats.op;
+  total.seconds += band_stats.seconds;
+  total.exchange_seconds += band_stats.exchange_seconds;
+  total.gather_seconds += band_stats.gather_seconds;
+  total.bytes_sent += band_stats.bytes_sent;
+  total.gather_bytes_sent += band_stats.gather_bytes_sent;
+  total.messages_sent += band_stats.messages_sent;
+  total.active_pixels_sent += band_stats.active_pixels_sent;
+  const PixelRect r = band_stats.region;
+  if (!r.empty()) total.region = detail::union_rect(total.region, {r.x0, r.y0 + band.y0, r.x1, r.y1 + band.y0});
+}
+
+// This rank's layer of `band` (none without blocks, or where its blocks do
+// not show), after every rank agreed that its layer was drawn.
+LayerContribution band_contribution(Communicator& comm, std::optional<detail::LayerFrame>& frame,
+                                    const detail::FrameBand& band, PixelRect bounds, const std::optional<Box3>& box) {
+  LayerContribution contribution{Image(), band.to_band(intersect(bounds, band.rect())), box};
+  std::string error;
+  try {
+    if (frame && !contribution.bounds.empty()) contribution.layer = frame->render_band(band);
+  } catch (...) {
+    error = detail::what_of(std::current_exception());
+  }
+  agree_and_gather(comm, error, {});
+  return contribution;
+}
+
+// The frame of the `agreed` scene band by band: each band's layers
+// composited over the ranks and, where the image is received, flattened and
+// handed to `consume`. With `surveys` null, each frame surveys its blocks
+// itself.
+DistributedRenderResult render_distributed_in_bands(Communicator& comm, const detail::AgreedFrame& agreed,
+                                                    const std::vector<FieldSet>& blocks, const Scene& scene,
+                                                    const CompositeOptions& options, detail::SurveyCache* surveys,
+                                                    const detail::BandConsumer& consume) {
+  const detail::FrameClock::time_point start = detail::FrameClock::now();
+
+  std::optional<detail::LayerFrame> frame;
+  std::string error;
+  try {
+    if (!blocks.empty()) frame.emplace(blocks, agreed.scene, &agreed.slice_domain, surveys);
+  } catch (...) {
+    error = detail::what_of(std::current_exception());
+  }
+  agree_and_gather(comm, error, {});
+
+  const PixelRect bounds = layer_bounds(agreed, blocks.size());
+  const std::optional<Box3> box = blocks.empty() ? std::nullopt : agreed.box;
+  const CompositeOperator op = detail::composite_operator(agreed.scene, options.mode);
+  DistributedRenderResult result;
+  double compositing_seconds = 0;
+  for (const detail::FrameBand& band : detail::frame_bands(scene.width, scene.height,
+                                                           agreed.scene.options.band_rows)) {
+    LayerContribution contribution = band_contribution(comm, frame, band, bounds, box);
+    const detail::FrameClock::time_point t_composite = detail::FrameClock::now();
+    CompositeStats band_stats;
+    Image pixels = composite_layers(comm, std::move(contribution), *agreed.scene.camera, band.width, band.rows(), op,
+                                    options, &band_stats);
+    add_band_composite(result.composite, band_stats, band);
+    if (pixels.width() != 0) detail::composite_background(pixels, scene);
+    compositing_seconds += detail::seconds_since(t_composite);
+    if (pixels.width() != 0) consume(band, std::move(pixels));
+  }
+  result.stats = detail::merge_rank_stats(comm, "", frame ? frame->stats() : RenderStats{}, blocks.size());
+  result.stats.pixels = static_cast<std::uint64_t>(scene.width) * static_cast<std::uint64_t>(scene.height);
+  result.stats.stages.compositing = compositing_seconds;
+  result.stats.total = detail::seconds_since(start);
+  return result;
+}
+
+// render_distributed_in_bands with the bands put together into the image,
+// which its rank writes to scene.output.
 DistributedRenderResult render_distributed_surveyed(Communicator& comm, const std::vector<FieldSet>& blocks,
                                                     const Scene& scene, const CompositeOptions& options,
                                                     detail::SurveyCache* surveys) {
   const detail::FrameClock::time_point start = detail::FrameClock::now();
   const detail::AgreedFrame agreed = detail::agree_frame(comm, blocks, scene, options);
-
-  RenderResult local;
-  std::string error;
-  try {
-    if (!blocks.empty()) local = detail::render_layer(blocks, agreed.scene, &agreed.slice_domain, surveys);
-  } catch (...) {
-    error = detail::what_of(std::current_exception());
-  }
-  DistributedRenderResult result;
-  result.stats = detail::merge_rank_stats(comm, error, local.stats, blocks.size());
-  RenderStats& stats = result.stats;
-  stats.pixels = static_cast<std::uint64_t>(scene.width) * static_cast<std::uint64_t>(scene.height);
-
-  const detail::FrameClock::time_point t_composite = detail::FrameClock::now();
-  LayerContribution contribution{std::move(local.image), layer_bounds(agreed, blocks.size()),
-                                 blocks.empty() ? std::nullopt : agreed.box};
-  result.image = composite_layers(comm, std::move(contribution), *agreed.scene.camera, scene.width, scene.height,
-                                  detail::composite_operator(agreed.scene, options.mode), options,
-                                  &result.composite);
-  if (result.image.width() != 0) detail::composite_background(result.image, scene);
-  stats.stages.compositing = detail::seconds_since(t_composite);
-
-  stats.stages.output =
+  detail::BandAssembly image;
+  DistributedRenderResult result =
+      render_distributed_in_bands(comm, agreed, blocks, scene, options, surveys, std::ref(image));
+  result.image = image.take();
+  result.stats.stages.output =
       detail::write_output_on_rank(comm, result.image, scene, options.image_rank, agreed.root_writes);
-  stats.total = detail::seconds_since(start);
+  result.stats.total = detail::seconds_since(start);
   return result;
 }
 
@@ -80,8 +140,12 @@ DistributedRenderResult render_distributed(Communicator& comm, const std::vector
 
 DistributedRenderResult detail::render_distributed_sharing(Communicator& comm, const std::vector<FieldSet>& blocks,
                                                            const Scene& scene, const CompositeOptions& options,
-                                                           SurveyCache& surveys) {
-  return render_distributed_surveyed(comm, blocks, scene, options, &surveys);
+                                                           SurveyCache& surveys, const BandConsumer& consume) {
+  const FrameClock::time_point start = FrameClock::now();
+  const AgreedFrame agreed = agree_frame(comm, blocks, scene, options);
+  DistributedRenderResult result = render_distributed_in_bands(comm, agreed, blocks, scene, options, &surveys, consume);
+  result.stats.total = seconds_since(start);
+  return result;
 }
 
 }  // namespace vismo

@@ -1,55 +1,78 @@
 // The stages of one process's layer, in order, and the statistics they leave.
 #include "frame/layer.hpp"
 
-#include "frame/march.hpp"
-#include "frame/plan.hpp"
-#include "frame/survey.hpp"
-
 namespace vismo::detail {
 namespace {
 
-void set_frame_stats(const FramePlan& plan, const Image& image, RenderStats& stats) {
-  stats.pixels = image.pixel_count();
-  stats.batch_size = plan.batch_size;
-  stats.threads = plan.threads;
-  stats.threads_per_rank = {plan.threads};
-  stats.ranks = 1;
-  stats.blocks = static_cast<int>(plan.blocks.size());
-  stats.backend = plan.backend->name;
-  stats.simd_target = plan.backend->simd_target();
-  stats.total = seconds_since(plan.start);
+// The plan and survey, timed into `stats` (construction order of LayerFrame).
+FramePlan timed_plan(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+                     RenderStats& stats) {
+  FramePlan plan = plan_frame(blocks, scene, domain);
+  stats.stages.slices = plan.slice_range_seconds;
+  return plan;
+}
+
+SurveyedBlocks timed_survey(const FramePlan& plan, SurveyCache* surveys, RenderStats& stats) {
+  const FrameClock::time_point start = FrameClock::now();
+  SurveyedBlocks survey = survey_blocks(plan, surveys);
+  stats.stages.block_survey = seconds_since(start);
+  return survey;
 }
 
 }  // namespace
 
-RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
-                          SurveyCache* surveys) {
-  const FramePlan plan = plan_frame(blocks, scene, domain);
-  RenderResult result{Image(plan.scene.width, plan.scene.height, plan.threads), RenderStats{}};
-  Image& image = result.image;
-  if (plan.scene.options.store_normals) image.enable_normals();
-  RenderStats& stats = result.stats;
+LayerFrame::LayerFrame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+                       SurveyCache* surveys)
+    : blocks_(blocks),
+      plan_(timed_plan(blocks, scene, domain, stats_)),
+      survey_(timed_survey(plan_, surveys, stats_)),
+      march_(plan_, survey_) {}
+
+std::vector<FrameBand> LayerFrame::bands() const {
+  return frame_bands(plan_.scene.width, plan_.scene.height, plan_.scene.options.band_rows);
+}
+
+Image LayerFrame::render_band(const FrameBand& band) {
+  Image layer(band.width, band.rows(), plan_.threads);
+  if (plan_.scene.options.store_normals) layer.enable_normals();
 
   // Opaque slices first: no marching, and rays march only up to them.
   // Translucent ones are met while marching (the mixed-scene kernel).
   const FrameClock::time_point t_slices = FrameClock::now();
-  const OpaqueSlices slices(plan.scene, plan.camera, blocks, plan.slice_domain, *plan.backend, plan.threads,
-                            plan.marches, image);
+  const OpaqueSlices slices(plan_.scene, plan_.camera, blocks_, plan_.slice_domain, *plan_.backend, plan_.threads,
+                            plan_.marches, band, layer);
   const float* clip_depth = slices.clip_depth().empty() ? nullptr : slices.clip_depth().data();
-  stats.stages.slices = plan.slice_range_seconds + seconds_since(t_slices);
+  stats_.stages.slices += seconds_since(t_slices);
 
-  const FrameClock::time_point t_survey = FrameClock::now();
-  const SurveyedBlocks survey = survey_blocks(plan, surveys);
-  stats.stages.block_survey = seconds_since(t_survey);
-
-  march_blocks(plan, survey, clip_depth, image, stats);
+  march_.march_band(band, clip_depth, layer, stats_);
 
   const FrameClock::time_point t_blend = FrameClock::now();
-  slices.blend_under(image, plan.threads);
-  stats.stages.slices += seconds_since(t_blend);
-  stats.slice_pixels = slices.owned_pixels();
-  set_frame_stats(plan, image, stats);
-  return result;
+  slices.blend_under(layer, plan_.threads);
+  stats_.stages.slices += seconds_since(t_blend);
+  stats_.slice_pixels += slices.owned_pixels();
+  return layer;
+}
+
+RenderStats LayerFrame::stats() const {
+  RenderStats stats = stats_;
+  stats.pixels = static_cast<std::uint64_t>(plan_.scene.width) * static_cast<std::uint64_t>(plan_.scene.height);
+  stats.batch_size = plan_.batch_size;
+  stats.threads = plan_.threads;
+  stats.threads_per_rank = {plan_.threads};
+  stats.ranks = 1;
+  stats.blocks = static_cast<int>(plan_.blocks.size());
+  stats.backend = plan_.backend->name;
+  stats.simd_target = plan_.backend->simd_target();
+  stats.total = seconds_since(plan_.start);
+  return stats;
+}
+
+RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+                          SurveyCache* surveys) {
+  LayerFrame frame(blocks, scene, domain, surveys);
+  BandAssembly image;
+  for (const FrameBand& band : frame.bands()) image(band, frame.render_band(band));
+  return {image.take(), frame.stats()};
 }
 
 }  // namespace vismo::detail

@@ -1,10 +1,15 @@
-// This process's layer of a frame, stage after stage: plan, opaque slices,
-// survey, ray queue and ray casting, slices blended under.
+// This process's layer of a frame, stage after stage: plan and survey once
+// for the frame, then per band of the image the opaque slices, the ray
+// queue and ray casting, and the slices blended under.
 #pragma once
 
 #include <vector>
 
+#include "frame/march.hpp"
+#include "frame/plan.hpp"
+#include "frame/survey.hpp"
 #include "slice_pass.hpp"
+#include "vismo/detail/frame_band.hpp"
 #include "vismo/field_set.hpp"
 #include "vismo/render.hpp"
 #include "vismo/scene.hpp"
@@ -13,10 +18,37 @@ namespace vismo::detail {
 
 class SurveyCache;
 
-/// render_local() with the slices' domain given (nullptr: these blocks);
-/// render_distributed passes every rank's boxes, and a scene it resolved
-/// over every rank. `surveys` (may be null): the block surveys of the
-/// publish this frame belongs to.
+/// One process's layer of one frame, rendered band by band.
+class LayerFrame {
+ public:
+  /// Plans and surveys the frame of `scene` over `blocks`, with the slices'
+  /// domain given (nullptr: these blocks); render_distributed passes every
+  /// rank's boxes, and a scene it resolved over every rank. `surveys` (may
+  /// be null): the block surveys of the publish this frame belongs to.
+  LayerFrame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+             SurveyCache* surveys);
+
+  /// The bands of the image, options.band_rows rows each.
+  std::vector<FrameBand> bands() const;
+
+  /// The layer of `band` (premultiplied RGBA and depth, not flattened).
+  Image render_band(const FrameBand& band);
+
+  /// The statistics of the frame's stages so far, with its totals.
+  RenderStats stats() const;
+
+  const Scene& scene() const { return plan_.scene; }
+
+ private:
+  const std::vector<FieldSet>& blocks_;
+  RenderStats stats_;  // before the plan and survey, which time themselves into it
+  FramePlan plan_;
+  SurveyedBlocks survey_;
+  FrameMarch march_;
+};
+
+/// render_local() with the slices' domain given: every band of the
+/// LayerFrame, put together.
 RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
                           SurveyCache* surveys = nullptr);
 

@@ -55,14 +55,22 @@ void march_queue(Marcher& marcher, const PreparedBlock& block, const RayQueue& q
   times.marching += seconds_since(m0);
 }
 
-// The screen tiles of one block's footprint, taken dynamically by however
-// many workers start; each queues a tile and marches it, and drains its
-// batch when the tiles are gone.
+// The screen tiles of `rect` (a block's footprint within a band), taken
+// dynamically by however many workers start; each queues a tile and
+// marches it, and drains its batch when the tiles are gone. Tiles keep
+// their place in the image's grid of tiles, so a band's rays are the
+// frame's; `bins` are the block's cells binned over the tiles from
+// (tx0, ty0), tiles_x wide.
+struct TileGrid {
+  const CellFootprints* bins;
+  int tx0, ty0, tiles_x;
+};
+
 void march_block(const FramePlan& plan, const std::vector<std::unique_ptr<Marcher>>& marchers, const PreparedBlock& block,
-                 const CellFootprints& footprints, PixelRect footprint, const float* opacity,
-                 const float* clip_depth, const PixelSink& sink, std::vector<WorkerTimes>& worker_times) {
-  const int tx0 = footprint.x0 / kTileWidth, tx1 = (footprint.x1 - 1) / kTileWidth + 1;
-  const int ty0 = footprint.y0 / kTileHeight, ty1 = (footprint.y1 - 1) / kTileHeight + 1;
+                 const TileGrid& grid, PixelRect rect, const float* opacity, const float* clip_depth,
+                 const PixelSink& sink, std::vector<WorkerTimes>& worker_times) {
+  const int tx0 = rect.x0 / kTileWidth, tx1 = (rect.x1 - 1) / kTileWidth + 1;
+  const int ty0 = rect.y0 / kTileHeight, ty1 = (rect.y1 - 1) / kTileHeight + 1;
   const int tile_count = (tx1 - tx0) * (ty1 - ty0);
   std::atomic<int> next_tile{0};
   run_workers(plan.threads, [&](int thread_index) {
@@ -73,11 +81,13 @@ void march_block(const FramePlan& plan, const std::vector<std::unique_ptr<Marche
     std::vector<float> tile_bounds;
     for (int tile = next_tile++; tile < tile_count; tile = next_tile++) {
       const int tx = tx0 + tile % (tx1 - tx0), ty = ty0 + tile / (tx1 - tx0);
-      const PixelRect rect = intersect(
-          footprint, PixelRect{tx * kTileWidth, ty * kTileHeight, (tx + 1) * kTileWidth, (ty + 1) * kTileHeight});
+      const PixelRect tile_rect = intersect(
+          rect, PixelRect{tx * kTileWidth, ty * kTileHeight, (tx + 1) * kTileWidth, (ty + 1) * kTileHeight});
+      const std::size_t bin = static_cast<std::size_t>(ty - grid.ty0) * static_cast<std::size_t>(grid.tiles_x) +
+                              static_cast<std::size_t>(tx - grid.tx0);
       const FrameClock::time_point q0 = FrameClock::now();
-      const bool queued = queue_tile(plan, block, footprints, static_cast<std::size_t>(tile), rect, opacity,
-                                     clip_depth, tile_bounds, queue);
+      const bool queued = queue_tile(plan, block, *grid.bins, bin, tile_rect, opacity, clip_depth, sink.first_pixel,
+                                     tile_bounds, queue);
       times.ray_queue += seconds_since(q0);
       if (!queued) continue;
       times.rays_queued += queue.size();
@@ -111,40 +121,55 @@ void add_worker_times(const std::vector<WorkerTimes>& worker_times, int threads,
 
 }  // namespace
 
-void march_blocks(const FramePlan& plan, const SurveyedBlocks& survey, const float* clip_depth, Image& image,
-                  RenderStats& stats) {
-  const Scene& scene = plan.scene;
-  const std::vector<std::unique_ptr<Marcher>> marchers = make_marchers(plan);
-  std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(plan.threads));
-  const PixelSink sink{image.rgba(), image.depth(), image.has_normals() ? image.normals() : nullptr};
-  CellFootprints footprints;
-  double binning_seconds = 0;
-  // Until a block is drawn the image is empty (slices are blended under
+FrameMarch::FrameMarch(const FramePlan& plan, const SurveyedBlocks& survey)
+    : plan_(plan), survey_(survey), marchers_(make_marchers(plan)), binned_(survey.blocks.size()) {
+  for (std::size_t k = 0; k < binned_.size(); ++k)
+    binned_[k].footprint = screen_footprint(plan.camera, plan.scene.width, plan.scene.height,
+                                            survey.blocks[k].frame.box);
+}
+
+const FrameMarch::BinnedBlock& FrameMarch::binned(std::size_t block_index, RenderStats& stats) {
+  BinnedBlock& b = binned_[block_index];
+  if (b.binned) return b;
+  const FrameClock::time_point start = FrameClock::now();
+  const PreparedBlock& block = survey_.blocks[block_index];
+  const Scene& scene = plan_.scene;
+  b.binned = true;
+  b.tx0 = b.footprint.x0 / kTileWidth;
+  b.ty0 = b.footprint.y0 / kTileHeight;
+  b.tiles_x = (b.footprint.x1 - 1) / kTileWidth + 1 - b.tx0;
+  b.tiles_y = (b.footprint.y1 - 1) / kTileHeight + 1 - b.ty0;
+  bin_active_footprints(block, plan_.camera, scene.width, scene.height, b.tx0, b.ty0, b.tiles_x, b.tiles_y,
+                        plan_.threads, b.cells);
+  stats.stages.ray_queue += seconds_since(start);
+  return b;
+}
+
+void FrameMarch::march_band(const FrameBand& band, const float* clip_depth, Image& layer, RenderStats& stats) {
+  std::vector<WorkerTimes> worker_times(static_cast<std::size_t>(plan_.threads));
+  const PixelSink sink{layer.rgba(), layer.depth(), layer.has_normals() ? layer.normals() : nullptr,
+                       band.first_pixel()};
+  // Until a block is drawn the band is empty (slices are blended under
   // afterwards): no pixel is opaque yet, and the queue need not read alpha
   // (a cache miss per pixel).
   bool nearer_blocks_drawn = false;
   // HitArithmetic::float64: each block's first hits, solved again in double
   // before later blocks (and the slices) are drawn.
-  FirstHitPolish polish(plan.blocks, scene, plan.camera, clip_depth, image, plan.threads);
-  for (std::size_t block_index : survey.order) {
-    const PreparedBlock& block = survey.blocks[block_index];
+  FirstHitPolish polish(plan_.blocks, plan_.scene, plan_.camera, clip_depth, layer, band, plan_.threads);
+  for (std::size_t block_index : survey_.order) {
+    const PreparedBlock& block = survey_.blocks[block_index];
     if (block.active_count == 0) continue;
-    const PixelRect footprint = screen_footprint(plan.camera, scene.width, scene.height, block.frame.box);
-    if (footprint.empty()) continue;
-    const FrameClock::time_point bin_start = FrameClock::now();
-    const int tx0 = footprint.x0 / kTileWidth, ty0 = footprint.y0 / kTileHeight;
-    bin_active_footprints(block, plan.camera, scene.width, scene.height, tx0, ty0,
-                          (footprint.x1 - 1) / kTileWidth + 1 - tx0, (footprint.y1 - 1) / kTileHeight + 1 - ty0,
-                          plan.threads, footprints);
-    binning_seconds += seconds_since(bin_start);
-    march_block(plan, marchers, block, footprints, footprint, nearer_blocks_drawn ? image.rgba() : nullptr,
-                clip_depth, sink, worker_times);
+    // Blocks outside the band are not binned until a band shows them.
+    const PixelRect in_band = intersect(binned_[block_index].footprint, band.rect());
+    if (in_band.empty()) continue;
+    const BinnedBlock& b = binned(block_index, stats);
+    march_block(plan_, marchers_, block, TileGrid{&b.cells, b.tx0, b.ty0, b.tiles_x}, in_band,
+                nearer_blocks_drawn ? layer.rgba() : nullptr, clip_depth, sink, worker_times);
     nearer_blocks_drawn = true;
-    polish.after_block(block_index, footprint);
+    polish.after_block(block_index, in_band);
   }
-  stats.stages.ray_queue = binning_seconds;
-  stats.stages.ray_casting = polish.seconds();
-  add_worker_times(worker_times, plan.threads, stats);
+  stats.stages.ray_casting += polish.seconds();
+  add_worker_times(worker_times, plan_.threads, stats);
 }
 
 }  // namespace vismo::detail

@@ -167,13 +167,14 @@ bool fill_tile_bounds(const CellFootprints& f, std::size_t tile, PixelRect rect,
 
 bool queue_tile(const FramePlan& plan, const PreparedBlock& block, const CellFootprints& footprints,
                 std::size_t tile, PixelRect rect, const float* opacity, const float* clip_depth,
-                std::vector<float>& tile_bounds, RayQueue& queue) {
+                std::size_t first_pixel, std::vector<float>& tile_bounds, RayQueue& queue) {
   queue.clear();
   NearBounds near;
   if (!fill_tile_bounds(footprints, tile, rect, tile_bounds, near)) return false;
   const Scene& scene = plan.scene;
   build_ray_queue(plan.camera, scene.width, scene.height, rect, block.frame, block.active, plan.step, &near,
-                  opacity, scene.options.opaque_threshold, queue, plan.backend->row_ray_setup, clip_depth);
+                  opacity, scene.options.opaque_threshold, queue, plan.backend->row_ray_setup, clip_depth,
+                  first_pixel);
   return true;
 }
 

@@ -47,10 +47,11 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
 /// can meet an active cell of `block`, are not opaque yet in `opacity`
 /// (rgba, or null when nothing was drawn) and start before `clip_depth`
 /// (per pixel, or null), through the plan's backend's ray set-up and run
-/// search. `tile_bounds` is the caller's scratch. False when no active cell
-/// shows in the tile (the queue is then left empty).
+/// search; `opacity` and `clip_depth` hold the image's pixels from
+/// `first_pixel` on (a band's). `tile_bounds` is the caller's scratch.
+/// False when no active cell shows in the tile (the queue is then left empty).
 bool queue_tile(const FramePlan& plan, const PreparedBlock& block, const CellFootprints& footprints,
                 std::size_t tile, PixelRect rect, const float* opacity, const float* clip_depth,
-                std::vector<float>& tile_bounds, RayQueue& queue);
+                std::size_t first_pixel, std::vector<float>& tile_bounds, RayQueue& queue);
 
 }  // namespace vismo::detail

@@ -178,6 +178,7 @@ struct Builder {
     o.batch_size = get<int>(n, "batch_size", o.batch_size);
     o.threads = get<int>(n, "threads", o.threads);
     o.backend = parse_backend(get<std::string>(n, "backend", "auto"));
+    o.band_rows = get<int>(n, "band_rows", o.band_rows);
     o.jitter = get<bool>(n, "jitter", o.jitter);
     return o;
   }

@@ -137,6 +137,7 @@ SchemaNode render_options() {
               {"batch_size", integer(0, 4096)},
               {"threads", integer(0, 1024)},
               {"backend", choice({"auto", "scalar", "highway", "ve"})},
+              {"band_rows", integer(0, 65536)},
               {"jitter", node(Kind::boolean)}});
 }
 

@@ -235,45 +235,43 @@ struct Renderer::Impl {
     return c.holds(c.statistic == Statistic::min ? range.lo : range.hi);
   }
 
-  // What the queue holds of an image: for an 8-bit format its 8-bit pixels
-  // (3 or 4 bytes a pixel), converted here so that the float image (20
-  // bytes a pixel) goes back to the block cache for the next view; for EXR
-  // the image, whose float colour and depth it writes.
-  detail::OutputJob output_job(Image image, const std::string& path) const {
-    detail::OutputJob job;
-    job.path = path;
-    job.options = config.output.write_options;
-    if (config.output.format == "exr") {
-      job.image = std::move(image);
-    } else {
-      job.pixels = detail::image_bytes(image, job.options.alpha ? 4 : 3);
-    }
-    return job;
-  }
-
   // One image, surveyed through the publish's `surveys`: it is the image
   // render_blocks (render_distributed) makes of the same scene and camera.
+  // What the queue holds of it: for an 8-bit format its 8-bit pixels (3 or
+  // 4 bytes a pixel), converted band by band as the bands are composited,
+  // so that no float image of the whole view (20 bytes a pixel) is made;
+  // for EXR the float image, whose colour and depth it writes, put together
+  // from the bands.
   RenderStats render_view(const Scene& scene, const Camera& camera, const std::vector<FieldSet>& sets,
                           const std::string& path, int writer_rank, detail::SurveyCache& surveys) {
     Scene s = scene;
     s.camera = camera;
     s.output.clear();
-    RenderResult result;
+    detail::OutputJob job;
+    job.path = path;
+    job.options = config.output.write_options;
+    const bool keeps_float = config.output.format == "exr";
+    detail::BandAssembly image;
+    const int channels = job.options.alpha ? 4 : 3;
+    const detail::BandConsumer consume = [&](const detail::FrameBand& band, Image pixels) {
+      if (keeps_float) image(band, std::move(pixels));
+      else detail::band_bytes(band, pixels, channels, job.pixels);
+    };
+    RenderStats stats;
     if (comm) {
       CompositeOptions options;
       options.image_rank = writer_rank;
-      DistributedRenderResult r = detail::render_distributed_sharing(*comm, sets, s, options, surveys);
-      result.image = std::move(r.image);
-      result.stats = r.stats;
+      stats = detail::render_distributed_sharing(*comm, sets, s, options, surveys, consume).stats;
     } else {
-      result = detail::render_blocks_sharing(sets, s, surveys);
+      stats = detail::render_blocks_sharing(sets, s, surveys, consume).stats;
     }
-    if (result.image.width() > 0) {
+    if (keeps_float) job.image = image.take();
+    if (job.image.width() > 0 || !job.pixels.bytes.empty()) {
       const auto start = std::chrono::steady_clock::now();
-      queue->push(output_job(std::move(result.image), path));
-      result.stats.stages.output = seconds_since(start);
+      queue->push(std::move(job));
+      stats.stages.output = seconds_since(start);
     }
-    return result.stats;
+    return stats;
   }
 
   // Every view of one scene; a Cinema scene's images go into NAME.cdb.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vismo/detail/block_cache.hpp"
+#include "vismo/detail/frame_band.hpp"
 #include "vismo/image.hpp"
 #include "vismo/image_io.hpp"
 
@@ -26,6 +27,11 @@ struct ImageBytes {
 /// the first `channels` (3 or 4) of its RGBA, clamped to [0, 1], times 255
 /// and rounded (NaN as 0); converted on every core.
 ImageBytes image_bytes(const Image& image, int channels);
+
+/// The 8-bit pixels of band `band` of an image (`pixels`, its rows), as
+/// image_bytes() converts them, written into their rows of `out`, which the
+/// first band makes for the whole image.
+void band_bytes(const FrameBand& band, const Image& pixels, int channels, ImageBytes& out);
 
 /// As write_image() for pixels already in 8 bits, to an 8-bit format: the
 /// same file write_image() writes for the image they were made from, with

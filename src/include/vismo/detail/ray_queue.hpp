@@ -226,12 +226,14 @@ inline void setup_row_rays(const Camera& camera, int width, int height, const Bl
 /// `clip_depth` (when given: per pixel, row-major over the image, world
 /// distance from the ray's origin, +inf for none) ends each ray there: opaque
 /// slices hide what lies behind them, and a ray clipped before it enters the
-/// block is not queued.
+/// block is not queued. `rgba` and `clip_depth` may hold a band of the
+/// image's rows, starting at image pixel `first_pixel`; queued rays keep
+/// their image pixel.
 inline void build_ray_queue(const Camera& camera, int width, int height, PixelRect rect,
                             const BlockFrame& block, const ActiveGrid& active, float step_voxels,
                             const NearBounds* near, const float* rgba, float opaque_threshold,
                             RayQueue& queue, RowRaySetup setup = &setup_row_rays,
-                            const float* clip_depth = nullptr) {
+                            const float* clip_depth = nullptr, std::size_t first_pixel = 0) {
   queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
   // Zeroed once per call (not per row): GCC cannot see that the set-up
   // writes every ray read below (-Wmaybe-uninitialized).
@@ -249,7 +251,8 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       for (int x = x_begin; x < x_end; ++x) {
         const float bound = near != nullptr ? near->at(x, y) : 0.0f;
         if (bound == std::numeric_limits<float>::infinity()) continue;
-        if (rgba != nullptr && rgba[4 * (row + static_cast<std::size_t>(x)) + 3] >= opaque_threshold) continue;
+        if (rgba != nullptr && rgba[4 * (row - first_pixel + static_cast<std::size_t>(x)) + 3] >= opaque_threshold)
+          continue;
         rows.x[count] = x;
         t_near[count++] = bound;
       }
@@ -262,7 +265,7 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
         const std::size_t p = row + static_cast<std::size_t>(rows.x[k]);
         float t_exit = rows.t_exit[k];
         if (clip_depth != nullptr) {
-          const double clip = clip_depth[p];
+          const double clip = clip_depth[p - first_pixel];
           if (!(clip > rows.t_enter[k])) continue;
           t_exit = std::min(t_exit, static_cast<float>(clip - rows.t_enter[k]));
         }

@@ -220,7 +220,7 @@ inline ::vismo::Vec3f gradient_normal(const ::vismo::detail::GridAccess<T>& g, c
 template <std::size_t N>
 inline void write_lane(const ::vismo::detail::RayBatch<N>& b, std::size_t i, const ::vismo::detail::PixelSink& sink) {
   if (!(b.a[i] > 0.0f)) return;
-  const std::size_t p = static_cast<std::size_t>(b.pixel[i]);
+  const std::size_t p = static_cast<std::size_t>(b.pixel[i]) - sink.first_pixel;
   float* dst = sink.rgba + 4 * p;
   const float keep = 1.0f - dst[3];
   dst[0] += keep * b.r[i];

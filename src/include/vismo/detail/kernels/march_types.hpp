@@ -2,6 +2,7 @@
 // isosurfaces in kernel form, where finished rays go, and the counters.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "vismo/vec3.hpp"
@@ -34,11 +35,14 @@ struct IsoParams {
 };
 
 /// Where a finished ray's colour goes: blended "under" what the pixel
-/// already holds (blocks are marched front to back).
+/// already holds (blocks are marched front to back). The buffers hold a
+/// band of the image's rows: a ray of image pixel p writes their pixel
+/// p - first_pixel (rays keep their image pixel, which the jitter hashes).
 struct PixelSink {
   float* rgba = nullptr;     ///< premultiplied RGBA, 4 floats per pixel
   float* depth = nullptr;    ///< first-hit world distance, +inf where none
   float* normals = nullptr;  ///< optional first-hit world normals, 3 floats per pixel
+  ::std::size_t first_pixel = 0;  ///< the image pixel the buffers start at
 };
 
 /// Per-thread counters of one render; summed into RenderStats.
