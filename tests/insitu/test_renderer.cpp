@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "spheres.hpp"
+#include "vismo/composite.hpp"
 #include "vismo/render.hpp"
 #include "vismo/renderer.hpp"
 
@@ -264,6 +265,60 @@ TEST(Renderer, SynchronousAndAsynchronousOutputWriteTheSameFiles) {
   ASSERT_EQ(ra.images.size(), rb.images.size());
   for (std::size_t i = 0; i < ra.images.size(); ++i)
     EXPECT_EQ(read(ra.images[i].path), read(rb.images[i].path)) << ra.images[i].path;
+}
+
+// kTwoScenes with every scene's options.band_rows set to `rows`.
+std::string two_scenes_in_bands(int rows) {
+  std::string scenes = kTwoScenes, banded;
+  std::istringstream lines(scenes);
+  for (std::string line; std::getline(lines, line);) {
+    banded += line + "\n";
+    if (line.find("views:") != std::string::npos) banded += "    options: {band_rows: " + std::to_string(rows) + "}\n";
+  }
+  return banded;
+}
+
+TEST(Renderer, BandsWriteTheFilesOfWholeImages) {
+  SmallSpheres s;
+  for (const std::string format : {"png", "exr"}) {
+    SCOPED_TRACE(format);
+    const fs::path whole_dir = fresh_folder("whole_" + format), band_dir = fresh_folder("bands_" + format);
+    const std::string extra = ", format: " + format + ", alpha: true";
+    vismo::Renderer whole(vismo::ConfigSource::text(config(whole_dir, two_scenes_in_bands(0), extra)));
+    vismo::Renderer bands(vismo::ConfigSource::text(config(band_dir, two_scenes_in_bands(5), extra)));
+    whole.add_field("distance", s.data.blocks);
+    bands.add_field("distance", s.data.blocks);
+    const vismo::PublishReport rw = whole.publish(2, 0), rb = bands.publish(2, 0);
+    whole.close();
+    bands.close();
+    ASSERT_EQ(rw.images.size(), 4u);
+    ASSERT_EQ(rw.images.size(), rb.images.size());
+    for (std::size_t i = 0; i < rw.images.size(); ++i)
+      EXPECT_EQ(read(rw.images[i].path), read(rb.images[i].path)) << rw.images[i].path;
+  }
+}
+
+// In bands, no float image of the whole view is made for an 8-bit format:
+// beyond its queued 8-bit pixels, vismo holds less than half a float image
+// (one band's float layer, the survey's tables of two 16^3 blocks and
+// compositing's buffers), where a whole float layer is 20 bytes a pixel.
+TEST(Renderer, BandsHoldOneBandOfFloatPixels) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("band_memory");
+  constexpr std::uint64_t kWidth = 1024, kHeight = 512;
+  const std::string text = "image: {width: 1024, height: 512}\n"
+                           "output: {directory: \"" + dir.string() + "\", name: \"{view}\", queue_depth: 8}\n"
+                           "scenes:\n  - name: s\n    isosurfaces: [{level: 1}]\n"
+                           "    views: [{name: ring, count: 2, elevation: 20}]\n"
+                           "    options: {band_rows: 32}\n";
+  vismo::release_composite_buffers();  // what earlier tests left in the block cache
+  vismo::Renderer r(vismo::ConfigSource::text(text));
+  r.add_field("distance", s.data.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  r.close();
+  const std::uint64_t float_image = kWidth * kHeight * (4 + 1) * sizeof(float);
+  EXPECT_GE(report.held_bytes, report.queued_bytes);
+  EXPECT_LT(report.held_bytes - report.queued_bytes, float_image / 2);
 }
 
 void expect_error_naming(const std::function<void()>& call, const std::string& path) {

@@ -88,6 +88,45 @@ TEST(DepthCompositing, MatchesSingleProcessBitwise) {
         expect_matches_single_process(field, axes, deal, scene, s);
 }
 
+// Bands of rows (options.band_rows) composited one after the other give
+// the image composited whole, bit for bit, opaque or translucent, for every
+// strategy and layout, with bands that do not divide the image; the
+// compositing region is the same.
+TEST(Bands, CompositedBandByBandEqualTheWholeImageBitwise) {
+  const GlobalField field(41, 23, 19);
+  for (const bool translucent : {false, true}) {
+    Scene scene = vismo::testing::test_scene(translucent, 61, 29);
+    for (int axes : {1, 3})
+      for (Deal deal : {Deal::one_box_per_rank, Deal::root_without_data, Deal::scattered}) {
+        if (translucent && deal == Deal::scattered) continue;  // "over" needs a box per rank
+        const auto d = decompose(field, ranks(), axes, deal);
+        const std::vector<AnyField> blocks = vismo::testing::blocks_of(field, d, rank());
+        for (CompositeStrategy s : vismo::testing::every_strategy()) {
+          CompositeOptions options;
+          options.strategy = s;
+          scene.options.band_rows = 0;
+          const DistributedRenderResult whole = render_distributed(comm(), blocks, scene, options);
+          for (const int rows : {1, 5, 16}) {
+            scene.options.band_rows = rows;
+            const DistributedRenderResult banded = render_distributed(comm(), blocks, scene, options);
+            const std::string what = std::string(composite_strategy_name(s)) + ", " + std::to_string(axes) +
+                                     " axes, " + deal_name(deal) + (translucent ? ", over" : ", depth") + ", " +
+                                     std::to_string(rows) + " rows a band, rank " + std::to_string(rank());
+            EXPECT_EQ(banded.composite.region.y0, whole.composite.region.y0) << what;
+            EXPECT_EQ(banded.composite.region.y1, whole.composite.region.y1) << what;
+            if (rank() != 0) {
+              EXPECT_EQ(banded.image.width(), 0) << what;
+              continue;
+            }
+            const auto diff = compare_images(banded.image, whole.image);
+            EXPECT_TRUE(diff.bitwise()) << what << ": " << diff.rgba_mismatches << " rgba and "
+                                        << diff.depth_mismatches << " depth values differ";
+          }
+        }
+      }
+  }
+}
+
 // HitArithmetic::float64 solves each hit again in the block that found it,
 // on the rank holding that block, before compositing: the same pixels as
 // one process holding every block.
