@@ -150,7 +150,8 @@ namespace {
 // SceneParams::max_difference of the fields the leaps read (isosurfaces'
 // and the volume's) over the block's active cells, and adaptive stepping on
 // when every one is finite.
-void read_leap_bounds(const std::vector<AnyField>& fields, const std::vector<BlockTable>& tables, SurveyedBlock& b,
+void read_leap_bounds(const std::vector<AnyField>& fields, const std::vector<std::shared_ptr<const BlockTable>>& tables,
+                      SurveyedBlock& b,
                       int threads, BoxDifferencesFloat box_differences) {
   SceneParams& p = b.params;
   bool read[kMaxSceneFields] = {};
@@ -162,7 +163,7 @@ void read_leap_bounds(const std::vector<AnyField>& fields, const std::vector<Blo
     float(&out)[3] = p.max_difference[k];
     std::visit(
         [&](const auto& view) {
-          active_max_difference(view, tables[static_cast<std::size_t>(k)], b.active_cells, out, threads, nullptr,
+          active_max_difference(view, *tables[static_cast<std::size_t>(k)], *b.active_cells, out, threads, nullptr,
                                 box_differences);
         },
         fields[static_cast<std::size_t>(k)]);
@@ -192,22 +193,49 @@ bool leap_slopes_hold_in_float(const SceneParams& p, Vec3d spacing) {
   return true;
 }
 
+// One field's block table and active marks.
+struct FieldSurvey {
+  std::shared_ptr<const BlockTable> table;
+  std::shared_ptr<const CellMarks> marks;
+};
+
 // survey_active_cells of one field, or the publish's survey of it with
-// these levels and bounds (made on first use).
+// these levels and bounds (made on first use), shared with the publish.
 template <class T>
-BlockTable survey_levels(const FieldView<T>& view, int edge, const float* levels, int count, CellMarks& marks,
-                         float* differences, float* second, const SurveyOptions& options) {
-  if (options.surveys == nullptr)
-    return survey_active_cells(view, edge, levels, count, marks, differences, second, options.threads,
-                               options.survey_rows, options.box_differences);
+FieldSurvey survey_levels(const FieldView<T>& view, int edge, const float* levels, int count, float* differences,
+                          float* second, const SurveyOptions& options) {
+  if (options.surveys == nullptr) {
+    CellMarks marks;
+    auto table = std::make_shared<const BlockTable>(survey_active_cells(
+        view, edge, levels, count, marks, differences, second, options.threads, options.survey_rows,
+        options.box_differences));
+    return {std::move(table), std::make_shared<const CellMarks>(std::move(marks))};
+  }
   const LevelSurvey& s = options.surveys->level_survey(view, edge, levels, count, differences != nullptr,
                                                        second != nullptr, options.threads, options.survey_rows,
                                                        options.box_differences);
-  marks = s.active_cells;
   if (differences != nullptr) std::copy(s.max_difference, s.max_difference + 3, differences);
   if (second != nullptr) std::copy(s.second, s.second + 3, second);
-  return s.table;
+  return {s.table, s.active_cells};
 }
+
+// The marks of `b` to change: its own copy, made on the first change (until
+// then they may be the publish's, which other frames read).
+class OwnMarks {
+ public:
+  explicit OwnMarks(SurveyedBlock& b) : b_(b) {}
+  CellMarks& operator*() {
+    if (!own_) {
+      own_ = std::make_shared<CellMarks>(*b_.active_cells);
+      b_.active_cells = own_;
+    }
+    return *own_;
+  }
+
+ private:
+  SurveyedBlock& b_;
+  std::shared_ptr<CellMarks> own_;
+};
 
 }  // namespace
 
@@ -227,7 +255,8 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   const bool adaptive_alone = levels_alone && options.adaptive_step && p.iso.count > 0;
   const bool near_misses = levels_alone && options.near_misses;
   SurveyedBlock b;
-  std::vector<BlockTable> tables;
+  OwnMarks own_marks(b);
+  std::vector<std::shared_ptr<const BlockTable>> tables;
   float differences[3] = {}, second[3] = {};
   std::visit(
       [&](const auto& first) {
@@ -236,7 +265,6 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
         const int edge = options.block_size > 0 ? options.block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
         SceneGrids<T> grids;
         grids.count = static_cast<int>(fields.size());
-        CellMarks marks;
         for (std::size_t k = 0; k < fields.size(); ++k) {
           const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
           grids.field[k] = make_grid_access(view);
@@ -244,13 +272,16 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
           int count = 0;
           for (int s = 0; s < p.iso.count; ++s)
             if (p.iso_field[s] == static_cast<int>(k)) levels[count++] = p.iso.level[s];
-          tables.push_back(survey_levels(view, edge, levels, count, marks,
-                                         adaptive_alone || near_misses ? differences : nullptr,
-                                         near_misses ? second : nullptr, options));
-          if (k == 0)
-            b.active_cells = std::move(marks);
-          else
-            for (std::size_t m = 0; m < marks.size(); ++m) b.active_cells[m] |= marks[m];
+          const FieldSurvey field = survey_levels(view, edge, levels, count,
+                                                  adaptive_alone || near_misses ? differences : nullptr,
+                                                  near_misses ? second : nullptr, options);
+          tables.push_back(field.table);
+          if (k == 0) {
+            b.active_cells = field.marks;
+          } else {
+            CellMarks& marks = *own_marks;
+            for (std::size_t m = 0; m < marks.size(); ++m) marks[m] |= (*field.marks)[m];
+          }
         }
         b.grids = grids;
         b.frame = BlockFrame{first.bounds(), first.origin(), first.spacing()};
@@ -258,13 +289,15 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
       fields.front());
   b.table = tables.front();
   if (p.has_volume) {
-    const BlockTable& t = tables[static_cast<std::size_t>(p.volume_field)];
+    const BlockTable& t = *tables[static_cast<std::size_t>(p.volume_field)];
+    CellMarks& marks = *own_marks;
     for (std::size_t m = 0; m < t.size(); ++m)
       for (const auto& [lo, hi] : plan.visible_values)
-        if (lo <= t.max[m] && hi >= t.min[m]) b.active_cells[m] = 1;
+        if (lo <= t.max[m] && hi >= t.min[m]) marks[m] = 1;
   }
   b.params = p;
-  const double B = b.table.block_size;
+  const BlockTable& table = *b.table;
+  const double B = table.block_size;
   // Translucent slices' cells below are marked before the differences are
   // read: a lane leaps by every field's bound in every cell it marches.
   for (int s = 0; s < p.slice_count; ++s) {
@@ -274,9 +307,10 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
     sp.offset = static_cast<float>(dot(plane.normal, plane.point - b.frame.origin));
     // Macro cells the plane passes through (corner distances of both signs),
     // with a margin of a thousandth of a cell for rounding.
-    for (int c = 0; c < b.table.cells[2]; ++c)
-      for (int bb = 0; bb < b.table.cells[1]; ++bb)
-        for (int a = 0; a < b.table.cells[0]; ++a) {
+    CellMarks& marks = *own_marks;
+    for (int c = 0; c < table.cells[2]; ++c)
+      for (int bb = 0; bb < table.cells[1]; ++bb)
+        for (int a = 0; a < table.cells[0]; ++a) {
           double lo = std::numeric_limits<double>::infinity(), hi = -lo;
           for (int corner = 0; corner < 8; ++corner) {
             const double i = (a + (corner & 1)) * B, j = (bb + ((corner >> 1) & 1)) * B,
@@ -286,7 +320,7 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
             hi = std::max(hi, d);
           }
           const double margin = 1e-3 * B * (std::fabs(sp.normal[0]) + std::fabs(sp.normal[1]) + std::fabs(sp.normal[2]));
-          if (lo <= margin && hi >= -margin) b.active_cells[b.table.index(a, bb, c)] = 1;
+          if (lo <= margin && hi >= -margin) marks[table.index(a, bb, c)] = 1;
         }
   }
   if (adaptive_alone) {

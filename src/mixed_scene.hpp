@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -78,8 +79,12 @@ struct SurveyOptions {
 struct SurveyedBlock {
   AnySceneGrids grids;
   BlockFrame frame;
-  BlockTable table;  ///< of field 0, whose macro grid every field shares
-  CellMarks active_cells;
+  /// Of field 0, whose macro grid every field shares; with a SurveyCache,
+  /// the cache's (shared, never copied).
+  std::shared_ptr<const BlockTable> table;
+  /// The cache's marks when the scene's are those of one field's levels
+  /// alone, else the block's own.
+  std::shared_ptr<const CellMarks> active_cells;
   SceneParams params;
   /// ActiveGrid::correction_bound (isosurfaces of one field, near_misses).
   float correction_bound = 0.0f;

@@ -45,14 +45,14 @@ class FirstMetCells {
           (to[axis] > 0 && cell.hi[axis] >= box.hi[axis] - margin_))
         return true;
     }
-    const int* n = b_.table.cells;
+    const int* n = b_.table().cells;
     for (int dc = from[2]; dc <= to[2]; ++dc)
       for (int db = from[1]; db <= to[1]; ++db)
         for (int da = from[0]; da <= to[0]; ++da) {
           if (da == 0 && db == 0 && dc == 0) continue;
           const int x = a + da, y = bb + db, z = c + dc;
           if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) return true;
-          if (b_.active_cells[b_.table.index(x, y, z)] == 0) return true;
+          if (b_.active_cells()[b_.table().index(x, y, z)] == 0) return true;
         }
     return false;
   }
@@ -68,7 +68,7 @@ class FirstMetCells {
 
 void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int width, int height, int tx0,
                            int ty0, int tiles_x, int tiles_y, int threads, CellFootprints& out) {
-  const double B = b.table.block_size;
+  const double B = b.table().block_size;
   const Vec3d lo = b.frame.box.lo, hi = b.frame.box.hi, h = b.frame.spacing;
   // A margin of a hundredth of a voxel absorbs the rounding of the distance
   // and of its conversion to the ray's float parameter.
@@ -77,7 +77,7 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
   // macro cells): macro layers go to the render's threads, and their cells
   // are written in layer order into one list (each layer from its own
   // offset, counted first; cells off screen keep an empty rectangle).
-  const int layers = b.table.cells[2];
+  const int layers = b.table().cells[2];
   const FirstMetCells first_met(b, camera, margin);
   const auto cell_box = [&](int a, int bb, int c) {
     Box3 cell;
@@ -89,16 +89,16 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
     return cell;
   };
   // The cells a ray can meet first, marked per layer on the render's threads.
-  std::vector<std::uint8_t> binned(b.active_cells.size(), 0);
+  std::vector<std::uint8_t> binned(b.active_cells().size(), 0);
   std::vector<std::size_t> layer_start(static_cast<std::size_t>(layers) + 1, 0);
   run_in_bands(threads, static_cast<std::size_t>(layers), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t layer = begin; layer < end; ++layer) {
       const int c = static_cast<int>(layer);
       std::size_t count = 0;
-      for (int bb = 0; bb < b.table.cells[1]; ++bb)
-        for (int a = 0; a < b.table.cells[0]; ++a) {
-          const std::size_t m = b.table.index(a, bb, c);
-          if (b.active_cells[m] == 0 || !first_met(a, bb, c, cell_box(a, bb, c))) continue;
+      for (int bb = 0; bb < b.table().cells[1]; ++bb)
+        for (int a = 0; a < b.table().cells[0]; ++a) {
+          const std::size_t m = b.table().index(a, bb, c);
+          if (b.active_cells()[m] == 0 || !first_met(a, bb, c, cell_box(a, bb, c))) continue;
           binned[m] = 1;
           ++count;
         }
@@ -112,9 +112,9 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
     for (std::size_t layer = begin; layer < end; ++layer) {
       const int c = static_cast<int>(layer);
       CellFootprints::Cell* next = out.cells.data() + layer_start[layer];
-      for (int bb = 0; bb < b.table.cells[1]; ++bb)
-        for (int a = 0; a < b.table.cells[0]; ++a) {
-          if (binned[b.table.index(a, bb, c)] == 0) continue;
+      for (int bb = 0; bb < b.table().cells[1]; ++bb)
+        for (int a = 0; a < b.table().cells[0]; ++a) {
+          if (binned[b.table().index(a, bb, c)] == 0) continue;
           const Box3 cell = cell_box(a, bb, c);
           const PixelRect r = screen_footprint(camera, width, height, cell);
           const double bound = r.empty() ? 0.0 : distance_lower_bound(camera, cell);

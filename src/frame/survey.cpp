@@ -19,19 +19,19 @@ namespace {
 // was made for them there (which outlives the frame).
 void finish_active_marks(PreparedBlock& b, const Camera& camera, ActiveRunSearch search_runs, SurveyCache* surveys) {
   const ColumnDirection columns = column_direction(camera.forward(), b.frame.spacing);
-  b.active.active = b.active_cells.data();
+  b.active.active = b.active_cells().data();
   b.active.run_axis = columns.axis;
   b.active.run_sign = columns.sign;
   if (surveys != nullptr) {
-    const MarkTraversal& t = surveys->traversal(b.active_cells, b.table.cells, columns);
+    const MarkTraversal& t = surveys->traversal(b.active_cells(), b.table().cells, columns);
     b.active.skip = t.skip->data();
     b.active.column_run = t.column_run.data();
     b.active.wide_run = t.wide_run.data();
     b.active.skip_words = t.skip_words.data();
   } else {
-    b.skip = skip_distances(b.active_cells, b.table.cells, 16);
-    b.column_run = column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
-    b.wide_run = wide_column_runs(b.active_cells, b.table.cells, columns.axis, columns.sign);
+    b.skip = skip_distances(b.active_cells(), b.table().cells, 16);
+    b.column_run = column_runs(b.active_cells(), b.table().cells, columns.axis, columns.sign);
+    b.wide_run = wide_column_runs(b.active_cells(), b.table().cells, columns.axis, columns.sign);
     b.skip_words.resize(b.skip.size());
     pack_skip_words(b.skip.data(), b.column_run.data(), b.wide_run.data(), b.skip.size(), b.skip_words.data());
     b.active.skip = b.skip.data();
@@ -40,9 +40,9 @@ void finish_active_marks(PreparedBlock& b, const Camera& camera, ActiveRunSearch
     b.active.skip_words = b.skip_words.data();
   }
   b.active.search_runs = search_runs;
-  for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table.cells[a];
-  b.active.block_size = static_cast<float>(b.table.block_size);
-  for (std::uint8_t m : b.active_cells) b.active_count += m;
+  for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table().cells[a];
+  b.active.block_size = static_cast<float>(b.table().block_size);
+  for (std::uint8_t m : b.active_cells()) b.active_count += m;
 }
 
 // The block survey of one block (survey_block: value ranges per macro
@@ -53,8 +53,8 @@ PreparedBlock prepare_block(const ScenePlan& plan, const FieldSet& set, const Su
   SurveyedBlock m = survey_block(plan, set, options);
   PreparedBlock b;
   b.frame = m.frame;
-  b.table = std::move(m.table);
-  b.active_cells = std::move(m.active_cells);
+  b.table_data = std::move(m.table);
+  b.marks_data = std::move(m.active_cells);
   b.grids = m.grids;
   b.params = m.params;
   finish_active_marks(b, camera, search_runs, options.surveys);

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <variant>
 #include <vector>
@@ -25,8 +26,13 @@ struct PreparedBlock {
   AnySceneGrids grids;
   SceneParams params;
   BlockFrame frame;
-  BlockTable table;
-  CellMarks active_cells;
+  /// The block table and active marks: the frame's own, or (a frame of a
+  /// publish whose scene marks no more than one field's levels) those of
+  /// its SurveyCache, shared rather than copied.
+  std::shared_ptr<const BlockTable> table_data;
+  std::shared_ptr<const CellMarks> marks_data;
+  const BlockTable& table() const { return *table_data; }
+  const CellMarks& active_cells() const { return *marks_data; }
   /// The traversal marks `active` points at: these, or (a frame of a
   /// publish) those of its SurveyCache.
   CellMarks skip;

@@ -23,7 +23,7 @@ std::optional<LevelSurvey> SurveyCache::table_only(const LevelKey& key) {
     if (!(k.field < key.field) && !(key.field < k.field) && k.edge == key.edge && k.rows == key.rows) {
       LevelSurvey s;
       s.table = survey.table;
-      s.active_cells.assign(survey.table.size(), 0);  // no level lies anywhere
+      s.active_cells = std::make_shared<const CellMarks>(survey.table->size(), 0);  // no level lies anywhere
       return s;
     }
   return std::nullopt;

@@ -39,9 +39,11 @@ struct FieldIdentity {
 };
 
 /// What survey_active_cells made of one block for one set of levels.
+/// Frames of the publish share them (SurveyedBlock, PreparedBlock) and so
+/// keep them for as long as they read them.
 struct LevelSurvey {
-  BlockTable table;
-  CellMarks active_cells;
+  std::shared_ptr<const BlockTable> table;
+  std::shared_ptr<const CellMarks> active_cells;
   float max_difference[3] = {0, 0, 0};
   float second[3] = {0, 0, 0};
 };
@@ -76,9 +78,11 @@ class SurveyCache {
     if (level_count == 0 && !differences && !second)
       if (std::optional<LevelSurvey> s = table_only(key)) return store(std::move(key), std::move(*s));
     LevelSurvey s;
-    s.table = survey_active_cells(view, edge, levels, level_count, s.active_cells,
-                                  differences || second ? s.max_difference : nullptr, second ? s.second : nullptr,
-                                  threads, rows, boxes);
+    CellMarks marks;
+    s.table = std::make_shared<const BlockTable>(
+        survey_active_cells(view, edge, levels, level_count, marks, differences || second ? s.max_difference : nullptr,
+                            second ? s.second : nullptr, threads, rows, boxes));
+    s.active_cells = std::make_shared<const CellMarks>(std::move(marks));
     return store(std::move(key), std::move(s));
   }
 
