@@ -43,6 +43,10 @@ struct GridAccess {
   float own_lo[3] = {0, 0, 0};
   float own_hi[3] = {0, 0, 0};
   bool lattice = false;  ///< the isosurface march runs on the global lattice (global_frame.hpp)
+  /// The power of two that brings the largest inv_spacing into [0.5, 1):
+  /// a ray's direction in index units per world unit times it has a square
+  /// that stays in float at spacing down to 1e-20 (kernels::index_length).
+  float direction_scale = 1;
 };
 
 /// Whether the block records a hit at global point (x, y, z): always in a
@@ -85,6 +89,7 @@ GridAccess<T> make_grid_access(const FieldView<T>& field) {
   const double largest = std::max({1.0 / field.spacing().x, 1.0 / field.spacing().y, 1.0 / field.spacing().z});
   for (int axis = 0; axis < 3; ++axis)
     a.normal_scale[axis] = static_cast<float>(std::ldexp(1.0 / field.spacing()[axis], -(std::ilogb(largest) + 1)));
+  a.direction_scale = static_cast<float>(std::ldexp(1.0, -(std::ilogb(largest) + 1)));
   return a;
 }
 
