@@ -31,10 +31,6 @@ struct GridAccess {
   /// down to 1e-20 cannot overflow (FE_OVERFLOW in a host that traps it);
   /// a power of two changes no bit of the direction.
   float normal_scale[3] = {1, 1, 1};
-  /// The power of two that brings the largest inv_spacing into [0.5, 1):
-  /// a ray's direction in index units per world unit times it has a square
-  /// that stays in float at spacing down to 1e-20 (kernels::index_length).
-  float direction_scale = 1;
   /// The block's first node in the global frame of a lattice march
   /// (global_frame.hpp): points come in global grid units and lose this
   /// integer offset before sampling, exactly (the trilinear weights are
@@ -47,6 +43,10 @@ struct GridAccess {
   float own_lo[3] = {0, 0, 0};
   float own_hi[3] = {0, 0, 0};
   bool lattice = false;  ///< the isosurface march runs on the global lattice (global_frame.hpp)
+  /// The power of two that brings the largest inv_spacing into [0.5, 1):
+  /// a ray's direction in index units per world unit times it has a square
+  /// that stays in float at spacing down to 1e-20 (kernels::index_length).
+  float direction_scale = 1;
 };
 
 /// Whether the block records a hit at global point (x, y, z): always in a
