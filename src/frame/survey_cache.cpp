@@ -17,15 +17,11 @@ const LevelSurvey* SurveyCache::find(const LevelKey& key) {
   return it == levels_.end() ? nullptr : &it->second;
 }
 
-std::optional<LevelSurvey> SurveyCache::table_only(const LevelKey& key) {
+std::optional<BlockTable> SurveyCache::stored_table(const LevelKey& key) {
   const std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& [k, survey] : levels_)
-    if (!(k.field < key.field) && !(key.field < k.field) && k.edge == key.edge && k.rows == key.rows) {
-      LevelSurvey s;
-      s.table = survey.table;
-      s.active_cells.assign(survey.table.size(), 0);  // no level lies anywhere
-      return s;
-    }
+    if (!(k.field < key.field) && !(key.field < k.field) && k.edge == key.edge && k.rows == key.rows)
+      return survey.table;
   return std::nullopt;
 }
 

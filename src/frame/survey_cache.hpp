@@ -71,10 +71,22 @@ class SurveyCache {
     LevelKey key{FieldIdentity::of(view), edge, reinterpret_cast<std::uintptr_t>(rows),
                  reinterpret_cast<std::uintptr_t>(boxes), level_bits(levels, level_count), differences, second};
     if (const LevelSurvey* found = find(key)) return *found;
-    // No levels and no bounds (a volume's field): only the table, which a
-    // survey of the same array for any levels made already.
-    if (level_count == 0 && !differences && !second)
-      if (std::optional<LevelSurvey> s = table_only(key)) return store(std::move(key), std::move(*s));
+    // The table does not depend on the levels: a survey of the same array
+    // for other levels (another scene, a volume's field) made it already,
+    // and the marks and bounds follow from it as the one pass makes them
+    // (holds_a_level per cell; the bounds, maxima over the marked cells'
+    // nodes, read from those cells alone), bit for bit.
+    if (std::optional<BlockTable> table = stored_table(key)) {
+      LevelSurvey s;
+      s.table = std::move(*table);
+      s.active_cells.resize(s.table.size());
+      for (std::size_t m = 0; m < s.table.size(); ++m)
+        s.active_cells[m] = holds_a_level(s.table.min[m], s.table.max[m], levels, level_count) ? 1 : 0;
+      if (differences || second)
+        active_max_difference(view, s.table, s.active_cells, s.max_difference, threads, second ? s.second : nullptr,
+                              boxes);
+      return store(std::move(key), std::move(s));
+    }
     LevelSurvey s;
     s.table = survey_active_cells(view, edge, levels, level_count, s.active_cells,
                                   differences || second ? s.max_difference : nullptr, second ? s.second : nullptr,
@@ -111,9 +123,9 @@ class SurveyCache {
 
   static std::vector<std::uint32_t> level_bits(const float* levels, int count);
   const LevelSurvey* find(const LevelKey& key);
-  // The table of a stored survey of key's array, macro cells and rows fold,
-  // with no cell active; none when there is no such survey.
-  std::optional<LevelSurvey> table_only(const LevelKey& key);
+  // The table of a stored survey of key's array, macro cells and rows fold;
+  // none when there is no such survey.
+  std::optional<BlockTable> stored_table(const LevelKey& key);
   const LevelSurvey& store(LevelKey key, LevelSurvey survey);
   MarksEntry* find_marks(const CellMarks& active, const int cells[3]);  // with mutex_ held
 

@@ -1,0 +1,57 @@
+// SurveyCache: a survey made from another level set's table (the marks and
+// bounds derived from it) is the one pass's survey of those levels, bit for
+// bit, whatever was surveyed before it.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+#include "frame/survey_cache.hpp"
+#include "spheres.hpp"
+
+namespace {
+
+using vismo::FieldView;
+using vismo::detail::BlockTable;
+using vismo::detail::CellMarks;
+using vismo::detail::LevelSurvey;
+using vismo::detail::SurveyCache;
+
+bool same_bits(const float* a, const float* b, std::size_t n) { return std::memcmp(a, b, n * sizeof(float)) == 0; }
+
+void expect_survey_of(const LevelSurvey& got, const FieldView<float>& view, int edge, const std::vector<float>& levels,
+                      bool differences, bool second) {
+  CellMarks marks;
+  float max_difference[3] = {0, 0, 0}, seconds[3] = {0, 0, 0};
+  const BlockTable want =
+      vismo::detail::survey_active_cells(view, edge, levels.data(), static_cast<int>(levels.size()), marks,
+                                         differences || second ? max_difference : nullptr, second ? seconds : nullptr);
+  ASSERT_EQ(got.table.size(), want.size());
+  EXPECT_TRUE(same_bits(got.table.min.data(), want.min.data(), want.size()));
+  EXPECT_TRUE(same_bits(got.table.max.data(), want.max.data(), want.size()));
+  EXPECT_TRUE(got.active_cells == marks);
+  EXPECT_TRUE(same_bits(got.max_difference, max_difference, 3));
+  EXPECT_TRUE(same_bits(got.second, seconds, 3));
+}
+
+TEST(SurveyCache, SurveysFromAnotherLevelSetsTableAreThoseOfTheOnePass) {
+  const vismo::spheres::Params params = vismo::spheres::with_size(41, 2, 0.9);
+  const std::vector<float> values = vismo::spheres::make_subdomain(params);
+  const FieldView<float> view = vismo::spheres::subdomain_view(values, params, 0);
+  SurveyCache cache;
+  const std::vector<float> first = {1.0f}, second_set = {0.7f, 1.3f}, none = {};
+  // The first survey makes the table; the others take it.
+  expect_survey_of(cache.level_survey(view, 4, first.data(), 1, true, true, 1, nullptr, nullptr), view, 4, first, true,
+                   true);
+  expect_survey_of(cache.level_survey(view, 4, second_set.data(), 2, true, true, 2, nullptr, nullptr), view, 4,
+                   second_set, true, true);
+  expect_survey_of(cache.level_survey(view, 4, second_set.data(), 2, true, false, 1, nullptr, nullptr), view, 4,
+                   second_set, true, false);
+  expect_survey_of(cache.level_survey(view, 4, none.data(), 0, false, false, 1, nullptr, nullptr), view, 4, none,
+                   false, false);
+  // Another macro cell size is surveyed afresh.
+  expect_survey_of(cache.level_survey(view, 3, second_set.data(), 2, true, true, 1, nullptr, nullptr), view, 3,
+                   second_set, true, true);
+}
+
+}  // namespace
