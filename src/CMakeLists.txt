@@ -14,7 +14,6 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   common_grid.cpp
   frame/agree.cpp
   frame/composite.cpp
-  frame/corner_lattice.cpp
   frame/fingerprint.cpp
   frame/layer.cpp
   frame/march.cpp

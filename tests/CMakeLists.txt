@@ -36,7 +36,7 @@ endfunction()
 # tests/mpi, backends in tests/backends.
 set(VISMO_TRAPPED_TESTS test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode
     test_hit_arithmetic test_quadratic_correction test_threads test_errors test_slices test_limits
-    test_block_table test_slab test_corner_lattice test_camera test_colormap test_field test_field_set test_fuzz_render)
+    test_block_table test_slab test_camera test_colormap test_field test_field_set test_fuzz_render)
 
 file(GLOB VISMO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${VISMO_TEST_SOURCES})
@@ -55,7 +55,6 @@ foreach(source ${VISMO_TEST_SOURCES})
 endforeach()
 
 # The frame's internals (src/frame) it checks directly.
-target_include_directories(test_corner_lattice PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(test_survey_cache PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <limits>
 
-#include "frame/corner_lattice.hpp"
 #include "thread_count.hpp"
 
 namespace vismo::detail {
@@ -69,18 +68,26 @@ class FirstMetCells {
 
 void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int width, int height, int tx0,
                            int ty0, int tiles_x, int tiles_y, int threads, CellFootprints& out) {
-  const Vec3d h = b.frame.spacing;
+  const double B = b.table.block_size;
+  const Vec3d lo = b.frame.box.lo, hi = b.frame.box.hi, h = b.frame.spacing;
   // A margin of a hundredth of a voxel absorbs the rounding of the distance
   // and of its conversion to the ray's float parameter.
   const double margin = 0.01 * std::min({h.x, h.y, h.z});
   // Projecting the cells is most of the work (tens of thousands at small
-  // macro cells): their corners are projected once each (CornerLattice),
-  // macro layers go to the render's threads, and their cells are written in
-  // layer order into one list (each layer from its own offset, counted
-  // first; cells off screen keep an empty rectangle).
+  // macro cells): macro layers go to the render's threads, and their cells
+  // are written in layer order into one list (each layer from its own
+  // offset, counted first; cells off screen keep an empty rectangle).
   const int layers = b.table.cells[2];
   const FirstMetCells first_met(b, camera, margin);
-  CornerLattice lattice(b.table, b.frame);
+  const auto cell_box = [&](int a, int bb, int c) {
+    Box3 cell;
+    const int idx[3] = {a, bb, c};
+    for (int axis = 0; axis < 3; ++axis) {
+      cell.lo[axis] = std::max(lo[axis], b.frame.origin[axis] + idx[axis] * B * h[axis]);
+      cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
+    }
+    return cell;
+  };
   // The cells a ray can meet first, marked per layer on the render's threads.
   std::vector<std::uint8_t> binned(b.active_cells.size(), 0);
   std::vector<std::size_t> layer_start(static_cast<std::size_t>(layers) + 1, 0);
@@ -91,7 +98,7 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
       for (int bb = 0; bb < b.table.cells[1]; ++bb)
         for (int a = 0; a < b.table.cells[0]; ++a) {
           const std::size_t m = b.table.index(a, bb, c);
-          if (b.active_cells[m] == 0 || !first_met(a, bb, c, lattice.cell_box(a, bb, c))) continue;
+          if (b.active_cells[m] == 0 || !first_met(a, bb, c, cell_box(a, bb, c))) continue;
           binned[m] = 1;
           ++count;
         }
@@ -101,7 +108,6 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
   for (std::size_t layer = 0; layer < static_cast<std::size_t>(layers); ++layer)
     layer_start[layer + 1] += layer_start[layer];
   out.cells.resize(layer_start.back());
-  lattice.project(camera, width, height, binned.data(), threads);
   run_in_bands(threads, static_cast<std::size_t>(layers), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t layer = begin; layer < end; ++layer) {
       const int c = static_cast<int>(layer);
@@ -109,8 +115,9 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
       for (int bb = 0; bb < b.table.cells[1]; ++bb)
         for (int a = 0; a < b.table.cells[0]; ++a) {
           if (binned[b.table.index(a, bb, c)] == 0) continue;
-          const PixelRect r = lattice.footprint(camera, width, height, a, bb, c);
-          const double bound = r.empty() ? 0.0 : distance_lower_bound(camera, lattice.cell_box(a, bb, c));
+          const Box3 cell = cell_box(a, bb, c);
+          const PixelRect r = screen_footprint(camera, width, height, cell);
+          const double bound = r.empty() ? 0.0 : distance_lower_bound(camera, cell);
           *next++ = {r, static_cast<float>(std::max(0.0, bound * (1.0 - 1e-6) - margin))};
         }
     }

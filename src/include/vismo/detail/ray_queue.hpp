@@ -106,53 +106,37 @@ inline bool intersect_box(const Ray& ray, const Box3& box, double& t_enter, doub
   return true;
 }
 
-/// Where world point `p` shows on the image, in pixels (x right, y down);
-/// false when a perspective camera does not see it in front of the eye.
-inline bool project_to_pixels(const Camera& camera, int width, int height, const Vec3d& p, double& px, double& py) {
-  const double aspect = static_cast<double>(width) / height;
-  const Vec3d q = p - camera.eye();
-  double u = dot(q, camera.right()), v = dot(q, camera.up());
-  if (camera.projection() == Projection::perspective) {
-    const double z = dot(q, camera.forward());
-    if (!(z > 1e-12 * (1.0 + length(q)))) return false;
-    u /= z;
-    v /= z;
-  }
-  px = (u / (camera.half_height() * aspect) + 1.0) * 0.5 * width;
-  py = (1.0 - v / camera.half_height()) * 0.5 * height;
-  return true;
-}
-
-/// The rectangle's low and high edges from the least and greatest
-/// projected coordinate: one pixel of margin absorbs rounding (the slab test
-/// decides exactly), clamped to [-1, size + 1]. Both are monotone in `v`,
-/// so the edge of the extent of several points is the extreme of their
-/// edges (a CornerLattice's corners give screen_footprint's rectangle).
-inline int footprint_low_edge(double v, int size) {
-  return static_cast<int>(std::clamp(std::floor(v) - 1, -1.0, static_cast<double>(size) + 1.0));
-}
-inline int footprint_high_edge(double v, int size) {
-  return static_cast<int>(std::clamp(std::ceil(v) + 1, -1.0, static_cast<double>(size) + 1.0));
-}
-
 /// A conservative pixel rectangle containing every pixel whose ray can meet
 /// the box; the whole image when the box reaches behind the eye.
 inline PixelRect screen_footprint(const Camera& camera, int width, int height, const Box3& box) {
   const PixelRect full{0, 0, width, height};
+  const double aspect = static_cast<double>(width) / height;
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
   double y_min = x_min, y_max = -x_min;
   for (int corner = 0; corner < 8; ++corner) {
     const Vec3d p{(corner & 1) ? box.hi.x : box.lo.x, (corner & 2) ? box.hi.y : box.lo.y,
                   (corner & 4) ? box.hi.z : box.lo.z};
-    double px = 0.0, py = 0.0;
-    if (!project_to_pixels(camera, width, height, p, px, py)) return full;
+    const Vec3d q = p - camera.eye();
+    double u = dot(q, camera.right()), v = dot(q, camera.up());
+    if (camera.projection() == Projection::perspective) {
+      const double z = dot(q, camera.forward());
+      if (!(z > 1e-12 * (1.0 + length(q)))) return full;
+      u /= z;
+      v /= z;
+    }
+    const double px = (u / (camera.half_height() * aspect) + 1.0) * 0.5 * width;
+    const double py = (1.0 - v / camera.half_height()) * 0.5 * height;
     x_min = std::min(x_min, px);
     x_max = std::max(x_max, px);
     y_min = std::min(y_min, py);
     y_max = std::max(y_max, py);
   }
-  const PixelRect r{footprint_low_edge(x_min, width), footprint_low_edge(y_min, height),
-                    footprint_high_edge(x_max, width), footprint_high_edge(y_max, height)};
+  // One pixel of margin absorbs rounding; the slab test decides exactly.
+  const auto clamp_to = [](double v, int hi) {
+    return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi) + 1.0));
+  };
+  PixelRect r{clamp_to(std::floor(x_min) - 1, width), clamp_to(std::floor(y_min) - 1, height),
+              clamp_to(std::ceil(x_max) + 1, width), clamp_to(std::ceil(y_max) + 1, height)};
   return intersect(r, full);
 }
 
