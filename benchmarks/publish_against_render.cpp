@@ -10,7 +10,8 @@
 //
 //   publish_against_render CONFIG [--n 240] [--P 2] [--rounds 3] [--out DIR]
 // (DIR: the standalone images, default publish_against_render_out/standalone;
-// benchmarks/three_scenes_six_views.yaml is the step docs/performance.md measures.)
+// benchmarks/paper_three_scenes_two_isosurfaces.yaml, the paper's step, and
+// benchmarks/three_scenes_six_views.yaml are the steps docs/performance.md measures.)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
