@@ -55,6 +55,9 @@ foreach(source ${VISMO_TEST_SOURCES})
   endif()
 endforeach()
 
+# The frame's internals (src/frame) it checks directly.
+target_include_directories(test_survey_cache PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${VISMO_TEST_SUBDIRS})
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
