@@ -26,10 +26,12 @@ void expect_survey_of(const LevelSurvey& got, const FieldView<float>& view, int 
   const BlockTable want =
       vismo::detail::survey_active_cells(view, edge, levels.data(), static_cast<int>(levels.size()), marks,
                                          differences || second ? max_difference : nullptr, second ? seconds : nullptr);
-  ASSERT_EQ(got.table.size(), want.size());
-  EXPECT_TRUE(same_bits(got.table.min.data(), want.min.data(), want.size()));
-  EXPECT_TRUE(same_bits(got.table.max.data(), want.max.data(), want.size()));
-  EXPECT_TRUE(got.active_cells == marks);
+  ASSERT_NE(got.table, nullptr);
+  ASSERT_NE(got.active_cells, nullptr);
+  ASSERT_EQ(got.table->size(), want.size());
+  EXPECT_TRUE(same_bits(got.table->min.data(), want.min.data(), want.size()));
+  EXPECT_TRUE(same_bits(got.table->max.data(), want.max.data(), want.size()));
+  EXPECT_TRUE(*got.active_cells == marks);
   EXPECT_TRUE(same_bits(got.max_difference, max_difference, 3));
   EXPECT_TRUE(same_bits(got.second, seconds, 3));
 }

@@ -198,9 +198,11 @@ struct RenderOptions {
   /// band's float layer (20 bytes a pixel) is alive while the frame is
   /// made, and the in-situ Renderer converts each band to the 8-bit pixels
   /// it queues. 0 renders the whole image as one band. [0, 65536]. The
-  /// image is the same, bit for bit, at any value; 64 by measurement
-  /// (docs/performance.md, "In-situ memory per rank against the field").
-  int band_rows = 64;
+  /// image is the same, bit for bit, at any value; bands trade time for
+  /// memory (docs/performance.md, "In-situ memory per rank against the
+  /// field"), and `render_blocks` and `render_distributed` return the whole
+  /// float image whatever the value, so the default is the whole image.
+  int band_rows = 0;
   /// Volumes: offsets each ray's samples by a per-pixel pseudo-random
   /// fraction of a step (deterministic: the same on every run, thread and
   /// rank), trading banding for noise.
