@@ -15,21 +15,12 @@ namespace {
 
 class Bands : public ::testing::Test {
  protected:
-  void SetUp() override {
-    params_.P = 2;
-    params_.n = 40;
-    params_.K = 2;
-    params_.s = 0.5;
-    values_ = vismo::spheres::make_subdomain(params_);
-    blocks_ = vismo::spheres::subdomain_views(values_, params_);
-  }
-
   // 200x72: neither the tiles nor most band heights divide it.
   vismo::Scene base_scene(const std::string& view = "oblique") const {
     vismo::Scene scene;
     scene.width = 200;
     scene.height = 72;
-    scene.camera = vismo::spheres::view_camera(view, params_);
+    scene.camera = vismo::spheres::view_camera(view, data_.params);
     scene.options.threads = 2;
     scene.options.store_normals = true;
     return scene;
@@ -46,12 +37,12 @@ class Bands : public ::testing::Test {
   // Every band height against one band, the whole image.
   void expect_bands_change_nothing(vismo::Scene scene) const {
     scene.options.band_rows = 0;
-    const vismo::RenderResult whole = vismo::render_blocks(blocks_, scene);
+    const vismo::RenderResult whole = vismo::render_blocks(data_.blocks, scene);
     ASSERT_GT(vismo_test::hit_pixels(whole.image), whole.image.pixel_count() / 20);
     for (const int rows : {1, 7, 16, 40, 71, 72, 1000}) {
       SCOPED_TRACE(std::to_string(rows) + " rows a band");
       scene.options.band_rows = rows;
-      const vismo::RenderResult banded = vismo::render_blocks(blocks_, scene);
+      const vismo::RenderResult banded = vismo::render_blocks(data_.blocks, scene);
       EXPECT_IMAGES_BITWISE_EQUAL(whole.image, banded.image);
       EXPECT_EQ(whole.stats.rays_queued, banded.stats.rays_queued);
       EXPECT_EQ(whole.stats.samples, banded.stats.samples);
@@ -59,9 +50,7 @@ class Bands : public ::testing::Test {
     }
   }
 
-  vismo::spheres::Params params_;
-  std::vector<float> values_;
-  std::vector<vismo::AnyField> blocks_;
+  const vismo::spheres::Dataset data_{vismo::spheres::with_size(40, 2, 0.5)};  // P = 2 blocks
 };
 
 TEST_F(Bands, OpaqueAndTranslucentIsosurfaces) {
@@ -105,7 +94,7 @@ TEST_F(Bands, ANegativeBandHeightIsNamed) {
   scene.isosurfaces.push_back({1.0, {1.0f, 0.8f, 0.3f}, 1.0f});
   scene.options.band_rows = -1;
   try {
-    vismo::render_blocks(blocks_, scene);
+    vismo::render_blocks(data_.blocks, scene);
     FAIL() << "a negative band height was accepted";
   } catch (const vismo::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("options.band_rows"), std::string::npos) << e.what();

@@ -19,31 +19,20 @@ namespace {
 // tiles the threads share out, so partial tiles are covered too.
 class Determinism : public ::testing::Test {
  protected:
-  void SetUp() override {
-    params_.P = 2;
-    params_.n = 40;
-    params_.K = 2;
-    params_.s = 0.5;
-    values_ = vismo::spheres::make_subdomain(params_);
-    blocks_ = vismo::spheres::subdomain_views(values_, params_);
-  }
-
   vismo::RenderResult render(int threads, int batch_size, const std::string& view = "oblique") const {
     vismo::Scene scene;
     scene.isosurfaces.push_back({1.0, {1.0f, 0.8f, 0.3f}, 1.0f});
     scene.isosurfaces.push_back({1.6, {0.2f, 0.5f, 1.0f}, 0.4f});  // a translucent shell around each sphere
     scene.width = 200;
     scene.height = 72;
-    scene.camera = vismo::spheres::view_camera(view, params_);
+    scene.camera = vismo::spheres::view_camera(view, data_.params);
     scene.options.threads = threads;
     scene.options.batch_size = batch_size;
     scene.options.store_normals = true;
-    return vismo::render_blocks(blocks_, scene);
+    return vismo::render_blocks(data_.blocks, scene);
   }
 
-  vismo::spheres::Params params_;
-  std::vector<float> values_;
-  std::vector<vismo::AnyField> blocks_;
+  const vismo::spheres::Dataset data_{vismo::spheres::with_size(40, 2, 0.5)};  // P = 2 blocks
 };
 
 TEST_F(Determinism, OneTwoAndThreeThreadsGiveBitwiseIdenticalImages) {
@@ -121,15 +110,15 @@ TEST_F(Determinism, ConcurrentRendersOfTheSameSceneMatchARenderAlone) {
 
 TEST_F(Determinism, ConcurrentRendersOfDifferentFieldsMatchRendersAlone) {
   // A second field: the same spheres scaled (other levels cross them elsewhere), and a view each.
-  std::vector<float> scaled(values_);
+  std::vector<float> scaled(data_.values);
   for (float& v : scaled) v *= 1.25f;
-  const std::vector<vismo::AnyField> other = vismo::spheres::subdomain_views(scaled, params_);
+  const std::vector<vismo::AnyField> other = vismo::spheres::subdomain_views(scaled, data_.params);
   const auto render_other = [&] {
     vismo::Scene scene;
     scene.isosurfaces.push_back({1.5, {0.3f, 1.0f, 0.3f}, 1.0f});
     scene.width = 120;
     scene.height = 60;
-    scene.camera = vismo::spheres::view_camera("inside", params_);
+    scene.camera = vismo::spheres::view_camera("inside", data_.params);
     scene.options.threads = 2;
     return vismo::render_blocks(other, scene);
   };
