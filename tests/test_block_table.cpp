@@ -74,15 +74,26 @@ TEST(BlockTable, DoubleBeyondFloatRangeIsAnErrorNotGarbage) {
   EXPECT_THROW(vismo::detail::build_block_table(f, 2), vismo::InvalidArgument);
 }
 
+namespace {
+
+// Up to `max_cells` macro cells along each axis, each active with
+// probability `density`.
+std::vector<std::uint8_t> random_cells(std::mt19937& rng, int max_cells, float density, int (&cells)[3]) {
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int& c : cells) c = 1 + static_cast<int>(u(rng) * static_cast<float>(max_cells));
+  std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+  for (auto& a : active) a = u(rng) < density ? 1 : 0;
+  return active;
+}
+
+}  // namespace
+
 TEST(ActiveRuns, SkipDistancesAreChessboardDistancesToActiveCells) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   for (int trial = 0; trial < 50; ++trial) {
-    const int cells[3] = {1 + static_cast<int>(u(rng) * 12), 1 + static_cast<int>(u(rng) * 12),
-                          1 + static_cast<int>(u(rng) * 12)};
-    std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
-    const float density = 0.05f * u(rng);
-    for (auto& a : active) a = u(rng) < density ? 1 : 0;
+    int cells[3];
+    const std::vector<std::uint8_t> active = random_cells(rng, 12, 0.05f * u(rng), cells);
     const int cap = 5;
     const std::vector<std::uint8_t> dist = vismo::detail::skip_distances(active, cells, cap);
     for (int c = 0; c < cells[2]; ++c)
@@ -154,25 +165,57 @@ TEST(ActiveRuns, MatchDenseSamplingOfActiveCells) {
   }
 }
 
+// Full distances count from each active cell to the nearest inactive one,
+// the cells outside the grid counting as inactive; 0 in inactive cells.
+TEST(ActiveRuns, FullDistancesAreChessboardDistancesToInactiveCellsOrTheOutside) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int trial = 0; trial < 50; ++trial) {
+    int cells[3];  // large active regions
+    const std::vector<std::uint8_t> active = random_cells(rng, 14, 1.0f - 0.05f * u(rng), cells);
+    const int cap = 5;
+    const std::vector<std::uint8_t> full = vismo::detail::full_distances(active, cells, cap);
+    for (int c = 0; c < cells[2]; ++c)
+      for (int b = 0; b < cells[1]; ++b)
+        for (int a = 0; a < cells[0]; ++a) {
+          const std::size_t m = static_cast<std::size_t>(a + cells[0] * (b + cells[1] * c));
+          int best = active[m] != 0 ? cap : 0;
+          // Over a margin of one layer outside the grid, all inactive.
+          for (int z = -1; z <= cells[2] && best > 0; ++z)
+            for (int y = -1; y <= cells[1]; ++y)
+              for (int x = -1; x <= cells[0]; ++x) {
+                const bool outside = x < 0 || y < 0 || z < 0 || x >= cells[0] || y >= cells[1] || z >= cells[2];
+                if (outside || active[static_cast<std::size_t>(x + cells[0] * (y + cells[1] * z))] == 0)
+                  best = std::min(best, std::max({std::abs(x - a), std::abs(y - b), std::abs(z - c)}));
+              }
+          ASSERT_EQ(full[m], best) << "trial " << trial << " cell " << a << "," << b << "," << c;
+        }
+  }
+}
+
 namespace {
 
 // A random grid of macro cells, a random fraction of them active.
 struct RandomMarks {
   int cells[3];
   float block = 4.0f;
-  std::vector<std::uint8_t> active, skip;
+  std::vector<std::uint8_t> active, skip, full;
 
+  // Every fourth pattern nearly all active, so that runs leap too.
   RandomMarks(std::mt19937& rng, int max_cells) {
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     for (int& c : cells) c = 1 + static_cast<int>(u(rng) * static_cast<float>(max_cells));
     active.resize(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
-    const float density = u(rng) * u(rng);
+    const float density = u(rng) < 0.25f ? 1.0f - 0.01f * u(rng) : u(rng) * u(rng);
     for (auto& a : active) a = u(rng) < density ? 1 : 0;
     skip = vismo::detail::skip_distances(active, cells, 16);
+    full = vismo::detail::full_distances(active, cells, 16);
   }
+  // With `leap`, searches leap over empty cubes and runs over full ones.
   vismo::detail::ActiveGrid grid(bool leap) const {
-    return vismo::detail::ActiveGrid{
-        active.data(), leap ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, block};
+    vismo::detail::ActiveGrid g{active.data(), leap ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, block};
+    g.full = leap ? full.data() : nullptr;
+    return g;
   }
   // With column runs along `axis` towards `sign` (kept in `columns`).
   vismo::detail::ActiveGrid grid_with_columns(bool leap, int axis, int sign, std::vector<std::uint8_t>& columns,
@@ -240,8 +283,9 @@ void for_random_chords(unsigned seed, int max_cells, int trials, Visit&& visit) 
 }  // namespace
 
 // Runs are a function of the ray and the marks alone: leaping over empty
-// cells with the distance map gives bit for bit the runs of the cell by
-// cell walk, however the walk restarts.
+// cells with the distance map, and over active ones with the full
+// distances, gives bit for bit the runs of the cell by cell walk, however
+// the walk restarts.
 TEST(ActiveRuns, LeapsGiveTheRunsOfTheCellByCellWalk) {
   for_random_chords(11, 24, 2000, [](const RandomMarks& marks, vismo::Vec3f o, vismo::Vec3f d, int trial) {
     const Runs stepped = walk_runs(marks.grid(false), o, d, 2.0f);

@@ -167,7 +167,9 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   const VF t_face = first_min(first_min(w.ax.next, w.ay.next), w.az.next);
   // Only cells the ray spends positive length in count.
   const MF positive = hn::Gt(hn::Min(t_face, w.t_exit), w.t);
-  const MF active = hn::RebindMask(df, hn::Eq(code, hn::Zero(di)));
+  // The skip distance `empty` is 0 exactly in active cells.
+  const VI empty = hn::And(code, hn::Set(di, 0xff));
+  const MF active = hn::RebindMask(df, hn::Eq(empty, hn::Zero(di)));
   const MF searching = hn::AndNot(w.running, live);
   // A search meeting an active cell starts the run there, and goes on
   // walking it in the same iteration.
@@ -177,21 +179,25 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   // A search in a cell whose skip distance `empty` is at least 3 leaps
   // out of the cube of cells within empty - 1, all inactive; one whose
   // column run `run` is at least 3 out of the run - 1 cells after it along
-  // its column; whichever is further, if beyond this cell.
-  const VI empty = hn::And(code, hn::Set(di, 0xff));
+  // its column; whichever is further, if beyond this cell. A run in a cell
+  // whose `full` distance is at least 3 leaps out of the cube of cells
+  // within full - 1, all active.
   const VI run = hn::And(hn::ShiftRight<8>(code), hn::Set(di, 0xff));
-  const VI wide = hn::ShiftRight<16>(code);
-  const MF cube = hn::RebindMask(df, hn::Gt(empty, hn::Set(di, 2)));
-  const MF stretch = hn::And(w.column, hn::RebindMask(df, hn::Gt(run, hn::Set(di, 2))));
-  const MF wide_stretch = hn::And(w.column, hn::RebindMask(df, hn::Gt(wide, hn::Set(di, 2))));
-  MF leaps =
-      hn::And(hn::AndNot(active, hn::And(searching, positive)), hn::Or(hn::Or(cube, stretch), wide_stretch));
+  const VI wide = hn::And(hn::ShiftRight<16>(code), hn::Set(di, 0xff));
+  const VI full = hn::ShiftRight<24>(code);
+  const MF may_skip = hn::AndNot(active, hn::And(searching, positive));
+  const MF cube = hn::And(may_skip, hn::RebindMask(df, hn::Gt(empty, hn::Set(di, 2))));
+  const MF stretch = hn::And(hn::And(may_skip, w.column), hn::RebindMask(df, hn::Gt(run, hn::Set(di, 2))));
+  const MF wide_stretch =
+      hn::And(hn::And(may_skip, w.column), hn::RebindMask(df, hn::Gt(wide, hn::Set(di, 2))));
+  const MF in_full = hn::And(hn::And(w.running, live), hn::RebindMask(df, hn::Gt(full, hn::Set(di, 2))));
+  MF leaps = hn::Or(hn::Or(hn::Or(cube, stretch), wide_stretch), in_full);
   if (!hn::AllFalse(df, leaps)) {
     const VF never = hn::Set(df, -std::numeric_limits<float>::infinity());
-    const VF reach = hn::ConvertTo(df, hn::Sub(empty, hn::Set(di, 1)));
+    const VF reach = hn::ConvertTo(df, hn::Sub(hn::IfThenElse(hn::RebindMask(di, in_full), full, empty), hn::Set(di, 1)));
     const VF t_cube = hn::IfThenElse(
-        cube, first_min(first_min(leap_end(w.ax, reach), leap_end(w.ay, reach)), leap_end(w.az, reach)),
-        never);
+        hn::Or(cube, in_full),
+        first_min(first_min(leap_end(w.ax, reach), leap_end(w.ay, reach)), leap_end(w.az, reach)), never);
     VF t_leap = t_cube;
     if (!hn::AllFalse(df, stretch)) {
       const VF t_column = hn::IfThenElse(stretch, column_leap_end(c, w, run, hn::Zero(df)), never);
@@ -203,7 +209,11 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
       t_leap = hn::IfThenElse(hn::Lt(t_leap, t_columns), t_columns, t_leap);
     }
     leaps = hn::And(leaps, hn::Gt(t_leap, t_face));
+    // A search leaping past the exit finds nothing; a run ends at the exit.
     const MF beyond = hn::And(leaps, hn::Ge(t_leap, w.t_exit));
+    const MF run_beyond = hn::And(beyond, w.running);
+    w.t_end = hn::IfThenElse(run_beyond, w.t_exit, w.t_end);
+    w.found = hn::Or(w.found, run_beyond);
     w.done = hn::Or(w.done, beyond);
     const MF go = hn::AndNot(beyond, leaps);
     w.t = hn::IfThenElse(go, t_leap, w.t);

@@ -14,7 +14,7 @@
 namespace vismo::detail {
 namespace {
 
-// The skip distances, column runs, traversal marks and count of a block's
+// The skip and full distances, column runs, traversal marks and count of a block's
 // active cells. The column runs go along the axis the view looks along most
 // (in the block's index space), the way it looks: most rays move that way.
 // With `surveys`, marks and a direction met earlier in the publish use what
@@ -27,16 +27,20 @@ void finish_active_marks(PreparedBlock& b, const Camera& camera, ActiveRunSearch
   if (surveys != nullptr) {
     const MarkTraversal& t = surveys->traversal(b.active_cells(), b.table().cells, columns);
     b.active.skip = t.skip->data();
+    b.active.full = t.full->data();
     b.active.column_run = t.column_run.data();
     b.active.wide_run = t.wide_run.data();
     b.active.skip_words = t.skip_words.data();
   } else {
     b.skip = skip_distances(b.active_cells(), b.table().cells, 16);
+    b.full = full_distances(b.active_cells(), b.table().cells, 16);
     b.column_run = column_runs(b.active_cells(), b.table().cells, columns.axis, columns.sign);
     b.wide_run = wide_column_runs(b.active_cells(), b.table().cells, columns.axis, columns.sign);
     b.skip_words.resize(b.skip.size());
-    pack_skip_words(b.skip.data(), b.column_run.data(), b.wide_run.data(), b.skip.size(), b.skip_words.data());
+    pack_skip_words(b.skip.data(), b.column_run.data(), b.wide_run.data(), b.skip.size(), b.skip_words.data(),
+                    b.full.data());
     b.active.skip = b.skip.data();
+    b.active.full = b.full.data();
     b.active.column_run = b.column_run.data();
     b.active.wide_run = b.wide_run.data();
     b.active.skip_words = b.skip_words.data();

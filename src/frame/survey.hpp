@@ -35,7 +35,7 @@ struct PreparedBlock {
   const CellMarks& active_cells() const { return *marks_data; }
   /// The traversal marks `active` points at: these, or (a frame of a
   /// publish) those of its SurveyCache.
-  CellMarks skip;
+  CellMarks skip, full;
   CellMarks column_run, wide_run;
   std::vector<std::int32_t, UninitializedCachedAllocator<std::int32_t>> skip_words;
   /// Its run search is the plan's backend's.

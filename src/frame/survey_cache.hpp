@@ -49,11 +49,12 @@ struct LevelSurvey {
 };
 
 /// What the traversal derives from a block's active marks for one column
-/// direction: skip distances (of the marks alone, shared by every
+/// direction: skip and full distances (of the marks alone, shared by every
 /// direction), column runs and their packed words. The frames of the
 /// publish point their ActiveGrid at them rather than copying them.
 struct MarkTraversal {
   const CellMarks* skip = nullptr;
+  const CellMarks* full = nullptr;
   CellMarks column_run, wide_run;
   std::vector<std::int32_t, UninitializedCachedAllocator<std::int32_t>> skip_words;
 };
@@ -122,7 +123,7 @@ class SurveyCache {
   struct MarksEntry {
     std::array<int, 3> cells{};
     CellMarks active;
-    CellMarks skip;
+    CellMarks skip, full;
     std::map<std::pair<int, int>, MarkTraversal> by_direction;
   };
 

@@ -69,7 +69,7 @@ struct MarchCase {
   // Block skipping with a random macro-cell size (1 = no skipping benefit,
   // large = one cell): the active runs every backend must march alike.
   vismo::detail::BlockTable table;
-  std::vector<std::uint8_t> active_cells, skip;
+  std::vector<std::uint8_t> active_cells, skip, full;
   std::vector<std::int32_t> skip_words;
   vismo::detail::ActiveGrid active;
 };
@@ -142,10 +142,13 @@ inline MarchCase make_case(const CaseSpec& spec) {
   c.active = vismo::detail::ActiveGrid{c.active_cells.data(), c.skip.data(),
                                {c.table.cells[0], c.table.cells[1], c.table.cells[2]},
                                static_cast<float>(c.table.block_size)};
+  c.full = vismo::detail::full_distances(c.active_cells, c.table.cells, 16);
+  c.active.full = c.full.data();
   // Every other pair of seeds takes the default backend's batched (SIMD)
   // traversal, the others the reference: the marchers must not care.
   if (spec.seed / 2 % 2 == 1) {
-    c.skip_words.assign(c.skip.begin(), c.skip.end());
+    c.skip_words.resize(c.skip.size());
+    vismo::detail::pack_skip_words(c.skip.data(), nullptr, nullptr, c.skip.size(), c.skip_words.data(), c.full.data());
     c.active.skip_words = c.skip_words.data();
     c.active.search_runs = vismo::detail::find_backend(vismo::Backend::automatic)->active_run_search;
   }

@@ -320,7 +320,7 @@ TEST_P(HighwayTargets, BoxDifferencesEqualReferenceBitForBit) {
 
 // The library's SIMD traversal of the active macro cells gives
 // next_active_run's bits on every target: random marks (sparse and dense,
-// so that searches leap, walk and run on), rays from inside and from the
+// so that searches leap, walk and run on, and runs leap), rays from inside and from the
 // faces, along axes and grid planes (zero direction components), starting
 // exactly on cell faces, empty and reversed intervals, and every query
 // count up to a full batch (padding lanes).
@@ -329,22 +329,24 @@ TEST_P(HighwayTargets, ActiveRunSearchEqualsNextActiveRunBitForBit) {
   std::mt19937 rng(37);
   const int dims[][3] = {{30, 30, 30}, {1, 1, 1}, {5, 3, 7}, {17, 2, 9}};
   for (const auto& cells : dims)
-    for (double density : {0.02, 0.2, 0.7}) {
+    for (double density : {0.02, 0.2, 0.7, 0.995}) {
       SCOPED_TRACE("grid " + std::to_string(cells[0]) + "x" + std::to_string(cells[1]) + "x" +
                    std::to_string(cells[2]) + ", density " + std::to_string(density));
       std::bernoulli_distribution mark(density);
       std::vector<std::uint8_t> active(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
       for (std::uint8_t& a : active) a = mark(rng) ? 1 : 0;
       const std::vector<std::uint8_t> skip = skip_distances(active, cells, 16);
+      const std::vector<std::uint8_t> full = full_distances(active, cells, 16);
       // Column runs along an axis and way that change with the grid.
       const int run_axis = static_cast<int>(active.size() % 3), run_sign = density < 0.1 ? 1 : -1;
       const std::vector<std::uint8_t> columns = column_runs(active, cells, run_axis, run_sign);
       const std::vector<std::uint8_t> wide = wide_column_runs(active, cells, run_axis, run_sign);
       std::vector<std::int32_t> words(skip.size());
-      pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), words.data());
+      pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), words.data(), full.data());
       ActiveGrid grid;
       grid.active = active.data();
       grid.skip = skip.data();
+      grid.full = full.data();
       grid.column_run = columns.data();
       grid.wide_run = wide.data();
       grid.run_axis = run_axis;

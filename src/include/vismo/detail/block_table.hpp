@@ -478,9 +478,14 @@ struct ActiveGrid {
   const std::uint8_t* wide_run = nullptr;
   int run_axis = 2;
   int run_sign = -1;
-  /// Optional: `skip` widened to int32 with column_run in bits 8-15 and
-  /// wide_run in bits 16-23 (pack_skip_words), which SIMD traversals
-  /// gather (Highway gathers no bytes). Needed by `search_runs`.
+  /// Optional (may be null): full_distances() of `active`: a run leaps
+  /// out of the cube of active cells within full - 1 of its cell instead of
+  /// walking it cell by cell (a volume's shell is tens of cells deep).
+  const std::uint8_t* full = nullptr;
+  /// Optional: `skip` widened to int32 with column_run in bits 8-15,
+  /// wide_run in bits 16-23 and full in bits 24-31 (pack_skip_words),
+  /// which SIMD traversals gather (Highway gathers no bytes). Needed by
+  /// `search_runs`.
   const std::int32_t* skip_words = nullptr;
   /// A lattice march's rays have their origins in global grid units: the
   /// block's first node is here (GridAccess::node_offset); 0 otherwise.
@@ -493,13 +498,16 @@ struct ActiveGrid {
 };
 
 /// ActiveGrid::skip_words for `count` cells from the byte tables (either
-/// run table may be null: its bits stay 0).
+/// run table and `full` may be null: their bits stay 0). `full` is capped
+/// at 127 here, so that words stay non-negative.
 inline void pack_skip_words(const std::uint8_t* skip, const std::uint8_t* column_run,
-                            const std::uint8_t* wide_run, std::size_t count, std::int32_t* words) {
+                            const std::uint8_t* wide_run, std::size_t count, std::int32_t* words,
+                            const std::uint8_t* full = nullptr) {
   for (std::size_t m = 0; m < count; ++m)
     words[m] = static_cast<std::int32_t>(skip[m]) |
                (column_run != nullptr ? static_cast<std::int32_t>(column_run[m]) << 8 : 0) |
-               (wide_run != nullptr ? static_cast<std::int32_t>(wide_run[m]) << 16 : 0);
+               (wide_run != nullptr ? static_cast<std::int32_t>(wide_run[m]) << 16 : 0) |
+               (full != nullptr ? static_cast<std::int32_t>(std::min<int>(full[m], 127)) << 24 : 0);
 }
 
 /// ActiveGrid::correction_bound from the largest |second differences| along
@@ -720,6 +728,20 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
       t_end = t;
       return true;
     }
+    // Every cell within chessboard distance full - 1 is active and inside
+    // the grid: leap to where the ray leaves that cube, a face time as the
+    // cell by cell walk computes it, so the run ends where it would have.
+    const int full = grid.full != nullptr ? grid.full[m] : 0;
+    if (full >= 3) {
+      const float reach = static_cast<float>(full - 1);
+      const float t_leap = std::min({leap_end(ax, reach), leap_end(ay, reach), leap_end(az, reach)});
+      if (t_leap > t_face) {
+        if (t_leap >= t_exit) break;
+        t = t_leap;
+        locate(t);
+        continue;
+      }
+    }
     if (t_face >= t_exit || !advance(t, t_face)) break;
   }
   t_end = t_exit;
@@ -877,6 +899,30 @@ Marks skip_distances(const Marks& active, const int cells[3], int cap = 16) {
     if (all != 0 || any == 0) break;
   }
   return dist;
+}
+
+/// For every active macro cell, the chessboard (L-infinity) distance, in
+/// macro cells, to the nearest inactive cell or the outside of the grid,
+/// capped at `cap` (<= 127, what pack_skip_words keeps); 0 for inactive
+/// cells. A run leaps over the cube of cells within that distance - 1, all
+/// active.
+template <class Marks>
+Marks full_distances(const Marks& active, const int cells[3], int cap = 16) {
+  Marks inactive(active.size());
+  for (std::size_t m = 0; m < active.size(); ++m) inactive[m] = active[m] != 0 ? 0 : 1;
+  Marks full = skip_distances(inactive, cells, cap);
+  // The outside counts as inactive: cell i along an axis of n cells is
+  // i + 1 and n - i cells from it.
+  for (int c = 0; c < cells[2]; ++c)
+    for (int b = 0; b < cells[1]; ++b) {
+      const int across = std::min({c + 1, cells[2] - c, b + 1, cells[1] - b});
+      std::uint8_t* row = full.data() + (static_cast<std::size_t>(c) * cells[1] + b) * cells[0];
+      for (int a = 0; a < cells[0]; ++a) {
+        const int reach = std::min({across, a + 1, cells[0] - a});
+        row[a] = static_cast<std::uint8_t>(std::min<int>(row[a], reach));
+      }
+    }
+  return full;
 }
 
 }  // namespace vismo::detail
