@@ -199,23 +199,19 @@ namespace {
 struct RandomMarks {
   int cells[3];
   float block = 4.0f;
-  std::vector<std::uint8_t> active, skip, full;
+  std::vector<std::uint8_t> active, skip;
 
-  // Every fourth pattern nearly all active, so that runs leap too.
   RandomMarks(std::mt19937& rng, int max_cells) {
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     for (int& c : cells) c = 1 + static_cast<int>(u(rng) * static_cast<float>(max_cells));
     active.resize(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
-    const float density = u(rng) < 0.25f ? 1.0f - 0.01f * u(rng) : u(rng) * u(rng);
+    const float density = u(rng) * u(rng);
     for (auto& a : active) a = u(rng) < density ? 1 : 0;
     skip = vismo::detail::skip_distances(active, cells, 16);
-    full = vismo::detail::full_distances(active, cells, 16);
   }
-  // With `leap`, searches leap over empty cubes and runs over full ones.
   vismo::detail::ActiveGrid grid(bool leap) const {
-    vismo::detail::ActiveGrid g{active.data(), leap ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, block};
-    g.full = leap ? full.data() : nullptr;
-    return g;
+    return vismo::detail::ActiveGrid{
+        active.data(), leap ? skip.data() : nullptr, {cells[0], cells[1], cells[2]}, block};
   }
   // With column runs along `axis` towards `sign` (kept in `columns`).
   vismo::detail::ActiveGrid grid_with_columns(bool leap, int axis, int sign, std::vector<std::uint8_t>& columns,
@@ -283,9 +279,8 @@ void for_random_chords(unsigned seed, int max_cells, int trials, Visit&& visit) 
 }  // namespace
 
 // Runs are a function of the ray and the marks alone: leaping over empty
-// cells with the distance map, and over active ones with the full
-// distances, gives bit for bit the runs of the cell by cell walk, however
-// the walk restarts.
+// cells with the distance map gives bit for bit the runs of the cell by
+// cell walk, however the walk restarts.
 TEST(ActiveRuns, LeapsGiveTheRunsOfTheCellByCellWalk) {
   for_random_chords(11, 24, 2000, [](const RandomMarks& marks, vismo::Vec3f o, vismo::Vec3f d, int trial) {
     const Runs stepped = walk_runs(marks.grid(false), o, d, 2.0f);

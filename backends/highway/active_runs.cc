@@ -157,7 +157,9 @@ HWY_INLINE VF column_leap_end(const GridConstants& c, const Walk& w, VI run, VF 
                    leap_end(w.az, c.run_axis == 2 ? along : across));
 }
 
-// One iteration of next_active_run's loops for every lane not done.
+// One iteration of next_active_run's loops for every lane not done; with
+// kFullLeaps, runs leap by the full distances (bits 24-31 of the words).
+template <bool kFullLeaps>
 HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   const DF df;
   const DI di;
@@ -167,9 +169,10 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   const VF t_face = first_min(first_min(w.ax.next, w.ay.next), w.az.next);
   // Only cells the ray spends positive length in count.
   const MF positive = hn::Gt(hn::Min(t_face, w.t_exit), w.t);
-  // The skip distance `empty` is 0 exactly in active cells.
+  // The skip distance `empty` is 0 exactly in active cells (whose words
+  // hold nothing else but the full distance).
   const VI empty = hn::And(code, hn::Set(di, 0xff));
-  const MF active = hn::RebindMask(df, hn::Eq(empty, hn::Zero(di)));
+  const MF active = hn::RebindMask(df, hn::Eq(kFullLeaps ? empty : code, hn::Zero(di)));
   const MF searching = hn::AndNot(w.running, live);
   // A search meeting an active cell starts the run there, and goes on
   // walking it in the same iteration.
@@ -182,21 +185,28 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   // its column; whichever is further, if beyond this cell. A run in a cell
   // whose `full` distance is at least 3 leaps out of the cube of cells
   // within full - 1, all active.
+  // (Active cells' run and wide are 0, so their cube, stretch and
+  // wide_stretch are false.)
   const VI run = hn::And(hn::ShiftRight<8>(code), hn::Set(di, 0xff));
   const VI wide = hn::And(hn::ShiftRight<16>(code), hn::Set(di, 0xff));
-  const VI full = hn::ShiftRight<24>(code);
-  const MF may_skip = hn::AndNot(active, hn::And(searching, positive));
-  const MF cube = hn::And(may_skip, hn::RebindMask(df, hn::Gt(empty, hn::Set(di, 2))));
-  const MF stretch = hn::And(hn::And(may_skip, w.column), hn::RebindMask(df, hn::Gt(run, hn::Set(di, 2))));
-  const MF wide_stretch =
-      hn::And(hn::And(may_skip, w.column), hn::RebindMask(df, hn::Gt(wide, hn::Set(di, 2))));
-  const MF in_full = hn::And(hn::And(w.running, live), hn::RebindMask(df, hn::Gt(full, hn::Set(di, 2))));
-  MF leaps = hn::Or(hn::Or(hn::Or(cube, stretch), wide_stretch), in_full);
+  const MF cube = hn::RebindMask(df, hn::Gt(empty, hn::Set(di, 2)));
+  const MF stretch = hn::And(w.column, hn::RebindMask(df, hn::Gt(run, hn::Set(di, 2))));
+  const MF wide_stretch = hn::And(w.column, hn::RebindMask(df, hn::Gt(wide, hn::Set(di, 2))));
+  MF leaps =
+      hn::And(hn::AndNot(active, hn::And(searching, positive)), hn::Or(hn::Or(cube, stretch), wide_stretch));
+  MF in_full = hn::FirstN(df, 0);
+  VI full = hn::Zero(di);
+  if (kFullLeaps) {
+    full = hn::ShiftRight<24>(code);
+    in_full = hn::And(hn::And(w.running, live), hn::RebindMask(df, hn::Gt(full, hn::Set(di, 2))));
+    leaps = hn::Or(leaps, in_full);
+  }
   if (!hn::AllFalse(df, leaps)) {
     const VF never = hn::Set(df, -std::numeric_limits<float>::infinity());
-    const VF reach = hn::ConvertTo(df, hn::Sub(hn::IfThenElse(hn::RebindMask(di, in_full), full, empty), hn::Set(di, 1)));
+    const VF reach = hn::ConvertTo(
+        df, hn::Sub(kFullLeaps ? hn::IfThenElse(hn::RebindMask(di, in_full), full, empty) : empty, hn::Set(di, 1)));
     const VF t_cube = hn::IfThenElse(
-        hn::Or(cube, in_full),
+        kFullLeaps ? hn::Or(cube, in_full) : cube,
         first_min(first_min(leap_end(w.ax, reach), leap_end(w.ay, reach)), leap_end(w.az, reach)), never);
     VF t_leap = t_cube;
     if (!hn::AllFalse(df, stretch)) {
@@ -211,9 +221,11 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
     leaps = hn::And(leaps, hn::Gt(t_leap, t_face));
     // A search leaping past the exit finds nothing; a run ends at the exit.
     const MF beyond = hn::And(leaps, hn::Ge(t_leap, w.t_exit));
-    const MF run_beyond = hn::And(beyond, w.running);
-    w.t_end = hn::IfThenElse(run_beyond, w.t_exit, w.t_end);
-    w.found = hn::Or(w.found, run_beyond);
+    if (kFullLeaps) {
+      const MF run_beyond = hn::And(beyond, w.running);
+      w.t_end = hn::IfThenElse(run_beyond, w.t_exit, w.t_end);
+      w.found = hn::Or(w.found, run_beyond);
+    }
     w.done = hn::Or(w.done, beyond);
     const MF go = hn::AndNot(beyond, leaps);
     w.t = hn::IfThenElse(go, t_leap, w.t);
@@ -266,6 +278,7 @@ void next_active_runs_simd(const ActiveGrid& grid, std::size_t count, RunQueries
   const GridConstants c{grid.block_size, 1.0f / grid.block_size, grid.skip_words,
                         grid.column_run != nullptr ? grid.run_axis : 0,
                         grid.column_run != nullptr ? grid.run_sign : 2};
+  const bool full_leaps = grid.full != nullptr;
   Walk w;
   std::uint64_t vector_steps = 0, lane_steps = 0;
   for (std::size_t k = 0; k < count; k += lanes) {
@@ -273,7 +286,10 @@ void next_active_runs_simd(const ActiveGrid& grid, std::size_t count, RunQueries
     while (!hn::AllTrue(DF(), w.done)) {
       ++vector_steps;
       lane_steps += hn::CountTrue(DF(), hn::Not(w.done));
-      step_walk(c, w);
+      if (full_leaps)
+        step_walk<true>(c, w);
+      else
+        step_walk<false>(c, w);
     }
     store_walk(w, q, k);
   }

@@ -21,26 +21,30 @@ namespace {
 // was made for them there (which outlives the frame).
 void finish_active_marks(PreparedBlock& b, const Camera& camera, ActiveRunSearch search_runs, SurveyCache* surveys) {
   const ColumnDirection columns = column_direction(camera.forward(), b.frame.spacing);
+  // Runs leap through cubes of active cells where they are long: a
+  // volume's shell is tens of cells deep, an isosurface's a cell or two
+  // (where the distances would cost the survey and gain nothing).
+  const bool full_leaps = b.params.has_volume;
   b.active.active = b.active_cells().data();
   b.active.run_axis = columns.axis;
   b.active.run_sign = columns.sign;
   if (surveys != nullptr) {
-    const MarkTraversal& t = surveys->traversal(b.active_cells(), b.table().cells, columns);
+    const MarkTraversal& t = surveys->traversal(b.active_cells(), b.table().cells, columns, full_leaps);
     b.active.skip = t.skip->data();
-    b.active.full = t.full->data();
+    b.active.full = t.full != nullptr ? t.full->data() : nullptr;
     b.active.column_run = t.column_run.data();
     b.active.wide_run = t.wide_run.data();
     b.active.skip_words = t.skip_words.data();
   } else {
     b.skip = skip_distances(b.active_cells(), b.table().cells, 16);
-    b.full = full_distances(b.active_cells(), b.table().cells, 16);
+    if (full_leaps) b.full = full_distances(b.active_cells(), b.table().cells, 16);
     b.column_run = column_runs(b.active_cells(), b.table().cells, columns.axis, columns.sign);
     b.wide_run = wide_column_runs(b.active_cells(), b.table().cells, columns.axis, columns.sign);
     b.skip_words.resize(b.skip.size());
     pack_skip_words(b.skip.data(), b.column_run.data(), b.wide_run.data(), b.skip.size(), b.skip_words.data(),
-                    b.full.data());
+                    full_leaps ? b.full.data() : nullptr);
     b.active.skip = b.skip.data();
-    b.active.full = b.full.data();
+    b.active.full = full_leaps ? b.full.data() : nullptr;
     b.active.column_run = b.column_run.data();
     b.active.wide_run = b.wide_run.data();
     b.active.skip_words = b.skip_words.data();

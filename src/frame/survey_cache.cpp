@@ -43,8 +43,9 @@ SurveyCache::MarksEntry* SurveyCache::find_marks(const CellMarks& active, const 
 
 // Skip distances and runs are made outside the lock, so that blocks
 // surveyed side by side on the threads do not wait for each other.
-const MarkTraversal& SurveyCache::traversal(const CellMarks& active, const int cells[3], ColumnDirection columns) {
-  const std::pair<int, int> direction{columns.axis, columns.sign};
+const MarkTraversal& SurveyCache::traversal(const CellMarks& active, const int cells[3], ColumnDirection columns,
+                                            bool full_leaps) {
+  const std::tuple<int, int, bool> direction{columns.axis, columns.sign, full_leaps};
   CellMarks skip, full;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -54,16 +55,14 @@ const MarkTraversal& SurveyCache::traversal(const CellMarks& active, const int c
       full = e->full;
     }
   }
-  if (skip.empty() && !active.empty()) {
-    skip = skip_distances(active, cells, 16);
-    full = full_distances(active, cells, 16);
-  }
+  if (skip.empty() && !active.empty()) skip = skip_distances(active, cells, 16);
+  if (full_leaps && full.empty() && !active.empty()) full = full_distances(active, cells, 16);
   MarkTraversal t;
   t.column_run = column_runs(active, cells, columns.axis, columns.sign);
   t.wide_run = wide_column_runs(active, cells, columns.axis, columns.sign);
   t.skip_words.resize(skip.size());
   pack_skip_words(skip.data(), t.column_run.data(), t.wide_run.data(), skip.size(), t.skip_words.data(),
-                  full.data());
+                  full_leaps ? full.data() : nullptr);
   const std::lock_guard<std::mutex> lock(mutex_);
   MarksEntry* e = find_marks(active, cells);
   if (e == nullptr) {
@@ -72,10 +71,10 @@ const MarkTraversal& SurveyCache::traversal(const CellMarks& active, const int c
     e->cells = {cells[0], cells[1], cells[2]};
     e->active = active;
     e->skip = std::move(skip);
-    e->full = std::move(full);
   }
+  if (full_leaps && e->full.empty()) e->full = std::move(full);
   t.skip = &e->skip;
-  t.full = &e->full;
+  t.full = full_leaps ? &e->full : nullptr;
   return e->by_direction.try_emplace(direction, std::move(t)).first->second;
 }
 

@@ -103,7 +103,10 @@ class SurveyCache {
   /// The traversal marks of `active` (of `cells` macro cells) for columns
   /// along `columns`. Keyed by the marks themselves, so that any survey with
   /// the same marks (another block, a scene of other levels) finds them.
-  const MarkTraversal& traversal(const CellMarks& active, const int cells[3], ColumnDirection columns);
+  /// With `full_leaps`, the full distances too (scenes with a volume,
+  /// whose runs are long).
+  const MarkTraversal& traversal(const CellMarks& active, const int cells[3], ColumnDirection columns,
+                                 bool full_leaps);
 
  private:
   struct LevelKey {
@@ -124,7 +127,7 @@ class SurveyCache {
     std::array<int, 3> cells{};
     CellMarks active;
     CellMarks skip, full;
-    std::map<std::pair<int, int>, MarkTraversal> by_direction;
+    std::map<std::tuple<int, int, bool>, MarkTraversal> by_direction;  // axis, sign, full_leaps
   };
 
   static std::vector<std::uint32_t> level_bits(const float* levels, int count);

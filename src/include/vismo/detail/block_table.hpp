@@ -478,9 +478,14 @@ struct ActiveGrid {
   const std::uint8_t* wide_run = nullptr;
   int run_axis = 2;
   int run_sign = -1;
-  /// Optional (may be null): full_distances() of `active`: a run leaps
-  /// out of the cube of active cells within full - 1 of its cell instead of
-  /// walking it cell by cell (a volume's shell is tens of cells deep).
+  /// Optional (may be null): full_distances() of `active`, also in
+  /// `skip_words`. The batched (SIMD) search then leaps, inside a run, out
+  /// of the cube of active cells within full - 1 of its cell instead of
+  /// walking it cell by cell (a volume's shell is tens of cells deep): the
+  /// cube's exit is a face time as the cell by cell walk computes it, so
+  /// the run ends where next_active_run, which walks runs cell by cell,
+  /// ends it. (Leaps in next_active_run itself, one lane, cost more in
+  /// mispredicted branches than the steps they saved.)
   const std::uint8_t* full = nullptr;
   /// Optional: `skip` widened to int32 with column_run in bits 8-15,
   /// wide_run in bits 16-23 and full in bits 24-31 (pack_skip_words),
@@ -727,20 +732,6 @@ inline bool next_active_run(const ActiveGrid& grid, Vec3f o, Vec3f d, float t_fr
     if (std::min(t_face, t_exit) > t && grid.active[m] == 0) {
       t_end = t;
       return true;
-    }
-    // Every cell within chessboard distance full - 1 is active and inside
-    // the grid: leap to where the ray leaves that cube, a face time as the
-    // cell by cell walk computes it, so the run ends where it would have.
-    const int full = grid.full != nullptr ? grid.full[m] : 0;
-    if (full >= 3) {
-      const float reach = static_cast<float>(full - 1);
-      const float t_leap = std::min({leap_end(ax, reach), leap_end(ay, reach), leap_end(az, reach)});
-      if (t_leap > t_face) {
-        if (t_leap >= t_exit) break;
-        t = t_leap;
-        locate(t);
-        continue;
-      }
     }
     if (t_face >= t_exit || !advance(t, t_face)) break;
   }
