@@ -14,6 +14,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   common_grid.cpp
   frame/agree.cpp
   frame/band.cpp
+  frame/band_pipeline.cpp
   frame/composite.cpp
   frame/fingerprint.cpp
   frame/layer.cpp

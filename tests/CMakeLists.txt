@@ -57,6 +57,7 @@ endforeach()
 
 # The frame's internals (src/frame) it checks directly.
 target_include_directories(test_survey_cache PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(test_band_pipeline PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${VISMO_TEST_SUBDIRS})

@@ -2,7 +2,8 @@
 // agreement between them: agree (the inputs: scene, camera, levels and
 // slice ranges over every rank), plan and survey this rank's blocks once,
 // then band after band of the image render (this rank's layer of the band,
-// as one process renders its own) and composite it over the ranks, merge
+// as one process renders its own, one band ahead of the compositing) and
+// composite it over the ranks, merge
 // (the statistics), and output on the image's rank. Every step that can fail on one rank is followed by an
 // agreement, so an error anywhere reaches every rank instead of leaving
 // some in a collective.
@@ -14,6 +15,7 @@
 
 #include "box_overlap.hpp"
 #include "frame/agree.hpp"
+#include "frame/band_pipeline.hpp"
 #include "frame/composite.hpp"
 #include "frame/layer.hpp"
 #include "frame/merge.hpp"
@@ -51,14 +53,15 @@ void add_band_composite(CompositeStats& total, const CompositeStats& band_stats,
   if (!r.empty()) total.region = detail::union_rect(total.region, {r.x0, r.y0 + band.y0, r.x1, r.y1 + band.y0});
 }
 
-// This rank's layer of `band` (none without blocks, or where its blocks do
-// not show), after every rank agreed that its layer was drawn.
-LayerContribution band_contribution(Communicator& comm, std::optional<detail::LayerFrame>& frame,
-                                    const detail::FrameBand& band, PixelRect bounds, const std::optional<Box3>& box) {
+// This rank's layer of `band`, the next of `layers` (none without blocks,
+// or where its blocks do not show), after every rank agreed that its layer
+// was drawn.
+LayerContribution band_contribution(Communicator& comm, detail::BandPipeline& layers, const detail::FrameBand& band,
+                                    PixelRect bounds, const std::optional<Box3>& box) {
   LayerContribution contribution{Image(), band.to_band(intersect(bounds, band.rect())), box};
   std::string error;
   try {
-    if (frame && !contribution.bounds.empty()) contribution.layer = frame->render_band(band);
+    contribution.layer = layers.next();
   } catch (...) {
     error = detail::what_of(std::current_exception());
   }
@@ -90,9 +93,15 @@ DistributedRenderResult render_distributed_in_bands(Communicator& comm, const de
   const CompositeOperator op = detail::composite_operator(agreed.scene, options.mode);
   DistributedRenderResult result;
   double compositing_seconds = 0;
-  for (const detail::FrameBand& band : detail::frame_bands(scene.width, scene.height,
-                                                           agreed.scene.options.band_rows)) {
-    LayerContribution contribution = band_contribution(comm, frame, band, bounds, box);
+  // Band k + 1 renders on a helper thread while this one composites band k
+  // (the MPI calls stay on this thread).
+  detail::BandPipeline layers(
+      detail::frame_bands(scene.width, scene.height, agreed.scene.options.band_rows),
+      [&frame, bounds](const detail::FrameBand& band) {
+        return frame && !intersect(bounds, band.rect()).empty() ? frame->render_band(band) : Image();
+      });
+  for (const detail::FrameBand& band : layers.bands()) {
+    LayerContribution contribution = band_contribution(comm, layers, band, bounds, box);
     const detail::FrameClock::time_point t_composite = detail::FrameClock::now();
     CompositeStats band_stats;
     Image pixels = composite_layers(comm, std::move(contribution), *agreed.scene.camera, band.width, band.rows(), op,

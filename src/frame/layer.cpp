@@ -1,6 +1,8 @@
 // The stages of one process's layer, in order, and the statistics they leave.
 #include "frame/layer.hpp"
 
+#include "frame/band_pipeline.hpp"
+
 namespace vismo::detail {
 namespace {
 
@@ -71,7 +73,8 @@ RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scen
                           SurveyCache* surveys) {
   LayerFrame frame(blocks, scene, domain, surveys);
   BandAssembly image;
-  for (const FrameBand& band : frame.bands()) image(band, frame.render_band(band));
+  BandPipeline bands(frame.bands(), [&frame](const FrameBand& band) { return frame.render_band(band); });
+  for (const FrameBand& band : bands.bands()) image(band, bands.next());
   return {image.take(), frame.stats()};
 }
 

@@ -1,10 +1,15 @@
 // The MPI implementation of vismo::Communicator: non-blocking sends kept
 // until finish_sends(), matched probes for messages of unknown size, and
-// size-then-data collectives for the byte gathers.
+// size-then-data collectives for the byte gathers. Every wait is a loop of
+// tests that sleeps once the peer is late (yielding_wait), so that a rank
+// waiting at a band's composite leaves the cores to its own threads
+// rendering the next band and to the other ranks on the node.
 #include "vismo/mpi/communicator.hpp"
 
+#include <chrono>
 #include <climits>
 #include <string>
+#include <thread>
 
 namespace vismo {
 namespace {
@@ -52,6 +57,23 @@ std::vector<ByteBuffer> split(const ByteBuffer& all, const Layout& l) {
   return out;
 }
 
+// Waits for `requests`: tests in a tight loop for the first 50 us (the
+// usual exchange of a composite, where the peer is ready), then every 20 us
+// of sleep. MPI's own waits poll at full speed until the peer comes, which
+// on a node with fewer cores than threads takes a core from the render.
+void yielding_wait(int count, MPI_Request* requests, const char* call, int peer = -1) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  for (;;) {
+    int done = 0;
+    check(MPI_Testall(count, requests, &done, MPI_STATUSES_IGNORE), call, peer);
+    if (done) return;
+    if (Clock::now() - start > std::chrono::microseconds(50)) std::this_thread::sleep_for(std::chrono::microseconds(20));
+  }
+}
+
+void yielding_wait(MPI_Request& request, const char* call, int peer = -1) { yielding_wait(1, &request, call, peer); }
+
 }  // namespace
 
 MpiCommunicator::MpiCommunicator(MPI_Comm comm) {
@@ -85,7 +107,13 @@ void MpiCommunicator::start_send(ByteBuffer message, int destination, int tag) {
 ByteBuffer MpiCommunicator::receive(int source, int tag) {
   MPI_Message handle;
   MPI_Status status;
-  check(MPI_Mprobe(source, tag, comm_, &handle, &status), "MPI_Mprobe", source);
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  for (int found = 0; !found;) {
+    check(MPI_Improbe(source, tag, comm_, &found, &handle, &status), "MPI_Improbe", source);
+    if (!found && Clock::now() - start > std::chrono::microseconds(50))
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+  }
   int count = 0;
   check(MPI_Get_count(&status, MPI_BYTE, &count), "MPI_Get_count", source);
   ByteBuffer message(static_cast<std::size_t>(count));
@@ -97,54 +125,73 @@ void MpiCommunicator::finish_sends() {
   std::vector<MPI_Request> requests;
   requests.reserve(pending_.size());
   for (PendingSend& p : pending_) requests.push_back(p.request);
-  const int code = MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
-  pending_.clear();
-  check(code, "MPI_Waitall");
+  struct Clear {
+    std::vector<PendingSend>& pending;
+    ~Clear() { pending.clear(); }
+  } clear{pending_};
+  yielding_wait(static_cast<int>(requests.size()), requests.data(), "MPI_Waitall");
 }
 
 std::vector<ByteBuffer> MpiCommunicator::allgather(const ByteBuffer& message) {
   int mine = as_count(message.size(), "MPI_Allgather");
   std::vector<int> counts(static_cast<std::size_t>(size_));
-  check(MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_), "MPI_Allgather");
+  MPI_Request request;
+  check(MPI_Iallgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_, &request), "MPI_Iallgather");
+  yielding_wait(request, "MPI_Iallgather");
   const Layout l = layout_of(counts);
   ByteBuffer all(l.total);
-  check(MPI_Allgatherv(message.data(), mine, MPI_BYTE, all.data(), l.counts.data(), l.displacements.data(),
-                       MPI_BYTE, comm_),
-        "MPI_Allgatherv");
+  check(MPI_Iallgatherv(message.data(), mine, MPI_BYTE, all.data(), l.counts.data(), l.displacements.data(),
+                        MPI_BYTE, comm_, &request),
+        "MPI_Iallgatherv");
+  yielding_wait(request, "MPI_Iallgatherv");
   return split(all, l);
 }
 
 std::vector<ByteBuffer> MpiCommunicator::gather(const ByteBuffer& message, int root) {
   int mine = as_count(message.size(), "MPI_Gather");
   std::vector<int> counts(rank_ == root ? static_cast<std::size_t>(size_) : 0);
-  check(MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_), "MPI_Gather", root);
+  MPI_Request request;
+  check(MPI_Igather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm_, &request), "MPI_Igather", root);
+  yielding_wait(request, "MPI_Igather", root);
   if (rank_ != root) {
-    check(MPI_Gatherv(message.data(), mine, MPI_BYTE, nullptr, nullptr, nullptr, MPI_BYTE, root, comm_),
-          "MPI_Gatherv", root);
+    check(MPI_Igatherv(message.data(), mine, MPI_BYTE, nullptr, nullptr, nullptr, MPI_BYTE, root, comm_, &request),
+          "MPI_Igatherv", root);
+    yielding_wait(request, "MPI_Igatherv", root);
     return {};
   }
   const Layout l = layout_of(counts);
   ByteBuffer all(l.total);
-  check(MPI_Gatherv(message.data(), mine, MPI_BYTE, all.data(), l.counts.data(), l.displacements.data(), MPI_BYTE,
-                    root, comm_),
-        "MPI_Gatherv", root);
+  check(MPI_Igatherv(message.data(), mine, MPI_BYTE, all.data(), l.counts.data(), l.displacements.data(), MPI_BYTE,
+                     root, comm_, &request),
+        "MPI_Igatherv", root);
+  yielding_wait(request, "MPI_Igatherv", root);
   return split(all, l);
 }
 
 void MpiCommunicator::broadcast(ByteBuffer& message, int root) {
   unsigned long long size = message.size();
-  check(MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, root, comm_), "MPI_Bcast", root);
+  MPI_Request request;
+  check(MPI_Ibcast(&size, 1, MPI_UNSIGNED_LONG_LONG, root, comm_, &request), "MPI_Ibcast", root);
+  yielding_wait(request, "MPI_Ibcast", root);
   message.resize(static_cast<std::size_t>(size));
-  check(MPI_Bcast(message.data(), as_count(message.size(), "MPI_Bcast"), MPI_BYTE, root, comm_), "MPI_Bcast", root);
+  check(MPI_Ibcast(message.data(), as_count(message.size(), "MPI_Ibcast"), MPI_BYTE, root, comm_, &request),
+        "MPI_Ibcast", root);
+  yielding_wait(request, "MPI_Ibcast", root);
 }
 
 void MpiCommunicator::allreduce(double* values, std::size_t count, ReduceOp op) {
   const MPI_Op mpi_op = op == ReduceOp::sum ? MPI_SUM : (op == ReduceOp::min ? MPI_MIN : MPI_MAX);
-  check(MPI_Allreduce(MPI_IN_PLACE, values, as_count(count, "MPI_Allreduce"), MPI_DOUBLE, mpi_op, comm_),
-        "MPI_Allreduce");
+  MPI_Request request;
+  check(MPI_Iallreduce(MPI_IN_PLACE, values, as_count(count, "MPI_Iallreduce"), MPI_DOUBLE, mpi_op, comm_, &request),
+        "MPI_Iallreduce");
+  yielding_wait(request, "MPI_Iallreduce");
 }
 
-void MpiCommunicator::barrier() { check(MPI_Barrier(comm_), "MPI_Barrier"); }
+void MpiCommunicator::barrier() {
+  MPI_Request request;
+  check(MPI_Ibarrier(comm_, &request), "MPI_Ibarrier");
+  yielding_wait(request, "MPI_Ibarrier");
+}
 
 MpiSession::MpiSession(int& argc, char**& argv) {
   int initialized = 0;
