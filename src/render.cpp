@@ -8,7 +8,6 @@
 #include <limits>
 #include <utility>
 
-#include "frame/band_pipeline.hpp"
 #include "frame/composite.hpp"
 #include "frame/layer.hpp"
 #include "frame/output.hpp"
@@ -72,10 +71,8 @@ RenderResult render_blocks_in_bands(const std::vector<FieldSet>& blocks, const S
   return with_memory_errors_named("render_blocks", [&] {
     LayerFrame frame(blocks, scene, nullptr, surveys);
     double background_seconds = 0;
-    // The next band renders while this one is flattened and consumed.
-    BandPipeline bands(frame.bands(), [&frame](const FrameBand& band) { return frame.render_band(band); });
-    for (const FrameBand& band : bands.bands()) {
-      Image pixels = bands.next();
+    for (const FrameBand& band : frame.bands()) {
+      Image pixels = frame.render_band(band);
       background_seconds += composite_background(pixels, scene);
       consume(band, std::move(pixels));
     }

@@ -1,9 +1,10 @@
 // A frame's bands rendered one ahead of their use: while the caller
-// composites or converts band k on its own thread (the thread that makes
+// composites band k over the ranks on its own thread (the thread that makes
 // the MPI calls, as MPI_THREAD_FUNNELED asks), a helper thread renders band
-// k + 1, so that neither the workers nor the compositing wait for the other
-// between bands. At most two band layers are alive; a frame of one band
-// starts no thread.
+// k + 1, so that a rank done with its share of a band renders the next
+// instead of waiting for the slower rank. At most two band layers are
+// alive; a frame of one band starts no thread. One process has no such
+// waits to fill and renders its bands in turn (render_layer).
 #pragma once
 
 #include <cstddef>

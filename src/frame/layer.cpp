@@ -1,8 +1,6 @@
 // The stages of one process's layer, in order, and the statistics they leave.
 #include "frame/layer.hpp"
 
-#include "frame/band_pipeline.hpp"
-
 namespace vismo::detail {
 namespace {
 
@@ -73,8 +71,7 @@ RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scen
                           SurveyCache* surveys) {
   LayerFrame frame(blocks, scene, domain, surveys);
   BandAssembly image;
-  BandPipeline bands(frame.bands(), [&frame](const FrameBand& band) { return frame.render_band(band); });
-  for (const FrameBand& band : bands.bands()) image(band, bands.next());
+  for (const FrameBand& band : frame.bands()) image(band, frame.render_band(band));
   return {image.take(), frame.stats()};
 }
 

@@ -1,9 +1,10 @@
 // The MPI implementation of vismo::Communicator: non-blocking sends kept
 // until finish_sends(), matched probes for messages of unknown size, and
 // size-then-data collectives for the byte gathers. Every wait is a loop of
-// tests that sleeps once the peer is late (yielding_wait), so that a rank
-// waiting at a band's composite leaves the cores to its own threads
-// rendering the next band and to the other ranks on the node.
+// tests that yields the core between tests once the peer is late
+// (yielding_wait), so that a rank waiting at a band's composite leaves the
+// core to its own thread rendering the next band and to the other ranks on
+// the node.
 #include "vismo/mpi/communicator.hpp"
 
 #include <chrono>
@@ -58,9 +59,13 @@ std::vector<ByteBuffer> split(const ByteBuffer& all, const Layout& l) {
 }
 
 // Waits for `requests`: tests in a tight loop for the first 50 us (the
-// usual exchange of a composite, where the peer is ready), then every 20 us
-// of sleep. MPI's own waits poll at full speed until the peer comes, which
-// on a node with fewer cores than threads takes a core from the render.
+// usual exchange of a composite, where the peer is ready), then yields the
+// core between tests. MPI's own waits poll without yielding until the peer
+// comes, which on a node with fewer cores than threads (a rank bound to one
+// core, its render on a helper thread) takes the core from the render.
+// Sleeping between tests instead was slower (1.4x the whole image's time
+// at 64-row bands, against 1.13-1.19x): the waits are short, and a woken
+// thread comes back late.
 void yielding_wait(int count, MPI_Request* requests, const char* call, int peer = -1) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
@@ -68,7 +73,7 @@ void yielding_wait(int count, MPI_Request* requests, const char* call, int peer 
     int done = 0;
     check(MPI_Testall(count, requests, &done, MPI_STATUSES_IGNORE), call, peer);
     if (done) return;
-    if (Clock::now() - start > std::chrono::microseconds(50)) std::this_thread::sleep_for(std::chrono::microseconds(20));
+    if (Clock::now() - start > std::chrono::microseconds(50)) std::this_thread::yield();
   }
 }
 
@@ -111,8 +116,7 @@ ByteBuffer MpiCommunicator::receive(int source, int tag) {
   const Clock::time_point start = Clock::now();
   for (int found = 0; !found;) {
     check(MPI_Improbe(source, tag, comm_, &found, &handle, &status), "MPI_Improbe", source);
-    if (!found && Clock::now() - start > std::chrono::microseconds(50))
-      std::this_thread::sleep_for(std::chrono::microseconds(20));
+    if (!found && Clock::now() - start > std::chrono::microseconds(50)) std::this_thread::yield();
   }
   int count = 0;
   check(MPI_Get_count(&status, MPI_BYTE, &count), "MPI_Get_count", source);

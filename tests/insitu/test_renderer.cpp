@@ -278,6 +278,16 @@ std::string two_scenes_in_bands(int rows) {
   return banded;
 }
 
+// The bytes of an image file, an EXR header's capDate (the second it was
+// written, which two renderers may straddle) blanked.
+std::string without_capture_date(std::string bytes) {
+  const std::string key("capDate\0string\0", 15);
+  const std::size_t at = bytes.find(key);
+  if (at != std::string::npos && at + key.size() + 4 + 19 <= bytes.size())
+    bytes.replace(at + key.size() + 4, 19, 19, '-');
+  return bytes;
+}
+
 TEST(Renderer, BandsWriteTheFilesOfWholeImages) {
   SmallSpheres s;
   for (const std::string format : {"png", "exr"}) {
@@ -294,7 +304,8 @@ TEST(Renderer, BandsWriteTheFilesOfWholeImages) {
     ASSERT_EQ(rw.images.size(), 4u);
     ASSERT_EQ(rw.images.size(), rb.images.size());
     for (std::size_t i = 0; i < rw.images.size(); ++i)
-      EXPECT_EQ(read(rw.images[i].path), read(rb.images[i].path)) << rw.images[i].path;
+      EXPECT_EQ(without_capture_date(read(rw.images[i].path)), without_capture_date(read(rb.images[i].path)))
+          << rw.images[i].path;
   }
 }
 
