@@ -13,7 +13,11 @@ namespace vismo {
 /// Runs vismo's messages on a duplicate of an MPI communicator, so they
 /// never mix with the simulation's own messages. MPI errors on it come
 /// back as vismo::Error naming the call and the peer rank. Collective to
-/// construct and to destroy (MPI_Comm_dup / MPI_Comm_free).
+/// construct and to destroy (MPI_Comm_dup / MPI_Comm_free). Called from one
+/// thread (MPI_THREAD_FUNNELED suffices). Every wait tests nonblocking
+/// requests (MPI-3 collectives, matched probes) and, once the peer is late,
+/// yields the core between tests rather than polling it away from the
+/// rank's other threads (the next band's render) and the node's other ranks.
 class MpiCommunicator final : public Communicator {
  public:
   /// Throws vismo::Error when MPI is not initialised or the dup fails.
