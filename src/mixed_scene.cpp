@@ -47,6 +47,40 @@ void fill_colors(OwnedValueTable& t, const Colormap& map, double map_lo, double 
   t.view.nodes_per_value = static_cast<float>((kValueTableSize - 1) / (hi - lo));
 }
 
+// The running integrals over the value of the transfer table `point` (its
+// extinction times each colour channel, and its extinction) from the
+// table's first node, exactly for the functions its interpolation gives
+// (linear across each cell: Simpson's rule is exact for their products),
+// in double; each node's difference to the next is rounded from double,
+// so that one cell's integral keeps its digits however large the sum.
+void fill_integrals(OwnedValueTable& integrals, const OwnedValueTable& point) {
+  integrals.rows.assign(point.rows.size(), 0.0f);
+  const double h = 1.0 / static_cast<double>(point.view.nodes_per_value);
+  const auto at = [&](int k, int channel) {
+    return static_cast<double>(point.rows[static_cast<std::size_t>(k) * kValueTableRow + 2 * channel]);
+  };
+  double sum[4] = {};
+  for (int k = 0; k < kValueTableSize; ++k) {
+    float* row = integrals.rows.data() + static_cast<std::size_t>(k) * kValueTableRow;
+    double next[4] = {sum[0], sum[1], sum[2], sum[3]};
+    if (k + 1 < kValueTableSize) {
+      const double s0 = at(k, 3), s1 = at(k + 1, 3);
+      for (int c = 0; c < 3; ++c) {
+        const double c0 = at(k, c), c1 = at(k + 1, c);
+        next[c] += h * (s0 * c0 / 3.0 + (s0 * c1 + s1 * c0) / 6.0 + s1 * c1 / 3.0);
+      }
+      next[3] += h * 0.5 * (s0 + s1);
+    }
+    for (int c = 0; c < 4; ++c) {
+      row[2 * c] = static_cast<float>(sum[c]);
+      row[2 * c + 1] = static_cast<float>(next[c] - static_cast<double>(row[2 * c]));
+      sum[c] = next[c];
+    }
+  }
+  integrals.view = point.view;
+  integrals.view.rows = integrals.rows.data();
+}
+
 int field_index(ScenePlan& plan, const std::string& name, const std::string& key) {
   for (std::size_t k = 0; k < plan.field_names.size(); ++k)
     if (plan.field_names[k] == name) return static_cast<int>(k);
@@ -151,6 +185,12 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
     plan.params.transfer = t.view;
     plan.params.inv_unit_distance = static_cast<float>(1.0 / tf.unit_distance);
     plan.params.shading = scene.volume->shading;
+    if (scene.options.volume_integration == VolumeIntegration::preintegrated) {
+      fill_integrals(plan.integrals, t);
+      plan.params.preintegrated = true;
+      plan.params.integrals = plan.integrals.view;
+      plan.params.preintegration_span = static_cast<float>(kPreintegrationCells * cell);
+    }
   }
   plan.params.jitter = scene.options.jitter;
   return plan;

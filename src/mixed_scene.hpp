@@ -24,6 +24,12 @@ class SurveyCache;
 /// value, 255 / span, must stay finite in float.
 inline constexpr double kSmallestTableSpan = 1e-30;
 
+/// Pre-integration takes the trapezoidal rule over segments whose ends'
+/// values lie within this many transfer-table cells: there the difference
+/// of two running integrals keeps fewer than about 1e-4 of the segment's
+/// optical depth in float (docs/accuracy.md).
+inline constexpr double kPreintegrationCells = 2.0;
+
 /// A slice the mixed-scene marcher meets (opaque ones are drawn before).
 inline bool translucent(const Slice& s) { return s.opacity < 1.0f; }
 
@@ -45,6 +51,8 @@ struct ScenePlan {
   std::vector<std::string> field_names;
   std::vector<std::string> field_keys;  ///< the scene key that first named each field
   OwnedValueTable transfer;
+  /// The transfer table's running integrals (VolumeIntegration::preintegrated).
+  OwnedValueTable integrals;
   /// Value intervals where the resampled extinction may be non-zero.
   std::vector<std::pair<float, float>> visible_values;
   std::vector<OwnedValueTable> slice_colors;

@@ -87,21 +87,30 @@ double length_inside(const vismo::Scene& scene, int x, int y, double z0 = 0.0, d
 const float kSigma = 3.0f;
 const vismo::Color kColor{0.9f, 0.5f, 0.2f};
 
+const vismo::VolumeIntegration kIntegrations[] = {vismo::VolumeIntegration::trapezoid,
+                                                  vismo::VolumeIntegration::preintegrated};
+
+std::string integration_name(vismo::VolumeIntegration v) {
+  return v == vismo::VolumeIntegration::preintegrated ? " preintegrated" : " trapezoid";
+}
+
 TEST(VolumeExact, ConstantFieldGivesClosedFormTransmittanceForAnyStep) {
   for (vismo::Backend backend : vismo::available_backends())
     for (int pieces : {1, 2, 4})
       for (float step : {0.3f, 0.77f, 1.0f, 2.5f, 7.9f})
         for (bool jitter : {false, true})
-          for (double unit : {1.0, 0.25}) {
+          for (double unit : {1.0, 0.25})
+            for (vismo::VolumeIntegration integration : kIntegrations) {
             SCOPED_TRACE(std::string(vismo::backend_name(backend)) + " pieces " + std::to_string(pieces) +
                          " step " + std::to_string(step) + (jitter ? " jitter" : "") + " unit " +
-                         std::to_string(unit));
+                         std::to_string(unit) + integration_name(integration));
             const Blocks blocks = make_blocks(33, pieces, {{"c", [](Vec3d) { return 0.5f; }}});
             vismo::TransferFunction tf = constant_extinction(0.0, 1.0, kSigma, kColor);
             tf.unit_distance = unit;
             vismo::Scene scene = volume_scene(tf, backend);
             scene.options.step = scene.options.volume_step = step;
             scene.options.jitter = jitter;
+            scene.options.volume_integration = integration;
             scene.options.block_size = 4;
             const vismo::Image image = vismo::render_local(blocks.sets, scene).image;
             int covered = 0;
@@ -152,6 +161,48 @@ TEST(VolumeExact, SlabConvergesToClosedFormAsTheStepShrinks) {
       }
       EXPECT_LT(worst, 0.045 * step) << "step " << step;
       previous = worst;
+    }
+  }
+}
+
+// A linear field f = z under a sharp transfer function (extinction 0 up
+// to 0.49, kSigma from 0.51, a ramp between): along every ray the field is
+// exactly linear, so pre-integration is exact at any step but for the
+// table's resolution, while the trapezoidal rule misses where the ramp
+// lies between two samples (first order in the step).
+TEST(VolumeExact, PreintegratedSharpTransferFunctionOfALinearFieldIsExactAtAnyStep) {
+  const Blocks blocks = make_blocks(33, 2, {{"z", [](Vec3d p) { return static_cast<float>(p.z); }}});
+  vismo::TransferFunction tf = constant_extinction(0.0, 1.0, kSigma, kColor);
+  tf.extinction = {{0.0, 0.0}, {0.49, 0.0}, {0.51, kSigma}, {1.0, kSigma}};
+  const auto sigma_at = [](double v) { return v <= 0.49 ? 0.0 : v >= 0.51 ? kSigma : kSigma * (v - 0.49) / 0.02; };
+  for (vismo::Backend backend : vismo::available_backends()) {
+    SCOPED_TRACE(vismo::backend_name(backend));
+    for (float step : {7.9f, 4.0f, 2.0f, 1.0f, 0.5f}) {
+      double worst[2] = {};
+      for (int k = 0; k < 2; ++k) {
+        vismo::Scene scene = volume_scene(tf, backend);
+        scene.options.step = scene.options.volume_step = step;
+        scene.options.volume_integration = kIntegrations[k];
+        const vismo::RenderResult r = vismo::render_local(blocks.sets, scene);
+        for (int y = 0; y < scene.height; ++y)
+          for (int x = 0; x < scene.width; ++x) {
+            const vismo::Ray ray = scene.camera->ray(x + 0.5, y + 0.5, scene.width, scene.height);
+            double t0 = 0.0, t1 = 0.0, tau = 0.0;
+            if (vismo::detail::intersect_box(ray, vismo::Box3{{0, 0, 0}, {1, 1, 1}}, t0, t1)) {
+              const int pieces = 20000;  // the midpoint rule in double, far below the bounds
+              for (int m = 0; m < pieces; ++m)
+                tau += sigma_at(ray.origin.z + (t0 + (t1 - t0) * (m + 0.5) / pieces) * ray.direction.z) *
+                       (t1 - t0) / pieces;
+            }
+            const float* px = r.image.rgba() + 4 * (static_cast<std::size_t>(y) * scene.width + x);
+            worst[k] = std::max({worst[k], std::fabs(px[3] - (1.0 - std::exp(-tau))),
+                                 std::fabs(px[0] - (1.0 - std::exp(-tau)) * kColor.r)});
+          }
+      }
+      EXPECT_LT(worst[1], 1e-3) << "step " << step;
+      if (step >= 2.0f) {
+        EXPECT_GT(worst[0], 10.0 * worst[1]) << "step " << step;
+      }
     }
   }
 }
@@ -220,10 +271,12 @@ float max_difference(const vismo::Image& a, const vismo::Image& b) {
 
 TEST(MixedScene, SameImageForOneTwoFourAndEightBlocks) {
   for (vismo::Backend backend : vismo::available_backends())
-    for (bool jitter : {false, true}) {
-      SCOPED_TRACE(std::string(vismo::backend_name(backend)) + (jitter ? " jitter" : ""));
+    for (bool jitter : {false, true})
+      for (vismo::VolumeIntegration integration : kIntegrations) {
+      SCOPED_TRACE(std::string(vismo::backend_name(backend)) + (jitter ? " jitter" : "") + integration_name(integration));
       vismo::Scene scene = mixed_scene(backend);
       scene.options.jitter = jitter;
+      scene.options.volume_integration = integration;
       const Blocks one = make_blocks(65, 1, {{"f", sphere_field}});
       const vismo::RenderResult reference = vismo::render_blocks(one.sets, scene);
       EXPECT_GT(reference.stats.hits, 100u);
@@ -235,19 +288,29 @@ TEST(MixedScene, SameImageForOneTwoFourAndEightBlocks) {
     }
 }
 
+// The mixed scene (a shaded volume, a translucent isosurface and slice)
+// and its volume alone, with each integration of the volume.
 TEST(MixedScene, EveryBackendAgreesWithScalarAtEveryBatchSize) {
   const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
-  vismo::Scene scene = mixed_scene(vismo::Backend::scalar);
-  scene.options.batch_size = 1;
-  const vismo::Image reference = vismo::render_blocks(blocks.sets, scene).image;
-  for (vismo::Backend backend : vismo::available_backends())
-    for (int batch : {1, 3, 16, 255, 256}) {
-      SCOPED_TRACE(std::string(vismo::backend_name(backend)) + " N " + std::to_string(batch));
-      scene.options.backend = backend;
-      scene.options.batch_size = batch;
-      scene.options.jitter = batch == 16;
-      if (scene.options.jitter) continue;
-      EXPECT_LE(max_difference(vismo::render_blocks(blocks.sets, scene).image, reference), 1e-3f);
+  for (bool volume_alone : {false, true})
+    for (vismo::VolumeIntegration integration : kIntegrations) {
+      vismo::Scene scene = mixed_scene(vismo::Backend::scalar);
+      if (volume_alone) {
+        scene.isosurfaces.clear();
+        scene.slices.clear();
+        scene.options.volume_step = 2.5f;
+      }
+      scene.options.volume_integration = integration;
+      scene.options.batch_size = 1;
+      const vismo::Image reference = vismo::render_blocks(blocks.sets, scene).image;
+      for (vismo::Backend backend : vismo::available_backends())
+        for (int batch : {1, 3, 16, 255, 256}) {
+          SCOPED_TRACE(std::string(vismo::backend_name(backend)) + " N " + std::to_string(batch) +
+                       (volume_alone ? " volume alone" : " mixed") + integration_name(integration));
+          scene.options.backend = backend;
+          scene.options.batch_size = batch;
+          EXPECT_LE(max_difference(vismo::render_blocks(blocks.sets, scene).image, reference), 1e-3f);
+        }
     }
 }
 

@@ -8,7 +8,7 @@ target_compile_features(vismo_spheres PUBLIC cxx_std_17)
 vismo_set_warnings(vismo_spheres)
 
 if(VISMO_BUILD_APPS)
-  add_executable(synthetic_spheres main.cpp slice_flags.cpp sweep.cpp)
+  add_executable(synthetic_spheres main.cpp slice_flags.cpp sweep.cpp volume_sweep.cpp)
   target_link_libraries(synthetic_spheres PRIVATE vismo_spheres)
   target_compile_features(synthetic_spheres PRIVATE cxx_std_20)
   vismo_set_warnings(synthetic_spheres)

@@ -22,6 +22,7 @@
 #endif
 #include "sweep.hpp"
 #include "table1.hpp"
+#include "volume_sweep.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -91,6 +92,10 @@ Scenes beyond the isosurface:
   --jitter        offset each ray's first sample by a fixed per-pixel fraction of
                   a step: trades banding for noise
   --volume-shading  light volume samples by the gradient (six more samples each)
+  --volume-integration M  trapezoid | preintegrated (default trapezoid): how the
+                  transfer function is integrated between two samples; preintegrated
+                  integrates it exactly along the field's linear change (Engel, Kraus
+                  and Ertl 2001), so larger steps keep the image
 
 %SLICES%
 Output and reporting:
@@ -106,9 +111,10 @@ Output and reporting:
                   arithmetic settings (one varied at a time around the given ones) and print
                   time and accuracy per setting as a Markdown table, with the
                   Pareto front; --repeat sets renders per setting (default 1).
-                  With --volume or --mixed: steps 8 down to 0.25 voxels (--step and
-                  --volume-step together) against a reference at step 0.0625
-                  (largest and RMS colour difference)
+                  With --volume or --mixed: steps 8 down to 0.5 voxels (--step and
+                  --volume-step together), each with both --volume-integration, against
+                  a reference at step 0.0625 (trapezoid; largest and RMS colour
+                  difference), the settings interleaved in each of --repeat rounds
   --json          print one JSON object on stdout instead of the table
   --table1        the paper's Table 1 (K = 1..4 x s = 1, 1/2, 1/4), stage breakdown,
                   section 3.3 cases and compositing per strategy (median of --repeat, default 3)
@@ -193,6 +199,12 @@ vismo::Stepping parse_stepping(std::string_view v) {
   throw UsageError("--stepping: expected fixed or adaptive, got '" + std::string(v) + "'");
 }
 
+vismo::VolumeIntegration parse_volume_integration(std::string_view v) {
+  if (v == "trapezoid") return vismo::VolumeIntegration::trapezoid;
+  if (v == "preintegrated") return vismo::VolumeIntegration::preintegrated;
+  throw UsageError("--volume-integration: expected trapezoid or preintegrated, got '" + std::string(v) + "'");
+}
+
 vismo::HitCorrection parse_hit_correction(std::string_view v) {
   if (v == "none") return vismo::HitCorrection::none;
   if (v == "quadratic") return vismo::HitCorrection::quadratic;
@@ -262,6 +274,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--volume-step") o.render.volume_step = parse_number<float>(flag, value);
     else if (flag == "--hit-correction") o.render.hit_correction = parse_hit_correction(value);
     else if (flag == "--stepping") o.render.stepping = parse_stepping(value);
+    else if (flag == "--volume-integration") o.render.volume_integration = parse_volume_integration(value);
     else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
     else if (flag == "--block") o.render.block_size = parse_number<int>(flag, value);
     else if (flag == "--refinement") o.render.refinement = parse_refinement(value);
@@ -370,7 +383,9 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K
     << ", \"s\": " << o.data.s << ", \"spheres\": " << o.data.sphere_count()
     << ", \"view\": " << json_string(o.eye ? "custom" : o.view) << ", \"step\": " << o.render.step
-    << ", \"volume_step\": " << o.render.volume_step
+    << ", \"volume_step\": " << o.render.volume_step << ", \"volume_integration\": "
+    << json_string(o.render.volume_integration == vismo::VolumeIntegration::preintegrated ? "preintegrated"
+                                                                                           : "trapezoid")
     << ", \"stepping\": "
     << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")
     << ", \"hit_correction\": "
@@ -472,37 +487,6 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
   if (!o.out.empty()) std::printf("\nwrote %s\n", std::filesystem::absolute(o.out).c_str());
 }
 
-// Volume and mixed scenes: time and colour error per step against a fine
-// reference (the volume integral converges as the step shrinks).
-void run_step_sweep(vismo::spheres::ProcessGroup& group, const std::vector<vismo::AnyField>& blocks,
-                    vismo::Scene scene, const vismo::CompositeOptions& composite, int repeat) {
-  scene.output.clear();
-  const float reference_step = 0.0625f;
-  scene.options.step = scene.options.volume_step = reference_step;
-  const vismo::Image reference = vismo::spheres::render_frame(group, blocks, scene, composite).image;
-  std::printf("| step (voxels) | total s | ray casting s | samples | max error (1/255) | RMS error (1/255) |\n");
-  std::printf("|---|---|---|---|---|---|\n");
-  for (float step : {8.0f, 6.0f, 4.0f, 3.0f, 2.0f, 1.0f, 0.5f, 0.25f}) {
-    scene.options.step = scene.options.volume_step = step;
-    std::vector<vismo::spheres::Frame> runs;
-    for (int r = 0; r < repeat; ++r) runs.push_back(vismo::spheres::render_frame(group, blocks, scene, composite));
-    std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.stats.total < b.stats.total; });
-    const vismo::spheres::Frame& median = runs[runs.size() / 2];
-    double worst = 0.0, sum = 0.0;
-    const std::size_t n = reference.pixel_count();
-    for (std::size_t p = 0; p < n; ++p)
-      for (int c = 0; c < 3; ++c) {
-        const double d = std::fabs(median.image.rgba()[4 * p + c] - reference.rgba()[4 * p + c]);
-        worst = std::max(worst, d);
-        sum += d * d;
-      }
-    std::printf("| %g | %.3f | %.3f | %llu | %.2f | %.3f |\n", step, median.stats.total,
-                median.stats.stages.ray_casting, static_cast<unsigned long long>(median.stats.samples), 255.0 * worst,
-                255.0 * std::sqrt(sum / (3.0 * static_cast<double>(n))));
-  }
-  std::printf("\nreference: step %g voxels\n", reference_step);
-}
-
 int run_on(vismo::spheres::ProcessGroup& group, Options o) {
   if (group.distributed()) {
     // One subdomain per rank unless --P says otherwise (then contiguous runs of them).
@@ -575,7 +559,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
 
   if (o.sweep && o.scene != "isosurface") {
     if (group.distributed()) throw UsageError("--sweep: needs one process");
-    run_step_sweep(group, blocks, scene, composite, o.repeat);
+    vismo::spheres::run_volume_sweep(group, blocks, scene, composite, o.repeat);
     return 0;
   }
   if (o.sweep) {

@@ -157,6 +157,21 @@ enum class HitArithmetic {
   float64,
 };
 
+/// How a volume's transfer function is integrated over the segment between
+/// two samples (docs/accuracy.md, "Step against accuracy").
+enum class VolumeIntegration {
+  /// Extinction by the trapezoidal rule of the two samples' extinctions,
+  /// colour weighted by them: second order in the step for smooth transfer
+  /// functions, first order where the sampled extinction jumps.
+  trapezoid,
+  /// Pre-integrated (Engel, Kraus and Ertl 2001): with the field taken as
+  /// linear between the two samples, the extinction and the
+  /// extinction-weighted colour are integrated exactly over the values in
+  /// between, from tables of their running integrals over the value; where
+  /// the two values lie within a few table cells, the trapezoidal rule.
+  preintegrated,
+};
+
 /// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
 struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
@@ -207,6 +222,8 @@ struct RenderOptions {
   /// fraction of a step (deterministic: the same on every run, thread and
   /// rank), trading banding for noise.
   bool jitter = false;
+  /// Volumes: the integration of the transfer function between samples.
+  VolumeIntegration volume_integration = VolumeIntegration::trapezoid;
 };
 
 /// A complete description of one image.

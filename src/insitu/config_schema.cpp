@@ -138,7 +138,8 @@ SchemaNode render_options() {
               {"threads", integer(0, 1024)},
               {"backend", choice({"auto", "scalar", "highway", "ve"})},
               {"band_rows", integer(0, 65536)},
-              {"jitter", node(Kind::boolean)}});
+              {"jitter", node(Kind::boolean)},
+              {"volume_integration", choice({"trapezoid", "preintegrated"})}});
 }
 
 SchemaNode view() {

@@ -88,6 +88,21 @@ TEST(ConfigParse, OrbitRingExpandsIntoNamedViews) {
   EXPECT_TRUE(c.scenes[0].views[6].eye.has_value());
 }
 
+TEST(ConfigParse, VolumeIntegrationReachesTheRenderOptions) {
+  const std::string head = "scenes:\n  - name: a\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [0, 0, 5]}]\n";
+  EXPECT_EQ(vismo::detail::parse_config(head, "x").scenes.at(0).scene.options.volume_integration,
+            vismo::RenderOptions().volume_integration);
+  for (const auto& [name, integration] : {std::pair{"trapezoid", vismo::VolumeIntegration::trapezoid},
+                                          std::pair{"preintegrated", vismo::VolumeIntegration::preintegrated}})
+    EXPECT_EQ(vismo::detail::parse_config(head + "    options: {volume_integration: " + name + "}\n", "x")
+                  .scenes.at(0)
+                  .scene.options.volume_integration,
+              integration)
+        << name;
+  const vismo::ConfigError e = parse_error(head + "    options: {volume_integration: exact}\n");
+  EXPECT_NE(std::string(e.what()).find("volume_integration"), std::string::npos) << e.what();
+}
+
 // Orbit eyes against their closed form: centre + distance * (cos el (cos az e1
 // + sin az e2) + sin el axis), e1 the axis after `axis`, e2 = axis x e1.
 TEST(Views, OrbitEyesLieWhereAzimuthElevationAndDistanceSay) {

@@ -25,22 +25,34 @@ struct SceneBatch : RayBatch<N> {
   alignas(64) float er[kPadded];
   alignas(64) float eg[kPadded];
   alignas(64) float eb[kPadded];
+  /// Pre-integrated volumes at t: the running integrals of the transfer
+  /// function at the sample's value and its shade (VolumePoint).
+  alignas(64) float integral[4][kPadded];
+  alignas(64) float shade[kPadded];
   // --- transient: the same at t_prev, written by a step for its resolve ---
   alignas(64) float f_more_prev[kMaxSceneFields - 1][kPadded];
   alignas(64) float sigma_prev[kPadded];
   alignas(64) float er_prev[kPadded];
   alignas(64) float eg_prev[kPadded];
   alignas(64) float eb_prev[kPadded];
+  alignas(64) float integral_prev[4][kPadded];
+  alignas(64) float shade_prev[kPadded];
 
   /// Set by the marcher before refilling (SceneParams::jitter).
   bool jitter = false;
+  /// Set by the marcher before refilling (SceneParams::preintegrated): only
+  /// then are `integral` and `shade` read, and moved by compaction.
+  bool preintegrated = false;
 
   SceneBatch() { clear(); }
 
   void clear() {
     Base::clear();
     for_each_extra([](float* field) { std::fill(field, field + kPadded, 0.0f); });
-    for (auto* field : {sigma_prev, er_prev, eg_prev, eb_prev}) std::fill(field, field + kPadded, 0.0f);
+    for (auto* field : {sigma_prev, er_prev, eg_prev, eb_prev, shade_prev}) std::fill(field, field + kPadded, 0.0f);
+    for (auto& field : integral_prev) std::fill(field, field + kPadded, 0.0f);
+    for (auto& field : integral) std::fill(field, field + kPadded, 0.0f);
+    std::fill(shade, shade + kPadded, 0.0f);
     for (auto& field : f_more_prev) std::fill(field, field + kPadded, 0.0f);
   }
 
@@ -79,7 +91,8 @@ struct SceneBatch : RayBatch<N> {
   void restart(std::size_t i, float t_start) {
     this->t[i] = t_start;
     for (int k = 0; k < kMaxSceneFields; ++k) value(k)[i] = std::numeric_limits<float>::quiet_NaN();
-    sigma[i] = er[i] = eg[i] = eb[i] = 0.0f;
+    sigma[i] = er[i] = eg[i] = eb[i] = shade[i] = 0.0f;
+    for (auto& field : integral) field[i] = 0.0f;
     const double step = this->dt[i];
     const double phase = jitter ? jitter_fraction(this->pixel[i]) : 0.0;
     const double w = static_cast<double>(this->t_base[i]) + t_start;
@@ -94,6 +107,9 @@ struct SceneBatch : RayBatch<N> {
     visit(next_dt);
     for (auto& field : f_more) visit(field);
     visit(sigma); visit(er); visit(eg); visit(eb);
+    if (!preintegrated) return;
+    for (auto& field : integral) visit(field);
+    visit(shade);
   }
 };
 

@@ -59,6 +59,15 @@ struct SceneParams {
   int volume_field = 0;
   ValueTable transfer;
   float inv_unit_distance = 1.0f;  ///< 1 / TransferFunction::unit_distance (world)
+  /// VolumeIntegration::preintegrated: segments integrate the transfer
+  /// function by `integrals` (same nodes as `transfer`: the running
+  /// integrals over the value of extinction times red, green and blue, and
+  /// of extinction, in the channels of red, green, blue and extinction),
+  /// and by the trapezoidal rule where their ends' values differ by at most
+  /// preintegration_span.
+  bool preintegrated = false;
+  ValueTable integrals;
+  float preintegration_span = 0.0f;
   bool shading = false;            ///< gradient (headlight) shading of volume samples
   int slice_count = 0;
   SliceParams slice[kMaxTranslucentSlices];

@@ -25,92 +25,47 @@
 #include "vismo/detail/kernels/kernel_namespace.hpp"
 #include "vismo/detail/kernels/scene_types.hpp"
 #include "vismo/detail/kernels/trilinear.hpp"
+#include "vismo/detail/kernels/volume_segment.hpp"
 #include "vismo/detail/lane_ops_scalar.hpp"
 #include "vismo/detail/macros.hpp"
 #include "vismo/detail/scene_batch.hpp"
 
 VISMO_KERNEL_BEGIN
 
-/// The table's colour (and, when `extinction` is given, extinction) at
-/// `value`, linearly interpolated between nodes from one row per lane
-/// (ValueTable). Colour clamps to the end nodes; extinction is zero outside
-/// the table, as the transfer function is outside its stops.
-template <class O>
-VISMO_INLINE void table_lookup(const ::vismo::detail::ValueTable& t, typename O::F value, typename O::F& red,
-                               typename O::F& green, typename O::F& blue, typename O::F* extinction) {
-  using F = typename O::F;
-  const F top = O::set(static_cast<float>(t.size - 1));
-  const F x = (value - O::set(t.lo)) * O::set(t.nodes_per_value);
-  const F xc = O::min(O::max(x, O::set(0.0f)), top);
-  const F cell = O::min(O::floor(xc), O::set(static_cast<float>(t.size - 2)));
-  const F w = xc - cell;
-  F at_node[4], to_next[4];
-  O::gather_row_pairs(t.rows, O::to_int(cell), at_node, to_next);
-  red = O::mul_add(w, to_next[0], at_node[0]);
-  green = O::mul_add(w, to_next[1], at_node[1]);
-  blue = O::mul_add(w, to_next[2], at_node[2]);
-  if (extinction != nullptr) {
-    const typename O::M inside = O::mask_and(O::ge(x, O::set(0.0f)), O::le(x, top));
-    *extinction = O::select(inside, O::mul_add(w, to_next[3], at_node[3]), O::set(0.0f));
+/// Lane i's (or, for a vector O, lanes i...'s) volume sample at t (`prev`:
+/// at t_prev) from the batch.
+template <class O, std::size_t N>
+VISMO_INLINE VolumePoint<O> load_point(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
+                                       std::size_t i, bool prev) {
+  VolumePoint<O> v;
+  v.value = O::load((prev ? b.value_prev(p.volume_field) : b.value(p.volume_field)) + i);
+  v.sigma = O::load((prev ? b.sigma_prev : b.sigma) + i);
+  v.red = O::load((prev ? b.er_prev : b.er) + i);
+  v.green = O::load((prev ? b.eg_prev : b.eg) + i);
+  v.blue = O::load((prev ? b.eb_prev : b.eb) + i);
+  if (p.preintegrated) {
+    for (int c = 0; c < 4; ++c) v.integral[c] = O::load((prev ? b.integral_prev[c] : b.integral[c]) + i);
+    v.shade = O::load((prev ? b.shade_prev : b.shade) + i);
+  } else {
+    for (auto& c : v.integral) c = O::set(0.0f);
+    v.shade = O::set(1.0f);
   }
+  return v;
 }
 
-/// The volume at index-space (x, y, z) whose field value is `value`:
-/// extinction and emitted colour, lit by the headlight through the
-/// gradient when p.shading (six more samples; a zero gradient faces the light).
-template <class O, class T>
-VISMO_INLINE void volume_sample(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::SceneParams& p, typename O::F value,
-                                typename O::F x, typename O::F y, typename O::F z, typename O::F& sigma,
-                                typename O::F& red, typename O::F& green, typename O::F& blue) {
-  using F = typename O::F;
-  table_lookup<O>(p.transfer, value, red, green, blue, &sigma);
-  if (!p.shading) return;
-  const F one = O::set(1.0f);
-  const F gx = (trilinear<O>(g, x + one, y, z) - trilinear<O>(g, x - one, y, z)) * O::set(g.normal_scale[0]);
-  const F gy = (trilinear<O>(g, x, y + one, z) - trilinear<O>(g, x, y - one, z)) * O::set(g.normal_scale[1]);
-  const F gz = (trilinear<O>(g, x, y, z + one) - trilinear<O>(g, x, y, z - one)) * O::set(g.normal_scale[2]);
-  // Scaled by the largest component first: extreme spacing or values then
-  // neither overflow nor underflow the squares.
-  const F largest = O::max(O::max(O::abs(gx), O::abs(gy)), O::abs(gz));
-  const auto usable =
-      O::mask_and(O::gt(largest, O::set(0.0f)), O::lt(largest, O::set(::std::numeric_limits<float>::infinity())));
-  const F scale = one / O::select(usable, largest, one);
-  const F ux = gx * scale, uy = gy * scale, uz = gz * scale;
-  const F length2 = O::mul_add(ux, ux, O::mul_add(uy, uy, uz * uz));
-  const F along = O::mul_add(ux, O::set(p.iso.light.x), O::mul_add(uy, O::set(p.iso.light.y), uz * O::set(p.iso.light.z)));
-  const F facing = O::select(usable, O::abs(along) / O::sqrt(O::select(usable, length2, one)), one);
-  const F shade = O::mul_add(O::set(p.iso.diffuse), facing, O::set(p.iso.ambient));
-  red = red * shade;
-  green = green * shade;
-  blue = blue * shade;
-}
-
-/// Emission-absorption over a segment of world length `length` between two
-/// samples (trapezoidal extinction; colour weighted by extinction), blended
-/// under what the ray holds: Beer-Lambert on the actual length, so opacity
-/// does not depend on the step. A constant region gives exactly
-/// 1 - exp(-sigma * L / unit_distance) however it is cut.
-template <class O>
-VISMO_INLINE void absorb_segment(typename O::F s0, typename O::F r0, typename O::F g0, typename O::F b0,
-                                 typename O::F s1, typename O::F r1, typename O::F g1, typename O::F b1,
-                                 typename O::F length, float inv_unit, typename O::F& red, typename O::F& green,
-                                 typename O::F& blue, typename O::F& alpha) {
-  using F = typename O::F;
-  const F sum = s0 + s1;
-  // Beyond an optical depth of 105, exp(-tau) is 0 in float, and Highway's
-  // expm1 converts tau / ln 2 to int32, which overflows (FE_INVALID) for
-  // depths of order 1e9 and more: the limit keeps every image and raises nothing.
-  const F tau = O::min(sum * (length * O::set(0.5f * inv_unit)), O::set(105.0f));
-  const F opacity = O::set(0.0f) - O::expm1(O::set(0.0f) - tau);
-  const F weight = O::select(O::gt(sum, O::set(0.0f)), O::set(1.0f) / O::max(sum, O::set(1e-30f)), O::set(0.0f));
-  const F cr = O::mul_add(s0, r0, s1 * r1) * weight;
-  const F cg = O::mul_add(s0, g0, s1 * g1) * weight;
-  const F cb = O::mul_add(s0, b0, s1 * b1) * weight;
-  const F share = (O::set(1.0f) - alpha) * opacity;
-  red = O::mul_add(share, cr, red);
-  green = O::mul_add(share, cg, green);
-  blue = O::mul_add(share, cb, blue);
-  alpha = alpha + share;
+/// Stores a volume sample as the batch's at t (`prev`: at t_prev); the
+/// field value is stored with the other fields.
+template <class O, std::size_t N>
+VISMO_INLINE void store_point(const ::vismo::detail::SceneParams& p, const VolumePoint<O>& v,
+                              ::vismo::detail::SceneBatch<N>& b, std::size_t i, bool prev) {
+  O::store(v.sigma, (prev ? b.sigma_prev : b.sigma) + i);
+  O::store(v.red, (prev ? b.er_prev : b.er) + i);
+  O::store(v.green, (prev ? b.eg_prev : b.eg) + i);
+  O::store(v.blue, (prev ? b.eb_prev : b.eb) + i);
+  if (p.preintegrated) {
+    for (int c = 0; c < 4; ++c) O::store(v.integral[c], (prev ? b.integral_prev[c] : b.integral[c]) + i);
+    O::store(v.shade, (prev ? b.shade_prev : b.shade) + i);
+  }
 }
 
 /// Signed index-space distance of lane points from slice s's plane.
@@ -267,20 +222,16 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
                                                  plane_distance<O>(p.slice[s], x, y, z), O::set(0.0f)));
     }
     if (p.has_volume) {
-      F s1, r1, g1, b1;
-      volume_sample<O>(grids.field[p.volume_field], p, now[p.volume_field], x, y, z, s1, r1, g1, b1);
-      const F s0 = O::load(b.sigma + i), r0 = O::load(b.er + i), g0 = O::load(b.eg + i), b0 = O::load(b.eb + i);
-      O::store(s0, b.sigma_prev + i);
-      O::store(r0, b.er_prev + i);
-      O::store(g0, b.eg_prev + i);
-      O::store(b0, b.eb_prev + i);
-      O::store(s1, b.sigma + i);
-      O::store(r1, b.er + i);
-      O::store(g1, b.eg + i);
-      O::store(b1, b.eb + i);
+      // A fresh lane's segment has no length; its value is its own (not
+      // the NaN it starts with) so that no NaN enters the integration.
+      VolumePoint<O> a = load_point<O>(p, b, i, false);
+      const VolumePoint<O> c = volume_point<O>(grids.field[p.volume_field], p, now[p.volume_field], x, y, z);
+      a.value = O::select(sampled, before[p.volume_field], c.value);  // (the batch holds `now` already)
+      store_point<O>(p, a, b, i, true);
+      store_point<O>(p, c, b, i, false);
       const F red = O::load(b.r + i), green = O::load(b.g + i), blue = O::load(b.b + i), alpha = O::load(b.a + i);
       F nr = red, ng = green, nb = blue, na = alpha;
-      absorb_segment<O>(s0, r0, g0, b0, s1, r1, g1, b1, t1 - t0, p.inv_unit_distance, nr, ng, nb, na);
+      absorb_segment<O>(p, a, c, t1 - t0, nr, ng, nb, na);
       flagged = O::mask_or(flagged, O::ge(na, O::set(p.iso.opaque_threshold)));
       // The depth of a pixel the volume shows first is where it starts to
       // absorb (so that layers composited across ranks keep the nearest).
@@ -305,11 +256,11 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
 /// absorb_segment for one lane from t_from on, recording the depth as the
 /// vector step does.
 template <std::size_t N>
-inline void absorb_lane(::vismo::detail::SceneBatch<N>& b, std::size_t i, float t_from, float s0, float r0, float g0,
-                        float b0, float s1, float r1, float g1, float b1, float length, float inv_unit) {
+inline void absorb_lane(const ::vismo::detail::SceneParams& p, ::vismo::detail::SceneBatch<N>& b, std::size_t i,
+                        float t_from, const VolumePoint<::vismo::detail::ScalarLaneOps>& a,
+                        const VolumePoint<::vismo::detail::ScalarLaneOps>& c, float length) {
   const float before = b.a[i];
-  absorb_segment<::vismo::detail::ScalarLaneOps>(s0, r0, g0, b0, s1, r1, g1, b1, length, inv_unit, b.r[i], b.g[i], b.b[i],
-                                         b.a[i]);
+  absorb_segment<::vismo::detail::ScalarLaneOps>(p, a, c, length, b.r[i], b.g[i], b.b[i], b.a[i]);
   if (b.depth[i] == ::std::numeric_limits<float>::infinity() && b.a[i] > before) b.depth[i] = b.t_base[i] + t_from;
 }
 
@@ -394,18 +345,21 @@ inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& gr
       }
     }
     float at = t0;
-    float s0 = b.sigma_prev[i], r0 = b.er_prev[i], g0 = b.eg_prev[i], b0 = b.eb_prev[i];
+    VolumePoint<S> from{};
+    if (p.has_volume) {
+      from = load_point<S>(p, b, i, true);
+      if (!(from.value == from.value)) from.value = b.value(p.volume_field)[i];  // a fresh lane's NaN
+    }
     for (int h = 0; h < events && b.a[i] < threshold; ++h) {
       const float t = event_t[h];
       if (p.has_volume) {
         const float x = S::mul_add(t, b.dx[i], b.ox[i]), y = S::mul_add(t, b.dy[i], b.oy[i]),
                     z = S::mul_add(t, b.dz[i], b.oz[i]);
         const ::vismo::detail::GridAccess<T>& g = grids.field[p.volume_field];
-        float s1, r1, g1, b1;
-        volume_sample<S>(g, p, trilinear<S>(g, x, y, z), x, y, z, s1, r1, g1, b1);
+        const VolumePoint<S> to = volume_point<S>(g, p, trilinear<S>(g, x, y, z), x, y, z);
         counters.samples += p.shading ? 7 : 1;
-        absorb_lane(b, i, at, s0, r0, g0, b0, s1, r1, g1, b1, t - at, p.inv_unit_distance);
-        s0 = s1, r0 = r1, g0 = g1, b0 = b1;
+        absorb_lane(p, b, i, at, from, to, t - at);
+        from = to;
         at = t;
         if (b.a[i] >= threshold) break;
       }
@@ -416,7 +370,7 @@ inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& gr
         blend_slice(grids, p.slice[id - ::vismo::detail::kMaxIsosurfaces], b, i, t, counters);
     }
     if (p.has_volume && b.a[i] < threshold)
-      absorb_lane(b, i, at, s0, r0, g0, b0, b.sigma[i], b.er[i], b.eg[i], b.eb[i], t1 - at, p.inv_unit_distance);
+      absorb_lane(p, b, i, at, from, load_point<S>(p, b, i, false), t1 - at);
     finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
   }
   return finished;
@@ -437,7 +391,10 @@ class SceneSteps {
         samples_per_step_(static_cast<std::uint64_t>(p.field_count) + (p.has_volume && p.shading ? 6u : 0u)) {}
 
   /// The new lanes' first samples sit on the jittered lattice when asked.
-  void start(::vismo::detail::SceneBatch<N>& b) const { b.jitter = p_.jitter; }
+  void start(::vismo::detail::SceneBatch<N>& b) const {
+    b.jitter = p_.jitter;
+    b.preintegrated = p_.preintegrated;
+  }
   std::uint64_t samples_per_lane_step() const { return samples_per_step_; }
 
   std::size_t step(::vismo::detail::SceneBatch<N>& b, ::vismo::detail::MarchCounters& counters) noexcept {
