@@ -197,18 +197,50 @@ VISMO_INLINE void preintegrated_segment(const ::vismo::detail::SceneParams& p, c
   cb = O::select(absorbs, far_b, near_b) * shade;
 }
 
+/// The point halfway between samples a and c with the field taken as
+/// linear between them: its value their mean, read from the tables (no
+/// sample of the grid), its shade their mean.
+template <class O>
+VISMO_INLINE VolumePoint<O> midpoint(const ::vismo::detail::SceneParams& p, const VolumePoint<O>& a,
+                                     const VolumePoint<O>& c) {
+  using F = typename O::F;
+  VolumePoint<O> m;
+  m.value = O::set(0.5f) * (a.value + c.value);
+  typename O::I cell;
+  F w, channel[4];
+  typename O::M inside;
+  table_cell<O>(p.transfer, m.value, cell, w, inside);
+  interpolate_row<O>(p.transfer.rows, cell, w, channel);
+  m.red = channel[0];
+  m.green = channel[1];
+  m.blue = channel[2];
+  m.sigma = O::select(inside, channel[3], O::set(0.0f));
+  interpolate_row<O>(p.integrals.rows, cell, w, m.integral);
+  m.shade = O::set(0.5f) * (a.shade + c.shade);
+  return m;
+}
+
 /// Emission-absorption over a segment of world length `length` between
 /// samples a and c, blended under what the ray holds: Beer-Lambert on the
 /// actual length, so opacity does not depend on the step. A constant region
 /// gives exactly 1 - exp(-sigma * L / unit_distance) however it is cut.
+/// Pre-integrated, the segment is cut at its midpoint and the halves are
+/// blended front to back: the one-dimensional tables neglect the
+/// attenuation of a segment's emission within it, which on an opaque
+/// transfer function is most of the error at a given step (the error of
+/// the whole segment at step s becomes that at s / 2; docs/accuracy.md).
 template <class O>
 VISMO_INLINE void absorb_segment(const ::vismo::detail::SceneParams& p, const VolumePoint<O>& a,
                                  const VolumePoint<O>& c, typename O::F length, typename O::F& red,
                                  typename O::F& green, typename O::F& blue, typename O::F& alpha) {
   typename O::F tau, cr, cg, cb;
-  if (p.preintegrated)
-    preintegrated_segment<O>(p, a, c, length, tau, cr, cg, cb);
-  else
+  if (p.preintegrated) {
+    const VolumePoint<O> m = midpoint<O>(p, a, c);
+    const typename O::F half = O::set(0.5f) * length;
+    preintegrated_segment<O>(p, a, m, half, tau, cr, cg, cb);
+    blend_segment<O>(tau, cr, cg, cb, red, green, blue, alpha);
+    preintegrated_segment<O>(p, m, c, half, tau, cr, cg, cb);
+  } else
     trapezoid_segment<O>(a, c, length, p.inv_unit_distance, tau, cr, cg, cb);
   blend_segment<O>(tau, cr, cg, cb, red, green, blue, alpha);
 }
