@@ -109,6 +109,12 @@ void min_max(const FieldView<T>& v, double& lo, double& hi) {
 
 }  // namespace
 
+bool preintegrates(const Scene& scene) {
+  const VolumeIntegration v = scene.options.volume_integration;
+  return v == VolumeIntegration::preintegrated ||
+         (v == VolumeIntegration::automatic && scene.volume && scene.isosurfaces.empty());
+}
+
 bool needs_scene_marcher(const Scene& scene) {
   if (scene.volume) return true;
   for (const Slice& s : scene.slices)
@@ -185,7 +191,7 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
     plan.params.transfer = t.view;
     plan.params.inv_unit_distance = static_cast<float>(1.0 / tf.unit_distance);
     plan.params.shading = scene.volume->shading;
-    if (scene.options.volume_integration == VolumeIntegration::preintegrated) {
+    if (preintegrates(scene)) {
       fill_integrals(plan.integrals, t);
       plan.params.preintegrated = true;
       plan.params.integrals = plan.integrals.view;

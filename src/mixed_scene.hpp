@@ -33,6 +33,10 @@ inline constexpr double kPreintegrationCells = 2.0;
 /// A slice the mixed-scene marcher meets (opaque ones are drawn before).
 inline bool translucent(const Slice& s) { return s.opacity < 1.0f; }
 
+/// Whether the scene's volume is pre-integrated (VolumeIntegration::automatic:
+/// when it steps by volume_step, that is when there is no isosurface).
+bool preintegrates(const Scene& scene);
+
 /// True when the scene needs the mixed-scene marcher: a volume, a
 /// translucent slice, or isosurfaces naming different fields. Other scenes
 /// keep the isosurface-only path.

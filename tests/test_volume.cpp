@@ -314,6 +314,30 @@ TEST(MixedScene, EveryBackendAgreesWithScalarAtEveryBatchSize) {
     }
 }
 
+// VolumeIntegration::automatic pre-integrates a volume without
+// isosurfaces and takes the trapezoidal rule where an isosurface sets the
+// step: bit for bit the image of the integration it stands for.
+TEST(MixedScene, AutomaticIntegrationPreintegratesVolumesWithoutIsosurfaces) {
+  const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
+  for (bool volume_alone : {true, false}) {
+    SCOPED_TRACE(volume_alone ? "volume alone" : "mixed");
+    vismo::Scene scene = mixed_scene(vismo::available_backends().front());
+    if (volume_alone) scene.isosurfaces.clear();
+    const auto render = [&](vismo::VolumeIntegration v) {
+      scene.options.volume_integration = v;
+      return vismo::render_blocks(blocks.sets, scene).image;
+    };
+    const vismo::Image automatic = render(vismo::VolumeIntegration::automatic);
+    const vismo::Image meant = render(volume_alone ? vismo::VolumeIntegration::preintegrated
+                                                   : vismo::VolumeIntegration::trapezoid);
+    const vismo::Image other = render(volume_alone ? vismo::VolumeIntegration::trapezoid
+                                                   : vismo::VolumeIntegration::preintegrated);
+    const std::size_t bytes = 4 * automatic.pixel_count() * sizeof(float);
+    EXPECT_EQ(std::memcmp(automatic.rgba(), meant.rgba(), bytes), 0);
+    EXPECT_NE(std::memcmp(automatic.rgba(), other.rgba(), bytes), 0);
+  }
+}
+
 // Renders `scene` with fixed, then adaptive stepping, and expects the same
 // image bit for bit (colour and depth); returns both renders' sample counts.
 struct SampleCounts {

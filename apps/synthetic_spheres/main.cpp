@@ -59,9 +59,9 @@ Rendering:
   --stepping M    fixed | adaptive (default adaptive: steps of --step near the level,
                   longer where the field's largest neighbour difference shows no
                   level can be reached, so a leap skips no crossing)
-  --volume-step X sampling step in voxels of a volume without isosurfaces (default 1;
-                  the default bump keeps within 0.15/255 at 4, sharp opaque ones do
-                  not; --step sets the step of scenes with isosurfaces, --mixed among them)
+  --volume-step X sampling step in voxels of a volume without isosurfaces (default 2:
+                  pre-integrated, VTK's sharp opaque bump keeps within 0.73/255 there;
+                  --step sets the step of scenes with isosurfaces, --mixed among them)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default
@@ -92,10 +92,12 @@ Scenes beyond the isosurface:
   --jitter        offset each ray's first sample by a fixed per-pixel fraction of
                   a step: trades banding for noise
   --volume-shading  light volume samples by the gradient (six more samples each)
-  --volume-integration M  trapezoid | preintegrated (default trapezoid): how the
-                  transfer function is integrated between two samples; preintegrated
-                  integrates it exactly along the field's linear change (Engel, Kraus
-                  and Ertl 2001), so larger steps keep the image
+  --volume-integration M  auto | trapezoid | preintegrated (default auto: preintegrated
+                  for --volume, trapezoid where an isosurface sets the step, as in
+                  --mixed): how the transfer function is integrated between two
+                  samples; preintegrated integrates it exactly along the field's
+                  linear change (Engel, Kraus and Ertl 2001), so larger steps keep
+                  the image
 
 %SLICES%
 Output and reporting:
@@ -199,10 +201,19 @@ vismo::Stepping parse_stepping(std::string_view v) {
   throw UsageError("--stepping: expected fixed or adaptive, got '" + std::string(v) + "'");
 }
 
+const char* volume_integration_name(vismo::VolumeIntegration v) {
+  switch (v) {
+    case vismo::VolumeIntegration::trapezoid: return "trapezoid";
+    case vismo::VolumeIntegration::preintegrated: return "preintegrated";
+    default: return "auto";
+  }
+}
+
 vismo::VolumeIntegration parse_volume_integration(std::string_view v) {
+  if (v == "auto") return vismo::VolumeIntegration::automatic;
   if (v == "trapezoid") return vismo::VolumeIntegration::trapezoid;
   if (v == "preintegrated") return vismo::VolumeIntegration::preintegrated;
-  throw UsageError("--volume-integration: expected trapezoid or preintegrated, got '" + std::string(v) + "'");
+  throw UsageError("--volume-integration: expected auto, trapezoid or preintegrated, got '" + std::string(v) + "'");
 }
 
 vismo::HitCorrection parse_hit_correction(std::string_view v) {
@@ -384,8 +395,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"s\": " << o.data.s << ", \"spheres\": " << o.data.sphere_count()
     << ", \"view\": " << json_string(o.eye ? "custom" : o.view) << ", \"step\": " << o.render.step
     << ", \"volume_step\": " << o.render.volume_step << ", \"volume_integration\": "
-    << json_string(o.render.volume_integration == vismo::VolumeIntegration::preintegrated ? "preintegrated"
-                                                                                           : "trapezoid")
+    << json_string(volume_integration_name(o.render.volume_integration))
     << ", \"stepping\": "
     << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")
     << ", \"hit_correction\": "

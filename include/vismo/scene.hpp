@@ -160,6 +160,11 @@ enum class HitArithmetic {
 /// How a volume's transfer function is integrated over the segment between
 /// two samples (docs/accuracy.md, "Step against accuracy").
 enum class VolumeIntegration {
+  /// preintegrated for a volume without isosurfaces (which steps by
+  /// volume_step), trapezoid where isosurfaces set the step (at their step
+  /// of one voxel the two agree within 0.02/255 on the mixed scene of
+  /// docs/accuracy.md, and pre-integration costs 1.1-1.15x there).
+  automatic,
   /// Extinction by the trapezoidal rule of the two samples' extinctions,
   /// colour weighted by them: second order in the step for smooth transfer
   /// functions, first order where the sampled extinction jumps.
@@ -169,6 +174,8 @@ enum class VolumeIntegration {
   /// extinction-weighted colour are integrated exactly over the values in
   /// between, from tables of their running integrals over the value; where
   /// the two values lie within a few table cells, the trapezoidal rule.
+  /// Each segment is cut at its middle and its halves blended front to
+  /// back (the tables neglect self-attenuation within a segment).
   preintegrated,
 };
 
@@ -181,11 +188,12 @@ struct RenderOptions {
   /// The step of scenes that march a volume and no isosurface (translucent
   /// slices are met exactly at any step), in voxels. [1/1024, 8]. A smooth
   /// transfer function's integral converges at second order, so it can
-  /// step farther than an isosurface, whose grazing rays need `step` (the
-  /// default bump of docs/accuracy.md: 0.15/255 at 4 voxels); a sharp,
-  /// opaque one cannot (up to 220/255 at 4 on small features), hence the
-  /// default of one voxel.
-  float volume_step = 1.0f;
+  /// step farther than an isosurface, whose grazing rays need `step`. 2 by
+  /// measurement (docs/accuracy.md): pre-integrated (the default
+  /// volume_integration), VTK's sharp, opaque shaded bump stays within
+  /// 0.73/255 (RMS 0.19/255) of the converged image at 2 voxels and not at
+  /// 3; the translucent default bump within 0.05/255.
+  float volume_step = 2.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;
   /// Samples spent refining each crossing (illinois, bisection). [0, 16].
@@ -223,7 +231,7 @@ struct RenderOptions {
   /// rank), trading banding for noise.
   bool jitter = false;
   /// Volumes: the integration of the transfer function between samples.
-  VolumeIntegration volume_integration = VolumeIntegration::trapezoid;
+  VolumeIntegration volume_integration = VolumeIntegration::automatic;
 };
 
 /// A complete description of one image.

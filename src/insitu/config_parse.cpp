@@ -180,12 +180,10 @@ struct Builder {
     o.backend = parse_backend(get<std::string>(n, "backend", "auto"));
     o.band_rows = get<int>(n, "band_rows", o.band_rows);
     o.jitter = get<bool>(n, "jitter", o.jitter);
-    const std::string integration =
-        get<std::string>(n, "volume_integration", o.volume_integration == VolumeIntegration::preintegrated
-                                                      ? "preintegrated"
-                                                      : "trapezoid");
-    o.volume_integration =
-        integration == "preintegrated" ? VolumeIntegration::preintegrated : VolumeIntegration::trapezoid;
+    const std::string integration = get<std::string>(n, "volume_integration", "auto");
+    o.volume_integration = integration == "preintegrated" ? VolumeIntegration::preintegrated
+                           : integration == "trapezoid"   ? VolumeIntegration::trapezoid
+                                                          : VolumeIntegration::automatic;
     return o;
   }
 

@@ -139,7 +139,7 @@ SchemaNode render_options() {
               {"backend", choice({"auto", "scalar", "highway", "ve"})},
               {"band_rows", integer(0, 65536)},
               {"jitter", node(Kind::boolean)},
-              {"volume_integration", choice({"trapezoid", "preintegrated"})}});
+              {"volume_integration", choice({"auto", "trapezoid", "preintegrated"})}});
 }
 
 SchemaNode view() {

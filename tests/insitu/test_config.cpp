@@ -92,7 +92,8 @@ TEST(ConfigParse, VolumeIntegrationReachesTheRenderOptions) {
   const std::string head = "scenes:\n  - name: a\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [0, 0, 5]}]\n";
   EXPECT_EQ(vismo::detail::parse_config(head, "x").scenes.at(0).scene.options.volume_integration,
             vismo::RenderOptions().volume_integration);
-  for (const auto& [name, integration] : {std::pair{"trapezoid", vismo::VolumeIntegration::trapezoid},
+  for (const auto& [name, integration] : {std::pair{"auto", vismo::VolumeIntegration::automatic},
+                                          std::pair{"trapezoid", vismo::VolumeIntegration::trapezoid},
                                           std::pair{"preintegrated", vismo::VolumeIntegration::preintegrated}})
     EXPECT_EQ(vismo::detail::parse_config(head + "    options: {volume_integration: " + name + "}\n", "x")
                   .scenes.at(0)
