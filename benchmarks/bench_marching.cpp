@@ -1,6 +1,8 @@
 // Samples per second of the marching kernels per backend and batch size N
 // (the isosurface step, BM_March, and the volume step alone, BM_MarchVolume:
-// the default translucent bump of `synthetic_spheres --volume`), and what
+// the default translucent bump of `synthetic_spheres --volume`, with the
+// trapezoidal rule, BM_MarchVolume, and pre-integrated, the default for
+// volumes, BM_MarchVolumePreintegrated; steps of one voxel), and what
 // compaction costs per ray, on the rays of the paper's front view through one
 // block of the 2-sphere dataset (one thread).
 #include <benchmark/benchmark.h>
@@ -39,6 +41,7 @@ struct Workload {
   // The volume of `synthetic_spheres --volume` (Gaussian extinction bump at
   // 1.0, width 0.1, peak 6 per world unit), planned as the renderer plans it.
   vismo::detail::ScenePlan volume_plan;
+  vismo::detail::ScenePlan preintegrated_plan;
   std::vector<vismo::detail::RayQueue> tiles;  // the renderer's 64x16 tiles, in its order
   std::size_t rays = 0;
   // No block skipping: one active macro cell spanning the block, so every
@@ -62,7 +65,11 @@ struct Workload {
     volume_scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(1.0, 0.1, 6.0, glow, 0.6, 1.4), false};
     vismo::detail::IsoParams no_isosurfaces = iso;
     no_isosurfaces.count = 0;
+    volume_scene.options.volume_integration = vismo::VolumeIntegration::trapezoid;
     volume_plan = vismo::detail::plan_scene(volume_scene, {vismo::FieldSet{vismo::AnyField(block)}}, no_isosurfaces);
+    volume_scene.options.volume_integration = vismo::VolumeIntegration::preintegrated;
+    preintegrated_plan =
+        vismo::detail::plan_scene(volume_scene, {vismo::FieldSet{vismo::AnyField(block)}}, no_isosurfaces);
     const vismo::detail::BlockFrame frame{block.bounds(), block.origin(), block.spacing()};
     active = vismo::detail::ActiveGrid{&one_cell_active, nullptr, {1, 1, 1}, static_cast<float>(params.n)};
     for (int y = 0; y < kHeight; y += 16)
@@ -138,6 +145,10 @@ void BM_MarchVolume(benchmark::State& state, vismo::Backend id) {
   march_tiles(state, id, vismo::detail::MarchKind::mixed_scene, workload().volume_plan.params);
 }
 
+void BM_MarchVolumePreintegrated(benchmark::State& state, vismo::Backend id) {
+  march_tiles(state, id, vismo::detail::MarchKind::mixed_scene, workload().preintegrated_plan.params);
+}
+
 void batch_sizes(benchmark::internal::Benchmark* b) {
   for (int n : {1, 16, 64, 256, 1024}) b->Arg(n);
   b->ArgName("N")->Unit(benchmark::kMillisecond);
@@ -151,5 +162,8 @@ BENCHMARK_CAPTURE(BM_March, highway, vismo::Backend::highway)->Apply(batch_sizes
 BENCHMARK_CAPTURE(BM_MarchVolume, scalar, vismo::Backend::scalar)->Apply(batch_sizes);
 BENCHMARK_CAPTURE(BM_MarchVolume, ve, vismo::Backend::ve)->Apply(batch_sizes);
 BENCHMARK_CAPTURE(BM_MarchVolume, highway, vismo::Backend::highway)->Apply(batch_sizes);
+BENCHMARK_CAPTURE(BM_MarchVolumePreintegrated, scalar, vismo::Backend::scalar)->Apply(batch_sizes);
+BENCHMARK_CAPTURE(BM_MarchVolumePreintegrated, ve, vismo::Backend::ve)->Apply(batch_sizes);
+BENCHMARK_CAPTURE(BM_MarchVolumePreintegrated, highway, vismo::Backend::highway)->Apply(batch_sizes);
 
 BENCHMARK_MAIN();

@@ -83,7 +83,7 @@ Scene slice_scene() {
   return s;
 }
 
-Scene volume_scene() {
+Scene volume_scene(vismo::VolumeIntegration integration = vismo::VolumeIntegration::trapezoid) {
   Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
   s.isosurfaces.clear();
   s.volume = Volume{"", TransferFunction::gaussian(1.0, 0.15, 6.0, Colormap::named("viridis"), 0.0, 2.0), false};
@@ -92,7 +92,10 @@ Scene volume_scene() {
   // wide, and at a volume step of 4 the step that straddles a block face,
   // integrated as two pieces, differs from the assembled grid's one by up
   // to 73/255.
+  // And with the trapezoidal rule, which they were measured with; the
+  // pre-integrated volume has its own bounds below.
   s.options.volume_step = 1.0f;
+  s.options.volume_integration = integration;
   return s;
 }
 
@@ -296,6 +299,16 @@ TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
       EXPECT_EQ(volume.differing, volume.band_differing) << name_of(l, c) << ": " << describe(volume);
       EXPECT_LE(volume.band_max_levels, 6) << name_of(l, c) << ": " << describe(volume);
       EXPECT_LE(volume.band_differing, volume.band_pixels / 4) << name_of(l, c) << ": " << describe(volume);
+      // Pre-integrated: each segment is cut at its middle and read from the
+      // tables between its samples, so a segment that a block face or a
+      // skipped macro cell cuts differently can absorb a trace where the
+      // assembled grid's does not, a pixel or two away from the crossing
+      // band (measured: at most 1 pixel outside it, 2 of coverage, 2/255).
+      const auto preintegrated = compare(f, volume_scene(vismo::VolumeIntegration::preintegrated));
+      EXPECT_LE(preintegrated.differing - preintegrated.band_differing, 2u) << name_of(l, c) << ": " << describe(preintegrated);
+      EXPECT_LE(preintegrated.coverage, 4u) << name_of(l, c) << ": " << describe(preintegrated);
+      EXPECT_LE(preintegrated.band_max_levels, 6) << name_of(l, c) << ": " << describe(preintegrated);
+      EXPECT_LE(preintegrated.band_differing, preintegrated.band_pixels / 4) << name_of(l, c) << ": " << describe(preintegrated);
       std::printf("%s: opaque %s; translucent %s; volume %s\n", name_of(l, c).c_str(), describe(opaque).c_str(),
                   describe(translucent).c_str(), describe(volume).c_str());
     }

@@ -59,8 +59,8 @@ Rendering:
   --stepping M    fixed | adaptive (default adaptive: steps of --step near the level,
                   longer where the field's largest neighbour difference shows no
                   level can be reached, so a leap skips no crossing)
-  --volume-step X sampling step in voxels of a volume without isosurfaces (default 2:
-                  pre-integrated, VTK's sharp opaque bump keeps within 0.73/255 there;
+  --volume-step X sampling step in voxels of a volume without isosurfaces (default 1;
+                  pre-integrated, VTK's sharp opaque bump keeps within 0.73/255 at 2;
                   --step sets the step of scenes with isosurfaces, --mixed among them)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
@@ -92,9 +92,9 @@ Scenes beyond the isosurface:
   --jitter        offset each ray's first sample by a fixed per-pixel fraction of
                   a step: trades banding for noise
   --volume-shading  light volume samples by the gradient (six more samples each)
-  --volume-integration M  auto | trapezoid | preintegrated (default auto: preintegrated
-                  for --volume, trapezoid where an isosurface sets the step, as in
-                  --mixed): how the transfer function is integrated between two
+  --volume-integration M  auto | trapezoid | preintegrated (default trapezoid; auto:
+                  preintegrated for --volume, trapezoid where an isosurface sets the
+                  step, as in --mixed): how the transfer function is integrated between two
                   samples; preintegrated integrates it exactly along the field's
                   linear change (Engel, Kraus and Ertl 2001), so larger steps keep
                   the image

@@ -188,12 +188,12 @@ struct RenderOptions {
   /// The step of scenes that march a volume and no isosurface (translucent
   /// slices are met exactly at any step), in voxels. [1/1024, 8]. A smooth
   /// transfer function's integral converges at second order, so it can
-  /// step farther than an isosurface, whose grazing rays need `step`. 2 by
-  /// measurement (docs/accuracy.md): pre-integrated (the default
-  /// volume_integration), VTK's sharp, opaque shaded bump stays within
-  /// 0.73/255 (RMS 0.19/255) of the converged image at 2 voxels and not at
-  /// 3; the translucent default bump within 0.05/255.
-  float volume_step = 2.0f;
+  /// step farther than an isosurface, whose grazing rays need `step`
+  /// (docs/accuracy.md): with the trapezoidal rule VTK's sharp, opaque
+  /// shaded bump needs 1 voxel to stay within 2/255 and 0.3/255 RMS of the
+  /// converged image, hence the default; pre-integrated it keeps within
+  /// them at 2 (0.73/255, RMS 0.19/255).
+  float volume_step = 1.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;
   /// Samples spent refining each crossing (illinois, bisection). [0, 16].
@@ -231,7 +231,10 @@ struct RenderOptions {
   /// rank), trading banding for noise.
   bool jitter = false;
   /// Volumes: the integration of the transfer function between samples.
-  VolumeIntegration volume_integration = VolumeIntegration::automatic;
+  /// The tables of docs/accuracy.md give `automatic` with volume_step 2;
+  /// not the default yet, because pre-integration changes which pixels a
+  /// decomposed volume covers against the assembled grid (docs/accuracy.md).
+  VolumeIntegration volume_integration = VolumeIntegration::trapezoid;
 };
 
 /// A complete description of one image.
