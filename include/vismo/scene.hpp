@@ -157,6 +157,28 @@ enum class HitArithmetic {
   float64,
 };
 
+/// How a volume's transfer function is integrated over the segment between
+/// two samples (docs/accuracy.md, "Step against accuracy").
+enum class VolumeIntegration {
+  /// preintegrated for a volume without isosurfaces (which steps by
+  /// volume_step), trapezoid where isosurfaces set the step (at their step
+  /// of one voxel the two agree within 0.02/255 on the mixed scene of
+  /// docs/accuracy.md, and pre-integration costs 1.1-1.15x there).
+  automatic,
+  /// Extinction by the trapezoidal rule of the two samples' extinctions,
+  /// colour weighted by them: second order in the step for smooth transfer
+  /// functions, first order where the sampled extinction jumps.
+  trapezoid,
+  /// Pre-integrated (Engel, Kraus and Ertl 2001): with the field taken as
+  /// linear between the two samples, the extinction and the
+  /// extinction-weighted colour are integrated exactly over the values in
+  /// between, from tables of their running integrals over the value; where
+  /// the two values lie within a few table cells, the trapezoidal rule.
+  /// Each segment is cut at its middle and its halves blended front to
+  /// back (the tables neglect self-attenuation within a segment).
+  preintegrated,
+};
+
 /// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
 struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
@@ -166,10 +188,11 @@ struct RenderOptions {
   /// The step of scenes that march a volume and no isosurface (translucent
   /// slices are met exactly at any step), in voxels. [1/1024, 8]. A smooth
   /// transfer function's integral converges at second order, so it can
-  /// step farther than an isosurface, whose grazing rays need `step` (the
-  /// default bump of docs/accuracy.md: 0.15/255 at 4 voxels); a sharp,
-  /// opaque one cannot (up to 220/255 at 4 on small features), hence the
-  /// default of one voxel.
+  /// step farther than an isosurface, whose grazing rays need `step`
+  /// (docs/accuracy.md): with the trapezoidal rule VTK's sharp, opaque
+  /// shaded bump needs 1 voxel to stay within 2/255 and 0.3/255 RMS of the
+  /// converged image, hence the default; pre-integrated it keeps within
+  /// them at 2 (0.73/255, RMS 0.19/255).
   float volume_step = 1.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;
@@ -207,6 +230,11 @@ struct RenderOptions {
   /// fraction of a step (deterministic: the same on every run, thread and
   /// rank), trading banding for noise.
   bool jitter = false;
+  /// Volumes: the integration of the transfer function between samples.
+  /// The tables of docs/accuracy.md give `automatic` with volume_step 2;
+  /// not the default yet, because pre-integration changes which pixels a
+  /// decomposed volume covers against the assembled grid (docs/accuracy.md).
+  VolumeIntegration volume_integration = VolumeIntegration::trapezoid;
 };
 
 /// A complete description of one image.
