@@ -47,15 +47,15 @@ void fill_colors(OwnedValueTable& t, const Colormap& map, double map_lo, double 
   t.view.nodes_per_value = static_cast<float>((kValueTableSize - 1) / (hi - lo));
 }
 
-// The running integrals over the value of the transfer table `point` (its
-// extinction times each colour channel, and its extinction) from the
-// table's first node, exactly for the functions its interpolation gives
+// The running integrals over the table position, in cells, of the transfer
+// table `point` (its extinction times each colour channel, and its
+// extinction) from the table's first node (at most 4095 cells times the
+// largest extinction, 1e15: within float whatever the values' span), exactly for the functions its interpolation gives
 // (linear across each cell: Simpson's rule is exact for their products),
 // in double; each node's difference to the next is rounded from double,
 // so that one cell's integral keeps its digits however large the sum.
 void fill_integrals(OwnedValueTable& integrals, const OwnedValueTable& point) {
   integrals.rows.assign(point.rows.size(), 0.0f);
-  const double h = 1.0 / static_cast<double>(point.view.nodes_per_value);
   const auto at = [&](int k, int channel) {
     return static_cast<double>(point.rows[static_cast<std::size_t>(k) * kValueTableRow + 2 * channel]);
   };
@@ -67,9 +67,9 @@ void fill_integrals(OwnedValueTable& integrals, const OwnedValueTable& point) {
       const double s0 = at(k, 3), s1 = at(k + 1, 3);
       for (int c = 0; c < 3; ++c) {
         const double c0 = at(k, c), c1 = at(k + 1, c);
-        next[c] += h * (s0 * c0 / 3.0 + (s0 * c1 + s1 * c0) / 6.0 + s1 * c1 / 3.0);
+        next[c] += (s0 * c0 / 3.0 + (s0 * c1 + s1 * c0) / 6.0 + s1 * c1 / 3.0);
       }
-      next[3] += h * 0.5 * (s0 + s1);
+      next[3] += 0.5 * (s0 + s1);
     }
     for (int c = 0; c < 4; ++c) {
       row[2 * c] = static_cast<float>(sum[c]);
@@ -196,6 +196,9 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
       plan.params.preintegrated = true;
       plan.params.integrals = plan.integrals.view;
       plan.params.preintegration_span = static_cast<float>(kPreintegrationCells * cell);
+      plan.params.preintegration_limit =
+          static_cast<float>(std::min(1e30 / static_cast<double>(t.view.nodes_per_value),
+                                      static_cast<double>(std::numeric_limits<float>::max())));
     }
   }
   plan.params.jitter = scene.options.jitter;

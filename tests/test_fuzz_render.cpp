@@ -191,8 +191,10 @@ void make_scene(Rng& rng, Case& c, const std::vector<vismo::Backend>& backends) 
     s.camera = vismo::Camera::orthographic(eye, centre, {0, 1, 0}, size * uniform(rng, 0.5, 3));
   else
     s.camera = vismo::Camera::perspective(eye, centre, {0, 1, 0}, uniform(rng, 5, 120));
+  // Drawn last, so that every earlier draw, and so each case found before it, stays as it was.
+  o.volume_integration = static_cast<vismo::VolumeIntegration>(between(rng, 0, 2));
   c.what << " isos " << isos << " slices " << slices << (s.volume ? " volume" : "") << " step " << o.step
-         << " backend " << vismo::backend_name(o.backend) << " image " << s.width << "x" << s.height;
+         << " integration " << static_cast<int>(o.volume_integration) << " backend " << vismo::backend_name(o.backend) << " image " << s.width << "x" << s.height;
 }
 
 // The fuzzer's own arithmetic on special values (NaN levels, 1e39 converted to float, ...) is
@@ -264,12 +266,12 @@ TEST(Fuzz, EveryRenderThrowsAVismoErrorOrReturnsAnImageWithoutNaN) {
 // volume's stops beyond float) 102796 (second differences of values near float's largest) and 103823 (the
 // near-miss search's parabola over gaps near 1e36), 107192 (the survey's second differences reading
 // a NaN in the neighbouring slab before that slab was checked), 113630 (the parabola's squared
-// distances at spacing 1e19) and 119052 (the quadratic hit correction's slope per world unit, values
-// near 4e36 at spacing 1e-14).
+// distances at spacing 1e19), 119052 (the quadratic hit correction's slope per world unit, values
+// near 4e36 at spacing 1e-14) and 335 (pre-integration's running integrals over a value range beyond float).
 TEST(Fuzz, FoundCasesThrowAVismoErrorOrReturnAnImageWithoutNaN) {
   const std::vector<vismo::Backend> backends = vismo::available_backends();
   double slowest = 0;
-  for (const std::uint64_t found : {2277u, 100838u, 108082u, 34u, 42u, 150u, 102796u, 103823u, 107192u, 113630u, 119052u})
+  for (const std::uint64_t found : {2277u, 100838u, 108082u, 34u, 42u, 150u, 102796u, 103823u, 107192u, 113630u, 119052u, 335u})
     check_case(found, backends, slowest);
 }
 

@@ -61,13 +61,19 @@ struct SceneParams {
   float inv_unit_distance = 1.0f;  ///< 1 / TransferFunction::unit_distance (world)
   /// VolumeIntegration::preintegrated: segments integrate the transfer
   /// function by `integrals` (same nodes as `transfer`: the running
-  /// integrals over the value of extinction times red, green and blue, and
-  /// of extinction, in the channels of red, green, blue and extinction),
-  /// and by the trapezoidal rule where their ends' values differ by at most
-  /// preintegration_span.
+  /// integrals over the table position, in table cells, of extinction times
+  /// red, green and blue, and of extinction, in the channels of red, green,
+  /// blue and extinction; in cells rather than in value, so that they stay
+  /// within float whatever the values' span), and by the trapezoidal rule
+  /// where their ends' values differ by at most preintegration_span.
+  /// A segment's value difference is clamped to preintegration_limit
+  /// before it is taken to table cells (at most 1e30 cells, beyond which
+  /// the mean extinction rounds to nothing anyway), so the product stays
+  /// finite.
   bool preintegrated = false;
   ValueTable integrals;
   float preintegration_span = 0.0f;
+  float preintegration_limit = 0.0f;
   bool shading = false;            ///< gradient (headlight) shading of volume samples
   int slice_count = 0;
   SliceParams slice[kMaxTranslucentSlices];

@@ -184,8 +184,13 @@ VISMO_INLINE void preintegrated_segment(const ::vismo::detail::SceneParams& p, c
   const F dv = c.value - a.value;
   const auto far = O::gt(O::abs(dv), O::set(p.preintegration_span));
   const F extinction = c.integral[3] - a.integral[3];
-  const F mean = extinction / O::select(far, dv, one);
-  const auto absorbs = O::mask_and(far, O::gt(extinction, zero));
+  const F limit = O::set(p.preintegration_limit);
+  const F cells = O::min(O::max(dv, O::set(0.0f) - limit), limit) * O::set(p.transfer.nodes_per_value);
+  const F mean = extinction / O::select(far, cells, one);
+  // Below 1e-20 the segment's depth is nothing against float's digits,
+  // and 1 / extinction times the colour integrals' rounding (up to 1e11 of
+  // integrals of 4e18) would leave float: the trapezoid's colour there.
+  const auto absorbs = O::mask_and(far, O::gt(extinction, O::set(1e-20f)));
   const F per_extinction = one / O::select(absorbs, extinction, one);
   const F far_r = O::min(O::max((c.integral[0] - a.integral[0]) * per_extinction, zero), one);
   const F far_g = O::min(O::max((c.integral[1] - a.integral[1]) * per_extinction, zero), one);
