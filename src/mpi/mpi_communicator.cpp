@@ -58,23 +58,28 @@ std::vector<ByteBuffer> split(const ByteBuffer& all, const Layout& l) {
   return out;
 }
 
-// Waits for `requests`: tests in a tight loop for the first 50 us (the
-// usual exchange of a composite, where the peer is ready), then yields the
+// Calls `test` until it says done: in a tight loop for the first 50 us (the
+// usual exchange of a composite, where the peer is ready), then yielding the
 // core between tests. MPI's own waits poll without yielding until the peer
 // comes, which on a node with fewer cores than threads (a rank bound to one
 // core, its render on a helper thread) takes the core from the render.
 // Sleeping between tests instead was slower (1.4x the whole image's time
 // at 64-row bands, against 1.13-1.19x): the waits are short, and a woken
 // thread comes back late.
-void yielding_wait(int count, MPI_Request* requests, const char* call, int peer = -1) {
+template <class Test>
+void wait_until(Test test) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
-  for (;;) {
+  while (!test())
+    if (Clock::now() - start > std::chrono::microseconds(50)) std::this_thread::yield();
+}
+
+void yielding_wait(int count, MPI_Request* requests, const char* call, int peer = -1) {
+  wait_until([&] {
     int done = 0;
     check(MPI_Testall(count, requests, &done, MPI_STATUSES_IGNORE), call, peer);
-    if (done) return;
-    if (Clock::now() - start > std::chrono::microseconds(50)) std::this_thread::yield();
-  }
+    return done != 0;
+  });
 }
 
 void yielding_wait(MPI_Request& request, const char* call, int peer = -1) { yielding_wait(1, &request, call, peer); }
@@ -112,12 +117,11 @@ void MpiCommunicator::start_send(ByteBuffer message, int destination, int tag) {
 ByteBuffer MpiCommunicator::receive(int source, int tag) {
   MPI_Message handle;
   MPI_Status status;
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point start = Clock::now();
-  for (int found = 0; !found;) {
+  wait_until([&] {
+    int found = 0;
     check(MPI_Improbe(source, tag, comm_, &found, &handle, &status), "MPI_Improbe", source);
-    if (!found && Clock::now() - start > std::chrono::microseconds(50)) std::this_thread::yield();
-  }
+    return found != 0;
+  });
   int count = 0;
   check(MPI_Get_count(&status, MPI_BYTE, &count), "MPI_Get_count", source);
   ByteBuffer message(static_cast<std::size_t>(count));
