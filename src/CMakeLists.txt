@@ -18,6 +18,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   frame/composite.cpp
   frame/fingerprint.cpp
   frame/layer.cpp
+  frame/mark_traversal.cpp
   frame/march.cpp
   frame/merge.cpp
   frame/output.cpp

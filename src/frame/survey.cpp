@@ -3,7 +3,6 @@
 // marks; blocks side by side on the threads when there are enough of them.
 #include "frame/survey.hpp"
 
-
 #include <algorithm>
 
 #include "frame/survey_cache.hpp"
@@ -28,27 +27,9 @@ void finish_active_marks(PreparedBlock& b, const Camera& camera, ActiveRunSearch
   b.active.active = b.active_cells().data();
   b.active.run_axis = columns.axis;
   b.active.run_sign = columns.sign;
-  if (surveys != nullptr) {
-    const MarkTraversal& t = surveys->traversal(b.active_cells(), b.table().cells, columns, full_leaps);
-    b.active.skip = t.skip->data();
-    b.active.full = t.full != nullptr ? t.full->data() : nullptr;
-    b.active.column_run = t.column_run.data();
-    b.active.wide_run = t.wide_run.data();
-    b.active.skip_words = t.skip_words.data();
-  } else {
-    b.skip = skip_distances(b.active_cells(), b.table().cells, 16);
-    if (full_leaps) b.full = full_distances(b.active_cells(), b.table().cells, 16);
-    b.column_run = column_runs(b.active_cells(), b.table().cells, columns.axis, columns.sign);
-    b.wide_run = wide_column_runs(b.active_cells(), b.table().cells, columns.axis, columns.sign);
-    b.skip_words.resize(b.skip.size());
-    pack_skip_words(b.skip.data(), b.column_run.data(), b.wide_run.data(), b.skip.size(), b.skip_words.data(),
-                    full_leaps ? b.full.data() : nullptr);
-    b.active.skip = b.skip.data();
-    b.active.full = full_leaps ? b.full.data() : nullptr;
-    b.active.column_run = b.column_run.data();
-    b.active.wide_run = b.wide_run.data();
-    b.active.skip_words = b.skip_words.data();
-  }
+  if (surveys == nullptr) b.traversal = mark_traversal(b.active_cells(), b.table().cells, columns, full_leaps);
+  point_at(b.active, surveys != nullptr ? surveys->traversal(b.active_cells(), b.table().cells, columns, full_leaps)
+                                        : b.traversal);
   b.active.search_runs = search_runs;
   for (int a = 0; a < 3; ++a) b.active.cells[a] = b.table().cells[a];
   b.active.block_size = static_cast<float>(b.table().block_size);

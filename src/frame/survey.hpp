@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "frame/mark_traversal.hpp"
 #include "frame/plan.hpp"
 #include "mixed_scene.hpp"
 #include "vismo/detail/block_table.hpp"
@@ -33,11 +34,9 @@ struct PreparedBlock {
   std::shared_ptr<const CellMarks> marks_data;
   const BlockTable& table() const { return *table_data; }
   const CellMarks& active_cells() const { return *marks_data; }
-  /// The traversal marks `active` points at: these, or (a frame of a
-  /// publish) those of its SurveyCache.
-  CellMarks skip, full;
-  CellMarks column_run, wide_run;
-  std::vector<std::int32_t, UninitializedCachedAllocator<std::int32_t>> skip_words;
+  /// The traversal `active` points at: this, or (a frame of a publish)
+  /// its SurveyCache's.
+  MarkTraversal traversal;
   /// Its run search is the plan's backend's.
   ActiveGrid active;
   std::int64_t active_count = 0;

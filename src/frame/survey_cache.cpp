@@ -41,28 +41,20 @@ SurveyCache::MarksEntry* SurveyCache::find_marks(const CellMarks& active, const 
   return nullptr;
 }
 
-// Skip distances and runs are made outside the lock, so that blocks
-// surveyed side by side on the threads do not wait for each other.
+// Distances and runs are made outside the lock, so that blocks surveyed
+// side by side on the threads do not wait for each other.
 const MarkTraversal& SurveyCache::traversal(const CellMarks& active, const int cells[3], ColumnDirection columns,
                                             bool full_leaps) {
   const std::tuple<int, int, bool> direction{columns.axis, columns.sign, full_leaps};
-  CellMarks skip, full;
+  MarkDistances known;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (const MarksEntry* e = find_marks(active, cells)) {
       if (const auto it = e->by_direction.find(direction); it != e->by_direction.end()) return it->second;
-      skip = e->skip;
-      full = e->full;
+      known = e->distances;
     }
   }
-  if (skip.empty() && !active.empty()) skip = skip_distances(active, cells, 16);
-  if (full_leaps && full.empty() && !active.empty()) full = full_distances(active, cells, 16);
-  MarkTraversal t;
-  t.column_run = column_runs(active, cells, columns.axis, columns.sign);
-  t.wide_run = wide_column_runs(active, cells, columns.axis, columns.sign);
-  t.skip_words.resize(skip.size());
-  pack_skip_words(skip.data(), t.column_run.data(), t.wide_run.data(), skip.size(), t.skip_words.data(),
-                  full_leaps ? full.data() : nullptr);
+  MarkTraversal t = mark_traversal(active, cells, columns, full_leaps, std::move(known));
   const std::lock_guard<std::mutex> lock(mutex_);
   MarksEntry* e = find_marks(active, cells);
   if (e == nullptr) {
@@ -70,11 +62,9 @@ const MarkTraversal& SurveyCache::traversal(const CellMarks& active, const int c
     e = marks_.back().get();
     e->cells = {cells[0], cells[1], cells[2]};
     e->active = active;
-    e->skip = std::move(skip);
+    e->distances.skip = t.distances.skip;
   }
-  if (full_leaps && e->full.empty()) e->full = std::move(full);
-  t.skip = &e->skip;
-  t.full = full_leaps ? &e->full : nullptr;
+  if (full_leaps && e->distances.full == nullptr) e->distances.full = t.distances.full;
   return e->by_direction.try_emplace(direction, std::move(t)).first->second;
 }
 

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "frame/mark_traversal.hpp"
 #include "vismo/detail/block_table.hpp"
 #include "vismo/field.hpp"
 
@@ -46,17 +47,6 @@ struct LevelSurvey {
   std::shared_ptr<const CellMarks> active_cells;
   float max_difference[3] = {0, 0, 0};
   float second[3] = {0, 0, 0};
-};
-
-/// What the traversal derives from a block's active marks for one column
-/// direction: skip and full distances (of the marks alone, shared by every
-/// direction), column runs and their packed words. The frames of the
-/// publish point their ActiveGrid at them rather than copying them.
-struct MarkTraversal {
-  const CellMarks* skip = nullptr;
-  const CellMarks* full = nullptr;
-  CellMarks column_run, wide_run;
-  std::vector<std::int32_t, UninitializedCachedAllocator<std::int32_t>> skip_words;
 };
 
 /// The surveys asked for by the frames of one publish. Blocks are surveyed
@@ -120,13 +110,13 @@ class SurveyCache {
              std::tie(o.field, o.edge, o.rows, o.boxes, o.levels, o.differences, o.second);
     }
   };
-  // Per set of marks (a few per publish: blocks x level sets), the skip
+  // Per set of marks (a few per publish: blocks x level sets), the
   // distances (the same for every direction) and the traversal of each
   // direction asked for.
   struct MarksEntry {
     std::array<int, 3> cells{};
     CellMarks active;
-    CellMarks skip, full;
+    MarkDistances distances;
     std::map<std::tuple<int, int, bool>, MarkTraversal> by_direction;  // axis, sign, full_leaps
   };
 
