@@ -73,11 +73,25 @@ include(VismoDependencies)
 if(VISMO_SANITIZE)
   add_compile_options(-fsanitize=${VISMO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${VISMO_SANITIZE})
-  # Instrumented, the Highway kernels compile several times slower per
-  # target. Sanitizers look for memory and UB errors, which do not depend
-  # on the SIMD target: such builds compile AVX-512 and the scalar fallback
-  # only; optimised builds test every target.
+endif()
+# The SIMD targets the Highway code (the backend and the tests of its lanes) is compiled for, each
+# dispatched to at run time on a CPU that runs it. all: every target Highway attains (on x86-64
+# AVX3, AVX2, SSE4, SSSE3 and the scalar fallback). avx3_scalar: AVX3 and the scalar fallback only.
+# The default is all, but avx3_scalar under VISMO_SANITIZE: instrumented, the kernels compile several
+# times slower per target, and the errors sanitizers look for (memory, UB) do not depend on the
+# target's width; the optimised build tests every target against the scalar reference.
+if(VISMO_SANITIZE)
+  set(vismo_highway_targets_default avx3_scalar)
+else()
+  set(vismo_highway_targets_default all)
+endif()
+set(VISMO_HIGHWAY_TARGETS "${vismo_highway_targets_default}" CACHE STRING
+    "SIMD targets of the Highway code: all, or avx3_scalar (the default under VISMO_SANITIZE)")
+set_property(CACHE VISMO_HIGHWAY_TARGETS PROPERTY STRINGS all avx3_scalar)
+if(VISMO_HIGHWAY_TARGETS STREQUAL "avx3_scalar")
   add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4|HWY_AVX2)")
+elseif(NOT VISMO_HIGHWAY_TARGETS STREQUAL "all")
+  message(FATAL_ERROR "VISMO_HIGHWAY_TARGETS is '${VISMO_HIGHWAY_TARGETS}': use all or avx3_scalar")
 endif()
 
 configure_file(include/vismo/version.hpp.in

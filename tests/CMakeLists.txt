@@ -9,6 +9,24 @@ include(GoogleTest)
 add_library(vismo_fp_trap_environment OBJECT fp_trap_environment.cpp)
 vismo_set_warnings(vismo_fp_trap_environment)
 
+# GoogleTest's and the standard library's headers, parsed once for every gtest executable: about a
+# second of CPU of each test object's compile (a fifth to a third of it). Off under a compiler
+# launcher: ccache does not cache objects compiled with a precompiled header (not without sloppiness
+# settings), and a warm cache saves more than the header does.
+set(vismo_test_pch_default ON)
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set(vismo_test_pch_default OFF)
+endif()
+option(VISMO_TEST_PCH "Compile the gtest executables with a shared precompiled header" ${vismo_test_pch_default})
+if(VISMO_TEST_PCH)
+  add_library(vismo_test_headers OBJECT precompiled_headers.cpp)
+  target_link_libraries(vismo_test_headers PRIVATE GTest::gtest)
+  target_compile_features(vismo_test_headers PRIVATE cxx_std_20)
+  vismo_set_warnings(vismo_test_headers)
+  target_precompile_headers(vismo_test_headers PRIVATE <gtest/gtest.h> <algorithm> <cmath> <cstdint> <limits>
+                            <random> <string> <vector>)
+endif()
+
 # vismo_add_gtest(name SOURCES ... [LIBS ...] [TEST_PREFIX prefix] [TRAP_FP]): a test executable
 # registered with CTest, its tests named with the prefix (where two executables run the same
 # tests). TRAP_FP: its tests run with FE_INVALID, FE_DIVBYZERO and FE_OVERFLOW trapping, named
@@ -22,6 +40,9 @@ function(vismo_add_gtest name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_features(${name} PRIVATE cxx_std_20)
   vismo_set_warnings(${name})
+  if(VISMO_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM vismo_test_headers)
+  endif()
   if(ARG_TRAP_FP)
     gtest_discover_tests(${name} TEST_PREFIX "TrappedFp.${ARG_TEST_PREFIX}" DISCOVERY_TIMEOUT 60
                          PROPERTIES TIMEOUT 300 ENVIRONMENT "VISMO_TRAP_FP=1")

@@ -37,11 +37,12 @@ if(VISMO_SOURCE_DIR)
   # packaging depends on neither (the VE objects bring no dependency; Highway's, which the package
   # must recreate, is there with one target as with five), the suite's own build tests both, and
   # their kernels are most of the library's compile time.
-  # Optimised at -O1: the package's configuration-specific files are those of BUILD_TYPE all the same,
-  # and the kernels compile in less than half the time of -O3.
+  # Not optimised (-O0): the package's configuration-specific files are those of BUILD_TYPE all the
+  # same, and the kernels compile in half the time of -O1; the consumer renders
+  # one small image.
   set(optimisation_arg)
   if(BUILD_TYPE STREQUAL "Release")
-    set(optimisation_arg "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG")
+    set(optimisation_arg "-DCMAKE_CXX_FLAGS_RELEASE=-O0 -DNDEBUG")
   endif()
   run_step("configure a static vismo"
            ${CMAKE_COMMAND} -S "${VISMO_SOURCE_DIR}" -B "${VISMO_BUILD_DIR}" -G "${GENERATOR}" ${make_program_arg}
