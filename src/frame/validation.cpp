@@ -11,6 +11,7 @@
 #include "require.hpp"
 #include "vismo/detail/common_grid.hpp"
 #include "vismo/detail/float_bits.hpp"
+#include "vismo/detail/scene_settings.hpp"
 #include "vismo/error.hpp"
 #include "vismo/field_set.hpp"
 #include "vismo/detail/kernels/scene_types.hpp"
@@ -144,11 +145,15 @@ void validate_hit_arithmetic(const Scene& scene) {
 
 }  // namespace
 
-void validate_frame(const Scene& scene, const std::vector<FieldSet>& blocks) {
+void validate_scene_settings(const Scene& scene) {
   validate_scene(scene);
   validate_slices(scene);
   validate_volume_and_slices(scene);
   validate_hit_arithmetic(scene);
+}
+
+void validate_frame(const Scene& scene, const std::vector<FieldSet>& blocks) {
+  validate_scene_settings(scene);
   require(!blocks.empty(), "render: no blocks to render");
   for (const FieldSet& set : blocks) require_common_grid(set);
 }

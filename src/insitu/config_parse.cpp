@@ -1,18 +1,61 @@
 // A validated configuration document to RendererConfig. Types and ranges
 // were checked against the schema (config_validation.cpp); what is left
 // here are the rules that tie several keys together.
+#include <algorithm>
+#include <cstdlib>
 #include <limits>
 #include <set>
 #include <stdexcept>
 
 #include "config.hpp"
 #include "config_validation.hpp"
+#include "vismo/detail/scene_settings.hpp"
 #include "vismo/render.hpp"
 #include "vismo/renderer.hpp"
+#include "views.hpp"
 #include "yaml_document.hpp"
 
 namespace vismo::detail {
 namespace {
+
+// The key a frame check names first ("options.step must ...",
+// "scene.volume.transfer.unit_distance must ...") as the path of the
+// configuration key that sets it.
+std::string configuration_key(const std::string& message) {
+  std::string key = message.substr(0, message.find_first_of(" :"));
+  const auto drop = [&](const std::string& part, const std::string& by) {
+    for (std::size_t at; (at = key.find(part)) != std::string::npos;) key.replace(at, part.size(), by);
+  };
+  if (key.rfind("scene.", 0) == 0) key.erase(0, 6);
+  drop("volume.transfer", "volume");
+  drop(".plane.", ".");
+  return key;
+}
+
+// The deepest node of `scene` along `key` ("options.step",
+// "isosurfaces[2].level") that the file holds, and its path.
+std::pair<YAML::Node, std::string> deepest_node(const YAML::Node& scene, const std::string& key) {
+  YAML::Node node = scene;
+  std::string found;
+  std::size_t begin = 0;
+  while (begin < key.size()) {
+    const std::size_t end = std::min(key.find('.', begin), key.size());
+    const std::string part = key.substr(begin, end - begin);
+    const std::size_t bracket = part.find('[');
+    const YAML::Node child = node[part.substr(0, bracket)];
+    if (!child) break;
+    YAML::Node next = child;
+    if (bracket != std::string::npos) {
+      const std::size_t index = std::strtoul(part.c_str() + bracket + 1, nullptr, 10);
+      if (!child.IsSequence() || index >= child.size()) break;
+      next = child[index];
+    }
+    node = next;
+    found += "." + part;
+    begin = end + 1;
+  }
+  return {node, found};
+}
 
 struct Builder {
   const std::string& file;
@@ -207,6 +250,7 @@ struct Builder {
     if (!v.eye && v.target) fail(n["target"], path + ".target", "needs an 'eye' (orbit views look at 'center')");
     const int count = get<int>(n, "count", 0);
     if (count == 0) {
+      fixed_camera(n, path, v);
       out.push_back(v);
       return;
     }
@@ -214,6 +258,7 @@ struct Builder {
       ViewSpec each = v;
       each.name = v.name + "_" + std::to_string(k);
       each.azimuth_deg = v.azimuth_deg + 360.0 * k / count;
+      fixed_camera(n, path, each);
       out.push_back(each);
     }
   }
@@ -250,7 +295,44 @@ struct Builder {
     for (const ViewSpec& v : s.views)
       if (!names.insert(v.name).second) fail(view_list, path + ".views", "two views are called '" + v.name + "'");
     s.cinema = get<bool>(n, "cinema", false);
+    drawable(n, path, s.scene);
     return s;
+  }
+
+  // What the ray caster refuses in any frame (a step below 1/1024, a level
+  // beyond float, exact refinement with a volume, ...) is a mistake in the
+  // file too: raised here, at its key, rather than at the first publish.
+  void drawable(const YAML::Node& n, const std::string& path, Scene scene) const {
+    // A field left unnamed means the first registered one, unknown here:
+    // taken as the first one named, so no check fails that publish passes.
+    std::string named;
+    for (const Isosurface& iso : scene.isosurfaces)
+      if (named.empty()) named = iso.field;
+    for (Isosurface& iso : scene.isosurfaces)
+      if (iso.field.empty()) iso.field = named;
+    try {
+      validate_scene_settings(scene);
+    } catch (const InvalidArgument& e) {
+      const auto [node, key] = deepest_node(n, configuration_key(e.what()));
+      fail(node, path + key, e.what());
+    }
+  }
+
+  // A view whose camera does not depend on the domain (an explicit one with
+  // its target, an orbit with its centre and distance) is made here, so that
+  // an eye on its target or an up along the view direction is found now.
+  void fixed_camera(const YAML::Node& n, const std::string& path, const ViewSpec& v) const {
+    if (v.eye ? !v.target : !(v.center && v.distance)) return;
+    try {
+      (void)view_camera(v, Box3{});
+    } catch (const InvalidArgument& e) {
+      const std::string message = e.what();
+      const char* key = message.find("up is parallel") != std::string::npos ? "up"
+                        : message.find("equals target") != std::string::npos ? "target"
+                                                                            : "";
+      const auto [node, found] = deepest_node(n, key);
+      fail(node, path + found, message);
+    }
   }
 };
 
