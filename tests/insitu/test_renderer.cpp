@@ -10,6 +10,7 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -387,6 +388,100 @@ TEST(Renderer, DropOldestCountsEveryImageItDoesNotWrite) {
   std::size_t written = 0;
   for (const auto& entry : fs::directory_iterator(dir)) written += entry.path().extension() == ".png";
   EXPECT_EQ(written + last.dropped_images, published);
+}
+
+// A FIFO in place of an image file whose reader is open from the start, so
+// that its writer opens it at once and blocks only once the pipe is full:
+// wait_until_written() returns when the writer is inside that image.
+class PipeImageFile {
+ public:
+  explicit PipeImageFile(fs::path path) : path_(std::move(path)) {
+    if (::mkfifo(path_.c_str(), 0600) != 0) ADD_FAILURE() << "mkfifo " << path_;
+    fd_ = ::open(path_.c_str(), O_RDONLY | O_NONBLOCK);
+    if (fd_ < 0) ADD_FAILURE() << "open " << path_;
+  }
+  ~PipeImageFile() { drain(); }
+  PipeImageFile(const PipeImageFile&) = delete;
+  PipeImageFile& operator=(const PipeImageFile&) = delete;
+  void wait_until_written() const {
+    pollfd p{fd_, POLLIN, 0};
+    while (fd_ >= 0 && ::poll(&p, 1, -1) < 0) {
+    }
+  }
+  // Reads to the end of the image, which lets its writer go on.
+  void drain() {
+    if (fd_ < 0) return;
+    ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) & ~O_NONBLOCK);
+    char buffer[1 << 16];
+    while (::read(fd_, buffer, sizeof buffer) > 0) {
+    }
+    ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+};
+
+// With the writer held inside step 0's image (a pipe larger than its
+// buffer: PNG level 0), step 1's three images meet a queue of depth 1: the
+// first two are dropped, the newest is kept, and both drops are counted.
+TEST(Renderer, DropOldestDropsTheOldestQueuedImagesAndCountsThem) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("drop_oldest");
+  const std::string text =
+      "image: {width: 512, height: 256}\n"
+      "output: {directory: \"" + dir.string() + "\", name: \"{scene}_{view}\", png_level: 0, queue_depth: 1, "
+      "when_full: drop_oldest}\n"
+      "scenes:\n"
+      "  - name: first\n    trigger: {at_steps: [0]}\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n"
+      "  - name: many\n    trigger: {at_steps: [1]}\n    isosurfaces: [{level: 1}]\n"
+      "    views: [{name: ring, count: 3}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(text));
+  PipeImageFile held(dir / "first_v.png");  // destroyed before the renderer, which waits for it
+  r.add_field("distance", s.data.blocks);
+  ASSERT_EQ(r.publish(0, 0).images.size(), 1u);
+  held.wait_until_written();
+  const vismo::PublishReport report = r.publish(1, 0);
+  ASSERT_EQ(report.images.size(), 3u);
+  EXPECT_EQ(report.dropped_images, 2u);
+  EXPECT_EQ(report.queued_images, 2u);  // the held image and the newest
+  held.drain();
+  r.close();
+  EXPECT_FALSE(fs::exists(dir / "many_ring_0.png"));
+  EXPECT_FALSE(fs::exists(dir / "many_ring_1.png"));
+  EXPECT_EQ(read(dir / "many_ring_2.png").substr(1, 3), "PNG");
+}
+
+// Each way a write fails, set up in the output folder once the renderer
+// made it: the error of close (asynchronous) and of the next publish
+// (synchronous) names the image's path.
+TEST(Renderer, EachKindOfFailedWriteIsAnErrorNamingThePath) {
+  SmallSpheres s;
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  const std::vector<std::pair<std::string, std::function<void(const fs::path&)>>> faults = {
+      {"missing folder", [](const fs::path& dir) { fs::remove_all(dir); }},
+      {"a name that is a folder", [](const fs::path& dir) { fs::create_directory(dir / "s_v_0000.png"); }},
+      {"disk full", [](const fs::path& dir) { fs::create_symlink("/dev/full", dir / "s_v_0000.png"); }},
+      {"no permission", [](const fs::path& dir) { fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec); }},
+  };
+  for (const auto& [fault, make] : faults) {
+    if (fault == "no permission" && ::geteuid() == 0) continue;  // root writes anyway
+    for (const bool asynchronous : {true, false}) {
+      SCOPED_TRACE(fault + (asynchronous ? ", asynchronous" : ", synchronous"));
+      const fs::path dir = fresh_folder("fault") / "out";
+      const std::string extra = asynchronous ? "" : ", asynchronous: false";
+      vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene, extra)));
+      r.add_field("distance", s.data.blocks);
+      make(dir);
+      r.publish(0, 0);
+      const std::string path = (dir / "s_v_0000.png").string();
+      if (asynchronous) expect_error_naming([&] { r.close(); }, path);
+      else expect_error_naming([&] { r.publish(1, 0); }, path);
+      if (fs::exists(dir)) fs::permissions(dir, fs::perms::owner_all);
+    }
+  }
 }
 
 TEST(Renderer, UnknownFieldIsNamedWithItsScene) {

@@ -227,6 +227,29 @@ TEST(RendererMpi, AFailedWriteOnRankZeroReachesEveryRank) {
   EXPECT_NE(message.find((dir / "plain_file" / "s_ring_0_000000.png").string()), std::string::npos) << message;
 }
 
+// Image 1 is rank 1's to write, and its name is a folder: only rank 1
+// fails, and every rank throws rank 1's error, naming the path.
+TEST(RendererMpi, AFailedWriteOnRankOneReachesEveryRank) {
+  RankSpheres s;
+  const fs::path dir = shared_folder("failed_on_one");
+  const fs::path image = dir / "s_ring_1_000000.png";
+  if (comm().rank() == 0) fs::create_directory(image);
+  comm().barrier();
+  vismo::Renderer r(comm(), vismo::ConfigSource::text(config(dir, ", asynchronous: false")));
+  r.add_field("distance", s.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  ASSERT_EQ(report.images.at(1).writer_rank, 1);
+  std::string message;
+  try {
+    r.publish(1, 0);
+  } catch (const vismo::Error& e) {
+    message = e.what();
+  }
+  expect_same_everywhere(message, "rank 1 of " + std::to_string(comm().size()) + ": ");
+  EXPECT_NE(message.find(image.string()), std::string::npos) << message;
+  EXPECT_TRUE(fs::exists(dir / "s_ring_0_000000.png"));  // the other ranks' images are written
+}
+
 TEST(RendererMpi, ABadEditIsReportedOnceOnEveryRank) {
   RankSpheres s;
   const fs::path dir = shared_folder("edit");
