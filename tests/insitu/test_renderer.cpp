@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -16,6 +17,7 @@
 
 #include "spheres.hpp"
 #include "vismo/composite.hpp"
+#include "vismo/statistics.hpp"
 #include "vismo/render.hpp"
 #include "vismo/renderer.hpp"
 
@@ -173,6 +175,38 @@ TEST(Renderer, ConditionOnAFieldStatisticDecides) {
   EXPECT_EQ(report.images[0].scene, "high");
 }
 
+// sigmas: k draws the level mean + k standard deviations of the field (the
+// image of that level given as a number), and a condition on the mean
+// holds on the side of its bound where the mean lies.
+TEST(Renderer, SigmaLevelsAndMeanConditionsUseTheFieldsMoments) {
+  SmallSpheres s;
+  vismo::SerialCommunicator one;
+  const vismo::Moments m = vismo::global_field_moments(one, s.data.blocks);
+  const auto number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return std::string(text);
+  };
+  const fs::path dir = fresh_folder("sigmas");
+  const std::string view = "    views: [{name: v, eye: [1, 0.5, 4]}]\n";
+  const std::string scenes =
+      "  - name: sigmas\n    isosurfaces: [{sigmas: 0.5}]\n" + view +
+      "  - name: level\n    isosurfaces: [{level: " + number(m.mean + 0.5 * m.standard_deviation()) + "}]\n" + view +
+      "  - name: lower\n    isosurfaces: [{sigmas: -0.5}]\n" + view +
+      "  - name: mean_above\n    trigger: {condition: {field: distance, statistic: mean, above: " +
+      number(m.mean - 0.01) + "}}\n    isosurfaces: [{level: 1}]\n" + view +
+      "  - name: mean_below\n    trigger: {condition: {field: distance, statistic: mean, below: " +
+      number(m.mean - 0.01) + "}}\n    isosurfaces: [{level: 1}]\n" + view;
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scenes)));
+  r.add_field("distance", s.data.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  r.close();
+  ASSERT_EQ(report.images.size(), 4u);
+  EXPECT_EQ(report.images[3].scene, "mean_above");
+  EXPECT_EQ(read(dir / "sigmas_v_0000.png"), read(dir / "level_v_0000.png"));
+  EXPECT_NE(read(dir / "sigmas_v_0000.png"), read(dir / "lower_v_0000.png"));
+}
+
 // What publish hands the writers is the image, not the field: the
 // simulation may overwrite its arrays as soon as publish returns.
 TEST(Renderer, ArraysMayChangeOncePublishReturns) {
@@ -266,6 +300,38 @@ TEST(Renderer, SynchronousAndAsynchronousOutputWriteTheSameFiles) {
   ASSERT_EQ(ra.images.size(), rb.images.size());
   for (std::size_t i = 0; i < ra.images.size(); ++i)
     EXPECT_EQ(read(ra.images[i].path), read(rb.images[i].path)) << ra.images[i].path;
+}
+
+// output.format names the file's format (its first bytes), an EXR file
+// holds the depth channel Z beside R, G, B, A, and output.png_level
+// reaches the encoder (level 0 stores the pixels, level 9 compresses them).
+TEST(Renderer, WritesTheFormatAndPngLevelTheConfigurationNames) {
+  SmallSpheres s;
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  const auto written = [&](const std::string& output) {
+    const fs::path dir = fresh_folder("format");
+    vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene, output)));
+    r.add_field("distance", s.data.blocks);
+    const std::string path = r.publish(0, 0).images.at(0).path;
+    r.close();
+    return read(path);
+  };
+  const std::vector<std::pair<std::string, std::vector<std::string>>> magic = {
+      {"png", {"\x89PNG"}},
+      {"jpg", {"\xFF\xD8\xFF"}},
+      {"tif", {std::string("II*\0", 4), std::string("MM\0*", 4)}},
+      {"exr", {"\x76\x2F\x31\x01"}}};
+  for (const auto& [format, starts] : magic) {
+    const std::string bytes = written(", format: " + format);
+    bool known = false;
+    for (const std::string& start : starts) known = known || bytes.rfind(start, 0) == 0;
+    EXPECT_TRUE(known) << format << " file starts with " << bytes.substr(0, 4);
+    if (format != "exr") continue;
+    const std::size_t channels = bytes.find(std::string("channels\0chlist\0", 16));
+    ASSERT_NE(channels, std::string::npos);
+    EXPECT_NE(bytes.substr(channels, 200).find(std::string("Z\0", 2)), std::string::npos) << "no depth channel";
+  }
+  EXPECT_GT(written(", png_level: 0").size(), written(", png_level: 9").size());
 }
 
 // kTwoScenes with every scene's options.band_rows set to `rows`.
