@@ -234,6 +234,27 @@ TEST(Renderer, ArraysMayChangeOncePublishReturns) {
   EXPECT_EQ(read(report.images.at(0).path), read(direct.output));
 }
 
+// add_field registers views: the next publish draws the values the
+// simulation wrote into its arrays since, without add_field again.
+TEST(Renderer, RegisteredViewsShowTheArraysAsTheyAreAtEachPublish) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("views"), copy_dir = fresh_folder("views_copy");
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [1, 0.5, 4]}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene)));
+  r.add_field("distance", s.data.blocks);
+  r.publish(0, 0);
+  for (float& v : s.data.values) v += 0.4f;  // the simulation's next step, in place
+  r.publish(1, 0);
+  r.close();
+  const std::vector<float> moved = s.data.values;  // the same values in arrays of their own
+  vismo::Renderer fresh(vismo::ConfigSource::text(config(copy_dir, scene)));
+  fresh.add_field("distance", vismo::spheres::subdomain_views(moved, s.data.params));
+  fresh.publish(1, 0);
+  fresh.close();
+  EXPECT_NE(read(dir / "s_v_0000.png"), read(dir / "s_v_0001.png"));
+  EXPECT_EQ(read(dir / "s_v_0001.png"), read(copy_dir / "s_v_0001.png"));
+}
+
 // Scenes that share a field (and one that shares the levels on another
 // field), for the surveys one publish shares among its scenes and views.
 // Level 0.6 of distance (and 1 of shifted) is active in fewer macro cells
