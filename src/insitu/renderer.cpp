@@ -61,6 +61,15 @@ std::pair<double, double> cinema_angles(const detail::ViewSpec& view, const Came
   return {std::atan2(back.y, back.x) * kDegrees + 0.0, std::asin(std::clamp(back.z, -1.0, 1.0)) * kDegrees + 0.0};
 }
 
+// The scene's parameters for its Cinema table: each isosurface's level as
+// drawn (a sigmas level resolved for this step).
+std::vector<detail::CinemaDatabase::Parameter> cinema_parameters(const Scene& scene) {
+  std::vector<detail::CinemaDatabase::Parameter> parameters;
+  for (std::size_t k = 0; k < scene.isosurfaces.size(); ++k)
+    parameters.emplace_back("level_" + std::to_string(k), scene.isosurfaces[k].level);
+  return parameters;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -299,7 +308,7 @@ struct Renderer::Impl {
       report.images.push_back(std::move(image));
       if (database) {
         const auto [phi, theta] = cinema_angles(view, camera);
-        database->add(time, phi, theta, step, view.name, file);
+        database->add(time, phi, theta, step, view.name, file, cinema_parameters(resolved));
       }
     }
     if (database && rank() == 0) {

@@ -650,26 +650,36 @@ TEST(Renderer, MayBeHandedToAnotherThreadBetweenCalls) {
   EXPECT_EQ(images, 1u);
 }
 
+// One row per image: time, the view's angles, step and view, each
+// isosurface's level as drawn (a sigmas level follows the field from step
+// to step), and the image's file.
 TEST(Renderer, CinemaSceneWritesADatabaseRowPerImage) {
   SmallSpheres s;
   const fs::path dir = fresh_folder("cinema");
   const std::string scene =
-      "  - name: db\n    cinema: true\n    isosurfaces: [{level: 1}]\n"
+      "  - name: db\n    cinema: true\n    isosurfaces: [{level: 1}, {sigmas: 0}]\n"
       "    views: [{name: ring, count: 4, elevation: 30}, {name: side, eye: [1, -3, 0.5]}]\n";
   vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene)));
   r.add_field("distance", s.data.blocks);
+  vismo::SerialCommunicator one;
+  const double mean_before = vismo::global_field_moments(one, s.data.blocks).mean;
   r.publish(0, 0.0);
+  for (float& v : s.data.values) v += 0.25f;  // the mean moves, and the sigmas level with it
   r.publish(1, 0.5);
   r.close();
   std::istringstream table(read(dir / "db.cdb" / "data.csv"));
   std::string line;
   std::getline(table, line);
-  EXPECT_EQ(line, "time,phi,theta,step,view,FILE");
+  EXPECT_EQ(line, "time,phi,theta,step,view,level_0,level_1,FILE");
   std::vector<std::string> rows;
   while (std::getline(table, line)) rows.push_back(line);
   ASSERT_EQ(rows.size(), 10u);
-  EXPECT_EQ(rows[1], "0,90,30,0,ring_1,db_ring_1_0000.png");
-  EXPECT_EQ(rows[9], "0.5,-90,0,1,side,db_side_0001.png");  // the eye straight along -y of the target
+  char mean[32];
+  std::snprintf(mean, sizeof mean, "%.9g", mean_before);
+  EXPECT_EQ(rows[1], "0,90,30,0,ring_1,1," + std::string(mean) + ",db_ring_1_0000.png");
+  std::snprintf(mean, sizeof mean, "%.9g", vismo::global_field_moments(one, s.data.blocks).mean);
+  // The eye straight along -y of the target.
+  EXPECT_EQ(rows[9], "0.5,-90,0,1,side,1," + std::string(mean) + ",db_side_0001.png");
   for (const std::string& row : rows)
     EXPECT_TRUE(fs::exists(dir / "db.cdb" / row.substr(row.rfind(',') + 1))) << row;
 }
