@@ -586,6 +586,23 @@ TEST(Renderer, UnknownFieldIsNamedWithItsScene) {
   }
 }
 
+// Only the due scenes are bound and built: a scene on a field not yet
+// registered is an error at its own step only.
+TEST(Renderer, OnlyTheDueScenesAreBuilt) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("only_due");
+  const std::string scenes =
+      "  - name: now\n    isosurfaces: [{field: distance, level: 1}]\n    views: [{name: v}]\n"
+      "  - name: later\n    trigger: {at_steps: [5]}\n    isosurfaces: [{field: density, level: 1}]\n"
+      "    views: [{name: v}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scenes)));
+  r.add_field("distance", s.data.blocks);
+  EXPECT_EQ(r.publish(0, 0).images.size(), 1u);
+  EXPECT_THROW(r.publish(5, 0), vismo::InvalidArgument);
+  r.add_field("density", s.data.blocks);
+  EXPECT_EQ(r.publish(5, 0).images.size(), 2u);
+}
+
 void write_file(const fs::path& path, const std::string& text, int seconds_later) {
   std::ofstream(path, std::ios::trunc) << text;
   // A distinct modification time even on file systems with coarse clocks.
