@@ -88,6 +88,66 @@ TEST(ConfigParse, OrbitRingExpandsIntoNamedViews) {
   EXPECT_TRUE(c.scenes[0].views[6].eye.has_value());
 }
 
+// Each key lands in the scene field it names (a value no default holds).
+TEST(ConfigParse, SceneKeysReachTheSceneTheyDescribe) {
+  const vismo::detail::RendererConfig c = vismo::detail::parse_config(
+      "image: {width: 300, height: 200}\n"
+      "scenes:\n"
+      "  - name: a\n"
+      "    image: {height: 100}\n"
+      "    background: [0.1, 0.2, 0.3]\n"
+      "    lighting: {ambient: 0.4, diffuse: 0.5}\n"
+      "    isosurfaces: [{field: f, level: 2.5, color: [0.6, 0.7, 0.8], opacity: 0.9}]\n"
+      "    slices: [{field: g, point: [1, 2, 3], normal: [0, 1, 0], range: [-1, 4], opacity: 0.25}]\n"
+      "    volume: {field: h, range: [0, 2], extinction: [[0, 0], [2, 3]], unit_distance: 0.5, shading: true}\n"
+      "    options: {step: 0.5, volume_step: 2, stepping: fixed, refinement: bisection, refine_iterations: 5,\n"
+      "              hit_correction: none, normals: forward, block_size: 8, opaque_threshold: 0.9,\n"
+      "              batch_size: 128, threads: 3, backend: scalar, band_rows: 32, jitter: true}\n"
+      "    views: [{name: v, eye: [0, 0, 5], fov: 40}]\n",
+      "x");
+  const vismo::Scene& scene = c.scenes.at(0).scene;
+  EXPECT_EQ(scene.width, 300);
+  EXPECT_EQ(scene.height, 100);
+  EXPECT_FLOAT_EQ(scene.background.b, 0.3f);
+  EXPECT_FLOAT_EQ(scene.lighting.ambient, 0.4f);
+  EXPECT_FLOAT_EQ(scene.lighting.diffuse, 0.5f);
+  ASSERT_EQ(scene.isosurfaces.size(), 1u);
+  EXPECT_EQ(scene.isosurfaces[0].field, "f");
+  EXPECT_DOUBLE_EQ(scene.isosurfaces[0].level, 2.5);
+  EXPECT_FLOAT_EQ(scene.isosurfaces[0].color.g, 0.7f);
+  EXPECT_FLOAT_EQ(scene.isosurfaces[0].opacity, 0.9f);
+  ASSERT_EQ(scene.slices.size(), 1u);
+  EXPECT_EQ(scene.slices[0].field, "g");
+  EXPECT_DOUBLE_EQ(scene.slices[0].plane.point.z, 3.0);
+  EXPECT_DOUBLE_EQ(scene.slices[0].plane.normal.y, 1.0);
+  ASSERT_TRUE(scene.slices[0].range.has_value());
+  EXPECT_DOUBLE_EQ(scene.slices[0].range->hi, 4.0);
+  EXPECT_FLOAT_EQ(scene.slices[0].opacity, 0.25f);
+  ASSERT_TRUE(scene.volume.has_value());
+  EXPECT_EQ(scene.volume->field, "h");
+  EXPECT_DOUBLE_EQ(scene.volume->transfer.range_hi, 2.0);
+  ASSERT_EQ(scene.volume->transfer.extinction.size(), 2u);
+  EXPECT_DOUBLE_EQ(scene.volume->transfer.extinction[1].extinction, 3.0);
+  EXPECT_DOUBLE_EQ(scene.volume->transfer.unit_distance, 0.5);
+  EXPECT_TRUE(scene.volume->shading);
+  const vismo::RenderOptions& o = scene.options;
+  EXPECT_FLOAT_EQ(o.step, 0.5f);
+  EXPECT_FLOAT_EQ(o.volume_step, 2.0f);
+  EXPECT_EQ(o.stepping, vismo::Stepping::fixed);
+  EXPECT_EQ(o.refinement, vismo::HitRefinement::bisection);
+  EXPECT_EQ(o.refine_iterations, 5);
+  EXPECT_EQ(o.hit_correction, vismo::HitCorrection::none);
+  EXPECT_EQ(o.normals, vismo::NormalMode::forward);
+  EXPECT_EQ(o.block_size, 8);
+  EXPECT_FLOAT_EQ(o.opaque_threshold, 0.9f);
+  EXPECT_EQ(o.batch_size, 128);
+  EXPECT_EQ(o.threads, 3);
+  EXPECT_EQ(o.backend, vismo::Backend::scalar);
+  EXPECT_EQ(o.band_rows, 32);
+  EXPECT_TRUE(o.jitter);
+  EXPECT_DOUBLE_EQ(c.scenes[0].views.at(0).fov_deg, 40.0);
+}
+
 TEST(ConfigParse, VolumeIntegrationReachesTheRenderOptions) {
   const std::string head = "scenes:\n  - name: a\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [0, 0, 5]}]\n";
   EXPECT_EQ(vismo::detail::parse_config(head, "x").scenes.at(0).scene.options.volume_integration,
