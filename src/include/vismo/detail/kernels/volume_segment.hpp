@@ -97,30 +97,39 @@ VISMO_INLINE typename O::F volume_shade(const ::vismo::detail::GridAccess<T>& g,
   return O::mul_add(O::set(p.iso.diffuse), facing, O::set(p.iso.ambient));
 }
 
+/// The transfer function at `value` into v: colour (clamped to the end
+/// nodes), extinction (zero outside the table, as the transfer function is
+/// outside its stops) and, pre-integrated, the running integrals, all from
+/// the one table cell. Outside the table the integrals hold their end
+/// values (no extinction there): the clamped cell and fraction give exactly
+/// those.
+template <class O>
+VISMO_INLINE void read_transfer(const ::vismo::detail::SceneParams& p, typename O::F value, VolumePoint<O>& v) {
+  typename O::I cell;
+  typename O::F w, channel[4];
+  typename O::M inside;
+  table_cell<O>(p.transfer, value, cell, w, inside);
+  interpolate_row<O>(p.transfer.rows, cell, w, channel);
+  v.value = value;
+  v.red = channel[0];
+  v.green = channel[1];
+  v.blue = channel[2];
+  v.sigma = O::select(inside, channel[3], O::set(0.0f));
+  if (p.preintegrated)
+    interpolate_row<O>(p.integrals.rows, cell, w, v.integral);
+  else
+    for (typename O::F& c : v.integral) c = O::set(0.0f);
+}
+
 /// The volume at index-space (x, y, z) whose field value is `value`, as
 /// the scene's integration reads it (VolumePoint); shaded when p.shading.
 template <class O, class T>
 VISMO_INLINE VolumePoint<O> volume_point(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::SceneParams& p,
                                          typename O::F value, typename O::F x, typename O::F y, typename O::F z) {
-  using F = typename O::F;
   VolumePoint<O> v;
-  v.value = value;
-  typename O::I cell;
-  F w, channel[4];
-  typename O::M inside;
-  table_cell<O>(p.transfer, value, cell, w, inside);
-  interpolate_row<O>(p.transfer.rows, cell, w, channel);
-  v.red = channel[0];
-  v.green = channel[1];
-  v.blue = channel[2];
-  v.sigma = O::select(inside, channel[3], O::set(0.0f));
+  read_transfer<O>(p, value, v);
   v.shade = p.shading ? volume_shade<O>(g, p, x, y, z) : O::set(1.0f);
-  if (p.preintegrated) {
-    // Outside the table the integrals hold their end values (no extinction
-    // there): the clamped cell and fraction give exactly those.
-    interpolate_row<O>(p.integrals.rows, cell, w, v.integral);
-  } else {
-    for (F& c : v.integral) c = O::set(0.0f);
+  if (!p.preintegrated) {
     v.red = v.red * v.shade;
     v.green = v.green * v.shade;
     v.blue = v.blue * v.shade;
@@ -208,19 +217,8 @@ VISMO_INLINE void preintegrated_segment(const ::vismo::detail::SceneParams& p, c
 template <class O>
 VISMO_INLINE VolumePoint<O> midpoint(const ::vismo::detail::SceneParams& p, const VolumePoint<O>& a,
                                      const VolumePoint<O>& c) {
-  using F = typename O::F;
   VolumePoint<O> m;
-  m.value = O::set(0.5f) * (a.value + c.value);
-  typename O::I cell;
-  F w, channel[4];
-  typename O::M inside;
-  table_cell<O>(p.transfer, m.value, cell, w, inside);
-  interpolate_row<O>(p.transfer.rows, cell, w, channel);
-  m.red = channel[0];
-  m.green = channel[1];
-  m.blue = channel[2];
-  m.sigma = O::select(inside, channel[3], O::set(0.0f));
-  interpolate_row<O>(p.integrals.rows, cell, w, m.integral);
+  read_transfer<O>(p, O::set(0.5f) * (a.value + c.value), m);
   m.shade = O::set(0.5f) * (a.shade + c.shade);
   return m;
 }
