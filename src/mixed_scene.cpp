@@ -316,6 +316,10 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   const bool near_misses = levels_alone && options.near_misses;
   SurveyedBlock b;
   OwnMarks own_marks(b);
+  // A mixed scene's isosurfaces get their near-miss margins from their own
+  // field's second differences over the cells holding its levels.
+  const bool mixed_near_misses = !levels_alone && options.near_misses;
+  float field_second[kMaxSceneFields][3] = {};
   std::vector<std::shared_ptr<const BlockTable>> tables;
   float differences[3] = {}, second[3] = {};
   std::visit(
@@ -332,9 +336,14 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
           int count = 0;
           for (int s = 0; s < p.iso.count; ++s)
             if (p.iso_field[s] == static_cast<int>(k)) levels[count++] = p.iso.level[s];
-          const FieldSurvey field = survey_levels(view, edge, levels, count,
-                                                  adaptive_alone || near_misses ? differences : nullptr,
-                                                  near_misses ? second : nullptr, options);
+          // (A mixed scene's second differences come with its first ones,
+          // which it does not read: the survey folds them together.)
+          const bool field_near_misses = mixed_near_misses && count > 0;
+          float field_differences[3] = {};
+          float* const first_out =
+              field_near_misses ? field_differences : adaptive_alone || near_misses ? differences : nullptr;
+          float* const second_out = field_near_misses ? field_second[k] : near_misses ? second : nullptr;
+          const FieldSurvey field = survey_levels(view, edge, levels, count, first_out, second_out, options);
           tables.push_back(field.table);
           if (k == 0) {
             b.active_cells = field.marks;
@@ -397,6 +406,8 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   }
   if (b.params.adaptive && !leap_slopes_hold_in_float(b.params, b.frame.spacing)) b.params.adaptive = false;
   if (near_misses) b.correction_bound = quadratic_correction_bound(second);
+  if (mixed_near_misses)
+    for (int k = 0; k < p.iso.count; ++k) b.params.near_margin[k] = quadratic_correction_bound(field_second[p.iso_field[k]]);
   return b;
 }
 

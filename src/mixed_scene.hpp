@@ -75,7 +75,9 @@ using AnySceneGrids = std::variant<SceneGrids<float>, SceneGrids<double>>;
 struct SurveyOptions {
   int block_size = 4;          ///< macro cell edge in cells (0: the whole block)
   bool adaptive_step = false;  ///< the fields' neighbour differences (adaptive stepping)
-  bool near_misses = false;    ///< isosurfaces of one field: second differences (the near-miss margin)
+  /// Second differences of the isosurfaces' fields: the near-miss margins
+  /// (ActiveGrid::correction_bound, or SceneParams::near_margin in a mixed scene).
+  bool near_misses = false;
   int threads = 1;
   /// The backend's survey folds (BackendOps::survey_rows, box_differences).
   SurveyRowsFloat survey_rows = nullptr;
@@ -109,7 +111,11 @@ struct SurveyedBlock {
 /// slice's plane passes through. With options.adaptive_step, the
 /// neighbour differences over those cells of each field an isosurface or
 /// the volume reads (SceneParams::max_difference; isosurfaces of one field
-/// alone read them in the same pass, as the near-miss bound).
+/// alone read them in the same pass, as the near-miss bound). With
+/// options.near_misses, the second differences of each isosurface's field
+/// over the cells holding that field's levels: the near-miss margins
+/// (correction_bound for isosurfaces of one field alone, else
+/// SceneParams::near_margin).
 SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options);
 
 }  // namespace vismo::detail

@@ -29,6 +29,10 @@ struct SceneBatch : RayBatch<N> {
   /// function at the sample's value and its shade (VolumePoint).
   alignas(64) float integral[4][kPadded];
   alignas(64) float shade[kPadded];
+  /// With near-miss checks: the t up to which the lane's grazes of
+  /// isosurfaces are taken (-inf: none yet), so that the steps after a
+  /// graze that search the same dip do not shade it again.
+  alignas(64) float grazed_to[kPadded];
   // --- transient: the same at t_prev, written by a step for its resolve ---
   alignas(64) float f_more_prev[kMaxSceneFields - 1][kPadded];
   alignas(64) float sigma_prev[kPadded];
@@ -43,6 +47,9 @@ struct SceneBatch : RayBatch<N> {
   /// Set by the marcher before refilling (SceneParams::preintegrated): only
   /// then are `integral` and `shade` read, and moved by compaction.
   bool preintegrated = false;
+  /// Set by the marcher before refilling (any SceneParams::near_margin):
+  /// only then is `grazed_to` read, and moved by compaction.
+  bool near_misses = false;
 
   SceneBatch() { clear(); }
 
@@ -53,6 +60,7 @@ struct SceneBatch : RayBatch<N> {
     for (auto& field : integral_prev) std::fill(field, field + kPadded, 0.0f);
     for (auto& field : integral) std::fill(field, field + kPadded, 0.0f);
     std::fill(shade, shade + kPadded, 0.0f);
+    std::fill(grazed_to, grazed_to + kPadded, 0.0f);
     for (auto& field : f_more_prev) std::fill(field, field + kPadded, 0.0f);
   }
 
@@ -74,7 +82,10 @@ struct SceneBatch : RayBatch<N> {
   std::size_t refill(const RayQueue& queue, std::size_t& next) {
     const std::size_t first = this->size, from = next;
     const std::size_t taken = Base::refill(queue, next);
-    for (std::size_t i = first; i < first + taken; ++i) restart(i, queue.t_start[from + (i - first)]);
+    for (std::size_t i = first; i < first + taken; ++i) {
+      restart(i, queue.t_start[from + (i - first)]);
+      grazed_to[i] = -std::numeric_limits<float>::infinity();
+    }
     return taken;
   }
 
@@ -107,6 +118,7 @@ struct SceneBatch : RayBatch<N> {
     visit(next_dt);
     for (auto& field : f_more) visit(field);
     visit(sigma); visit(er); visit(eg); visit(eb);
+    if (near_misses) visit(grazed_to);
     if (!preintegrated) return;
     for (auto& field : integral) visit(field);
     visit(shade);

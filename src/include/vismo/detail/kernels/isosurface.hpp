@@ -39,6 +39,21 @@ VISMO_INLINE typename O::M crosses(typename O::F f0, typename O::F f1, typename 
                     O::mask_and(O::gt(d0, zero), O::le(d1, zero)));
 }
 
+/// True where a ray passed within `margin` of `level` at f_old without
+/// crossing it and now turns away from it (f moves off the side f_old
+/// stayed on): a grazing ray, whose corrected interpolant may dip across
+/// the level near f_old (the near-miss check, find_graze). A NaN f_old (a
+/// fresh lane) flags nothing.
+template <class O>
+VISMO_INLINE typename O::M turns_away(typename O::F f_old, typename O::F f, typename O::F level,
+                                      typename O::F margin) {
+  const typename O::F zero = O::set(0.0f), low = O::set(0.0f) - margin;
+  const typename O::F rise = f - f_old, gap = f_old - level;
+  const typename O::M above = O::mask_and(O::mask_and(O::gt(gap, zero), O::lt(gap, margin)), O::gt(rise, zero));
+  const typename O::M below = O::mask_and(O::mask_and(O::lt(gap, zero), O::gt(gap, low)), O::lt(rise, zero));
+  return O::mask_or(above, below);
+}
+
 /// Advances every lane of the batch one step: samples the field at the new
 /// t (clamped to the exit, so the last sample sits on the block face) and
 /// lists the lanes with a crossing or at the end of their run in
@@ -116,16 +131,9 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::detail::GridAccess<T>& grid, co
     // every comparison with NaN is false, so it flags no crossing.
     M cross = O::mask_false();
     for (int k = 0; k < iso.count; ++k) cross = O::mask_or(cross, crosses<O>(f_old, f, O::set(iso.level[k])));
-    if (near_margin > 0.0f) {
-      const F margin = O::set(near_margin), low = O::set(-near_margin), zero = O::set(0.0f);
-      const F rise = f - f_old;
-      for (int k = 0; k < iso.count; ++k) {
-        const F gap = f_old - O::set(iso.level[k]);
-        const M above = O::mask_and(O::mask_and(O::gt(gap, zero), O::lt(gap, margin)), O::gt(rise, zero));
-        const M below = O::mask_and(O::mask_and(O::lt(gap, zero), O::gt(gap, low)), O::lt(rise, zero));
-        cross = O::mask_or(cross, O::mask_or(above, below));
-      }
-    }
+    if (near_margin > 0.0f)
+      for (int k = 0; k < iso.count; ++k)
+        cross = O::mask_or(cross, turns_away<O>(f_old, f, O::set(iso.level[k]), O::set(near_margin)));
     const M flagged = O::mask_and(O::mask_or(cross, last), O::first_n(n - i));
     O::store(t_old, b.t_prev + i);
     O::store(t, b.t + i);
@@ -458,103 +466,138 @@ inline bool parabola_vertex(float t0, float g0, float t1, float g1, float t2, fl
   return true;
 }
 
-/// A lane that passed within `margin` of a level without its samples
+/// From (t_out, g_out) on the side of the level the samples stayed on
+/// (sign * gap > 0) to (t_in, g_in) across it: six bisections, then a
+/// secant step between the last two. The hit lands within rounding of the
+/// corrected surface whatever bracket the samples gave, so renders that
+/// step differently (other block sizes) agree on it.
+template <class T, std::size_t N>
+inline float corrected_crossing(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::RayBatch<N>& b, std::size_t i,
+                                float level, float sign, float t_out, float g_out, float t_in, float g_in,
+                                ::vismo::detail::MarchCounters& counters) {
+  float t0 = t_out, g0 = g_out, t1 = t_in, g1 = g_in;
+  for (int it = 0; it < 6; ++it) {
+    const float tm = 0.5f * (t0 + t1);
+    const float gm = sign * corrected_gap(g, b, i, tm, level);
+    if (gm > 0.0f) {
+      t0 = tm;
+      g0 = gm;
+    } else {
+      t1 = tm;
+      g1 = gm;
+    }
+  }
+  counters.samples += 6;
+  return g0 - g1 > 0.0f ? t0 + (t1 - t0) * (g0 / (g0 - g1)) : 0.5f * (t0 + t1);
+}
+
+/// Where a grazing ray meets the corrected interpolant of one level
+/// (find_graze): its first crossing, and the crossing back after it
+/// (exit < 0: not asked for, or not within the search's window, which
+/// ends at `end`).
+struct Graze {
+  float entry = -1.0f;
+  float exit = -1.0f;
+  float end = -1.0f;
+};
+
+/// A lane that passed within `margin` of `level` without its samples
 /// crossing it: the corrected interpolant may cross where the trilinear one
 /// does not (small curved features, which trilinear interpolation shrinks),
 /// or the trilinear one may dip across between two samples. Looks for the
 /// corrected field's extremum over the last two steps (parabolic
-/// interpolation) and, if it lies across the level, shades the first
-/// crossing before it. The samples' point nearest the level is at t_low
-/// with value f_low, and the search reaches at least to t_after (a stepped
-/// ray: its last two samples).
+/// interpolation) and, if it lies across the level, finds the first
+/// crossing before it (and with `want_exit`, for translucent surfaces,
+/// the crossing back after it). The samples' point nearest the level is at
+/// t_low with value f_low, and the search reaches at least to t_after (a
+/// stepped ray: its last two samples). False where it finds no crossing.
+template <class T, std::size_t N>
+inline bool find_graze(const ::vismo::detail::GridAccess<T>& g, float level, float margin, const ::vismo::detail::RayBatch<N>& b,
+                       std::size_t i, float t_low, float f_low, float t_after, bool want_exit, Graze& graze,
+                       ::vismo::detail::MarchCounters& counters) {
+  const float gap = f_low - level;
+  if (!(::std::fabs(gap) < margin)) return false;
+  const float sign = gap > 0.0f ? 1.0f : -1.0f;  // which side the samples stayed on
+  // The search spans the steps either side of the lowest sample, and at
+  // least kGrazeReach voxels: the trilinear interpolant's minimum along
+  // the ray snaps towards cell faces, so the corrected one's can lie a
+  // voxel or more away, and windows of a small step missed it (128
+  // spheres R/4: 869 silhouette pixels lost at step 1/4, 115 at 1).
+  constexpr float kGrazeReach = 2.0f;
+  const float d[3] = {b.dx[i], b.dy[i], b.dz[i]};
+  const float voxel = 1.0f / index_length<::vismo::detail::ScalarLaneOps>(g, d);
+  const float reach = ::std::max(b.dt[i], kGrazeReach * voxel);
+  // A lattice march clips the window to the domain, not to the block's run.
+  const float lo = ::std::max(0.0f, t_low - reach),
+              hi = ::std::max(t_after, ::std::min(t_low + reach, g.lattice ? b.t_stop[i] : b.t_end[i]));
+  const float start = sign * corrected_gap(g, b, i, lo, level);
+  if (!(start > 0.0f)) return false;  // already across at the bracket's start: not a graze
+  // The minimum of sign * gap over [lo, hi] by successive parabolic
+  // interpolation from the three sample positions: along a grazing ray
+  // the corrected field is nearly a parabola there, so two vertices find
+  // a dip (5 corrected samples, against 11 for a golden section that
+  // found the same pixels).
+  float t0 = lo, t1 = t_low > lo && t_low < hi ? t_low : 0.5f * (lo + hi), t2 = hi;
+  float g0 = start, g1 = sign * corrected_gap(g, b, i, t1, level), g2 = sign * corrected_gap(g, b, i, t2, level);
+  const float end = g2;  // at hi, where the exit's bracket ends
+  int samples = 3;
+  float t_across = -1.0f, g_across = 0.0f;
+  if (g1 <= 0.0f) {
+    t_across = t1;
+    g_across = g1;
+  } else if (g2 <= 0.0f) {
+    t_across = t2;
+    g_across = g2;
+  }
+  for (int it = 0; it < 2 && t_across < 0.0f; ++it) {
+    float tv = 0.0f;
+    if (!parabola_vertex(t0, g0, t1, g1, t2, g2, tv)) break;  // not convex: the minimum is at an end, which stayed across
+    const float gv = sign * corrected_gap(g, b, i, tv, level);
+    ++samples;
+    if (gv <= 0.0f) {
+      t_across = tv;
+      g_across = gv;
+      break;
+    }
+    // Keep the three points around the lowest.
+    if (tv < t1) {
+      if (gv < g1) {
+        t2 = t1, g2 = g1;
+        t1 = tv, g1 = gv;
+      } else {
+        t0 = tv, g0 = gv;
+      }
+    } else {
+      if (gv < g1) {
+        t0 = t1, g0 = g1;
+        t1 = tv, g1 = gv;
+      } else {
+        t2 = tv, g2 = gv;
+      }
+    }
+  }
+  counters.samples += static_cast<std::uint64_t>(samples);
+  if (t_across < 0.0f) return false;
+  graze.end = hi;
+  graze.entry = corrected_crossing(g, b, i, level, sign, lo, start, t_across, g_across, counters);
+  graze.exit = want_exit && end > 0.0f
+                   ? corrected_crossing(g, b, i, level, sign, hi, end, t_across, g_across, counters)
+                   : -1.0f;
+  return true;
+}
+
+/// find_graze for each level in turn: shades the first graze found (an
+/// opaque surface's silhouette; one graze per step is enough, levels this
+/// close are rare).
 template <class O, class T, std::size_t N>
 inline void resolve_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso, float margin,
                               ::vismo::detail::RayBatch<N>& b, std::size_t i, float t_low, float f_low, float t_after,
                               ::vismo::detail::MarchCounters& counters) {
   for (int k = 0; k < iso.count; ++k) {
-    const float level = iso.level[k];
-    const float gap = f_low - level;
-    if (!(::std::fabs(gap) < margin)) continue;
-    const float sign = gap > 0.0f ? 1.0f : -1.0f;  // which side the samples stayed on
-    // The search spans the steps either side of the lowest sample, and at
-    // least kGrazeReach voxels: the trilinear interpolant's minimum along
-    // the ray snaps towards cell faces, so the corrected one's can lie a
-    // voxel or more away, and windows of a small step missed it (128
-    // spheres R/4: 869 silhouette pixels lost at step 1/4, 115 at 1).
-    constexpr float kGrazeReach = 2.0f;
-    const float d[3] = {b.dx[i], b.dy[i], b.dz[i]};
-    const float voxel = 1.0f / index_length<::vismo::detail::ScalarLaneOps>(g, d);
-    const float reach = ::std::max(b.dt[i], kGrazeReach * voxel);
-    // A lattice march clips the window to the domain, not to the block's run.
-    const float lo = ::std::max(0.0f, t_low - reach),
-                hi = ::std::max(t_after, ::std::min(t_low + reach, g.lattice ? b.t_stop[i] : b.t_end[i]));
-    const float start = sign * corrected_gap(g, b, i, lo, level);
-    if (!(start > 0.0f)) continue;  // already across at the bracket's start: not a graze
-    // The minimum of sign * gap over [lo, hi] by successive parabolic
-    // interpolation from the three sample positions: along a grazing ray
-    // the corrected field is nearly a parabola there, so two vertices find
-    // a dip (5 corrected samples, against 11 for a golden section that
-    // found the same pixels).
-    float t0 = lo, t1 = t_low > lo && t_low < hi ? t_low : 0.5f * (lo + hi), t2 = hi;
-    float g0 = start, g1 = sign * corrected_gap(g, b, i, t1, level), g2 = sign * corrected_gap(g, b, i, t2, level);
-    int samples = 3;
-    float t_across = -1.0f, g_across = 0.0f;
-    if (g1 <= 0.0f) {
-      t_across = t1;
-      g_across = g1;
-    } else if (g2 <= 0.0f) {
-      t_across = t2;
-      g_across = g2;
-    }
-    for (int it = 0; it < 2 && t_across < 0.0f; ++it) {
-      float tv = 0.0f;
-      if (!parabola_vertex(t0, g0, t1, g1, t2, g2, tv)) break;  // not convex: the minimum is at an end, which stayed across
-      const float gv = sign * corrected_gap(g, b, i, tv, level);
-      ++samples;
-      if (gv <= 0.0f) {
-        t_across = tv;
-        g_across = gv;
-        break;
-      }
-      // Keep the three points around the lowest.
-      if (tv < t1) {
-        if (gv < g1) {
-          t2 = t1, g2 = g1;
-          t1 = tv, g1 = gv;
-        } else {
-          t0 = tv, g0 = gv;
-        }
-      } else {
-        if (gv < g1) {
-          t0 = t1, g0 = g1;
-          t1 = tv, g1 = gv;
-        } else {
-          t2 = tv, g2 = gv;
-        }
-      }
-    }
-    counters.samples += static_cast<std::uint64_t>(samples);
-    if (t_across < 0.0f) continue;
-    // Bisection from the bracket's start (above) to the point across, then
-    // a secant step between the last two: the hit lands within rounding of
-    // the corrected surface whatever bracket the samples gave, so renders
-    // that step differently (other block sizes) agree on it.
-    t0 = lo, g0 = start, t1 = t_across, g1 = g_across;
-    for (int it = 0; it < 6; ++it) {
-      const float tm = 0.5f * (t0 + t1);
-      const float gm = sign * corrected_gap(g, b, i, tm, level);
-      if (gm > 0.0f) {
-        t0 = tm;
-        g0 = gm;
-      } else {
-        t1 = tm;
-        g1 = gm;
-      }
-    }
-    counters.samples += 6;
-    const float t_hit = g0 - g1 > 0.0f ? t0 + (t1 - t0) * (g0 / (g0 - g1)) : 0.5f * (t0 + t1);
-    shade_hit<O>(g, iso, b, i, t_hit, k, counters, /*on_corrected_surface=*/true);
-    return;  // one graze per step is enough (levels this close are rare)
+    Graze graze;
+    if (!find_graze(g, iso.level[k], margin, b, i, t_low, f_low, t_after, false, graze, counters)) continue;
+    shade_hit<O>(g, iso, b, i, graze.entry, k, counters, /*on_corrected_surface=*/true);
+    return;
   }
 }
 

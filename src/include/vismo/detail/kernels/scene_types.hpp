@@ -89,6 +89,11 @@ struct SceneParams {
   /// Per field, the largest |difference| of neighbouring nodes along x, y,
   /// z over the block's active macro cells (active_max_difference).
   float max_difference[kMaxSceneFields][3] = {};
+  /// Per isosurface, how close above or below its level a ray must pass for
+  /// a near-miss check (HitCorrection::quadratic: the bound of the
+  /// correction of its field over the macro cells holding its field's
+  /// levels, quadratic_correction_bound); 0: no checks.
+  float near_margin[kMaxIsosurfaces] = {};
 };
 
 /// The fields a mixed scene samples in one block (same grid, same element type).

@@ -176,7 +176,8 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
 /// Advances every lane one step (a fresh lane samples where it stands),
 /// samples every field, integrates the volume over the step for lanes with
 /// nothing else to do, and lists in b.event_lane the lanes that cross an
-/// isosurface or slice, reach their run's end or would turn opaque: those
+/// isosurface or slice, turn away from an isosurface within its near-miss
+/// margin, reach their run's end or would turn opaque: those
 /// the resolve integrates in ray order. Returns their count.
 template <class O, class T, std::size_t N>
 VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::SceneParams& p,
@@ -213,8 +214,11 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
       O::store(now[k], b.value(k) + i);
     }
     M flagged = O::ge(t1, t_end);
-    for (int k = 0; k < p.iso.count; ++k)
-      flagged = O::mask_or(flagged, crosses<O>(before[p.iso_field[k]], now[p.iso_field[k]], O::set(p.iso.level[k])));
+    for (int k = 0; k < p.iso.count; ++k) {
+      const F f0 = before[p.iso_field[k]], f1 = now[p.iso_field[k]], level = O::set(p.iso.level[k]);
+      flagged = O::mask_or(flagged, crosses<O>(f0, f1, level));
+      if (p.near_margin[k] > 0.0f) flagged = O::mask_or(flagged, turns_away<O>(f0, f1, level, O::set(p.near_margin[k])));
+    }
     if (p.slice_count > 0) {
       const F x0 = O::mul_add(t0, dx, ox), y0 = O::mul_add(t0, dy, oy), z0 = O::mul_add(t0, dz, oz);
       for (int s = 0; s < p.slice_count; ++s)
@@ -305,53 +309,116 @@ inline bool finish_or_next_run(const ::vismo::detail::ActiveGrid& active, float 
   return done;
 }
 
+/// A mixed step's events: isosurface crossings, slice crossings and the
+/// corrected surfaces that grazing rays meet, kept in ray order by where
+/// they split the step's volume segment.
+struct SceneEvents {
+  /// Ids: isosurface k's crossing is k, slice s's kMaxIsosurfaces + s, and
+  /// graze point j's kGraze + j (graze_t[j] on isosurface graze_k[j]).
+  static constexpr int kGraze = ::vismo::detail::kMaxIsosurfaces + ::vismo::detail::kMaxTranslucentSlices;
+  static constexpr int kMax = kGraze + 2 * ::vismo::detail::kMaxIsosurfaces;
+  float t[kMax];
+  int id[kMax];
+  int count = 0;
+  float graze_t[2 * ::vismo::detail::kMaxIsosurfaces];
+  int graze_k[2 * ::vismo::detail::kMaxIsosurfaces];
+  int grazes = 0;
+
+  /// A graze point of isosurface k at t_hit, which the search may find a
+  /// step or two outside [t0, t1]: the volume is split at the nearest end.
+  void add_graze(float t_hit, int k, float t0, float t1) {
+    graze_t[grazes] = t_hit;
+    graze_k[grazes] = k;
+    insert_in_ray_order(t, id, count, ::std::fmin(::std::fmax(t_hit, t0), t1), kGraze + grazes++);
+  }
+};
+
+/// Lists lane i's isosurface events of its step [t0, t1]: each crossing,
+/// refined, and where the samples turn away from a level within its
+/// near-miss margin (p.near_margin), the isosurface step's search for the
+/// corrected interpolant's dip across it (find_graze), which gives a
+/// grazing ray's entry and exit: a step of a voxel or more otherwise misses
+/// both crossings of a ray that enters and leaves a translucent surface
+/// within it.
+template <class T, std::size_t N>
+inline void list_isosurface_events(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::SceneParams& p,
+                                   ::vismo::detail::SceneBatch<N>& b, std::size_t i, SceneEvents& events,
+                                   ::vismo::detail::MarchCounters& counters) {
+  using S = ::vismo::detail::ScalarLaneOps;
+  const float t0 = b.t_prev[i], t1 = b.t[i];
+  for (int k = 0; k < p.iso.count; ++k) {
+    const int field = p.iso_field[k];
+    const float f0 = b.value_prev(field)[i], f1 = b.value(field)[i], level = p.iso.level[k];
+    if (crosses<S>(f0, f1, level)) {
+      const float t = refine_crossing(grids.field[field], b, i, p.iso, level, t0, f0, t1, f1, counters.samples);
+      insert_in_ray_order(events.t, events.id, events.count, t, k);
+      // A dip the samples cross is not also a graze (a fine step's samples
+      // cross where the corrected surface bulges past the trilinear one).
+      if (p.near_margin[k] > 0.0f) b.grazed_to[i] = ::std::fmax(b.grazed_to[i], t);
+      continue;
+    }
+    Graze graze;
+    if (!(p.near_margin[k] > 0.0f) || !(b.a[i] < p.iso.opaque_threshold) ||
+        !turns_away<S>(f0, f1, level, p.near_margin[k]) ||
+        !find_graze(grids.field[field], level, p.near_margin[k], b, i, t0, f0, t1, p.iso.opacity[k] < 1.0f, graze,
+                    counters))
+      continue;
+    // A ray rising away from the level within the margin turns away from it
+    // at every step until it leaves the margin (at a fine step, many; in
+    // flat stretches float rounding makes several turns): each finds the
+    // same dip, taken once, up to its exit (or, without one, the window's
+    // end, which the search reached: graze.end).
+    if (!(graze.entry > b.grazed_to[i])) continue;
+    b.grazed_to[i] = graze.exit >= 0.0f ? graze.exit : graze.end;
+    events.add_graze(graze.entry, k, t0, t1);
+    if (graze.exit >= 0.0f) events.add_graze(graze.exit, k, t0, t1);
+  }
+}
+
+/// Lists lane i's translucent slice crossings of its step.
+template <std::size_t N>
+inline void list_slice_events(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b, std::size_t i,
+                              SceneEvents& events) {
+  using S = ::vismo::detail::ScalarLaneOps;
+  const float t0 = b.t_prev[i], t1 = b.t[i];
+  const float x0 = S::mul_add(t0, b.dx[i], b.ox[i]), y0 = S::mul_add(t0, b.dy[i], b.oy[i]),
+              z0 = S::mul_add(t0, b.dz[i], b.oz[i]);
+  const float x1 = S::mul_add(t1, b.dx[i], b.ox[i]), y1 = S::mul_add(t1, b.dy[i], b.oy[i]),
+              z1 = S::mul_add(t1, b.dz[i], b.oz[i]);
+  for (int s = 0; s < p.slice_count; ++s) {
+    const float d0 = plane_distance<S>(p.slice[s], x0, y0, z0), d1 = plane_distance<S>(p.slice[s], x1, y1, z1);
+    if (!crosses<S>(d0, d1, 0.0f)) continue;
+    const float t = ::std::fmin(::std::fmax(t0 + (t1 - t0) * (d0 / (d0 - d1)), t0), t1);
+    insert_in_ray_order(events.t, events.id, events.count, t, ::vismo::detail::kMaxIsosurfaces + s);
+  }
+}
+
 /// The flagged lanes of a step, one at a time: the step's isosurface and
-/// slice crossings in ray order, the volume integrated from crossing to
-/// crossing (each sub-segment sampled at its ends), then finish or next
-/// run. Returns how many lanes finished.
+/// slice events in ray order, the volume integrated from event to event
+/// (each sub-segment sampled at its ends), then finish or next run.
+/// Returns how many lanes finished.
 template <class O, class T, std::size_t N>
 inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::ActiveGrid& active,
                                         const ::vismo::detail::SceneParams& p, ::vismo::detail::SceneBatch<N>& b,
                                         const ::vismo::detail::PixelSink& sink, ::vismo::detail::MarchCounters& counters) noexcept {
   using S = ::vismo::detail::ScalarLaneOps;
-  constexpr int kMaxEvents = ::vismo::detail::kMaxIsosurfaces + ::vismo::detail::kMaxTranslucentSlices;
   const float threshold = p.iso.opaque_threshold;
   std::size_t finished = 0;
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::detail::kLaneLive) continue;
     const float t0 = b.t_prev[i], t1 = b.t[i];
-    float event_t[kMaxEvents];
-    int event_id[kMaxEvents];  // isosurface k, or kMaxIsosurfaces + slice
-    int events = 0;
-    for (int k = 0; k < p.iso.count; ++k) {
-      const int field = p.iso_field[k];
-      const float f0 = b.value_prev(field)[i], f1 = b.value(field)[i];
-      if (!crosses<S>(f0, f1, p.iso.level[k])) continue;
-      const float t = refine_crossing(grids.field[field], b, i, p.iso, p.iso.level[k], t0, f0, t1, f1,
-                                      counters.samples);
-      insert_in_ray_order(event_t, event_id, events, t, k);
-    }
-    if (p.slice_count > 0) {
-      const float x0 = S::mul_add(t0, b.dx[i], b.ox[i]), y0 = S::mul_add(t0, b.dy[i], b.oy[i]),
-                  z0 = S::mul_add(t0, b.dz[i], b.oz[i]);
-      const float x1 = S::mul_add(t1, b.dx[i], b.ox[i]), y1 = S::mul_add(t1, b.dy[i], b.oy[i]),
-                  z1 = S::mul_add(t1, b.dz[i], b.oz[i]);
-      for (int s = 0; s < p.slice_count; ++s) {
-        const float d0 = plane_distance<S>(p.slice[s], x0, y0, z0), d1 = plane_distance<S>(p.slice[s], x1, y1, z1);
-        if (!crosses<S>(d0, d1, 0.0f)) continue;
-        const float t = ::std::fmin(::std::fmax(t0 + (t1 - t0) * (d0 / (d0 - d1)), t0), t1);
-        insert_in_ray_order(event_t, event_id, events, t, ::vismo::detail::kMaxIsosurfaces + s);
-      }
-    }
+    SceneEvents events;
+    list_isosurface_events(grids, p, b, i, events, counters);
+    if (p.slice_count > 0) list_slice_events(p, b, i, events);
     float at = t0;
     VolumePoint<S> from{};
     if (p.has_volume) {
       from = load_point<S>(p, b, i, true);
       if (!(from.value == from.value)) from.value = b.value(p.volume_field)[i];  // a fresh lane's NaN
     }
-    for (int h = 0; h < events && b.a[i] < threshold; ++h) {
-      const float t = event_t[h];
+    for (int h = 0; h < events.count && b.a[i] < threshold; ++h) {
+      const float t = events.t[h];
       if (p.has_volume) {
         const float x = S::mul_add(t, b.dx[i], b.ox[i]), y = S::mul_add(t, b.dy[i], b.oy[i]),
                     z = S::mul_add(t, b.dz[i], b.oz[i]);
@@ -363,11 +430,16 @@ inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& gr
         at = t;
         if (b.a[i] >= threshold) break;
       }
-      const int id = event_id[h];
-      if (id < ::vismo::detail::kMaxIsosurfaces)
+      const int id = events.id[h];
+      if (id >= SceneEvents::kGraze) {
+        const int j = id - SceneEvents::kGraze, k = events.graze_k[j];
+        shade_hit<O>(grids.field[p.iso_field[k]], p.iso, b, i, events.graze_t[j], k, counters,
+                     /*on_corrected_surface=*/true);
+      } else if (id < ::vismo::detail::kMaxIsosurfaces) {
         shade_hit<O>(grids.field[p.iso_field[id]], p.iso, b, i, t, id, counters);
-      else
+      } else {
         blend_slice(grids, p.slice[id - ::vismo::detail::kMaxIsosurfaces], b, i, t, counters);
+      }
     }
     if (p.has_volume && b.a[i] < threshold)
       absorb_lane(p, b, i, at, from, load_point<S>(p, b, i, false), t1 - at);
@@ -394,6 +466,8 @@ class SceneSteps {
   void start(::vismo::detail::SceneBatch<N>& b) const {
     b.jitter = p_.jitter;
     b.preintegrated = p_.preintegrated;
+    b.near_misses = false;
+    for (int k = 0; k < p_.iso.count; ++k) b.near_misses = b.near_misses || p_.near_margin[k] > 0.0f;
   }
   std::uint64_t samples_per_lane_step() const { return samples_per_step_; }
 
