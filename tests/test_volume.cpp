@@ -314,6 +314,57 @@ TEST(MixedScene, EveryBackendAgreesWithScalarAtEveryBatchSize) {
     }
 }
 
+// Rays that graze a translucent isosurface of a mixed scene, entering and
+// leaving it within one step: a row of pixels across the silhouette of a
+// sphere of 19 voxels (f = |p - c| / 0.3, level 1, opacity 0.5) behind which
+// nothing is drawn, the volume's bump (around 0.5) far inside it. Every
+// pixel whose ray passes the true sphere by more than 3e-5 (a fiftieth of
+// a voxel) shows what the analytic sphere gives: no layer outside it, the
+// entry and the exit inside (alpha 0.75). The trilinear interpolant
+// shrinks the sphere by about 1e-4 (its second-order error): the rays
+// between lose both crossings unless the step checks grazing rays against
+// the corrected interpolant, as the isosurface step does.
+TEST(MixedScene, GrazingRaysOfATranslucentIsosurfaceMeetItAsTheAnalyticSphere) {
+  const double h = 1.0 / 64, r = 0.3;
+  const Vec3d c{0.5 + 0.37 * h, 0.5 + 0.41 * h, 0.5 + 0.45 * h};  // off the nodes, where the interpolant is exact
+  const Blocks blocks = make_blocks(65, 2, {{"f", [&](Vec3d p) { return static_cast<float>(vismo::length(p - c) / r); }}});
+  vismo::Scene scene;
+  scene.width = 96;
+  scene.height = 2;
+  const Vec3d edge{c.x + r, c.y, c.z};
+  // 1.5e-3 world across the row, seen from 2.5 away.
+  const double fov = 2.0 * std::atan(0.75e-3 / 2.5 * scene.height / scene.width) * 180.0 / M_PI;
+  scene.camera = vismo::Camera::perspective(edge + Vec3d{0, 0, 2.5}, edge, {0, 1, 0}, fov);
+  scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(0.5, 0.05, 20.0, constant_colormap(kColor), 0.3, 0.7),
+                               false};
+  scene.isosurfaces = {vismo::Isosurface{1.0, {1.0f, 0.8f, 0.3f}, 0.5f}};
+  scene.options.threads = 1;
+  for (vismo::Backend backend : vismo::available_backends())
+    for (float step : {1.0f, 0.25f}) {
+      SCOPED_TRACE(std::string(vismo::backend_name(backend)) + " step " + std::to_string(step));
+      scene.options.backend = backend;
+      scene.options.step = step;
+      const vismo::Image image = vismo::render_local(blocks.sets, scene).image;
+      int inside = 0, outside = 0, wrong = 0;
+      for (int x = 0; x < scene.width; ++x) {
+        const vismo::Ray ray = scene.camera->ray(x + 0.5, 1.0, scene.width, scene.height);
+        const Vec3d d = vismo::normalize(ray.direction), q = c - ray.origin;
+        const double passes = vismo::length(q - d * vismo::dot(q, d));  // the ray's distance from c
+        if (std::fabs(passes - r) < 3e-5) continue;
+        const bool hits = passes < r;
+        (hits ? inside : outside) += 1;
+        const float alpha = image.rgba()[4 * static_cast<std::size_t>(x) + 3];
+        if (std::fabs(alpha - (hits ? 0.75f : 0.0f)) > 1e-5f) {
+          ++wrong;
+          ADD_FAILURE() << "pixel " << x << " passes " << (passes - r) << " from the sphere: alpha " << alpha;
+        }
+      }
+      EXPECT_GT(inside, 20);
+      EXPECT_GT(outside, 20);
+      EXPECT_EQ(wrong, 0);
+    }
+}
+
 // VolumeIntegration::automatic pre-integrates a volume without
 // isosurfaces and takes the trapezoidal rule where an isosurface sets the
 // step: bit for bit the image of the integration it stands for.
