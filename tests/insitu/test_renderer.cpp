@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -10,11 +11,13 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "spheres.hpp"
 #include "vismo/composite.hpp"
+#include "vismo/statistics.hpp"
 #include "vismo/render.hpp"
 #include "vismo/renderer.hpp"
 
@@ -172,6 +175,38 @@ TEST(Renderer, ConditionOnAFieldStatisticDecides) {
   EXPECT_EQ(report.images[0].scene, "high");
 }
 
+// sigmas: k draws the level mean + k standard deviations of the field (the
+// image of that level given as a number), and a condition on the mean
+// holds on the side of its bound where the mean lies.
+TEST(Renderer, SigmaLevelsAndMeanConditionsUseTheFieldsMoments) {
+  SmallSpheres s;
+  vismo::SerialCommunicator one;
+  const vismo::Moments m = vismo::global_field_moments(one, s.data.blocks);
+  const auto number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return std::string(text);
+  };
+  const fs::path dir = fresh_folder("sigmas");
+  const std::string view = "    views: [{name: v, eye: [1, 0.5, 4]}]\n";
+  const std::string scenes =
+      "  - name: sigmas\n    isosurfaces: [{sigmas: 0.5}]\n" + view +
+      "  - name: level\n    isosurfaces: [{level: " + number(m.mean + 0.5 * m.standard_deviation()) + "}]\n" + view +
+      "  - name: lower\n    isosurfaces: [{sigmas: -0.5}]\n" + view +
+      "  - name: mean_above\n    trigger: {condition: {field: distance, statistic: mean, above: " +
+      number(m.mean - 0.01) + "}}\n    isosurfaces: [{level: 1}]\n" + view +
+      "  - name: mean_below\n    trigger: {condition: {field: distance, statistic: mean, below: " +
+      number(m.mean - 0.01) + "}}\n    isosurfaces: [{level: 1}]\n" + view;
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scenes)));
+  r.add_field("distance", s.data.blocks);
+  const vismo::PublishReport report = r.publish(0, 0);
+  r.close();
+  ASSERT_EQ(report.images.size(), 4u);
+  EXPECT_EQ(report.images[3].scene, "mean_above");
+  EXPECT_EQ(read(dir / "sigmas_v_0000.png"), read(dir / "level_v_0000.png"));
+  EXPECT_NE(read(dir / "sigmas_v_0000.png"), read(dir / "lower_v_0000.png"));
+}
+
 // What publish hands the writers is the image, not the field: the
 // simulation may overwrite its arrays as soon as publish returns.
 TEST(Renderer, ArraysMayChangeOncePublishReturns) {
@@ -197,6 +232,27 @@ TEST(Renderer, ArraysMayChangeOncePublishReturns) {
   direct.output = (dir / "direct.png").string();
   vismo::render_blocks(s.data.blocks, direct);
   EXPECT_EQ(read(report.images.at(0).path), read(direct.output));
+}
+
+// add_field registers views: the next publish draws the values the
+// simulation wrote into its arrays since, without add_field again.
+TEST(Renderer, RegisteredViewsShowTheArraysAsTheyAreAtEachPublish) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("views"), copy_dir = fresh_folder("views_copy");
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [1, 0.5, 4]}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene)));
+  r.add_field("distance", s.data.blocks);
+  r.publish(0, 0);
+  for (float& v : s.data.values) v += 0.4f;  // the simulation's next step, in place
+  r.publish(1, 0);
+  r.close();
+  const std::vector<float> moved = s.data.values;  // the same values in arrays of their own
+  vismo::Renderer fresh(vismo::ConfigSource::text(config(copy_dir, scene)));
+  fresh.add_field("distance", vismo::spheres::subdomain_views(moved, s.data.params));
+  fresh.publish(1, 0);
+  fresh.close();
+  EXPECT_NE(read(dir / "s_v_0000.png"), read(dir / "s_v_0001.png"));
+  EXPECT_EQ(read(dir / "s_v_0001.png"), read(copy_dir / "s_v_0001.png"));
 }
 
 // Scenes that share a field (and one that shares the levels on another
@@ -265,6 +321,38 @@ TEST(Renderer, SynchronousAndAsynchronousOutputWriteTheSameFiles) {
   ASSERT_EQ(ra.images.size(), rb.images.size());
   for (std::size_t i = 0; i < ra.images.size(); ++i)
     EXPECT_EQ(read(ra.images[i].path), read(rb.images[i].path)) << ra.images[i].path;
+}
+
+// output.format names the file's format (its first bytes), an EXR file
+// holds the depth channel Z beside R, G, B, A, and output.png_level
+// reaches the encoder (level 0 stores the pixels, level 9 compresses them).
+TEST(Renderer, WritesTheFormatAndPngLevelTheConfigurationNames) {
+  SmallSpheres s;
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  const auto written = [&](const std::string& output) {
+    const fs::path dir = fresh_folder("format");
+    vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene, output)));
+    r.add_field("distance", s.data.blocks);
+    const std::string path = r.publish(0, 0).images.at(0).path;
+    r.close();
+    return read(path);
+  };
+  const std::vector<std::pair<std::string, std::vector<std::string>>> magic = {
+      {"png", {"\x89PNG"}},
+      {"jpg", {"\xFF\xD8\xFF"}},
+      {"tif", {std::string("II*\0", 4), std::string("MM\0*", 4)}},
+      {"exr", {"\x76\x2F\x31\x01"}}};
+  for (const auto& [format, starts] : magic) {
+    const std::string bytes = written(", format: " + format);
+    bool known = false;
+    for (const std::string& start : starts) known = known || bytes.rfind(start, 0) == 0;
+    EXPECT_TRUE(known) << format << " file starts with " << bytes.substr(0, 4);
+    if (format != "exr") continue;
+    const std::size_t channels = bytes.find(std::string("channels\0chlist\0", 16));
+    ASSERT_NE(channels, std::string::npos);
+    EXPECT_NE(bytes.substr(channels, 200).find(std::string("Z\0", 2)), std::string::npos) << "no depth channel";
+  }
+  EXPECT_GT(written(", png_level: 0").size(), written(", png_level: 9").size());
 }
 
 // kTwoScenes with every scene's options.band_rows set to `rows`.
@@ -389,6 +477,100 @@ TEST(Renderer, DropOldestCountsEveryImageItDoesNotWrite) {
   EXPECT_EQ(written + last.dropped_images, published);
 }
 
+// A FIFO in place of an image file whose reader is open from the start, so
+// that its writer opens it at once and blocks only once the pipe is full:
+// wait_until_written() returns when the writer is inside that image.
+class PipeImageFile {
+ public:
+  explicit PipeImageFile(fs::path path) : path_(std::move(path)) {
+    if (::mkfifo(path_.c_str(), 0600) != 0) ADD_FAILURE() << "mkfifo " << path_;
+    fd_ = ::open(path_.c_str(), O_RDONLY | O_NONBLOCK);
+    if (fd_ < 0) ADD_FAILURE() << "open " << path_;
+  }
+  ~PipeImageFile() { drain(); }
+  PipeImageFile(const PipeImageFile&) = delete;
+  PipeImageFile& operator=(const PipeImageFile&) = delete;
+  void wait_until_written() const {
+    pollfd p{fd_, POLLIN, 0};
+    while (fd_ >= 0 && ::poll(&p, 1, -1) < 0) {
+    }
+  }
+  // Reads to the end of the image, which lets its writer go on.
+  void drain() {
+    if (fd_ < 0) return;
+    ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) & ~O_NONBLOCK);
+    char buffer[1 << 16];
+    while (::read(fd_, buffer, sizeof buffer) > 0) {
+    }
+    ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+};
+
+// With the writer held inside step 0's image (a pipe larger than its
+// buffer: PNG level 0), step 1's three images meet a queue of depth 1: the
+// first two are dropped, the newest is kept, and both drops are counted.
+TEST(Renderer, DropOldestDropsTheOldestQueuedImagesAndCountsThem) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("drop_oldest");
+  const std::string text =
+      "image: {width: 512, height: 256}\n"
+      "output: {directory: \"" + dir.string() + "\", name: \"{scene}_{view}\", png_level: 0, queue_depth: 1, "
+      "when_full: drop_oldest}\n"
+      "scenes:\n"
+      "  - name: first\n    trigger: {at_steps: [0]}\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n"
+      "  - name: many\n    trigger: {at_steps: [1]}\n    isosurfaces: [{level: 1}]\n"
+      "    views: [{name: ring, count: 3}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(text));
+  PipeImageFile held(dir / "first_v.png");  // destroyed before the renderer, which waits for it
+  r.add_field("distance", s.data.blocks);
+  ASSERT_EQ(r.publish(0, 0).images.size(), 1u);
+  held.wait_until_written();
+  const vismo::PublishReport report = r.publish(1, 0);
+  ASSERT_EQ(report.images.size(), 3u);
+  EXPECT_EQ(report.dropped_images, 2u);
+  EXPECT_EQ(report.queued_images, 2u);  // the held image and the newest
+  held.drain();
+  r.close();
+  EXPECT_FALSE(fs::exists(dir / "many_ring_0.png"));
+  EXPECT_FALSE(fs::exists(dir / "many_ring_1.png"));
+  EXPECT_EQ(read(dir / "many_ring_2.png").substr(1, 3), "PNG");
+}
+
+// Each way a write fails, set up in the output folder once the renderer
+// made it: the error of close (asynchronous) and of the next publish
+// (synchronous) names the image's path.
+TEST(Renderer, EachKindOfFailedWriteIsAnErrorNamingThePath) {
+  SmallSpheres s;
+  const std::string scene = "  - name: s\n    isosurfaces: [{level: 1}]\n    views: [{name: v}]\n";
+  const std::vector<std::pair<std::string, std::function<void(const fs::path&)>>> faults = {
+      {"missing folder", [](const fs::path& dir) { fs::remove_all(dir); }},
+      {"a name that is a folder", [](const fs::path& dir) { fs::create_directory(dir / "s_v_0000.png"); }},
+      {"disk full", [](const fs::path& dir) { fs::create_symlink("/dev/full", dir / "s_v_0000.png"); }},
+      {"no permission", [](const fs::path& dir) { fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec); }},
+  };
+  for (const auto& [fault, make] : faults) {
+    if (fault == "no permission" && ::geteuid() == 0) continue;  // root writes anyway
+    for (const bool asynchronous : {true, false}) {
+      SCOPED_TRACE(fault + (asynchronous ? ", asynchronous" : ", synchronous"));
+      const fs::path dir = fresh_folder("fault") / "out";
+      const std::string extra = asynchronous ? "" : ", asynchronous: false";
+      vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene, extra)));
+      r.add_field("distance", s.data.blocks);
+      make(dir);
+      r.publish(0, 0);
+      const std::string path = (dir / "s_v_0000.png").string();
+      if (asynchronous) expect_error_naming([&] { r.close(); }, path);
+      else expect_error_naming([&] { r.publish(1, 0); }, path);
+      if (fs::exists(dir)) fs::permissions(dir, fs::perms::owner_all);
+    }
+  }
+}
+
 TEST(Renderer, UnknownFieldIsNamedWithItsScene) {
   SmallSpheres s;
   const fs::path dir = fresh_folder("unknown_field");
@@ -402,6 +584,23 @@ TEST(Renderer, UnknownFieldIsNamedWithItsScene) {
     EXPECT_NE(std::string(e.what()).find("scenes[0] 's'.isosurfaces[0].field: no field 'density'"), std::string::npos)
         << e.what();
   }
+}
+
+// Only the due scenes are bound and built: a scene on a field not yet
+// registered is an error at its own step only.
+TEST(Renderer, OnlyTheDueScenesAreBuilt) {
+  SmallSpheres s;
+  const fs::path dir = fresh_folder("only_due");
+  const std::string scenes =
+      "  - name: now\n    isosurfaces: [{field: distance, level: 1}]\n    views: [{name: v}]\n"
+      "  - name: later\n    trigger: {at_steps: [5]}\n    isosurfaces: [{field: density, level: 1}]\n"
+      "    views: [{name: v}]\n";
+  vismo::Renderer r(vismo::ConfigSource::text(config(dir, scenes)));
+  r.add_field("distance", s.data.blocks);
+  EXPECT_EQ(r.publish(0, 0).images.size(), 1u);
+  EXPECT_THROW(r.publish(5, 0), vismo::InvalidArgument);
+  r.add_field("density", s.data.blocks);
+  EXPECT_EQ(r.publish(5, 0).images.size(), 2u);
 }
 
 void write_file(const fs::path& path, const std::string& text, int seconds_later) {
@@ -468,26 +667,36 @@ TEST(Renderer, MayBeHandedToAnotherThreadBetweenCalls) {
   EXPECT_EQ(images, 1u);
 }
 
+// One row per image: time, the view's angles, step and view, each
+// isosurface's level as drawn (a sigmas level follows the field from step
+// to step), and the image's file.
 TEST(Renderer, CinemaSceneWritesADatabaseRowPerImage) {
   SmallSpheres s;
   const fs::path dir = fresh_folder("cinema");
   const std::string scene =
-      "  - name: db\n    cinema: true\n    isosurfaces: [{level: 1}]\n"
+      "  - name: db\n    cinema: true\n    isosurfaces: [{level: 1}, {sigmas: 0}]\n"
       "    views: [{name: ring, count: 4, elevation: 30}, {name: side, eye: [1, -3, 0.5]}]\n";
   vismo::Renderer r(vismo::ConfigSource::text(config(dir, scene)));
   r.add_field("distance", s.data.blocks);
+  vismo::SerialCommunicator one;
+  const double mean_before = vismo::global_field_moments(one, s.data.blocks).mean;
   r.publish(0, 0.0);
+  for (float& v : s.data.values) v += 0.25f;  // the mean moves, and the sigmas level with it
   r.publish(1, 0.5);
   r.close();
   std::istringstream table(read(dir / "db.cdb" / "data.csv"));
   std::string line;
   std::getline(table, line);
-  EXPECT_EQ(line, "time,phi,theta,step,view,FILE");
+  EXPECT_EQ(line, "time,phi,theta,step,view,level_0,level_1,FILE");
   std::vector<std::string> rows;
   while (std::getline(table, line)) rows.push_back(line);
   ASSERT_EQ(rows.size(), 10u);
-  EXPECT_EQ(rows[1], "0,90,30,0,ring_1,db_ring_1_0000.png");
-  EXPECT_EQ(rows[9], "0.5,-90,0,1,side,db_side_0001.png");  // the eye straight along -y of the target
+  char mean[32];
+  std::snprintf(mean, sizeof mean, "%.9g", mean_before);
+  EXPECT_EQ(rows[1], "0,90,30,0,ring_1,1," + std::string(mean) + ",db_ring_1_0000.png");
+  std::snprintf(mean, sizeof mean, "%.9g", vismo::global_field_moments(one, s.data.blocks).mean);
+  // The eye straight along -y of the target.
+  EXPECT_EQ(rows[9], "0.5,-90,0,1,side,1," + std::string(mean) + ",db_side_0001.png");
   for (const std::string& row : rows)
     EXPECT_TRUE(fs::exists(dir / "db.cdb" / row.substr(row.rfind(',') + 1))) << row;
 }
