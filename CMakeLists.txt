@@ -74,6 +74,16 @@ if(VISMO_SANITIZE)
   add_compile_options(-fsanitize=${VISMO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${VISMO_SANITIZE})
 endif()
+# Compile options for the translation units that instantiate the ray-casting kernels (the
+# scalar, Highway and VE backends). AddressSanitizer's use-after-scope check keeps every local
+# of the kernels' deeply inlined steps in addressable stack slots, and GCC's points-to analysis
+# over them is most of their compile time: scene_marcher_highway.cc took 290 s instead of 75 s.
+# The kernels keep every other check (bounds of heap and stack, use after free, UB); the rest of
+# the code keeps use-after-scope too.
+set(VISMO_KERNEL_SANITIZE_OPTIONS "")
+if(VISMO_SANITIZE MATCHES "address")
+  set(VISMO_KERNEL_SANITIZE_OPTIONS -fno-sanitize-address-use-after-scope)
+endif()
 # The SIMD targets the Highway code (the backend and the tests of its lanes) is compiled for, each
 # dispatched to at run time on a CPU that runs it. all: every target Highway attains (on x86-64
 # AVX3, AVX2, SSE4, SSSE3 and the scalar fallback). avx3_scalar: AVX3 and the scalar fallback only.

@@ -37,6 +37,11 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   thread_count.cpp
   transfer_function.cpp)
 add_library(vismo::vismo ALIAS vismo)
+# The scalar backend's kernels: the sanitizer build leaves out use-after-scope here
+# (top-level CMakeLists.txt).
+if(VISMO_KERNEL_SANITIZE_OPTIONS)
+  set_source_files_properties(backend_scalar.cpp PROPERTIES COMPILE_OPTIONS "${VISMO_KERNEL_SANITIZE_OPTIONS}")
+endif()
 # Position-independent so that a parent's shared library can take in a static vismo.
 set_target_properties(vismo PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_features(vismo PUBLIC cxx_std_17)

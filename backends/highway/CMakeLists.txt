@@ -12,6 +12,8 @@ target_link_libraries(vismo_backend_highway PRIVATE hwy::hwy)
 target_compile_features(vismo_backend_highway PRIVATE cxx_std_17)
 # Its objects go into libvismo, shared or static (and then perhaps into a parent's shared library).
 set_target_properties(vismo_backend_highway PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Kernel units: the sanitizer build leaves out use-after-scope here (top-level CMakeLists.txt).
+target_compile_options(vismo_backend_highway PRIVATE ${VISMO_KERNEL_SANITIZE_OPTIONS})
 vismo_set_warnings(vismo_backend_highway)
 # The ray set-up and the macro-cell traversal must round exactly as their
 # scalar references do: no multiply-add contraction on the targets that

@@ -10,4 +10,6 @@ target_include_directories(vismo_backend_ve PRIVATE
   ${PROJECT_SOURCE_DIR}/src)
 # Its objects go into libvismo, shared or static (and then perhaps into a parent's shared library).
 set_target_properties(vismo_backend_ve PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# A kernel unit: the sanitizer build leaves out use-after-scope here (top-level CMakeLists.txt).
+target_compile_options(vismo_backend_ve PRIVATE ${VISMO_KERNEL_SANITIZE_OPTIONS})
 vismo_set_warnings(vismo_backend_ve)
