@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "frame/survey_cache.hpp"
@@ -284,6 +285,8 @@ FieldSurvey survey_levels(const FieldView<T>& view, int edge, const float* level
 class OwnMarks {
  public:
   explicit OwnMarks(SurveyedBlock& b) : b_(b) {}
+  /// The marks as they stand, without copying them.
+  const CellMarks* peek() const { return b_.active_cells.get(); }
   CellMarks& operator*() {
     if (!own_) {
       own_ = std::make_shared<CellMarks>(*b_.active_cells);
@@ -296,6 +299,67 @@ class OwnMarks {
   SurveyedBlock& b_;
   std::shared_ptr<CellMarks> own_;
 };
+
+// A lattice march's block integrates, whole, every segment of a ray whose
+// bounding box's high corner its half-open region holds (kernels/volume.hpp,
+// scene_step): one that straddles a low face towards a neighbour reaches up
+// to a step (a voxel at step 1) into the neighbour's last cells, which the
+// block's low ghost layer holds, while its runs only know its own macro
+// cells. So a macro cell on such a face is marched also where the ghost
+// layer below it (one node past the face, a node wider on each side along
+// the face: a segment reaches up to a voxel across it) holds a visible
+// value; where it holds none, a segment the cell's runs miss absorbs
+// nothing in any block. (Its segments stay below its high faces.)
+template <class T>
+void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& table,
+                                    const std::vector<std::pair<float, float>>& visible, OwnMarks& own_marks) {
+  const GridPlacement& place = *view.placement();
+  const Dims3 n = view.dims();
+  const std::int64_t B = table.block_size;
+  const auto visible_in = [&](float lo, float hi) {
+    for (const auto& [from, to] : visible)
+      if (from <= hi && to >= lo) return true;
+    return false;
+  };
+  for (int a = 0; a < 3; ++a) {
+    const int u = (a + 1) % 3, v = (a + 2) % 3;
+    if (!(place.offset[a] > 0 && view.ghost_below(a) >= 1)) continue;
+    {
+      const std::int64_t layer = -1;
+      const int cell_a = 0;
+      // The nodes along u (and v) that macro cell m's ghost patch spans.
+      const auto span = [&](int axis, int m, std::int64_t& from, std::int64_t& to) {
+        from = std::max<std::int64_t>(m * B - 1, -view.ghost_below(axis));
+        to = std::min<std::int64_t>(std::min<std::int64_t>((m + 1) * B, n[axis] - 1) + 1,
+                                    n[axis] - 1 + view.ghost_above(axis));
+      };
+      for (int mv = 0; mv < table.cells[v]; ++mv)
+        for (int mu = 0; mu < table.cells[u]; ++mu) {
+          int cell[3];
+          cell[a] = cell_a;
+          cell[u] = mu;
+          cell[v] = mv;
+          const std::size_t m = table.index(cell[0], cell[1], cell[2]);
+          if ((*own_marks.peek())[m] != 0) continue;
+          std::int64_t u0, u1, v0, v1;
+          span(u, mu, u0, u1);
+          span(v, mv, v0, v1);
+          float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+          for (std::int64_t jv = v0; jv <= v1; ++jv)
+            for (std::int64_t ju = u0; ju <= u1; ++ju) {
+              std::int64_t node[3];
+              node[a] = layer;
+              node[u] = ju;
+              node[v] = jv;
+              const float value = static_cast<float>(view(node[0], node[1], node[2]));
+              lo = std::min(lo, value);
+              hi = std::max(hi, value);
+            }
+          if (visible_in(lo, hi)) (*own_marks)[m] = 1;
+        }
+    }
+  }
+}
 
 }  // namespace
 
@@ -314,8 +378,11 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   const bool levels_alone = fields.size() == 1 && !p.has_volume && p.slice_count == 0;
   const bool adaptive_alone = levels_alone && options.adaptive_step && p.iso.count > 0;
   const bool near_misses = levels_alone && options.near_misses;
+  // A volume of one field, without isosurfaces or translucent slices.
+  const bool volume_alone = fields.size() == 1 && p.has_volume && p.iso.count == 0 && p.slice_count == 0;
   SurveyedBlock b;
   OwnMarks own_marks(b);
+  std::function<void(const BlockTable&)> mark_faces;  // a placed block's volume: mark_faces_seen_through_ghosts
   // A mixed scene's isosurfaces get their near-miss margins from their own
   // field's second differences over the cells holding its levels.
   const bool mixed_near_misses = !levels_alone && options.near_misses;
@@ -353,9 +420,16 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
           }
         }
         b.frame = BlockFrame{first.bounds(), first.origin(), first.spacing()};
-        // Placed blocks of isosurface scenes march in the global frame.
+        // Placed blocks of isosurface scenes march in the global frame, and
+        // those of volume scenes.
         if (levels_alone && first.placement())
           enter_global_frame(first, p.iso.refinement != kExactRefinement, b.frame, grids.field[0]);
+        if (volume_alone && first.placement()) {
+          enter_global_frame(first, true, b.frame, grids.field[0]);
+          mark_faces = [&, view = first](const BlockTable& table) {
+            mark_faces_seen_through_ghosts(view, table, plan.visible_values, own_marks);
+          };
+        }
         b.grids = grids;
       },
       fields.front());
@@ -366,8 +440,10 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
     for (std::size_t m = 0; m < t.size(); ++m)
       for (const auto& [lo, hi] : plan.visible_values)
         if (lo <= t.max[m] && hi >= t.min[m]) marks[m] = 1;
+    if (b.frame.lattice) mark_faces(t);
   }
   b.params = p;
+  b.params.lattice = b.frame.lattice && p.has_volume;
   const BlockTable& table = *b.table;
   const double B = table.block_size;
   // Translucent slices' cells below are marked before the differences are

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "decomposition_fixture.hpp"
+#include "image_compare.hpp"
 #include "mpi/distributed_fixture.hpp"
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/detail/kernels/trilinear.hpp"
@@ -278,8 +279,8 @@ TEST(DisjointDecomposition, NearMissChecksOfOpaqueIsosurfacesStayWithinMeasuredB
 // ghost layer leaves the straddling step's far sample and the gap cell's
 // normals one-sided (opaque: up to 11 % of the band); the near-miss checks
 // above (translucent scenes meet many grazing levels: up to 27 % of the
-// band, up to 61/255); volumes, which march in each block's own frame and
-// integrate the step that straddles a block face as two pieces.
+// band, up to 61/255).
+// (Volumes march the lattice too: LatticeMarchedVolumesMatchTheAssembledGrid.)
 TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
@@ -291,26 +292,44 @@ TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
       EXPECT_LE(translucent.band_differing, translucent.band_pixels / 2) << name_of(l, c) << ": " << describe(translucent);
       EXPECT_LE(translucent.differing - translucent.band_differing, (translucent.pixels - translucent.band_pixels) / 16)
           << name_of(l, c) << ": " << describe(translucent);
-      // Volumes: outside the band every ray samples the same points as in
-      // the assembled grid (the sampling lattice is the ray's distance from
-      // the eye); in it, the step that straddles a block face is integrated
-      // as two pieces, one per block (measured: up to 5/255).
-      const auto volume = compare(f, volume_scene());
-      EXPECT_EQ(volume.differing, volume.band_differing) << name_of(l, c) << ": " << describe(volume);
-      EXPECT_LE(volume.band_max_levels, 6) << name_of(l, c) << ": " << describe(volume);
-      EXPECT_LE(volume.band_differing, volume.band_pixels / 4) << name_of(l, c) << ": " << describe(volume);
-      // Pre-integrated: each segment is cut at its middle and read from the
-      // tables between its samples, so a segment that a block face or a
-      // skipped macro cell cuts differently can absorb a trace where the
-      // assembled grid's does not, a pixel or two away from the crossing
-      // band (measured: at most 1 pixel outside it, 2 of coverage, 2/255).
-      const auto preintegrated = compare(f, volume_scene(vismo::VolumeIntegration::preintegrated));
-      EXPECT_LE(preintegrated.differing - preintegrated.band_differing, 2u) << name_of(l, c) << ": " << describe(preintegrated);
-      EXPECT_LE(preintegrated.coverage, 4u) << name_of(l, c) << ": " << describe(preintegrated);
-      EXPECT_LE(preintegrated.band_max_levels, 6) << name_of(l, c) << ": " << describe(preintegrated);
-      EXPECT_LE(preintegrated.band_differing, preintegrated.band_pixels / 4) << name_of(l, c) << ": " << describe(preintegrated);
-      std::printf("%s: opaque %s; translucent %s; volume %s\n", name_of(l, c).c_str(), describe(opaque).c_str(),
-                  describe(translucent).c_str(), describe(volume).c_str());
+      std::printf("%s: opaque %s; translucent %s\n", name_of(l, c).c_str(), describe(opaque).c_str(),
+                  describe(translucent).c_str());
+    }
+}
+
+// Volume scenes of placed blocks march the global lattice as well
+// (kernels/volume.hpp, scene_step): each segment between two lattice points
+// is integrated whole, from the same two samples, by the one block whose
+// half-open region holds the high corner of its bounding box, which reaches
+// at most a voxel below that block's low faces (one low ghost layer, which
+// every layout has) and never past its gap node. What remains is the
+// compositing of the blocks' layers front to back, which rounds
+// differently: measured at most 4e-7 of a channel (one pixel of 6,144
+// rounds to another 8-bit level), in the crossing band and outside it,
+// trapezoidal and pre-integrated, at every layout, node- and cell-centred.
+// (Integrating the straddling step as two pieces, one per block, gave up to
+// 5/255 in the band; leaving out the macro cells a block sees through its
+// low ghost layers loses the segments whose absorbing part lies in the
+// neighbour: 4e-5 of a channel, 1,420 pixels, at 3-D 2x2x2 ghost 2.)
+TEST(DisjointDecomposition, LatticeMarchedVolumesMatchTheAssembledGrid) {
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      const DecomposedField f = make_field(l, c);
+      for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
+        const Scene s = volume_scene(integration);
+        const std::string what =
+            name_of(l, c) + (integration == vismo::VolumeIntegration::trapezoid ? " trapezoid: " : " pre-integrated: ");
+        const auto d = compare(f, s);
+        EXPECT_GT(d.band_pixels, 100u) << what;
+        EXPECT_EQ(d.coverage, 0u) << what << describe(d);
+        EXPECT_LE(d.band_max_levels, 1) << what << describe(d);
+        EXPECT_LE(d.rest_max_levels, 1) << what << describe(d);
+        const auto raw = vismo_test::diff_images(render_local(f.blocks(), s).image, render_local({f.reference()}, s).image);
+        EXPECT_LE(raw.max_rgba, 2e-6) << what << vismo_test::describe(raw, kWidth);
+        EXPECT_EQ(raw.coverage_pixels, 0u) << what << vismo_test::describe(raw, kWidth);
+        std::printf("%s%s; max |rgba| %g, %zu depths differ\n", what.c_str(), describe(d).c_str(), raw.max_rgba,
+                    raw.depth_pixels);
+      }
     }
 }
 

@@ -33,6 +33,12 @@ struct SceneBatch : RayBatch<N> {
   /// isosurfaces are taken (-inf: none yet), so that the steps after a
   /// graze that search the same dip do not shade it again.
   alignas(64) float grazed_to[kPadded];
+  /// In a lattice march (global_frame.hpp; SceneParams::lattice): the
+  /// lane's lattice, t_k = fma(k, dt, lattice_c) clamped to [0, t_stop]
+  /// (lattice_t), k = RayBatch::step_index; lattice_c in (-dt, 0] puts
+  /// t_base + t_k on whole steps from the eye (shifted by the jitter), the
+  /// points a block of its own frame samples, and t_0 on the domain entry.
+  alignas(64) float lattice_c[kPadded];
   // --- transient: the same at t_prev, written by a step for its resolve ---
   alignas(64) float f_more_prev[kMaxSceneFields - 1][kPadded];
   alignas(64) float sigma_prev[kPadded];
@@ -41,6 +47,9 @@ struct SceneBatch : RayBatch<N> {
   alignas(64) float eb_prev[kPadded];
   alignas(64) float integral_prev[4][kPadded];
   alignas(64) float shade_prev[kPadded];
+  /// In a lattice march: 1 where the step's segment is this block's to
+  /// integrate (its midpoint in the block's half-open region), else 0.
+  alignas(64) float owned[kPadded];
 
   /// Set by the marcher before refilling (SceneParams::jitter).
   bool jitter = false;
@@ -50,17 +59,22 @@ struct SceneBatch : RayBatch<N> {
   /// Set by the marcher before refilling (any SceneParams::near_margin):
   /// only then is `grazed_to` read, and moved by compaction.
   bool near_misses = false;
+  /// Set by the marcher before refilling (SceneParams::lattice): lanes step
+  /// on the global lattice, and only then is `lattice_c` read, and moved by
+  /// compaction.
+  bool lattice = false;
 
   SceneBatch() { clear(); }
 
   void clear() {
     Base::clear();
     for_each_extra([](float* field) { std::fill(field, field + kPadded, 0.0f); });
-    for (auto* field : {sigma_prev, er_prev, eg_prev, eb_prev, shade_prev}) std::fill(field, field + kPadded, 0.0f);
+    for (auto* field : {sigma_prev, er_prev, eg_prev, eb_prev, shade_prev, owned}) std::fill(field, field + kPadded, 0.0f);
     for (auto& field : integral_prev) std::fill(field, field + kPadded, 0.0f);
     for (auto& field : integral) std::fill(field, field + kPadded, 0.0f);
     std::fill(shade, shade + kPadded, 0.0f);
     std::fill(grazed_to, grazed_to + kPadded, 0.0f);
+    std::fill(lattice_c, lattice_c + kPadded, 0.0f);
     for (auto& field : f_more_prev) std::fill(field, field + kPadded, 0.0f);
   }
 
@@ -83,6 +97,10 @@ struct SceneBatch : RayBatch<N> {
     const std::size_t first = this->size, from = next;
     const std::size_t taken = Base::refill(queue, next);
     for (std::size_t i = first; i < first + taken; ++i) {
+      if (lattice) {
+        lattice_c[i] = lattice_phase(i);
+        this->step_index[i] = -std::numeric_limits<float>::infinity();  // no sample yet
+      }
       restart(i, queue.t_start[from + (i - first)]);
       grazed_to[i] = -std::numeric_limits<float>::infinity();
     }
@@ -99,26 +117,65 @@ struct SceneBatch : RayBatch<N> {
   /// reaches the next point of the ray's sampling lattice (world distances
   /// from the eye that are whole steps, shifted by the jitter), so that
   /// blocks and runs cut a ray without moving its samples.
+  ///
+  /// In a lattice march the lane goes on from the last lattice point at or
+  /// before `t_start` (its next step samples there, a zero-length segment)
+  /// or, where that is not past its latest sample (the two runs' lattice
+  /// steps meet), marches on without a restart.
   void restart(std::size_t i, float t_start) {
+    if (lattice) {
+      const float k = lattice_index_at(i, t_start);
+      if (k <= this->step_index[i]) return;
+      this->step_index[i] = k - 1.0f;
+    }
     this->t[i] = t_start;
     for (int k = 0; k < kMaxSceneFields; ++k) value(k)[i] = std::numeric_limits<float>::quiet_NaN();
     sigma[i] = er[i] = eg[i] = eb[i] = shade[i] = 0.0f;
     for (auto& field : integral) field[i] = 0.0f;
-    const double step = this->dt[i];
-    const double phase = jitter ? jitter_fraction(this->pixel[i]) : 0.0;
-    const double w = static_cast<double>(this->t_base[i]) + t_start;
-    double first = (std::floor(w / step - phase) + 1.0 + phase) * step - w;
-    if (!(first > 1e-3 * step) || first > step) first = step;
-    next_dt[i] = static_cast<float>(first);
+    if (lattice) return;
+    next_dt[i] = static_cast<float>(first_step(i, static_cast<double>(this->t_base[i]) + t_start));
+  }
+
+  /// Lane i's lattice point k (lattice_c), as the kernel's steps compute it
+  /// with fused multiply-adds.
+  float lattice_t(std::size_t i, float k) const {
+    return std::min(std::max(std::fma(k, this->dt[i], lattice_c[i]), 0.0f), this->t_stop[i]);
   }
 
  private:
+  /// The world length from eye distance w to the ray's next lattice point
+  /// of whole steps from the eye (shifted by the jitter): in (0, step], and
+  /// a whole step rather than a thousandth of one.
+  double first_step(std::size_t i, double w) const {
+    const double step = this->dt[i];
+    const double phase = jitter ? jitter_fraction(this->pixel[i]) : 0.0;
+    double first = (std::floor(w / step - phase) + 1.0 + phase) * step - w;
+    if (!(first > 1e-3 * step) || first > step) first = step;
+    return first;
+  }
+
+  /// lattice_c of lane i: lattice point 1 is the first point of whole steps
+  /// from the eye past the domain entry (t_base), as first_step puts it, so
+  /// lattice point 0 (clamped to 0) is the entry. From the lane's queued
+  /// fields alone, which every block computes alike.
+  float lattice_phase(std::size_t i) const {
+    return static_cast<float>(first_step(i, static_cast<double>(this->t_base[i])) - static_cast<double>(this->dt[i]));
+  }
+
+  /// The index of the last lattice point at or before `at` (at least 0).
+  float lattice_index_at(std::size_t i, float at) const {
+    float k = std::max(std::floor((at - lattice_c[i]) / this->dt[i]), 0.0f);
+    while (k > 0.0f && lattice_t(i, k) > at) k -= 1.0f;
+    return k;
+  }
+
   template <class Visit>
   void for_each_extra(Visit&& visit) {
     visit(next_dt);
     for (auto& field : f_more) visit(field);
     visit(sigma); visit(er); visit(eg); visit(eb);
     if (near_misses) visit(grazed_to);
+    if (lattice) visit(lattice_c);
     if (!preintegrated) return;
     for (auto& field : integral) visit(field);
     visit(shade);

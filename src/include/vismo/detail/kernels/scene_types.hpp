@@ -78,6 +78,10 @@ struct SceneParams {
   int slice_count = 0;
   SliceParams slice[kMaxTranslucentSlices];
   bool jitter = false;
+  /// The block has a GridPlacement and marches the global lattice
+  /// (global_frame.hpp; kernels/volume.hpp, scene_step): set per block by
+  /// the survey, for volume scenes.
+  bool lattice = false;
   /// Values outside [volume_lo, volume_hi] have no extinction (the hull of
   /// the transfer function's visible values).
   float volume_lo = 0.0f;

@@ -101,9 +101,12 @@ VISMO_INLINE typename O::F reach_of(typename O::F gap, typename O::F slope, type
 /// lane samples where fixed stepping would: only the samples that cannot
 /// change the image are skipped. (`gap` loses a rounding allowance of the
 /// values, so rounding of the samples cannot cross what exact arithmetic
-/// keeps apart.)
+/// keeps apart.) Returns how many whole steps past t_next the lanes leap
+/// (0 for lanes that take the fixed step): a lattice march adds them to its
+/// lattice index, a lane in its own frame takes them as additions of dt
+/// (leap_on_lattice below).
 template <class O, std::size_t N>
-VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
+VISMO_INLINE typename O::F leap_steps(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
                                            std::size_t i, typename O::M leaps, typename O::F t0,
                                            typename O::F t_next, typename O::F dt, typename O::F x0,
                                            typename O::F y0, typename O::F z0, typename O::F dx,
@@ -141,7 +144,7 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
     const F f = value(p.volume_field), lo = O::set(p.volume_lo), hi = O::set(p.volume_hi);
     add(O::max(lo - f, f - hi) - O::set(kRounding) * (O::abs(f) + O::max(O::abs(lo), O::abs(hi))),
         slope(p.volume_field));
-    if (O::count_true(can) == 0) return t_next;
+    if (O::count_true(can) == 0) return O::set(0.0f);
   }
   for (int k = 0; k < p.iso.count; ++k) {
     const F f = value(p.iso_field[k]), level = O::set(p.iso.level[k]);
@@ -154,7 +157,7 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
         O::abs(O::mul_add(O::set(slice.normal[0]), dx,
                           O::mul_add(O::set(slice.normal[1]), dy, O::set(slice.normal[2]) * dz))));
   }
-  if (O::count_true(can) == 0) return t_next;
+  if (O::count_true(can) == 0) return O::set(0.0f);
   // Past the longest leap's reach, reach makes no difference.
   const F limit = O::set(1.0f / kShare) * ((t_next - t0) + O::set(kMostSteps) * dt);
   F reach = limit;
@@ -162,8 +165,20 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
   // Whole steps past t_next that stay within kShare of the reach. (Lanes
   // outside `can`, padding among them, may hold dt = 0: not divided by.)
   const F room = (O::set(kShare) * reach - (t_next - t0)) / O::select(can, dt, O::set(1.0f));
-  const F steps = O::select(O::mask_and(can, O::gt(room, O::set(1.0f))),
-                            O::floor(O::min(room, O::set(kMostSteps))), O::set(0.0f));
+  return O::select(O::mask_and(can, O::gt(room, O::set(1.0f))), O::floor(O::min(room, O::set(kMostSteps))),
+                   O::set(0.0f));
+}
+
+/// leap_on_lattice of a lane marching its own frame: past t_next by the
+/// leap's whole steps, reached by the float additions fixed stepping makes.
+template <class O, std::size_t N>
+VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
+                                           std::size_t i, typename O::M leaps, typename O::F t0,
+                                           typename O::F t_next, typename O::F dt, typename O::F x0,
+                                           typename O::F y0, typename O::F z0, typename O::F dx,
+                                           typename O::F dy, typename O::F dz) {
+  using F = typename O::F;
+  const F steps = leap_steps<O>(p, b, i, leaps, t0, t_next, dt, x0, y0, z0, dx, dy, dz);
   F t = t_next;
   for (F taken = O::set(0.0f);; taken = taken + O::set(1.0f)) {
     const typename O::M more = O::lt(taken, steps);
@@ -179,33 +194,71 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
 /// isosurface or slice, turn away from an isosurface within its near-miss
 /// margin, reach their run's end or would turn opaque: those
 /// the resolve integrates in ray order. Returns their count.
-template <class O, class T, std::size_t N>
+///
+/// With kLattice (SceneParams::lattice, global_frame.hpp) the lane's
+/// samples are its lattice points (SceneBatch::lattice_t), k counted from
+/// its entry into the global domain, the last one at or after the run's end
+/// (not clamped to it), clamped only to t_stop; adaptive leaps add whole
+/// steps to k. Each segment [t_k-1, t_k] is integrated whole, from the same
+/// two samples, by the one block whose half-open region holds the high
+/// corner of the segment's bounding box (b.owned; every block computes that
+/// point alike), so that every segment of the ray is integrated once
+/// however the blocks cut it. The owner's segments lie below its region's
+/// high faces and at most a step below its low ones: at a step of at most a
+/// voxel, one low ghost layer and the gap node hold what they sample.
+template <class O, bool kLattice, class T, std::size_t N>
 VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::SceneParams& p,
                                     ::vismo::detail::SceneBatch<N>& b) noexcept {
   using F = typename O::F;
   using M = typename O::M;
   const std::size_t n = b.size;
   std::size_t events = 0;
+  const ::vismo::detail::GridAccess<T>& own = grids.field[p.volume_field];
   for (std::size_t i = 0; i < n; i += O::kLanes) {
-    const F t0 = O::load(b.t + i);
     const F f_old = O::load(b.f + i);
     // A fresh lane's f is NaN. Ordered comparisons are false for NaN on
     // every backend (x86's "not equal" is not), so `sampled` is the test.
     const M sampled = O::ge(f_old, f_old);
-    const F step = O::load(b.next_dt + i);
     const F t_end = O::load(b.t_end + i);
     const F dt = O::load(b.dt + i);
     const F ox = O::load(b.ox + i), oy = O::load(b.oy + i), oz = O::load(b.oz + i);
     const F dx = O::load(b.dx + i), dy = O::load(b.dy + i), dz = O::load(b.dz + i);
-    F t_next = t0 + step;
-    if (p.adaptive) {
-      const M leaps = O::mask_and(sampled, O::first_n(n - i));
-      t_next = leap_on_lattice<O>(p, b, i, leaps, t0, t_next, dt, O::mul_add(t0, dx, ox), O::mul_add(t0, dy, oy),
-                                  O::mul_add(t0, dz, oz), dx, dy, dz);
+    F t0 = O::load(b.t + i), t1;
+    M owned = O::first_n(n - i);
+    if constexpr (kLattice) {
+      const F c = O::load(b.lattice_c + i), stop = O::load(b.t_stop + i), zero = O::set(0.0f);
+      const auto at = [&](F k) { return O::min(O::max(O::mul_add(k, dt, c), zero), stop); };
+      F k = O::load(b.step_index + i) + O::set(1.0f);
+      if (p.adaptive) {
+        const M leaps = O::mask_and(sampled, O::first_n(n - i));
+        k = k + leap_steps<O>(p, b, i, leaps, t0, at(k), dt, O::mul_add(t0, dx, ox), O::mul_add(t0, dy, oy),
+                              O::mul_add(t0, dz, oz), dx, dy, dz);
+      }
+      O::store(k, b.step_index + i);
+      t1 = at(k);
+      t0 = O::select(sampled, t0, t1);
+    } else {
+      const F step = O::load(b.next_dt + i);
+      F t_next = t0 + step;
+      if (p.adaptive) {
+        const M leaps = O::mask_and(sampled, O::first_n(n - i));
+        t_next = leap_on_lattice<O>(p, b, i, leaps, t0, t_next, dt, O::mul_add(t0, dx, ox), O::mul_add(t0, dy, oy),
+                                    O::mul_add(t0, dz, oz), dx, dy, dz);
+      }
+      t1 = O::select(sampled, O::min(t_next, t_end), t0);
+      O::store(O::select(sampled, dt, step), b.next_dt + i);
     }
-    const F t1 = O::select(sampled, O::min(t_next, t_end), t0);
-    O::store(O::select(sampled, dt, step), b.next_dt + i);
     const F x = O::mul_add(t1, dx, ox), y = O::mul_add(t1, dy, oy), z = O::mul_add(t1, dz, oz);
+    if constexpr (kLattice) {
+      // The segment's owner: the block whose region holds the high corner
+      // of its bounding box (per axis the larger of its ends' coordinates).
+      const F corner[3] = {O::max(O::mul_add(t0, dx, ox), x), O::max(O::mul_add(t0, dy, oy), y),
+                           O::max(O::mul_add(t0, dz, oz), z)};
+      for (int a = 0; a < 3; ++a)
+        owned = O::mask_and(owned, O::mask_and(O::ge(corner[a], O::set(own.own_lo[a])),
+                                               O::lt(corner[a], O::set(own.own_hi[a]))));
+      O::store(O::select(owned, O::set(1.0f), O::set(0.0f)), b.owned + i);
+    }
     F now[::vismo::detail::kMaxSceneFields], before[::vismo::detail::kMaxSceneFields];
     for (int k = 0; k < p.field_count; ++k) {
       now[k] = trilinear<O>(grids.field[k], x, y, z);
@@ -236,17 +289,19 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
       const F red = O::load(b.r + i), green = O::load(b.g + i), blue = O::load(b.b + i), alpha = O::load(b.a + i);
       F nr = red, ng = green, nb = blue, na = alpha;
       absorb_segment<O>(p, a, c, t1 - t0, nr, ng, nb, na);
-      flagged = O::mask_or(flagged, O::ge(na, O::set(p.iso.opaque_threshold)));
+      // (Another block's segment of a lattice march is not this block's to absorb.)
+      flagged = O::mask_or(flagged, O::mask_and(owned, O::ge(na, O::set(p.iso.opaque_threshold))));
+      const M keep = kLattice ? O::mask_or(flagged, O::mask_not(owned)) : flagged;
       // The depth of a pixel the volume shows first is where it starts to
       // absorb (so that layers composited across ranks keep the nearest).
       const F depth = O::load(b.depth + i);
       const typename O::M first = O::mask_and(O::ge(depth, O::set(::std::numeric_limits<float>::infinity())),
                                               O::gt(na, alpha));
-      O::store(O::select(flagged, depth, O::select(first, O::load(b.t_base + i) + t0, depth)), b.depth + i);
-      O::store(O::select(flagged, red, nr), b.r + i);
-      O::store(O::select(flagged, green, ng), b.g + i);
-      O::store(O::select(flagged, blue, nb), b.b + i);
-      O::store(O::select(flagged, alpha, na), b.a + i);
+      O::store(O::select(keep, depth, O::select(first, O::load(b.t_base + i) + t0, depth)), b.depth + i);
+      O::store(O::select(keep, red, nr), b.r + i);
+      O::store(O::select(keep, green, ng), b.g + i);
+      O::store(O::select(keep, blue, nb), b.b + i);
+      O::store(O::select(keep, alpha, na), b.a + i);
     }
     flagged = O::mask_and(flagged, O::first_n(n - i));
     O::store(t0, b.t_prev + i);
@@ -407,6 +462,10 @@ inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& gr
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::detail::kLaneLive) continue;
+    if (p.lattice && !(b.owned[i] > 0.0f)) {  // another block's segment (scene_step)
+      finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
+      continue;
+    }
     const float t0 = b.t_prev[i], t1 = b.t[i];
     SceneEvents events;
     list_isosurface_events(grids, p, b, i, events, counters);
@@ -468,11 +527,13 @@ class SceneSteps {
     b.preintegrated = p_.preintegrated;
     b.near_misses = false;
     for (int k = 0; k < p_.iso.count; ++k) b.near_misses = b.near_misses || p_.near_margin[k] > 0.0f;
+    b.lattice = p_.lattice;
   }
   std::uint64_t samples_per_lane_step() const { return samples_per_step_; }
 
   std::size_t step(::vismo::detail::SceneBatch<N>& b, ::vismo::detail::MarchCounters& counters) noexcept {
-    return scene_step<O>(grids_, p_, b) > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, sink_, counters) : 0;
+    const std::size_t events = p_.lattice ? scene_step<O, true>(grids_, p_, b) : scene_step<O, false>(grids_, p_, b);
+    return events > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, sink_, counters) : 0;
   }
 
  private:
