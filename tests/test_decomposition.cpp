@@ -334,3 +334,32 @@ TEST(DisjointDecomposition, LatticeMarchedVolumesMatchTheAssembledGrid) {
 }
 
 }  // namespace
+
+namespace {
+
+// The lattice march of placed volume blocks on every compiled backend and
+// batch size against the scalar backend at one lane: each backend decides
+// the segments' owners with its own arithmetic (Highway's fused
+// multiply-adds round differently), alike in every block.
+TEST(DisjointDecomposition, EveryBackendMarchesPlacedVolumesAsTheScalarBackend) {
+  for (const Layout& l : {layouts()[3], layouts()[7]}) {
+    const DecomposedField f = make_field(l, Centring::cell);
+    for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
+      Scene s = volume_scene(integration);
+      s.options.backend = Backend::scalar;
+      s.options.batch_size = 1;
+      const Image reference = render_local(f.blocks(), s).image;
+      for (const Backend backend : available_backends())
+        for (const int batch : {3, 16, 256}) {
+          s.options.backend = backend;
+          s.options.batch_size = batch;
+          const auto d = vismo_test::diff_images(render_local(f.blocks(), s).image, reference);
+          EXPECT_LE(d.max_rgba, 1e-5) << l.name << " " << backend_name(backend) << " N " << batch << ": "
+                                      << vismo_test::describe(d, kWidth);
+          EXPECT_EQ(d.coverage_pixels, 0u) << l.name << " " << backend_name(backend) << " N " << batch;
+        }
+    }
+  }
+}
+
+}  // namespace

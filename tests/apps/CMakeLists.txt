@@ -10,8 +10,12 @@ if(TARGET synthetic_spheres)
   # isosurfaces march the global lattice (docs/compositing.md) where the
   # shared layout's march in each block's own frame: float hits move by
   # rounding (iso_g*: measured 21 pixels of 5,686, up to 22/255, coverage
+  # equal, at ghost 1 and 2, in one process and at 2 ranks alike). Volumes
+  # march the global lattice too, integrating the step that straddles the
+  # rank face whole where the shared layout integrates it as two pieces, one
+  # per block (measured 532 of 8,603 covered pixels, up to 1/255, coverage
   # equal, at ghost 1 and 2, in one process and at 2 ranks alike). Bitwise
-  # for hits solved in double, for volumes and slices, and for the unshaded
+  # for hits solved in double, for slices, and for the unshaded
   # surfaces cut by the face (--s 1.5 --normals none). Shaded,
   # the cut surface's normals differ in the pixel columns straddling the
   # face: there the field has a crease (each lattice cell's own sphere), the
@@ -32,7 +36,8 @@ if(TARGET synthetic_spheres)
       "cut_unshaded_g2|2|0|0|--s 1.5 --view front --normals none --arithmetic double"
       "cut_unshaded_g1|1|0|0|--s 1.5 --view front --normals none"
       "cut_shaded_g2|2|320|78|--s 1.5 --view front"
-      "volume_g1|1|0|0|--s 1.5 --view oblique --volume"
+      "volume_g1|1|640|1|--s 1.5 --view oblique --volume"
+      "volume_g2|2|640|1|--s 1.5 --view oblique --volume"
       "slice_g1|1|0|0|--s 1.5 --view oblique --slice z=0.5")
   foreach(launch IN LISTS launches)
     set(launcher "")
