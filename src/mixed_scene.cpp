@@ -310,17 +310,13 @@ class OwnMarks {
 // the face: a segment reaches up to a voxel across it) holds a visible
 // value; where it holds none, a segment the cell's runs miss absorbs
 // nothing in any block. (Its segments stay below its high faces.)
-template <class T>
-void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& table,
-                                    const std::vector<std::pair<float, float>>& visible, OwnMarks& own_marks) {
+// `marches(lo, hi)`: whether a span of the field's values needs marching.
+template <class T, class Marches>
+void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& table, Marches marches,
+                                    OwnMarks& own_marks) {
   const GridPlacement& place = *view.placement();
   const Dims3 n = view.dims();
   const std::int64_t B = table.block_size;
-  const auto visible_in = [&](float lo, float hi) {
-    for (const auto& [from, to] : visible)
-      if (from <= hi && to >= lo) return true;
-    return false;
-  };
   for (int a = 0; a < 3; ++a) {
     const int u = (a + 1) % 3, v = (a + 2) % 3;
     if (!(place.offset[a] > 0 && view.ghost_below(a) >= 1)) continue;
@@ -355,7 +351,7 @@ void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& 
               lo = std::min(lo, value);
               hi = std::max(hi, value);
             }
-          if (visible_in(lo, hi)) (*own_marks)[m] = 1;
+          if (marches(lo, hi)) (*own_marks)[m] = 1;
         }
     }
   }
@@ -378,11 +374,10 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   const bool levels_alone = fields.size() == 1 && !p.has_volume && p.slice_count == 0;
   const bool adaptive_alone = levels_alone && options.adaptive_step && p.iso.count > 0;
   const bool near_misses = levels_alone && options.near_misses;
-  // A volume of one field, without isosurfaces or translucent slices.
-  const bool volume_alone = fields.size() == 1 && p.has_volume && p.iso.count == 0 && p.slice_count == 0;
   SurveyedBlock b;
   OwnMarks own_marks(b);
-  std::function<void(const BlockTable&)> mark_faces;  // a placed block's volume: mark_faces_seen_through_ghosts
+  // A placed block of a mixed scene: mark_faces_seen_through_ghosts of each field, once its marks are made.
+  std::vector<std::function<void()>> mark_faces;
   // A mixed scene's isosurfaces get their near-miss margins from their own
   // field's second differences over the cells holding its levels.
   const bool mixed_near_misses = !levels_alone && options.near_misses;
@@ -424,12 +419,28 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
         // those of volume scenes.
         if (levels_alone && first.placement())
           enter_global_frame(first, p.iso.refinement != kExactRefinement, b.frame, grids.field[0]);
-        if (volume_alone && first.placement()) {
-          enter_global_frame(first, true, b.frame, grids.field[0]);
-          mark_faces = [&, view = first](const BlockTable& table) {
-            mark_faces_seen_through_ghosts(view, table, plan.visible_values, own_marks);
-          };
-        }
+        // Mixed scenes segment by segment (kernels/volume.hpp, scene_step):
+        // their hits are kept by the segment's owner, not by the hit's point.
+        if (!levels_alone && first.placement())
+          for (std::size_t k = 0; k < fields.size(); ++k) {
+            const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
+            enter_global_frame(view, true, b.frame, grids.field[k]);
+            grids.field[k].lattice = false;
+            std::vector<float> levels;
+            for (int s = 0; s < p.iso.count; ++s)
+              if (p.iso_field[s] == static_cast<int>(k)) levels.push_back(p.iso.level[s]);
+            const bool volume = p.has_volume && p.volume_field == static_cast<int>(k);
+            mark_faces.push_back([&, view, k, levels, volume] {
+              const auto marches = [&](float lo, float hi) {
+                if (holds_a_level(lo, hi, levels.data(), static_cast<int>(levels.size()))) return true;
+                if (volume)
+                  for (const auto& [from, to] : plan.visible_values)
+                    if (from <= hi && to >= lo) return true;
+                return false;
+              };
+              mark_faces_seen_through_ghosts(view, *tables[k], marches, own_marks);
+            });
+          }
         b.grids = grids;
       },
       fields.front());
@@ -440,10 +451,10 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
     for (std::size_t m = 0; m < t.size(); ++m)
       for (const auto& [lo, hi] : plan.visible_values)
         if (lo <= t.max[m] && hi >= t.min[m]) marks[m] = 1;
-    if (b.frame.lattice) mark_faces(t);
   }
+  for (const auto& mark : mark_faces) mark();
   b.params = p;
-  b.params.lattice = b.frame.lattice && p.has_volume;
+  b.params.lattice = !mark_faces.empty();
   const BlockTable& table = *b.table;
   const double B = table.block_size;
   // Translucent slices' cells below are marked before the differences are
@@ -467,9 +478,15 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
             lo = std::min(lo, d);
             hi = std::max(hi, d);
           }
-          const double margin = 1e-3 * B * (std::fabs(sp.normal[0]) + std::fabs(sp.normal[1]) + std::fabs(sp.normal[2]));
+          // (In a lattice march a voxel more: a segment the cell's block owns
+          // reaches a voxel past its low faces.)
+          const double margin = (1e-3 * B + (b.params.lattice ? 1.0 : 0.0)) *
+                                (std::fabs(sp.normal[0]) + std::fabs(sp.normal[1]) + std::fabs(sp.normal[2]));
           if (lo <= margin && hi >= -margin) marks[table.index(a, bb, c)] = 1;
         }
+    // A lattice march's rays are in global grid units: its kernel measures
+    // from global node 0, as every block alike.
+    if (b.params.lattice) sp.offset = static_cast<float>(dot(plane.normal, plane.point - b.frame.domain.lo));
   }
   if (adaptive_alone) {
     std::copy(differences, differences + 3, b.params.max_difference[0]);

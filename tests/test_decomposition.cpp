@@ -100,6 +100,16 @@ Scene volume_scene(vismo::VolumeIntegration integration = vismo::VolumeIntegrati
   return s;
 }
 
+// The volume with a translucent isosurface of its field and a translucent
+// slice through it: a mixed scene, marched segment by segment.
+Scene mixed_scene(vismo::VolumeIntegration integration = vismo::VolumeIntegration::trapezoid) {
+  Scene s = volume_scene(integration);
+  s.isosurfaces.push_back({0.8, {0.9f, 0.3f, 0.2f}, 0.45f});
+  s.slices.push_back({Plane{{1.0, 0.5, 0.5}, {0.3, 1.0, 0.6}}, "", Colormap::named("viridis"), ValueRange{0.0, 3.0}});
+  s.slices.back().opacity = 0.4f;
+  return s;
+}
+
 // Node-centred values, and cell-centred ones (samples at the cell centres,
 // the assembled grid's too): every test below runs both.
 constexpr Centring kCentrings[] = {Centring::node, Centring::cell};
@@ -360,6 +370,68 @@ TEST(DisjointDecomposition, EveryBackendMarchesPlacedVolumesAsTheScalarBackend) 
         }
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Mixed scenes of placed blocks (here a volume, a translucent isosurface of
+// its field and a translucent slice) march segment by segment as volumes
+// do: the segment's owner integrates its volume and shades the surfaces and
+// slices met in it, in ray order, at points up to a voxel below its low
+// faces. Their central normals read one node further: with two low and two
+// high ghost layers (1-D x3, 1-D x8 periodic, 2-D 3x2 periodic, 3-D 2x2x2
+// ghost 2) the image is the assembled grid's but for the compositing of the
+// layers (measured: at most 3e-7 of a channel, one pixel of 6,144 rounding
+// to the next level; depth bitwise), without the near-miss checks of
+// HitCorrection::quadratic (their margins are each block's own).
+TEST(DisjointDecomposition, LatticeMarchedMixedScenesWithTwoGhostLayersMatchTheAssembledGrid) {
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      if (l.ghost_lo < 2 || l.ghost_hi < 2) continue;
+      const DecomposedField f = make_field(l, c);
+      for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
+        Scene s = mixed_scene(integration);
+        s.options.hit_correction = HitCorrection::none;
+        const std::string what =
+            name_of(l, c) + (integration == vismo::VolumeIntegration::trapezoid ? " trapezoid: " : " pre-integrated: ");
+        const auto d = compare(f, s);
+        EXPECT_GT(d.band_pixels, 100u) << what;
+        EXPECT_EQ(d.coverage, 0u) << what << describe(d);
+        EXPECT_LE(d.band_max_levels, 1) << what << describe(d);
+        EXPECT_LE(d.rest_max_levels, 1) << what << describe(d);
+        const auto raw = vismo_test::diff_images(render_local(f.blocks(), s).image, render_local({f.reference()}, s).image);
+        EXPECT_LE(raw.max_rgba, 2e-6) << what << vismo_test::describe(raw, kWidth);
+        EXPECT_EQ(raw.coverage_pixels + raw.depth_pixels, 0u) << what << vismo_test::describe(raw, kWidth);
+      }
+    }
+}
+
+// What the mixed scenes' lattice march does not make equal, measured: with
+// one ghost layer on a side the normals of hits near that face are
+// one-sided (up to 6 % of the band, 4/255); the near-miss checks of
+// HitCorrection::quadratic (the default) add a few grazing pixels (up to
+// 10/255). Outside the crossing band, and in coverage, equal.
+TEST(DisjointDecomposition, LatticeMarchedMixedScenesStayWithinMeasuredBounds) {
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      const DecomposedField f = make_field(l, c);
+      for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated})
+        for (const auto correction : {HitCorrection::none, HitCorrection::quadratic}) {
+          Scene s = mixed_scene(integration);
+          s.options.hit_correction = correction;
+          const auto d = compare(f, s);
+          const std::string what = name_of(l, c) +
+                                   (integration == vismo::VolumeIntegration::trapezoid ? " trapezoid" : " pre-integrated") +
+                                   (correction == HitCorrection::none ? ", no correction: " : ", quadratic: ");
+          EXPECT_EQ(d.coverage, 0u) << what << describe(d);
+          EXPECT_LE(d.rest_max_levels, 1) << what << describe(d);
+          EXPECT_LE(d.band_differing, d.band_pixels / 16) << what << describe(d);
+          EXPECT_LE(d.band_max_levels, 12) << what << describe(d);
+          std::printf("mixed %s%s\n", what.c_str(), describe(d).c_str());
+        }
+    }
 }
 
 }  // namespace
