@@ -6,12 +6,12 @@
 # disjoint ownership with one ghost layer:
 # - slices: bitwise equal. An opaque slice samples one point per pixel from the same nodes with the
 #   same weights wherever the block faces run.
-# - volume: within 8/255, coverage the same but for 0.5% of the covered pixels. Each block's
-#   march starts at the block's entry point, so the samples along a ray sit elsewhere when the
-#   ray crosses other faces (the volume integral's quadrature changes, not its value), and a third
-#   and fourth rank reassociate the "over" blend (within 1/255 of one process). Measured with
-#   insitu_demo.yaml's transfer function: up to 4/255, no coverage change; stale ghosts or a
-#   missing gap cell give 10-189/255 (and fail the slices and the isosurface too).
+# - volume: within 1/255 in at most 2% of the covered pixels, coverage the same. The blocks have a
+#   placement and march the global lattice segment by segment, each segment integrated whole by one
+#   block (docs/compositing.md, "The lattice march"): what is left is the "over" blend of the
+#   blocks' layers, which a third and fourth rank reassociate. Measured with insitu_demo.yaml's
+#   transfer function: 74 of 8,688 covered pixels (0.85%) at 1/255, no coverage change; stale
+#   ghosts or a missing gap cell give 10-189/255 (and fail the slices and the isosurface too).
 # - isosurface: float marching restarts at each block face, so rays that cross a face differ by
 #   rounding and, on grazing silhouette rays, by a whole hit (the docs measure up to 102/255 on a
 #   few silhouette pixels); with one ghost layer the gap cells' normals are one-sided, so a surface
@@ -31,7 +31,7 @@ foreach(kind slices volume surface)
   if(kind STREQUAL "slices")
     set(bounds 0 0 0)
   elseif(kind STREQUAL "volume")
-    set(bounds 1 8 0.005)
+    set(bounds 0.02 1 0)
   else()
     set(bounds 0.25 255 0.02)
   endif()
