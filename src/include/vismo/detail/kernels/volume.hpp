@@ -214,6 +214,14 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
   const std::size_t n = b.size;
   std::size_t events = 0;
   const ::vismo::detail::GridAccess<T>& own = grids.field[p.volume_field];
+  // The axes along which the block's region ends somewhere (along the
+  // others every segment is the block's: no test).
+  int bounded[3], bounded_count = 0;
+  if (kLattice)
+    for (int a = 0; a < 3; ++a)
+      if (own.own_lo[a] > -::std::numeric_limits<float>::infinity() ||
+          own.own_hi[a] < ::std::numeric_limits<float>::infinity())
+        bounded[bounded_count++] = a;
   for (std::size_t i = 0; i < n; i += O::kLanes) {
     const F f_old = O::load(b.f + i);
     // A fresh lane's f is NaN. Ordered comparisons are false for NaN on
@@ -252,11 +260,12 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
     if constexpr (kLattice) {
       // The segment's owner: the block whose region holds the high corner
       // of its bounding box (per axis the larger of its ends' coordinates).
-      const F corner[3] = {O::max(O::mul_add(t0, dx, ox), x), O::max(O::mul_add(t0, dy, oy), y),
-                           O::max(O::mul_add(t0, dz, oz), z)};
-      for (int a = 0; a < 3; ++a)
-        owned = O::mask_and(owned, O::mask_and(O::ge(corner[a], O::set(own.own_lo[a])),
-                                               O::lt(corner[a], O::set(own.own_hi[a]))));
+      const F o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz}, end[3] = {x, y, z};
+      for (int j = 0; j < bounded_count; ++j) {
+        const int a = bounded[j];
+        const F corner = O::max(O::mul_add(t0, d[a], o[a]), end[a]);
+        owned = O::mask_and(owned, O::mask_and(O::ge(corner, O::set(own.own_lo[a])), O::lt(corner, O::set(own.own_hi[a]))));
+      }
       O::store(O::select(owned, O::set(1.0f), O::set(0.0f)), b.owned + i);
     }
     F now[::vismo::detail::kMaxSceneFields], before[::vismo::detail::kMaxSceneFields];
