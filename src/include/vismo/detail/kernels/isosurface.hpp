@@ -604,6 +604,15 @@ inline void resolve_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::v
   }
 }
 
+/// A lattice march's near-miss margin in units of the checked cell's own
+/// bound of the correction: the trilinear gap at the sample nearest a
+/// graze exceeds the correction there where the dip lies a cell or two
+/// away, which the block-wide bound of other marches covers (at one cell
+/// bound, 3 of the 35,209 covered pixels of 128 spheres R/4, oblique view,
+/// 1024x512, were lost; at two, none). The vector step screens with this
+/// times the block's bound.
+constexpr float kLatticeNearMargin = 2.0f;
+
 /// The near-miss check of a lattice march's step (t_prev to t), decided
 /// from that step's two samples and the nodes around its first one alone,
 /// so that every decomposition of the grid takes it alike, whatever its
@@ -611,18 +620,20 @@ inline void resolve_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::v
 /// first sample checks it (no other does), where that sample's cell holds
 /// a level between its corners (the cell is then in an active macro cell
 /// of every block holding it, so its runs march the step) and the samples
-/// turn away from the level within the cell's own bound of the correction
-/// (cell_bound; the vector step screens with the block's bound, which is
-/// at least that). The graze is that block's to shade, wherever it lies.
-constexpr float kLatticeNearMargin = 2.0f;
-
+/// turn away from the level within kLatticeNearMargin times the cell's own
+/// bound of the correction (cell_bound; the vector step's screen, from the
+/// block's bound over its active cells, is at least that). find_graze then
+/// searches the same window in every block (clipped to the domain only),
+/// and the graze is that block's to shade, wherever it lies: the window's
+/// corrected samples and normals read up to two voxels and the correction's
+/// stencil past the sample, three low and four high ghost layers.
 template <class O, class T, std::size_t N>
 inline void resolve_lattice_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
                                       ::vismo::detail::RayBatch<N>& b, std::size_t i,
                                       ::vismo::detail::MarchCounters& counters) {
   using S = ::vismo::detail::ScalarLaneOps;
   const float t = b.t_prev[i], f = b.f_prev[i];
-  if (!(f == f)) return;  // the run's first sample: no step to check
+  if (!(f == f)) return;  // t is its run's first sample: no step to check
   const float x = S::mul_add(t, b.dx[i], b.ox[i]), y = S::mul_add(t, b.dy[i], b.oy[i]),
               z = S::mul_add(t, b.dz[i], b.oz[i]);
   if (!::vismo::detail::owns_point(g, x, y, z)) return;
