@@ -23,6 +23,7 @@
 #include "vismo/detail/block_table.hpp"
 #include "vismo/detail/kernels/isosurface.hpp"
 #include "vismo/detail/kernels/kernel_namespace.hpp"
+#include "vismo/detail/kernels/lattice_leap.hpp"
 #include "vismo/detail/kernels/scene_types.hpp"
 #include "vismo/detail/kernels/trilinear.hpp"
 #include "vismo/detail/kernels/volume_segment.hpp"
@@ -75,19 +76,6 @@ VISMO_INLINE typename O::F plane_distance(const ::vismo::detail::SliceParams& s,
   return O::mul_add(O::set(s.normal[0]), x, O::mul_add(O::set(s.normal[1]), y, O::mul_add(O::set(s.normal[2]), z, O::set(-s.offset))));
 }
 
-/// How far along t from a lane's sample `gap` (the sample's distance to
-/// what it must not reach) lasts at the rate `slope`: gap / slope, at most
-/// `limit` (also for a flat field), 0 for no gap; without dividing by zero
-/// or overflowing (the quotient is taken only where it is below `limit`).
-template <class O>
-VISMO_INLINE typename O::F reach_of(typename O::F gap, typename O::F slope, typename O::F limit) {
-  const typename O::F zero = O::set(0.0f);
-  const typename O::M positive = O::gt(gap, zero);
-  const typename O::M within = O::mask_and(positive, O::lt(gap, slope * limit));
-  const typename O::F quotient = gap / O::select(within, slope, O::set(1.0f));
-  return O::select(within, quotient, O::select(positive, limit, zero));
-}
-
 /// Adaptive stepping of a mixed scene, kept on the sampling lattice: from
 /// its sample at t0, a lane in `leaps` goes on past t_next (its next
 /// lattice point) by as many whole steps dt as stay within 3/4 of the reach
@@ -109,11 +97,7 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
                                            typename O::F y0, typename O::F z0, typename O::F dx,
                                            typename O::F dy, typename O::F dz) {
   using F = typename O::F;
-  constexpr float kRounding = 1.0f / (1 << 20);
-  constexpr float kMostSteps = 32.0f;  // the additions a leap may take, per step
-  // The share of the reach a leap may take: the rest is a margin for the
-  // rounding of the sample positions and values.
-  constexpr float kShare = 0.75f;
+  constexpr float kRounding = LatticeLeap::kRounding;  // (a leap's additions: at most LatticeLeap::kMostSteps)
   const F ax = O::abs(dx), ay = O::abs(dy), az = O::abs(dz);
   const auto slope = [&](int field) {
     const float(&g)[3] = p.max_difference[field];
@@ -130,7 +114,7 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
   int constraints = 0;
   // The reach one step more than t_next needs: lanes short of it on any
   // constraint take the fixed step, found with no division.
-  const F needed = O::set(1.0f / kShare) * ((t_next - t0) + dt);
+  const F needed = leap_needed<O>(t_next - t0, dt);
   typename O::M can = leaps;
   const auto add = [&](F g, F r) {
     gap[constraints] = g;
@@ -156,14 +140,10 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
   }
   if (O::count_true(can) == 0) return t_next;
   // Past the longest leap's reach, reach makes no difference.
-  const F limit = O::set(1.0f / kShare) * ((t_next - t0) + O::set(kMostSteps) * dt);
+  const F limit = leap_limit<O>(t_next - t0, dt);
   F reach = limit;
   for (int c = 0; c < constraints; ++c) reach = O::min(reach, reach_of<O>(gap[c], rate[c], limit));
-  // Whole steps past t_next that stay within kShare of the reach. (Lanes
-  // outside `can`, padding among them, may hold dt = 0: not divided by.)
-  const F room = (O::set(kShare) * reach - (t_next - t0)) / O::select(can, dt, O::set(1.0f));
-  const F steps = O::select(O::mask_and(can, O::gt(room, O::set(1.0f))),
-                            O::floor(O::min(room, O::set(kMostSteps))), O::set(0.0f));
+  const F steps = leap_steps<O>(can, reach, t_next - t0, dt);
   F t = t_next;
   for (F taken = O::set(0.0f);; taken = taken + O::set(1.0f)) {
     const typename O::M more = O::lt(taken, steps);
