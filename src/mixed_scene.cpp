@@ -307,53 +307,49 @@ class OwnMarks {
 // block's low ghost layer holds, while its runs only know its own macro
 // cells. So a macro cell on such a face is marched also where the ghost
 // layer below it (one node past the face, a node wider on each side along
-// the face: a segment reaches up to a voxel across it) holds a visible
-// value; where it holds none, a segment the cell's runs miss absorbs
+// the face: a segment reaches up to a voxel across it) holds values that
+// `marches(lo, hi)` says need marching (a visible value, an isosurface's
+// level); where they need none, a segment the cell's runs miss meets
 // nothing in any block. (Its segments stay below its high faces.)
-// `marches(lo, hi)`: whether a span of the field's values needs marching.
 template <class T, class Marches>
 void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& table, Marches marches,
                                     OwnMarks& own_marks) {
   const GridPlacement& place = *view.placement();
   const Dims3 n = view.dims();
   const std::int64_t B = table.block_size;
+  // The nodes along `axis` that macro cell m's ghost patch spans.
+  const auto span = [&](int axis, int m, std::int64_t& from, std::int64_t& to) {
+    from = std::max<std::int64_t>(m * B - 1, -view.ghost_below(axis));
+    to = std::min<std::int64_t>(std::min<std::int64_t>((m + 1) * B, n[axis] - 1) + 1,
+                                n[axis] - 1 + view.ghost_above(axis));
+  };
   for (int a = 0; a < 3; ++a) {
-    const int u = (a + 1) % 3, v = (a + 2) % 3;
     if (!(place.offset[a] > 0 && view.ghost_below(a) >= 1)) continue;
-    {
-      const std::int64_t layer = -1;
-      const int cell_a = 0;
-      // The nodes along u (and v) that macro cell m's ghost patch spans.
-      const auto span = [&](int axis, int m, std::int64_t& from, std::int64_t& to) {
-        from = std::max<std::int64_t>(m * B - 1, -view.ghost_below(axis));
-        to = std::min<std::int64_t>(std::min<std::int64_t>((m + 1) * B, n[axis] - 1) + 1,
-                                    n[axis] - 1 + view.ghost_above(axis));
-      };
-      for (int mv = 0; mv < table.cells[v]; ++mv)
-        for (int mu = 0; mu < table.cells[u]; ++mu) {
-          int cell[3];
-          cell[a] = cell_a;
-          cell[u] = mu;
-          cell[v] = mv;
-          const std::size_t m = table.index(cell[0], cell[1], cell[2]);
-          if ((*own_marks.peek())[m] != 0) continue;
-          std::int64_t u0, u1, v0, v1;
-          span(u, mu, u0, u1);
-          span(v, mv, v0, v1);
-          float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-          for (std::int64_t jv = v0; jv <= v1; ++jv)
-            for (std::int64_t ju = u0; ju <= u1; ++ju) {
-              std::int64_t node[3];
-              node[a] = layer;
-              node[u] = ju;
-              node[v] = jv;
-              const float value = static_cast<float>(view(node[0], node[1], node[2]));
-              lo = std::min(lo, value);
-              hi = std::max(hi, value);
-            }
-          if (marches(lo, hi)) (*own_marks)[m] = 1;
-        }
-    }
+    const int u = (a + 1) % 3, v = (a + 2) % 3;
+    for (int mv = 0; mv < table.cells[v]; ++mv)
+      for (int mu = 0; mu < table.cells[u]; ++mu) {
+        int cell[3];
+        cell[a] = 0;
+        cell[u] = mu;
+        cell[v] = mv;
+        const std::size_t m = table.index(cell[0], cell[1], cell[2]);
+        if ((*own_marks.peek())[m] != 0) continue;
+        std::int64_t u0, u1, v0, v1;
+        span(u, mu, u0, u1);
+        span(v, mv, v0, v1);
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (std::int64_t jv = v0; jv <= v1; ++jv)
+          for (std::int64_t ju = u0; ju <= u1; ++ju) {
+            std::int64_t node[3];
+            node[a] = -1;
+            node[u] = ju;
+            node[v] = jv;
+            const float value = static_cast<float>(view(node[0], node[1], node[2]));
+            lo = std::min(lo, value);
+            hi = std::max(hi, value);
+          }
+        if (marches(lo, hi)) (*own_marks)[m] = 1;
+      }
   }
 }
 
@@ -419,9 +415,12 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
         // those of volume scenes.
         if (levels_alone && first.placement())
           enter_global_frame(first, p.iso.refinement != kExactRefinement, b.frame, grids.field[0]);
-        // Mixed scenes segment by segment (kernels/volume.hpp, scene_step):
-        // their hits are kept by the segment's owner, not by the hit's point.
-        if (!levels_alone && first.placement())
+        // Mixed scenes of disjoint blocks segment by segment
+        // (kernels/volume.hpp, scene_step): their hits are kept by the
+        // segment's owner, not by the hit's point. (Blocks that share their
+        // faces tile the domain with their boxes, and keep no ghost layer
+        // below them for the segments they would own: their own frames.)
+        if (!levels_alone && first.placement() && first.placement()->ownership == Ownership::disjoint)
           for (std::size_t k = 0; k < fields.size(); ++k) {
             const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
             enter_global_frame(view, true, b.frame, grids.field[k]);

@@ -18,6 +18,8 @@
 // so every block decides alike. Samples reach one step beyond the block's
 // box: bitwise images need step <= 1 voxel, one low ghost layer and two
 // high ones (the second also gives the gap cell central normals).
+// Scenes of the mixed-scene marcher (volumes, translucent slices, several
+// fields) go segment by segment instead: kernels/volume.hpp, scene_step.
 #pragma once
 
 #include <algorithm>

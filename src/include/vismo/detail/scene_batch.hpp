@@ -48,7 +48,8 @@ struct SceneBatch : RayBatch<N> {
   alignas(64) float integral_prev[4][kPadded];
   alignas(64) float shade_prev[kPadded];
   /// In a lattice march: 1 where the step's segment is this block's to
-  /// integrate (its midpoint in the block's half-open region), else 0.
+  /// integrate (the high corner of its bounding box in the block's
+  /// half-open region: kernels/volume.hpp, scene_step), else 0.
   alignas(64) float owned[kPadded];
 
   /// Set by the marcher before refilling (SceneParams::jitter).

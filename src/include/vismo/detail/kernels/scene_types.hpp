@@ -78,9 +78,9 @@ struct SceneParams {
   int slice_count = 0;
   SliceParams slice[kMaxTranslucentSlices];
   bool jitter = false;
-  /// The block has a GridPlacement and marches the global lattice
+  /// The block has a disjoint GridPlacement and marches the global lattice
   /// (global_frame.hpp; kernels/volume.hpp, scene_step): set per block by
-  /// the survey, for volume scenes.
+  /// the survey for every scene of a placed block this marcher draws.
   bool lattice = false;
   /// Values outside [volume_lo, volume_hi] have no extinction (the hull of
   /// the transfer function's visible values).
