@@ -264,16 +264,13 @@ inline void write_lane(const ::vismo::detail::RayBatch<N>& b, std::size_t i, con
 /// back into lane i (premultiplied); records the first hit's depth (moved
 /// by the hit correction if asked, unless t is already on the corrected
 /// surface) and normal.
-/// A lattice march shades only the hits its region holds, unless `owned`
-/// says the block decided the hit is its own already (a graze, whose
-/// owner is the block that checked it: resolve_lattice_near_miss).
 template <class O, class T, std::size_t N>
 inline void shade_hit(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso, ::vismo::detail::RayBatch<N>& b,
                       std::size_t i, float t, int k, ::vismo::detail::MarchCounters& counters,
-                      bool on_corrected_surface = false, bool owned = false) {
+                      bool on_corrected_surface = false) {
   using S = ::vismo::detail::ScalarLaneOps;
-  if (!owned && !::vismo::detail::owns_point(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
-                                             S::mul_add(t, b.dz[i], b.oz[i])))
+  if (!::vismo::detail::owns_point(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
+                                   S::mul_add(t, b.dz[i], b.oz[i])))
     return;  // another block's hit (a lattice march)
   float correction = 0.0f;
   const ::vismo::Vec3f normal =
@@ -604,51 +601,6 @@ inline void resolve_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::v
   }
 }
 
-/// A lattice march's near-miss margin in units of the checked cell's own
-/// bound of the correction: the trilinear gap at the sample nearest a
-/// graze exceeds the correction there where the dip lies a cell or two
-/// away, which the block-wide bound of other marches covers (at one cell
-/// bound, 3 of the 35,209 covered pixels of 128 spheres R/4, oblique view,
-/// 1024x512, were lost; at two, none). The vector step screens with this
-/// times the block's bound.
-constexpr float kLatticeNearMargin = 2.0f;
-
-/// The near-miss check of a lattice march's step (t_prev to t), decided
-/// from that step's two samples and the nodes around its first one alone,
-/// so that every decomposition of the grid takes it alike, whatever its
-/// blocks' bounds, macro cells and runs: the block whose region holds the
-/// first sample checks it (no other does), where that sample's cell holds
-/// a level between its corners (the cell is then in an active macro cell
-/// of every block holding it, so its runs march the step) and the samples
-/// turn away from the level within kLatticeNearMargin times the cell's own
-/// bound of the correction (cell_bound; the vector step's screen, from the
-/// block's bound over its active cells, is at least that). find_graze then
-/// searches the same window in every block (clipped to the domain only),
-/// and the graze is that block's to shade, wherever it lies: the window's
-/// corrected samples and normals read up to two voxels and the correction's
-/// stencil past the sample, three low and four high ghost layers.
-template <class O, class T, std::size_t N>
-inline void resolve_lattice_near_miss(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
-                                      ::vismo::detail::RayBatch<N>& b, std::size_t i,
-                                      ::vismo::detail::MarchCounters& counters) {
-  using S = ::vismo::detail::ScalarLaneOps;
-  const float t = b.t_prev[i], f = b.f_prev[i];
-  if (!(f == f)) return;  // t is its run's first sample: no step to check
-  const float x = S::mul_add(t, b.dx[i], b.ox[i]), y = S::mul_add(t, b.dy[i], b.oy[i]),
-              z = S::mul_add(t, b.dz[i], b.oz[i]);
-  if (!::vismo::detail::owns_point(g, x, y, z)) return;
-  const CellBound cell = cell_bound(g, x, y, z);
-  const float margin = kLatticeNearMargin * cell.correction;
-  for (int k = 0; k < iso.count; ++k) {
-    const float level = iso.level[k];
-    if (!(cell.lo <= level && level <= cell.hi) || !turns_away<S>(f, b.f[i], level, margin)) continue;
-    Graze graze;
-    if (!find_graze(g, level, margin, b, i, t, f, b.t[i], false, graze, counters)) continue;
-    shade_hit<O>(g, iso, b, i, graze.entry, k, counters, /*on_corrected_surface=*/true, /*owned=*/true);
-    return;
-  }
-}
-
 /// Handles the flagged lanes of a fixed-step march: refines and shades
 /// each crossing in ray order, then finishes the lane or moves it to its
 /// next run. Returns how many lanes finished. The common case, a lane that
@@ -674,10 +626,7 @@ inline std::size_t resolve_events(const ::vismo::detail::GridAccess<T>& g, const
     } else if (crossed > 0) {
       resolve_lane_crossings<O>(g, iso, b, i, counters);
     } else if (active.correction_bound > 0.0f && iso.quadratic_hits && b.a[i] < iso.opaque_threshold) {
-      if (g.lattice)
-        resolve_lattice_near_miss<O>(g, iso, b, i, counters);
-      else
-        resolve_near_miss<O>(g, iso, active.correction_bound, b, i, b.t_prev[i], b.f_prev[i], b.t[i], counters);
+      resolve_near_miss<O>(g, iso, active.correction_bound, b, i, b.t_prev[i], b.f_prev[i], b.t[i], counters);
     }
   }
   resolve_hit_list<O>(g, iso, b, single, counters);
@@ -770,7 +719,7 @@ class IsoSteps {
         sink_(sink),
         adaptive_(std::isfinite(active.max_difference[0]) && std::isfinite(active.max_difference[1]) &&
                   std::isfinite(active.max_difference[2]) && iso.count > 0),
-        near_(iso.quadratic_hits ? active.correction_bound * (active.lattice ? kLatticeNearMargin : 1.0f) : 0.0f) {}
+        near_(iso.quadratic_hits ? active.correction_bound : 0.0f) {}
 
   void start(::vismo::detail::RayBatch<N>&) const {}
   static constexpr std::uint64_t samples_per_lane_step() { return 1; }

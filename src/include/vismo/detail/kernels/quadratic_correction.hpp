@@ -8,13 +8,10 @@
 #define VISMO_KERNELS_QUADRATIC_CORRECTION_HPP_
 #endif
 
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/detail/kernels/kernel_namespace.hpp"
-#include "vismo/detail/lane_ops_scalar.hpp"
 #include "vismo/detail/macros.hpp"
 
 VISMO_KERNEL_BEGIN
@@ -119,56 +116,6 @@ VISMO_INLINE typename O::F quadratic_correction(const ::vismo::detail::GridAcces
                                                 typename O::F y, typename O::F z) {
   typename O::F unused[3];
   return correction_and_differences<O, false>(g, x, y, z, unused);
-}
-
-/// What a lattice march's near-miss check reads of the cell trilinear()
-/// samples at a point: the range of its 8 corners, and a bound of
-/// |quadratic_correction| inside it, 1/8 of the sum over axes of the
-/// largest |second difference| at its corners (at the grid's edge taken as
-/// quadratic_correction takes them). Nothing in it depends on where a
-/// block ends but the nodes it reads, the correction's 32: with the cell
-/// one low and two high ghost layers inside a block's region, every block
-/// that holds the point reads what the assembled grid reads.
-struct CellBound {
-  float lo = 0.0f, hi = 0.0f;
-  float correction = 0.0f;
-};
-
-template <class T>
-inline CellBound cell_bound(const ::vismo::detail::GridAccess<T>& g, float x, float y, float z) {
-  using S = ::vismo::detail::ScalarLaneOps;
-  const float p[3] = {x - g.node_offset[0], y - g.node_offset[1], z - g.node_offset[2]};
-  const std::int32_t stride[3] = {g.sx, g.sy, g.sz};
-  float cell[3];
-  std::int32_t index = 0;
-  for (int a = 0; a < 3; ++a) {
-    cell[a] = ::std::min(::std::max(::std::floor(p[a]), g.cell_lo[a]), g.cell_hi[a]);
-    index += static_cast<std::int32_t>(cell[a]) * stride[a];
-  }
-  float corner[8];
-  S::gather_corners(g, index, corner);
-  CellBound out{corner[0], corner[0], 0.0f};
-  for (float c : corner) out.lo = ::std::min(out.lo, c), out.hi = ::std::max(out.hi, c);
-  float largest[3] = {0.0f, 0.0f, 0.0f};
-  for (int a = 0; a < 3; ++a) {
-    if (!(g.cell_hi[a] - g.cell_lo[a] >= 1.0f)) continue;  // two nodes: no second difference
-    const bool low_edge = cell[a] == g.cell_lo[a], high_edge = cell[a] == g.cell_hi[a];
-    const std::int32_t before = index - (low_edge ? 0 : stride[a]), after = index + (high_edge ? 1 : 2) * stride[a];
-    const int bit_a = 1 << a, bit_b = 1 << ((a + 1) % 3), bit_c = 1 << ((a + 2) % 3);
-    for (int start : {0, bit_b, bit_c, bit_b | bit_c}) {
-      const float f0 = corner[start], f1 = corner[start | bit_a];
-      // As correction_and_differences: (f(i+1) - 2 f(i)) + f(i-1), the
-      // edge node taking its inward neighbour's.
-      const float at_0 = low_edge ? 0.0f : f1 - 2.0f * f0 + S::gather(g.corner[start], before);
-      const float at_1 = high_edge ? 0.0f : S::gather(g.corner[start], after) - 2.0f * f1 + f0;
-      const float d0 = low_edge ? at_1 : at_0, d1 = high_edge ? at_0 : at_1;
-      largest[a] = ::std::max(largest[a], ::std::max(::std::fabs(d0), ::std::fabs(d1)));
-    }
-  }
-  // The formula of quadratic_correction_bound, so that a block's bound over
-  // its active cells is at least this for each of them.
-  out.correction = 0.125f * (largest[0] + largest[1] + largest[2]);
-  return out;
 }
 
 VISMO_KERNEL_END
