@@ -267,44 +267,6 @@ TEST(DisjointDecomposition, LatticeMarchedIsosurfacesWithTwoHighGhostLayersMatch
     }
 }
 
-// Adaptive stepping on the lattice (iso_lattice_leap) leaps whole lattice
-// steps only where the field cannot come within the near-miss margin of a
-// level, so it skips only samples that would flag nothing: in every block of
-// every layout, and in the assembled grid, the image is fixed stepping's bit
-// for bit, colour and depth, opaque and translucent, with the near-miss
-// checks and without; and it takes fewer samples. (test_lattice_leaps
-// checks the guard itself, on rays made to graze within the margin.)
-TEST(DisjointDecomposition, LatticeLeapsRenderFixedSteppingsImageBitwise) {
-  std::uint64_t fixed_samples = 0, leaping_samples = 0;
-  for (const Centring c : kCentrings)
-    for (const Layout& l : layouts()) {
-      const DecomposedField f = make_field(l, c);
-      for (const bool translucent : {false, true})
-        for (const HitCorrection correction : {HitCorrection::quadratic, HitCorrection::none}) {
-          Scene s = vismo::testing::test_scene(translucent, kWidth, kHeight);
-          s.options.hit_correction = correction;
-          const std::string name = name_of(l, c) + (translucent ? " translucent" : " opaque") +
-                                   (correction == HitCorrection::none ? ", no near-miss checks" : "");
-          for (const auto& blocks : {f.blocks(), std::vector<AnyField>{f.reference()}}) {
-            s.options.stepping = Stepping::fixed;
-            const RenderResult fixed = render_local(blocks, s);
-            s.options.stepping = Stepping::adaptive;
-            const RenderResult leaping = render_local(blocks, s);
-            const auto bits = vismo::testing::compare_images(leaping.image, fixed.image);
-            EXPECT_TRUE(bits.bitwise()) << name << (blocks.size() == 1 ? " (assembled)" : "") << ": "
-                                        << bits.rgba_mismatches << " channels, " << bits.depth_mismatches
-                                        << " depths differ";
-            EXPECT_LE(leaping.stats.samples, fixed.stats.samples) << name;
-            fixed_samples += fixed.stats.samples;
-            leaping_samples += leaping.stats.samples;
-          }
-        }
-    }
-  // (Few: on these small grids rays enter active cells a voxel or two from
-  // a level, and the blobs' creases make the margin wide.)
-  EXPECT_LT(leaping_samples, fixed_samples) << leaping_samples << " samples leaping, " << fixed_samples << " fixed";
-}
-
 // The near-miss checks of HitCorrection::quadratic (the default) are not
 // yet the assembled grid's: their margin is each block's own bound of the
 // correction over its active cells, and a check needs the sample before

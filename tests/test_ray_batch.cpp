@@ -25,7 +25,7 @@ using vismo::detail::RayQueue;
 
 // Visiting order of RayBatch::for_each_field, for readable failure messages only.
 const char* const kFieldNames[] = {"ox", "oy", "oz", "dx",         "dy",    "dz", "t_exit", "pixel",
-                                   "t_end", "dt", "t_base", "t_stop", "t", "f", "step_index", "run_start", "state",
+                                   "t_end", "dt", "t_base", "t_stop", "t", "f", "step_index", "state",
                                    "r",  "g",  "b",  "a",          "depth", "nx", "ny",     "nz"};
 
 std::string field_name(std::size_t k) {

@@ -37,8 +37,6 @@ Dataset (../shared/specs/synthetic-spheres.md):
                   2, 16, 54, 128 spheres for P = 2 (default 1)
   --s X           radius factor, radius = s * 0.4 / K (default 1; paper: 1, 0.5, 0.25)
   --level X       isosurface level (default 1.0, the sphere surfaces)
-  --opacity X     isosurface opacity in (0, 1] (default 1: rays stop at the first hit;
-                  below 1 they go on and later hits blend front to back)
   --ownership M   shared | disjoint (default shared: neighbouring subdomains share
                   their face nodes; disjoint: each owns its nodes alone and keeps
                   --ghost layers filled from the analytic field, as finite-difference
@@ -135,7 +133,6 @@ struct Options {
   vismo::spheres::Params data;
   double level = 1.0;
   bool level_given = false;
-  float opacity = 1.0f;  // --opacity: of the isosurface scene's surface
   std::vector<std::pair<std::string, std::string>> slice_flags;  // parsed once --P is known
   vismo::spheres::SliceFlags slice;
   std::string view = "front";
@@ -268,7 +265,6 @@ Options parse(int argc, char** argv) {
     else if (flag == "--K") o.data.K = parse_number<int>(flag, value);
     else if (flag == "--s") o.data.s = parse_number<double>(flag, value);
     else if (flag == "--level") { o.level = parse_number<double>(flag, value); o.level_given = true; }
-    else if (flag == "--opacity") o.opacity = parse_number<float>(flag, value);
     else if (flag == "--slice" || flag == "--slice-plane" || flag == "--colormap" || flag == "--range")
       o.slice_flags.emplace_back(flag, value);
     else if (flag == "--ownership") {
@@ -315,7 +311,6 @@ Options parse(int argc, char** argv) {
     throw UsageError("--config: renders what the file says; --table1, --sweep and --accuracy do not go with it");
   if (!(o.tf_width > 0.0) || !std::isfinite(o.tf_width)) throw UsageError("--tf-width: must be positive");
   if (!(o.tf_opacity >= 0.0) || !std::isfinite(o.tf_opacity)) throw UsageError("--tf-opacity: must be >= 0");
-  if (!(o.opacity > 0.0f && o.opacity <= 1.0f)) throw UsageError("--opacity: must be in (0, 1]");
   if (o.scene != "isosurface" && (o.accuracy || o.table1 || o.composite_table))
     throw UsageError("--accuracy, --table1 and --composite-table measure the isosurface scene only");
   if (o.width <= 0 || o.height <= 0) throw UsageError("--width/--height: must be positive");
@@ -416,7 +411,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"png_level\": " << o.output_options.png_compression
     << ", \"composite\": " << json_string(o.composite_used) << ", \"scene\": " << json_string(scene_name(o))
     << ", \"ownership\": " << json_string(o.disjoint ? "disjoint" : "shared") << ", \"ghost\": " << o.ghost
-    << ", \"opacity\": " << o.opacity << ", \"slice_pixels\": " << st.slice_pixels << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
+    << ", \"slice_pixels\": " << st.slice_pixels << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
   if (o.scene != "isosurface")
     j << ", \"tf_centre\": " << tf_centre(o) << ", \"tf_width\": " << o.tf_width << ", \"tf_opacity\": " << o.tf_opacity;
   if (o.slice.plane) {
@@ -560,7 +555,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
     add_scene_elements(o, scene);
   } else {
     // A slice alone unless --level asks for the isosurface as well.
-    if (!o.slice.plane || o.level_given) scene.isosurfaces.push_back(vismo::Isosurface{o.level, {1.0f, 0.8f, 0.3f}, o.opacity});
+    if (!o.slice.plane || o.level_given) scene.isosurfaces.push_back(vismo::Isosurface{o.level});
     if (o.slice.plane) scene.slices.push_back(vismo::spheres::make_slice(o.slice));
   }
   scene.width = o.width;

@@ -39,26 +39,11 @@ if(TARGET synthetic_spheres)
       "volume_g1|1|640|1|--s 1.5 --view oblique --volume"
       "volume_g2|2|640|1|--s 1.5 --view oblique --volume"
       "slice_g1|1|0|0|--s 1.5 --view oblique --slice z=0.5")
-  # vismo_add_app_comparison(test launch script [-Dname=value...]): runs the
-  # cmake script (here) on the app, in one process or (launch mpi2) at 2 ranks.
-  function(vismo_add_app_comparison test launch script)
+  foreach(launch IN LISTS launches)
     set(launcher "")
     if(launch STREQUAL "mpi2")
       set(launcher "${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --allow-run-as-root")
     endif()
-    add_test(NAME ${test}
-             COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:synthetic_spheres> -DCOMPARE=$<TARGET_FILE:compare_ppm>
-                     "-DLAUNCH=${launcher}" ${ARGN} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/${test}
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/${script})
-    if(launch STREQUAL "mpi2")
-      set_tests_properties(${test} PROPERTIES PROCESSORS 2)
-    endif()
-    # As below: the app initialises MPI, whose leaks at exit are by design.
-    if(VISMO_SANITIZE AND TARGET vismo::mpi)
-      set_tests_properties(${test} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
-    endif()
-  endfunction()
-  foreach(launch IN LISTS launches)
     foreach(c IN LISTS layout_cases)
       string(REPLACE "|" ";" f "${c}")
       list(GET f 0 name)
@@ -66,26 +51,19 @@ if(TARGET synthetic_spheres)
       list(GET f 2 max_pixels)
       list(GET f 3 max_levels)
       list(GET f 4 args)
-      vismo_add_app_comparison(synthetic_spheres_layouts_${launch}_${name} ${launch} compare_layouts.cmake
-                               "-DARGS=${args}" -DGHOST=${ghost} -DMAX_PIXELS=${max_pixels} -DMAX_LEVELS=${max_levels})
-    endforeach()
-  endforeach()
-  # The lattice march's leaps (--stepping adaptive, the default) give fixed
-  # stepping's image bit for bit, with fewer samples.
-  set(stepping_cases
-      "opaque|"
-      "translucent|--opacity 0.5"
-      "small|--K 4 --s 0.25"
-      "small_translucent|--K 4 --s 0.25 --opacity 0.4"
-      "oblique|--view oblique"
-      "oblique_translucent|--view oblique --opacity 0.5")
-  foreach(launch IN LISTS launches)
-    foreach(c IN LISTS stepping_cases)
-      string(REPLACE "|" ";" f "${c}")
-      list(GET f 0 name)
-      list(GET f 1 args)
-      vismo_add_app_comparison(synthetic_spheres_lattice_leaps_${launch}_${name} ${launch} compare_stepping.cmake
-                               "-DARGS=${args}")
+      set(test synthetic_spheres_layouts_${launch}_${name})
+      add_test(NAME ${test}
+               COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:synthetic_spheres> -DCOMPARE=$<TARGET_FILE:compare_ppm>
+                       "-DLAUNCH=${launcher}" "-DARGS=${args}" -DGHOST=${ghost} -DMAX_PIXELS=${max_pixels}
+                       -DMAX_LEVELS=${max_levels} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/${test}
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_layouts.cmake)
+      if(launch STREQUAL "mpi2")
+        set_tests_properties(${test} PROPERTIES PROCESSORS 2)
+      endif()
+      # As below: the app initialises MPI, whose leaks at exit are by design.
+      if(VISMO_SANITIZE AND TARGET vismo::mpi)
+        set_tests_properties(${test} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+      endif()
     endforeach()
   endforeach()
   # The app initialises MPI when built with it, and OpenMPI leaks at exit

@@ -54,11 +54,6 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   /// A lattice march's index k of the latest sample, t = fl(k * dt)
   /// (global_frame.hpp); unused otherwise.
   alignas(64) float step_index[kPadded];
-  /// The start of the run of active cells being marched (refill and the
-  /// isosurface march's begin_next_run): a lattice march leaps from no
-  /// sample before it, where the field's bound over the active cells does
-  /// not hold.
-  alignas(64) float run_start[kPadded];
   alignas(64) std::int32_t state[kPadded];
   // --- what the ray has gathered: premultiplied colour, first hit ---
   alignas(64) float r[kPadded];
@@ -100,7 +95,7 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   template <class Visit>
   void for_each_field(Visit&& visit) {
     for_each_queued_field(visit, *this);
-    visit(t); visit(f); visit(step_index); visit(run_start); visit(state);
+    visit(t); visit(f); visit(step_index); visit(state);
     visit(r); visit(g); visit(b); visit(a); visit(depth); visit(nx); visit(ny); visit(nz);
   }
 
@@ -123,7 +118,6 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
       // A lattice march's first sample is the last lattice point at or
       // before the run's start (queue.t_start >= 0, dt > 0).
       step_index[i] = std::floor(queue.t_start[q + (i - s)] / this->dt[i]) - 1.0f;
-      run_start[i] = queue.t_start[q + (i - s)];
       f[i] = std::numeric_limits<float>::quiet_NaN();
       state[i] = kLaneLive;
       r[i] = g[i] = b[i] = a[i] = 0.0f;

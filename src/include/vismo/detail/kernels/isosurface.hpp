@@ -21,7 +21,6 @@
 #include "vismo/detail/kernels/march_types.hpp"
 #include "vismo/detail/kernels/exact_cell.hpp"
 #include "vismo/detail/kernels/hit_resolution.hpp"
-#include "vismo/detail/kernels/lattice_leap.hpp"
 #include "vismo/detail/kernels/trilinear.hpp"
 #include "vismo/detail/lane_ops_scalar.hpp"
 #include "vismo/detail/macros.hpp"
@@ -55,57 +54,6 @@ VISMO_INLINE typename O::M turns_away(typename O::F f_old, typename O::F f, type
   return O::mask_or(above, below);
 }
 
-/// A lattice march's adaptive stepping: the whole steps lane(s) i in
-/// `lanes`, at their sample f_old at t_old, may leap past their next lattice
-/// point k, landing on k + steps (t = fl((k + steps) * dt), as every block
-/// computes it). Where the field, changing by at most `slope` per unit t
-/// (the Lipschitz bound of the trilinear interpolant over the block's active
-/// cells: the leap starts and lands inside the run, b.run_start to t_end),
-/// cannot come within near_margin of a level from t_old to the landing,
-/// fixed stepping would flag neither a crossing nor a near miss at the
-/// points skipped or at the landing, whose sample the next step pairs with
-/// as fixed stepping would: the image is bitwise that of fixed steps. The
-/// gap loses a rounding allowance of the values (trilinear weights and
-/// differences, the level's subtraction) and of the sample positions (fma,
-/// the lattice product); the share of the reach a leap leaves covers the
-/// rounding of the lattice's t (an ulp of t per point).
-template <class O, class T, std::size_t N>
-VISMO_INLINE typename O::F iso_lattice_leap(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
-                                            const float (&max_difference)[3], float near_margin,
-                                            const ::vismo::detail::RayBatch<N>& b, std::size_t i, typename O::M lanes,
-                                            typename O::F f_old, typename O::F t_old, typename O::F k,
-                                            typename O::F dt, typename O::F t_end, typename O::F slope) {
-  using F = typename O::F;
-  constexpr float kShare = 0.99f;
-  const F zero = O::set(0.0f), rounding = O::set(LatticeLeap::kRounding);
-  const F f = O::select(lanes, f_old, zero);  // a fresh lane's NaN is not read
-  F gap = O::set(::std::numeric_limits<float>::infinity());
-  for (int l = 0; l < iso.count; ++l) {
-    const F level = O::set(iso.level[l]);
-    gap = O::min(gap, O::abs(f - level) - O::set(4.0f) * rounding * (O::abs(f) + O::abs(level)));
-  }
-  // Every sample lies within the block's cells, two further at most: a
-  // position's rounding is a few ulps of that and of the ray's origin.
-  float extent[3];
-  for (int a = 0; a < 3; ++a) extent[a] = 2.0f * (::std::fabs(g.node_offset[a]) + ::std::fabs(g.cell_hi[a]) + 2.0f);
-  const F position = O::mul_add(O::abs(O::load(b.ox + i)) + O::set(extent[0]), O::set(max_difference[0]),
-                                O::mul_add(O::abs(O::load(b.oy + i)) + O::set(extent[1]), O::set(max_difference[1]),
-                                           (O::abs(O::load(b.oz + i)) + O::set(extent[2])) * O::set(max_difference[2])));
-  gap = gap - O::set(near_margin) - rounding * position;
-  const F first = k * dt - t_old;
-  const typename O::M can = O::mask_and(O::mask_and(lanes, O::ge(t_old, O::load(b.run_start + i))),
-                                        O::gt(gap, slope * leap_needed<O>(first, dt, kShare)));
-  if (O::count_true(can) == 0) return zero;
-  const F steps = leap_steps<O>(can, reach_of<O>(gap, slope, leap_limit<O>(first, dt, kShare)), first, dt, kShare);
-  // The landing is the run's last lattice point at most (fl(L * dt) <=
-  // t_end; L one too many where the quotient rounds up), so that no point
-  // before it ends the run and the bound holds up to it.
-  const F safe_dt = O::select(can, dt, O::set(1.0f));
-  F last = O::floor(t_end / safe_dt);
-  last = O::select(O::gt(last * safe_dt, t_end), last - O::set(1.0f), last);
-  return O::max(zero, O::min(steps, last - k));
-}
-
 /// Advances every lane of the batch one step: samples the field at the new
 /// t (clamped to the exit, so the last sample sits on the block face) and
 /// lists the lanes with a crossing or at the end of their run in
@@ -120,13 +68,12 @@ VISMO_INLINE typename O::F iso_lattice_leap(const ::vismo::detail::GridAccess<T>
 /// near_margin of without crossing (a grazing ray: resolve_events checks
 /// the corrected interpolant there).
 ///
-/// With kLattice (a lattice march, global_frame.hpp) the lane's samples are
-/// the lattice points t = fl(k * dt) of its ray, k counted from its entry
-/// into the global domain, the last one at or after the run's end (not
-/// clamped to it: the step that straddles a block face is marched whole,
-/// from the same samples in every block), clamped only to t_stop, the ray's
-/// exit from the domain; with kAdaptive too, a lane leaps whole lattice
-/// steps where fixed stepping would flag nothing (iso_lattice_leap).
+/// With kLattice (a lattice march, global_frame.hpp; never adaptive) the
+/// lane's samples are the lattice points t = fl(k * dt) of its ray, k
+/// counted from its entry into the global domain, the last one at or after
+/// the run's end (not clamped to it: the step that straddles a block face
+/// is marched whole, from the same samples in every block), clamped only to
+/// t_stop, the ray's exit from the domain.
 template <class O, bool kAdaptive, bool kLattice, class T, std::size_t N>
 VISMO_INLINE std::size_t iso_step(const ::vismo::detail::GridAccess<T>& grid, const ::vismo::detail::IsoParams& iso,
                                   const float (&max_difference)[3], float near_margin,
@@ -146,16 +93,15 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::detail::GridAccess<T>& grid, co
     const F t_end = O::load(b.t_end + i);
     const F f_old = O::load(b.f + i);
     const F dx = O::load(b.dx + i), dy = O::load(b.dy + i), dz = O::load(b.dz + i);
-    // (Unused, and not computed, without kAdaptive.)
-    const F slope = O::mul_add(O::abs(dx), diff_x, O::mul_add(O::abs(dy), diff_y, O::abs(dz) * diff_z));
     F step = O::load(b.dt + i);
-    if (kAdaptive && !kLattice) {
+    if (kAdaptive) {
       // A fresh lane's NaN f_old is read as the first level (gap 0: a
       // fixed step, as NaN gives): min of a NaN raises FE_INVALID.
       // (x86's "not equal" is false for NaN; an ordered compare is the test.)
       const F f_known = O::select(O::ge(f_old, f_old), f_old, O::set(iso.level[0]));
       F gap = O::abs(f_known - O::set(iso.level[0]));
       for (int k = 1; k < iso.count; ++k) gap = O::min(gap, O::abs(f_known - O::set(iso.level[k])));
+      const F slope = O::mul_add(O::abs(dx), diff_x, O::mul_add(O::abs(dy), diff_y, O::abs(dz) * diff_z));
       // gap / slope, without dividing by a zero slope (FE_DIVBYZERO): inf
       // where the gap is positive, NaN (a fixed step) where it is not.
       const F zero = O::set(0.0f);
@@ -168,11 +114,7 @@ VISMO_INLINE std::size_t iso_step(const ::vismo::detail::GridAccess<T>& grid, co
     }
     F t_next, t;
     if (kLattice) {
-      F k = O::load(b.step_index + i) + O::set(1.0f);
-      if (kAdaptive) {
-        const M lanes = O::mask_and(O::ge(f_old, f_old), O::first_n(n - i));  // not a fresh lane, not padding
-        k = k + iso_lattice_leap<O>(g, iso, max_difference, near_margin, b, i, lanes, f_old, t_old, k, step, t_end, slope);
-      }
+      const F k = O::load(b.step_index + i) + O::set(1.0f);
       O::store(k, b.step_index + i);
       t_next = k * step;
       t = O::min(t_next, O::load(b.t_stop + i));
@@ -370,7 +312,6 @@ inline bool lane_next_run(const ::vismo::detail::ActiveGrid& active, const Batch
 template <std::size_t N>
 inline void begin_next_run(const ::vismo::detail::ActiveGrid& active, ::vismo::detail::RayBatch<N>& b, std::size_t i,
                            float run_start, float run_end, float restart) {
-  b.run_start[i] = run_start;
   if (active.lattice) {
     const float first = ::std::floor(run_start / b.dt[i]);
     b.t_end[i] = run_end;
@@ -785,11 +726,9 @@ class IsoSteps {
 
   std::size_t step(::vismo::detail::RayBatch<N>& b, ::vismo::detail::MarchCounters& counters) noexcept {
     if (iso_.refinement == ::vismo::detail::kExactRefinement) return exact_step<O>(grid_, active_, iso_, b, sink_, counters);
-    const float(&bound)[3] = active_.max_difference;
-    const std::size_t events = active_.lattice ? (adaptive_ ? iso_step<O, true, true>(grid_, iso_, bound, near_, b)
-                                                            : iso_step<O, false, true>(grid_, iso_, bound, near_, b))
-                               : adaptive_     ? iso_step<O, true, false>(grid_, iso_, bound, near_, b)
-                                               : iso_step<O, false, false>(grid_, iso_, bound, near_, b);
+    const std::size_t events = active_.lattice ? iso_step<O, false, true>(grid_, iso_, active_.max_difference, near_, b)
+                               : adaptive_     ? iso_step<O, true, false>(grid_, iso_, active_.max_difference, near_, b)
+                                               : iso_step<O, false, false>(grid_, iso_, active_.max_difference, near_, b);
     return events > 0 ? resolve_events<O>(grid_, active_, iso_, b, single_, sink_, counters) : 0;
   }
 

@@ -23,7 +23,6 @@
 #include "vismo/detail/block_table.hpp"
 #include "vismo/detail/kernels/isosurface.hpp"
 #include "vismo/detail/kernels/kernel_namespace.hpp"
-#include "vismo/detail/kernels/lattice_leap.hpp"
 #include "vismo/detail/kernels/scene_types.hpp"
 #include "vismo/detail/kernels/trilinear.hpp"
 #include "vismo/detail/kernels/volume_segment.hpp"
@@ -76,6 +75,19 @@ VISMO_INLINE typename O::F plane_distance(const ::vismo::detail::SliceParams& s,
   return O::mul_add(O::set(s.normal[0]), x, O::mul_add(O::set(s.normal[1]), y, O::mul_add(O::set(s.normal[2]), z, O::set(-s.offset))));
 }
 
+/// How far along t from a lane's sample `gap` (the sample's distance to
+/// what it must not reach) lasts at the rate `slope`: gap / slope, at most
+/// `limit` (also for a flat field), 0 for no gap; without dividing by zero
+/// or overflowing (the quotient is taken only where it is below `limit`).
+template <class O>
+VISMO_INLINE typename O::F reach_of(typename O::F gap, typename O::F slope, typename O::F limit) {
+  const typename O::F zero = O::set(0.0f);
+  const typename O::M positive = O::gt(gap, zero);
+  const typename O::M within = O::mask_and(positive, O::lt(gap, slope * limit));
+  const typename O::F quotient = gap / O::select(within, slope, O::set(1.0f));
+  return O::select(within, quotient, O::select(positive, limit, zero));
+}
+
 /// Adaptive stepping of a mixed scene, kept on the sampling lattice: from
 /// its sample at t0, a lane in `leaps` goes on past t_next (its next
 /// lattice point) by as many whole steps dt as stay within 3/4 of the reach
@@ -94,13 +106,17 @@ VISMO_INLINE typename O::F plane_distance(const ::vismo::detail::SliceParams& s,
 /// lattice index, a lane in its own frame takes them as additions of dt
 /// (leap_on_lattice below).
 template <class O, std::size_t N>
-VISMO_INLINE typename O::F scene_leap_steps(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
+VISMO_INLINE typename O::F leap_steps(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
                                            std::size_t i, typename O::M leaps, typename O::F t0,
                                            typename O::F t_next, typename O::F dt, typename O::F x0,
                                            typename O::F y0, typename O::F z0, typename O::F dx,
                                            typename O::F dy, typename O::F dz) {
   using F = typename O::F;
-  constexpr float kRounding = LatticeLeap::kRounding;  // (a leap's additions: at most LatticeLeap::kMostSteps)
+  constexpr float kRounding = 1.0f / (1 << 20);
+  constexpr float kMostSteps = 32.0f;  // the additions a leap may take, per step
+  // The share of the reach a leap may take: the rest is a margin for the
+  // rounding of the sample positions and values.
+  constexpr float kShare = 0.75f;
   const F ax = O::abs(dx), ay = O::abs(dy), az = O::abs(dz);
   const auto slope = [&](int field) {
     const float(&g)[3] = p.max_difference[field];
@@ -117,7 +133,7 @@ VISMO_INLINE typename O::F scene_leap_steps(const ::vismo::detail::SceneParams& 
   int constraints = 0;
   // The reach one step more than t_next needs: lanes short of it on any
   // constraint take the fixed step, found with no division.
-  const F needed = leap_needed<O>(t_next - t0, dt);
+  const F needed = O::set(1.0f / kShare) * ((t_next - t0) + dt);
   typename O::M can = leaps;
   const auto add = [&](F g, F r) {
     gap[constraints] = g;
@@ -143,10 +159,14 @@ VISMO_INLINE typename O::F scene_leap_steps(const ::vismo::detail::SceneParams& 
   }
   if (O::count_true(can) == 0) return O::set(0.0f);
   // Past the longest leap's reach, reach makes no difference.
-  const F limit = leap_limit<O>(t_next - t0, dt);
+  const F limit = O::set(1.0f / kShare) * ((t_next - t0) + O::set(kMostSteps) * dt);
   F reach = limit;
   for (int c = 0; c < constraints; ++c) reach = O::min(reach, reach_of<O>(gap[c], rate[c], limit));
-  return leap_steps<O>(can, reach, t_next - t0, dt);
+  // Whole steps past t_next that stay within kShare of the reach. (Lanes
+  // outside `can`, padding among them, may hold dt = 0: not divided by.)
+  const F room = (O::set(kShare) * reach - (t_next - t0)) / O::select(can, dt, O::set(1.0f));
+  return O::select(O::mask_and(can, O::gt(room, O::set(1.0f))), O::floor(O::min(room, O::set(kMostSteps))),
+                   O::set(0.0f));
 }
 
 /// leap_on_lattice of a lane marching its own frame: past t_next by the
@@ -158,7 +178,7 @@ VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p
                                            typename O::F y0, typename O::F z0, typename O::F dx,
                                            typename O::F dy, typename O::F dz) {
   using F = typename O::F;
-  const F steps = scene_leap_steps<O>(p, b, i, leaps, t0, t_next, dt, x0, y0, z0, dx, dy, dz);
+  const F steps = leap_steps<O>(p, b, i, leaps, t0, t_next, dt, x0, y0, z0, dx, dy, dz);
   F t = t_next;
   for (F taken = O::set(0.0f);; taken = taken + O::set(1.0f)) {
     const typename O::M more = O::lt(taken, steps);
@@ -219,7 +239,7 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
       F k = O::load(b.step_index + i) + O::set(1.0f);
       if (p.adaptive) {
         const M leaps = O::mask_and(sampled, O::first_n(n - i));
-        k = k + scene_leap_steps<O>(p, b, i, leaps, t0, at(k), dt, O::mul_add(t0, dx, ox), O::mul_add(t0, dy, oy),
+        k = k + leap_steps<O>(p, b, i, leaps, t0, at(k), dt, O::mul_add(t0, dx, ox), O::mul_add(t0, dy, oy),
                               O::mul_add(t0, dz, oz), dx, dy, dz);
       }
       O::store(k, b.step_index + i);
