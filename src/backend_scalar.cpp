@@ -16,6 +16,7 @@ const BackendOps& scalar_backend_ops() {
       &survey_rows_float,
       &box_differences_float,
       &setup_row_rays,
+      &setup_lattice_rows,
       &next_active_runs,
       kernels::sample_points<ScalarLaneOps, float>,
       kernels::sample_points<ScalarLaneOps, double>,

@@ -41,10 +41,12 @@ struct BackendOps {
   SurveyRowsFloat survey_rows;
   BoxDifferencesFloat box_differences;
 
-  /// Ray queue: a tile row's ray set-up (setup_row_rays) and the batched
-  /// traversal of the active macro cells (next_active_runs), which the
-  /// marchers also use through ActiveGrid::search_runs.
+  /// Ray queue: a tile row's ray set-up (setup_row_rays; setup_lattice_rows
+  /// for blocks in their global frame) and the batched traversal of the
+  /// active macro cells (next_active_runs), which the marchers also use
+  /// through ActiveGrid::search_runs.
   RowRaySetup row_ray_setup;
+  LatticeRowSetup lattice_row_setup;
   ActiveRunSearch active_run_search;
 
   /// Opaque slices: kernels::sample_points over the backend's lane ops.

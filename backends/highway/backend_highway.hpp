@@ -14,6 +14,7 @@ const BackendOps& highway_backend_ops();
 // Defined in ray_setup.cc, active_runs.cc, survey_row.cc and
 // scene_marcher_highway.cc, for highway_backend_ops() alone.
 RowRaySetup highway_row_ray_setup();
+LatticeRowSetup highway_lattice_row_setup();
 ActiveRunSearch highway_active_run_search();
 SurveyRowsFloat highway_survey_rows();
 BoxDifferencesFloat highway_box_differences();

@@ -1,7 +1,7 @@
 // The ray queue's per-row set-up (camera rays, slab tests, index-space
 // start) over Highway vectors of doubles, one target per CPU family and
 // dispatched at run time. Every operation is the reference's
-// (setup_row_rays) in the same order, without fused multiply-adds, and
+// (setup_row_rays, setup_lattice_rows) in the same order, without fused multiply-adds, and
 // IEEE division, square root and conversion round alike in both: the two
 // agree bit for bit.
 #include <cstddef>
@@ -22,6 +22,92 @@ namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
 
+using D = hn::ScalableTag<double>;
+using DF = hn::Rebind<float, D>;
+using DI = hn::Rebind<std::int32_t, D>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+
+// What Camera::ray computes per pixel of image row y, with its per-image
+// terms hoisted (perspective rays: they all start at the eye).
+struct RowCamera {
+  RowCamera(const Camera& camera, int width, int height, int y)
+      : w(width), half_height(camera.half_height()), aspect(w / height),
+        v((1.0 - 2.0 * (y + 0.5) / height) * half_height), forward(camera.forward()), right(camera.right()),
+        up(camera.up()), eye(camera.eye()) {}
+  double w, half_height, aspect, v;
+  Vec3d forward, right, up, eye;
+};
+
+// The unit directions of the rays through pixels x[0, Lanes(d)) of the row.
+HWY_INLINE void camera_directions(D d, const RowCamera& c, const std::int32_t* x, V dir[3]) {
+  const V px = hn::Add(hn::PromoteTo(d, hn::LoadU(DI(), x)), hn::Set(d, 0.5));
+  const V u = hn::Mul(hn::Mul(hn::Sub(hn::Div(hn::Mul(hn::Set(d, 2.0), px), hn::Set(d, c.w)), hn::Set(d, 1.0)),
+                              hn::Set(d, c.half_height)),
+                      hn::Set(d, c.aspect));
+  // forward + right * u + up * v, added in that order (as Vec3d does).
+  const V v = hn::Set(d, c.v);
+  for (int a = 0; a < 3; ++a)
+    dir[a] = hn::Add(hn::Add(hn::Set(d, c.forward[a]), hn::Mul(hn::Set(d, c.right[a]), u)),
+                     hn::Mul(hn::Set(d, c.up[a]), v));
+  const V len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(dir[0], dir[0]), hn::Mul(dir[1], dir[1])), hn::Mul(dir[2], dir[2])));
+  for (int a = 0; a < 3; ++a) dir[a] = hn::Div(dir[a], len);
+}
+
+// intersect_box per lane: the lanes that hit, and their [t_near, t_far].
+// Axes in order; a zero component tests the slab instead.
+HWY_INLINE M slab_test(D d, const Vec3d& eye, const V dir[3], const Box3& box, V& t_near, V& t_far) {
+  const V zero = hn::Zero(d);
+  t_near = zero;
+  t_far = hn::Set(d, std::numeric_limits<double>::infinity());
+  M outside = hn::FirstN(d, 0);
+  for (int a = 0; a < 3; ++a) {
+    const V o = hn::Set(d, eye[a]);
+    const V lo = hn::Set(d, box.lo[a]), hi = hn::Set(d, box.hi[a]);
+    const M parallel = hn::Eq(dir[a], zero);
+    outside = hn::Or(outside, hn::And(parallel, hn::Or(hn::Lt(o, lo), hn::Gt(o, hi))));
+    // Parallel lanes divide by 1, not 0 (no FE_DIVBYZERO); their times are not used.
+    const V divisor = hn::IfThenElse(parallel, hn::Set(d, 1.0), dir[a]);
+    const V ta = hn::Div(hn::Sub(lo, o), divisor), tb = hn::Div(hn::Sub(hi, o), divisor);
+    const M swapped = hn::Gt(ta, tb);
+    const V t_lo = hn::IfThenElse(swapped, tb, ta), t_hi = hn::IfThenElse(swapped, ta, tb);
+    // std::max(t_near, t_lo) and std::min(t_far, t_hi), NaN cases included.
+    t_near = hn::IfThenElse(hn::AndNot(parallel, hn::Lt(t_near, t_lo)), t_lo, t_near);
+    t_far = hn::IfThenElse(hn::AndNot(parallel, hn::Lt(t_hi, t_far)), t_hi, t_far);
+  }
+  return hn::AndNot(outside, hn::Le(t_near, t_far));
+}
+
+// Converts to float the lanes that hit and 0 for the others (the reference
+// leaves them unset): their values may lie beyond float's range, whose
+// conversion would overflow.
+HWY_INLINE hn::Vec<DF> hit_lanes_to_float(M hit, V value) { return hn::DemoteTo(DF(), hn::IfThenElseZero(hit, value)); }
+
+// (eye + dir * t - origin) * inv_spacing along one axis, in float.
+HWY_INLINE hn::Vec<DF> index_point(D d, M hit, double eye, V dir, V t, double origin, V inv_spacing) {
+  return hit_lanes_to_float(hit, hn::Mul(hn::Sub(hn::Add(hn::Set(d, eye), hn::Mul(dir, t)), hn::Set(d, origin)),
+                                         inv_spacing));
+}
+
+// Stores the index-space directions (dir * inv_spacing) of rays [k, k +
+// Lanes(d)) and their world step, step_voxels / |index direction|.
+HWY_INLINE void store_index_steps(D d, const V dir[3], const V inv_spacing[3], float step_voxels, std::size_t k,
+                                  RowRays& rows) {
+  float* dir_out[3] = {rows.dx, rows.dy, rows.dz};
+  V index_dir[3];
+  for (int a = 0; a < 3; ++a) {
+    index_dir[a] = hn::Mul(dir[a], inv_spacing[a]);
+    hn::StoreU(hn::DemoteTo(DF(), index_dir[a]), DF(), dir_out[a] + k);
+  }
+  const V index_len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(index_dir[0], index_dir[0]), hn::Mul(index_dir[1], index_dir[1])),
+                                       hn::Mul(index_dir[2], index_dir[2])));
+  hn::StoreU(hn::DemoteTo(DF(), hn::Div(hn::Set(d, static_cast<double>(step_voxels)), index_len)), DF(), rows.dt + k);
+}
+
+HWY_INLINE void load_inv_spacing(D d, const Vec3d& spacing, V inv_spacing[3]) {
+  for (int a = 0; a < 3; ++a) inv_spacing[a] = hn::Set(d, 1.0 / spacing[a]);
+}
+
 void setup_row_rays_simd(const Camera& camera, int width, int height, const BlockFrame& block, float step_voxels,
                          int y, std::size_t count, RowRays& rows) {
   if (camera.projection() != Projection::perspective) {
@@ -29,77 +115,63 @@ void setup_row_rays_simd(const Camera& camera, int width, int height, const Bloc
     setup_row_rays(camera, width, height, block, step_voxels, y, count, rows);
     return;
   }
-  const hn::ScalableTag<double> d;
-  const hn::Rebind<float, decltype(d)> df;
-  const hn::Rebind<std::int32_t, decltype(d)> di;
-  const std::size_t lanes = hn::Lanes(d);
-  using V = hn::Vec<decltype(d)>;
-
-  // What Camera::ray computes per pixel, with its per-image terms hoisted.
-  const double w = width, h = height;
-  const double aspect = w / h;
-  const double half_height = camera.half_height();
-  const double py = y + 0.5;
-  const double v_scalar = (1.0 - 2.0 * py / h) * half_height;
-  const Vec3d forward = camera.forward(), right = camera.right(), up = camera.up(), eye = camera.eye();
-  // forward + up * v per axis: the same additions as forward + right * u + up * v
-  // only if done in that order, so up * v is kept separate.
-  const V v = hn::Set(d, v_scalar);
-  const V two = hn::Set(d, 2.0), one = hn::Set(d, 1.0), half = hn::Set(d, 0.5);
-  const V vw = hn::Set(d, w), vhh = hn::Set(d, half_height), vaspect = hn::Set(d, aspect);
-  const V zero = hn::Zero(d), inf = hn::Set(d, std::numeric_limits<double>::infinity());
-  const V step = hn::Set(d, static_cast<double>(step_voxels));
-  const V inv_spacing[3] = {hn::Set(d, 1.0 / block.spacing.x), hn::Set(d, 1.0 / block.spacing.y),
-                            hn::Set(d, 1.0 / block.spacing.z)};
-
-  for (std::size_t k = 0; k < count; k += lanes) {
-    const V px = hn::Add(hn::PromoteTo(d, hn::LoadU(di, rows.x + k)), half);
-    const V u = hn::Mul(hn::Mul(hn::Sub(hn::Div(hn::Mul(two, px), vw), one), vhh), vaspect);
-    V dir[3];
-    for (int a = 0; a < 3; ++a)
-      dir[a] = hn::Add(hn::Add(hn::Set(d, forward[a]), hn::Mul(hn::Set(d, right[a]), u)),
-                       hn::Mul(hn::Set(d, up[a]), v));
-    const V len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(dir[0], dir[0]), hn::Mul(dir[1], dir[1])), hn::Mul(dir[2], dir[2])));
-    for (int a = 0; a < 3; ++a) dir[a] = hn::Div(dir[a], len);
-
-    // intersect_box: axes in order; a zero component tests the slab instead.
-    V t_near = zero, t_far = inf;
-    auto outside = hn::FirstN(d, 0);
-    for (int a = 0; a < 3; ++a) {
-      const V o = hn::Set(d, eye[a]);
-      const V lo = hn::Set(d, block.box.lo[a]), hi = hn::Set(d, block.box.hi[a]);
-      const auto parallel = hn::Eq(dir[a], zero);
-      outside = hn::Or(outside, hn::And(parallel, hn::Or(hn::Lt(o, lo), hn::Gt(o, hi))));
-      // Parallel lanes divide by 1, not 0 (no FE_DIVBYZERO); their times are not used.
-      const V divisor = hn::IfThenElse(parallel, hn::Set(d, 1.0), dir[a]);
-      const V ta = hn::Div(hn::Sub(lo, o), divisor), tb = hn::Div(hn::Sub(hi, o), divisor);
-      const auto swapped = hn::Gt(ta, tb);
-      const V t_lo = hn::IfThenElse(swapped, tb, ta), t_hi = hn::IfThenElse(swapped, ta, tb);
-      // std::max(t_near, t_lo) and std::min(t_far, t_hi), NaN cases included.
-      t_near = hn::IfThenElse(hn::AndNot(parallel, hn::Lt(t_near, t_lo)), t_lo, t_near);
-      t_far = hn::IfThenElse(hn::AndNot(parallel, hn::Lt(t_hi, t_far)), t_hi, t_far);
-    }
-    const auto hit = hn::AndNot(outside, hn::Le(t_near, t_far));
-    hn::StoreU(hn::DemoteTo(di, hn::IfThenElseZero(hit, one)), di, rows.hit + k);
+  const D d;
+  const RowCamera row(camera, width, height, y);
+  V inv_spacing[3];
+  load_inv_spacing(d, block.spacing, inv_spacing);
+  float* entry_out[3] = {rows.ox, rows.oy, rows.oz};
+  for (std::size_t k = 0; k < count; k += hn::Lanes(d)) {
+    V dir[3], t_near, t_far;
+    camera_directions(d, row, rows.x + k, dir);
+    const M hit = slab_test(d, row.eye, dir, block.box, t_near, t_far);
+    hn::StoreU(hn::DemoteTo(DI(), hn::IfThenElseZero(hit, hn::Set(d, 1.0))), DI(), rows.hit + k);
     hn::StoreU(t_near, d, rows.t_enter + k);
+    for (int a = 0; a < 3; ++a)
+      hn::StoreU(index_point(d, hit, row.eye[a], dir[a], t_near, block.origin[a], inv_spacing[a]), DF(),
+                 entry_out[a] + k);
+    hn::StoreU(hit_lanes_to_float(hit, hn::Sub(t_far, t_near)), DF(), rows.t_exit + k);
+    store_index_steps(d, dir, inv_spacing, step_voxels, k, rows);
+  }
+}
 
-    float* entry_out[3] = {rows.ox, rows.oy, rows.oz};
-    float* dir_out[3] = {rows.dx, rows.dy, rows.dz};
-    V index_dir[3];
+// setup_lattice_rows over vectors: the same rays and slab tests, against
+// the block's box and the domain.
+void setup_lattice_rows_simd(const Camera& camera, int width, int height, const BlockFrame& block,
+                             float step_voxels, int y, std::size_t count, RowRays& rows, LatticeRows& lattice) {
+  if (camera.projection() != Projection::perspective) {
+    setup_lattice_rows(camera, width, height, block, step_voxels, y, count, rows, lattice);
+    return;
+  }
+  const D d;
+  const DF df;
+  const RowCamera row(camera, width, height, y);
+  V inv_spacing[3];
+  load_inv_spacing(d, block.spacing, inv_spacing);
+  float* block_out[3] = {rows.ox, rows.oy, rows.oz};
+  float* global_out[3] = {lattice.ox, lattice.oy, lattice.oz};
+  for (std::size_t k = 0; k < count; k += hn::Lanes(d)) {
+    V dir[3], t0, t1, g0, g1;
+    camera_directions(d, row, rows.x + k, dir);
+    // Both tests on every lane (the reference skips the domain's after a
+    // miss; the hit lanes are the same).
+    const M in_box = slab_test(d, row.eye, dir, block.box, t0, t1);
+    const M hit = hn::And(in_box, slab_test(d, row.eye, dir, block.domain, g0, g1));
+    hn::StoreU(hn::DemoteTo(DI(), hn::IfThenElseZero(hit, hn::Set(d, 1.0))), DI(), rows.hit + k);
+    hn::StoreU(g0, d, rows.t_enter + k);
     for (int a = 0; a < 3; ++a) {
-      // Lanes that miss the box keep 0 (the reference leaves them unset): their
-      // entry may lie beyond float's range, whose conversion would overflow.
-      const V entry = hn::IfThenElseZero(
-          hit, hn::Mul(hn::Sub(hn::Add(hn::Set(d, eye[a]), hn::Mul(dir[a], t_near)), hn::Set(d, block.origin[a])),
-                       inv_spacing[a]));
-      index_dir[a] = hn::Mul(dir[a], inv_spacing[a]);
-      hn::StoreU(hn::DemoteTo(df, entry), df, entry_out[a] + k);
-      hn::StoreU(hn::DemoteTo(df, index_dir[a]), df, dir_out[a] + k);
+      const hn::Vec<DF> o = index_point(d, hit, row.eye[a], dir[a], g0, block.domain.lo[a], inv_spacing[a]);
+      hn::StoreU(o, df, global_out[a] + k);
+      hn::StoreU(hn::Sub(o, hn::Set(df, static_cast<float>(block.node_offset[a]))), df, block_out[a] + k);
     }
-    hn::StoreU(hn::DemoteTo(df, hn::IfThenElseZero(hit, hn::Sub(t_far, t_near))), df, rows.t_exit + k);
-    const V index_len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(index_dir[0], index_dir[0]), hn::Mul(index_dir[1], index_dir[1])),
-                                         hn::Mul(index_dir[2], index_dir[2])));
-    hn::StoreU(hn::DemoteTo(df, hn::Div(step, index_len)), df, rows.dt + k);
+    const hn::Vec<DF> stop = hit_lanes_to_float(hit, hn::Sub(g1, g0));
+    const hn::Vec<DF> exit = hit_lanes_to_float(hit, hn::Sub(t1, g0));
+    // std::min(exit, stop) and std::max(0.0, t0 - g0), NaN cases included.
+    hn::StoreU(hn::IfThenElse(hn::Lt(stop, exit), stop, exit), df, rows.t_exit + k);
+    hn::StoreU(stop, df, lattice.t_stop + k);
+    const V t_in = hn::Sub(t0, g0);
+    hn::StoreU(hit_lanes_to_float(hit, hn::IfThenElse(hn::Lt(hn::Zero(d), t_in), t_in, hn::Zero(d))), df,
+               lattice.t_in + k);
+    store_index_steps(d, dir, inv_spacing, step_voxels, k, rows);
   }
 }
 
@@ -111,6 +183,7 @@ HWY_AFTER_NAMESPACE();
 namespace vismo::detail {
 
 HWY_EXPORT(setup_row_rays_simd);
+HWY_EXPORT(setup_lattice_rows_simd);
 
 namespace {
 
@@ -121,9 +194,15 @@ void dispatch_setup_row_rays(const Camera& camera, int width, int height, const 
   HWY_DYNAMIC_DISPATCH(setup_row_rays_simd)(camera, width, height, block, step_voxels, y, count, rows);
 }
 
+void dispatch_setup_lattice_rows(const Camera& camera, int width, int height, const BlockFrame& block,
+                                 float step_voxels, int y, std::size_t count, RowRays& rows, LatticeRows& lattice) {
+  HWY_DYNAMIC_DISPATCH(setup_lattice_rows_simd)(camera, width, height, block, step_voxels, y, count, rows, lattice);
+}
+
 }  // namespace
 
 RowRaySetup highway_row_ray_setup() { return &dispatch_setup_row_rays; }
+LatticeRowSetup highway_lattice_row_setup() { return &dispatch_setup_lattice_rows; }
 
 }  // namespace vismo::detail
 #endif  // HWY_ONCE

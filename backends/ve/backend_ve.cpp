@@ -28,6 +28,7 @@ const BackendOps& ve_backend_ops() {
       &survey_rows_float,
       &box_differences_float,
       &setup_row_rays,
+      &setup_lattice_rows,
       &next_active_runs,
       kernels::sample_points<ve::VeLaneOps, float>,
       kernels::sample_points<ve::VeLaneOps, double>,

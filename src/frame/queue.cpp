@@ -173,8 +173,8 @@ bool queue_tile(const FramePlan& plan, const PreparedBlock& block, const CellFoo
   if (!fill_tile_bounds(footprints, tile, rect, tile_bounds, near)) return false;
   const Scene& scene = plan.scene;
   build_ray_queue(plan.camera, scene.width, scene.height, rect, block.frame, block.active, plan.step, &near,
-                  opacity, scene.options.opaque_threshold, queue, plan.backend->row_ray_setup, clip_depth,
-                  first_pixel);
+                  opacity, scene.options.opaque_threshold, queue, plan.backend->row_ray_setup,
+                  plan.backend->lattice_row_setup, clip_depth, first_pixel);
   return true;
 }
 

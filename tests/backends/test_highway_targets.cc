@@ -191,46 +191,137 @@ TEST_P(HighwayTargets, EveryModeMatchesScalar) {
   }
 }
 
-// The library's SIMD ray-queue set-up gives the reference's bits on every
-// target, for every camera kind: axis-aligned views (odd sizes put a pixel
-// centre on the axis, so direction components are exactly zero), a camera
-// inside the box, boxes far from the origin, orthographic rays.
-TEST_P(HighwayTargets, RowRaySetupEqualsReferenceBitForBit) {
-  struct View {
-    Camera camera;
-    Box3 box;
-    int width, height;
-  };
+// Camera views for the ray set-up tests: axis-aligned views (odd sizes put
+// a pixel centre on the axis, so direction components are exactly zero), a
+// camera inside the box, boxes far from the origin, orthographic rays; the
+// images reach past the boxes, so some rays miss.
+struct SetupView {
+  Camera camera;
+  Box3 box;
+  int width, height;
+};
+
+std::vector<SetupView> setup_views() {
   const Box3 unit{{0, 0, 0}, {1, 1, 1}};
   const Box3 far_box{{1e6, -3e5, 2e4}, {1e6 + 2, -3e5 + 1, 2e4 + 1}};
-  const View views[] = {
+  return {
       {Camera::perspective({1, 0.5, 2.9}, {1, 0.5, 0.5}, {0, 1, 0}, 30.0), Box3{{0, 0, 0}, {2, 1, 1}}, 2048, 1024},
       {Camera::perspective({0.5, 0.5, 3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 40.0), unit, 65, 33},
       {Camera::perspective({2.1, 1.7, 2.3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 30.0), unit, 97, 61},
       {Camera::perspective({0.37, 0.41, 0.52}, {0.5, 0.5, 0.5}, {0, 1, 0}, 60.0), unit, 80, 40},
       {Camera::perspective({1e6 + 1, -3e5 + 0.5, 2e4 + 5}, {1e6 + 1, -3e5 + 0.5, 2e4}, {0, 1, 0}, 30.0), far_box, 129, 65},
+      {Camera::perspective({-40.0, 31.0, 57.0}, {0.5, 0.5, 0.5}, {0, 1, 0}, 2.0), unit, 101, 51},
       {Camera::orthographic({0.5, 0.5, 3}, {0.5, 0.5, 0.5}, {0, 1, 0}, 1.5), unit, 33, 17},
   };
-  const RowRaySetup simd = highway().row_ray_setup;
-  for (const View& view : views) {
-    const BlockFrame frame{view.box, view.box.lo, {(view.box.hi.x - view.box.lo.x) / 239, 1.0 / 239, 1.0 / 239}};
-    for (int y = 0; y < view.height; ++y)
-      for (int x0 = 0; x0 < view.width; x0 += static_cast<int>(RowRays::kMax)) {
-        const std::size_t count = std::min<std::size_t>(RowRays::kMax, static_cast<std::size_t>(view.width - x0));
-        RowRays ref{}, got{};
-        for (std::size_t k = 0; k < count; ++k) ref.x[k] = got.x[k] = x0 + static_cast<int>(k);
-        setup_row_rays(view.camera, view.width, view.height, frame, 1.0f, y, count, ref);
-        simd(view.camera, view.width, view.height, frame, 1.0f, y, count, got);
-        for (std::size_t k = 0; k < count; ++k) {
-          ASSERT_EQ(got.hit[k], ref.hit[k]) << "pixel " << ref.x[k] << ", " << y;
-          if (ref.hit[k] == 0) continue;
-          const float got_f[] = {got.ox[k], got.oy[k], got.oz[k], got.dx[k], got.dy[k], got.dz[k], got.t_exit[k], got.dt[k]};
-          const float ref_f[] = {ref.ox[k], ref.oy[k], ref.oz[k], ref.dx[k], ref.dy[k], ref.dz[k], ref.t_exit[k], ref.dt[k]};
-          ASSERT_EQ(std::memcmp(got_f, ref_f, sizeof(ref_f)), 0) << "pixel " << ref.x[k] << ", " << y;
-          ASSERT_EQ(std::memcmp(&got.t_enter[k], &ref.t_enter[k], sizeof(double)), 0);
-        }
-      }
+}
+
+// Every output of the rays that hit, bit for bit (the others are unset).
+void expect_same_rows(const RowRays& ref, const RowRays& got, std::size_t count, int y) {
+  for (std::size_t k = 0; k < count; ++k) {
+    ASSERT_EQ(got.hit[k], ref.hit[k]) << "pixel " << ref.x[k] << ", " << y;
+    if (ref.hit[k] == 0) continue;
+    const float got_f[] = {got.ox[k], got.oy[k], got.oz[k], got.dx[k], got.dy[k], got.dz[k], got.t_exit[k], got.dt[k]};
+    const float ref_f[] = {ref.ox[k], ref.oy[k], ref.oz[k], ref.dx[k], ref.dy[k], ref.dz[k], ref.t_exit[k], ref.dt[k]};
+    ASSERT_EQ(std::memcmp(got_f, ref_f, sizeof(ref_f)), 0) << "pixel " << ref.x[k] << ", " << y;
+    ASSERT_EQ(std::memcmp(&got.t_enter[k], &ref.t_enter[k], sizeof(double)), 0) << "pixel " << ref.x[k] << ", " << y;
   }
+}
+
+// Runs `check(y, x0, count)` over the rows of `view` (every `row_step`-th)
+// in chunks of at most RowRays::kMax pixels.
+template <class Check>
+void for_each_row_chunk(const SetupView& view, int row_step, const Check& check) {
+  for (int y = 0; y < view.height; y += row_step)
+    for (int x0 = 0; x0 < view.width; x0 += static_cast<int>(RowRays::kMax))
+      check(y, x0, std::min<std::size_t>(RowRays::kMax, static_cast<std::size_t>(view.width - x0)));
+}
+
+// The library's SIMD ray-queue set-up gives the reference's bits on every
+// target, for every view of setup_views().
+TEST_P(HighwayTargets, RowRaySetupEqualsReferenceBitForBit) {
+  const RowRaySetup simd = highway().row_ray_setup;
+  for (const SetupView& view : setup_views()) {
+    const BlockFrame frame{view.box, view.box.lo, {(view.box.hi.x - view.box.lo.x) / 239, 1.0 / 239, 1.0 / 239}};
+    for_each_row_chunk(view, 1, [&](int y, int x0, std::size_t count) {
+      RowRays ref{}, got{};
+      for (std::size_t k = 0; k < count; ++k) ref.x[k] = got.x[k] = x0 + static_cast<int>(k);
+      setup_row_rays(view.camera, view.width, view.height, frame, 1.0f, y, count, ref);
+      simd(view.camera, view.width, view.height, frame, 1.0f, y, count, got);
+      expect_same_rows(ref, got, count, y);
+    });
+  }
+}
+
+// The frames of the blocks of a global grid of 240 cells a side over `domain`
+// (the view's box), cut in two per axis, each block with 2 ghost nodes: on a
+// periodic axis the ghosts reach past the domain (the domain ends at the
+// wrap copy of node 0), elsewhere they stop at its faces.
+std::vector<BlockFrame> lattice_frames(const Box3& domain, const bool periodic[3]) {
+  constexpr std::int64_t kCells = 240, kGhost = 2;
+  std::vector<BlockFrame> frames;
+  for (int corner = 0; corner < 8; ++corner) {
+    BlockFrame f;
+    f.lattice = true;
+    f.lattice_steps = true;
+    f.domain = domain;
+    for (int a = 0; a < 3; ++a) {
+      const double h = (domain.hi[a] - domain.lo[a]) / kCells;
+      const std::int64_t last = periodic[a] ? kCells : kCells - 1;  // the grid's last node
+      const bool high = ((corner >> a) & 1) != 0;
+      std::int64_t first = high ? kCells / 2 - kGhost : -kGhost, end = high ? last + kGhost : kCells / 2 + kGhost;
+      if (!periodic[a]) {
+        first = std::max<std::int64_t>(first, 0);
+        end = std::min(end, last);
+      }
+      f.spacing[a] = h;
+      f.origin[a] = domain.lo[a] + static_cast<double>(first) * h;
+      f.node_offset[a] = static_cast<double>(first);
+      f.box.lo[a] = f.origin[a];
+      f.box.hi[a] = domain.lo[a] + static_cast<double>(end) * h;
+    }
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+// The lattice set-up likewise, for every block of a decomposition of each
+// view's box (domain), periodic on no axis, one, or all: blocks whose box
+// reaches past the domain, rays entering the block before or after the
+// domain, rays that meet one and miss the other.
+TEST_P(HighwayTargets, LatticeRowSetupEqualsReferenceBitForBit) {
+  const LatticeRowSetup simd = highway().lattice_row_setup;
+  const bool periodic_choices[3][3] = {{false, false, false}, {true, false, false}, {true, true, true}};
+  int view_index = 0;
+  std::size_t misses = 0, late_entries = 0, domain_entries = 0;  // the cases the rows cover
+  for (const SetupView& view : setup_views()) {
+    const bool* periodic = periodic_choices[view_index++ % 3];
+    for (const BlockFrame& frame : lattice_frames(view.box, periodic)) {
+      // Every row of the small views, every 16th of the large one.
+      for_each_row_chunk(view, view.height > 256 ? 16 : 1, [&](int y, int x0, std::size_t count) {
+        RowRays ref{}, got{};
+        LatticeRows ref_lattice{}, got_lattice{};
+        for (std::size_t k = 0; k < count; ++k) ref.x[k] = got.x[k] = x0 + static_cast<int>(k);
+        setup_lattice_rows(view.camera, view.width, view.height, frame, 0.5f, y, count, ref, ref_lattice);
+        simd(view.camera, view.width, view.height, frame, 0.5f, y, count, got, got_lattice);
+        expect_same_rows(ref, got, count, y);
+        for (std::size_t k = 0; k < count; ++k) {
+          if (ref.hit[k] == 0) {
+            ++misses;
+            continue;
+          }
+          ++(ref_lattice.t_in[k] > 0.0f ? late_entries : domain_entries);
+          const float got_f[] = {got_lattice.ox[k], got_lattice.oy[k], got_lattice.oz[k], got_lattice.t_in[k],
+                                 got_lattice.t_stop[k]};
+          const float ref_f[] = {ref_lattice.ox[k], ref_lattice.oy[k], ref_lattice.oz[k], ref_lattice.t_in[k],
+                                 ref_lattice.t_stop[k]};
+          ASSERT_EQ(std::memcmp(got_f, ref_f, sizeof(ref_f)), 0) << "pixel " << ref.x[k] << ", " << y;
+        }
+      });
+    }
+  }
+  EXPECT_GT(misses, 0u);
+  EXPECT_GT(late_entries, 0u);    // entering the block after the domain
+  EXPECT_GT(domain_entries, 0u);  // at the domain's entry (or a camera inside)
 }
 
 // The library's SIMD survey rows fold gives the reference's bits on every

@@ -242,8 +242,8 @@ struct LatticeRows {
 /// rows' segments hold the block's own origin (O minus the node offset, as
 /// block_origin() takes it, for the run searches over its macro cells) and
 /// t_exit, the block's exit, in the global frame; t_enter is the world
-/// distance to the domain's entry (the rays' t_base). One ray at a time in
-/// double, for every block alike.
+/// distance to the domain's entry (the rays' t_base). The reference, one ray
+/// at a time in double, as setup_row_rays is.
 inline void setup_lattice_rows(const Camera& camera, int width, int height, const BlockFrame& block,
                                float step_voxels, int y, std::size_t count, RowRays& rows, LatticeRows& lattice) {
   const Vec3d inv_spacing{1.0 / block.spacing.x, 1.0 / block.spacing.y, 1.0 / block.spacing.z};
@@ -268,13 +268,20 @@ inline void setup_lattice_rows(const Camera& camera, int width, int height, cons
   }
 }
 
+/// Fills rays [0, count) of `rows` and `lattice` for image row y of a block
+/// in its global frame; implementations agree bit for bit with
+/// setup_lattice_rows, as RowRaySetup ones do with setup_row_rays.
+using LatticeRowSetup = void (*)(const Camera& camera, int width, int height, const BlockFrame& block,
+                                 float step_voxels, int y, std::size_t count, RowRays& rows, LatticeRows& lattice);
+
 /// Appends to `queue` the rays of the pixels in `rect` that meet an active
 /// macro cell of the block (`active`; the whole box counts when it has one
 /// cell), skipping pixels whose `near` bound (when given, covering `rect`)
 /// is +inf and pixels whose alpha (from blocks in front) already reaches
 /// `opaque_threshold` when `rgba` is given. `step_voxels` sets each ray's
 /// world step so that one step advances that many voxels in index space.
-/// `setup` computes the rays (a SIMD one where the library has it).
+/// `setup` computes the rays, `lattice_setup` those of a lattice frame
+/// (SIMD ones where the library has them).
 /// `clip_depth` (when given: per pixel, row-major over the image, world
 /// distance from the ray's origin, +inf for none) ends each ray there: opaque
 /// slices hide what lies behind them, and a ray clipped before it enters the
@@ -285,6 +292,7 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
                             const BlockFrame& block, const ActiveGrid& active, float step_voxels,
                             const NearBounds* near, const float* rgba, float opaque_threshold,
                             RayQueue& queue, RowRaySetup setup = &setup_row_rays,
+                            LatticeRowSetup lattice_setup = &setup_lattice_rows,
                             const float* clip_depth = nullptr, std::size_t first_pixel = 0) {
   queue.reserve(queue.size() + static_cast<std::size_t>(rect.area()));
   // Zeroed once per call (not per row): GCC cannot see that the set-up
@@ -311,7 +319,7 @@ inline void build_ray_queue(const Camera& camera, int width, int height, PixelRe
       }
       if (count == 0) continue;
       if (block.lattice)
-        setup_lattice_rows(camera, width, height, block, step_voxels, y, count, rows, lattice);
+        lattice_setup(camera, width, height, block, step_voxels, y, count, rows, lattice);
       else
         setup(camera, width, height, block, step_voxels, y, count, rows);
       // Then the first-run searches, all of the row's rays at once.
