@@ -1,7 +1,8 @@
-// The ray queue's per-row set-up (camera rays, slab tests, index-space
-// start) over Highway vectors of doubles, one target per CPU family and
-// dispatched at run time. Every operation is the reference's
-// (setup_row_rays, setup_lattice_rows) in the same order, without fused multiply-adds, and
+// The ray queue's per-row set-ups (camera rays, slab tests, index-space
+// start), in a block's own frame and in the global frame of placed blocks,
+// over Highway vectors of doubles, one target per CPU family and dispatched
+// at run time. Every operation is the reference's (setup_row_rays,
+// setup_lattice_rows) in the same order, without fused multiply-adds, and
 // IEEE division, square root and conversion round alike in both: the two
 // agree bit for bit.
 #include <cstddef>
