@@ -88,7 +88,7 @@ struct SceneParams {
   float volume_hi = 0.0f;
   /// Adaptive stepping (Stepping::adaptive), set per block by the survey
   /// when every bound it needs is finite: lanes leap over samples that
-  /// cannot change the image (kernels/volume.hpp, leap_on_lattice).
+  /// cannot change the image (kernels/volume.hpp, leap_steps).
   bool adaptive = false;
   /// Per field, the largest |difference| of neighbouring nodes along x, y,
   /// z over the block's active macro cells (active_max_difference).

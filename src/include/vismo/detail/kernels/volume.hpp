@@ -104,13 +104,12 @@ VISMO_INLINE typename O::F reach_of(typename O::F gap, typename O::F slope, type
 /// keeps apart.) Returns how many whole steps past t_next the lanes leap
 /// (0 for lanes that take the fixed step): a lattice march adds them to its
 /// lattice index, a lane in its own frame takes them as additions of dt
-/// (leap_on_lattice below).
+/// (add_whole_steps below).
 template <class O, std::size_t N>
 VISMO_INLINE typename O::F leap_steps(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
-                                           std::size_t i, typename O::M leaps, typename O::F t0,
-                                           typename O::F t_next, typename O::F dt, typename O::F x0,
-                                           typename O::F y0, typename O::F z0, typename O::F dx,
-                                           typename O::F dy, typename O::F dz) {
+                                      std::size_t i, typename O::M leaps, typename O::F t0, typename O::F t_next,
+                                      typename O::F dt, typename O::F x0, typename O::F y0, typename O::F z0,
+                                      typename O::F dx, typename O::F dy, typename O::F dz) {
   using F = typename O::F;
   constexpr float kRounding = 1.0f / (1 << 20);
   constexpr float kMostSteps = 32.0f;  // the additions a leap may take, per step
@@ -169,18 +168,12 @@ VISMO_INLINE typename O::F leap_steps(const ::vismo::detail::SceneParams& p, con
                    O::set(0.0f));
 }
 
-/// leap_on_lattice of a lane marching its own frame: past t_next by the
-/// leap's whole steps, reached by the float additions fixed stepping makes.
-template <class O, std::size_t N>
-VISMO_INLINE typename O::F leap_on_lattice(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
-                                           std::size_t i, typename O::M leaps, typename O::F t0,
-                                           typename O::F t_next, typename O::F dt, typename O::F x0,
-                                           typename O::F y0, typename O::F z0, typename O::F dx,
-                                           typename O::F dy, typename O::F dz) {
-  using F = typename O::F;
-  const F steps = leap_steps<O>(p, b, i, leaps, t0, t_next, dt, x0, y0, z0, dx, dy, dz);
-  F t = t_next;
-  for (F taken = O::set(0.0f);; taken = taken + O::set(1.0f)) {
+/// t_next past whole `steps` of dt (leap_steps), for a lane marching its
+/// own frame: reached by the float additions fixed stepping makes.
+template <class O>
+VISMO_INLINE typename O::F add_whole_steps(typename O::F t_next, typename O::F dt, typename O::F steps) {
+  typename O::F t = t_next;
+  for (typename O::F taken = O::set(0.0f);; taken = taken + O::set(1.0f)) {
     const typename O::M more = O::lt(taken, steps);
     if (O::count_true(more) == 0) break;
     t = O::select(more, t + dt, t);
@@ -250,8 +243,9 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
       F t_next = t0 + step;
       if (p.adaptive) {
         const M leaps = O::mask_and(sampled, O::first_n(n - i));
-        t_next = leap_on_lattice<O>(p, b, i, leaps, t0, t_next, dt, O::mul_add(t0, dx, ox), O::mul_add(t0, dy, oy),
-                                    O::mul_add(t0, dz, oz), dx, dy, dz);
+        t_next = add_whole_steps<O>(t_next, dt,
+                                    leap_steps<O>(p, b, i, leaps, t0, t_next, dt, O::mul_add(t0, dx, ox),
+                                                  O::mul_add(t0, dy, oy), O::mul_add(t0, dz, oz), dx, dy, dz));
       }
       t1 = O::select(sampled, O::min(t_next, t_end), t0);
       O::store(O::select(sampled, dt, step), b.next_dt + i);
