@@ -307,6 +307,27 @@ TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
     }
 }
 
+// " trapezoid" or " pre-integrated", for test messages.
+std::string integration_name(vismo::VolumeIntegration integration) {
+  return integration == vismo::VolumeIntegration::trapezoid ? " trapezoid" : " pre-integrated";
+}
+
+// What a lattice march of volumes and mixed scenes shares with the
+// assembled grid, the compositing of the layers aside: coverage, every
+// pixel within one 8-bit level in the crossing band and outside it, and the
+// float channels within 2e-6. Returns the float comparison.
+vismo_test::ImageDiff expect_assembled_grids_image(const DecomposedField& f, const Scene& s, const std::string& what) {
+  const auto d = compare(f, s);
+  EXPECT_GT(d.band_pixels, 100u) << what;
+  EXPECT_EQ(d.coverage, 0u) << what << describe(d);
+  EXPECT_LE(d.band_max_levels, 1) << what << describe(d);
+  EXPECT_LE(d.rest_max_levels, 1) << what << describe(d);
+  const auto raw = vismo_test::diff_images(render_local(f.blocks(), s).image, render_local({f.reference()}, s).image);
+  EXPECT_LE(raw.max_rgba, 2e-6) << what << vismo_test::describe(raw, kWidth);
+  EXPECT_EQ(raw.coverage_pixels, 0u) << what << vismo_test::describe(raw, kWidth);
+  return raw;
+}
+
 // Volume scenes of placed blocks march the global lattice as well
 // (kernels/volume.hpp, scene_step): each segment between two lattice points
 // is integrated whole, from the same two samples, by the one block whose
@@ -326,19 +347,9 @@ TEST(DisjointDecomposition, LatticeMarchedVolumesMatchTheAssembledGrid) {
     for (const Layout& l : layouts()) {
       const DecomposedField f = make_field(l, c);
       for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
-        const Scene s = volume_scene(integration);
-        const std::string what =
-            name_of(l, c) + (integration == vismo::VolumeIntegration::trapezoid ? " trapezoid: " : " pre-integrated: ");
-        const auto d = compare(f, s);
-        EXPECT_GT(d.band_pixels, 100u) << what;
-        EXPECT_EQ(d.coverage, 0u) << what << describe(d);
-        EXPECT_LE(d.band_max_levels, 1) << what << describe(d);
-        EXPECT_LE(d.rest_max_levels, 1) << what << describe(d);
-        const auto raw = vismo_test::diff_images(render_local(f.blocks(), s).image, render_local({f.reference()}, s).image);
-        EXPECT_LE(raw.max_rgba, 2e-6) << what << vismo_test::describe(raw, kWidth);
-        EXPECT_EQ(raw.coverage_pixels, 0u) << what << vismo_test::describe(raw, kWidth);
-        std::printf("%s%s; max |rgba| %g, %zu depths differ\n", what.c_str(), describe(d).c_str(), raw.max_rgba,
-                    raw.depth_pixels);
+        const std::string what = name_of(l, c) + integration_name(integration) + ": ";
+        const auto raw = expect_assembled_grids_image(f, volume_scene(integration), what);
+        std::printf("%smax |rgba| %g, %zu depths differ\n", what.c_str(), raw.max_rgba, raw.depth_pixels);
       }
     }
 }
@@ -394,16 +405,9 @@ TEST(DisjointDecomposition, LatticeMarchedMixedScenesWithTwoGhostLayersMatchTheA
       for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
         Scene s = mixed_scene(integration);
         s.options.hit_correction = HitCorrection::none;
-        const std::string what =
-            name_of(l, c) + (integration == vismo::VolumeIntegration::trapezoid ? " trapezoid: " : " pre-integrated: ");
-        const auto d = compare(f, s);
-        EXPECT_GT(d.band_pixels, 100u) << what;
-        EXPECT_EQ(d.coverage, 0u) << what << describe(d);
-        EXPECT_LE(d.band_max_levels, 1) << what << describe(d);
-        EXPECT_LE(d.rest_max_levels, 1) << what << describe(d);
-        const auto raw = vismo_test::diff_images(render_local(f.blocks(), s).image, render_local({f.reference()}, s).image);
-        EXPECT_LE(raw.max_rgba, 2e-6) << what << vismo_test::describe(raw, kWidth);
-        EXPECT_EQ(raw.coverage_pixels + raw.depth_pixels, 0u) << what << vismo_test::describe(raw, kWidth);
+        const std::string what = name_of(l, c) + integration_name(integration) + ": ";
+        const auto raw = expect_assembled_grids_image(f, s, what);
+        EXPECT_EQ(raw.depth_pixels, 0u) << what << vismo_test::describe(raw, kWidth);
       }
     }
 }
@@ -423,7 +427,7 @@ TEST(DisjointDecomposition, LatticeMarchedMixedScenesStayWithinMeasuredBounds) {
           s.options.hit_correction = correction;
           const auto d = compare(f, s);
           const std::string what = name_of(l, c) +
-                                   (integration == vismo::VolumeIntegration::trapezoid ? " trapezoid" : " pre-integrated") +
+                                   integration_name(integration) +
                                    (correction == HitCorrection::none ? ", no correction: " : ", quadratic: ");
           EXPECT_EQ(d.coverage, 0u) << what << describe(d);
           EXPECT_LE(d.rest_max_levels, 1) << what << describe(d);
