@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
+#include <utility>
 
 #include "frame/survey_cache.hpp"
 #include "require.hpp"
@@ -353,6 +353,52 @@ void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& 
   }
 }
 
+// The levels of p's isosurfaces of scene field k, into `levels`; returns
+// how many.
+int levels_of_field(const SceneParams& p, int k, float (&levels)[kMaxIsosurfaces]) {
+  int count = 0;
+  for (int s = 0; s < p.iso.count; ++s)
+    if (p.iso_field[s] == k) levels[count++] = p.iso.level[s];
+  return count;
+}
+
+// Marks the macro cells of the volume's table whose range meets a value
+// the transfer function makes visible.
+void mark_visible_cells(const BlockTable& volume, const std::vector<std::pair<float, float>>& visible_values,
+                        CellMarks& marks) {
+  for (std::size_t m = 0; m < volume.size(); ++m)
+    for (const auto& [lo, hi] : visible_values)
+      if (lo <= volume.max[m] && hi >= volume.min[m]) marks[m] = 1;
+}
+
+// A mixed scene of disjoint placed blocks marches the global lattice
+// segment by segment (kernels/volume.hpp, scene_step), its hits kept by the
+// segment's owner: each field enters the global frame, and the macro cells
+// on its low faces are marked where the ghost layer needs them marched
+// (mark_faces_seen_through_ghosts). Called once the block's other marks
+// are made, which it then need not look at again.
+template <class T>
+void enter_segment_lattice(const ScenePlan& plan, const std::vector<AnyField>& fields,
+                           const std::vector<std::shared_ptr<const BlockTable>>& tables, BlockFrame& frame,
+                           SceneGrids<T>& grids, OwnMarks& own_marks) {
+  const SceneParams& p = plan.params;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
+    enter_global_frame(view, GlobalMarch::segments_by_owner, frame, grids.field[k]);
+    float levels[kMaxIsosurfaces];
+    const int count = levels_of_field(p, static_cast<int>(k), levels);
+    const bool volume = p.has_volume && p.volume_field == static_cast<int>(k);
+    const auto marches = [&](float lo, float hi) {
+      if (holds_a_level(lo, hi, levels, count)) return true;
+      if (volume)
+        for (const auto& [from, to] : plan.visible_values)
+          if (from <= hi && to >= lo) return true;
+      return false;
+    };
+    mark_faces_seen_through_ghosts(view, *tables[k], marches, own_marks);
+  }
+}
+
 }  // namespace
 
 SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options) {
@@ -372,8 +418,7 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   const bool near_misses = levels_alone && options.near_misses;
   SurveyedBlock b;
   OwnMarks own_marks(b);
-  // A placed block of a mixed scene: mark_faces_seen_through_ghosts of each field, once its marks are made.
-  std::vector<std::function<void()>> mark_faces;
+  bool segment_lattice = false;  // the block marches the global lattice segment by segment
   // A mixed scene's isosurfaces get their near-miss margins from their own
   // field's second differences over the cells holding its levels.
   const bool mixed_near_misses = !levels_alone && options.near_misses;
@@ -391,9 +436,7 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
           const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
           grids.field[k] = make_grid_access(view);
           float levels[kMaxIsosurfaces];
-          int count = 0;
-          for (int s = 0; s < p.iso.count; ++s)
-            if (p.iso_field[s] == static_cast<int>(k)) levels[count++] = p.iso.level[s];
+          const int count = levels_of_field(p, static_cast<int>(k), levels);
           // (A mixed scene's second differences come with its first ones,
           // which it does not read: the survey folds them together.)
           const bool field_near_misses = mixed_near_misses && count > 0;
@@ -411,49 +454,23 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
           }
         }
         b.frame = BlockFrame{first.bounds(), first.origin(), first.spacing()};
-        // Placed blocks of isosurface scenes march in the global frame, and
-        // those of volume scenes.
+        // Placed blocks of isosurface scenes march in the global frame.
         if (levels_alone && first.placement())
-          enter_global_frame(first, p.iso.refinement != kExactRefinement, b.frame, grids.field[0]);
-        // Mixed scenes of disjoint blocks segment by segment
-        // (kernels/volume.hpp, scene_step): their hits are kept by the
-        // segment's owner, not by the hit's point. (Blocks that share their
-        // faces tile the domain with their boxes, and keep no ghost layer
-        // below them for the segments they would own: their own frames.)
-        if (!levels_alone && first.placement() && first.placement()->ownership == Ownership::disjoint)
-          for (std::size_t k = 0; k < fields.size(); ++k) {
-            const FieldView<T>& view = std::get<FieldView<T>>(fields[k]);
-            enter_global_frame(view, true, b.frame, grids.field[k]);
-            grids.field[k].lattice = false;
-            std::vector<float> levels;
-            for (int s = 0; s < p.iso.count; ++s)
-              if (p.iso_field[s] == static_cast<int>(k)) levels.push_back(p.iso.level[s]);
-            const bool volume = p.has_volume && p.volume_field == static_cast<int>(k);
-            mark_faces.push_back([&, view, k, levels, volume] {
-              const auto marches = [&](float lo, float hi) {
-                if (holds_a_level(lo, hi, levels.data(), static_cast<int>(levels.size()))) return true;
-                if (volume)
-                  for (const auto& [from, to] : plan.visible_values)
-                    if (from <= hi && to >= lo) return true;
-                return false;
-              };
-              mark_faces_seen_through_ghosts(view, *tables[k], marches, own_marks);
-            });
-          }
+          enter_global_frame(first, p.iso.refinement != kExactRefinement ? GlobalMarch::hits_by_point : GlobalMarch::cell_walk,
+                             b.frame, grids.field[0]);
+        if (p.has_volume) mark_visible_cells(*tables[static_cast<std::size_t>(p.volume_field)], plan.visible_values, *own_marks);
+        // Mixed scenes of disjoint blocks segment by segment (blocks that
+        // share their faces tile the domain with their boxes, and keep no
+        // ghost layer below them for the segments they would own: their
+        // own frames).
+        segment_lattice = !levels_alone && first.placement() && first.placement()->ownership == Ownership::disjoint;
+        if (segment_lattice) enter_segment_lattice(plan, fields, tables, b.frame, grids, own_marks);
         b.grids = grids;
       },
       fields.front());
   b.table = tables.front();
-  if (p.has_volume) {
-    const BlockTable& t = *tables[static_cast<std::size_t>(p.volume_field)];
-    CellMarks& marks = *own_marks;
-    for (std::size_t m = 0; m < t.size(); ++m)
-      for (const auto& [lo, hi] : plan.visible_values)
-        if (lo <= t.max[m] && hi >= t.min[m]) marks[m] = 1;
-  }
-  for (const auto& mark : mark_faces) mark();
   b.params = p;
-  b.params.lattice = !mark_faces.empty();
+  b.params.lattice = segment_lattice;
   const BlockTable& table = *b.table;
   const double B = table.block_size;
   // Translucent slices' cells below are marked before the differences are

@@ -5,11 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 #include <string>
 #include <limits>
 #include <vector>
 
+#include "error_message.hpp"
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/statistics.hpp"
 #include "vismo/vismo.hpp"
@@ -37,15 +37,6 @@ FieldLayout placed(GhostWidths g, vismo::Index3 offset, vismo::Index3 global, bo
 }
 
 GhostWidths widths(int lo, int hi) { return GhostWidths{{lo, lo, lo}, {hi, hi, hi}}; }
-
-std::string message_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const vismo::InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(BlockPlacement, DisjointBlockRendersTheGapCellFromItsFirstHighGhost) {
   // Owns x nodes 10..19 of 30 (a neighbour above), all of y and z.
@@ -80,7 +71,7 @@ TEST(BlockPlacement, PeriodicAxisRendersTheWrapCellAndSharedFacesStayAsTheyAre) 
 
 TEST(BlockPlacement, DisjointBlockWithoutAHighGhostIsRefused) {
   std::vector<float> data(1000, 1.0f);
-  const std::string m = message_of([&] {
+  const std::string m = vismo_test::message_of<vismo::InvalidArgument>([&] {
     FieldView<float>(data.data(), {5, 5, 5}, {}, {1, 1, 1}, placed(GhostWidths{{1, 1, 1}, {0, 1, 1}}, {0, 0, 0}, {10, 5, 5}),
                      "rho");
   });
@@ -91,7 +82,7 @@ TEST(BlockPlacement, DisjointBlockWithoutAHighGhostIsRefused) {
 
 TEST(BlockPlacement, PlacementOutsideTheGlobalGridIsRefused) {
   std::vector<float> data(1000, 1.0f);
-  const std::string m = message_of([&] {
+  const std::string m = vismo_test::message_of<vismo::InvalidArgument>([&] {
     FieldView<float>(data.data(), {5, 5, 5}, {}, {1, 1, 1}, placed(widths(1, 1), {0, 3, 0}, {10, 6, 5}), "rho");
   });
   EXPECT_NE(m.find("outside the global grid along y"), std::string::npos) << m;
@@ -103,12 +94,12 @@ TEST(BlockPlacement, ViewsReachingPastTheAllocatedArrayAreRefusedNamingTheField)
   layout.ghost = 1;
   layout.allocated = {12, 12, 12};
   EXPECT_NO_THROW(FieldView<float>(data.data(), {10, 10, 10}, {}, {1, 1, 1}, layout, "u"));
-  const std::string too_many = message_of([&] { FieldView<float>(data.data(), {11, 10, 10}, {}, {1, 1, 1}, layout, "u"); });
+  const std::string too_many = vismo_test::message_of<vismo::InvalidArgument>([&] { FieldView<float>(data.data(), {11, 10, 10}, {}, {1, 1, 1}, layout, "u"); });
   EXPECT_NE(too_many.find("'u' reaches past its allocated array along x"), std::string::npos) << too_many;
   EXPECT_NE(too_many.find("need 13 nodes, 12 allocated"), std::string::npos) << too_many;
   // Strides of a larger array than the one declared.
   layout.strides = {1, 14, 14 * 12};
-  const std::string strided = message_of([&] { FieldView<float>(data.data(), {10, 10, 10}, {}, {1, 1, 1}, layout, "u"); });
+  const std::string strided = vismo_test::message_of<vismo::InvalidArgument>([&] { FieldView<float>(data.data(), {10, 10, 10}, {}, {1, 1, 1}, layout, "u"); });
   EXPECT_NE(strided.find("'u' reaches past its allocated array"), std::string::npos) << strided;
 }
 
@@ -119,7 +110,7 @@ TEST(BlockPlacement, NonFiniteNodesAreReportedWithTheirGlobalIndex) {
   data[static_cast<std::size_t>((3 + 1) + ax * ((2 + 1) + ay * (1 + 1)))] = std::numeric_limits<float>::quiet_NaN();
   FieldLayout layout = placed(widths(1, 1), {20, 0, 0}, {40, 5, 5});
   const FieldView<float> v(data.data(), {10, 5, 5}, {}, {1, 1, 1}, layout, "rho");
-  const std::string m = message_of([&] { vismo::field_moments(vismo::AnyField{v}); });
+  const std::string m = vismo_test::message_of<vismo::InvalidArgument>([&] { vismo::field_moments(vismo::AnyField{v}); });
   EXPECT_NE(m.find("node (3, 2, 1) (global node (23, 2, 1))"), std::string::npos) << m;
 }
 

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "error_message.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -17,18 +18,7 @@ namespace {
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInff = std::numeric_limits<float>::infinity();
 
-// Runs `fn`, which must throw a vismo::Error whose message contains `what`.
-template <class Fn>
-void expect_error_naming(Fn&& fn, const std::string& what) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one naming '" << what << "'";
-  } catch (const vismo::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << "does not name '" << what << "': " << e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not a vismo::Error: " << e.what();
-  }
-}
+using vismo_test::expect_error_naming;
 
 bool has_nan(const vismo::Image& image) {
   for (std::size_t p = 0; p < 4 * image.pixel_count(); ++p)

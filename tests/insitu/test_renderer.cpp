@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "error_message.hpp"
 #include "spheres.hpp"
 #include "vismo/composite.hpp"
 #include "vismo/statistics.hpp"
@@ -24,6 +25,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using vismo_test::expect_error_naming;
 
 std::string read(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -418,15 +420,6 @@ TEST(Renderer, BandsHoldOneBandOfFloatPixels) {
   const std::uint64_t float_image = kWidth * kHeight * (4 + 1) * sizeof(float);
   EXPECT_GE(report.held_bytes, report.queued_bytes);
   EXPECT_LT(report.held_bytes - report.queued_bytes, float_image / 2);
-}
-
-void expect_error_naming(const std::function<void()>& call, const std::string& path) {
-  try {
-    call();
-    ADD_FAILURE() << "no write error reported for " << path;
-  } catch (const vismo::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
 }
 
 // output.directory names a plain file, so every write fails.

@@ -7,10 +7,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iostream>
 #include <sstream>
 
+#include "error_message.hpp"
 #include "spheres.hpp"
 #include "vismo/composite.hpp"
 #include "mpi_test_main.hpp"
@@ -69,16 +69,6 @@ std::vector<std::string> every_rank(const std::string& mine) {
 void expect_same_everywhere(const std::string& mine, const std::string& expected_part) {
   EXPECT_NE(mine.find(expected_part), std::string::npos) << mine;
   for (const std::string& other : every_rank(mine)) EXPECT_EQ(other, mine);
-}
-
-// What `call` throws as a vismo::Error, or nothing.
-std::string error_of(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const vismo::Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(RendererMpi, EveryRankPublishesTheSameImagesAndImageKIsWrittenByRankKModRanks) {
@@ -227,7 +217,7 @@ TEST(RendererMpi, AFailedWriteOnRankZeroReachesEveryRank) {
   vismo::Renderer r(comm(), vismo::ConfigSource::text(config(dir / "plain_file", ", asynchronous: false")));
   r.add_field("distance", s.blocks);
   r.publish(0, 0);
-  const std::string message = error_of([&] { r.publish(1, 0); });
+  const std::string message = vismo_test::message_of([&] { r.publish(1, 0); });
   // Image 0 is rank 0's, the lowest failing rank, whose message all ranks see.
   expect_same_everywhere(message, "rank 0 of " + std::to_string(comm().size()) + ": ");
   EXPECT_NE(message.find((dir / "plain_file" / "s_ring_0_000000.png").string()), std::string::npos) << message;
@@ -245,7 +235,7 @@ TEST(RendererMpi, AFailedWriteOnRankOneReachesEveryRank) {
   r.add_field("distance", s.blocks);
   const vismo::PublishReport report = r.publish(0, 0);
   ASSERT_EQ(report.images.at(1).writer_rank, 1);
-  const std::string message = error_of([&] { r.publish(1, 0); });
+  const std::string message = vismo_test::message_of([&] { r.publish(1, 0); });
   expect_same_everywhere(message, "rank 1 of " + std::to_string(comm().size()) + ": ");
   EXPECT_NE(message.find(image.string()), std::string::npos) << message;
   EXPECT_TRUE(fs::exists(dir / "s_ring_0_000000.png"));  // the other ranks' images are written

@@ -34,18 +34,32 @@
 
 namespace vismo::detail {
 
+/// How a placed block marches in its global frame, and which block keeps
+/// what a ray meets there.
+enum class GlobalMarch {
+  /// The exact mode's cell walk (no lattice) through the block's own
+  /// cells, which finds each hit in one block only.
+  cell_walk,
+  /// Isosurfaces on the lattice: a straddling step's hit is found by every
+  /// block that marches it, and kept by the one whose half-open region
+  /// holds its point (GridAccess::lattice).
+  hits_by_point,
+  /// Mixed scenes on the lattice: a segment, and what it meets, is kept by
+  /// the segment's owner (kernels/volume.hpp, scene_step), not by the hit's
+  /// point.
+  segments_by_owner,
+};
+
 /// The global frame of a placed block: its world domain box (the global
 /// grid's: node 0 to the last node, or on a periodic axis to the wrap copy
 /// of node 0) and its node offset, into `frame`; the same offset and its
-/// half-open region of hits into `grid`. `lattice` says whether the march
-/// steps on the lattice (the exact mode keeps its cell walk, in the global
-/// frame).
+/// half-open region into `grid`, as `march` says.
 template <class T>
-void enter_global_frame(const FieldView<T>& field, bool lattice, BlockFrame& frame, GridAccess<T>& grid) {
+void enter_global_frame(const FieldView<T>& field, GlobalMarch march, BlockFrame& frame, GridAccess<T>& grid) {
   const GridPlacement& p = *field.placement();
   const Dims3 n = field.dims();
   frame.lattice = true;
-  frame.lattice_steps = lattice;
+  frame.lattice_steps = march != GlobalMarch::cell_walk;
   const float infinity = std::numeric_limits<float>::infinity();
   for (int a = 0; a < 3; ++a) {
     const double h = field.spacing()[a];
@@ -59,7 +73,7 @@ void enter_global_frame(const FieldView<T>& field, bool lattice, BlockFrame& fra
     grid.own_lo[a] = p.offset[a] == 0 ? -infinity : offset;
     grid.own_hi[a] = p.offset[a] + n[a] - 1 >= last ? infinity : offset + static_cast<float>(n[a] - 1);
   }
-  grid.lattice = lattice;
+  grid.lattice = march == GlobalMarch::hits_by_point;
 }
 
 /// The traversal's side of enter_global_frame: `active` takes the rays'
