@@ -23,6 +23,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   frame/merge.cpp
   frame/output.cpp
   frame/plan.cpp
+  frame/volume_step.cpp
   frame/queue.cpp
   frame/survey.cpp
   frame/survey_cache.cpp

@@ -58,7 +58,7 @@ endfunction()
 set(VISMO_TRAPPED_TESTS test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode
     test_hit_arithmetic test_quadratic_correction test_threads test_errors test_slices test_limits
     test_block_table test_slab test_camera test_colormap test_field test_field_set test_fuzz_render
-    test_bands)
+    test_bands test_automatic_step)
 
 file(GLOB VISMO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${VISMO_TEST_SOURCES})

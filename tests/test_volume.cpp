@@ -511,7 +511,7 @@ TEST(MixedScene, ErrorsNameTheKey) {
   scene.volume->transfer.unit_distance = 0.0;
   EXPECT_NE(message(scene).find("scene.volume.transfer.unit_distance"), std::string::npos) << message(scene);
   scene = mixed_scene(vismo::Backend::scalar);
-  scene.options.volume_step = 0.0f;
+  scene.options.volume_step = -1.0f;  // (0 is kAutomaticVolumeStep)
   EXPECT_NE(message(scene).find("options.volume_step must lie in [1/1024, 8]"), std::string::npos) << message(scene);
   scene = mixed_scene(vismo::Backend::scalar);
   scene.volume->transfer.extinction[3].extinction = -1.0;

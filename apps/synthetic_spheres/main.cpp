@@ -61,7 +61,9 @@ Rendering:
                   level can be reached, so a leap skips no crossing)
   --volume-step X sampling step in voxels of a volume without isosurfaces (default 1;
                   pre-integrated, VTK's sharp opaque bump keeps within 0.73/255 at 2;
-                  --step sets the step of scenes with isosurfaces, --mixed among them)
+                  --step sets the step of scenes with isosurfaces, --mixed among them);
+                  auto: chosen per frame from the transfer function and the field
+                  (docs/accuracy.md, "The automatic step"; --json: march_step)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default
@@ -282,7 +284,8 @@ Options parse(int argc, char** argv) {
     else if (flag == "--threads") o.render.threads = parse_number<int>(flag, value);
     else if (flag == "--batch") o.render.batch_size = parse_number<int>(flag, value);
     else if (flag == "--step") o.render.step = parse_number<float>(flag, value);
-    else if (flag == "--volume-step") o.render.volume_step = parse_number<float>(flag, value);
+    else if (flag == "--volume-step")
+      o.render.volume_step = value == "auto" ? vismo::kAutomaticVolumeStep : parse_number<float>(flag, value);
     else if (flag == "--hit-correction") o.render.hit_correction = parse_hit_correction(value);
     else if (flag == "--stepping") o.render.stepping = parse_stepping(value);
     else if (flag == "--volume-integration") o.render.volume_integration = parse_volume_integration(value);
@@ -394,7 +397,8 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"P\": " << o.data.P << ", \"n\": " << o.data.n << ", \"K\": " << o.data.K
     << ", \"s\": " << o.data.s << ", \"spheres\": " << o.data.sphere_count()
     << ", \"view\": " << json_string(o.eye ? "custom" : o.view) << ", \"step\": " << o.render.step
-    << ", \"volume_step\": " << o.render.volume_step << ", \"volume_integration\": "
+    << ", \"volume_step\": " << o.render.volume_step << ", \"march_step\": " << st.step
+    << ", \"volume_integration\": "
     << json_string(volume_integration_name(o.render.volume_integration))
     << ", \"stepping\": "
     << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")

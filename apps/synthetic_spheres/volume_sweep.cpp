@@ -9,12 +9,13 @@ namespace vismo::spheres {
 namespace {
 
 struct Setting {
-  float step;
+  float step;  // kAutomaticVolumeStep: the frame chooses it (`marched`)
   VolumeIntegration integration;
   std::vector<double> times;
   double ray_casting = 0.0;
   unsigned long long samples = 0;
   double worst = 0.0, rms = 0.0;  // of 255 levels
+  float marched = 0.0f;           // the step the frame marched
 };
 
 const char* integration_name(VolumeIntegration v) {
@@ -62,16 +63,19 @@ void run_volume_sweep(ProcessGroup& group, const std::vector<AnyField>& blocks, 
   const Image reference = render_frame(group, blocks, scene, composite).image;
   std::vector<Setting> settings;
   for (VolumeIntegration integration : {VolumeIntegration::trapezoid, VolumeIntegration::preintegrated})
-    for (float step : {8.0f, 6.0f, 4.0f, 3.0f, 2.0f, 1.0f, 0.5f}) settings.push_back({step, integration, {}});
+    for (float step : {8.0f, 6.0f, 4.0f, 3.0f, 2.0f, 1.0f, 0.5f, kAutomaticVolumeStep})
+      settings.push_back({step, integration, {}});
   for (int round = 0; round <= repeat; ++round)  // round 0 warms up and measures the errors
     for (Setting& s : settings) {
       scene.options = given;
-      scene.options.step = scene.options.volume_step = s.step;
+      scene.options.step = s.step == kAutomaticVolumeStep ? given.step : s.step;
+      scene.options.volume_step = s.step;
       scene.options.volume_integration = s.integration;
       const Frame frame = render_frame(group, blocks, scene, composite);
       if (round == 0) {
         difference(frame.image, reference, s.worst, s.rms);
         s.samples = static_cast<unsigned long long>(frame.stats.samples);
+        s.marched = frame.stats.step;
         continue;
       }
       s.times.push_back(frame.stats.total);
@@ -83,10 +87,16 @@ void run_volume_sweep(ProcessGroup& group, const std::vector<AnyField>& blocks, 
   std::printf("| integration | step (voxels) | total s (median) | time / trapezoid step 1 | ray casting s (mean) | "
               "samples | max (1/255) | RMS (1/255) | Pareto front |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
-  for (const Setting& s : settings)
-    std::printf("| %s | %g | %.3f | %.2f | %.3f | %llu | %.2f | %.3f | %s |\n", integration_name(s.integration), s.step,
+  for (const Setting& s : settings) {
+    char step[32];
+    if (s.step == kAutomaticVolumeStep)
+      std::snprintf(step, sizeof step, "auto (%.3g)", s.marched);
+    else
+      std::snprintf(step, sizeof step, "%g", s.step);
+    std::printf("| %s | %s | %.3f | %.2f | %.3f | %llu | %.2f | %.3f | %s |\n", integration_name(s.integration), step,
                 median(s.times), median(s.times) / base, s.ray_casting, s.samples, s.worst, s.rms,
                 on_front(s, settings) ? "yes" : "");
+  }
   std::printf("\nreference: step %g voxels, trapezoid; medians of %d interleaved rounds\n", reference_step, repeat);
 }
 

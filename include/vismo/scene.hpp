@@ -179,6 +179,10 @@ enum class VolumeIntegration {
   preintegrated,
 };
 
+/// RenderOptions::volume_step's value for a step chosen per frame
+/// (docs/accuracy.md, "The automatic step").
+inline constexpr float kAutomaticVolumeStep = 0.0f;
+
 /// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
 struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
@@ -192,7 +196,10 @@ struct RenderOptions {
   /// (docs/accuracy.md): with the trapezoidal rule VTK's sharp, opaque
   /// shaded bump needs 1 voxel to stay within 2/255 and 0.3/255 RMS of the
   /// converged image, hence the default; pre-integrated it keeps within
-  /// them at 2 (0.73/255, RMS 0.19/255).
+  /// them at 2 (0.73/255, RMS 0.19/255). kAutomaticVolumeStep (0) chooses
+  /// it per frame from the transfer function's steepest feature, the
+  /// field's gradient over the values it shows and its opacity, alike on
+  /// every rank, within [1/4, 8] (RenderStats::volume_step says which).
   float volume_step = 1.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;

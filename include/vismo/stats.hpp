@@ -41,6 +41,10 @@ struct RenderStats {
   WalkCounters walk;
   std::uint64_t slice_pixels = 0; ///< pixels showing an opaque slice point this rank owns
   int batch_size = 0;
+  /// The step the rays marched, in voxels: RenderOptions::volume_step for a
+  /// volume without isosurfaces (chosen by the frame when automatic), else
+  /// RenderOptions::step.
+  float step = 0;
   /// Worker threads the render ran on (the most of any rank when distributed).
   int threads = 0;
   /// Worker threads each rank's render ran on, by rank (one entry for one

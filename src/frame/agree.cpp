@@ -36,6 +36,8 @@ ByteBuffer summary_message(const Fingerprint& mine, const FrameSummary& summary,
   out.put<std::uint64_t>(summary.level_moments.size());
   for (const std::vector<Moments>& m : summary.level_moments) out.put_vector(m);
   out.put_vector(summary.slice_extrema);
+  out.put<double>(summary.volume_gradient);
+  out.put<double>(summary.voxel_length);
   out.put<std::uint8_t>(scene.output.empty() ? 0 : 1);
   return out.take();
 }
@@ -70,6 +72,8 @@ FrameSummary merge_summaries(Communicator& comm, const Fingerprint& mine, const 
       merged.slice_extrema[k].lo = std::min(merged.slice_extrema[k].lo, extrema[k].lo);
       merged.slice_extrema[k].hi = std::max(merged.slice_extrema[k].hi, extrema[k].hi);
     }
+    merged.volume_gradient = std::max(merged.volume_gradient, in.get<double>());
+    merged.voxel_length = std::max(merged.voxel_length, in.get<double>());
     const bool writes = in.get<std::uint8_t>() != 0;
     if (r == 0) agreed.root_writes = writes;
   }

@@ -16,13 +16,14 @@ struct WireStats {
   std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels;
   WalkCounters walk;
   std::int32_t blocks, threads, batch_size;
+  float step;
 };
 
 ByteBuffer stats_message(const RenderStats& ls, std::size_t blocks) {
   const WireStats wire{ls.stages.block_survey, ls.stages.ray_queue, ls.stages.ray_casting, ls.stages.compaction,
                        ls.stages.slices,       ls.rays_queued,      ls.batch_steps,         ls.lane_steps,
                        ls.samples,             ls.hits,             ls.slice_pixels,        ls.walk,
-                       static_cast<std::int32_t>(blocks), ls.threads, ls.batch_size};
+                       static_cast<std::int32_t>(blocks), ls.threads, ls.batch_size, ls.step};
   ByteWriter out;
   out.put(wire);
   out.put_string(ls.backend);
@@ -46,6 +47,7 @@ void add_rank(const WireStats& s, const std::string& backend, const std::string&
   stats.walk.add(s.walk);
   stats.blocks += s.blocks;
   stats.threads = std::max(stats.threads, s.threads);
+  stats.step = std::max(stats.step, s.step);
   stats.threads_per_rank.push_back(s.threads);
   if (s.blocks > 0 && stats.backend.empty()) {
     stats.backend = backend;

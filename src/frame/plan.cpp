@@ -2,10 +2,13 @@
 // the backend and the other choices of the stages that follow.
 #include "frame/plan.hpp"
 
+#include <algorithm>
 #include <string>
+#include <variant>
 
 #include "composite/box_overlap.hpp"
 #include "frame/validation.hpp"
+#include "frame/volume_step.hpp"
 #include "mixed_scene.hpp"
 #include "require.hpp"
 #include "thread_count.hpp"
@@ -54,6 +57,15 @@ FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& 
   const FrameClock::time_point t_ranges = FrameClock::now();
   summary.slice_extrema = slice_field_extrema(scene, blocks, threads);
   summary.slice_range_seconds = seconds_since(t_ranges);
+  if (scene.volume && scene.isosurfaces.empty() && scene.options.volume_step == kAutomaticVolumeStep) {
+    double lo = 0.0, hi = 0.0;
+    extinction_support(scene.volume->transfer, lo, hi);
+    for (const AnyField& b : select_fields(blocks, scene.volume->field, "scene.volume")) {
+      summary.volume_gradient = std::max(summary.volume_gradient, visible_gradient(b, lo, hi, threads));
+      const Vec3d h = std::visit([](const auto& v) { return v.spacing(); }, b);
+      summary.voxel_length = std::max({summary.voxel_length, h.x, h.y, h.z});
+    }
+  }
   return summary;
 }
 
@@ -68,6 +80,12 @@ Scene resolve_scene(const Scene& scene, const FrameSummary& summary) {
     out.isosurfaces[k] = resolve_level_statistics(one, total).isosurfaces.front();
   }
   out = with_slice_ranges(out, summary.slice_extrema);
+  if (scene.volume && scene.isosurfaces.empty() && scene.options.volume_step == kAutomaticVolumeStep)
+    out.options.volume_step = automatic_volume_step(
+        scene.volume->transfer,
+        scene.options.volume_integration == VolumeIntegration::trapezoid ? VolumeIntegration::trapezoid
+                                                                         : VolumeIntegration::preintegrated,
+        summary.volume_gradient, summary.voxel_length);
   if (!out.camera && !summary.block_boxes.empty()) {
     Box3 box = summary.block_boxes.front();
     for (const Box3& b : summary.block_boxes) box = union_box(box, b);

@@ -37,6 +37,11 @@ struct FrameSummary {
   std::vector<ValueRange> slice_extrema;
   /// Seconds spent on slice_extrema (the slices stage's value ranges).
   double slice_range_seconds = 0;
+  /// With an automatic volume step: the volume field's longest gradient
+  /// over the values its transfer function shows (visible_gradient), and
+  /// the longest voxel edge (world), over the blocks; 0 otherwise.
+  double volume_gradient = 0;
+  double voxel_length = 0;
 };
 
 /// The summary of these blocks. Throws InvalidArgument naming the key of a

@@ -44,8 +44,10 @@ void validate_scene(const Scene& scene) {
   const RenderOptions& o = scene.options;
   require(std::isfinite(o.step) && o.step >= kSmallestStep && o.step <= 8.0f,
           "options.step must lie in [1/1024, 8] voxels (the smallest step that works is 1/1024 = 0.0009765625)");
-  require(std::isfinite(o.volume_step) && o.volume_step >= kSmallestStep && o.volume_step <= 8.0f,
-          "options.volume_step must lie in [1/1024, 8] voxels (the smallest step that works is 1/1024 = 0.0009765625)");
+  require(o.volume_step == kAutomaticVolumeStep ||
+              (std::isfinite(o.volume_step) && o.volume_step >= kSmallestStep && o.volume_step <= 8.0f),
+          "options.volume_step must lie in [1/1024, 8] voxels (the smallest step that works is 1/1024 = 0.0009765625), "
+          "or be 0 (kAutomaticVolumeStep: chosen per frame)");
   require(o.refine_iterations >= 0 && o.refine_iterations <= 16, "options.refine_iterations must lie in [0, 16]");
   require(std::isfinite(o.opaque_threshold) && o.opaque_threshold > 0.0f && o.opaque_threshold <= 1.0f, "options.opaque_threshold must lie in (0, 1]");
   require(o.threads >= 0 && o.threads <= 4096, "options.threads must lie in [0, 4096]");

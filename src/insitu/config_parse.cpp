@@ -202,7 +202,9 @@ struct Builder {
     RenderOptions o;
     if (!n) return o;
     o.step = get<float>(n, "step", o.step);
-    o.volume_step = get<float>(n, "volume_step", o.volume_step);
+    o.volume_step = n["volume_step"] && n["volume_step"].IsScalar() && n["volume_step"].Scalar() == "auto"
+                        ? kAutomaticVolumeStep
+                        : get<float>(n, "volume_step", o.volume_step);
     o.stepping = get<std::string>(n, "stepping", "adaptive") == "fixed" ? Stepping::fixed : Stepping::adaptive;
     const std::string refinement = get<std::string>(n, "refinement", "illinois");
     o.refinement = refinement == "linear"      ? HitRefinement::linear

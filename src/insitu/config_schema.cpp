@@ -61,6 +61,11 @@ SchemaNode numbers(int count) {
   n.count = count;
   return n;
 }
+// A number that may also be one of `words`.
+SchemaNode or_words(SchemaNode number, std::vector<std::string> words) {
+  number.choices = std::move(words);
+  return number;
+}
 SchemaNode required(SchemaNode n) {
   n.required = true;
   return n;
@@ -125,7 +130,7 @@ SchemaNode volume() {
 
 SchemaNode render_options() {
   return map({{"step", number(0, 8, true, false)},
-              {"volume_step", number(0, 8, true, false)},
+              {"volume_step", or_words(number(0, 8, true, false), {"auto"})},
               {"stepping", choice({"fixed", "adaptive"})},
               {"refinement", choice({"linear", "illinois", "bisection", "exact"})},
               {"refine_iterations", integer(0, 16)},

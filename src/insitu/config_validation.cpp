@@ -117,7 +117,11 @@ struct Checker {
         for (std::size_t i = 0; i < node.size(); ++i)
           validate(node[i], s.element.front(), file, path + "[" + std::to_string(i) + "]");
         return;
-      case Kind::number: in_range(node, s, path, finite_number(node, path, "a number")); return;
+      case Kind::number:
+        // A number that also takes words (volume_step: auto).
+        if (node.IsScalar() && std::find(s.choices.begin(), s.choices.end(), node.Scalar()) != s.choices.end()) return;
+        in_range(node, s, path, finite_number(node, path, s.choices.empty() ? "a number" : "a number or a listed word"));
+        return;
       case Kind::integer: whole_number(node, s, path); return;
       case Kind::boolean: {
         bool value = false;

@@ -10,7 +10,7 @@ endif()
 set(keys total_s avg_live_lanes batch_size backend simd_target threads threads_used ranks width height P n K s
     spheres view step stepping hit_correction refine block_size arithmetic blocks pixels rays_queued
     batch_steps samples hits walk_queries walk_vector_steps walk_lane_steps repeat data_generation_s
-    out png_level composite scene slice_pixels jitter ownership ghost volume_step volume_integration)
+    out png_level composite scene slice_pixels jitter ownership ghost volume_step volume_integration march_step)
 foreach(key IN LISTS keys)
   string(JSON value ERROR_VARIABLE missing GET "${out}" ${key})
   if(missing)

@@ -164,6 +164,19 @@ TEST(ConfigParse, VolumeIntegrationReachesTheRenderOptions) {
   EXPECT_NE(std::string(e.what()).find("volume_integration"), std::string::npos) << e.what();
 }
 
+TEST(ConfigParse, VolumeStepTakesANumberOrAuto) {
+  const std::string head = "scenes:\n  - name: a\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [0, 0, 5]}]\n";
+  const auto volume_step = [&](const std::string& value) {
+    return vismo::detail::parse_config(head + "    options: {volume_step: " + value + "}\n", "x").scenes.at(0).scene.options.volume_step;
+  };
+  EXPECT_EQ(volume_step("auto"), vismo::kAutomaticVolumeStep);
+  EXPECT_FLOAT_EQ(volume_step("2.5"), 2.5f);
+  const vismo::ConfigError word = parse_error(head + "    options: {volume_step: automatic}\n");
+  EXPECT_NE(std::string(word.what()).find("volume_step"), std::string::npos) << word.what();
+  const vismo::ConfigError zero = parse_error(head + "    options: {volume_step: 0}\n");
+  EXPECT_NE(std::string(zero.what()).find("volume_step"), std::string::npos) << zero.what();
+}
+
 // Orbit eyes against their closed form: centre + distance * (cos el (cos az e1
 // + sin az e2) + sin el axis), e1 the axis after `axis`, e2 = axis x e1.
 TEST(Views, OrbitEyesLieWhereAzimuthElevationAndDistanceSay) {

@@ -175,6 +175,26 @@ TEST(OrderedOver, VolumeAndMixedSceneMatchSingleProcessWithinOneLevel) {
   }
 }
 
+// The automatic volume step comes from every rank's blocks: each rank
+// marches at the step one process chooses for all of them.
+TEST(OrderedOver, AutomaticVolumeStepIsOneProcessesOnEveryRank) {
+  const GlobalField field(41, 23, 19);
+  Scene scene = vismo::testing::test_scene(false, 61, 29);
+  const Colormap glow({{0.0, {0.4f, 0.05f, 0.0f}}, {1.0, {1.0f, 0.9f, 0.5f}}});
+  scene.volume = Volume{"", TransferFunction::gaussian(1.0, 0.12, 6.0, glow, 0.5, 1.5), false};
+  scene.isosurfaces.clear();
+  scene.options.volume_step = kAutomaticVolumeStep;
+  for (int axes : {1, 3}) {
+    const auto d = decompose(field, ranks(), axes, Deal::one_box_per_rank);
+    const float one_process = render_blocks(vismo::testing::all_blocks(field, d), scene).stats.step;
+    const DistributedRenderResult got =
+        render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene, CompositeOptions{});
+    EXPECT_EQ(got.stats.step, one_process) << axes << " axes, rank " << rank();
+    EXPECT_NE(one_process, 1.0f);  // not the default's
+    expect_matches_single_process(field, axes, Deal::one_box_per_rank, scene, CompositeStrategy::automatic);
+  }
+}
+
 TEST(OddImageSizes, TinyAndOddImages) {
   // 5x3 has fewer pixels than 8 ranks have pieces; 1x1 is one pixel.
   const GlobalField field(33, 17, 17);
