@@ -16,6 +16,40 @@
 namespace vismo::detail {
 namespace {
 
+// The largest squared forward-difference gradient, in double (a float
+// field's squares could overflow float), over the `count` cells of a row
+// from `row` (node stride `sx`, neighbours `step` away) that have a value
+// in [lo, hi]. Branch-free over kWays independent maxima, so that the
+// compiler vectorises it without reordering one running maximum; a cell
+// with a non-finite value, tested on its bits, counts as 0 before any
+// comparison (a NaN compared would trap).
+template <class T>
+double row_largest_gradient(const T* row, std::int64_t count, std::ptrdiff_t sx, const std::ptrdiff_t (&step)[3],
+                            double lo, double hi) {
+  constexpr int kWays = 16;
+  double largest[kWays] = {};
+  const auto fold = [&](int w, const T* p) {
+    const T raw[4] = {p[0], p[step[0]], p[step[1]], p[step[2]]};
+    const bool finite = finite_bits(raw[0]) & finite_bits(raw[1]) & finite_bits(raw[2]) & finite_bits(raw[3]);
+    double v[4];
+    // How far the nearest of the cell's values lies outside [lo, hi] (at
+    // most 0 where one lies inside), in min and max, which vectorise.
+    double outside = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 4; ++c) {
+      v[c] = finite ? static_cast<double>(raw[c]) : 0.0;
+      outside = std::min(outside, std::max(lo - v[c], v[c] - hi));
+    }
+    const double gx = v[1] - v[0], gy = v[2] - v[0], gz = v[3] - v[0];
+    const double g2 = finite ? gx * gx + gy * gy + gz * gz : 0.0;
+    largest[w] = std::max(largest[w], outside <= 0.0 ? g2 : 0.0);
+  };
+  std::int64_t i = 0;
+  for (; sx == 1 && i + kWays <= count; i += kWays)
+    for (int w = 0; w < kWays; ++w) fold(w, row + i + w);
+  for (; i < count; ++i) fold(0, row + i * sx);
+  return *std::max_element(largest, largest + kWays);
+}
+
 // The longest forward-difference gradient over the cells of `v` (node
 // (i, j, k) and its +x, +y and +z neighbours) that have a value in
 // [lo, hi]: each cell is the same in every block that holds it, so the
@@ -28,25 +62,13 @@ double view_visible_gradient(const FieldView<T>& v, double lo, double hi, int th
   const std::int64_t cells[3] = {std::max<std::int64_t>(d.x - 1, 1), std::max<std::int64_t>(d.y - 1, 1),
                                  std::max<std::int64_t>(d.z - 1, 1)};
   const std::ptrdiff_t step[3] = {d.x > 1 ? s.x : 0, d.y > 1 ? s.y : 0, d.z > 1 ? s.z : 0};
-  const auto visible = [&](T f) { return static_cast<double>(f) >= lo && static_cast<double>(f) <= hi; };
   std::vector<double> partial(static_cast<std::size_t>(threads), 0.0);
   std::atomic<std::int64_t> next_plane{0};
   run_workers(threads, [&](int t) {
     double largest = 0.0;
     for (std::int64_t k = next_plane++; k < cells[2]; k = next_plane++)
-      for (std::int64_t j = 0; j < cells[1]; ++j) {
-        const T* row = v.first_node() + v.offset(0, j, k);
-        for (std::int64_t i = 0; i < cells[0]; ++i) {
-          const T* p = row + i * s.x;
-          const T f = p[0], fx = p[step[0]], fy = p[step[1]], fz = p[step[2]];
-          // Tested on their bits first: a NaN compared would trap.
-          if (!(finite_bits(f) && finite_bits(fx) && finite_bits(fy) && finite_bits(fz))) continue;
-          if (!(visible(f) || visible(fx) || visible(fy) || visible(fz))) continue;
-          const double gx = static_cast<double>(fx) - f, gy = static_cast<double>(fy) - f,
-                       gz = static_cast<double>(fz) - f;
-          largest = std::max(largest, gx * gx + gy * gy + gz * gz);
-        }
-      }
+      for (std::int64_t j = 0; j < cells[1]; ++j)
+        largest = std::max(largest, row_largest_gradient(v.first_node() + v.offset(0, j, k), cells[0], s.x, step, lo, hi));
     partial[static_cast<std::size_t>(t)] = largest;
   });
   return std::sqrt(*std::max_element(partial.begin(), partial.end()));
