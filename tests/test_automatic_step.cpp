@@ -3,7 +3,7 @@
 // stepped farther than the default and an opaque one closer, each within
 // the budget of docs/accuracy.md (2/255, 0.3/255 RMS), where the default
 // step misses it on the opaque one; the step is the same however the blocks
-// cut the grid.
+// cut the grid, and at most a voxel on disjoint blocks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "decomposition_fixture.hpp"
 #include "vismo/render.hpp"
 
 namespace {
@@ -117,6 +118,27 @@ TEST(AutomaticVolumeStep, IsTheSameHoweverTheBlocksCutTheGrid) {
   const float one = render_at(sphere_blocks(1), scene, vismo::kAutomaticVolumeStep).stats.step;
   for (int pieces : {2, 3, 5})
     EXPECT_EQ(render_at(sphere_blocks(pieces), scene, vismo::kAutomaticVolumeStep).stats.step, one) << pieces;
+}
+
+// Disjoint blocks march the global lattice, whose seams are closed at
+// steps of at most a voxel: there the step stops, where the assembled grid
+// steps farther.
+TEST(AutomaticVolumeStep, IsAtMostAVoxelOnDisjointBlocks) {
+  using vismo::testing::even_cuts;
+  vismo::Scene scene = bump_scene(0.4, 1.0);
+  scene.camera = vismo::Camera::perspective({1.0, 0.5, 3.2}, {1.0, 0.5, 0.5}, {0, 1, 0}, 40);
+  scene.options.volume_step = vismo::kAutomaticVolumeStep;
+  for (int ghost : {1, 3}) {
+    vismo::testing::BlockShape shape;
+    shape.cuts = {even_cuts(97, 3), even_cuts(49, 2), even_cuts(49, 1)};
+    for (int a = 0; a < 3; ++a) shape.ghosts.lo[a] = shape.ghosts.hi[a] = ghost;
+    const vismo::testing::DecomposedField field({97, 49, 49}, shape);
+    const vismo::RenderResult whole = vismo::render_blocks({vismo::FieldSet{field.reference()}}, scene);
+    std::vector<vismo::FieldSet> sets;
+    for (const vismo::AnyField& b : field.blocks()) sets.push_back({b});
+    EXPECT_GT(whole.stats.step, 2.0f) << ghost;
+    EXPECT_EQ(vismo::render_blocks(sets, scene).stats.step, 1.0f) << ghost;
+  }
 }
 
 TEST(AutomaticVolumeStep, IsTheLongestWhereTheFieldIsFlatOrTheVolumeEmpty) {

@@ -199,7 +199,8 @@ struct RenderOptions {
   /// them at 2 (0.73/255, RMS 0.19/255). kAutomaticVolumeStep (0) chooses
   /// it per frame from the transfer function's steepest feature, the
   /// field's gradient over the values it shows and its opacity, alike on
-  /// every rank, within [1/4, 8] (RenderStats::volume_step says which).
+  /// every rank, within [1/4, 8], and at most 1 on blocks of disjoint
+  /// ownership, whose seams close at a voxel (RenderStats::step says which).
   float volume_step = 1.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;

@@ -62,8 +62,16 @@ FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& 
     extinction_support(scene.volume->transfer, lo, hi);
     for (const AnyField& b : select_fields(blocks, scene.volume->field, "scene.volume")) {
       summary.volume_gradient = std::max(summary.volume_gradient, visible_gradient(b, lo, hi, threads));
-      const Vec3d h = std::visit([](const auto& v) { return v.spacing(); }, b);
-      summary.voxel_length = std::max({summary.voxel_length, h.x, h.y, h.z});
+      std::visit(
+          [&](const auto& v) {
+            const Vec3d h = v.spacing();
+            summary.voxel_length = std::max({summary.voxel_length, h.x, h.y, h.z});
+            const auto& place = v.placement();
+            if (place && place->ownership == Ownership::disjoint)
+              for (int a = 0; a < 3; ++a)
+                if (place->offset[a] > 0 || place->periodic[a]) summary.step_reach = 1.0;
+          },
+          b);
     }
   }
   return summary;
@@ -81,11 +89,13 @@ Scene resolve_scene(const Scene& scene, const FrameSummary& summary) {
   }
   out = with_slice_ranges(out, summary.slice_extrema);
   if (scene.volume && scene.isosurfaces.empty() && scene.options.volume_step == kAutomaticVolumeStep)
-    out.options.volume_step = automatic_volume_step(
-        scene.volume->transfer,
-        scene.options.volume_integration == VolumeIntegration::trapezoid ? VolumeIntegration::trapezoid
-                                                                         : VolumeIntegration::preintegrated,
-        summary.volume_gradient, summary.voxel_length);
+    out.options.volume_step = std::min(
+        automatic_volume_step(scene.volume->transfer,
+                              scene.options.volume_integration == VolumeIntegration::trapezoid
+                                  ? VolumeIntegration::trapezoid
+                                  : VolumeIntegration::preintegrated,
+                              summary.volume_gradient, summary.voxel_length),
+        static_cast<float>(summary.step_reach));
   if (!out.camera && !summary.block_boxes.empty()) {
     Box3 box = summary.block_boxes.front();
     for (const Box3& b : summary.block_boxes) box = union_box(box, b);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <chrono>
+#include <limits>
 #include <vector>
 
 #include "backends.hpp"
@@ -42,6 +43,12 @@ struct FrameSummary {
   /// the longest voxel edge (world), over the blocks; 0 otherwise.
   double volume_gradient = 0;
   double voxel_length = 0;
+  /// With an automatic volume step: 1 where a block of disjoint ownership
+  /// has a neighbour below it, infinite otherwise. Such blocks march the
+  /// global lattice, whose segments reach up to a step below their block
+  /// and whose seams are closed at steps of at most a voxel
+  /// (docs/compositing.md): the automatic step stops there.
+  double step_reach = std::numeric_limits<double>::infinity();
 };
 
 /// The summary of these blocks. Throws InvalidArgument naming the key of a
