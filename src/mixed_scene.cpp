@@ -113,7 +113,7 @@ void min_max(const FieldView<T>& v, double& lo, double& hi) {
 bool preintegrates(const Scene& scene) {
   const VolumeIntegration v = scene.options.volume_integration;
   return v == VolumeIntegration::preintegrated ||
-         (v == VolumeIntegration::automatic && scene.volume && scene.isosurfaces.empty());
+         (v == VolumeIntegration::automatic && steps_by_volume_step(scene));
 }
 
 bool needs_scene_marcher(const Scene& scene) {
@@ -362,13 +362,19 @@ int levels_of_field(const SceneParams& p, int k, float (&levels)[kMaxIsosurfaces
   return count;
 }
 
+// Whether values [lo, hi] meet one the transfer function makes visible.
+bool meets_visible(const std::vector<std::pair<float, float>>& visible_values, float lo, float hi) {
+  for (const auto& [from, to] : visible_values)
+    if (from <= hi && to >= lo) return true;
+  return false;
+}
+
 // Marks the macro cells of the volume's table whose range meets a value
 // the transfer function makes visible.
 void mark_visible_cells(const BlockTable& volume, const std::vector<std::pair<float, float>>& visible_values,
                         CellMarks& marks) {
   for (std::size_t m = 0; m < volume.size(); ++m)
-    for (const auto& [lo, hi] : visible_values)
-      if (lo <= volume.max[m] && hi >= volume.min[m]) marks[m] = 1;
+    if (meets_visible(visible_values, volume.min[m], volume.max[m])) marks[m] = 1;
 }
 
 // A mixed scene of disjoint placed blocks marches the global lattice
@@ -389,11 +395,7 @@ void enter_segment_lattice(const ScenePlan& plan, const std::vector<AnyField>& f
     const int count = levels_of_field(p, static_cast<int>(k), levels);
     const bool volume = p.has_volume && p.volume_field == static_cast<int>(k);
     const auto marches = [&](float lo, float hi) {
-      if (holds_a_level(lo, hi, levels, count)) return true;
-      if (volume)
-        for (const auto& [from, to] : plan.visible_values)
-          if (from <= hi && to >= lo) return true;
-      return false;
+      return holds_a_level(lo, hi, levels, count) || (volume && meets_visible(plan.visible_values, lo, hi));
     };
     mark_faces_seen_through_ghosts(view, *tables[k], marches, own_marks);
   }

@@ -33,8 +33,12 @@ inline constexpr double kPreintegrationCells = 2.0;
 /// A slice the mixed-scene marcher meets (opaque ones are drawn before).
 inline bool translucent(const Slice& s) { return s.opacity < 1.0f; }
 
+/// Whether the scene marches by options.volume_step: a volume without
+/// isosurfaces (which set the step otherwise).
+inline bool steps_by_volume_step(const Scene& scene) { return scene.volume && scene.isosurfaces.empty(); }
+
 /// Whether the scene's volume is pre-integrated (VolumeIntegration::automatic:
-/// when it steps by volume_step, that is when there is no isosurface).
+/// when it steps by volume_step).
 bool preintegrates(const Scene& scene);
 
 /// True when the scene needs the mixed-scene marcher: a volume, a

@@ -41,6 +41,11 @@ IsoParams make_iso_params(const Scene& scene, const Camera& camera) {
 
 std::string isosurface_key(std::size_t k) { return "scene.isosurfaces[" + std::to_string(k) + "]"; }
 
+// Whether the frame chooses the scene's volume step (kAutomaticVolumeStep).
+bool chooses_volume_step(const Scene& scene) {
+  return steps_by_volume_step(scene) && scene.options.volume_step == kAutomaticVolumeStep;
+}
+
 }  // namespace
 
 FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads) {
@@ -57,7 +62,7 @@ FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& 
   const FrameClock::time_point t_ranges = FrameClock::now();
   summary.slice_extrema = slice_field_extrema(scene, blocks, threads);
   summary.slice_range_seconds = seconds_since(t_ranges);
-  if (scene.volume && scene.isosurfaces.empty() && scene.options.volume_step == kAutomaticVolumeStep) {
+  if (chooses_volume_step(scene)) {
     double lo = 0.0, hi = 0.0;
     extinction_support(scene.volume->transfer, lo, hi);
     for (const AnyField& b : select_fields(blocks, scene.volume->field, "scene.volume")) {
@@ -88,14 +93,10 @@ Scene resolve_scene(const Scene& scene, const FrameSummary& summary) {
     out.isosurfaces[k] = resolve_level_statistics(one, total).isosurfaces.front();
   }
   out = with_slice_ranges(out, summary.slice_extrema);
-  if (scene.volume && scene.isosurfaces.empty() && scene.options.volume_step == kAutomaticVolumeStep)
-    out.options.volume_step = std::min(
-        automatic_volume_step(scene.volume->transfer,
-                              scene.options.volume_integration == VolumeIntegration::trapezoid
-                                  ? VolumeIntegration::trapezoid
-                                  : VolumeIntegration::preintegrated,
-                              summary.volume_gradient, summary.voxel_length),
-        static_cast<float>(summary.step_reach));
+  if (chooses_volume_step(scene))
+    out.options.volume_step = std::min(automatic_volume_step(scene.volume->transfer, preintegrates(scene),
+                                                             summary.volume_gradient, summary.voxel_length),
+                                       static_cast<float>(summary.step_reach));
   if (!out.camera && !summary.block_boxes.empty()) {
     Box3 box = summary.block_boxes.front();
     for (const Box3& b : summary.block_boxes) box = union_box(box, b);
@@ -126,7 +127,7 @@ FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, co
   plan.mixed = needs_scene_marcher(s);
   plan.iso = make_iso_params(s, plan.camera);
   plan.marches = plan.iso.count > 0 || plan.mixed;
-  plan.step = s.volume && s.isosurfaces.empty() ? s.options.volume_step : s.options.step;
+  plan.step = steps_by_volume_step(s) ? s.options.volume_step : s.options.step;
   return plan;
 }
 

@@ -113,8 +113,7 @@ bool inputs_hold(const TransferFunction& tf, double gradient, double voxel_lengt
 
 }  // namespace
 
-float automatic_volume_step(const TransferFunction& tf, VolumeIntegration integration, double gradient,
-                            double voxel_length) {
+float automatic_volume_step(const TransferFunction& tf, bool preintegrated, double gradient, double voxel_length) {
   constexpr double kLongest = 8.0;
   if (!inputs_hold(tf, gradient, voxel_length)) return static_cast<float>(kLongest);
   double peak = 0.0, steepest = 0.0;
@@ -132,7 +131,7 @@ float automatic_volume_step(const TransferFunction& tf, VolumeIntegration integr
   // Fitted to the sweeps of docs/accuracy.md: a translucent bump keeps
   // within the budget up to about its span, an opaque one up to a fifth of
   // it with the trapezoidal rule and a third of it pre-integrated.
-  const double opacity_share = integration == VolumeIntegration::trapezoid ? 5.0 : 2.2;
+  const double opacity_share = preintegrated ? 2.2 : 5.0;
   const double step = span / (1.0 + opacity_share * std::min(depth, 1.0));
   return static_cast<float>(std::clamp(step, static_cast<double>(kSmallestAutomaticStep), kLongest));
 }

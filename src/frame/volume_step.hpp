@@ -23,14 +23,12 @@ void extinction_support(const TransferFunction& tf, double& lo, double& hi);
 
 /// The step, in voxels, for a volume of transfer function `tf` whose field
 /// changes by at most `gradient` per voxel, with voxels of world length
-/// `voxel_length`, integrated by `integration` (trapezoid or
-/// preintegrated): the voxels its steepest feature spans (its peak
+/// `voxel_length`, pre-integrated or by the trapezoidal rule: the voxels its steepest feature spans (its peak
 /// extinction over its steepest slope, in value units, over `gradient`),
 /// divided by 1 plus a share of its optical depth across that span (an
 /// opaque ray stops inside the feature, where the errors of a whole
 /// crossing no longer cancel), within [kSmallestAutomaticStep, 8].
-float automatic_volume_step(const TransferFunction& tf, VolumeIntegration integration, double gradient,
-                            double voxel_length);
+float automatic_volume_step(const TransferFunction& tf, bool preintegrated, double gradient, double voxel_length);
 
 /// The automatic step's floor, in voxels: a steeper feature is stepped at
 /// this and drawn less accurately than the budget, rather than at an
