@@ -8,10 +8,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "decomposition_fixture.hpp"
+#include "error_message.hpp"
 #include "vismo/render.hpp"
 
 namespace {
@@ -148,6 +150,18 @@ TEST(AutomaticVolumeStep, IsTheLongestWhereTheFieldIsFlatOrTheVolumeEmpty) {
   vismo::Scene empty = bump_scene(0.1, 6.0);
   for (auto& stop : empty.volume->transfer.extinction) stop.extinction = 0.0;
   EXPECT_EQ(render_at(sphere_blocks(1), empty, vismo::kAutomaticVolumeStep).stats.step, 8.0f);
+}
+
+// The gradient pass runs before the survey that reports non-finite nodes:
+// it must pass over them without a floating-point exception (this test
+// runs trapped), and the render still fails with the survey's error.
+TEST(AutomaticVolumeStep, NonFiniteNodesStillReachTheSurveysError) {
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    SphereBlocks blocks = sphere_blocks(1);
+    blocks.storage[0][static_cast<std::size_t>(48 + kNodes * (48 + kNodes * 30))] = bad;
+    vismo_test::expect_error_naming([&] { render_at(blocks, bump_scene(0.1, 6.0), vismo::kAutomaticVolumeStep); },
+                                    "node (48, 48, 30)");
+  }
 }
 
 TEST(AutomaticVolumeStep, ScenesWithIsosurfacesKeepTheirStep) {
