@@ -21,15 +21,16 @@ namespace {
 constexpr int kNodes = 97;           // the unit cube, 96 cells a side
 constexpr double kRadius = 0.3;      // 28.8 voxels: the field is 1 on the sphere
 
-// The distance from the cube's centre over kRadius, cut along x into
-// `pieces` blocks that share their face nodes.
-struct SphereBlocks {
+// A field over the unit cube (f(x, y, z), coordinates from 0 to 1), cut
+// along x into `pieces` blocks that share their face nodes.
+struct FieldBlocks {
   std::vector<std::vector<float>> storage;
   std::vector<vismo::FieldSet> sets;
 };
 
-SphereBlocks sphere_blocks(int pieces) {
-  SphereBlocks out;
+template <class Field>
+FieldBlocks field_blocks(int pieces, Field f) {
+  FieldBlocks out;
   const double h = 1.0 / (kNodes - 1);
   const int cells = (kNodes - 1) / pieces;
   out.storage.reserve(static_cast<std::size_t>(pieces));
@@ -38,15 +39,31 @@ SphereBlocks sphere_blocks(int pieces) {
     std::vector<float> v(static_cast<std::size_t>(nx) * kNodes * kNodes);
     for (int k = 0; k < kNodes; ++k)
       for (int j = 0; j < kNodes; ++j)
-        for (int i = 0; i < nx; ++i) {
-          const double x = (first + i) * h - 0.5, y = j * h - 0.5, z = k * h - 0.5;
-          v[static_cast<std::size_t>(i + nx * (j + kNodes * k))] = static_cast<float>(std::sqrt(x * x + y * y + z * z) / kRadius);
-        }
+        for (int i = 0; i < nx; ++i)
+          v[static_cast<std::size_t>(i + nx * (j + kNodes * k))] = static_cast<float>(f((first + i) * h, j * h, k * h));
     out.storage.push_back(std::move(v));
     out.sets.push_back({vismo::FieldView<float>(out.storage.back().data(), {nx, kNodes, kNodes}, {first * h, 0, 0},
-                                                {h, h, h}, {}, "distance")});
+                                                {h, h, h}, {}, "f")});
   }
   return out;
+}
+
+// The distance from the cube's centre over kRadius.
+FieldBlocks sphere_blocks(int pieces) {
+  return field_blocks(pieces, [](double x, double y, double z) {
+    x -= 0.5, y -= 0.5, z -= 0.5;
+    return std::sqrt(x * x + y * y + z * z) / kRadius;
+  });
+}
+
+// Not a distance field: 1 + sin 2 pi x sin 2 pi y sin 2 pi z / 2, whose
+// gradient varies from 0 (where two of the sines vanish, the value is 1,
+// the bump's peak, along whole lines) to pi per unit, with saddles.
+FieldBlocks sine_blocks() {
+  return field_blocks(1, [](double x, double y, double z) {
+    const double w = 2.0 * 3.14159265358979323846;
+    return 1.0 + 0.5 * std::sin(w * x) * std::sin(w * y) * std::sin(w * z);
+  });
 }
 
 // A Gaussian bump of extinction around the sphere (world unit: the cube).
@@ -80,13 +97,13 @@ Difference difference(const vismo::Image& a, const vismo::Image& b) {
   return d;
 }
 
-vismo::RenderResult render_at(const SphereBlocks& blocks, vismo::Scene scene, float volume_step) {
+vismo::RenderResult render_at(const FieldBlocks& blocks, vismo::Scene scene, float volume_step) {
   scene.options.volume_step = volume_step;
   return vismo::render_blocks(blocks.sets, scene);
 }
 
 TEST(AutomaticVolumeStep, TranslucentBumpStepsFartherWithinTheBudget) {
-  const SphereBlocks blocks = sphere_blocks(1);
+  const FieldBlocks blocks = sphere_blocks(1);
   const vismo::Scene scene = bump_scene(0.1, 6.0);
   const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
   const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
@@ -98,7 +115,7 @@ TEST(AutomaticVolumeStep, TranslucentBumpStepsFartherWithinTheBudget) {
 }
 
 TEST(AutomaticVolumeStep, OpaqueBumpStepsCloserWithinTheBudgetTheDefaultMisses) {
-  const SphereBlocks blocks = sphere_blocks(1);
+  const FieldBlocks blocks = sphere_blocks(1);
   const vismo::Scene scene = bump_scene(0.05, 550.0);
   const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
   const Difference at_default = difference(render_at(blocks, scene, 1.0f).image, reference.image);
@@ -112,6 +129,54 @@ TEST(AutomaticVolumeStep, OpaqueBumpStepsCloserWithinTheBudgetTheDefaultMisses) 
     const Difference d = difference(automatic.image, reference.image);
     EXPECT_LE(d.largest, 2.0) << "step " << automatic.stats.step;
     EXPECT_LE(d.rms, 0.3) << "step " << automatic.stats.step;
+  }
+}
+
+// The rule was fitted on distance fields, whose gradient is the same
+// everywhere. Unshaded, a bump over a field whose gradient varies and
+// vanishes where it takes the bump's peak value keeps within the budget
+// too, translucent, narrow or opaque, with either integration.
+TEST(AutomaticVolumeStep, KeepsTheBudgetUnshadedOnAFieldThatIsNotADistance) {
+  const FieldBlocks blocks = sine_blocks();
+  struct Bump {
+    double width, peak;
+  };
+  for (const Bump bump : {Bump{0.1, 6.0}, Bump{0.02, 6.0}, Bump{0.02, 550.0}}) {
+    vismo::Scene scene = bump_scene(bump.width, bump.peak);
+    const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
+    for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
+      scene.options.volume_integration = integration;
+      const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
+      const Difference d = difference(automatic.image, reference.image);
+      const std::string what = "width " + std::to_string(bump.width) + ", peak " + std::to_string(bump.peak) +
+                               ", integration " + std::to_string(static_cast<int>(integration)) + ", step " +
+                               std::to_string(automatic.stats.step);
+      EXPECT_LE(d.largest, 2.0) << what;
+      EXPECT_LE(d.rms, 0.3) << what;
+    }
+  }
+}
+
+// Why the default stays the fixed step of one voxel (docs/accuracy.md,
+// "Robustness of the automatic step"): on that field the rule sees neither
+// the shading, whose normals turn with the field's curvature, nor a
+// colormap narrower than the extinction bump, and there it steps farther
+// than the budget allows where the default keeps within it.
+TEST(AutomaticVolumeStep, MissesTheBudgetOnACurvedFieldWhereTheDefaultKeepsIt) {
+  const FieldBlocks blocks = sine_blocks();
+  vismo::Scene shaded = bump_scene(0.1, 6.0);
+  shaded.volume->shading = true;
+  const vismo::Scene wide = bump_scene(0.4, 60.0);  // colours over 0.8 .. 1.2: one standard deviation
+  for (const vismo::Scene& scene : {shaded, wide}) {
+    const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
+    const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
+    const Difference at_default = difference(render_at(blocks, scene, 1.0f).image, reference.image);
+    const Difference d = difference(automatic.image, reference.image);
+    EXPECT_GT(automatic.stats.step, 1.0f);
+    EXPECT_LE(at_default.largest, 2.0);
+    EXPECT_LE(at_default.rms, 0.3);
+    EXPECT_GT(d.largest, 2.0) << "step " << automatic.stats.step;
+    EXPECT_GT(d.largest, 2.0 * at_default.largest) << "step " << automatic.stats.step;
   }
 }
 
@@ -144,7 +209,7 @@ TEST(AutomaticVolumeStep, IsAtMostAVoxelOnDisjointBlocks) {
 }
 
 TEST(AutomaticVolumeStep, IsTheLongestWhereTheFieldIsFlatOrTheVolumeEmpty) {
-  SphereBlocks blocks = sphere_blocks(1);
+  FieldBlocks blocks = sphere_blocks(1);
   std::fill(blocks.storage[0].begin(), blocks.storage[0].end(), 1.0f);
   EXPECT_EQ(render_at(blocks, bump_scene(0.1, 6.0), vismo::kAutomaticVolumeStep).stats.step, 8.0f);
   vismo::Scene empty = bump_scene(0.1, 6.0);
@@ -157,7 +222,7 @@ TEST(AutomaticVolumeStep, IsTheLongestWhereTheFieldIsFlatOrTheVolumeEmpty) {
 // runs trapped), and the render still fails with the survey's error.
 TEST(AutomaticVolumeStep, NonFiniteNodesStillReachTheSurveysError) {
   for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
-    SphereBlocks blocks = sphere_blocks(1);
+    FieldBlocks blocks = sphere_blocks(1);
     blocks.storage[0][static_cast<std::size_t>(48 + kNodes * (48 + kNodes * 30))] = bad;
     vismo_test::expect_error_naming([&] { render_at(blocks, bump_scene(0.1, 6.0), vismo::kAutomaticVolumeStep); },
                                     "node (48, 48, 30)");

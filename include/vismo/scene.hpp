@@ -200,7 +200,11 @@ struct RenderOptions {
   /// it per frame from the transfer function's steepest feature, the
   /// field's gradient over the values it shows and its opacity, alike on
   /// every rank, within [1/4, 8], and at most 1 on blocks of disjoint
-  /// ownership, whose seams close at a voxel (RenderStats::step says which).
+  /// ownership, whose seams close at a voxel (RenderStats::step says which);
+  /// not the default, since it misses the budget the default keeps on
+  /// shaded curved fields, colormaps narrower than the bump and bumps
+  /// opaque across their span (docs/accuracy.md, "Robustness of the
+  /// automatic step").
   float volume_step = 1.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;
