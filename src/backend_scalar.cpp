@@ -15,6 +15,7 @@ const BackendOps& scalar_backend_ops() {
       [] { return std::string("none"); },
       &survey_rows_float,
       &box_differences_float,
+      &visible_gradient_row_float,
       &setup_row_rays,
       &setup_lattice_rows,
       &next_active_runs,

@@ -16,6 +16,7 @@
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/detail/marcher.hpp"
 #include "vismo/detail/ray_queue.hpp"
+#include "vismo/detail/visible_gradient_row.hpp"
 #include "vismo/scene.hpp"
 
 namespace vismo::detail {
@@ -26,8 +27,8 @@ template <class T>
 using SamplePoints = void (*)(const GridAccess<T>& grid, const float* x, const float* y, const float* z,
                               std::size_t count, float* out);
 
-/// One backend's operations. Those of the ray queue and the block survey
-/// must agree bit for bit with the scalar reference (the per-target tests
+/// One backend's operations. Those of the ray queue, the block survey and
+/// the automatic step's gradient must agree bit for bit with the scalar reference (the per-target tests
 /// hold them to it), so every backend builds the same queue and the same
 /// block tables; the marchers and slice samples are the backends' own.
 struct BackendOps {
@@ -40,6 +41,9 @@ struct BackendOps {
   /// unit-stride float nodes (survey_rows_float, box_differences_float).
   SurveyRowsFloat survey_rows;
   BoxDifferencesFloat box_differences;
+  /// The automatic volume step's gradient over unit-stride float rows
+  /// (visible_gradient_row_float).
+  VisibleGradientRowFloat visible_gradient_row;
 
   /// Ray queue: a tile row's ray set-up (setup_row_rays; setup_lattice_rows
   /// for blocks in their global frame) and the batched traversal of the

@@ -1,6 +1,7 @@
 // SurveyCache: a survey made from another level set's table (the marks and
 // bounds derived from it) is the one pass's survey of those levels, bit for
-// bit, whatever was surveyed before it.
+// bit, whatever was surveyed before it; the automatic volume step's
+// gradient is made once for the views of a publish.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -8,6 +9,8 @@
 
 #include "frame/survey_cache.hpp"
 #include "spheres.hpp"
+#include "vismo/detail/shared_surveys.hpp"
+#include "vismo/render.hpp"
 
 namespace {
 
@@ -54,6 +57,33 @@ TEST(SurveyCache, SurveysFromAnotherLevelSetsTableAreThoseOfTheOnePass) {
   // Another macro cell size is surveyed afresh.
   expect_survey_of(cache.level_survey(view, 3, second_set.data(), 2, true, true, 1, nullptr, nullptr), view, 3,
                    second_set, true, true);
+}
+
+// Every view (and scene) of a publish that steps its volume automatically
+// over the same array and extinction support takes the one gradient pass,
+// and steps as a render without the store does; another support makes its
+// own.
+TEST(SurveyCache, ViewsOfAPublishShareTheAutomaticStepsGradient) {
+  const vismo::spheres::Params params = vismo::spheres::with_size(41, 2, 0.9);
+  const std::vector<float> values = vismo::spheres::make_subdomain(params);
+  const std::vector<vismo::FieldSet> blocks = {{vismo::spheres::subdomain_view(values, params, 0)}};
+  const vismo::Colormap colors({{0.0, {0.9f, 0.5f, 0.2f}}, {1.0, {0.2f, 0.6f, 1.0f}}});
+  vismo::Scene scene;
+  scene.width = 48;
+  scene.height = 32;
+  scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(1.0, 0.1, 6.0, colors, 0.0, 2.0), false};
+  scene.options.volume_step = vismo::kAutomaticVolumeStep;
+  const float alone = vismo::render_blocks(blocks, scene).stats.step;
+  SurveyCache cache;
+  const auto ignore = [](const vismo::detail::FrameBand&, vismo::Image) {};
+  for (const vismo::Vec3d eye : {vismo::Vec3d{0.5, 0.5, 3.0}, vismo::Vec3d{3.0, 0.5, 0.5}}) {
+    scene.camera = vismo::Camera::perspective(eye, {0.5, 0.5, 0.5}, {0, 1, 0}, 40);
+    EXPECT_EQ(vismo::detail::render_blocks_sharing(blocks, scene, cache, ignore).stats.step, alone);
+  }
+  EXPECT_EQ(cache.gradient_passes(), 1);
+  scene.volume->transfer = vismo::TransferFunction::gaussian(0.8, 0.1, 6.0, colors, 0.0, 2.0);
+  vismo::detail::render_blocks_sharing(blocks, scene, cache, ignore);
+  EXPECT_EQ(cache.gradient_passes(), 2);
 }
 
 }  // namespace

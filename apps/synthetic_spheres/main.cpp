@@ -388,7 +388,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
   j << "{\"stages_s\": {\"block_survey\": " << s.block_survey << ", \"ray_queue\": " << s.ray_queue
     << ", \"ray_casting\": " << s.ray_casting << ", \"compaction\": " << s.compaction
     << ", \"compositing\": " << s.compositing << ", \"output\": " << s.output << ", \"slices\": " << s.slices
-    << "}"
+    << ", \"volume_gradient\": " << s.volume_gradient << "}"
     << ", \"total_s\": " << st.total << ", \"avg_live_lanes\": " << st.avg_live_lanes()
     << ", \"batch_size\": " << st.batch_size << ", \"backend\": " << json_string(st.backend)
     << ", \"simd_target\": " << json_string(st.simd_target) << ", \"threads\": " << st.threads
@@ -471,7 +471,7 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
   const std::pair<const char*, double> rows[] = {{"block survey", s.block_survey}, {"ray queue", s.ray_queue},
                                                  {"ray casting", s.ray_casting},   {"compaction", s.compaction},
                                                  {"compositing", s.compositing},   {"output", s.output},
-                                                 {"slices", s.slices}};
+                                                 {"slices", s.slices},             {"volume gradient", s.volume_gradient}};
   for (const auto& [name, sec] : rows) std::printf("  %-14s %10.4f\n", name, sec);
   std::printf("  %-14s %10.4f%s\n\n", "total", st.total, o.repeat > 1 ? "  (median of repeats)" : "");
   std::printf("rays queued %llu of %llu pixels x %d blocks; avg live lanes %.1f of %d; %llu samples, %llu hits\n",

@@ -61,6 +61,7 @@ const BackendOps& highway_backend_ops() {
       [] { return std::string(HWY_DYNAMIC_DISPATCH(highway_target_name)()); },
       highway_survey_rows(),
       highway_box_differences(),
+      highway_visible_gradient_row(),
       highway_row_ray_setup(),
       highway_lattice_row_setup(),
       highway_active_run_search(),

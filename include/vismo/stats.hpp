@@ -22,6 +22,9 @@ struct StageTimes {
   /// Opaque slices: value ranges when not given, ray-plane set-up, sampling,
   /// colouring and blending under what was marched (no marching of its own).
   double slices = 0;
+  /// The automatic volume step: the volume field's longest gradient over
+  /// the values its transfer function shows (0 with a step given).
+  double volume_gradient = 0;
 };
 
 struct RenderStats {

@@ -111,7 +111,9 @@ DistributedRenderResult render_distributed_in_bands(Communicator& comm, const de
     compositing_seconds += detail::seconds_since(t_composite);
     if (pixels.width() != 0) consume(band, std::move(pixels));
   }
-  result.stats = detail::merge_rank_stats(comm, "", frame ? frame->stats() : RenderStats{}, blocks.size());
+  RenderStats local = frame ? frame->stats() : RenderStats{};
+  local.stages.volume_gradient = agreed.volume_gradient_seconds;
+  result.stats = detail::merge_rank_stats(comm, "", local, blocks.size());
   result.stats.pixels = static_cast<std::uint64_t>(scene.width) * static_cast<std::uint64_t>(scene.height);
   result.stats.stages.compositing = compositing_seconds;
   result.stats.total = detail::seconds_since(start);
@@ -124,7 +126,7 @@ DistributedRenderResult render_distributed_surveyed(Communicator& comm, const st
                                                     const Scene& scene, const CompositeOptions& options,
                                                     detail::SurveyCache* surveys) {
   const detail::FrameClock::time_point start = detail::FrameClock::now();
-  const detail::AgreedFrame agreed = detail::agree_frame(comm, blocks, scene, options);
+  const detail::AgreedFrame agreed = detail::agree_frame(comm, blocks, scene, options, surveys);
   detail::BandAssembly image;
   DistributedRenderResult result =
       render_distributed_in_bands(comm, agreed, blocks, scene, options, surveys, std::ref(image));
@@ -151,7 +153,7 @@ DistributedRenderResult detail::render_distributed_sharing(Communicator& comm, c
                                                            const Scene& scene, const CompositeOptions& options,
                                                            SurveyCache& surveys, const BandConsumer& consume) {
   const FrameClock::time_point start = FrameClock::now();
-  const AgreedFrame agreed = agree_frame(comm, blocks, scene, options);
+  const AgreedFrame agreed = agree_frame(comm, blocks, scene, options, &surveys);
   DistributedRenderResult result = render_distributed_in_bands(comm, agreed, blocks, scene, options, &surveys, consume);
   result.stats.total = seconds_since(start);
   return result;

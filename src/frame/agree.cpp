@@ -99,16 +99,17 @@ std::string what_of(const std::exception_ptr& e) {
 }
 
 AgreedFrame agree_frame(Communicator& comm, const std::vector<FieldSet>& blocks, const Scene& scene,
-                        const CompositeOptions& options) {
+                        const CompositeOptions& options, SurveyCache* surveys) {
   const Fingerprint mine = fingerprint(scene, options);
   FrameSummary summary;
   std::string error;
   try {
-    summary = summarize_blocks(blocks, scene, resolve_thread_count(scene.options.threads));
+    summary = summarize_blocks(blocks, scene, resolve_thread_count(scene.options.threads), surveys);
   } catch (...) {
     error = what_of(std::current_exception());
   }
   AgreedFrame agreed;
+  agreed.volume_gradient_seconds = summary.volume_gradient_seconds;
   for (const Box3& b : summary.block_boxes) agreed.box = agreed.box ? union_box(*agreed.box, b) : b;
   const std::vector<ByteBuffer> messages = agree_and_gather(comm, error, summary_message(mine, summary, scene));
   const FrameSummary merged = merge_summaries(comm, mine, messages, scene, agreed);

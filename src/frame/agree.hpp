@@ -17,6 +17,8 @@
 
 namespace vismo::detail {
 
+class SurveyCache;
+
 /// The message of an exception, for agree_and_gather.
 std::string what_of(const std::exception_ptr& e);
 
@@ -29,13 +31,16 @@ struct AgreedFrame {
   std::optional<Box3> box;
   /// Rank 0's scene names an output.
   bool root_writes = false;
+  /// Seconds this rank spent on the automatic volume step's gradient.
+  double volume_gradient_seconds = 0;
 };
 
 /// Collective. Throws InvalidArgument on every rank alike when any rank's
 /// blocks could not be summarised, the ranks' scenes or composite options
 /// differ (naming the key and the ranks), blocks of different ranks
-/// overlap, or no rank has a block.
+/// overlap, or no rank has a block. The automatic step's gradients come
+/// from `surveys` (null: made here).
 AgreedFrame agree_frame(Communicator& comm, const std::vector<FieldSet>& blocks, const Scene& scene,
-                        const CompositeOptions& options);
+                        const CompositeOptions& options, SurveyCache* surveys);
 
 }  // namespace vismo::detail

@@ -6,9 +6,10 @@ namespace {
 
 // The plan and survey, timed into `stats` (construction order of LayerFrame).
 FramePlan timed_plan(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
-                     RenderStats& stats) {
-  FramePlan plan = plan_frame(blocks, scene, domain);
+                     SurveyCache* surveys, RenderStats& stats) {
+  FramePlan plan = plan_frame(blocks, scene, domain, surveys);
   stats.stages.slices = plan.slice_range_seconds;
+  stats.stages.volume_gradient = plan.volume_gradient_seconds;
   return plan;
 }
 
@@ -24,7 +25,7 @@ SurveyedBlocks timed_survey(const FramePlan& plan, SurveyCache* surveys, RenderS
 LayerFrame::LayerFrame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
                        SurveyCache* surveys)
     : blocks_(blocks),
-      plan_(timed_plan(blocks, scene, domain, stats_)),
+      plan_(timed_plan(blocks, scene, domain, surveys, stats_)),
       survey_(timed_survey(plan_, surveys, stats_)),
       march_(plan_, survey_) {}
 

@@ -12,7 +12,7 @@ namespace {
 
 // Per-rank render statistics as they travel.
 struct WireStats {
-  double block_survey, ray_queue, ray_casting, compaction, slices;
+  double block_survey, ray_queue, ray_casting, compaction, slices, volume_gradient;
   std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels;
   WalkCounters walk;
   std::int32_t blocks, threads, batch_size;
@@ -21,7 +21,7 @@ struct WireStats {
 
 ByteBuffer stats_message(const RenderStats& ls, std::size_t blocks) {
   const WireStats wire{ls.stages.block_survey, ls.stages.ray_queue, ls.stages.ray_casting, ls.stages.compaction,
-                       ls.stages.slices,       ls.rays_queued,      ls.batch_steps,         ls.lane_steps,
+                       ls.stages.slices,       ls.stages.volume_gradient, ls.rays_queued,      ls.batch_steps,         ls.lane_steps,
                        ls.samples,             ls.hits,             ls.slice_pixels,        ls.walk,
                        static_cast<std::int32_t>(blocks), ls.threads, ls.batch_size, ls.step};
   ByteWriter out;
@@ -38,6 +38,7 @@ void add_rank(const WireStats& s, const std::string& backend, const std::string&
   stats.stages.ray_casting = std::max(stats.stages.ray_casting, s.ray_casting);
   stats.stages.compaction = std::max(stats.stages.compaction, s.compaction);
   stats.stages.slices = std::max(stats.stages.slices, s.slices);
+  stats.stages.volume_gradient = std::max(stats.stages.volume_gradient, s.volume_gradient);
   stats.slice_pixels += s.slice_pixels;
   stats.rays_queued += s.rays_queued;
   stats.batch_steps += s.batch_steps;

@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "composite/box_overlap.hpp"
+#include "frame/survey_cache.hpp"
 #include "frame/validation.hpp"
 #include "frame/volume_step.hpp"
 #include "mixed_scene.hpp"
@@ -46,9 +47,40 @@ bool chooses_volume_step(const Scene& scene) {
   return steps_by_volume_step(scene) && scene.options.volume_step == kAutomaticVolumeStep;
 }
 
+// The automatic volume step's part of the summary: the gradient, voxel
+// length and reach over the volume field's blocks. The gradient runs
+// through the backend's row fold (the scalar one when the backend named is
+// not compiled in: the plan refuses it later) and, with `surveys`, is
+// made once per array for the views of a publish.
+void summarize_volume(const std::vector<FieldSet>& blocks, const Scene& scene, int threads, SurveyCache* surveys,
+                      FrameSummary& summary) {
+  const FrameClock::time_point start = FrameClock::now();
+  double lo = 0.0, hi = 0.0;
+  extinction_support(scene.volume->transfer, lo, hi);
+  const BackendOps* backend = find_backend(scene.options.backend);
+  const VisibleGradientRowFloat rows = (backend ? *backend : scalar_backend_ops()).visible_gradient_row;
+  for (const AnyField& b : select_fields(blocks, scene.volume->field, "scene.volume")) {
+    const double gradient =
+        surveys ? surveys->visible_gradient(b, lo, hi, threads, rows) : visible_gradient(b, lo, hi, threads, rows);
+    summary.volume_gradient = std::max(summary.volume_gradient, gradient);
+    std::visit(
+        [&](const auto& v) {
+          const Vec3d h = v.spacing();
+          summary.voxel_length = std::max({summary.voxel_length, h.x, h.y, h.z});
+          const auto& place = v.placement();
+          if (place && place->ownership == Ownership::disjoint)
+            for (int a = 0; a < 3; ++a)
+              if (place->offset[a] > 0 || place->periodic[a]) summary.step_reach = 1.0;
+        },
+        b);
+  }
+  summary.volume_gradient_seconds = seconds_since(start);
+}
+
 }  // namespace
 
-FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads) {
+FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads,
+                              SurveyCache* surveys) {
   FrameSummary summary;
   const std::string iso_field = scene.isosurfaces.empty() ? std::string() : scene.isosurfaces.front().field;
   for (const AnyField& b : select_fields(blocks, iso_field, isosurface_key(0))) summary.block_boxes.push_back(field_bounds(b));
@@ -62,23 +94,7 @@ FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& 
   const FrameClock::time_point t_ranges = FrameClock::now();
   summary.slice_extrema = slice_field_extrema(scene, blocks, threads);
   summary.slice_range_seconds = seconds_since(t_ranges);
-  if (chooses_volume_step(scene)) {
-    double lo = 0.0, hi = 0.0;
-    extinction_support(scene.volume->transfer, lo, hi);
-    for (const AnyField& b : select_fields(blocks, scene.volume->field, "scene.volume")) {
-      summary.volume_gradient = std::max(summary.volume_gradient, visible_gradient(b, lo, hi, threads));
-      std::visit(
-          [&](const auto& v) {
-            const Vec3d h = v.spacing();
-            summary.voxel_length = std::max({summary.voxel_length, h.x, h.y, h.z});
-            const auto& place = v.placement();
-            if (place && place->ownership == Ownership::disjoint)
-              for (int a = 0; a < 3; ++a)
-                if (place->offset[a] > 0 || place->periodic[a]) summary.step_reach = 1.0;
-          },
-          b);
-    }
-  }
+  if (chooses_volume_step(scene)) summarize_volume(blocks, scene, threads, surveys, summary);
   return summary;
 }
 
@@ -105,14 +121,16 @@ Scene resolve_scene(const Scene& scene, const FrameSummary& summary) {
   return out;
 }
 
-FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain) {
+FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+                     SurveyCache* surveys) {
   FramePlan plan;
   plan.start = FrameClock::now();
   plan.field_sets = &blocks;
   require(!blocks.empty(), "render: no blocks to render");
   plan.threads = resolve_thread_count(scene.options.threads);
-  const FrameSummary summary = summarize_blocks(blocks, scene, plan.threads);
+  const FrameSummary summary = summarize_blocks(blocks, scene, plan.threads, surveys);
   plan.slice_range_seconds = summary.slice_range_seconds;
+  plan.volume_gradient_seconds = summary.volume_gradient_seconds;
   plan.scene = resolve_scene(scene, summary);
   validate_frame(plan.scene, blocks);
   const Scene& s = plan.scene;

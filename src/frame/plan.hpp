@@ -18,6 +18,8 @@
 
 namespace vismo::detail {
 
+class SurveyCache;
+
 using FrameClock = std::chrono::steady_clock;
 
 /// Seconds from `start` to now.
@@ -43,6 +45,8 @@ struct FrameSummary {
   /// the longest voxel edge (world), over the blocks; 0 otherwise.
   double volume_gradient = 0;
   double voxel_length = 0;
+  /// Seconds spent on volume_gradient.
+  double volume_gradient_seconds = 0;
   /// With an automatic volume step: 1 where a block of disjoint ownership
   /// has a neighbour below it, infinite otherwise. Such blocks march the
   /// global lattice, whose segments reach up to a step below their block
@@ -51,9 +55,11 @@ struct FrameSummary {
   double step_reach = std::numeric_limits<double>::infinity();
 };
 
-/// The summary of these blocks. Throws InvalidArgument naming the key of a
+/// The summary of these blocks, its automatic step's gradients taken from
+/// `surveys` (null: made here). Throws InvalidArgument naming the key of a
 /// field no block has, or the field and node of a non-finite value.
-FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads);
+FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads,
+                              SurveyCache* surveys);
 
 /// `scene` with its statistic levels, absent slice ranges and (when none
 /// is given) the camera resolved from `summary`.
@@ -83,13 +89,15 @@ struct FramePlan {
   /// isosurfaces, else options.step.
   float step = 1.0f;
   double slice_range_seconds = 0;
+  double volume_gradient_seconds = 0;
 };
 
 /// The plan of this process's layer of `scene` over `blocks`: resolved
 /// from these blocks' summary (a scene the distributed renderer resolved
 /// from every rank's leaves nothing to resolve), in `domain` (null: these
-/// blocks'). Throws InvalidArgument naming the key of the first value that
-/// cannot be drawn.
-FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain);
+/// blocks'), with the gradients of `surveys` (null: made here). Throws
+/// InvalidArgument naming the key of the first value that cannot be drawn.
+FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+                     SurveyCache* surveys);
 
 }  // namespace vismo::detail

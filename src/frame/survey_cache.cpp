@@ -2,6 +2,9 @@
 #include "frame/survey_cache.hpp"
 
 #include <algorithm>
+#include <variant>
+
+#include "frame/volume_step.hpp"
 
 namespace vismo::detail {
 
@@ -66,6 +69,31 @@ const MarkTraversal& SurveyCache::traversal(const CellMarks& active, const int c
   }
   if (full_leaps && e->distances.full == nullptr) e->distances.full = t.distances.full;
   return e->by_direction.try_emplace(direction, std::move(t)).first->second;
+}
+
+// Made outside the lock: the blocks of a frame are summarised one after
+// another, each on every thread, so no two threads ask at once; a gradient
+// made twice (frames of a publish on threads of their own) is the same.
+double SurveyCache::visible_gradient(const AnyField& field, double lo, double hi, int threads,
+                                     VisibleGradientRowFloat rows) {
+  GradientKey key;
+  key.field = std::visit([](const auto& v) { return FieldIdentity::of(v); }, field);
+  std::memcpy(&key.lo, &lo, sizeof lo);
+  std::memcpy(&key.hi, &hi, sizeof hi);
+  key.rows = reinterpret_cast<std::uintptr_t>(rows);
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (const auto it = gradients_.find(key); it != gradients_.end()) return it->second;
+  }
+  const double gradient = detail::visible_gradient(field, lo, hi, threads, rows);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  ++gradient_passes_;
+  return gradients_.try_emplace(key, gradient).first->second;
+}
+
+int SurveyCache::gradient_passes() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return gradient_passes_;
 }
 
 }  // namespace vismo::detail

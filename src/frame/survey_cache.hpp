@@ -3,7 +3,8 @@
 // difference bounds depend only on the array, the macro cell size, the
 // levels and which bounds it reads; skip distances only on the active
 // marks, and column runs on them and the column direction (the one part a
-// camera chooses).
+// camera chooses). The automatic volume step's gradient of a block depends
+// only on the array and the transfer function's extinction support.
 #pragma once
 
 #include <array>
@@ -19,6 +20,7 @@
 
 #include "frame/mark_traversal.hpp"
 #include "vismo/detail/block_table.hpp"
+#include "vismo/detail/visible_gradient_row.hpp"
 #include "vismo/field.hpp"
 
 namespace vismo::detail {
@@ -98,6 +100,12 @@ class SurveyCache {
   const MarkTraversal& traversal(const CellMarks& active, const int cells[3], ColumnDirection columns,
                                  bool full_leaps);
 
+  /// visible_gradient of `field` over [lo, hi] through `rows`; made on
+  /// first use.
+  double visible_gradient(const AnyField& field, double lo, double hi, int threads, VisibleGradientRowFloat rows);
+  /// How many gradients visible_gradient has made (rather than found).
+  int gradient_passes();
+
  private:
   struct LevelKey {
     FieldIdentity field;
@@ -108,6 +116,14 @@ class SurveyCache {
     bool operator<(const LevelKey& o) const {
       return std::tie(field, edge, rows, boxes, levels, differences, second) <
              std::tie(o.field, o.edge, o.rows, o.boxes, o.levels, o.differences, o.second);
+    }
+  };
+  struct GradientKey {
+    FieldIdentity field;
+    std::uint64_t lo = 0, hi = 0;  // the bits of the bounds
+    std::uintptr_t rows = 0;       // the backend's fold
+    bool operator<(const GradientKey& o) const {
+      return std::tie(field, lo, hi, rows) < std::tie(o.field, o.lo, o.hi, o.rows);
     }
   };
   // Per set of marks (a few per publish: blocks x level sets), the
@@ -131,6 +147,8 @@ class SurveyCache {
   std::mutex mutex_;
   std::map<LevelKey, LevelSurvey> levels_;
   std::vector<std::unique_ptr<MarksEntry>> marks_;
+  std::map<GradientKey, double> gradients_;
+  int gradient_passes_ = 0;
 };
 
 }  // namespace vismo::detail

@@ -7,68 +7,68 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
 #include "thread_count.hpp"
-#include "vismo/detail/float_bits.hpp"
 
 namespace vismo::detail {
 namespace {
 
-// The largest squared forward-difference gradient, in double (a float
-// field's squares could overflow float), over the `count` cells of a row
-// from `row` (node stride `sx`, neighbours `step` away) that have a value
-// in [lo, hi]. Branch-free over kWays independent maxima, so that the
-// compiler vectorises it without reordering one running maximum; a cell
-// with a non-finite value, tested on its bits, counts as 0 before any
-// comparison (a NaN compared would trap).
+// The largest squared gradient over the cells of the rows (j, k) of `v`,
+// through `rows` (of float bounds) where it applies: unit-stride float
+// rows of more than one node.
 template <class T>
-double row_largest_gradient(const T* row, std::int64_t count, std::ptrdiff_t sx, const std::ptrdiff_t (&step)[3],
-                            double lo, double hi) {
-  constexpr int kWays = 16;
-  double largest[kWays] = {};
-  const auto fold = [&](int w, const T* p) {
-    const T raw[4] = {p[0], p[step[0]], p[step[1]], p[step[2]]};
-    const bool finite = finite_bits(raw[0]) & finite_bits(raw[1]) & finite_bits(raw[2]) & finite_bits(raw[3]);
-    double v[4];
-    // How far the nearest of the cell's values lies outside [lo, hi] (at
-    // most 0 where one lies inside), in min and max, which vectorise.
-    double outside = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < 4; ++c) {
-      v[c] = finite ? static_cast<double>(raw[c]) : 0.0;
-      outside = std::min(outside, std::max(lo - v[c], v[c] - hi));
-    }
-    const double gx = v[1] - v[0], gy = v[2] - v[0], gz = v[3] - v[0];
-    const double g2 = finite ? gx * gx + gy * gy + gz * gz : 0.0;
-    largest[w] = std::max(largest[w], outside <= 0.0 ? g2 : 0.0);
-  };
-  std::int64_t i = 0;
-  for (; sx == 1 && i + kWays <= count; i += kWays)
-    for (int w = 0; w < kWays; ++w) fold(w, row + i + w);
-  for (; i < count; ++i) fold(0, row + i * sx);
-  return *std::max_element(largest, largest + kWays);
-}
+class RowFold {
+ public:
+  RowFold(const FieldView<T>& v, double lo, double hi, VisibleGradientRowFloat rows) : v_(v), lo_(lo), hi_(hi) {
+    const Dims3 d = v.dims();
+    const Strides3 s = v.strides();
+    // Along an axis one node long the difference is 0 (a flat block).
+    count_ = std::max<std::int64_t>(d.x - 1, 1);
+    step_[0] = d.x > 1 ? s.x : 0;
+    step_[1] = d.y > 1 ? s.y : 0;
+    step_[2] = d.z > 1 ? s.z : 0;
+    if constexpr (std::is_same_v<T, float>)
+      if (rows != nullptr && s.x == 1 && d.x > 1) {
+        rows_ = rows;
+        none_ = !float_bounds(lo, hi, lo_f_, hi_f_);
+      }
+  }
+  double operator()(std::int64_t j, std::int64_t k) const {
+    const T* row = v_.first_node() + v_.offset(0, j, k);
+    if constexpr (std::is_same_v<T, float>)
+      if (rows_ != nullptr)
+        return none_ ? 0.0 : rows_(row, static_cast<std::size_t>(count_), step_[1], step_[2], lo_f_, hi_f_);
+    return row_largest_gradient(row, count_, v_.strides().x, step_, lo_, hi_);
+  }
+
+ private:
+  const FieldView<T>& v_;
+  double lo_, hi_;
+  std::int64_t count_ = 1;
+  std::ptrdiff_t step_[3] = {0, 0, 0};
+  VisibleGradientRowFloat rows_ = nullptr;
+  float lo_f_ = 0.0f, hi_f_ = 0.0f;
+  bool none_ = false;  // no float in [lo, hi]
+};
 
 // The longest forward-difference gradient over the cells of `v` (node
 // (i, j, k) and its +x, +y and +z neighbours) that have a value in
 // [lo, hi]: each cell is the same in every block that holds it, so the
 // largest over the blocks does not depend on how they cut the grid.
 template <class T>
-double view_visible_gradient(const FieldView<T>& v, double lo, double hi, int threads) {
+double view_visible_gradient(const FieldView<T>& v, double lo, double hi, int threads, VisibleGradientRowFloat rows) {
   const Dims3 d = v.dims();
-  const Strides3 s = v.strides();
-  // Along an axis one node long the difference is 0 (a flat block).
-  const std::int64_t cells[3] = {std::max<std::int64_t>(d.x - 1, 1), std::max<std::int64_t>(d.y - 1, 1),
-                                 std::max<std::int64_t>(d.z - 1, 1)};
-  const std::ptrdiff_t step[3] = {d.x > 1 ? s.x : 0, d.y > 1 ? s.y : 0, d.z > 1 ? s.z : 0};
+  const std::int64_t planes = std::max<std::int64_t>(d.z - 1, 1), rows_per_plane = std::max<std::int64_t>(d.y - 1, 1);
+  const RowFold<T> fold(v, lo, hi, rows);
   std::vector<double> partial(static_cast<std::size_t>(threads), 0.0);
   std::atomic<std::int64_t> next_plane{0};
   run_workers(threads, [&](int t) {
     double largest = 0.0;
-    for (std::int64_t k = next_plane++; k < cells[2]; k = next_plane++)
-      for (std::int64_t j = 0; j < cells[1]; ++j)
-        largest = std::max(largest, row_largest_gradient(v.first_node() + v.offset(0, j, k), cells[0], s.x, step, lo, hi));
+    for (std::int64_t k = next_plane++; k < planes; k = next_plane++)
+      for (std::int64_t j = 0; j < rows_per_plane; ++j) largest = std::max(largest, fold(j, k));
     partial[static_cast<std::size_t>(t)] = largest;
   });
   return std::sqrt(*std::max_element(partial.begin(), partial.end()));
@@ -76,9 +76,10 @@ double view_visible_gradient(const FieldView<T>& v, double lo, double hi, int th
 
 }  // namespace
 
-double visible_gradient(const AnyField& field, double lo, double hi, int threads) {
+double visible_gradient(const AnyField& field, double lo, double hi, int threads, VisibleGradientRowFloat rows) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi)) return 0.0;
-  return std::visit([&](const auto& v) { return view_visible_gradient(v, lo, hi, std::max(threads, 1)); }, field);
+  return std::visit([&](const auto& v) { return view_visible_gradient(v, lo, hi, std::max(threads, 1), rows); },
+                    field);
 }
 
 void extinction_support(const TransferFunction& tf, double& lo, double& hi) {

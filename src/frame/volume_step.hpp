@@ -5,6 +5,7 @@
 // along a ray and how opaque it is.
 #pragma once
 
+#include "vismo/detail/visible_gradient_row.hpp"
 #include "vismo/field.hpp"
 #include "vismo/scene.hpp"
 #include "vismo/transfer_function.hpp"
@@ -15,7 +16,10 @@ namespace vismo::detail {
 /// first node: value units per voxel) over the cells with a value in
 /// [lo, hi]; 0 where none has. The same however blocks cut the grid.
 /// Cells with a non-finite value are skipped (the survey reports them).
-double visible_gradient(const AnyField& field, double lo, double hi, int threads);
+/// Float rows of unit stride go through `rows` (a backend's
+/// BackendOps::visible_gradient_row; null: the reference fold), which
+/// gives the reference's bits.
+double visible_gradient(const AnyField& field, double lo, double hi, int threads, VisibleGradientRowFloat rows);
 
 /// The values where `tf` has extinction: from the first stop to the last
 /// (lo > hi when it has none).

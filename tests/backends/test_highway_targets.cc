@@ -3,6 +3,7 @@
 // RayBatch::remove_finished, and the library's dispatched marcher, ray
 // set-up and run search match the scalar backend. (The trilinear lanes:
 // test_highway_trilinear.cc.)
+#include <fenv.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "sphere_renders.hpp"
 #include "vismo/detail/active_run_search.hpp"
 #include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/visible_gradient_row.hpp"
 #include "vismo/field.hpp"
 #include "vismo/detail/ray_batch.hpp"
 
@@ -407,6 +409,49 @@ TEST_P(HighwayTargets, BoxDifferencesEqualReferenceBitForBit) {
         << "box x " << box.lo[0] << ".." << box.hi[0] << " y " << box.lo[1] << ".." << box.hi[1] << " z "
         << box.lo[2] << ".." << box.hi[2];
   }
+}
+
+// The library's SIMD gradient rows give the reference's bits on every
+// target: rows around the vector widths (tails, rows shorter than a
+// vector), neighbours along y and z near, far and none (a flat axis),
+// bounds that take few cells, most, all or none, and given in double
+// (float_bounds), over values with a NaN, infinities and magnitudes whose
+// squares overflow float. With traps armed (FE_INVALID, FE_OVERFLOW): no
+// row may raise one.
+TEST_P(HighwayTargets, VisibleGradientRowEqualsReferenceBitForBit) {
+  const VisibleGradientRowFloat simd = highway().visible_gradient_row;
+  constexpr std::ptrdiff_t kRow = 300;
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> value(-2.0f, 2.0f);
+  std::vector<float> field(static_cast<std::size_t>(3 * kRow * 3));
+  for (float& v : field) v = value(rng);
+  const float inf = std::numeric_limits<float>::infinity();
+  field[7] = std::numeric_limits<float>::quiet_NaN();
+  field[kRow + 40] = inf;
+  field[3 * kRow + 100] = -inf;
+  field[200] = 3e38f;
+  field[201] = -3e38f;
+  field[kRow + 230] = -0.0f;
+  const double bounds[][2] = {{-0.1, 0.1}, {-2.0, 2.0}, {1.9, 1.95}, {5.0, 6.0}, {-3.4e38, 3.4e38}, {0.3, 0.3}};
+  const std::ptrdiff_t steps[][2] = {{kRow, 3 * kRow}, {0, 3 * kRow}, {kRow, 0}, {1, kRow}};
+  struct ArmedTraps {
+    int before = feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+    ~ArmedTraps() { fedisableexcept(FE_ALL_EXCEPT & ~before); }
+  } armed;
+  for (const auto& [lo, hi] : bounds)
+    for (const auto& [sy, sz] : steps)
+      for (std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{8}, std::size_t{15},
+                                std::size_t{16}, std::size_t{17}, std::size_t{33}, std::size_t{239}, std::size_t{290}})
+        for (std::size_t first : {std::size_t{0}, std::size_t{3}}) {
+          const float* row = field.data() + first;
+          const std::ptrdiff_t step[3] = {1, sy, sz};
+          const double want = row_largest_gradient(row, static_cast<std::int64_t>(count), 1, step, lo, hi);
+          float lo_f = 0.0f, hi_f = 0.0f;
+          const double got = float_bounds(lo, hi, lo_f, hi_f) ? simd(row, count, sy, sz, lo_f, hi_f) : 0.0;
+          ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0)
+              << "bounds " << lo << ".." << hi << " steps " << sy << ", " << sz << " count " << count << " from "
+              << first << ": " << got << " for " << want;
+        }
 }
 
 // The library's SIMD traversal of the active macro cells gives

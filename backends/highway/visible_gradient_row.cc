@@ -1,0 +1,112 @@
+// The automatic volume step's gradient over a row of float cells
+// (visible_gradient_row_float) over Highway vectors, one target per CPU
+// family, dispatched at run time. Which cells count is decided in float,
+// a full vector at a time: the float bounds take the same cells as the
+// reference's double ones (float_bounds), and most vectors of a field hold
+// none, so their squares are never formed. Those that hold one are
+// promoted to double and squared by the reference's operations in its
+// order (no contraction: see CMakeLists.txt), so every square, and hence
+// their maximum, has the reference's bits.
+#include <cstddef>
+#include <cstdint>
+
+#include "backends/highway/backend_highway.hpp"
+#include "vismo/detail/visible_gradient_row.hpp"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "backends/highway/visible_gradient_row.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace vismo::detail {
+namespace HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The cells of the lanes from `p` that count: their four nodes (the node,
+// its +x, +y and +z neighbours) finite and one of them in [lo, hi]. The
+// nodes go to `node`, a non-finite one as 0: tested on its bits first, so
+// that no compare sees a NaN (a signalling one would raise FE_INVALID).
+template <class D>
+HWY_INLINE hn::Mask<D> counted_cells(D d, const float* p, std::ptrdiff_t sy, std::ptrdiff_t sz, float lo, float hi,
+                                     hn::Vec<D> (&node)[4]) {
+  const hn::RebindToSigned<D> di;
+  const auto exponent = hn::Set(di, 0x7f800000);
+  const auto low = hn::Set(d, lo), high = hn::Set(d, hi);
+  const float* const at[4] = {p, p + 1, p + sy, p + sz};
+  hn::Mask<D> finite = hn::FirstN(d, hn::Lanes(d)), inside = hn::FirstN(d, 0);
+  for (int c = 0; c < 4; ++c) {
+    const auto raw = hn::LoadU(d, at[c]);
+    const auto finite_node = hn::RebindMask(d, hn::Ne(hn::And(hn::BitCast(di, raw), exponent), exponent));
+    node[c] = hn::IfThenElseZero(finite_node, raw);
+    finite = hn::And(finite, finite_node);
+    inside = hn::Or(inside, hn::And(hn::Ge(node[c], low), hn::Le(node[c], high)));
+  }
+  return hn::And(finite, inside);
+}
+
+// The squared gradient, in double, of the cells whose nodes are `v`.
+template <class V>
+HWY_INLINE V squares(const V (&v)[4]) {
+  const auto gx = hn::Sub(v[1], v[0]), gy = hn::Sub(v[2], v[0]), gz = hn::Sub(v[3], v[0]);
+  return hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
+}
+
+double visible_gradient_row_simd(const float* row, std::size_t count, std::ptrdiff_t sy, std::ptrdiff_t sz, float lo,
+                                 float hi) {
+#if HWY_TARGET == HWY_SCALAR
+  // One lane has no halves to promote: the reference is as fast.
+  return visible_gradient_row_float(row, count, sy, sz, lo, hi);
+#else
+  const hn::ScalableTag<float> d;
+  const std::size_t lanes = hn::Lanes(d);
+  if (count < lanes) return visible_gradient_row_float(row, count, sy, sz, lo, hi);
+  const hn::Half<decltype(d)> dh;
+  const hn::Rebind<double, decltype(dh)> dd;
+  auto largest = hn::Zero(dd);
+  const auto fold = [&](std::size_t i) {
+    hn::Vec<decltype(d)> node[4];
+    const auto cells = counted_cells(d, row + i, sy, sz, lo, hi, node);
+    if (hn::AllFalse(d, cells)) return;
+    // The cells that do not count as 0 (their squares 0), then each half
+    // in double.
+    hn::Vec<decltype(dd)> lower[4], upper[4];
+    for (int c = 0; c < 4; ++c) {
+      const auto counted = hn::IfThenElseZero(cells, node[c]);
+      lower[c] = hn::PromoteTo(dd, hn::LowerHalf(dh, counted));
+      upper[c] = hn::PromoteTo(dd, hn::UpperHalf(dh, counted));
+    }
+    largest = hn::Max(largest, hn::Max(squares(lower), squares(upper)));
+  };
+  // The last vector may overlap the one before it instead of reading past
+  // the row: a maximum does not mind seeing a cell twice.
+  std::size_t i = 0;
+  for (; i + lanes < count; i += lanes) fold(i);
+  fold(count - lanes);
+  return hn::GetLane(hn::MaxOfLanes(dd, largest));
+#endif
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace vismo::detail
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace vismo::detail {
+
+HWY_EXPORT(visible_gradient_row_simd);
+
+namespace {
+
+double dispatch_visible_gradient_row(const float* row, std::size_t count, std::ptrdiff_t sy, std::ptrdiff_t sz,
+                                     float lo, float hi) {
+  return HWY_DYNAMIC_DISPATCH(visible_gradient_row_simd)(row, count, sy, sz, lo, hi);
+}
+
+}  // namespace
+
+VisibleGradientRowFloat highway_visible_gradient_row() { return &dispatch_visible_gradient_row; }
+
+}  // namespace vismo::detail
+#endif  // HWY_ONCE
