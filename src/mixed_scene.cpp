@@ -304,27 +304,29 @@ class OwnMarks {
 // bounding box's high corner its half-open region holds (kernels/volume.hpp,
 // scene_step): one that straddles a low face towards a neighbour reaches up
 // to a step (a voxel at step 1) into the neighbour's last cells, which the
-// block's low ghost layer holds, while its runs only know its own macro
-// cells. So a macro cell on such a face is marched also where the ghost
-// layer below it (one node past the face, a node wider on each side along
-// the face: a segment reaches up to a voxel across it) holds values that
-// `marches(lo, hi)` says need marching (a visible value, an isosurface's
-// level); where they need none, a segment the cell's runs miss meets
-// nothing in any block. (Its segments stay below its high faces.)
+// block's low ghost layers hold, while its runs only know its own macro
+// cells (the first of which its rays meet also in those ghost layers:
+// reach_into_low_ghosts). So a macro cell on such a face is marched also
+// where the ghost layers below it (the G nodes past the face, G nodes wider
+// on each side along the face: a segment reaches up to a step across it)
+// hold values that `marches(lo, hi)` says need marching (a visible value,
+// an isosurface's level); where they need none, a segment the cell's runs
+// miss meets nothing in any block. (Its segments stay below its high faces.)
 template <class T, class Marches>
 void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& table, Marches marches,
                                     OwnMarks& own_marks) {
   const GridPlacement& place = *view.placement();
   const Dims3 n = view.dims();
   const std::int64_t B = table.block_size;
-  // The nodes along `axis` that macro cell m's ghost patch spans.
-  const auto span = [&](int axis, int m, std::int64_t& from, std::int64_t& to) {
-    from = std::max<std::int64_t>(m * B - 1, -view.ghost_below(axis));
-    to = std::min<std::int64_t>(std::min<std::int64_t>((m + 1) * B, n[axis] - 1) + 1,
-                                n[axis] - 1 + view.ghost_above(axis));
-  };
   for (int a = 0; a < 3; ++a) {
     if (!(place.offset[a] > 0 && view.ghost_below(a) >= 1)) continue;
+    const std::int64_t G = view.ghost_below(a);
+    // The nodes along `axis` that macro cell m's ghost patch spans.
+    const auto span = [&](int axis, int m, std::int64_t& from, std::int64_t& to) {
+      from = std::max<std::int64_t>(m * B - G, -view.ghost_below(axis));
+      to = std::min<std::int64_t>(std::min<std::int64_t>((m + 1) * B, n[axis] - 1) + G,
+                                  n[axis] - 1 + view.ghost_above(axis));
+    };
     const int u = (a + 1) % 3, v = (a + 2) % 3;
     for (int mv = 0; mv < table.cells[v]; ++mv)
       for (int mu = 0; mu < table.cells[u]; ++mu) {
@@ -338,16 +340,17 @@ void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& 
         span(u, mu, u0, u1);
         span(v, mv, v0, v1);
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-        for (std::int64_t jv = v0; jv <= v1; ++jv)
-          for (std::int64_t ju = u0; ju <= u1; ++ju) {
-            std::int64_t node[3];
-            node[a] = -1;
-            node[u] = ju;
-            node[v] = jv;
-            const float value = static_cast<float>(view(node[0], node[1], node[2]));
-            lo = std::min(lo, value);
-            hi = std::max(hi, value);
-          }
+        for (std::int64_t ja = -G; ja <= -1; ++ja)
+          for (std::int64_t jv = v0; jv <= v1; ++jv)
+            for (std::int64_t ju = u0; ju <= u1; ++ju) {
+              std::int64_t node[3];
+              node[a] = ja;
+              node[u] = ju;
+              node[v] = jv;
+              const float value = static_cast<float>(view(node[0], node[1], node[2]));
+              lo = std::min(lo, value);
+              hi = std::max(hi, value);
+            }
         if (marches(lo, hi)) (*own_marks)[m] = 1;
       }
   }
@@ -377,6 +380,25 @@ void mark_visible_cells(const BlockTable& volume, const std::vector<std::pair<fl
     if (meets_visible(visible_values, volume.min[m], volume.max[m])) marks[m] = 1;
 }
 
+// A segment a block owns (the high corner of its bounding box in the
+// block's region) lies within a step below the block's low faces, but need
+// not pass through the region: one that crosses two faces in a step, near
+// their edge, can go from the neighbour below along x through the one
+// diagonally below to the one below along y, its high corner in the block
+// none of them is. So the block's rays are set up, and its first macro
+// cells met, also in the ghost layers below each low face towards a
+// neighbour (a run there starts on the lattice before the ray reaches the
+// region, and the segments it marches but does not own it leaves alone).
+template <class T>
+void reach_into_low_ghosts(const FieldView<T>& view, BlockFrame& frame) {
+  const GridPlacement& place = *view.placement();
+  for (int a = 0; a < 3; ++a) {
+    if (!(place.offset[a] > 0 && view.ghost_below(a) >= 1)) continue;
+    frame.reach_below[a] = view.ghost_below(a) * frame.spacing[a];
+    frame.box.lo[a] = std::max(frame.domain.lo[a], frame.box.lo[a] - frame.reach_below[a]);
+  }
+}
+
 // A mixed scene of disjoint placed blocks marches the global lattice
 // segment by segment (kernels/volume.hpp, scene_step), its hits kept by the
 // segment's owner: each field enters the global frame, and the macro cells
@@ -399,6 +421,7 @@ void enter_segment_lattice(const ScenePlan& plan, const std::vector<AnyField>& f
     };
     mark_faces_seen_through_ghosts(view, *tables[k], marches, own_marks);
   }
+  reach_into_low_ghosts(std::get<FieldView<T>>(fields.front()), frame);
 }
 
 }  // namespace

@@ -66,7 +66,7 @@ DecomposedField make_field(const Layout& l, Centring centring = Centring::node) 
 vismo::testing::SeamDifference compare(const DecomposedField& f, const Scene& scene) {
   const Image whole = render_local({f.reference()}, scene).image;
   const Image split = render_local(f.blocks(), scene).image;
-  const auto band = vismo::testing::crossing_band(*scene.camera, kWidth, kHeight, f.block_boxes());
+  const auto band = vismo::testing::crossing_band(*scene.camera, scene.width, scene.height, f.block_boxes());
   return vismo::testing::seam_difference(split, whole, band);
 }
 
@@ -323,8 +323,8 @@ vismo_test::ImageDiff expect_assembled_grids_image(const DecomposedField& f, con
   EXPECT_LE(d.band_max_levels, 1) << what << describe(d);
   EXPECT_LE(d.rest_max_levels, 1) << what << describe(d);
   const auto raw = vismo_test::diff_images(render_local(f.blocks(), s).image, render_local({f.reference()}, s).image);
-  EXPECT_LE(raw.max_rgba, 2e-6) << what << vismo_test::describe(raw, kWidth);
-  EXPECT_EQ(raw.coverage_pixels, 0u) << what << vismo_test::describe(raw, kWidth);
+  EXPECT_LE(raw.max_rgba, 2e-6) << what << vismo_test::describe(raw, s.width);
+  EXPECT_EQ(raw.coverage_pixels, 0u) << what << vismo_test::describe(raw, s.width);
   return raw;
 }
 
@@ -436,6 +436,43 @@ TEST(DisjointDecomposition, LatticeMarchedMixedScenesStayWithinMeasuredBounds) {
           std::printf("mixed %s%s\n", what.c_str(), describe(d).c_str());
         }
     }
+}
+
+}  // namespace
+
+namespace {
+
+// A segment is its owner's, the block whose region holds the high corner of
+// its bounding box, even where it does not pass through that region: one
+// that crosses an x and a y face in one step near their edge goes from the
+// block below along y through the one diagonally below to the one below
+// along x (or the other way round). The owner's rays therefore start in its
+// low ghost layers (BlockFrame::reach_below). Seen here with a transfer
+// function wide enough to absorb on most of the field's values and a ray
+// that runs nearly in the plane of the y cut (before: one pixel of 19,200
+// off by 2.2/255 at 3x2x1, 3.4/255 at 2x3x1; now within 1e-4 of a level).
+TEST(DisjointDecomposition, SegmentsOwnedAcrossAnEdgeOfTwoFacesMatchTheAssembledGrid) {
+  const std::array<int, 3> nodes{97, 49, 49};
+  for (const std::array<int, 3> parts : {std::array<int, 3>{3, 2, 1}, std::array<int, 3>{2, 3, 1}}) {
+    BlockShape shape;
+    for (int a = 0; a < 3; ++a) {
+      shape.cuts[static_cast<std::size_t>(a)] =
+          even_cuts(nodes[static_cast<std::size_t>(a)], parts[static_cast<std::size_t>(a)]);
+      shape.ghosts.lo[a] = shape.ghosts.hi[a] = 1;
+    }
+    const DecomposedField f(nodes, shape);
+    for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
+      Scene s = volume_scene(integration);
+      s.width = 160;
+      s.height = 120;
+      s.volume->transfer = TransferFunction::gaussian(1.0, 0.4, 1.0, Colormap::named("viridis"), 0.0, 2.0);
+      s.camera = default_camera(field_bounds(f.reference()), s.width, s.height);
+      const std::string what = std::to_string(parts[0]) + "x" + std::to_string(parts[1]) + "x1" +
+                               integration_name(integration) + ": ";
+      const auto raw = expect_assembled_grids_image(f, s, what);
+      std::printf("%smax |rgba| %g, %zu depths differ\n", what.c_str(), raw.max_rgba, raw.depth_pixels);
+    }
+  }
 }
 
 }  // namespace

@@ -83,7 +83,10 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
     Box3 cell;
     const int idx[3] = {a, bb, c};
     for (int axis = 0; axis < 3; ++axis) {
-      cell.lo[axis] = std::max(lo[axis], b.frame.origin[axis] + idx[axis] * B * h[axis]);
+      // (The first cells reach into the low ghost layers the frame's box
+      // takes in: BlockFrame::reach_below.)
+      const double reach = idx[axis] == 0 ? b.frame.reach_below[axis] : 0.0;
+      cell.lo[axis] = std::max(lo[axis], b.frame.origin[axis] + idx[axis] * B * h[axis] - reach);
       cell.hi[axis] = std::min(hi[axis], b.frame.origin[axis] + (idx[axis] + 1) * B * h[axis]);
     }
     return cell;

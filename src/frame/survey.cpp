@@ -90,7 +90,7 @@ SurveyedBlocks survey_blocks(const FramePlan& plan, SurveyCache* surveys) {
                  });
   }
   std::vector<Box3> boxes;
-  for (const PreparedBlock& b : out.blocks) boxes.push_back(b.frame.box);
+  for (const PreparedBlock& b : out.blocks) boxes.push_back(b.frame.bounds);
   out.order = visibility_order(boxes, plan.camera);
   return out;
 }

@@ -70,6 +70,11 @@ struct RayQueue : QueuedRayFields<VectorArrays> {
 /// frame instead (global_frame.hpp): origin at their entry into `domain`
 /// (the global grid's world box, whose low corner is global node 0), in
 /// global grid units, the block's first node being `node_offset` there.
+/// `box` is where its rays are set up and its macro cells met; it is the
+/// block's own box (FieldView::bounds()) but in a lattice march of segments,
+/// whose box reaches `reach_below` (world) below the block's first node
+/// into its low ghost layers (enter_segment_lattice, mixed_scene.cpp).
+/// `bounds` is the block's own box all the same (visibility order).
 struct BlockFrame {
   Box3 box;
   Vec3d origin;
@@ -78,6 +83,8 @@ struct BlockFrame {
   bool lattice_steps = false;  ///< and steps on the lattice (not the exact mode's cell walk)
   Box3 domain{};
   Vec3d node_offset{};
+  Vec3d reach_below{};
+  Box3 bounds = box;
 };
 
 /// Intersects a ray with the closed box: on a hit, [t_enter, t_exit] is the
