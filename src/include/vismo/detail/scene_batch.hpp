@@ -20,15 +20,27 @@ struct SceneBatch : RayBatch<N> {
   // --- marching state beyond RayBatch ---
   alignas(64) float next_dt[kPadded];  ///< world length of the lane's next step
   alignas(64) float f_more[kMaxSceneFields - 1][kPadded];  ///< fields 1.. at t (field 0 is RayBatch::f)
-  /// The volume at t: extinction and (shaded) emitted colour.
-  alignas(64) float sigma[kPadded];
-  alignas(64) float er[kPadded];
-  alignas(64) float eg[kPadded];
-  alignas(64) float eb[kPadded];
-  /// Pre-integrated volumes at t: the running integrals of the transfer
-  /// function at the sample's value and its shade (VolumePoint).
-  alignas(64) float integral[4][kPadded];
-  alignas(64) float shade[kPadded];
+  /// The volume at one sample of every lane: extinction and (shaded)
+  /// emitted colour and, pre-integrated, the running integrals of the
+  /// transfer function at the sample's value and its shade (VolumePoint).
+  struct VolumeSamples {
+    alignas(64) float sigma[kPadded];
+    alignas(64) float er[kPadded];
+    alignas(64) float eg[kPadded];
+    alignas(64) float eb[kPadded];
+    alignas(64) float integral[4][kPadded];
+    alignas(64) float shade[kPadded];
+  };
+  /// The volume at t (`prev`: at t_prev, transient like the other _prev
+  /// arrays). Two buffers whose roles swap (swap_volume_samples) rather
+  /// than a copy of every lane's sample per step.
+  VolumeSamples& volume(bool prev) { return volume_samples_[latest_volume_ ^ (prev ? 1 : 0)]; }
+  const VolumeSamples& volume(bool prev) const { return volume_samples_[latest_volume_ ^ (prev ? 1 : 0)]; }
+  /// For a step that has written every lane's new sample into volume(true),
+  /// over the one no longer needed: the new samples become those at t, the
+  /// ones they replace those at t_prev. Every lane steps once per step, so
+  /// a lane's two samples always sit in opposite buffers.
+  void swap_volume_samples() { latest_volume_ ^= 1; }
   /// With near-miss checks: the t up to which the lane's grazes of
   /// isosurfaces are taken (-inf: none yet), so that the steps after a
   /// graze that search the same dip do not shade it again.
@@ -41,12 +53,6 @@ struct SceneBatch : RayBatch<N> {
   alignas(64) float lattice_c[kPadded];
   // --- transient: the same at t_prev, written by a step for its resolve ---
   alignas(64) float f_more_prev[kMaxSceneFields - 1][kPadded];
-  alignas(64) float sigma_prev[kPadded];
-  alignas(64) float er_prev[kPadded];
-  alignas(64) float eg_prev[kPadded];
-  alignas(64) float eb_prev[kPadded];
-  alignas(64) float integral_prev[4][kPadded];
-  alignas(64) float shade_prev[kPadded];
   /// In a lattice march: 1 where the step's segment is this block's to
   /// integrate (the high corner of its bounding box in the block's
   /// half-open region: kernels/volume.hpp, scene_step), else 0.
@@ -70,10 +76,13 @@ struct SceneBatch : RayBatch<N> {
   void clear() {
     Base::clear();
     for_each_extra([](float* field) { std::fill(field, field + kPadded, 0.0f); });
-    for (auto* field : {sigma_prev, er_prev, eg_prev, eb_prev, shade_prev, owned}) std::fill(field, field + kPadded, 0.0f);
-    for (auto& field : integral_prev) std::fill(field, field + kPadded, 0.0f);
-    for (auto& field : integral) std::fill(field, field + kPadded, 0.0f);
-    std::fill(shade, shade + kPadded, 0.0f);
+    for (VolumeSamples& samples : volume_samples_) {
+      for (auto* field : {samples.sigma, samples.er, samples.eg, samples.eb, samples.shade})
+        std::fill(field, field + kPadded, 0.0f);
+      for (auto& field : samples.integral) std::fill(field, field + kPadded, 0.0f);
+    }
+    latest_volume_ = 0;
+    std::fill(owned, owned + kPadded, 0.0f);
     std::fill(grazed_to, grazed_to + kPadded, 0.0f);
     std::fill(lattice_c, lattice_c + kPadded, 0.0f);
     for (auto& field : f_more_prev) std::fill(field, field + kPadded, 0.0f);
@@ -131,8 +140,9 @@ struct SceneBatch : RayBatch<N> {
     }
     this->t[i] = t_start;
     for (int k = 0; k < kMaxSceneFields; ++k) value(k)[i] = std::numeric_limits<float>::quiet_NaN();
-    sigma[i] = er[i] = eg[i] = eb[i] = shade[i] = 0.0f;
-    for (auto& field : integral) field[i] = 0.0f;
+    VolumeSamples& latest = volume(false);
+    latest.sigma[i] = latest.er[i] = latest.eg[i] = latest.eb[i] = latest.shade[i] = 0.0f;
+    for (auto& field : latest.integral) field[i] = 0.0f;
     if (lattice) return;
     next_dt[i] = static_cast<float>(first_step(i, static_cast<double>(this->t_base[i]) + t_start));
   }
@@ -174,13 +184,17 @@ struct SceneBatch : RayBatch<N> {
   void for_each_extra(Visit&& visit) {
     visit(next_dt);
     for (auto& field : f_more) visit(field);
-    visit(sigma); visit(er); visit(eg); visit(eb);
+    VolumeSamples& latest = volume(false);  // (the one at t_prev is transient)
+    visit(latest.sigma); visit(latest.er); visit(latest.eg); visit(latest.eb);
     if (near_misses) visit(grazed_to);
     if (lattice) visit(lattice_c);
     if (!preintegrated) return;
-    for (auto& field : integral) visit(field);
-    visit(shade);
+    for (auto& field : latest.integral) visit(field);
+    visit(latest.shade);
   }
+
+  VolumeSamples volume_samples_[2];
+  int latest_volume_ = 0;  ///< which of volume_samples_ holds the samples at t
 };
 
 }  // namespace vismo::detail

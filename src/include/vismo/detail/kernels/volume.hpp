@@ -37,15 +37,16 @@ VISMO_KERNEL_BEGIN
 template <class O, std::size_t N>
 VISMO_INLINE VolumePoint<O> load_point(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
                                        std::size_t i, bool prev) {
+  const auto& samples = b.volume(prev);
   VolumePoint<O> v;
   v.value = O::load((prev ? b.value_prev(p.volume_field) : b.value(p.volume_field)) + i);
-  v.sigma = O::load((prev ? b.sigma_prev : b.sigma) + i);
-  v.red = O::load((prev ? b.er_prev : b.er) + i);
-  v.green = O::load((prev ? b.eg_prev : b.eg) + i);
-  v.blue = O::load((prev ? b.eb_prev : b.eb) + i);
+  v.sigma = O::load(samples.sigma + i);
+  v.red = O::load(samples.er + i);
+  v.green = O::load(samples.eg + i);
+  v.blue = O::load(samples.eb + i);
   if (p.preintegrated) {
-    for (int c = 0; c < 4; ++c) v.integral[c] = O::load((prev ? b.integral_prev[c] : b.integral[c]) + i);
-    v.shade = O::load((prev ? b.shade_prev : b.shade) + i);
+    for (int c = 0; c < 4; ++c) v.integral[c] = O::load(samples.integral[c] + i);
+    v.shade = O::load(samples.shade + i);
   } else {
     for (auto& c : v.integral) c = O::set(0.0f);
     v.shade = O::set(1.0f);
@@ -58,13 +59,14 @@ VISMO_INLINE VolumePoint<O> load_point(const ::vismo::detail::SceneParams& p, co
 template <class O, std::size_t N>
 VISMO_INLINE void store_point(const ::vismo::detail::SceneParams& p, const VolumePoint<O>& v,
                               ::vismo::detail::SceneBatch<N>& b, std::size_t i, bool prev) {
-  O::store(v.sigma, (prev ? b.sigma_prev : b.sigma) + i);
-  O::store(v.red, (prev ? b.er_prev : b.er) + i);
-  O::store(v.green, (prev ? b.eg_prev : b.eg) + i);
-  O::store(v.blue, (prev ? b.eb_prev : b.eb) + i);
+  auto& samples = b.volume(prev);
+  O::store(v.sigma, samples.sigma + i);
+  O::store(v.red, samples.er + i);
+  O::store(v.green, samples.eg + i);
+  O::store(v.blue, samples.eb + i);
   if (p.preintegrated) {
-    for (int c = 0; c < 4; ++c) O::store(v.integral[c], (prev ? b.integral_prev[c] : b.integral[c]) + i);
-    O::store(v.shade, (prev ? b.shade_prev : b.shade) + i);
+    for (int c = 0; c < 4; ++c) O::store(v.integral[c], samples.integral[c] + i);
+    O::store(v.shade, samples.shade + i);
   }
 }
 
@@ -287,8 +289,10 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
       VolumePoint<O> a = load_point<O>(p, b, i, false);
       const VolumePoint<O> c = volume_point<O>(grids.field[p.volume_field], p, now[p.volume_field], x, y, z);
       a.value = O::select(sampled, before[p.volume_field], c.value);  // (the batch holds `now` already)
-      store_point<O>(p, a, b, i, true);
-      store_point<O>(p, c, b, i, false);
+      // Over the sample at t_prev, which no one reads any more: after the
+      // loop the buffers swap roles (SceneBatch::swap_volume_samples), and
+      // `a`, left where it is, becomes the sample at t_prev.
+      store_point<O>(p, c, b, i, true);
       const F red = O::load(b.r + i), green = O::load(b.g + i), blue = O::load(b.b + i), alpha = O::load(b.a + i);
       F nr = red, ng = green, nb = blue, na = alpha;
       absorb_segment<O>(p, a, c, t1 - t0, nr, ng, nb, na);
@@ -311,6 +315,7 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
     O::store(t1, b.t + i);
     events += O::store_lane_indices(flagged, static_cast<std::int32_t>(i), b.event_lane + events);
   }
+  if (p.has_volume) b.swap_volume_samples();
   b.event_count = events;
   return events;
 }
