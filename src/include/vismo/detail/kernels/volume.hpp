@@ -34,7 +34,7 @@ VISMO_KERNEL_BEGIN
 
 /// Lane i's (or, for a vector O, lanes i...'s) volume sample at t (`prev`:
 /// at t_prev) from the batch.
-template <class O, std::size_t N>
+template <class O, class I = AnyIntegration, std::size_t N>
 VISMO_INLINE VolumePoint<O> load_point(const ::vismo::detail::SceneParams& p, const ::vismo::detail::SceneBatch<N>& b,
                                        std::size_t i, bool prev) {
   const auto& samples = b.volume(prev);
@@ -44,7 +44,7 @@ VISMO_INLINE VolumePoint<O> load_point(const ::vismo::detail::SceneParams& p, co
   v.red = O::load(samples.er + i);
   v.green = O::load(samples.eg + i);
   v.blue = O::load(samples.eb + i);
-  if (p.preintegrated) {
+  if (I::preintegrated(p)) {
     for (int c = 0; c < 4; ++c) v.integral[c] = O::load(samples.integral[c] + i);
     v.shade = O::load(samples.shade + i);
   } else {
@@ -56,7 +56,7 @@ VISMO_INLINE VolumePoint<O> load_point(const ::vismo::detail::SceneParams& p, co
 
 /// Stores a volume sample as the batch's at t (`prev`: at t_prev); the
 /// field value is stored with the other fields.
-template <class O, std::size_t N>
+template <class O, class I = AnyIntegration, std::size_t N>
 VISMO_INLINE void store_point(const ::vismo::detail::SceneParams& p, const VolumePoint<O>& v,
                               ::vismo::detail::SceneBatch<N>& b, std::size_t i, bool prev) {
   auto& samples = b.volume(prev);
@@ -64,7 +64,7 @@ VISMO_INLINE void store_point(const ::vismo::detail::SceneParams& p, const Volum
   O::store(v.red, samples.er + i);
   O::store(v.green, samples.eg + i);
   O::store(v.blue, samples.eb + i);
-  if (p.preintegrated) {
+  if (I::preintegrated(p)) {
     for (int c = 0; c < 4; ++c) O::store(v.integral[c], samples.integral[c] + i);
     O::store(v.shade, samples.shade + i);
   }
@@ -201,7 +201,7 @@ VISMO_INLINE typename O::F add_whole_steps(typename O::F t_next, typename O::F d
 /// however the blocks cut it. The owner's segments lie below its region's
 /// high faces and at most a step below its low ones: at a step of at most a
 /// voxel, one low ghost layer and the gap node hold what they sample.
-template <class O, bool kLattice, class T, std::size_t N>
+template <class O, bool kLattice, class I, class T, std::size_t N>
 VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::SceneParams& p,
                                     ::vismo::detail::SceneBatch<N>& b) noexcept {
   using F = typename O::F;
@@ -286,16 +286,16 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
     if (p.has_volume) {
       // A fresh lane's segment has no length; its value is its own (not
       // the NaN it starts with) so that no NaN enters the integration.
-      VolumePoint<O> a = load_point<O>(p, b, i, false);
-      const VolumePoint<O> c = volume_point<O>(grids.field[p.volume_field], p, now[p.volume_field], x, y, z);
+      VolumePoint<O> a = load_point<O, I>(p, b, i, false);
+      const VolumePoint<O> c = volume_point<O, I>(grids.field[p.volume_field], p, now[p.volume_field], x, y, z);
       a.value = O::select(sampled, before[p.volume_field], c.value);  // (the batch holds `now` already)
       // Over the sample at t_prev, which no one reads any more: after the
       // loop the buffers swap roles (SceneBatch::swap_volume_samples), and
       // `a`, left where it is, becomes the sample at t_prev.
-      store_point<O>(p, c, b, i, true);
+      store_point<O, I>(p, c, b, i, true);
       const F red = O::load(b.r + i), green = O::load(b.g + i), blue = O::load(b.b + i), alpha = O::load(b.a + i);
       F nr = red, ng = green, nb = blue, na = alpha;
-      absorb_segment<O>(p, a, c, t1 - t0, nr, ng, nb, na);
+      absorb_segment<O, I>(p, a, c, t1 - t0, nr, ng, nb, na);
       // (Another block's segment of a lattice march is not this block's to absorb.)
       flagged = O::mask_or(flagged, O::mask_and(owned, O::ge(na, O::set(p.iso.opaque_threshold))));
       const M keep = kLattice ? O::mask_or(flagged, O::mask_not(owned)) : flagged;
@@ -527,7 +527,8 @@ class SceneSteps {
         active_(active),
         p_(p),
         sink_(sink),
-        samples_per_step_(static_cast<std::uint64_t>(p.field_count) + (p.has_volume && p.shading ? 6u : 0u)) {}
+        samples_per_step_(static_cast<std::uint64_t>(p.field_count) + (p.has_volume && p.shading ? 6u : 0u)),
+        unshaded_trapezoid_(!p.preintegrated && !p.shading) {}
 
   /// The new lanes' first samples sit on the jittered lattice when asked.
   void start(::vismo::detail::SceneBatch<N>& b) const {
@@ -540,16 +541,22 @@ class SceneSteps {
   std::uint64_t samples_per_lane_step() const { return samples_per_step_; }
 
   std::size_t step(::vismo::detail::SceneBatch<N>& b, ::vismo::detail::MarchCounters& counters) noexcept {
-    const std::size_t events = p_.lattice ? scene_step<O, true>(grids_, p_, b) : scene_step<O, false>(grids_, p_, b);
+    const std::size_t events = unshaded_trapezoid_ ? step_lanes<UnshadedTrapezoid>(b) : step_lanes<AnyIntegration>(b);
     return events > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, sink_, counters) : 0;
   }
 
  private:
+  template <class I>
+  std::size_t step_lanes(::vismo::detail::SceneBatch<N>& b) const noexcept {
+    return p_.lattice ? scene_step<O, true, I>(grids_, p_, b) : scene_step<O, false, I>(grids_, p_, b);
+  }
+
   const ::vismo::detail::SceneGrids<T>& grids_;
   const ::vismo::detail::ActiveGrid& active_;
   const ::vismo::detail::SceneParams& p_;
   const ::vismo::detail::PixelSink& sink_;
   const std::uint64_t samples_per_step_;
+  const bool unshaded_trapezoid_;  ///< the step's integration fixed at compile time (UnshadedTrapezoid)
 };
 
 VISMO_KERNEL_END

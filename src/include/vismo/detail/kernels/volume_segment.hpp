@@ -74,6 +74,20 @@ struct VolumePoint {
   F shade;
 };
 
+/// The volume integration's switches (SceneParams::preintegrated and
+/// ::shading) as the kernels read them: from the params (AnyIntegration),
+/// or fixed at compile time for the unshaded trapezoidal rule, the common
+/// case, whose step then carries no code and no live values for
+/// pre-integration or shading (SceneSteps::step picks one).
+struct AnyIntegration {
+  static bool preintegrated(const ::vismo::detail::SceneParams& p) { return p.preintegrated; }
+  static bool shading(const ::vismo::detail::SceneParams& p) { return p.shading; }
+};
+struct UnshadedTrapezoid {
+  static constexpr bool preintegrated(const ::vismo::detail::SceneParams&) { return false; }
+  static constexpr bool shading(const ::vismo::detail::SceneParams&) { return false; }
+};
+
 /// The headlight shade of the volume at index-space (x, y, z) through the
 /// gradient (six samples; a zero gradient faces the light).
 template <class O, class T>
@@ -103,7 +117,7 @@ VISMO_INLINE typename O::F volume_shade(const ::vismo::detail::GridAccess<T>& g,
 /// the one table cell. Outside the table the integrals hold their end
 /// values (no extinction there): the clamped cell and fraction give exactly
 /// those.
-template <class O>
+template <class O, class I = AnyIntegration>
 VISMO_INLINE void read_transfer(const ::vismo::detail::SceneParams& p, typename O::F value, VolumePoint<O>& v) {
   typename O::I cell;
   typename O::F w, channel[4];
@@ -115,7 +129,7 @@ VISMO_INLINE void read_transfer(const ::vismo::detail::SceneParams& p, typename 
   v.green = channel[1];
   v.blue = channel[2];
   v.sigma = O::select(inside, channel[3], O::set(0.0f));
-  if (p.preintegrated)
+  if (I::preintegrated(p))
     interpolate_row<O>(p.integrals.rows, cell, w, v.integral);
   else
     for (typename O::F& c : v.integral) c = O::set(0.0f);
@@ -123,13 +137,13 @@ VISMO_INLINE void read_transfer(const ::vismo::detail::SceneParams& p, typename 
 
 /// The volume at index-space (x, y, z) whose field value is `value`, as
 /// the scene's integration reads it (VolumePoint); shaded when p.shading.
-template <class O, class T>
+template <class O, class I = AnyIntegration, class T>
 VISMO_INLINE VolumePoint<O> volume_point(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::SceneParams& p,
                                          typename O::F value, typename O::F x, typename O::F y, typename O::F z) {
   VolumePoint<O> v;
-  read_transfer<O>(p, value, v);
-  v.shade = p.shading ? volume_shade<O>(g, p, x, y, z) : O::set(1.0f);
-  if (!p.preintegrated) {
+  read_transfer<O, I>(p, value, v);
+  v.shade = I::shading(p) ? volume_shade<O>(g, p, x, y, z) : O::set(1.0f);
+  if (I::shading(p) && !I::preintegrated(p)) {  // (unshaded: times 1, the same bits)
     v.red = v.red * v.shade;
     v.green = v.green * v.shade;
     v.blue = v.blue * v.shade;
@@ -232,12 +246,12 @@ VISMO_INLINE VolumePoint<O> midpoint(const ::vismo::detail::SceneParams& p, cons
 /// attenuation of a segment's emission within it, which on an opaque
 /// transfer function is most of the error at a given step (the error of
 /// the whole segment at step s becomes that at s / 2; docs/accuracy.md).
-template <class O>
+template <class O, class I = AnyIntegration>
 VISMO_INLINE void absorb_segment(const ::vismo::detail::SceneParams& p, const VolumePoint<O>& a,
                                  const VolumePoint<O>& c, typename O::F length, typename O::F& red,
                                  typename O::F& green, typename O::F& blue, typename O::F& alpha) {
   typename O::F tau, cr, cg, cb;
-  if (p.preintegrated) {
+  if (I::preintegrated(p)) {
     const VolumePoint<O> m = midpoint<O>(p, a, c);
     const typename O::F half = O::set(0.5f) * length;
     preintegrated_segment<O>(p, a, m, half, tau, cr, cg, cb);
