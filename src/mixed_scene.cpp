@@ -312,14 +312,20 @@ class OwnMarks {
 // hold values that `marches(lo, hi)` says need marching (a visible value,
 // an isosurface's level); where they need none, a segment the cell's runs
 // miss meets nothing in any block. (Its segments stay below its high faces.)
+// Whether the block has a neighbour below it along `axis` whose last
+// nodes its low ghost layers hold (what the segments it owns can reach).
+template <class T>
+bool has_low_neighbour_in_ghosts(const FieldView<T>& view, int axis) {
+  return view.placement()->offset[axis] > 0 && view.ghost_below(axis) >= 1;
+}
+
 template <class T, class Marches>
 void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& table, Marches marches,
                                     OwnMarks& own_marks) {
-  const GridPlacement& place = *view.placement();
   const Dims3 n = view.dims();
   const std::int64_t B = table.block_size;
   for (int a = 0; a < 3; ++a) {
-    if (!(place.offset[a] > 0 && view.ghost_below(a) >= 1)) continue;
+    if (!has_low_neighbour_in_ghosts(view, a)) continue;
     const std::int64_t G = view.ghost_below(a);
     // The nodes along `axis` that macro cell m's ghost patch spans.
     const auto span = [&](int axis, int m, std::int64_t& from, std::int64_t& to) {
@@ -391,9 +397,8 @@ void mark_visible_cells(const BlockTable& volume, const std::vector<std::pair<fl
 // region, and the segments it marches but does not own it leaves alone).
 template <class T>
 void reach_into_low_ghosts(const FieldView<T>& view, BlockFrame& frame) {
-  const GridPlacement& place = *view.placement();
   for (int a = 0; a < 3; ++a) {
-    if (!(place.offset[a] > 0 && view.ghost_below(a) >= 1)) continue;
+    if (!has_low_neighbour_in_ghosts(view, a)) continue;
     frame.reach_below[a] = view.ghost_below(a) * frame.spacing[a];
     frame.box.lo[a] = std::max(frame.domain.lo[a], frame.box.lo[a] - frame.reach_below[a]);
   }

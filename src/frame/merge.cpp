@@ -20,10 +20,23 @@ struct WireStats {
 };
 
 ByteBuffer stats_message(const RenderStats& ls, std::size_t blocks) {
-  const WireStats wire{ls.stages.block_survey, ls.stages.ray_queue, ls.stages.ray_casting, ls.stages.compaction,
-                       ls.stages.slices,       ls.stages.volume_gradient, ls.rays_queued,      ls.batch_steps,         ls.lane_steps,
-                       ls.samples,             ls.hits,             ls.slice_pixels,        ls.walk,
-                       static_cast<std::int32_t>(blocks), ls.threads, ls.batch_size, ls.step};
+  const WireStats wire{ls.stages.block_survey,
+                       ls.stages.ray_queue,
+                       ls.stages.ray_casting,
+                       ls.stages.compaction,
+                       ls.stages.slices,
+                       ls.stages.volume_gradient,
+                       ls.rays_queued,
+                       ls.batch_steps,
+                       ls.lane_steps,
+                       ls.samples,
+                       ls.hits,
+                       ls.slice_pixels,
+                       ls.walk,
+                       static_cast<std::int32_t>(blocks),
+                       ls.threads,
+                       ls.batch_size,
+                       ls.step};
   ByteWriter out;
   out.put(wire);
   out.put_string(ls.backend);
