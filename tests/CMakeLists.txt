@@ -27,6 +27,12 @@ if(VISMO_TEST_PCH)
                             <random> <string> <vector>)
 endif()
 
+# Each gtest case its own CTest test (a failure names its case; ctest spreads the cases over the
+# cores), or, OFF, each executable one test running all its cases: under the sanitizers an
+# executable takes about 0.2 s to start and exit, which per case was some 100 s of the sanitizer
+# pass's test time (docs/performance.md, "The test suite"). The cases are the same either way.
+option(VISMO_TEST_EACH_CASE "Register every gtest case as its own CTest test (OFF: one per executable)" ON)
+
 # vismo_add_gtest(name SOURCES ... [LIBS ...] [TEST_PREFIX prefix] [TRAP_FP]): a test executable
 # registered with CTest, its tests named with the prefix (where two executables run the same
 # tests). TRAP_FP: its tests run with FE_INVALID, FE_DIVBYZERO and FE_OVERFLOW trapping, named
@@ -43,11 +49,17 @@ function(vismo_add_gtest name)
   if(VISMO_TEST_PCH)
     target_precompile_headers(${name} REUSE_FROM vismo_test_headers)
   endif()
+  set(prefix "${ARG_TEST_PREFIX}")
+  set(properties TIMEOUT 300)
   if(ARG_TRAP_FP)
-    gtest_discover_tests(${name} TEST_PREFIX "TrappedFp.${ARG_TEST_PREFIX}" DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 300 ENVIRONMENT "VISMO_TRAP_FP=1")
+    set(prefix "TrappedFp.${prefix}")
+    list(APPEND properties ENVIRONMENT "VISMO_TRAP_FP=1")
+  endif()
+  if(VISMO_TEST_EACH_CASE)
+    gtest_discover_tests(${name} TEST_PREFIX "${prefix}" DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
   else()
-    gtest_discover_tests(${name} TEST_PREFIX "${ARG_TEST_PREFIX}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    add_test(NAME "${prefix}${name}" COMMAND ${name})
+    set_tests_properties("${prefix}${name}" PROPERTIES ${properties} TIMEOUT 900)
   endif()
 endfunction()
 
