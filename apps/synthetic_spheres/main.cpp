@@ -119,6 +119,8 @@ Output and reporting:
                   --volume-step together), each with both --volume-integration, against
                   a reference at step 0.0625 (trapezoid; largest and RMS colour
                   difference), the settings interleaved in each of --repeat rounds
+  --sweep-steps LIST  with --sweep and --volume or --mixed: only these steps, comma
+                  separated, 'auto' for --volume-step auto (e.g. 1,auto)
   --json          print one JSON object on stdout instead of the table
   --table1        the paper's Table 1 (K = 1..4 x s = 1, 1/2, 1/4), stage breakdown,
                   section 3.3 cases and compositing per strategy (median of --repeat, default 3)
@@ -148,6 +150,7 @@ struct Options {
   bool accuracy = false;
   bool json = false;
   bool sweep = false;
+  std::vector<float> sweep_steps;  // empty: the volume sweep's own steps
   std::string composite = "auto";
   bool table1 = false, composite_table = false;
   bool P_given = false;
@@ -187,6 +190,20 @@ vismo::Vec3d parse_vec3(std::string_view flag, std::string_view text) {
     text = comma == std::string_view::npos ? std::string_view{} : text.substr(comma + 1);
   }
   return {v[0], v[1], v[2]};
+}
+
+// Comma-separated steps in voxels, "auto" for kAutomaticVolumeStep.
+std::vector<float> parse_steps(std::string_view flag, std::string_view text) {
+  std::vector<float> steps;
+  while (true) {
+    const std::size_t comma = text.find(',');
+    const std::string_view one = text.substr(0, comma);
+    const float step = one == "auto" ? vismo::kAutomaticVolumeStep : parse_number<float>(flag, one);
+    if (one != "auto" && !(step > 0.0f)) throw UsageError(std::string(flag) + ": steps must be positive or auto");
+    steps.push_back(step);
+    if (comma == std::string_view::npos) return steps;
+    text = text.substr(comma + 1);
+  }
 }
 
 vismo::HitRefinement parse_refinement(std::string_view v) {
@@ -303,6 +320,7 @@ Options parse(int argc, char** argv) {
     else if (flag == "--png-level")
       o.output_options.png_compression = parse_number<int>(flag, value);
     else if (flag == "--repeat") o.repeat = parse_number<int>(flag, value);
+    else if (flag == "--sweep-steps") o.sweep_steps = parse_steps(flag, value);
     else if (flag == "--config") o.config = value;
     else if (flag == "--steps") o.steps = parse_number<int>(flag, value);
     else throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
@@ -573,7 +591,7 @@ int run_on(vismo::spheres::ProcessGroup& group, Options o) {
 
   if (o.sweep && o.scene != "isosurface") {
     if (group.distributed()) throw UsageError("--sweep: needs one process");
-    vismo::spheres::run_volume_sweep(group, blocks, scene, composite, o.repeat);
+    vismo::spheres::run_volume_sweep(group, blocks, scene, composite, o.repeat, o.sweep_steps);
     return 0;
   }
   if (o.sweep) {

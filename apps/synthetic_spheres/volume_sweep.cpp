@@ -54,16 +54,17 @@ bool on_front(const Setting& s, const std::vector<Setting>& all) {
 }  // namespace
 
 void run_volume_sweep(ProcessGroup& group, const std::vector<AnyField>& blocks, Scene scene,
-                      const CompositeOptions& composite, int repeat) {
+                      const CompositeOptions& composite, int repeat, const std::vector<float>& steps) {
   scene.output.clear();
   const RenderOptions given = scene.options;
   const float reference_step = 0.0625f;
   scene.options.step = scene.options.volume_step = reference_step;
   scene.options.volume_integration = VolumeIntegration::trapezoid;
   const Image reference = render_frame(group, blocks, scene, composite).image;
+  const std::vector<float> all_steps = {8.0f, 6.0f, 4.0f, 3.0f, 2.0f, 1.0f, 0.5f, kAutomaticVolumeStep};
   std::vector<Setting> settings;
   for (VolumeIntegration integration : {VolumeIntegration::trapezoid, VolumeIntegration::preintegrated})
-    for (float step : {8.0f, 6.0f, 4.0f, 3.0f, 2.0f, 1.0f, 0.5f, kAutomaticVolumeStep})
+    for (float step : steps.empty() ? all_steps : steps)
       settings.push_back({step, integration, {}});
   for (int round = 0; round <= repeat; ++round)  // round 0 warms up and measures the errors
     for (Setting& s : settings) {
@@ -93,8 +94,9 @@ void run_volume_sweep(ProcessGroup& group, const std::vector<AnyField>& blocks, 
       std::snprintf(step, sizeof step, "auto (%.3g)", s.marched);
     else
       std::snprintf(step, sizeof step, "%g", s.step);
+    // (Without the trapezoidal rule at step 1 among the steps: no ratio.)
     std::printf("| %s | %s | %.3f | %.2f | %.3f | %llu | %.2f | %.3f | %s |\n", integration_name(s.integration), step,
-                median(s.times), median(s.times) / base, s.ray_casting, s.samples, s.worst, s.rms,
+                median(s.times), base > 0.0 ? median(s.times) / base : 0.0, s.ray_casting, s.samples, s.worst, s.rms,
                 on_front(s, settings) ? "yes" : "");
   }
   std::printf("\nreference: step %g voxels, trapezoid; medians of %d interleaved rounds\n", reference_step, repeat);

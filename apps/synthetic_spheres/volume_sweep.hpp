@@ -17,8 +17,9 @@ namespace vismo::spheres {
 /// a shared machine's load falls on all alike), its ratio to the
 /// trapezoidal rule at step 1, the samples, the largest and RMS colour
 /// difference (of 255 levels) and whether it lies on the Pareto front of
-/// time against largest difference. One process only.
+/// time against largest difference. One process only. `steps` (when not
+/// empty; kAutomaticVolumeStep for the automatic step) replaces the steps.
 void run_volume_sweep(ProcessGroup& group, const std::vector<AnyField>& blocks, Scene scene,
-                      const CompositeOptions& composite, int repeat);
+                      const CompositeOptions& composite, int repeat, const std::vector<float>& steps);
 
 }  // namespace vismo::spheres
