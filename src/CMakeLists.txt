@@ -24,6 +24,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   frame/output.cpp
   frame/plan.cpp
   frame/volume_step.cpp
+  frame/normal_turn.cpp
   frame/queue.cpp
   frame/survey.cpp
   frame/survey_cache.cpp

@@ -58,7 +58,7 @@ endfunction()
 set(VISMO_TRAPPED_TESTS test_smoke test_volume test_extremes test_adaptive_stepping test_exact_mode
     test_hit_arithmetic test_quadratic_correction test_threads test_errors test_slices test_limits
     test_block_table test_slab test_camera test_colormap test_field test_field_set test_fuzz_render
-    test_bands test_automatic_step)
+    test_bands test_automatic_step test_automatic_step_rule)
 
 file(GLOB VISMO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${VISMO_TEST_SOURCES})
@@ -79,6 +79,7 @@ endforeach()
 # The frame's internals (src/frame) it checks directly.
 target_include_directories(test_survey_cache PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(test_band_pipeline PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(test_automatic_step_rule PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${VISMO_TEST_SUBDIRS})

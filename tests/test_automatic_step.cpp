@@ -2,8 +2,10 @@
 // kAutomaticVolumeStep) against a converged image: a translucent bump is
 // stepped farther than the default and an opaque one closer, each within
 // the budget of docs/accuracy.md (2/255, 0.3/255 RMS), where the default
-// step misses it on the opaque one; the step is the same however the blocks
-// cut the grid, and at most a voxel on disjoint blocks.
+// step misses it on the opaque one; on a curved field, shaded, under a
+// colormap narrower than the bump or opaque past depth 1 across it, within
+// the budget where the default keeps it; the step is the same however the
+// blocks cut the grid, and at most a voxel on disjoint blocks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -157,26 +159,65 @@ TEST(AutomaticVolumeStep, KeepsTheBudgetUnshadedOnAFieldThatIsNotADistance) {
   }
 }
 
-// Why the default stays the fixed step of one voxel (docs/accuracy.md,
-// "Robustness of the automatic step"): on that field the rule sees neither
-// the shading, whose normals turn with the field's curvature, nor a
-// colormap narrower than the extinction bump, and there it steps farther
-// than the budget allows where the default keeps within it.
-TEST(AutomaticVolumeStep, MissesTheBudgetOnACurvedFieldWhereTheDefaultKeepsIt) {
-  const FieldBlocks blocks = sine_blocks();
+// Where the default step keeps within the budget on that field, the
+// automatic step keeps within it too, with either integration (the old
+// rule, which read the extinction alone, missed each of these by more than
+// the default: 2.52/255 shaded at step 1.96, 7.36/255 under the narrow
+// colormap at 3.38, RMS 0.318/255 past depth 1 at 3.38).
+void expect_within_the_budget_where_the_default_keeps_it(const FieldBlocks& blocks, vismo::Scene scene) {
+  const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
+  const Difference at_default = difference(render_at(blocks, scene, 1.0f).image, reference.image);
+  ASSERT_LE(at_default.largest, 2.0);
+  ASSERT_LE(at_default.rms, 0.3);
+  for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
+    scene.options.volume_integration = integration;
+    const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
+    const Difference d = difference(automatic.image, reference.image);
+    const std::string what =
+        "integration " + std::to_string(static_cast<int>(integration)) + ", step " + std::to_string(automatic.stats.step);
+    EXPECT_LE(d.largest, 2.0) << what;
+    EXPECT_LE(d.rms, 0.3) << what;
+  }
+}
+
+// The shade follows the normal, which on this field turns faster than the
+// extinction changes: the step stops at the default's.
+TEST(AutomaticVolumeStep, KeepsTheBudgetShadedOnACurvedField) {
   vismo::Scene shaded = bump_scene(0.1, 6.0);
   shaded.volume->shading = true;
-  const vismo::Scene wide = bump_scene(0.4, 60.0);  // colours over 0.8 .. 1.2: one standard deviation
-  for (const vismo::Scene& scene : {shaded, wide}) {
+  expect_within_the_budget_where_the_default_keeps_it(sine_blocks(), shaded);
+}
+
+// Colours over 0.8 .. 1.2, one standard deviation of the bump: the colour
+// changes over a smaller range of values than the extinction, and where the
+// ray ends inside the bump its colour is that of the samples there.
+TEST(AutomaticVolumeStep, KeepsTheBudgetUnderAColormapNarrowerThanTheBump) {
+  expect_within_the_budget_where_the_default_keeps_it(sine_blocks(), bump_scene(0.4, 60.0));
+}
+
+// Colours across the bump's +-4 widths, optical depth 12 across its span:
+// the step's own optical depth bounds the step, not the span's.
+TEST(AutomaticVolumeStep, KeepsTheBudgetWithAnOpticalDepthPastOne) {
+  vismo::Scene scene = bump_scene(0.4, 60.0);
+  scene.volume->transfer.range_lo = 1.0 - 4 * 0.4;
+  scene.volume->transfer.range_hi = 1.0 + 4 * 0.4;
+  expect_within_the_budget_where_the_default_keeps_it(sine_blocks(), scene);
+}
+
+// Shaded or opaque, where the default misses the budget on that field the
+// automatic step is no farther from the converged image than the default.
+TEST(AutomaticVolumeStep, IsNoWorseThanTheDefaultWhereTheDefaultMisses) {
+  const FieldBlocks blocks = sine_blocks();
+  vismo::Scene shaded = bump_scene(0.4, 60.0);
+  shaded.volume->shading = true;
+  for (const vismo::Scene& scene : {shaded, bump_scene(0.05, 550.0)}) {
     const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
-    const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
     const Difference at_default = difference(render_at(blocks, scene, 1.0f).image, reference.image);
+    const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
     const Difference d = difference(automatic.image, reference.image);
-    EXPECT_GT(automatic.stats.step, 1.0f);
-    EXPECT_LE(at_default.largest, 2.0);
-    EXPECT_LE(at_default.rms, 0.3);
-    EXPECT_GT(d.largest, 2.0) << "step " << automatic.stats.step;
-    EXPECT_GT(d.largest, 2.0 * at_default.largest) << "step " << automatic.stats.step;
+    EXPECT_GT(at_default.largest, 2.0);
+    EXPECT_LE(d.largest, at_default.largest) << "step " << automatic.stats.step;
+    EXPECT_LE(d.rms, at_default.rms) << "step " << automatic.stats.step;
   }
 }
 

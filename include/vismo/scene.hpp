@@ -197,14 +197,14 @@ struct RenderOptions {
   /// shaded bump needs 1 voxel to stay within 2/255 and 0.3/255 RMS of the
   /// converged image, hence the default; pre-integrated it keeps within
   /// them at 2 (0.73/255, RMS 0.19/255). kAutomaticVolumeStep (0) chooses
-  /// it per frame from the transfer function's steepest feature, the
-  /// field's gradient over the values it shows and its opacity, alike on
-  /// every rank, within [1/4, 8], and at most 1 on blocks of disjoint
-  /// ownership, whose seams close at a voxel (RenderStats::step says which);
-  /// not the default, since it misses the budget the default keeps on
-  /// shaded curved fields, colormaps narrower than the bump and bumps
-  /// opaque across their span (docs/accuracy.md, "Robustness of the
-  /// automatic step").
+  /// it per frame from the transfer function's steepest extinction feature
+  /// and its opacity, the colormap's steepest slope and one step's optical
+  /// depth, the field's gradient over the values it shows and, shaded, how
+  /// fast its normals turn, alike on every rank, within [1/4, 8], and at
+  /// most 1 on blocks of disjoint ownership, whose seams close at a voxel
+  /// (RenderStats::step says which). It keeps the budget wherever the
+  /// default does on the cases of docs/accuracy.md ("Robustness of the
+  /// automatic step"); it is the user's choice, the default staying 1.
   float volume_step = 1.0f;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;

@@ -23,7 +23,8 @@ struct StageTimes {
   /// colouring and blending under what was marched (no marching of its own).
   double slices = 0;
   /// The automatic volume step: the volume field's longest gradient over
-  /// the values its transfer function shows (0 with a step given).
+  /// the values its transfer function shows and, shaded, its normals' turn
+  /// (0 with a step given).
   double volume_gradient = 0;
 };
 

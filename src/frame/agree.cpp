@@ -38,6 +38,7 @@ ByteBuffer summary_message(const Fingerprint& mine, const FrameSummary& summary,
   out.put_vector(summary.slice_extrema);
   out.put<double>(summary.volume_gradient);
   out.put<double>(summary.voxel_length);
+  out.put<double>(summary.normal_turn);
   out.put<double>(summary.step_reach);
   out.put<std::uint8_t>(scene.output.empty() ? 0 : 1);
   return out.take();
@@ -75,6 +76,7 @@ FrameSummary merge_summaries(Communicator& comm, const Fingerprint& mine, const 
     }
     merged.volume_gradient = std::max(merged.volume_gradient, in.get<double>());
     merged.voxel_length = std::max(merged.voxel_length, in.get<double>());
+    merged.normal_turn = std::max(merged.normal_turn, in.get<double>());
     merged.step_reach = std::min(merged.step_reach, in.get<double>());
     const bool writes = in.get<std::uint8_t>() != 0;
     if (r == 0) agreed.root_writes = writes;

@@ -45,7 +45,11 @@ struct FrameSummary {
   /// the longest voxel edge (world), over the blocks; 0 otherwise.
   double volume_gradient = 0;
   double voxel_length = 0;
-  /// Seconds spent on volume_gradient.
+  /// With an automatic volume step and shading: the normals' largest turn
+  /// across a cell over those values (visible_normal_turn), radians; 0
+  /// otherwise.
+  double normal_turn = 0;
+  /// Seconds spent on volume_gradient and normal_turn.
   double volume_gradient_seconds = 0;
   /// With an automatic volume step: 1 where a block of disjoint ownership
   /// has a neighbour below it, infinite otherwise. Such blocks march the
