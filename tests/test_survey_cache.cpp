@@ -59,31 +59,55 @@ TEST(SurveyCache, SurveysFromAnotherLevelSetsTableAreThoseOfTheOnePass) {
                    second_set, true, true);
 }
 
+// A bump over a sphere subdomain, stepped automatically, rendered from two
+// views sharing `cache`: each view's step is that of a render without it.
+struct SharedViews {
+  const vismo::spheres::Params params = vismo::spheres::with_size(41, 2, 0.9);
+  const std::vector<float> values = vismo::spheres::make_subdomain(params);
+  const std::vector<vismo::FieldSet> blocks = {{vismo::spheres::subdomain_view(values, params, 0)}};
+  const vismo::Colormap colors{{{0.0, {0.9f, 0.5f, 0.2f}}, {1.0, {0.2f, 0.6f, 1.0f}}}};
+  vismo::Scene scene;
+  SurveyCache cache;
+
+  explicit SharedViews(bool shading) {
+    scene.width = 48;
+    scene.height = 32;
+    scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(1.0, 0.1, 6.0, colors, 0.0, 2.0), shading};
+    scene.options.volume_step = vismo::kAutomaticVolumeStep;
+  }
+  void render_views() {
+    const float alone = vismo::render_blocks(blocks, scene).stats.step;
+    for (const vismo::Vec3d eye : {vismo::Vec3d{0.5, 0.5, 3.0}, vismo::Vec3d{3.0, 0.5, 0.5}}) {
+      scene.camera = vismo::Camera::perspective(eye, {0.5, 0.5, 0.5}, {0, 1, 0}, 40);
+      EXPECT_EQ(render(), alone);
+    }
+  }
+  float render() {
+    const auto ignore = [](const vismo::detail::FrameBand&, vismo::Image) {};
+    return vismo::detail::render_blocks_sharing(blocks, scene, cache, ignore).stats.step;
+  }
+};
+
 // Every view (and scene) of a publish that steps its volume automatically
 // over the same array and extinction support takes the one gradient pass,
 // and steps as a render without the store does; another support makes its
 // own.
 TEST(SurveyCache, ViewsOfAPublishShareTheAutomaticStepsGradient) {
-  const vismo::spheres::Params params = vismo::spheres::with_size(41, 2, 0.9);
-  const std::vector<float> values = vismo::spheres::make_subdomain(params);
-  const std::vector<vismo::FieldSet> blocks = {{vismo::spheres::subdomain_view(values, params, 0)}};
-  const vismo::Colormap colors({{0.0, {0.9f, 0.5f, 0.2f}}, {1.0, {0.2f, 0.6f, 1.0f}}});
-  vismo::Scene scene;
-  scene.width = 48;
-  scene.height = 32;
-  scene.volume = vismo::Volume{"", vismo::TransferFunction::gaussian(1.0, 0.1, 6.0, colors, 0.0, 2.0), false};
-  scene.options.volume_step = vismo::kAutomaticVolumeStep;
-  const float alone = vismo::render_blocks(blocks, scene).stats.step;
-  SurveyCache cache;
-  const auto ignore = [](const vismo::detail::FrameBand&, vismo::Image) {};
-  for (const vismo::Vec3d eye : {vismo::Vec3d{0.5, 0.5, 3.0}, vismo::Vec3d{3.0, 0.5, 0.5}}) {
-    scene.camera = vismo::Camera::perspective(eye, {0.5, 0.5, 0.5}, {0, 1, 0}, 40);
-    EXPECT_EQ(vismo::detail::render_blocks_sharing(blocks, scene, cache, ignore).stats.step, alone);
-  }
-  EXPECT_EQ(cache.gradient_passes(), 1);
-  scene.volume->transfer = vismo::TransferFunction::gaussian(0.8, 0.1, 6.0, colors, 0.0, 2.0);
-  vismo::detail::render_blocks_sharing(blocks, scene, cache, ignore);
-  EXPECT_EQ(cache.gradient_passes(), 2);
+  SharedViews views(false);
+  views.render_views();
+  EXPECT_EQ(views.cache.gradient_passes(), 1);
+  EXPECT_EQ(views.cache.normal_turn_passes(), 0);  // unshaded: no normals' pass
+  views.scene.volume->transfer = vismo::TransferFunction::gaussian(0.8, 0.1, 6.0, views.colors, 0.0, 2.0);
+  views.render();
+  EXPECT_EQ(views.cache.gradient_passes(), 2);
+}
+
+// Shaded, the normals' pass is shared the same way.
+TEST(SurveyCache, ViewsOfAPublishShareTheShadedStepsNormalTurn) {
+  SharedViews views(true);
+  views.render_views();
+  EXPECT_EQ(views.cache.normal_turn_passes(), 1);
+  EXPECT_EQ(views.cache.gradient_passes(), 1);
 }
 
 }  // namespace

@@ -66,7 +66,9 @@ void summarize_volume(const std::vector<FieldSet>& blocks, const Scene& scene, i
         surveys ? surveys->visible_gradient(b, lo, hi, threads, rows) : visible_gradient(b, lo, hi, threads, rows);
     summary.volume_gradient = std::max(summary.volume_gradient, gradient);
     if (scene.volume->shading)
-      summary.normal_turn = std::max(summary.normal_turn, visible_normal_turn(b, lo, hi, threads));
+      summary.normal_turn =
+          std::max(summary.normal_turn, surveys ? surveys->visible_normal_turn(b, lo, hi, threads)
+                                                : visible_normal_turn(b, lo, hi, threads));
     std::visit(
         [&](const auto& v) {
           const Vec3d h = v.spacing();
@@ -115,9 +117,10 @@ Scene resolve_scene(const Scene& scene, const FrameSummary& summary) {
   out = with_slice_ranges(out, summary.slice_extrema);
   if (chooses_volume_step(scene))
     out.options.volume_step =
-        std::min(automatic_volume_step(scene.volume->transfer,
-                                       {summary.volume_gradient, summary.voxel_length, preintegrates(scene),
-                                        scene.volume->shading ? std::fabs(scene.lighting.diffuse) * summary.normal_turn : 0.0}),
+        std::min(automatic_volume_step(
+                     scene.volume->transfer,
+                     {summary.volume_gradient, summary.voxel_length, preintegrates(scene),
+                      scene.volume->shading ? std::fabs(scene.lighting.diffuse) * summary.normal_turn : 0.0}),
                  static_cast<float>(summary.step_reach));
   if (!out.camera && !summary.block_boxes.empty()) {
     Box3 box = summary.block_boxes.front();

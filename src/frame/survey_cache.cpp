@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <variant>
 
+#include "frame/normal_turn.hpp"
 #include "frame/volume_step.hpp"
 
 namespace vismo::detail {
@@ -71,24 +72,47 @@ const MarkTraversal& SurveyCache::traversal(const CellMarks& active, const int c
   return e->by_direction.try_emplace(direction, std::move(t)).first->second;
 }
 
-// Made outside the lock: the blocks of a frame are summarised one after
-// another, each on every thread, so no two threads ask at once; a gradient
-// made twice (frames of a publish on threads of their own) is the same.
-double SurveyCache::visible_gradient(const AnyField& field, double lo, double hi, int threads,
-                                     VisibleGradientRowFloat rows) {
+SurveyCache::GradientKey SurveyCache::gradient_key(const AnyField& field, double lo, double hi,
+                                                   std::uintptr_t rows) {
   GradientKey key;
   key.field = std::visit([](const auto& v) { return FieldIdentity::of(v); }, field);
   std::memcpy(&key.lo, &lo, sizeof lo);
   std::memcpy(&key.hi, &hi, sizeof hi);
-  key.rows = reinterpret_cast<std::uintptr_t>(rows);
+  key.rows = rows;
+  return key;
+}
+
+// Made outside the lock: the blocks of a frame are summarised one after
+// another, each on every thread, so no two threads ask at once; a value
+// made twice (frames of a publish on threads of their own) is the same.
+template <class Make>
+double SurveyCache::stored_or_made(std::map<GradientKey, double>& made, int& passes, const GradientKey& key,
+                                   Make make) {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (const auto it = gradients_.find(key); it != gradients_.end()) return it->second;
+    if (const auto it = made.find(key); it != made.end()) return it->second;
   }
-  const double gradient = detail::visible_gradient(field, lo, hi, threads, rows);
+  const double value = make();
   const std::lock_guard<std::mutex> lock(mutex_);
-  ++gradient_passes_;
-  return gradients_.try_emplace(key, gradient).first->second;
+  ++passes;
+  return made.try_emplace(key, value).first->second;
+}
+
+double SurveyCache::visible_gradient(const AnyField& field, double lo, double hi, int threads,
+                                     VisibleGradientRowFloat rows) {
+  return stored_or_made(gradients_, gradient_passes_,
+                        gradient_key(field, lo, hi, reinterpret_cast<std::uintptr_t>(rows)),
+                        [&] { return detail::visible_gradient(field, lo, hi, threads, rows); });
+}
+
+double SurveyCache::visible_normal_turn(const AnyField& field, double lo, double hi, int threads) {
+  return stored_or_made(normal_turns_, normal_turn_passes_, gradient_key(field, lo, hi, 0),
+                        [&] { return detail::visible_normal_turn(field, lo, hi, threads); });
+}
+
+int SurveyCache::normal_turn_passes() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return normal_turn_passes_;
 }
 
 int SurveyCache::gradient_passes() {

@@ -105,6 +105,10 @@ class SurveyCache {
   double visible_gradient(const AnyField& field, double lo, double hi, int threads, VisibleGradientRowFloat rows);
   /// How many gradients visible_gradient has made (rather than found).
   int gradient_passes();
+  /// visible_normal_turn of `field` over [lo, hi]; made on first use.
+  double visible_normal_turn(const AnyField& field, double lo, double hi, int threads);
+  /// How many turns visible_normal_turn has made (rather than found).
+  int normal_turn_passes();
 
  private:
   struct LevelKey {
@@ -144,11 +148,19 @@ class SurveyCache {
   const LevelSurvey& store(LevelKey key, LevelSurvey survey);
   MarksEntry* find_marks(const CellMarks& active, const int cells[3]);  // with mutex_ held
 
+  // The entry of `key` in `made` (a map of GradientKey to double), made by
+  // `make` outside the lock on first use and counted in `passes`.
+  template <class Make>
+  double stored_or_made(std::map<GradientKey, double>& made, int& passes, const GradientKey& key, Make make);
+  static GradientKey gradient_key(const AnyField& field, double lo, double hi, std::uintptr_t rows);
+
   std::mutex mutex_;
   std::map<LevelKey, LevelSurvey> levels_;
   std::vector<std::unique_ptr<MarksEntry>> marks_;
   std::map<GradientKey, double> gradients_;
   int gradient_passes_ = 0;
+  std::map<GradientKey, double> normal_turns_;
+  int normal_turn_passes_ = 0;
 };
 
 }  // namespace vismo::detail
