@@ -1,15 +1,16 @@
 // The automatic volume step (RenderOptions::volume_step =
 // kAutomaticVolumeStep) against a converged image: a translucent bump is
-// stepped farther than the default and an opaque one closer, each within
-// the budget of docs/accuracy.md (2/255, 0.3/255 RMS), where the default
-// step misses it on the opaque one; on a curved field, shaded, under a
+// stepped farther than step 1 and an opaque one closer, each within
+// the budget of docs/accuracy.md (2/255, 0.3/255 RMS), where step 1
+// misses it on the opaque one; on a curved field, shaded, under a
 // colormap narrower than the bump or opaque past depth 1 across it, within
-// the budget where the default keeps it; the step is the same however the
+// the budget where step 1 keeps it; the step is the same however the
 // blocks cut the grid, and at most a voxel on disjoint blocks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -116,12 +117,25 @@ TEST(AutomaticVolumeStep, TranslucentBumpStepsFartherWithinTheBudget) {
   EXPECT_LE(d.rms, 0.3) << "step " << automatic.stats.step;
 }
 
-TEST(AutomaticVolumeStep, OpaqueBumpStepsCloserWithinTheBudgetTheDefaultMisses) {
+// Scenes that leave volume_step alone get the automatic step, the same
+// image as asking for it.
+TEST(AutomaticVolumeStep, IsTheDefaultStep) {
+  const FieldBlocks blocks = sphere_blocks(1);
+  const vismo::Scene scene = bump_scene(0.1, 6.0);
+  const vismo::RenderResult by_default = vismo::render_blocks(blocks.sets, scene);
+  const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
+  EXPECT_GT(by_default.stats.step, 1.0f);
+  EXPECT_EQ(by_default.stats.step, automatic.stats.step);
+  const std::size_t bytes = 4 * automatic.image.pixel_count() * sizeof(float);
+  EXPECT_EQ(std::memcmp(by_default.image.rgba(), automatic.image.rgba(), bytes), 0);
+}
+
+TEST(AutomaticVolumeStep, OpaqueBumpStepsCloserWithinTheBudgetStepOneMisses) {
   const FieldBlocks blocks = sphere_blocks(1);
   const vismo::Scene scene = bump_scene(0.05, 550.0);
   const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
-  const Difference at_default = difference(render_at(blocks, scene, 1.0f).image, reference.image);
-  EXPECT_GT(std::max(at_default.largest / 2.0, at_default.rms / 0.3), 1.0) << "the default step keeps the budget here";
+  const Difference at_step_one = difference(render_at(blocks, scene, 1.0f).image, reference.image);
+  EXPECT_GT(std::max(at_step_one.largest / 2.0, at_step_one.rms / 0.3), 1.0) << "step 1 keeps the budget here";
   for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
     vismo::Scene s = scene;
     s.options.volume_integration = integration;
@@ -159,16 +173,16 @@ TEST(AutomaticVolumeStep, KeepsTheBudgetUnshadedOnAFieldThatIsNotADistance) {
   }
 }
 
-// Where the default step keeps within the budget on that field, the
-// automatic step keeps within it too, with either integration (the old
-// rule, which read the extinction alone, missed each of these by more than
-// the default: 2.52/255 shaded at step 1.96, 7.36/255 under the narrow
-// colormap at 3.38, RMS 0.318/255 past depth 1 at 3.38).
-void expect_within_the_budget_where_the_default_keeps_it(const FieldBlocks& blocks, vismo::Scene scene) {
+// Where step 1 keeps within the budget on that field, the
+// automatic step keeps within it too, with either integration (the
+// extinction term alone misses each of these by more than step 1 does:
+// 2.52/255 shaded at step 1.96, 7.36/255 under the narrow colormap at
+// 3.38, RMS 0.318/255 past depth 1 at 3.38).
+void expect_within_the_budget_where_step_one_keeps_it(const FieldBlocks& blocks, vismo::Scene scene) {
   const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
-  const Difference at_default = difference(render_at(blocks, scene, 1.0f).image, reference.image);
-  ASSERT_LE(at_default.largest, 2.0);
-  ASSERT_LE(at_default.rms, 0.3);
+  const Difference at_step_one = difference(render_at(blocks, scene, 1.0f).image, reference.image);
+  ASSERT_LE(at_step_one.largest, 2.0);
+  ASSERT_LE(at_step_one.rms, 0.3);
   for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
     scene.options.volume_integration = integration;
     const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
@@ -181,18 +195,18 @@ void expect_within_the_budget_where_the_default_keeps_it(const FieldBlocks& bloc
 }
 
 // The shade follows the normal, which on this field turns faster than the
-// extinction changes: the step stops at the default's.
+// extinction changes: the normals' turn shortens the step below 1.
 TEST(AutomaticVolumeStep, KeepsTheBudgetShadedOnACurvedField) {
   vismo::Scene shaded = bump_scene(0.1, 6.0);
   shaded.volume->shading = true;
-  expect_within_the_budget_where_the_default_keeps_it(sine_blocks(), shaded);
+  expect_within_the_budget_where_step_one_keeps_it(sine_blocks(), shaded);
 }
 
 // Colours over 0.8 .. 1.2, one standard deviation of the bump: the colour
 // changes over a smaller range of values than the extinction, and where the
 // ray ends inside the bump its colour is that of the samples there.
 TEST(AutomaticVolumeStep, KeepsTheBudgetUnderAColormapNarrowerThanTheBump) {
-  expect_within_the_budget_where_the_default_keeps_it(sine_blocks(), bump_scene(0.4, 60.0));
+  expect_within_the_budget_where_step_one_keeps_it(sine_blocks(), bump_scene(0.4, 60.0));
 }
 
 // Colours across the bump's +-4 widths, optical depth 12 across its span:
@@ -201,23 +215,23 @@ TEST(AutomaticVolumeStep, KeepsTheBudgetWithAnOpticalDepthPastOne) {
   vismo::Scene scene = bump_scene(0.4, 60.0);
   scene.volume->transfer.range_lo = 1.0 - 4 * 0.4;
   scene.volume->transfer.range_hi = 1.0 + 4 * 0.4;
-  expect_within_the_budget_where_the_default_keeps_it(sine_blocks(), scene);
+  expect_within_the_budget_where_step_one_keeps_it(sine_blocks(), scene);
 }
 
-// Shaded or opaque, where the default misses the budget on that field the
-// automatic step is no farther from the converged image than the default.
-TEST(AutomaticVolumeStep, IsNoWorseThanTheDefaultWhereTheDefaultMisses) {
+// Shaded or opaque, where step 1 misses the budget on that field the
+// automatic step is no farther from the converged image than step 1.
+TEST(AutomaticVolumeStep, IsNoWorseThanStepOneWhereStepOneMisses) {
   const FieldBlocks blocks = sine_blocks();
   vismo::Scene shaded = bump_scene(0.4, 60.0);
   shaded.volume->shading = true;
   for (const vismo::Scene& scene : {shaded, bump_scene(0.05, 550.0)}) {
     const vismo::RenderResult reference = render_at(blocks, scene, 1.0f / 16);
-    const Difference at_default = difference(render_at(blocks, scene, 1.0f).image, reference.image);
+    const Difference at_step_one = difference(render_at(blocks, scene, 1.0f).image, reference.image);
     const vismo::RenderResult automatic = render_at(blocks, scene, vismo::kAutomaticVolumeStep);
     const Difference d = difference(automatic.image, reference.image);
-    EXPECT_GT(at_default.largest, 2.0);
-    EXPECT_LE(d.largest, at_default.largest) << "step " << automatic.stats.step;
-    EXPECT_LE(d.rms, at_default.rms) << "step " << automatic.stats.step;
+    EXPECT_GT(at_step_one.largest, 2.0);
+    EXPECT_LE(d.largest, at_step_one.largest) << "step " << automatic.stats.step;
+    EXPECT_LE(d.rms, at_step_one.rms) << "step " << automatic.stats.step;
   }
 }
 

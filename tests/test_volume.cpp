@@ -461,8 +461,9 @@ TEST(MixedScene, EarlyTerminationStopsAtTheThreshold) {
   float top = 0.0f;
   for (std::size_t p = 0; p < r.image.pixel_count(); ++p) top = std::max(top, r.image.rgba()[4 * p + 3]);
   EXPECT_GE(top, 0.9f);
-  // One step past the threshold at most: 1 - 0.1 exp(-40 dt), dt the volume step (voxels of 1/32).
-  EXPECT_LT(top, 1.0f - 0.1f * std::exp(-40.0f / 32.0f * scene.options.volume_step * 1.01f));
+  // One step past the threshold at most: 1 - 0.1 exp(-40 dt), dt the step marched (voxels of 1/32;
+  // the automatic step of a constant field is the longest).
+  EXPECT_LT(top, 1.0f - 0.1f * std::exp(-40.0f / 32.0f * r.stats.step * 1.01f));
 }
 
 // A volume without isosurfaces samples every options.volume_step voxels

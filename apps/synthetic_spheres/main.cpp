@@ -59,11 +59,10 @@ Rendering:
   --stepping M    fixed | adaptive (default adaptive: steps of --step near the level,
                   longer where the field's largest neighbour difference shows no
                   level can be reached, so a leap skips no crossing)
-  --volume-step X sampling step in voxels of a volume without isosurfaces (default 1;
-                  pre-integrated, VTK's sharp opaque bump keeps within 0.73/255 at 2;
-                  --step sets the step of scenes with isosurfaces, --mixed among them);
-                  auto: chosen per frame from the transfer function and the field
-                  (docs/accuracy.md, "The automatic step"; --json: march_step)
+  --volume-step X sampling step in voxels of a volume without isosurfaces, or auto
+                  (the default): chosen per frame from the transfer function and the
+                  field (docs/accuracy.md, "The automatic step"; --json: march_step);
+                  --step sets the step of scenes with isosurfaces, --mixed among them
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default

@@ -190,22 +190,21 @@ struct RenderOptions {
   /// [1/1024, 8]: smaller steps are refused (a render must end in bounded time).
   float step = 1.0f;
   /// The step of scenes that march a volume and no isosurface (translucent
-  /// slices are met exactly at any step), in voxels. [1/1024, 8]. A smooth
-  /// transfer function's integral converges at second order, so it can
-  /// step farther than an isosurface, whose grazing rays need `step`
-  /// (docs/accuracy.md): with the trapezoidal rule VTK's sharp, opaque
-  /// shaded bump needs 1 voxel to stay within 2/255 and 0.3/255 RMS of the
-  /// converged image, hence the default; pre-integrated it keeps within
-  /// them at 2 (0.73/255, RMS 0.19/255). kAutomaticVolumeStep (0) chooses
-  /// it per frame from the transfer function's steepest extinction feature
-  /// and its opacity, the colormap's steepest slope and one step's optical
-  /// depth, the field's gradient over the values it shows and, shaded, how
-  /// fast its normals turn, alike on every rank, within [1/4, 8], and at
-  /// most 1 on blocks of disjoint ownership, whose seams close at a voxel
-  /// (RenderStats::step says which). It keeps the budget wherever the
-  /// default does on the cases of docs/accuracy.md ("Robustness of the
-  /// automatic step"); it is the user's choice, the default staying 1.
-  float volume_step = 1.0f;
+  /// slices are met exactly at any step), in voxels: [1/1024, 8], or
+  /// kAutomaticVolumeStep (0, the default), which chooses it per frame from
+  /// the transfer function's steepest extinction feature and its opacity,
+  /// the colormap's steepest slope and one step's optical depth, the
+  /// field's gradient over the values it shows and, shaded, how fast its
+  /// normals turn, alike on every rank, within [1/4, 8], and at most 1 on
+  /// blocks of disjoint ownership, whose seams close at a voxel
+  /// (RenderStats::step says which). It keeps within 2/255 and 0.3/255 RMS
+  /// of the converged image wherever a step of 1 voxel does on the cases of
+  /// docs/accuracy.md ("Robustness of the automatic step"), at a fifth of
+  /// its samples on a translucent bump and closer than 1 on sharp opaque
+  /// ones. A fixed step trades time ~ 1/step against the integral's error
+  /// (second order for smooth transfer functions); scenes with isosurfaces
+  /// step by `step`, whose grazing rays need it.
+  float volume_step = kAutomaticVolumeStep;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;
   /// Samples spent refining each crossing (illinois, bisection). [0, 16].
