@@ -28,6 +28,7 @@
 #include "vismo/detail/kernels/volume_segment.hpp"
 #include "vismo/detail/lane_ops_scalar.hpp"
 #include "vismo/detail/macros.hpp"
+#include "vismo/detail/marcher.hpp"
 #include "vismo/detail/scene_batch.hpp"
 
 VISMO_KERNEL_BEGIN
@@ -541,11 +542,22 @@ class SceneSteps {
   std::uint64_t samples_per_lane_step() const { return samples_per_step_; }
 
   std::size_t step(::vismo::detail::SceneBatch<N>& b, ::vismo::detail::MarchCounters& counters) noexcept {
-    const std::size_t events = unshaded_trapezoid_ ? step_lanes<UnshadedTrapezoid>(b) : step_lanes<AnyIntegration>(b);
+    std::size_t events;
+    if constexpr (kOwnUnshadedStep)
+      events = unshaded_trapezoid_ ? step_lanes<UnshadedTrapezoid>(b) : step_lanes<AnyIntegration>(b);
+    else
+      events = step_lanes<AnyIntegration>(b);
     return events > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, sink_, counters) : 0;
   }
 
  private:
+  // The unshaded trapezoidal rule's own step at the default batch size
+  // only, the one frames run unless told otherwise: each step is another
+  // instantiation per field type, lattice and SIMD target, most of the
+  // backends' compile time, and the other sizes, which give the same
+  // images, are there to be measured against it.
+  static constexpr bool kOwnUnshadedStep = N == static_cast<std::size_t>(::vismo::detail::kDefaultBatchSize);
+
   template <class I>
   std::size_t step_lanes(::vismo::detail::SceneBatch<N>& b) const noexcept {
     return p_.lattice ? scene_step<O, true, I>(grids_, p_, b) : scene_step<O, false, I>(grids_, p_, b);
