@@ -300,6 +300,13 @@ class OwnMarks {
   std::shared_ptr<CellMarks> own_;
 };
 
+// Whether the block has a neighbour below it along `axis` whose last
+// nodes its low ghost layers hold (what the segments it owns can reach).
+template <class T>
+bool has_low_neighbour_in_ghosts(const FieldView<T>& view, int axis) {
+  return view.placement()->offset[axis] > 0 && view.ghost_below(axis) >= 1;
+}
+
 // A lattice march's block integrates, whole, every segment of a ray whose
 // bounding box's high corner its half-open region holds (kernels/volume.hpp,
 // scene_step): one that straddles a low face towards a neighbour reaches up
@@ -312,13 +319,6 @@ class OwnMarks {
 // hold values that `marches(lo, hi)` says need marching (a visible value,
 // an isosurface's level); where they need none, a segment the cell's runs
 // miss meets nothing in any block. (Its segments stay below its high faces.)
-// Whether the block has a neighbour below it along `axis` whose last
-// nodes its low ghost layers hold (what the segments it owns can reach).
-template <class T>
-bool has_low_neighbour_in_ghosts(const FieldView<T>& view, int axis) {
-  return view.placement()->offset[axis] > 0 && view.ghost_below(axis) >= 1;
-}
-
 template <class T, class Marches>
 void mark_faces_seen_through_ghosts(const FieldView<T>& view, const BlockTable& table, Marches marches,
                                     OwnMarks& own_marks) {
