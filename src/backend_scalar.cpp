@@ -16,6 +16,7 @@ const BackendOps& scalar_backend_ops() {
       &survey_rows_float,
       &box_differences_float,
       &visible_gradient_row_float,
+      &visible_normal_turn_row_float,
       &setup_row_rays,
       &setup_lattice_rows,
       &next_active_runs,

@@ -15,6 +15,7 @@
 #include "vismo/detail/block_table.hpp"
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/detail/marcher.hpp"
+#include "vismo/detail/normal_turn_row.hpp"
 #include "vismo/detail/ray_queue.hpp"
 #include "vismo/detail/visible_gradient_row.hpp"
 #include "vismo/scene.hpp"
@@ -28,7 +29,7 @@ using SamplePoints = void (*)(const GridAccess<T>& grid, const float* x, const f
                               std::size_t count, float* out);
 
 /// One backend's operations. Those of the ray queue, the block survey and
-/// the automatic step's gradient must agree bit for bit with the scalar reference (the per-target tests
+/// the automatic step's gradient and normals' turn must agree bit for bit with the scalar reference (the per-target tests
 /// hold them to it), so every backend builds the same queue and the same
 /// block tables; the marchers and slice samples are the backends' own.
 struct BackendOps {
@@ -44,6 +45,9 @@ struct BackendOps {
   /// The automatic volume step's gradient over unit-stride float rows
   /// (visible_gradient_row_float).
   VisibleGradientRowFloat visible_gradient_row;
+  /// With shading, its normals' turn over unit-stride float rows
+  /// (visible_normal_turn_row_float).
+  VisibleNormalTurnRowFloat visible_normal_turn_row;
 
   /// Ray queue: a tile row's ray set-up (setup_row_rays; setup_lattice_rows
   /// for blocks in their global frame) and the batched traversal of the

@@ -62,6 +62,7 @@ const BackendOps& highway_backend_ops() {
       highway_survey_rows(),
       highway_box_differences(),
       highway_visible_gradient_row(),
+      highway_visible_normal_turn_row(),
       highway_row_ray_setup(),
       highway_lattice_row_setup(),
       highway_active_run_search(),

@@ -28,6 +28,7 @@ const BackendOps& ve_backend_ops() {
       &survey_rows_float,
       &box_differences_float,
       &visible_gradient_row_float,
+      &visible_normal_turn_row_float,
       &setup_row_rays,
       &setup_lattice_rows,
       &next_active_runs,

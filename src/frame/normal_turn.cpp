@@ -6,69 +6,65 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <limits>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
 #include "thread_count.hpp"
-#include "vismo/detail/float_bits.hpp"
+#include "vismo/detail/visible_gradient_row.hpp"
 
 namespace vismo::detail {
 namespace {
 
-// The least cosine, squared and signed (cos |cos|, which orders as the
-// cosine does, without a square root), between the forward-difference
-// gradients at the first and last corner of the `count` cells of a row
-// from `row` (node stride `sx`, the cell's nodes `corner` away, index
-// x + 2 y + 4 z) that have a value in [lo, hi], and `least` if less: 0
-// where one of the two gradients vanishes, 1 where both do. A cell with a
-// value beyond float (which the survey reports), tested on its bits, is
-// skipped before any arithmetic.
+// The least cell_turn_cosine over the cells of row (j, k) of `v`, through
+// `rows` (of float bounds) where it applies: unit-stride float rows.
 template <class T>
-double row_least_cosine(const T* row, std::int64_t count, std::ptrdiff_t sx, const std::ptrdiff_t (&corner)[8],
-                        double lo, double hi, double least) {
-  for (std::int64_t i = 0; i < count; ++i) {
-    const T* p = row + i * sx;
-    T raw[8];
-    bool held = true;
-    for (int c = 0; c < 8; ++c) {
-      raw[c] = p[corner[c]];
-      held &= holds_in_float(raw[c]);
+class RowFold {
+ public:
+  RowFold(const FieldView<T>& v, double lo, double hi, VisibleNormalTurnRowFloat rows) : v_(v), lo_(lo), hi_(hi) {
+    const Strides3 s = v.strides();
+    const std::ptrdiff_t corner[8] = {0, s.x, s.y, s.x + s.y, s.z, s.x + s.z, s.y + s.z, s.x + s.y + s.z};
+    std::copy(corner, corner + 8, corner_);
+    if constexpr (std::is_same_v<T, float>) {
+      if (rows != nullptr && s.x == 1) {
+        rows_ = rows;
+        none_ = !float_bounds(lo, hi, lo_f_, hi_f_);
+      }
     }
-    if (!held) continue;
-    double v[8];
-    double outside = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < 8; ++c) {
-      v[c] = static_cast<double>(raw[c]);
-      outside = std::min(outside, std::max(lo - v[c], v[c] - hi));
-    }
-    if (outside > 0.0) continue;
-    const double ax = v[1] - v[0], ay = v[2] - v[0], az = v[4] - v[0];
-    const double bx = v[7] - v[6], by = v[7] - v[5], bz = v[7] - v[3];
-    const double dot = ax * bx + ay * by + az * bz;
-    const double aa = ax * ax + ay * ay + az * az, bb = bx * bx + by * by + bz * bz;
-    // dot |dot| / (aa bb) < least, compared without the division (which
-    // the rare new least alone takes); aa bb <= 2e156 for float values.
-    const double both = aa * bb;
-    if (both > 0.0 ? dot * std::fabs(dot) < least * both : (aa + bb > 0.0 && least > 0.0))
-      least = both > 0.0 ? dot * std::fabs(dot) / both : 0.0;
   }
-  return least;
-}
+  double operator()(std::int64_t j, std::int64_t k, double least) const {
+    const T* row = v_.first_node() + v_.offset(0, j, k);
+    const std::int64_t cells = v_.dims().x - 1;
+    if constexpr (std::is_same_v<T, float>) {
+      if (rows_ != nullptr) {
+        if (none_) return least;
+        const Strides3 s = v_.strides();
+        return std::min(least, rows_(row, static_cast<std::size_t>(cells), s.y, s.z, lo_f_, hi_f_));
+      }
+    }
+    return row_least_cosine(row, cells, v_.strides().x, corner_, lo_, hi_, least);
+  }
+
+ private:
+  const FieldView<T>& v_;
+  double lo_, hi_;
+  std::ptrdiff_t corner_[8] = {};  // the cell's nodes, in cell_turn_cosine's order
+  VisibleNormalTurnRowFloat rows_ = nullptr;
+  bool none_ = false;  // no float lies in [lo, hi]: no cell counts
+  float lo_f_ = 0.0f, hi_f_ = 0.0f;
+};
 
 template <class T>
-double view_normal_turn(const FieldView<T>& v, double lo, double hi, int threads) {
+double view_normal_turn(const FieldView<T>& v, double lo, double hi, int threads, VisibleNormalTurnRowFloat rows) {
   const Dims3 d = v.dims();
   if (d.x < 2 || d.y < 2 || d.z < 2) return 0.0;
-  const Strides3 s = v.strides();
-  const std::ptrdiff_t corner[8] = {0, s.x, s.y, s.x + s.y, s.z, s.x + s.z, s.y + s.z, s.x + s.y + s.z};
+  const RowFold<T> fold(v, lo, hi, rows);
   std::vector<double> partial(static_cast<std::size_t>(threads), 1.0);
   std::atomic<std::int64_t> next_plane{0};
   run_workers(threads, [&](int t) {
     double least = 1.0;
     for (std::int64_t k = next_plane++; k < d.z - 1; k = next_plane++)
-      for (std::int64_t j = 0; j + 1 < d.y; ++j)
-        least = row_least_cosine(v.first_node() + v.offset(0, j, k), d.x - 1, s.x, corner, lo, hi, least);
+      for (std::int64_t j = 0; j + 1 < d.y; ++j) least = fold(j, k, least);
     partial[static_cast<std::size_t>(t)] = least;
   });
   const double c = *std::min_element(partial.begin(), partial.end());
@@ -77,9 +73,9 @@ double view_normal_turn(const FieldView<T>& v, double lo, double hi, int threads
 
 }  // namespace
 
-double visible_normal_turn(const AnyField& field, double lo, double hi, int threads) {
+double visible_normal_turn(const AnyField& field, double lo, double hi, int threads, VisibleNormalTurnRowFloat rows) {
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo <= hi)) return 0.0;
-  return std::visit([&](const auto& v) { return view_normal_turn(v, lo, hi, std::max(threads, 1)); }, field);
+  return std::visit([&](const auto& v) { return view_normal_turn(v, lo, hi, std::max(threads, 1), rows); }, field);
 }
 
 }  // namespace vismo::detail

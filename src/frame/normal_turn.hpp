@@ -2,6 +2,7 @@
 // normals turn: a pass over the field's cells, made only with shading.
 #pragma once
 
+#include "vismo/detail/normal_turn_row.hpp"
 #include "vismo/field.hpp"
 
 namespace vismo::detail {
@@ -14,7 +15,9 @@ namespace vismo::detail {
 /// the other not. Each cell lies whole in every block that holds it, so the
 /// largest over the blocks does not depend on how they cut the grid. Cells
 /// with a node beyond float (non-finite included) are skipped; 0 on a field
-/// one node thick.
-double visible_normal_turn(const AnyField& field, double lo, double hi, int threads);
+/// one node thick. Float rows of unit stride go through `rows` (a
+/// backend's BackendOps::visible_normal_turn_row; null: the reference
+/// fold), which gives the reference's result.
+double visible_normal_turn(const AnyField& field, double lo, double hi, int threads, VisibleNormalTurnRowFloat rows);
 
 }  // namespace vismo::detail

@@ -50,25 +50,28 @@ bool chooses_volume_step(const Scene& scene) {
 }
 
 // The automatic volume step's part of the summary: the gradient, voxel
-// length and reach over the volume field's blocks. The gradient runs
-// through the backend's row fold (the scalar one when the backend named is
-// not compiled in: the plan refuses it later) and, with `surveys`, is
-// made once per array for the views of a publish.
+// length and reach over the volume field's blocks. The gradient and, with
+// shading, the normals' turn run through the backend's row folds (the
+// scalar ones when the backend named is not compiled in: the plan refuses
+// it later) and, with `surveys`, are made once per array for the views of
+// a publish.
 void summarize_volume(const std::vector<FieldSet>& blocks, const Scene& scene, int threads, SurveyCache* surveys,
                       FrameSummary& summary) {
   const FrameClock::time_point start = FrameClock::now();
   double lo = 0.0, hi = 0.0;
   extinction_support(scene.volume->transfer, lo, hi);
   const BackendOps* backend = find_backend(scene.options.backend);
-  const VisibleGradientRowFloat rows = (backend ? *backend : scalar_backend_ops()).visible_gradient_row;
+  const BackendOps& ops = backend ? *backend : scalar_backend_ops();
+  const VisibleGradientRowFloat rows = ops.visible_gradient_row;
+  const VisibleNormalTurnRowFloat turn_rows = ops.visible_normal_turn_row;
   for (const AnyField& b : select_fields(blocks, scene.volume->field, "scene.volume")) {
     const double gradient =
         surveys ? surveys->visible_gradient(b, lo, hi, threads, rows) : visible_gradient(b, lo, hi, threads, rows);
     summary.volume_gradient = std::max(summary.volume_gradient, gradient);
     if (scene.volume->shading)
       summary.normal_turn =
-          std::max(summary.normal_turn, surveys ? surveys->visible_normal_turn(b, lo, hi, threads)
-                                                : visible_normal_turn(b, lo, hi, threads));
+          std::max(summary.normal_turn, surveys ? surveys->visible_normal_turn(b, lo, hi, threads, turn_rows)
+                                                : visible_normal_turn(b, lo, hi, threads, turn_rows));
     std::visit(
         [&](const auto& v) {
           const Vec3d h = v.spacing();

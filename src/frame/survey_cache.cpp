@@ -105,9 +105,11 @@ double SurveyCache::visible_gradient(const AnyField& field, double lo, double hi
                         [&] { return detail::visible_gradient(field, lo, hi, threads, rows); });
 }
 
-double SurveyCache::visible_normal_turn(const AnyField& field, double lo, double hi, int threads) {
-  return stored_or_made(normal_turns_, normal_turn_passes_, gradient_key(field, lo, hi, 0),
-                        [&] { return detail::visible_normal_turn(field, lo, hi, threads); });
+double SurveyCache::visible_normal_turn(const AnyField& field, double lo, double hi, int threads,
+                                       VisibleNormalTurnRowFloat rows) {
+  return stored_or_made(normal_turns_, normal_turn_passes_,
+                        gradient_key(field, lo, hi, reinterpret_cast<std::uintptr_t>(rows)),
+                        [&] { return detail::visible_normal_turn(field, lo, hi, threads, rows); });
 }
 
 int SurveyCache::normal_turn_passes() {

@@ -20,6 +20,7 @@
 
 #include "frame/mark_traversal.hpp"
 #include "vismo/detail/block_table.hpp"
+#include "vismo/detail/normal_turn_row.hpp"
 #include "vismo/detail/visible_gradient_row.hpp"
 #include "vismo/field.hpp"
 
@@ -105,8 +106,9 @@ class SurveyCache {
   double visible_gradient(const AnyField& field, double lo, double hi, int threads, VisibleGradientRowFloat rows);
   /// How many gradients visible_gradient has made (rather than found).
   int gradient_passes();
-  /// visible_normal_turn of `field` over [lo, hi]; made on first use.
-  double visible_normal_turn(const AnyField& field, double lo, double hi, int threads);
+  /// visible_normal_turn of `field` over [lo, hi] through `rows`; made on
+  /// first use.
+  double visible_normal_turn(const AnyField& field, double lo, double hi, int threads, VisibleNormalTurnRowFloat rows);
   /// How many turns visible_normal_turn has made (rather than found).
   int normal_turn_passes();
 

@@ -19,6 +19,7 @@
 #include "sphere_renders.hpp"
 #include "vismo/detail/active_run_search.hpp"
 #include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/normal_turn_row.hpp"
 #include "vismo/detail/visible_gradient_row.hpp"
 #include "vismo/field.hpp"
 #include "vismo/detail/ray_batch.hpp"
@@ -411,47 +412,91 @@ TEST_P(HighwayTargets, BoxDifferencesEqualReferenceBitForBit) {
   }
 }
 
+// The rows the SIMD row folds of the automatic step's passes are held to
+// their references on: random values with a NaN, infinities, magnitudes
+// whose squares overflow float, a -0 and a stretch of equal nodes (where
+// gradients vanish); rows around the vector widths (tails, rows shorter
+// than a vector) from two starts, neighbours along y and z near, far and
+// none (a flat axis), and bounds that take few cells, most, all or none,
+// given in double (float_bounds). Every row runs with FE_INVALID,
+// FE_DIVBYZERO and FE_OVERFLOW trapping: no fold may raise one.
+class RowFoldCases {
+ public:
+  explicit RowFoldCases(unsigned seed) : field_(static_cast<std::size_t>(3 * kRow * 3)) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> value(-2.0f, 2.0f);
+    for (float& v : field_) v = value(rng);
+    for (std::ptrdiff_t row = 0; row < 9; ++row)
+      for (std::ptrdiff_t x = 120; x < 160; ++x) field_[static_cast<std::size_t>(row * kRow + x)] = 0.5f;
+    const float inf = std::numeric_limits<float>::infinity();
+    field_[7] = std::numeric_limits<float>::quiet_NaN();
+    field_[kRow + 40] = inf;
+    field_[3 * kRow + 100] = -inf;
+    field_[200] = 3e38f;
+    field_[201] = -3e38f;
+    field_[kRow + 230] = -0.0f;
+  }
+
+  /// check(row, count, sy, sz, lo, hi) for every case, its description
+  /// traced.
+  template <class Check>
+  void for_each(Check check) const {
+    const double bounds[][2] = {{-0.1, 0.1}, {-2.0, 2.0}, {0.5, 0.5}, {1.9, 1.95},
+                                {5.0, 6.0},  {-3.4e38, 3.4e38}, {0.3, 0.3}};
+    const std::ptrdiff_t steps[][2] = {{kRow, 3 * kRow}, {0, 3 * kRow}, {kRow, 0}, {1, kRow}};
+    struct ArmedTraps {
+      int before = feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+      ~ArmedTraps() { fedisableexcept(FE_ALL_EXCEPT & ~before); }
+    } armed;
+    for (const auto& [lo, hi] : bounds)
+      for (const auto& [sy, sz] : steps)
+        for (std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{8}, std::size_t{15},
+                                  std::size_t{16}, std::size_t{17}, std::size_t{33}, std::size_t{239},
+                                  std::size_t{290}})
+          for (std::size_t first : {std::size_t{0}, std::size_t{3}}) {
+            SCOPED_TRACE("bounds " + std::to_string(lo) + ".." + std::to_string(hi) + " steps " +
+                         std::to_string(sy) + ", " + std::to_string(sz) + " count " + std::to_string(count) +
+                         " from " + std::to_string(first));
+            check(field_.data() + first, count, sy, sz, lo, hi);
+          }
+  }
+
+ private:
+  static constexpr std::ptrdiff_t kRow = 300;
+  std::vector<float> field_;
+};
+
 // The library's SIMD gradient rows give the reference's bits on every
-// target: rows around the vector widths (tails, rows shorter than a
-// vector), neighbours along y and z near, far and none (a flat axis),
-// bounds that take few cells, most, all or none, and given in double
-// (float_bounds), over values with a NaN, infinities and magnitudes whose
-// squares overflow float. With traps armed (FE_INVALID, FE_OVERFLOW): no
-// row may raise one.
+// target (RowFoldCases).
 TEST_P(HighwayTargets, VisibleGradientRowEqualsReferenceBitForBit) {
   const VisibleGradientRowFloat simd = highway().visible_gradient_row;
-  constexpr std::ptrdiff_t kRow = 300;
-  std::mt19937 rng(41);
-  std::uniform_real_distribution<float> value(-2.0f, 2.0f);
-  std::vector<float> field(static_cast<std::size_t>(3 * kRow * 3));
-  for (float& v : field) v = value(rng);
-  const float inf = std::numeric_limits<float>::infinity();
-  field[7] = std::numeric_limits<float>::quiet_NaN();
-  field[kRow + 40] = inf;
-  field[3 * kRow + 100] = -inf;
-  field[200] = 3e38f;
-  field[201] = -3e38f;
-  field[kRow + 230] = -0.0f;
-  const double bounds[][2] = {{-0.1, 0.1}, {-2.0, 2.0}, {1.9, 1.95}, {5.0, 6.0}, {-3.4e38, 3.4e38}, {0.3, 0.3}};
-  const std::ptrdiff_t steps[][2] = {{kRow, 3 * kRow}, {0, 3 * kRow}, {kRow, 0}, {1, kRow}};
-  struct ArmedTraps {
-    int before = feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
-    ~ArmedTraps() { fedisableexcept(FE_ALL_EXCEPT & ~before); }
-  } armed;
-  for (const auto& [lo, hi] : bounds)
-    for (const auto& [sy, sz] : steps)
-      for (std::size_t count : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{8}, std::size_t{15},
-                                std::size_t{16}, std::size_t{17}, std::size_t{33}, std::size_t{239}, std::size_t{290}})
-        for (std::size_t first : {std::size_t{0}, std::size_t{3}}) {
-          const float* row = field.data() + first;
-          const std::ptrdiff_t step[3] = {1, sy, sz};
-          const double want = row_largest_gradient(row, static_cast<std::int64_t>(count), 1, step, lo, hi);
-          float lo_f = 0.0f, hi_f = 0.0f;
-          const double got = float_bounds(lo, hi, lo_f, hi_f) ? simd(row, count, sy, sz, lo_f, hi_f) : 0.0;
-          ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0)
-              << "bounds " << lo << ".." << hi << " steps " << sy << ", " << sz << " count " << count << " from "
-              << first << ": " << got << " for " << want;
-        }
+  RowFoldCases(41).for_each([&](const float* row, std::size_t count, std::ptrdiff_t sy, std::ptrdiff_t sz, double lo,
+                                double hi) {
+    const std::ptrdiff_t step[3] = {1, sy, sz};
+    const double want = row_largest_gradient(row, static_cast<std::int64_t>(count), 1, step, lo, hi);
+    float lo_f = 0.0f, hi_f = 0.0f;
+    const double got = float_bounds(lo, hi, lo_f, hi_f) ? simd(row, count, sy, sz, lo_f, hi_f) : 0.0;
+    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << got << " for " << want;
+  });
+}
+
+// The library's SIMD rows of the normals' turn give the reference's bits on
+// every target (RowFoldCases; the quotient is taken only where defined),
+// and most rows' least cosine is one of a cell, not the empty fold's 1.
+TEST_P(HighwayTargets, VisibleNormalTurnRowEqualsReferenceBitForBit) {
+  const VisibleNormalTurnRowFloat simd = highway().visible_normal_turn_row;
+  int turning_rows = 0, rows = 0;
+  RowFoldCases(43).for_each([&](const float* row, std::size_t count, std::ptrdiff_t sy, std::ptrdiff_t sz, double lo,
+                                double hi) {
+    const CellCorners corners(sy, sz);
+    const double want = row_least_cosine(row, static_cast<std::int64_t>(count), 1, corners.offset, lo, hi, 1.0);
+    float lo_f = 0.0f, hi_f = 0.0f;
+    const double got = float_bounds(lo, hi, lo_f, hi_f) ? simd(row, count, sy, sz, lo_f, hi_f) : 1.0;
+    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << got << " for " << want;
+    turning_rows += want < 1.0 ? 1 : 0;
+    ++rows;
+  });
+  EXPECT_GT(turning_rows, rows / 3);
 }
 
 // The library's SIMD traversal of the active macro cells gives
