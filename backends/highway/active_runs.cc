@@ -158,7 +158,8 @@ HWY_INLINE VF column_leap_end(const GridConstants& c, const Walk& w, VI run, VF 
 }
 
 // One iteration of next_active_run's loops for every lane not done; with
-// kFullLeaps, runs leap by the full distances (bits 24-31 of the words).
+// kFullLeaps, runs leap by the full distances (bits 24-31 of the words)
+// and along the active cells' column runs (bits 8-15 and 16-23 of theirs).
 template <bool kFullLeaps>
 HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   const DF df;
@@ -184,9 +185,10 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   // column run `run` is at least 3 out of the run - 1 cells after it along
   // its column; whichever is further, if beyond this cell. A run in a cell
   // whose `full` distance is at least 3 leaps out of the cube of cells
-  // within full - 1, all active.
-  // (Active cells' run and wide are 0, so their cube, stretch and
-  // wide_stretch are false.)
+  // within full - 1, all active, and with kFullLeaps one whose active
+  // column run `run` (or `wide`) is at least 3 out of that stretch of
+  // active cells (run and wide mean inactive stretches in inactive cells,
+  // active ones in active cells; without kFullLeaps active cells hold 0).
   const VI run = hn::And(hn::ShiftRight<8>(code), hn::Set(di, 0xff));
   const VI wide = hn::And(hn::ShiftRight<16>(code), hn::Set(di, 0xff));
   const MF cube = hn::RebindMask(df, hn::Gt(empty, hn::Set(di, 2)));
@@ -197,9 +199,10 @@ HWY_INLINE void step_walk(const GridConstants& c, Walk& w) {
   MF in_full = hn::FirstN(df, 0);
   VI full = hn::Zero(di);
   if (kFullLeaps) {
+    const MF in_run = hn::And(w.running, live);
     full = hn::ShiftRight<24>(code);
-    in_full = hn::And(hn::And(w.running, live), hn::RebindMask(df, hn::Gt(full, hn::Set(di, 2))));
-    leaps = hn::Or(leaps, in_full);
+    in_full = hn::And(in_run, hn::RebindMask(df, hn::Gt(full, hn::Set(di, 2))));
+    leaps = hn::Or(leaps, hn::Or(in_full, hn::And(hn::And(in_run, active), hn::Or(stretch, wide_stretch))));
   }
   if (!hn::AllFalse(df, leaps)) {
     const VF never = hn::Set(df, -std::numeric_limits<float>::infinity());

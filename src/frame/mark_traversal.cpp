@@ -17,9 +17,14 @@ MarkTraversal mark_traversal(const CellMarks& active, const int cells[3], Column
   const CellMarks& skip = *t.distances.skip;
   t.column_run = column_runs(active, cells, columns.axis, columns.sign);
   t.wide_run = wide_column_runs(active, cells, columns.axis, columns.sign);
+  if (full_leaps) {
+    t.active_run = active_column_runs(active, cells, columns.axis, columns.sign, false);
+    t.active_wide = active_column_runs(active, cells, columns.axis, columns.sign, true);
+  }
   t.skip_words.resize(skip.size());
   pack_skip_words(skip.data(), t.column_run.data(), t.wide_run.data(), skip.size(), t.skip_words.data(),
-                  full_leaps ? t.distances.full->data() : nullptr);
+                  full_leaps ? t.distances.full->data() : nullptr, full_leaps ? t.active_run.data() : nullptr,
+                  full_leaps ? t.active_wide.data() : nullptr);
   return t;
 }
 

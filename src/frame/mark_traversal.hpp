@@ -24,6 +24,9 @@ struct MarkDistances {
 struct MarkTraversal {
   MarkDistances distances;
   CellMarks column_run, wide_run;
+  /// With the full distances: active_column_runs, narrow and wide, packed
+  /// into the active cells' words (runs leap along the columns too).
+  CellMarks active_run, active_wide;
   std::vector<std::int32_t, UninitializedCachedAllocator<std::int32_t>> skip_words;
 };
 

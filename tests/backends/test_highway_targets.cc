@@ -501,7 +501,8 @@ TEST_P(HighwayTargets, VisibleNormalTurnRowEqualsReferenceBitForBit) {
 
 // The library's SIMD traversal of the active macro cells gives
 // next_active_run's bits on every target: random marks (sparse and dense,
-// so that searches leap, walk and run on, and runs leap), rays from inside and from the
+// so that searches leap, walk and run on, and runs leap by cubes and
+// along active columns), rays from inside and from the
 // faces, along axes and grid planes (zero direction components), starting
 // exactly on cell faces, empty and reversed intervals, and every query
 // count up to a full batch (padding lanes).
@@ -522,8 +523,11 @@ TEST_P(HighwayTargets, ActiveRunSearchEqualsNextActiveRunBitForBit) {
       const int run_axis = static_cast<int>(active.size() % 3), run_sign = density < 0.1 ? 1 : -1;
       const std::vector<std::uint8_t> columns = column_runs(active, cells, run_axis, run_sign);
       const std::vector<std::uint8_t> wide = wide_column_runs(active, cells, run_axis, run_sign);
+      const std::vector<std::uint8_t> active_run = active_column_runs(active, cells, run_axis, run_sign, false);
+      const std::vector<std::uint8_t> active_wide = active_column_runs(active, cells, run_axis, run_sign, true);
       std::vector<std::int32_t> words(skip.size());
-      pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), words.data(), full.data());
+      pack_skip_words(skip.data(), columns.data(), wide.data(), skip.size(), words.data(), full.data(),
+                      active_run.data(), active_wide.data());
       ActiveGrid grid;
       grid.active = active.data();
       grid.skip = skip.data();

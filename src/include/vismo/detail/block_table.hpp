@@ -490,7 +490,13 @@ struct ActiveGrid {
   /// Optional: `skip` widened to int32 with column_run in bits 8-15,
   /// wide_run in bits 16-23 and full in bits 24-31 (pack_skip_words),
   /// which SIMD traversals gather (Highway gathers no bytes). Needed by
-  /// `search_runs`.
+  /// `search_runs`. With `full`, an active cell's bits 8-15 and 16-23 may
+  /// hold its active_column_runs instead (its column_run and wide_run are
+  /// 0): the batched search then also leaps, inside a run, to where the
+  /// ray leaves that stretch of active cells of its column (or of its 3x3
+  /// columns), which is again a face time of the cell by cell walk. Across
+  /// a shell seen face on (a volume's, tens of cells deep along the view)
+  /// that is one or two leaps, where its cubes are a few cells wide.
   const std::int32_t* skip_words = nullptr;
   /// A lattice march's rays have their origins in global grid units: the
   /// block's first node is here (GridAccess::node_offset); 0 otherwise.
@@ -504,15 +510,23 @@ struct ActiveGrid {
 
 /// ActiveGrid::skip_words for `count` cells from the byte tables (either
 /// run table and `full` may be null: their bits stay 0). `full` is capped
-/// at 127 here, so that words stay non-negative.
+/// at 127 here, so that words stay non-negative. With `full`, the active
+/// cells' (skip 0) run bits come from `active_run` and `active_wide`
+/// (active_column_runs; null: 0).
 inline void pack_skip_words(const std::uint8_t* skip, const std::uint8_t* column_run,
                             const std::uint8_t* wide_run, std::size_t count, std::int32_t* words,
-                            const std::uint8_t* full = nullptr) {
-  for (std::size_t m = 0; m < count; ++m)
+                            const std::uint8_t* full = nullptr, const std::uint8_t* active_run = nullptr,
+                            const std::uint8_t* active_wide = nullptr) {
+  const auto byte = [](const std::uint8_t* table, std::size_t m) {
+    return table != nullptr ? static_cast<std::int32_t>(table[m]) : 0;
+  };
+  for (std::size_t m = 0; m < count; ++m) {
+    const bool active_runs = full != nullptr && skip[m] == 0;
     words[m] = static_cast<std::int32_t>(skip[m]) |
-               (column_run != nullptr ? static_cast<std::int32_t>(column_run[m]) << 8 : 0) |
-               (wide_run != nullptr ? static_cast<std::int32_t>(wide_run[m]) << 16 : 0) |
+               (active_runs ? byte(active_run, m) : byte(column_run, m)) << 8 |
+               (active_runs ? byte(active_wide, m) : byte(wide_run, m)) << 16 |
                (full != nullptr ? static_cast<std::int32_t>(std::min<int>(full[m], 127)) << 24 : 0);
+  }
 }
 
 /// ActiveGrid::correction_bound from the largest |second differences| along
@@ -851,6 +865,35 @@ Marks wide_column_runs(const Marks& active, const int cells[3], int axis, int si
   Marks grown(active.size());
   detail::grow_along(active.data(), across.data(), cells, (axis + 1) % 3);
   detail::grow_along(across.data(), grown.data(), cells, (axis + 2) % 3);
+  return column_runs(grown, cells, axis, sign);
+}
+
+/// For every active macro cell, how many cells from it on along `axis`
+/// towards `sign` are active before an inactive one or the grid's end,
+/// itself included (0 for an inactive cell), capped at 255: column_runs of
+/// the inactive cells. With `wide`, the same over the 3x3 columns around
+/// each cell across `axis`, where a column outside the grid counts as
+/// inactive (so that a leap through them never leaves the grid sideways).
+template <class Marks>
+Marks active_column_runs(const Marks& active, const int cells[3], int axis, int sign, bool wide) {
+  Marks inactive(active.size());
+  for (std::size_t m = 0; m < active.size(); ++m) inactive[m] = active[m] != 0 ? 0 : 1;
+  if (!wide) return column_runs(inactive, cells, axis, sign);
+  CellMarks across(active.size());
+  Marks grown(active.size());
+  detail::grow_along(inactive.data(), across.data(), cells, (axis + 1) % 3);
+  detail::grow_along(across.data(), grown.data(), cells, (axis + 2) % 3);
+  for (int c = 0; c < cells[2]; ++c)
+    for (int b = 0; b < cells[1]; ++b)
+      for (int a = 0; a < cells[0]; ++a) {
+        const int at[3] = {a, b, c};
+        bool border = false;
+        for (int k = 1; k < 3; ++k) {
+          const int lateral = (axis + k) % 3;
+          border = border || at[lateral] == 0 || at[lateral] == cells[lateral] - 1;
+        }
+        if (border) grown[(static_cast<std::size_t>(c) * cells[1] + b) * cells[0] + a] = 1;
+      }
   return column_runs(grown, cells, axis, sign);
 }
 
