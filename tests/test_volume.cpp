@@ -127,19 +127,82 @@ TEST(VolumeExact, ConstantFieldGivesClosedFormTransmittanceForAnyStep) {
           }
 }
 
-// A slab z in [8h - h/9, 24h + h/9] where the field is 0.5 (inside) and 5
-// outside, with extinction kSigma for values up to 1: the interpolant
-// crosses 1 a ninth of a cell outside the slab's nodes. Cells holding only
-// 5 are skipped. The error against the closed form shrinks with the step.
-TEST(VolumeExact, SlabConvergesToClosedFormAsTheStepShrinks) {
-  const int n = 33;
-  const double h = 1.0 / (n - 1);
-  const auto slab = [h](Vec3d p) {
+// A slab of the unit cube's kNodes^3 nodes where the field is 0.5 on the
+// nodes of z in [8h, 24h] and 5 elsewhere: under extinction kSigma for
+// values up to 1 it is visible over z in [z0, z1] = [8h - h/9, 24h + h/9]
+// (the interpolant crosses 1 a ninth of a cell outside the slab's nodes),
+// and cells holding only 5 are skipped.
+struct Slab {
+  static constexpr int kNodes = 33;
+  double h = 1.0 / (kNodes - 1);
+  float operator()(Vec3d p) const {
     const long k = std::lround(p.z / h);
     return k >= 8 && k <= 24 ? 0.5f : 5.0f;
-  };
+  }
+  double z0() const { return 8 * h - h / 9; }
+  double z1() const { return 24 * h + h / 9; }
+};
+
+// Eyes inside the block, where the ray queue bins the active cell holding
+// the eye and, of the others, those a ray can enter from an empty
+// neighbour on the eye's side: in a constant visible field (every cell
+// active; the eye's cell alone starts the rays) and in front of the slab
+// below from its empty side (its face towards the eye starts them), at
+// cell centres, on macro-cell faces and edges, looking towards and away,
+// one block and two. Each pixel is the closed form along its ray from the
+// eye (a cell left out of the queue would leave rays unqueued or starting
+// late: too little opacity).
+TEST(VolumeExact, EyesInsideTheBlockSeeTheClosedForm) {
+  const Slab slab;
+  const int n = Slab::kNodes;
+  const double z0 = slab.z0(), z1 = slab.z1();
+  const Vec3d inside_eyes[] = {{0.5, 0.5, 0.5}, {0.31, 0.62, 0.71}, {0.5, 0.25, 0.75}, {0.125, 0.375, 0.5}};
+  const Vec3d empty_side_eyes[] = {{0.4, 0.55, 0.1}, {0.5, 0.5, 0.125}, {0.62, 0.3, 0.9}};
+  const Vec3d looks[] = {{0.9, 0.2, 0.4}, {0.1, 0.8, 0.95}, {0.5, 0.5, 0.0}};
+  int seen[2] = {0, 0};  // pixels of each field whose closed form is not near 0
+  for (int pieces : {1, 2}) {
+    const Blocks constant = make_blocks(n, pieces, {{"c", [](Vec3d) { return 0.5f; }}});
+    const Blocks slabs = make_blocks(n, pieces, {{"slab", slab}});
+    for (int field = 0; field < 2; ++field)
+      for (const Vec3d& eye : field == 0 ? std::vector<Vec3d>(std::begin(inside_eyes), std::end(inside_eyes))
+                                         : std::vector<Vec3d>(std::begin(empty_side_eyes), std::end(empty_side_eyes)))
+        for (const Vec3d& look : looks) {
+          SCOPED_TRACE((field == 0 ? "constant field, eye " : "slab, eye ") + std::to_string(eye.x) + "," +
+                       std::to_string(eye.y) + "," + std::to_string(eye.z) + " towards " + std::to_string(look.x) +
+                       "," + std::to_string(look.y) + "," + std::to_string(look.z) + ", pieces " +
+                       std::to_string(pieces));
+          vismo::Scene scene = volume_scene(constant_extinction(0.0, 1.0, kSigma, kColor), vismo::Backend::automatic);
+          scene.camera = vismo::Camera::perspective(eye, look, {0, 1, 0}, 70);
+          scene.options.block_size = 4;
+          const float step = field == 0 ? 1.0f : 0.125f;
+          scene.options.step = scene.options.volume_step = step;
+          const vismo::RenderResult r = vismo::render_local(field == 0 ? constant.sets : slabs.sets, scene);
+          double worst = 0.0;
+          for (int y = 0; y < scene.height; ++y)
+            for (int x = 0; x < scene.width; ++x) {
+              const double length = field == 0 ? length_inside(scene, x, y) : length_inside(scene, x, y, z0, z1);
+              const double expected = 1.0 - std::exp(-kSigma * length);
+              const double alpha = r.image.rgba()[4 * (static_cast<std::size_t>(y) * scene.width + x) + 3];
+              worst = std::max(worst, std::fabs(alpha - expected));
+              seen[field] += expected > 0.05 ? 1 : 0;
+            }
+          // The constant field is exact; the slab's faces, where the
+          // extinction jumps, are first order in the step (as above).
+          EXPECT_LT(worst, field == 0 ? 5e-5 : 0.045 * step);
+        }
+  }
+  // Most of the constant field's pixels, and a good share of the slab's
+  // (some views look away from it), are seen.
+  EXPECT_GT(seen[0], 2 * 4 * 3 * 24 * 14 * 9 / 10);
+  EXPECT_GT(seen[1], 2 * 3 * 3 * 24 * 14 / 4);
+}
+
+// The slab's error against the closed form shrinks with the step.
+TEST(VolumeExact, SlabConvergesToClosedFormAsTheStepShrinks) {
+  const Slab slab;
+  const int n = Slab::kNodes;
   const Blocks blocks = make_blocks(n, 2, {{"slab", slab}});
-  const double z0 = 8 * h - h / 9, z1 = 24 * h + h / 9;
+  const double z0 = slab.z0(), z1 = slab.z1();
   for (vismo::Backend backend : vismo::available_backends()) {
     SCOPED_TRACE(vismo::backend_name(backend));
     double previous = 1.0;

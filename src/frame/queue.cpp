@@ -19,16 +19,17 @@ namespace {
 // along every ray, so binning them changes no pixel's set of candidates nor
 // lowers its bound. Deep inside a thick active region (a volume's shell is
 // tens of macro cells deep) this leaves only its surface facing the eye.
+// An eye inside the block starts its rays in the cell that holds it, which
+// is met first by every ray that starts there (and the rule holds for the
+// others: a ray enters each further cell from a neighbour on the eye's
+// side); a volume seen from inside then bins its eye's cell, whose bound 0
+// covers the screen, and the surfaces facing the eye, not every active cell.
 class FirstMetCells {
  public:
   FirstMetCells(const PreparedBlock& b, const Camera& camera, double margin)
       : b_(b), eye_(camera.eye()), margin_(margin) {
-    // An eye inside the block (or an orthographic camera, whose rays start on
-    // a plane) keeps every active cell.
-    bool inside = true;
-    for (int axis = 0; axis < 3; ++axis)
-      inside = inside && eye_[axis] >= b.frame.box.lo[axis] - margin && eye_[axis] <= b.frame.box.hi[axis] + margin;
-    all_ = inside || camera.projection() != Projection::perspective;
+    // An orthographic camera's rays start on a plane: every active cell.
+    all_ = camera.projection() != Projection::perspective;
   }
 
   /// Whether active cell (a, bb, c), whose world box is `cell`, can be met first.
@@ -36,7 +37,9 @@ class FirstMetCells {
     if (all_) return true;
     int from[3], to[3];  // neighbour offsets on the eye's side, per axis
     const Box3& box = b_.frame.box;
+    bool holds_eye = true;
     for (int axis = 0; axis < 3; ++axis) {
+      holds_eye = holds_eye && eye_[axis] >= cell.lo[axis] - margin_ && eye_[axis] <= cell.hi[axis] + margin_;
       from[axis] = eye_[axis] <= cell.lo[axis] + margin_ ? -1 : 0;
       to[axis] = eye_[axis] >= cell.hi[axis] - margin_ ? 1 : 0;
       // On the block's face the ray enters from outside the block, whatever
@@ -45,6 +48,7 @@ class FirstMetCells {
           (to[axis] > 0 && cell.hi[axis] >= box.hi[axis] - margin_))
         return true;
     }
+    if (holds_eye) return true;
     const int* n = b_.table().cells;
     for (int dc = from[2]; dc <= to[2]; ++dc)
       for (int db = from[1]; db <= to[1]; ++db)
@@ -147,15 +151,29 @@ void bin_active_footprints(const PreparedBlock& b, const Camera& camera, int wid
 namespace {
 
 // The per-pixel bounds of one tile from its bin; false when the bin is empty.
+//
+// A cell whose rectangle covers the whole tile bounds every pixel of it, so
+// the least bound of those starts every pixel and the cells whose bound is
+// not below it are passed over: the same minima. (With the eye among the
+// active cells, a volume seen from inside, every active cell is binned and
+// most project onto whole tiles: a bin holds thousands, and taking each
+// pixel's minimum over all of them was most of the frame.)
 bool fill_tile_bounds(const CellFootprints& f, std::size_t tile, PixelRect rect, std::vector<float>& bounds,
                       NearBounds& near) {
   const std::uint32_t begin = f.tile_begin[tile], end = f.tile_begin[tile + 1];
   if (begin == end) return false;
-  const int w = rect.x1 - rect.x0;
-  bounds.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(rect.y1 - rect.y0),
-                std::numeric_limits<float>::infinity());
+  float whole_tile = std::numeric_limits<float>::infinity();
   for (std::uint32_t k = begin; k < end; ++k) {
     const CellFootprints::Cell& cell = f.cells[f.tile_cells[k]];
+    const PixelRect r = intersect(cell.rect, rect);
+    if (r.x0 == rect.x0 && r.y0 == rect.y0 && r.x1 == rect.x1 && r.y1 == rect.y1)
+      whole_tile = std::min(whole_tile, cell.t_near);
+  }
+  const int w = rect.x1 - rect.x0;
+  bounds.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(rect.y1 - rect.y0), whole_tile);
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const CellFootprints::Cell& cell = f.cells[f.tile_cells[k]];
+    if (!(cell.t_near < whole_tile)) continue;
     const PixelRect r = intersect(cell.rect, rect);
     for (int y = r.y0; y < r.y1; ++y) {
       float* row = bounds.data() + static_cast<std::size_t>(y - rect.y0) * w - rect.x0;
