@@ -57,6 +57,11 @@ struct SceneBatch : RayBatch<N> {
   /// integrate (the high corner of its bounding box in the block's
   /// half-open region: kernels/volume.hpp, scene_step), else 0.
   alignas(64) float owned[kPadded];
+  /// Lanes whose step only reached their run's end or turned opaque: the
+  /// step's integration stands, the resolve finishes them or starts their
+  /// next run (kernels/volume.hpp, scene_step). Ascending.
+  alignas(64) std::int32_t run_end_lane[kPadded];
+  std::size_t run_end_count = 0;
 
   /// Set by the marcher before refilling (SceneParams::jitter).
   bool jitter = false;
@@ -83,6 +88,8 @@ struct SceneBatch : RayBatch<N> {
     }
     latest_volume_ = 0;
     std::fill(owned, owned + kPadded, 0.0f);
+    std::fill(run_end_lane, run_end_lane + kPadded, 0);
+    run_end_count = 0;
     std::fill(grazed_to, grazed_to + kPadded, 0.0f);
     std::fill(lattice_c, lattice_c + kPadded, 0.0f);
     for (auto& field : f_more_prev) std::fill(field, field + kPadded, 0.0f);

@@ -187,9 +187,12 @@ VISMO_INLINE typename O::F add_whole_steps(typename O::F t_next, typename O::F d
 /// Advances every lane one step (a fresh lane samples where it stands),
 /// samples every field, integrates the volume over the step for lanes with
 /// nothing else to do, and lists in b.event_lane the lanes that cross an
-/// isosurface or slice, turn away from an isosurface within its near-miss
-/// margin, reach their run's end or would turn opaque: those
-/// the resolve integrates in ray order. Returns their count.
+/// isosurface or slice or turn away from an isosurface within its
+/// near-miss margin: those the resolve integrates in ray order. Lanes that
+/// only reach their run's end or turn opaque keep the step's integration
+/// (the resolve would integrate the same segment from the same two
+/// samples) and are listed in b.run_end_lane, for the resolve to finish or
+/// restart on their next run. Returns how many lanes the two lists hold.
 ///
 /// With kLattice (SceneParams::lattice, global_frame.hpp) the lane's
 /// samples are its lattice points (SceneBatch::lattice_t), k counted from
@@ -208,7 +211,7 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
   using F = typename O::F;
   using M = typename O::M;
   const std::size_t n = b.size;
-  std::size_t events = 0;
+  std::size_t events = 0, run_ends = 0;
   const ::vismo::detail::GridAccess<T>& own = grids.field[p.volume_field];
   // The axes along which the block's region ends somewhere (along the
   // others every segment is the block's: no test).
@@ -272,7 +275,7 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
       O::store(before[k], b.value_prev(k) + i);
       O::store(now[k], b.value(k) + i);
     }
-    M flagged = O::ge(t1, t_end);
+    M flagged = O::mask_false();  // events within the segment
     for (int k = 0; k < p.iso.count; ++k) {
       const F f0 = before[p.iso_field[k]], f1 = now[p.iso_field[k]], level = O::set(p.iso.level[k]);
       flagged = O::mask_or(flagged, crosses<O>(f0, f1, level));
@@ -284,6 +287,10 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
         flagged = O::mask_or(flagged, crosses<O>(plane_distance<O>(p.slice[s], x0, y0, z0),
                                                  plane_distance<O>(p.slice[s], x, y, z), O::set(0.0f)));
     }
+    // (Another block's segment of a lattice march is not this block's to
+    // integrate, nor are its events this block's to resolve.)
+    flagged = O::mask_and(flagged, owned);
+    M ends = O::ge(t1, t_end);
     if (p.has_volume) {
       // A fresh lane's segment has no length; its value is its own (not
       // the NaN it starts with) so that no NaN enters the integration.
@@ -297,8 +304,7 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
       const F red = O::load(b.r + i), green = O::load(b.g + i), blue = O::load(b.b + i), alpha = O::load(b.a + i);
       F nr = red, ng = green, nb = blue, na = alpha;
       absorb_segment<O, I>(p, a, c, t1 - t0, nr, ng, nb, na);
-      // (Another block's segment of a lattice march is not this block's to absorb.)
-      flagged = O::mask_or(flagged, O::mask_and(owned, O::ge(na, O::set(p.iso.opaque_threshold))));
+      ends = O::mask_or(ends, O::mask_and(owned, O::ge(na, O::set(p.iso.opaque_threshold))));
       const M keep = kLattice ? O::mask_or(flagged, O::mask_not(owned)) : flagged;
       // The depth of a pixel the volume shows first is where it starts to
       // absorb (so that layers composited across ranks keep the nearest).
@@ -311,14 +317,18 @@ VISMO_INLINE std::size_t scene_step(const ::vismo::detail::SceneGrids<T>& grids,
       O::store(O::select(keep, blue, nb), b.b + i);
       O::store(O::select(keep, alpha, na), b.a + i);
     }
-    flagged = O::mask_and(flagged, O::first_n(n - i));
+    const M live = O::first_n(n - i);
+    flagged = O::mask_and(flagged, live);
+    ends = O::mask_and(O::mask_and(ends, O::mask_not(flagged)), live);
     O::store(t0, b.t_prev + i);
     O::store(t1, b.t + i);
     events += O::store_lane_indices(flagged, static_cast<std::int32_t>(i), b.event_lane + events);
+    run_ends += O::store_lane_indices(ends, static_cast<std::int32_t>(i), b.run_end_lane + run_ends);
   }
   if (p.has_volume) b.swap_volume_samples();
   b.event_count = events;
-  return events;
+  b.run_end_count = run_ends;
+  return events + run_ends;
 }
 
 /// absorb_segment for one lane from t_from on, recording the depth as the
@@ -459,8 +469,10 @@ inline void list_slice_events(const ::vismo::detail::SceneParams& p, const ::vis
 
 /// The flagged lanes of a step, one at a time: the step's isosurface and
 /// slice events in ray order, the volume integrated from event to event
-/// (each sub-segment sampled at its ends), then finish or next run.
-/// Returns how many lanes finished.
+/// (each sub-segment sampled at its ends), then finish or next run; then
+/// the lanes that only reached their run's end or turned opaque, whose
+/// integration the step did: finish or next run. Returns how many lanes
+/// finished.
 template <class O, class T, std::size_t N>
 inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::ActiveGrid& active,
                                         const ::vismo::detail::SceneParams& p, ::vismo::detail::SceneBatch<N>& b,
@@ -471,10 +483,6 @@ inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& gr
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::detail::kLaneLive) continue;
-    if (p.lattice && !(b.owned[i] > 0.0f)) {  // another block's segment (scene_step)
-      finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
-      continue;
-    }
     const float t0 = b.t_prev[i], t1 = b.t[i];
     SceneEvents events;
     list_isosurface_events(grids, p, b, i, events, counters);
@@ -512,6 +520,10 @@ inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& gr
     if (p.has_volume && b.a[i] < threshold)
       absorb_lane(p, b, i, at, from, load_point<S>(p, b, i, false), t1 - at);
     finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
+  }
+  for (std::size_t e = 0; e < b.run_end_count; ++e) {
+    const std::size_t i = static_cast<std::size_t>(b.run_end_lane[e]);
+    if (b.state[i] == ::vismo::detail::kLaneLive) finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
   }
   return finished;
 }
