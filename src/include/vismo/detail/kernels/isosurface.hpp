@@ -354,44 +354,69 @@ inline bool finish_or_advance(const ::vismo::detail::ActiveGrid& active, const :
   return done;
 }
 
+/// Lanes' searches for the run after their current one (from t_end to
+/// t_exit), gathered and run RunQueries::kMax at a time through
+/// find_active_runs (SIMD where the backend has it): each searched lane i
+/// goes to found(i, run_start, run_end), or to none(i) when no run is left.
+template <class Batch, class Found, class None>
+class RunSearches {
+ public:
+  RunSearches(const ::vismo::detail::ActiveGrid& active, const Batch& b, Found found, None none)
+      : active_(active), b_(b), found_(found), none_(none) {}
+
+  void add(std::size_t i) {
+    runs_.set(pending_, block_origin(active_, b_, i), {b_.dx[i], b_.dy[i], b_.dz[i]}, b_.t_end[i], b_.t_exit[i]);
+    lane_[pending_++] = i;
+    if (pending_ == ::vismo::detail::RunQueries::kMax) run();
+  }
+  /// Searches what is pending.
+  void run() {
+    ::vismo::detail::find_active_runs(active_, pending_, runs_);
+    for (std::size_t q = 0; q < pending_; ++q)
+      if (runs_.found[q] != 0)
+        found_(lane_[q], runs_.t_start[q], runs_.t_end[q]);
+      else
+        none_(lane_[q]);
+    pending_ = 0;
+  }
+  const ::vismo::WalkCounters& walk() const { return runs_.walk; }
+
+ private:
+  const ::vismo::detail::ActiveGrid& active_;
+  const Batch& b_;
+  Found found_;
+  None none_;
+  ::vismo::detail::RunQueries runs_;
+  std::size_t lane_[::vismo::detail::RunQueries::kMax];
+  std::size_t pending_ = 0;
+};
+
 /// finish_or_advance for the batch's listed events (b.event_lane) with a
-/// restart of one step, the lanes that need their next run searched for
-/// RunQueries::kMax at a time (find_active_runs: SIMD where the backend
-/// has it; their work is added to counters.walk). Returns how many lanes
-/// finished.
+/// restart of one step, the lanes that need their next run searched
+/// together (RunSearches; their work is added to counters.walk). Returns
+/// how many lanes finished.
 template <std::size_t N>
 inline std::size_t finish_or_advance_events(const ::vismo::detail::ActiveGrid& active, const ::vismo::detail::IsoParams& iso,
                                             ::vismo::detail::RayBatch<N>& b, const ::vismo::detail::PixelSink& sink,
                                             ::vismo::detail::MarchCounters& counters) {
-  ::vismo::detail::RunQueries runs;
-  std::int32_t lane[::vismo::detail::RunQueries::kMax];
-  std::size_t pending = 0, finished = 0;
-  const auto search = [&] {
-    ::vismo::detail::find_active_runs(active, pending, runs);
-    for (std::size_t q = 0; q < pending; ++q) {
-      const std::size_t i = static_cast<std::size_t>(lane[q]);
-      if (runs.found[q] != 0) {
-        begin_next_run(active, b, i, runs.t_start[q], runs.t_end[q], b.dt[i]);
-      } else {
+  std::size_t finished = 0;
+  RunSearches searches(
+      active, b,
+      [&](std::size_t i, float run_start, float run_end) { begin_next_run(active, b, i, run_start, run_end, b.dt[i]); },
+      [&](std::size_t i) {
         finish_lane(b, i, sink);
         ++finished;
-      }
-    }
-    pending = 0;
-  };
+      });
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::detail::kLaneLive) continue;
-    if (b.a[i] < iso.opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i]) {
-      runs.set(pending, block_origin(active, b, i), {b.dx[i], b.dy[i], b.dz[i]}, b.t_end[i], b.t_exit[i]);
-      lane[pending++] = static_cast<std::int32_t>(i);
-      if (pending == ::vismo::detail::RunQueries::kMax) search();
-      continue;
-    }
-    finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
+    if (b.a[i] < iso.opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i])
+      searches.add(i);
+    else
+      finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;
   }
-  search();
-  counters.walk.add(runs.walk);
+  searches.run();
+  counters.walk.add(searches.walk());
   return finished;
 }
 

@@ -383,6 +383,52 @@ inline bool finish_or_next_run(const ::vismo::detail::ActiveGrid& active, float 
   return done;
 }
 
+/// The lanes of b.run_end_lane (scene_step: the step's integration
+/// stands): each finished when opaque or past its last run, else restarted
+/// on its next run. Where at least kBatchedAt of them search for their
+/// next run, the searches go through find_active_runs together (SIMD where
+/// the backend has it; their work added to counters.walk); fewer go one
+/// lane at a time, since a vector search for a few lanes costs more than
+/// their scalar walks. (At the automatic step a step's resolve holds about
+/// 9.5 searches, at step 1 two: docs/performance.md.) Returns how many
+/// lanes finished.
+template <std::size_t N>
+inline std::size_t finish_or_restart_run_ends(const ::vismo::detail::ActiveGrid& active, float opaque_threshold,
+                                              ::vismo::detail::SceneBatch<N>& b, const ::vismo::detail::PixelSink& sink,
+                                              ::vismo::detail::MarchCounters& counters) {
+  const auto searches = [&](std::size_t i) {
+    return b.a[i] < opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i];
+  };
+  std::size_t searching = 0;
+  for (std::size_t e = 0; e < b.run_end_count; ++e) {
+    const std::size_t i = static_cast<std::size_t>(b.run_end_lane[e]);
+    searching += b.state[i] == ::vismo::detail::kLaneLive && searches(i) ? 1 : 0;
+  }
+  constexpr std::size_t kBatchedAt = 8;
+  std::size_t finished = 0;
+  RunSearches batched(
+      active, b,
+      [&](std::size_t i, float run_start, float run_end) {
+        b.t_end[i] = run_end;
+        b.restart(i, run_start);
+      },
+      [&](std::size_t i) {
+        finish_lane(b, i, sink);
+        ++finished;
+      });
+  for (std::size_t e = 0; e < b.run_end_count; ++e) {
+    const std::size_t i = static_cast<std::size_t>(b.run_end_lane[e]);
+    if (b.state[i] != ::vismo::detail::kLaneLive) continue;
+    if (searching >= kBatchedAt && searches(i))
+      batched.add(i);
+    else
+      finished += finish_or_next_run(active, opaque_threshold, b, i, sink) ? 1 : 0;
+  }
+  batched.run();
+  counters.walk.add(batched.walk());
+  return finished;
+}
+
 /// A mixed step's events: isosurface crossings, slice crossings and the
 /// corrected surfaces that grazing rays meet, kept in ray order by where
 /// they split the step's volume segment.
@@ -521,11 +567,7 @@ inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& gr
       absorb_lane(p, b, i, at, from, load_point<S>(p, b, i, false), t1 - at);
     finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
   }
-  for (std::size_t e = 0; e < b.run_end_count; ++e) {
-    const std::size_t i = static_cast<std::size_t>(b.run_end_lane[e]);
-    if (b.state[i] == ::vismo::detail::kLaneLive) finished += finish_or_next_run(active, threshold, b, i, sink) ? 1 : 0;
-  }
-  return finished;
+  return finished + finish_or_restart_run_ends(active, threshold, b, sink, counters);
 }
 
 /// The mixed scene's step for march_block: every lane one step of the
