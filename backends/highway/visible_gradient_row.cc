@@ -1,7 +1,7 @@
 // The automatic volume step's gradient over a row of float cells
 // (visible_gradient_row_float) over Highway vectors, one target per CPU
 // family, dispatched at run time. Which cells count is decided in float,
-// a full vector at a time: the float bounds take the same cells as the
+// a full vector at a time (visible_cells-inl.h): the float bounds take the same cells as the
 // reference's double ones (float_bounds), and most vectors of a field hold
 // none, so their squares are never formed. Those that hold one are
 // promoted to double and squared by the reference's operations in its
@@ -17,34 +17,13 @@
 #define HWY_TARGET_INCLUDE "backends/highway/visible_gradient_row.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+#include "backends/highway/visible_cells-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
-
-// The cells of the lanes from `p` that count: their four nodes (the node,
-// its +x, +y and +z neighbours) finite and one of them in [lo, hi]. The
-// nodes go to `node`, a non-finite one as 0: tested on its bits first, so
-// that no compare sees a NaN (a signalling one would raise FE_INVALID).
-template <class D>
-HWY_INLINE hn::Mask<D> counted_cells(D d, const float* p, std::ptrdiff_t sy, std::ptrdiff_t sz, float lo, float hi,
-                                     hn::Vec<D> (&node)[4]) {
-  const hn::RebindToSigned<D> di;
-  const auto exponent = hn::Set(di, 0x7f800000);
-  const auto low = hn::Set(d, lo), high = hn::Set(d, hi);
-  const float* const at[4] = {p, p + 1, p + sy, p + sz};
-  hn::Mask<D> finite = hn::FirstN(d, hn::Lanes(d)), inside = hn::FirstN(d, 0);
-  for (int c = 0; c < 4; ++c) {
-    const auto raw = hn::LoadU(d, at[c]);
-    const auto finite_node = hn::RebindMask(d, hn::Ne(hn::And(hn::BitCast(di, raw), exponent), exponent));
-    node[c] = hn::IfThenElseZero(finite_node, raw);
-    finite = hn::And(finite, finite_node);
-    inside = hn::Or(inside, hn::And(hn::Ge(node[c], low), hn::Le(node[c], high)));
-  }
-  return hn::And(finite, inside);
-}
 
 // The squared gradient, in double, of the cells whose nodes are `v`.
 template <class V>
@@ -65,9 +44,11 @@ double visible_gradient_row_simd(const float* row, std::size_t count, std::ptrdi
   const hn::Half<decltype(d)> dh;
   const hn::Rebind<double, decltype(dh)> dd;
   auto largest = hn::Zero(dd);
-  const auto fold = [&](std::size_t i) {
+  // The node, its +x, +y and +z neighbours.
+  const std::ptrdiff_t offset[4] = {0, 1, sy, sz};
+  for_each_row_vector(count, lanes, [&](std::size_t i) {
     hn::Vec<decltype(d)> node[4];
-    const auto cells = counted_cells(d, row + i, sy, sz, lo, hi, node);
+    const auto cells = counted_cells(d, row + i, offset, lo, hi, node);
     if (hn::AllFalse(d, cells)) return;
     // The cells that do not count as 0 (their squares 0), then each half
     // in double.
@@ -78,12 +59,7 @@ double visible_gradient_row_simd(const float* row, std::size_t count, std::ptrdi
       upper[c] = hn::PromoteTo(dd, hn::UpperHalf(dh, counted));
     }
     largest = hn::Max(largest, hn::Max(squares(lower), squares(upper)));
-  };
-  // The last vector may overlap the one before it instead of reading past
-  // the row: a maximum does not mind seeing a cell twice.
-  std::size_t i = 0;
-  for (; i + lanes < count; i += lanes) fold(i);
-  fold(count - lanes);
+  });
   return hn::GetLane(hn::MaxOfLanes(dd, largest));
 #endif
 }

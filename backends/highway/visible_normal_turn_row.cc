@@ -1,8 +1,8 @@
 // The automatic volume step's shading pass over a row of float cells
 // (visible_normal_turn_row_float) over Highway vectors, one target per CPU
 // family, dispatched at run time. Which cells count is decided in float, a
-// full vector at a time, as the gradient's row does
-// (visible_gradient_row.cc); the vectors that hold one are promoted to
+// full vector at a time (visible_cells-inl.h, shared with the gradient's
+// row); the vectors that hold one are promoted to
 // double and take the reference's operations in its order (no
 // contraction: see CMakeLists.txt), so every cosine, and hence their
 // minimum, has the reference's bits.
@@ -16,36 +16,13 @@
 #define HWY_TARGET_INCLUDE "backends/highway/visible_normal_turn_row.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+#include "backends/highway/visible_cells-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace vismo::detail {
 namespace HWY_NAMESPACE {
 
 namespace hn = hwy::HWY_NAMESPACE;
-
-// The cells of the lanes from `p` that count: their eight nodes finite and
-// one of them in [lo, hi]. The nodes of the cells that count go to `node`,
-// the others' as 0 (whose cosine is 1, which no minimum takes): tested on
-// their bits first, so that no compare sees a NaN.
-template <class D>
-HWY_INLINE bool counted_cells(D d, const float* p, const CellCorners& corners, float lo, float hi,
-                              hn::Vec<D> (&node)[8]) {
-  const hn::RebindToSigned<D> di;
-  const auto exponent = hn::Set(di, 0x7f800000);
-  const auto low = hn::Set(d, lo), high = hn::Set(d, hi);
-  hn::Mask<D> finite = hn::FirstN(d, hn::Lanes(d)), inside = hn::FirstN(d, 0);
-  for (int c = 0; c < 8; ++c) {
-    const auto raw = hn::LoadU(d, p + corners.offset[c]);
-    const auto finite_node = hn::RebindMask(d, hn::Ne(hn::And(hn::BitCast(di, raw), exponent), exponent));
-    node[c] = hn::IfThenElseZero(finite_node, raw);
-    finite = hn::And(finite, finite_node);
-    inside = hn::Or(inside, hn::And(hn::Ge(node[c], low), hn::Le(node[c], high)));
-  }
-  const auto cells = hn::And(finite, inside);
-  if (hn::AllFalse(d, cells)) return false;
-  for (auto& v : node) v = hn::IfThenElseZero(cells, v);
-  return true;
-}
 
 // cell_turn_cosine of the cells whose nodes are `v`, in double.
 template <class DD>
@@ -76,21 +53,20 @@ double visible_normal_turn_row_simd(const float* row, std::size_t count, std::pt
   const hn::Rebind<double, decltype(dh)> dd;
   const CellCorners corners(sy, sz);
   auto least = hn::Set(dd, 1.0);
-  const auto fold = [&](std::size_t i) {
+  for_each_row_vector(count, lanes, [&](std::size_t i) {
     hn::Vec<decltype(d)> node[8];
-    if (!counted_cells(d, row + i, corners, lo, hi, node)) return;
+    const auto cells = counted_cells(d, row + i, corners.offset, lo, hi, node);
+    if (hn::AllFalse(d, cells)) return;
+    // The cells that do not count as 0 (their cosine 1, which no minimum
+    // takes), then each half in double.
     hn::Vec<decltype(dd)> lower[8], upper[8];
     for (int c = 0; c < 8; ++c) {
-      lower[c] = hn::PromoteTo(dd, hn::LowerHalf(dh, node[c]));
-      upper[c] = hn::PromoteTo(dd, hn::UpperHalf(dh, node[c]));
+      const auto counted = hn::IfThenElseZero(cells, node[c]);
+      lower[c] = hn::PromoteTo(dd, hn::LowerHalf(dh, counted));
+      upper[c] = hn::PromoteTo(dd, hn::UpperHalf(dh, counted));
     }
     least = hn::Min(least, hn::Min(turn_cosines(dd, lower), turn_cosines(dd, upper)));
-  };
-  // The last vector may overlap the one before it instead of reading past
-  // the row: a minimum does not mind seeing a cell twice.
-  std::size_t i = 0;
-  for (; i + lanes < count; i += lanes) fold(i);
-  fold(count - lanes);
+  });
   return hn::GetLane(hn::MinOfLanes(dd, least));
 #endif
 }

@@ -3,75 +3,42 @@
 #include "frame/volume_step.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
 #include <variant>
-#include <vector>
 
-#include "thread_count.hpp"
+#include "frame/row_passes.hpp"
 
 namespace vismo::detail {
 namespace {
 
-// The largest squared gradient over the cells of the rows (j, k) of `v`,
-// through `rows` (of float bounds) where it applies: unit-stride float
-// rows of more than one node.
-template <class T>
-class RowFold {
- public:
-  RowFold(const FieldView<T>& v, double lo, double hi, VisibleGradientRowFloat rows) : v_(v), lo_(lo), hi_(hi) {
-    const Dims3 d = v.dims();
-    const Strides3 s = v.strides();
-    // Along an axis one node long the difference is 0 (a flat block).
-    count_ = std::max<std::int64_t>(d.x - 1, 1);
-    step_[0] = d.x > 1 ? s.x : 0;
-    step_[1] = d.y > 1 ? s.y : 0;
-    step_[2] = d.z > 1 ? s.z : 0;
-    if constexpr (std::is_same_v<T, float>)
-      if (rows != nullptr && s.x == 1 && d.x > 1) {
-        rows_ = rows;
-        none_ = !float_bounds(lo, hi, lo_f_, hi_f_);
-      }
-  }
-  double operator()(std::int64_t j, std::int64_t k) const {
-    const T* row = v_.first_node() + v_.offset(0, j, k);
-    if constexpr (std::is_same_v<T, float>)
-      if (rows_ != nullptr)
-        return none_ ? 0.0 : rows_(row, static_cast<std::size_t>(count_), step_[1], step_[2], lo_f_, hi_f_);
-    return row_largest_gradient(row, count_, v_.strides().x, step_, lo_, hi_);
-  }
-
- private:
-  const FieldView<T>& v_;
-  double lo_, hi_;
-  std::int64_t count_ = 1;
-  std::ptrdiff_t step_[3] = {0, 0, 0};
-  VisibleGradientRowFloat rows_ = nullptr;
-  float lo_f_ = 0.0f, hi_f_ = 0.0f;
-  bool none_ = false;  // no float in [lo, hi]
-};
-
 // The longest forward-difference gradient over the cells of `v` (node
 // (i, j, k) and its +x, +y and +z neighbours) that have a value in
 // [lo, hi]: each cell is the same in every block that holds it, so the
-// largest over the blocks does not depend on how they cut the grid.
+// largest over the blocks does not depend on how they cut the grid. Rows
+// go through `rows` where it applies (FloatRowFold).
 template <class T>
 double view_visible_gradient(const FieldView<T>& v, double lo, double hi, int threads, VisibleGradientRowFloat rows) {
   const Dims3 d = v.dims();
-  const std::int64_t planes = std::max<std::int64_t>(d.z - 1, 1), rows_per_plane = std::max<std::int64_t>(d.y - 1, 1);
-  const RowFold<T> fold(v, lo, hi, rows);
-  std::vector<double> partial(static_cast<std::size_t>(threads), 0.0);
-  std::atomic<std::int64_t> next_plane{0};
-  run_workers(threads, [&](int t) {
-    double largest = 0.0;
-    for (std::int64_t k = next_plane++; k < planes; k = next_plane++)
-      for (std::int64_t j = 0; j < rows_per_plane; ++j) largest = std::max(largest, fold(j, k));
-    partial[static_cast<std::size_t>(t)] = largest;
-  });
-  return std::sqrt(*std::max_element(partial.begin(), partial.end()));
+  const Strides3 s = v.strides();
+  // Along an axis one node long the difference is 0 (a flat block).
+  const std::int64_t count = std::max<std::int64_t>(d.x - 1, 1);
+  const std::ptrdiff_t step[3] = {d.x > 1 ? s.x : 0, d.y > 1 ? s.y : 0, d.z > 1 ? s.z : 0};
+  const FloatRowFold<VisibleGradientRowFloat> simd(v, lo, hi, rows);
+  const auto row = [&](std::int64_t j, std::int64_t k) {
+    const T* first = v.first_node() + v.offset(0, j, k);
+    if constexpr (std::is_same_v<T, float>)
+      if (simd.rows != nullptr)
+        return simd.none ? 0.0
+                         : simd.rows(first, static_cast<std::size_t>(count), step[1], step[2], simd.lo, simd.hi);
+    return row_largest_gradient(first, count, s.x, step, lo, hi);
+  };
+  const double largest =
+      fold_rows(threads, std::max<std::int64_t>(d.z - 1, 1), std::max<std::int64_t>(d.y - 1, 1), 0.0, row,
+                [](double a, double b) { return std::max(a, b); });
+  return std::sqrt(largest);
 }
 
 }  // namespace
