@@ -354,6 +354,13 @@ inline bool finish_or_advance(const ::vismo::detail::ActiveGrid& active, const :
   return done;
 }
 
+/// Whether lane i, not opaque yet, has reached its run's end short of its
+/// exit from the block: the lanes whose next run a search must find.
+template <class Batch>
+inline bool searches_next_run(const Batch& b, std::size_t i, float opaque_threshold) {
+  return b.a[i] < opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i];
+}
+
 /// Lanes' searches for the run after their current one (from t_end to
 /// t_exit), gathered and run RunQueries::kMax at a time through
 /// find_active_runs (SIMD where the backend has it): each searched lane i
@@ -410,7 +417,7 @@ inline std::size_t finish_or_advance_events(const ::vismo::detail::ActiveGrid& a
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::detail::kLaneLive) continue;
-    if (b.a[i] < iso.opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i])
+    if (searches_next_run(b, i, iso.opaque_threshold))
       searches.add(i);
     else
       finished += finish_or_advance(active, iso, b, i, b.dt[i], sink) ? 1 : 0;

@@ -396,9 +396,7 @@ template <std::size_t N>
 inline std::size_t finish_or_restart_run_ends(const ::vismo::detail::ActiveGrid& active, float opaque_threshold,
                                               ::vismo::detail::SceneBatch<N>& b, const ::vismo::detail::PixelSink& sink,
                                               ::vismo::detail::MarchCounters& counters) {
-  const auto searches = [&](std::size_t i) {
-    return b.a[i] < opaque_threshold && b.t[i] >= b.t_end[i] && b.t_end[i] < b.t_exit[i];
-  };
+  const auto searches = [&](std::size_t i) { return searches_next_run(b, i, opaque_threshold); };
   std::size_t searching = 0;
   for (std::size_t e = 0; e < b.run_end_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.run_end_lane[e]);
