@@ -116,6 +116,16 @@ bool preintegrates(const Scene& scene) {
          (v == VolumeIntegration::automatic && steps_by_volume_step(scene));
 }
 
+float volume_leap_steps(const Scene& scene) {
+  constexpr float kMostVolumeLeap = 31.0f;
+  const RenderOptions& o = scene.options;
+  if (!scene.volume || steps_by_volume_step(scene) || o.stepping != Stepping::adaptive ||
+      o.refinement == HitRefinement::exact ||
+      !(o.volume_step > 0.0f) || !(o.step > 0.0f))
+    return 0.0f;
+  return std::clamp(std::floor(o.volume_step / o.step) - 1.0f, 0.0f, kMostVolumeLeap);
+}
+
 bool needs_scene_marcher(const Scene& scene) {
   if (scene.volume) return true;
   for (const Slice& s : scene.slices)
@@ -203,6 +213,7 @@ ScenePlan plan_scene(const Scene& scene, const std::vector<FieldSet>& blocks, co
     }
   }
   plan.params.jitter = scene.options.jitter;
+  plan.params.volume_leap_steps = volume_leap_steps(scene);
   return plan;
 }
 
@@ -537,12 +548,15 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   if (adaptive_alone) {
     std::copy(differences, differences + 3, b.params.max_difference[0]);
     b.params.adaptive = true;
-  } else if (options.adaptive_step && !levels_alone && !p.has_volume) {
-    // Not with a volume: its extinction is non-zero over most of the cells
-    // it marks, so lanes rarely leap there, and the bounds and the leap
-    // tests cost more than the samples saved (docs/performance.md).
+  } else if (options.adaptive_step && !levels_alone && (!p.has_volume || p.volume_leap_steps > 0.0f)) {
+    // A volume's extinction is non-zero over most of the cells it marks, so
+    // without leaps where it absorbs lanes rarely leap, and the bounds and
+    // the leap tests cost more than the samples saved (docs/performance.md).
     read_leap_bounds(fields, tables, b, options.threads, options.box_differences);
   }
+  // A lattice march integrates each segment from the lattice points every
+  // block samples alike: leaps there skip only samples that change nothing.
+  if (b.params.lattice) b.params.volume_leap_steps = 0.0f;
   if (b.params.adaptive && !leap_slopes_hold_in_float(b.params, b.frame.spacing)) b.params.adaptive = false;
   if (near_misses) b.correction_bound = quadratic_correction_bound(second);
   if (mixed_near_misses)

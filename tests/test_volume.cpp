@@ -530,7 +530,9 @@ TEST(MixedScene, EarlyTerminationStopsAtTheThreshold) {
 }
 
 // A volume without isosurfaces samples every options.volume_step voxels
-// and ignores options.step; a scene with an isosurface takes options.step.
+// and ignores options.step; a scene with an isosurface takes options.step
+// near its isosurfaces and slices, and volume_step where only the volume
+// can change the image.
 TEST(MixedScene, VolumeStepSetsTheStepOfVolumesWithoutIsosurfaces) {
   const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
   for (vismo::Backend backend : vismo::available_backends()) {
@@ -552,11 +554,25 @@ TEST(MixedScene, VolumeStepSetsTheStepOfVolumesWithoutIsosurfaces) {
     EXPECT_GT(fine.stats.samples, 2 * coarse.stats.samples);
     EXPECT_GT(max_difference(fine.image, coarse.image), 0.0f);
     EXPECT_LE(max_difference(fine.image, coarse.image), 0.05f);
-    const vismo::Scene mixed = mixed_scene(backend);
-    const vismo::RenderResult at_step = render(mixed, 1.0f, 3.0f);
-    const vismo::RenderResult volume_step_ignored = render(mixed, 1.0f, 1.0f);
-    EXPECT_EQ(std::memcmp(at_step.image.rgba(), volume_step_ignored.image.rgba(), bytes), 0);
-    EXPECT_EQ(at_step.stats.samples, volume_step_ignored.stats.samples);
+    EXPECT_EQ(coarse.stats.volume_step, 3.0f);
+    vismo::Scene mixed = mixed_scene(backend);
+    const vismo::RenderResult at_step = render(mixed, 1.0f, 1.0f);
+    const vismo::RenderResult strided = render(mixed, 1.0f, 3.0f);
+    EXPECT_EQ(strided.stats.step, 1.0f);
+    EXPECT_EQ(strided.stats.volume_step, 3.0f);
+    EXPECT_EQ(at_step.stats.volume_step, 1.0f);
+    // Every isosurface crossing and slice is met as at the scene's step
+    // (hits counts both): the long steps lie where none is within reach.
+    EXPECT_GT(at_step.stats.hits, 100u);
+    EXPECT_EQ(strided.stats.hits, at_step.stats.hits);
+    EXPECT_LT(static_cast<double>(strided.stats.samples), 0.8 * static_cast<double>(at_step.stats.samples));
+    EXPECT_GT(max_difference(strided.image, at_step.image), 0.0f);
+    EXPECT_LE(max_difference(strided.image, at_step.image), 0.05f);
+    // Fixed stepping marches every stretch at the scene's step.
+    mixed.options.stepping = vismo::Stepping::fixed;
+    const vismo::RenderResult fixed = render(mixed, 1.0f, 3.0f);
+    EXPECT_EQ(fixed.stats.volume_step, 1.0f);
+    EXPECT_EQ(std::memcmp(fixed.image.rgba(), render(mixed, 1.0f, 1.0f).image.rgba(), bytes), 0);
   }
 }
 

@@ -62,7 +62,9 @@ Rendering:
   --volume-step X sampling step in voxels of a volume without isosurfaces, or auto
                   (the default): chosen per frame from the transfer function and the
                   field (docs/accuracy.md, "The automatic step"; --json: march_step);
-                  --step sets the step of scenes with isosurfaces, --mixed among them
+                  --step sets the step of scenes with isosurfaces, --mixed among them,
+                  near their isosurfaces and slices; where only the volume can change
+                  the image they step by up to this (--json: volume_march_step)
   --refine N      hit refinement iterations (default 3)
   --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default
@@ -415,6 +417,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"s\": " << o.data.s << ", \"spheres\": " << o.data.sphere_count()
     << ", \"view\": " << json_string(o.eye ? "custom" : o.view) << ", \"step\": " << o.render.step
     << ", \"volume_step\": " << o.render.volume_step << ", \"march_step\": " << st.step
+    << ", \"volume_march_step\": " << st.volume_step
     << ", \"volume_integration\": "
     << json_string(volume_integration_name(o.render.volume_integration))
     << ", \"stepping\": "

@@ -16,6 +16,7 @@ struct Setting {
   unsigned long long samples = 0;
   double worst = 0.0, rms = 0.0;  // of 255 levels
   float marched = 0.0f;           // the step the frame marched
+  float volume_marched = 0.0f;    // its longest step through the volume
 };
 
 const char* integration_name(VolumeIntegration v) {
@@ -77,6 +78,7 @@ void run_volume_sweep(ProcessGroup& group, const std::vector<AnyField>& blocks, 
         difference(frame.image, reference, s.worst, s.rms);
         s.samples = static_cast<unsigned long long>(frame.stats.samples);
         s.marched = frame.stats.step;
+        s.volume_marched = frame.stats.volume_step;
         continue;
       }
       s.times.push_back(frame.stats.total);
@@ -89,8 +91,10 @@ void run_volume_sweep(ProcessGroup& group, const std::vector<AnyField>& blocks, 
               "samples | max (1/255) | RMS (1/255) | Pareto front |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const Setting& s : settings) {
-    char step[32];
-    if (s.step == kAutomaticVolumeStep)
+    char step[64];
+    if (s.step == kAutomaticVolumeStep && s.volume_marched > s.marched)  // a mixed scene's volume stretches
+      std::snprintf(step, sizeof step, "auto (%.3g; volume %.3g)", s.marched, s.volume_marched);
+    else if (s.step == kAutomaticVolumeStep)
       std::snprintf(step, sizeof step, "auto (%.3g)", s.marched);
     else
       std::snprintf(step, sizeof step, "%g", s.step);

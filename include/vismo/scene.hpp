@@ -161,9 +161,10 @@ enum class HitArithmetic {
 /// two samples (docs/accuracy.md, "Step against accuracy").
 enum class VolumeIntegration {
   /// preintegrated for a volume without isosurfaces (which steps by
-  /// volume_step), trapezoid where isosurfaces set the step (at their step
-  /// of one voxel the two agree within 0.02/255 on the mixed scene of
-  /// docs/accuracy.md, and pre-integration costs 1.1-1.15x there).
+  /// volume_step), trapezoid where isosurfaces set the step (on the mixed
+  /// scene of docs/accuracy.md pre-integration costs 1.15x there at the
+  /// default steps, and its RMS difference from the converged image is
+  /// larger).
   automatic,
   /// Extinction by the trapezoidal rule of the two samples' extinctions,
   /// colour weighted by them: second order in the step for smooth transfer
@@ -202,8 +203,14 @@ struct RenderOptions {
   /// docs/accuracy.md ("Robustness of the automatic step"), at a fifth of
   /// its samples on a translucent bump and closer than 1 on sharp opaque
   /// ones. A fixed step trades time ~ 1/step against the integral's error
-  /// (second order for smooth transfer functions); scenes with isosurfaces
-  /// step by `step`, whose grazing rays need it.
+  /// (second order for smooth transfer functions). Scenes with isosurfaces
+  /// step by `step`, whose grazing rays need it, wherever an isosurface or
+  /// translucent slice is within reach of the field's largest neighbour
+  /// difference (or near-miss margin); with adaptive stepping they take
+  /// whole multiples of it up to volume_step (automatic: chosen for the
+  /// volume as above, with the trapezoidal rule) where only the volume can
+  /// change the image, so every isosurface and slice crossing is met at the
+  /// samples of `step` (RenderStats::volume_step says how long).
   float volume_step = kAutomaticVolumeStep;
   Stepping stepping = Stepping::adaptive;
   HitRefinement refinement = HitRefinement::illinois;

@@ -49,6 +49,11 @@ struct RenderStats {
   /// volume without isosurfaces (chosen by the frame when automatic), else
   /// RenderOptions::step.
   float step = 0;
+  /// The longest step through a volume, in voxels: `step` for a volume
+  /// alone; in a scene whose isosurfaces set `step`, the volume step
+  /// (chosen by the frame when automatic) taken where only the volume can
+  /// change the image, at least `step` (0 without a volume).
+  float volume_step = 0;
   /// Worker threads the render ran on (the most of any rank when distributed).
   int threads = 0;
   /// Worker threads each rank's render ran on, by rank (one entry for one

@@ -59,6 +59,7 @@ RenderStats LayerFrame::stats() const {
   stats.pixels = static_cast<std::uint64_t>(plan_.scene.width) * static_cast<std::uint64_t>(plan_.scene.height);
   stats.batch_size = plan_.batch_size;
   stats.step = static_cast<float>(plan_.step);
+  stats.volume_step = static_cast<float>(plan_.volume_step);
   stats.threads = plan_.threads;
   stats.threads_per_rank = {plan_.threads};
   stats.ranks = 1;

@@ -16,7 +16,7 @@ struct WireStats {
   std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels;
   WalkCounters walk;
   std::int32_t blocks, threads, batch_size;
-  float step;
+  float step, volume_step;
 };
 
 ByteBuffer stats_message(const RenderStats& ls, std::size_t blocks) {
@@ -36,7 +36,8 @@ ByteBuffer stats_message(const RenderStats& ls, std::size_t blocks) {
                        static_cast<std::int32_t>(blocks),
                        ls.threads,
                        ls.batch_size,
-                       ls.step};
+                       ls.step,
+                       ls.volume_step};
   ByteWriter out;
   out.put(wire);
   out.put_string(ls.backend);
@@ -62,6 +63,7 @@ void add_rank(const WireStats& s, const std::string& backend, const std::string&
   stats.blocks += s.blocks;
   stats.threads = std::max(stats.threads, s.threads);
   stats.step = std::max(stats.step, s.step);
+  stats.volume_step = std::max(stats.volume_step, s.volume_step);
   stats.threads_per_rank.push_back(s.threads);
   if (s.blocks > 0 && stats.backend.empty()) {
     stats.backend = backend;

@@ -44,9 +44,11 @@ IsoParams make_iso_params(const Scene& scene, const Camera& camera) {
 
 std::string isosurface_key(std::size_t k) { return "scene.isosurfaces[" + std::to_string(k) + "]"; }
 
-// Whether the frame chooses the scene's volume step (kAutomaticVolumeStep).
+// Whether the frame chooses the scene's volume step (kAutomaticVolumeStep):
+// the step of a volume alone, or of a mixed scene's stretches where only
+// the volume can change the image.
 bool chooses_volume_step(const Scene& scene) {
-  return steps_by_volume_step(scene) && scene.options.volume_step == kAutomaticVolumeStep;
+  return scene.volume && scene.options.volume_step == kAutomaticVolumeStep;
 }
 
 // The automatic volume step's part of the summary: the gradient, voxel
@@ -158,6 +160,7 @@ FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, co
   plan.iso = make_iso_params(s, plan.camera);
   plan.marches = plan.iso.count > 0 || plan.mixed;
   plan.step = steps_by_volume_step(s) ? s.options.volume_step : s.options.step;
+  if (s.volume) plan.volume_step = plan.step * (1.0f + volume_leap_steps(s));
   return plan;
 }
 

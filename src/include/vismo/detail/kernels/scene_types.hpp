@@ -90,6 +90,12 @@ struct SceneParams {
   /// when every bound it needs is finite: lanes leap over samples that
   /// cannot change the image (kernels/volume.hpp, leap_steps).
   bool adaptive = false;
+  /// With adaptive stepping, the whole steps past the next one that a lane
+  /// may leap where the volume absorbs and no isosurface or slice is within
+  /// reach: the volume's own step over the scene's, less one (a scene whose
+  /// isosurfaces set the step marches the volume's stretches away from them
+  /// at the volume's step); 0: no leap where the volume absorbs.
+  float volume_leap_steps = 0.0f;
   /// Per field, the largest |difference| of neighbouring nodes along x, y,
   /// z over the block's active macro cells (active_max_difference).
   float max_difference[kMaxSceneFields][3] = {};

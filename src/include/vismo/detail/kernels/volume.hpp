@@ -94,15 +94,18 @@ VISMO_INLINE typename O::F reach_of(typename O::F gap, typename O::F slope, type
 /// Adaptive stepping of a mixed scene, kept on the sampling lattice: from
 /// its sample at t0, a lane in `leaps` goes on past t_next (its next
 /// lattice point) by as many whole steps dt as stay within 3/4 of the reach
-/// in which no event can happen: no isosurface's field reaches its level,
-/// the volume's field stays outside the values of non-zero extinction (so
-/// the skipped segments would absorb nothing) and no translucent slice is
-/// met. Each field changes along the ray by at most sum |d_a| G_a per unit
-/// t (G: p.max_difference, the Lipschitz bound of the trilinear
-/// interpolant); a plane's distance changes linearly. The lattice points
-/// are reached by the same float additions fixed stepping makes, so the
-/// lane samples where fixed stepping would: only the samples that cannot
-/// change the image are skipped. (`gap` loses a rounding allowance of the
+/// in which no event can happen: no isosurface's field comes within its
+/// near-miss margin of its level, no translucent slice is met, and the
+/// volume's field stays outside the values of non-zero extinction (so the
+/// skipped segments would absorb nothing) or, with p.volume_leap_steps, the
+/// leap takes at most that many steps (the volume's own step: the skipped
+/// samples change only its integral, within the step's budget). Each field
+/// changes along the ray by at most sum |d_a| G_a per unit t (G:
+/// p.max_difference, the Lipschitz bound of the trilinear interpolant); a
+/// plane's distance changes linearly. The lattice points are reached by the
+/// same float additions fixed stepping makes, so the lane samples where
+/// fixed stepping would and meets every event at the same samples.
+/// (`gap` loses a rounding allowance of the
 /// values, so rounding of the samples cannot cross what exact arithmetic
 /// keeps apart.) Returns how many whole steps past t_next the lanes leap
 /// (0 for lanes that take the fixed step): a lattice march adds them to its
@@ -142,15 +145,29 @@ VISMO_INLINE typename O::F leap_steps(const ::vismo::detail::SceneParams& p, con
     rate[constraints++] = r;
     can = O::mask_and(can, O::gt(g, r * needed));
   };
+  // Lanes where the volume absorbs leap at most p.volume_leap_steps (none
+  // without it), on the other constraints alone.
+  F most_steps = O::set(kMostSteps);
   if (p.has_volume) {
     const F f = value(p.volume_field), lo = O::set(p.volume_lo), hi = O::set(p.volume_hi);
-    add(O::max(lo - f, f - hi) - O::set(kRounding) * (O::abs(f) + O::max(O::abs(lo), O::abs(hi))),
-        slope(p.volume_field));
+    const F g = O::max(lo - f, f - hi) - O::set(kRounding) * (O::abs(f) + O::max(O::abs(lo), O::abs(hi)));
+    const F r = slope(p.volume_field);
+    const typename O::M clear = O::gt(g, r * needed);
+    if (p.volume_leap_steps > 0.0f) {
+      most_steps = O::select(clear, most_steps, O::set(p.volume_leap_steps));
+      gap[constraints] = O::select(clear, g, O::set(::std::numeric_limits<float>::infinity()));
+      rate[constraints++] = r;
+    } else {
+      add(g, r);
+    }
     if (O::count_true(can) == 0) return O::set(0.0f);
   }
+  // An isosurface's gap excludes its near-miss margin: the samples that a
+  // near-miss check reads are not leapt over.
   for (int k = 0; k < p.iso.count; ++k) {
     const F f = value(p.iso_field[k]), level = O::set(p.iso.level[k]);
-    add(O::abs(f - level) - O::set(kRounding) * (O::abs(f) + O::abs(level)), slope(p.iso_field[k]));
+    add(O::abs(f - level) - O::set(p.near_margin[k]) - O::set(kRounding) * (O::abs(f) + O::abs(level)),
+        slope(p.iso_field[k]));
   }
   for (int s = 0; s < p.slice_count; ++s) {
     const ::vismo::detail::SliceParams& slice = p.slice[s];
@@ -167,7 +184,7 @@ VISMO_INLINE typename O::F leap_steps(const ::vismo::detail::SceneParams& p, con
   // Whole steps past t_next that stay within kShare of the reach. (Lanes
   // outside `can`, padding among them, may hold dt = 0: not divided by.)
   const F room = (O::set(kShare) * reach - (t_next - t0)) / O::select(can, dt, O::set(1.0f));
-  return O::select(O::mask_and(can, O::gt(room, O::set(1.0f))), O::floor(O::min(room, O::set(kMostSteps))),
+  return O::select(O::mask_and(can, O::gt(room, O::set(1.0f))), O::floor(O::min(room, most_steps)),
                    O::set(0.0f));
 }
 
