@@ -54,26 +54,46 @@ struct HitList {
   /// copies go lane by lane: cheaper than gathering a whole vector of each
   /// for the few hits of a step.
   void add(const ::vismo::detail::RayBatch<N>& b, std::size_t i, int k, float level_k) {
-    put(count++, b, i, k, level_k);
+    put(count++, b, i, k, level_k, b.f_prev[i], b.f[i]);
+  }
+
+  /// Lists lane i's crossing of level k by a field other than the batch's
+  /// own: f0 and f1 at the ends of the lane's step.
+  void add(const ::vismo::detail::RayBatch<N>& b, std::size_t i, int k, float level_k, float f0, float f1) {
+    put(count++, b, i, k, level_k, f0, f1);
   }
 
   /// Repeats the last hit up to a multiple of `lanes`; returns that size.
-  std::size_t pad_to(const ::vismo::detail::RayBatch<N>& b, std::size_t lanes) {
+  std::size_t pad_to(std::size_t lanes) {
     std::size_t padded = count;
-    for (; padded % lanes != 0; ++padded)
-      put(padded, b, static_cast<std::size_t>(lane[count - 1]), surface[count - 1], level[count - 1]);
+    const std::size_t last = count - 1;
+    for (; padded % lanes != 0; ++padded) {
+      lane[padded] = lane[last];
+      surface[padded] = surface[last];
+      level[padded] = level[last];
+      t0[padded] = t0[last];
+      d0[padded] = d0[last];
+      t1[padded] = t1[last];
+      d1[padded] = d1[last];
+      moved_last[padded] = moved_last[last];
+      for (int a = 0; a < 3; ++a) {
+        origin[a][padded] = origin[a][last];
+        direction[a][padded] = direction[a][last];
+      }
+    }
     return padded;
   }
 
  private:
-  void put(std::size_t j, const ::vismo::detail::RayBatch<N>& b, std::size_t i, int k, float level_k) {
+  void put(std::size_t j, const ::vismo::detail::RayBatch<N>& b, std::size_t i, int k, float level_k, float f0,
+           float f1) {
     lane[j] = static_cast<std::int32_t>(i);
     surface[j] = k;
     level[j] = level_k;
     t0[j] = b.t_prev[i];
-    d0[j] = b.f_prev[i] - level_k;
+    d0[j] = f0 - level_k;
     t1[j] = b.t[i];
-    d1[j] = b.f[i] - level_k;
+    d1[j] = f1 - level_k;
     moved_last[j] = 0.0f;
     origin[0][j] = b.ox[i];
     origin[1][j] = b.oy[i];
@@ -331,6 +351,30 @@ inline void accumulate_hit(const ::vismo::detail::GridAccess<T>& g, const ::vism
   blend_hit(iso, b, i, t, k, normal, shade, depth_offset);
 }
 
+/// The hits [h, h + kLanes) at the end of refinement: each one's crossing
+/// (final_crossing), ray, point, unit normal, shade and, with
+/// iso.quadratic_hits, quadratic correction (else 0).
+template <class O>
+struct FinishedHits {
+  using F = typename O::F;
+  F t, o[3], d[3], p[3], n[3], shade, correction;
+};
+
+template <class O, class T, std::size_t N>
+VISMO_INLINE FinishedHits<O> finish_hits(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
+                                         const HitList<N>& hits, std::size_t h) {
+  FinishedHits<O> f;
+  f.t = final_crossing<O>(O::load(hits.t0 + h), O::load(hits.d0 + h), O::load(hits.t1 + h), O::load(hits.d1 + h));
+  load_rays<O>(hits, h, f.o, f.d);
+  for (int a = 0; a < 3; ++a) f.p[a] = O::mul_add(f.t, f.d[a], f.o[a]);
+  f.correction = O::set(0.0f);
+  hit_normals<O>(g, iso, f.p, O::load(hits.level + h), f.n, iso.quadratic_hits ? &f.correction : nullptr);
+  f.shade = O::set(iso.ambient) + O::set(iso.diffuse) * O::abs(f.n[0] * O::set(iso.light.x) +
+                                                               f.n[1] * O::set(iso.light.y) +
+                                                               f.n[2] * O::set(iso.light.z));
+  return f;
+}
+
 /// Ends refinement of the hits [h, h + kLanes), computes their normals,
 /// shading and (for first hits) depth corrections as vectors and
 /// accumulates each into its lane. Returns the trilinear samples taken.
@@ -339,16 +383,12 @@ inline std::size_t shade_hits(const ::vismo::detail::GridAccess<T>& g, const ::v
                               ::vismo::detail::RayBatch<N>& b, const HitList<N>& hits, std::size_t h) {
   using F = typename O::F;
   using M = typename O::M;
-  const F t = final_crossing<O>(O::load(hits.t0 + h), O::load(hits.d0 + h), O::load(hits.t1 + h),
-                                O::load(hits.d1 + h));
-  F o[3], d[3], p[3], n[3];
-  load_rays<O>(hits, h, o, d);
-  for (int a = 0; a < 3; ++a) p[a] = O::mul_add(t, d[a], o[a]);
-  F correction = O::set(0.0f);
-  hit_normals<O>(g, iso, p, O::load(hits.level + h), n, iso.quadratic_hits ? &correction : nullptr);
-  const F shade = O::set(iso.ambient) +
-                  O::set(iso.diffuse) * O::abs(n[0] * O::set(iso.light.x) + n[1] * O::set(iso.light.y) +
-                                               n[2] * O::set(iso.light.z));
+  const FinishedHits<O> finished = finish_hits<O>(g, iso, hits, h);
+  const F t = finished.t, correction = finished.correction, shade = finished.shade;
+  const F(&o)[3] = finished.o;
+  const F(&d)[3] = finished.d;
+  const F(&p)[3] = finished.p;
+  const F(&n)[3] = finished.n;
   const std::size_t real = hits.count - h < O::kLanes ? hits.count - h : O::kLanes;
   // Lane by lane from here: there is no scatter op, and each hit updates
   // only a few values of its lane.
@@ -382,13 +422,13 @@ inline std::size_t shade_hits(const ::vismo::detail::GridAccess<T>& g, const ::v
   return per_hit * real + correction_samples;
 }
 
-/// Refines (iso.refinement 0 linear, 1 Illinois, 2 bisection), shades and
-/// accumulates every hit of the list into its lane, O::kLanes at a time.
+/// Refines every hit of the (non-empty) list to its final bracket
+/// (iso.refinement 0 linear, 1 Illinois, 2 bisection), O::kLanes at a
+/// time; returns the list's size padded to whole vectors.
 template <class O, class T, std::size_t N>
-inline void resolve_hit_list(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
-                             ::vismo::detail::RayBatch<N>& b, HitList<N>& hits, ::vismo::detail::MarchCounters& counters) {
-  if (hits.count == 0) return;
-  const std::size_t padded = hits.pad_to(b, O::kLanes);
+inline std::size_t refine_hit_list(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
+                                   HitList<N>& hits, ::vismo::detail::MarchCounters& counters) {
+  const std::size_t padded = hits.pad_to(O::kLanes);
   const int iterations = iso.refinement == 0 ? 0 : iso.refine_iterations;
   const bool illinois = iso.refinement == 1;
   // Iteration by iteration over all hits (not hit by hit): the loops over
@@ -399,6 +439,16 @@ inline void resolve_hit_list(const ::vismo::detail::GridAccess<T>& g, const ::vi
     counters.samples += sampled;
     if (sampled == 0) break;  // every bracket is final: later iterations would change nothing
   }
+  return padded;
+}
+
+/// Refines, shades and accumulates every hit of the list into its lane,
+/// O::kLanes at a time.
+template <class O, class T, std::size_t N>
+inline void resolve_hit_list(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
+                             ::vismo::detail::RayBatch<N>& b, HitList<N>& hits, ::vismo::detail::MarchCounters& counters) {
+  if (hits.count == 0) return;
+  const std::size_t padded = refine_hit_list<O>(g, iso, hits, counters);
   for (std::size_t h = 0; h < padded; h += O::kLanes) counters.samples += shade_hits<O>(g, iso, b, hits, h);
   counters.hits += hits.count;
 }

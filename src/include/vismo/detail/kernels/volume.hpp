@@ -468,8 +468,84 @@ struct SceneEvents {
   }
 };
 
-/// Lists lane i's isosurface events of its step [t0, t1]: each crossing,
-/// refined, and where the samples turn away from a level within its
+/// The isosurface crossings of a step's flagged lanes, refined and given
+/// their normals, shades and quadratic corrections O::kLanes at a time
+/// (hit_resolution.hpp: the isosurface kernel's arithmetic) before each
+/// lane resolves its events in ray order: lane by lane, a crossing's
+/// refinement samples and its normal's 32 node reads were most of the
+/// resolve of a scene whose rays cross translucent surfaces.
+template <std::size_t N>
+struct SceneCrossings {
+  static constexpr std::size_t kPadded = ::vismo::detail::RayBatch<N>::kPadded;
+  HitList<N> hits;  ///< one isosurface's crossings at a time
+  /// Per isosurface and lane, the crossing of its step (where the lane's
+  /// samples cross the level): t, unit normal, shade and correction.
+  alignas(64) float t[::vismo::detail::kMaxIsosurfaces][kPadded];
+  alignas(64) float normal[::vismo::detail::kMaxIsosurfaces][3][kPadded];
+  alignas(64) float shade[::vismo::detail::kMaxIsosurfaces][kPadded];
+  alignas(64) float correction[::vismo::detail::kMaxIsosurfaces][kPadded];
+};
+
+/// SceneCrossings of the step's live flagged lanes, every isosurface in turn.
+template <class O, class T, std::size_t N>
+inline void resolve_scene_crossings(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::SceneParams& p,
+                                    const ::vismo::detail::SceneBatch<N>& b, SceneCrossings<N>& c,
+                                    ::vismo::detail::MarchCounters& counters) {
+  using S = ::vismo::detail::ScalarLaneOps;
+  const ::vismo::detail::IsoParams& iso = p.iso;
+  const std::size_t per_hit = iso.normals == 2 ? 0 : (iso.normals == 1 ? 3 : 6);
+  for (int k = 0; k < iso.count; ++k) {
+    const int field = p.iso_field[k];
+    const float level = iso.level[k];
+    HitList<N>& hits = c.hits;
+    hits.count = 0;
+    for (std::size_t e = 0; e < b.event_count; ++e) {
+      const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
+      if (b.state[i] != ::vismo::detail::kLaneLive) continue;
+      const float f0 = b.value_prev(field)[i], f1 = b.value(field)[i];
+      if (crosses<S>(f0, f1, level)) hits.add(b, i, k, level, f0, f1);
+    }
+    if (hits.count == 0) continue;
+    const ::vismo::detail::GridAccess<T>& g = grids.field[field];
+    const std::size_t padded = refine_hit_list<O>(g, iso, hits, counters);
+    for (std::size_t h = 0; h < padded; h += O::kLanes) {
+      const FinishedHits<O> f = finish_hits<O>(g, iso, hits, h);
+      alignas(64) float out[6][O::kLanes];
+      O::store(f.t, out[0]);
+      for (int a = 0; a < 3; ++a) O::store(f.n[a], out[1 + a]);
+      O::store(f.shade, out[4]);
+      O::store(f.correction, out[5]);
+      const std::size_t real = hits.count - h < O::kLanes ? hits.count - h : O::kLanes;
+      for (std::size_t l = 0; l < real; ++l) {
+        const std::size_t i = static_cast<std::size_t>(hits.lane[h + l]);
+        c.t[k][i] = out[0][l];
+        for (int a = 0; a < 3; ++a) c.normal[k][a][i] = out[1 + a][l];
+        c.shade[k][i] = out[4][l];
+        c.correction[k][i] = out[5][l];
+      }
+      counters.samples += per_hit * real;
+    }
+  }
+}
+
+/// Accumulates lane i's crossing of isosurface k (SceneCrossings) into the
+/// lane, as shade_hit would: unless it is another block's (a lattice march).
+template <class T, std::size_t N>
+inline void shade_crossing(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
+                           ::vismo::detail::SceneBatch<N>& b, std::size_t i, int k, const SceneCrossings<N>& c,
+                           ::vismo::detail::MarchCounters& counters) {
+  using S = ::vismo::detail::ScalarLaneOps;
+  const float t = c.t[k][i];
+  if (!::vismo::detail::owns_point(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
+                                   S::mul_add(t, b.dz[i], b.oz[i])))
+    return;
+  const ::vismo::Vec3f normal{c.normal[k][0][i], c.normal[k][1][i], c.normal[k][2][i]};
+  accumulate_hit(g, iso, b, i, t, k, normal, c.shade[k][i], c.correction[k][i], counters.samples);
+  ++counters.hits;
+}
+
+/// Lists lane i's isosurface events of its step [t0, t1]: each crossing
+/// (refined in `crossings`), and where the samples turn away from a level within its
 /// near-miss margin (p.near_margin), the isosurface step's search for the
 /// corrected interpolant's dip across it (find_graze), which gives a
 /// grazing ray's entry and exit: a step of a voxel or more otherwise misses
@@ -477,15 +553,15 @@ struct SceneEvents {
 /// within it.
 template <class T, std::size_t N>
 inline void list_isosurface_events(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::SceneParams& p,
-                                   ::vismo::detail::SceneBatch<N>& b, std::size_t i, SceneEvents& events,
-                                   ::vismo::detail::MarchCounters& counters) {
+                                   ::vismo::detail::SceneBatch<N>& b, std::size_t i, const SceneCrossings<N>& crossings,
+                                   SceneEvents& events, ::vismo::detail::MarchCounters& counters) {
   using S = ::vismo::detail::ScalarLaneOps;
   const float t0 = b.t_prev[i], t1 = b.t[i];
   for (int k = 0; k < p.iso.count; ++k) {
     const int field = p.iso_field[k];
     const float f0 = b.value_prev(field)[i], f1 = b.value(field)[i], level = p.iso.level[k];
     if (crosses<S>(f0, f1, level)) {
-      const float t = refine_crossing(grids.field[field], b, i, p.iso, level, t0, f0, t1, f1, counters.samples);
+      const float t = crossings.t[k][i];
       insert_in_ray_order(events.t, events.id, events.count, t, k);
       // A dip the samples cross is not also a graze (a fine step's samples
       // cross where the corrected surface bulges past the trilinear one).
@@ -537,16 +613,18 @@ inline void list_slice_events(const ::vismo::detail::SceneParams& p, const ::vis
 template <class O, class T, std::size_t N>
 inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& grids, const ::vismo::detail::ActiveGrid& active,
                                         const ::vismo::detail::SceneParams& p, ::vismo::detail::SceneBatch<N>& b,
-                                        const ::vismo::detail::PixelSink& sink, ::vismo::detail::MarchCounters& counters) noexcept {
+                                        SceneCrossings<N>& crossings, const ::vismo::detail::PixelSink& sink,
+                                        ::vismo::detail::MarchCounters& counters) noexcept {
   using S = ::vismo::detail::ScalarLaneOps;
   const float threshold = p.iso.opaque_threshold;
   std::size_t finished = 0;
+  resolve_scene_crossings<O>(grids, p, b, crossings, counters);
   for (std::size_t e = 0; e < b.event_count; ++e) {
     const std::size_t i = static_cast<std::size_t>(b.event_lane[e]);
     if (b.state[i] != ::vismo::detail::kLaneLive) continue;
     const float t0 = b.t_prev[i], t1 = b.t[i];
     SceneEvents events;
-    list_isosurface_events(grids, p, b, i, events, counters);
+    list_isosurface_events(grids, p, b, i, crossings, events, counters);
     if (p.slice_count > 0) list_slice_events(p, b, i, events);
     float at = t0;
     VolumePoint<S> from{};
@@ -573,7 +651,7 @@ inline std::size_t resolve_scene_events(const ::vismo::detail::SceneGrids<T>& gr
         shade_hit<O>(grids.field[p.iso_field[k]], p.iso, b, i, events.graze_t[j], k, counters,
                      /*on_corrected_surface=*/true);
       } else if (id < ::vismo::detail::kMaxIsosurfaces) {
-        shade_hit<O>(grids.field[p.iso_field[id]], p.iso, b, i, t, id, counters);
+        shade_crossing(grids.field[p.iso_field[id]], p.iso, b, i, id, crossings, counters);
       } else {
         blend_slice(grids, p.slice[id - ::vismo::detail::kMaxIsosurfaces], b, i, t, counters);
       }
@@ -616,7 +694,7 @@ class SceneSteps {
       events = unshaded_trapezoid_ ? step_lanes<UnshadedTrapezoid>(b) : step_lanes<AnyIntegration>(b);
     else
       events = step_lanes<AnyIntegration>(b);
-    return events > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, sink_, counters) : 0;
+    return events > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, crossings_, sink_, counters) : 0;
   }
 
  private:
@@ -638,6 +716,7 @@ class SceneSteps {
   const ::vismo::detail::PixelSink& sink_;
   const std::uint64_t samples_per_step_;
   const bool unshaded_trapezoid_;  ///< the step's integration fixed at compile time (UnshadedTrapezoid)
+  SceneCrossings<N> crossings_;     ///< the resolve's batched crossings, kept for every step
 };
 
 VISMO_KERNEL_END
