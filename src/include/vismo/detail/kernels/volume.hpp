@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 
 #include "vismo/detail/block_table.hpp"
 #include "vismo/detail/kernels/isosurface.hpp"
@@ -694,7 +695,7 @@ class SceneSteps {
       events = unshaded_trapezoid_ ? step_lanes<UnshadedTrapezoid>(b) : step_lanes<AnyIntegration>(b);
     else
       events = step_lanes<AnyIntegration>(b);
-    return events > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, crossings_, sink_, counters) : 0;
+    return events > 0 ? resolve_scene_events<O>(grids_, active_, p_, b, *crossings_, sink_, counters) : 0;
   }
 
  private:
@@ -716,7 +717,9 @@ class SceneSteps {
   const ::vismo::detail::PixelSink& sink_;
   const std::uint64_t samples_per_step_;
   const bool unshaded_trapezoid_;  ///< the step's integration fixed at compile time (UnshadedTrapezoid)
-  SceneCrossings<N> crossings_;     ///< the resolve's batched crossings, kept for every step
+  /// The resolve's batched crossings, for every step (on the heap: with
+  /// the larger batch sizes, too large for the caller's stack).
+  ::std::unique_ptr<SceneCrossings<N>> crossings_{new SceneCrossings<N>};
 };
 
 VISMO_KERNEL_END
