@@ -423,14 +423,16 @@ inline std::size_t shade_hits(const ::vismo::detail::GridAccess<T>& g, const ::v
 }
 
 /// Refines every hit of the (non-empty) list to its final bracket
-/// (iso.refinement 0 linear, 1 Illinois, 2 bisection), O::kLanes at a
-/// time; returns the list's size padded to whole vectors.
+/// (iso.refinement 0 linear, 1 Illinois, 2 bisection; the exact mode's
+/// stepped crossings, in a mixed scene, as refine_crossing takes them: the
+/// secant, as linear), O::kLanes at a time; returns the list's size padded
+/// to whole vectors.
 template <class O, class T, std::size_t N>
 inline std::size_t refine_hit_list(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
                                    HitList<N>& hits, ::vismo::detail::MarchCounters& counters) {
   const std::size_t padded = hits.pad_to(O::kLanes);
-  const int iterations = iso.refinement == 0 ? 0 : iso.refine_iterations;
   const bool illinois = iso.refinement == 1;
+  const int iterations = illinois || iso.refinement == 2 ? iso.refine_iterations : 0;
   // Iteration by iteration over all hits (not hit by hit): the loops over
   // hits have no data-dependent exit, the shape long-vector compilers want.
   for (int it = 0; it < iterations; ++it) {
