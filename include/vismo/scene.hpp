@@ -106,7 +106,9 @@ enum class Stepping {
   /// field's largest neighbour difference over the active macro cells lets
   /// it move without reaching one (never less than `step`): a leap skips
   /// no crossing, and far from the levels a ray takes fewer samples.
-  /// Volumes and mixed scenes always step fixed.
+  /// A volume alone steps fixed at volume_step; a scene with isosurfaces
+  /// and a volume takes whole multiples of `step` up to volume_step where
+  /// only the volume can change the image (RenderOptions::volume_step).
   adaptive,
 };
 
