@@ -469,8 +469,9 @@ SampleCounts expect_adaptive_keeps_the_image(const Blocks& blocks, vismo::Scene 
   return {fixed.stats.samples, adaptive.stats.samples};
 }
 
-// A scene with a volume keeps fixed steps under adaptive stepping (the
-// leaps do not pay there): the same image and the same samples.
+// A scene with a volume whose step is below two of its isosurfaces' steps
+// keeps fixed steps under adaptive stepping (leaps over the volume's values
+// of no extinction alone do not pay): the same image and the same samples.
 TEST(MixedScene, AdaptiveSteppingWithAVolumeKeepsFixedSteps) {
   const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
   for (vismo::Backend backend : vismo::available_backends())
@@ -479,6 +480,7 @@ TEST(MixedScene, AdaptiveSteppingWithAVolumeKeepsFixedSteps) {
       vismo::Scene scene = mixed_scene(backend);
       scene.options.jitter = jitter;
       scene.options.batch_size = 16;
+      scene.options.volume_step = 1.9f;
       const SampleCounts samples = expect_adaptive_keeps_the_image(blocks, scene);
       EXPECT_EQ(samples.adaptive, samples.fixed);
     }
@@ -500,6 +502,31 @@ TEST(MixedScene, AdaptiveSteppingSkipsSamplesWithoutChangingTheImage) {
     scene.isosurfaces.push_back(vismo::Isosurface{0.9, {0.2f, 0.6f, 1.0f}, 0.6f, std::nullopt, "g"});
     const SampleCounts samples = expect_adaptive_keeps_the_image(blocks, scene);
     EXPECT_LT(samples.adaptive, samples.fixed * 95 / 100) << "adaptive stepping should skip samples";
+  }
+}
+
+// HitRefinement::exact in a scene the mixed-scene marcher draws without a
+// volume (isosurfaces of two fields, a translucent slice) steps at `step`
+// and takes each crossing's secant, as linear refinement does: the same
+// image bit for bit, on every backend.
+TEST(MixedScene, ExactRefinementTakesTheSecantOfTheSteppedCrossings) {
+  const Blocks blocks =
+      make_blocks(65, 1, {{"f", sphere_field}, {"g", [](Vec3d p) { return static_cast<float>(p.x + 0.5 * p.y); }}});
+  for (vismo::Backend backend : vismo::available_backends()) {
+    SCOPED_TRACE(vismo::backend_name(backend));
+    vismo::Scene scene = mixed_scene(backend);
+    scene.volume.reset();
+    scene.isosurfaces.push_back(vismo::Isosurface{0.9, {0.2f, 0.6f, 1.0f}, 0.6f, std::nullopt, "g"});
+    scene.options.refinement = vismo::HitRefinement::linear;
+    const vismo::RenderResult linear = vismo::render_blocks(blocks.sets, scene);
+    scene.options.refinement = vismo::HitRefinement::exact;
+    const vismo::RenderResult exact = vismo::render_blocks(blocks.sets, scene);
+    EXPECT_GT(linear.stats.hits, 100u);
+    EXPECT_EQ(std::memcmp(linear.image.rgba(), exact.image.rgba(), 4 * linear.image.pixel_count() * sizeof(float)), 0);
+    scene.options.refinement = vismo::HitRefinement::bisection;  // (which the refinement would take otherwise)
+    EXPECT_NE(std::memcmp(linear.image.rgba(), vismo::render_blocks(blocks.sets, scene).image.rgba(),
+                          4 * linear.image.pixel_count() * sizeof(float)),
+              0);
   }
 }
 
