@@ -1,6 +1,7 @@
 // What the automatic step's SIMD row folds (visible_gradient_row.cc,
 // visible_normal_turn_row.cc) share, re-included per target: which cells of
-// a vector count, decided in float, and the walk over a row's vectors.
+// a vector count, decided in float, their nodes promoted to double, and the
+// walk over a row's vectors.
 #if defined(VISMO_BACKENDS_HIGHWAY_VISIBLE_CELLS_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef VISMO_BACKENDS_HIGHWAY_VISIBLE_CELLS_INL_H_
 #undef VISMO_BACKENDS_HIGHWAY_VISIBLE_CELLS_INL_H_
@@ -39,6 +40,22 @@ HWY_INLINE hn::Mask<D> counted_cells(D d, const float* p, const std::ptrdiff_t (
   }
   return hn::And(finite, inside);
 }
+
+#if HWY_TARGET != HWY_SCALAR
+// The K nodes of the counted cells (the others as 0, which neither fold
+// takes) promoted to double, half a vector each: `lower` and `upper` (one
+// lane has no halves: the scalar target folds with the reference).
+template <class D, class DD, std::size_t K>
+HWY_INLINE void promote_counted(D /*d: the nodes' tag*/, DD dd, hn::Mask<D> cells, const hn::Vec<D> (&node)[K],
+                                hn::Vec<DD> (&lower)[K], hn::Vec<DD> (&upper)[K]) {
+  const hn::Half<D> dh;
+  for (std::size_t c = 0; c < K; ++c) {
+    const auto counted = hn::IfThenElseZero(cells, node[c]);
+    lower[c] = hn::PromoteTo(dd, hn::LowerHalf(dh, counted));
+    upper[c] = hn::PromoteTo(dd, hn::UpperHalf(dh, counted));
+  }
+}
+#endif
 
 // fold(i) for the vectors of `lanes` cells from cell i that cover a row of
 // `count` >= `lanes` cells. The last vector may overlap the one before it

@@ -53,11 +53,7 @@ double visible_gradient_row_simd(const float* row, std::size_t count, std::ptrdi
     // The cells that do not count as 0 (their squares 0), then each half
     // in double.
     hn::Vec<decltype(dd)> lower[4], upper[4];
-    for (int c = 0; c < 4; ++c) {
-      const auto counted = hn::IfThenElseZero(cells, node[c]);
-      lower[c] = hn::PromoteTo(dd, hn::LowerHalf(dh, counted));
-      upper[c] = hn::PromoteTo(dd, hn::UpperHalf(dh, counted));
-    }
+    promote_counted(d, dd, cells, node, lower, upper);
     largest = hn::Max(largest, hn::Max(squares(lower), squares(upper)));
   });
   return hn::GetLane(hn::MaxOfLanes(dd, largest));

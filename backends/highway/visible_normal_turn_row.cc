@@ -60,11 +60,7 @@ double visible_normal_turn_row_simd(const float* row, std::size_t count, std::pt
     // The cells that do not count as 0 (their cosine 1, which no minimum
     // takes), then each half in double.
     hn::Vec<decltype(dd)> lower[8], upper[8];
-    for (int c = 0; c < 8; ++c) {
-      const auto counted = hn::IfThenElseZero(cells, node[c]);
-      lower[c] = hn::PromoteTo(dd, hn::LowerHalf(dh, counted));
-      upper[c] = hn::PromoteTo(dd, hn::UpperHalf(dh, counted));
-    }
+    promote_counted(d, dd, cells, node, lower, upper);
     least = hn::Min(least, hn::Min(turn_cosines(dd, lower), turn_cosines(dd, upper)));
   });
   return hn::GetLane(hn::MinOfLanes(dd, least));
