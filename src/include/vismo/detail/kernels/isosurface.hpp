@@ -260,6 +260,17 @@ inline void write_lane(const ::vismo::detail::RayBatch<N>& b, std::size_t i, con
   }
 }
 
+/// Whether lane i's point at t lies in the block's region (owns_point):
+/// every point of a block that marches its own frame; in a lattice march,
+/// the one block whose half-open region holds it.
+template <class T, std::size_t N>
+inline bool owns_lane_point(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::RayBatch<N>& b,
+                            std::size_t i, float t) {
+  using S = ::vismo::detail::ScalarLaneOps;
+  return ::vismo::detail::owns_point(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
+                                     S::mul_add(t, b.dz[i], b.oz[i]));
+}
+
 /// Shades the crossing of isosurface k at t and accumulates it front to
 /// back into lane i (premultiplied); records the first hit's depth (moved
 /// by the hit correction if asked, unless t is already on the corrected
@@ -268,10 +279,7 @@ template <class O, class T, std::size_t N>
 inline void shade_hit(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso, ::vismo::detail::RayBatch<N>& b,
                       std::size_t i, float t, int k, ::vismo::detail::MarchCounters& counters,
                       bool on_corrected_surface = false) {
-  using S = ::vismo::detail::ScalarLaneOps;
-  if (!::vismo::detail::owns_point(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
-                                   S::mul_add(t, b.dz[i], b.oz[i])))
-    return;  // another block's hit (a lattice march)
+  if (!owns_lane_point(g, b, i, t)) return;  // another block's hit (a lattice march)
   float correction = 0.0f;
   const ::vismo::Vec3f normal =
       gradient_normal(g, b, i, t, iso, iso.level[k], counters.samples,

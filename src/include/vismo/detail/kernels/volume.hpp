@@ -535,11 +535,8 @@ template <class T, std::size_t N>
 inline void shade_crossing(const ::vismo::detail::GridAccess<T>& g, const ::vismo::detail::IsoParams& iso,
                            ::vismo::detail::SceneBatch<N>& b, std::size_t i, int k, const SceneCrossings<N>& c,
                            ::vismo::detail::MarchCounters& counters) {
-  using S = ::vismo::detail::ScalarLaneOps;
   const float t = c.t[k][i];
-  if (!::vismo::detail::owns_point(g, S::mul_add(t, b.dx[i], b.ox[i]), S::mul_add(t, b.dy[i], b.oy[i]),
-                                   S::mul_add(t, b.dz[i], b.oz[i])))
-    return;
+  if (!owns_lane_point(g, b, i, t)) return;
   const ::vismo::Vec3f normal{c.normal[k][0][i], c.normal[k][1][i], c.normal[k][2][i]};
   accumulate_hit(g, iso, b, i, t, k, normal, c.shade[k][i], c.correction[k][i], counters.samples);
   ++counters.hits;
