@@ -93,6 +93,23 @@ int field_index(ScenePlan& plan, const std::string& name, const std::string& key
   return static_cast<int>(plan.field_names.size()) - 1;
 }
 
+// SceneParams::volume_leap_steps: where isosurfaces set the step, the whole
+// steps past the next one a lane may leap where only the volume can change
+// the image, from the volume's step (resolved: the frame chooses the
+// automatic one before it plans): floor(volume_step / step) - 1, at most
+// 31 (beyond, a leap's additions cost more than the samples it saves);
+// 0 for a volume alone, fixed stepping, exact refinement or a volume step
+// below two steps.
+float volume_leap_steps(const Scene& scene) {
+  constexpr float kMostVolumeLeap = 31.0f;
+  const RenderOptions& o = scene.options;
+  if (!scene.volume || steps_by_volume_step(scene) || o.stepping != Stepping::adaptive ||
+      o.refinement == HitRefinement::exact ||
+      !(o.volume_step > 0.0f) || !(o.step > 0.0f))
+    return 0.0f;
+  return std::clamp(std::floor(o.volume_step / o.step) - 1.0f, 0.0f, kMostVolumeLeap);
+}
+
 // The range of the values float holds: a NaN would raise FE_INVALID in the
 // compares, and the survey refuses the bad node, naming it, right after.
 template <class T>
@@ -114,16 +131,6 @@ bool preintegrates(const Scene& scene) {
   const VolumeIntegration v = scene.options.volume_integration;
   return v == VolumeIntegration::preintegrated ||
          (v == VolumeIntegration::automatic && steps_by_volume_step(scene));
-}
-
-float volume_leap_steps(const Scene& scene) {
-  constexpr float kMostVolumeLeap = 31.0f;
-  const RenderOptions& o = scene.options;
-  if (!scene.volume || steps_by_volume_step(scene) || o.stepping != Stepping::adaptive ||
-      o.refinement == HitRefinement::exact ||
-      !(o.volume_step > 0.0f) || !(o.step > 0.0f))
-    return 0.0f;
-  return std::clamp(std::floor(o.volume_step / o.step) - 1.0f, 0.0f, kMostVolumeLeap);
 }
 
 bool needs_scene_marcher(const Scene& scene) {

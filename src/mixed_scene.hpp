@@ -41,14 +41,6 @@ inline bool steps_by_volume_step(const Scene& scene) { return scene.volume && sc
 /// when it steps by volume_step).
 bool preintegrates(const Scene& scene);
 
-/// SceneParams::volume_leap_steps: where isosurfaces set the step, the whole
-/// steps past the next one a lane may leap where only the volume can change
-/// the image, from the volume's step (resolved: the frame chooses the
-/// automatic one before it plans): floor(volume_step / step) - 1, at most
-/// 31 (beyond, a leap's additions cost more than the samples it saves);
-/// 0 for a volume alone, fixed stepping or a volume step below two steps.
-float volume_leap_steps(const Scene& scene);
-
 /// True when the scene needs the mixed-scene marcher: a volume, a
 /// translucent slice, or isosurfaces naming different fields. Other scenes
 /// keep the isosurface-only path.

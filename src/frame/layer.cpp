@@ -1,6 +1,8 @@
 // The stages of one process's layer, in order, and the statistics they leave.
 #include "frame/layer.hpp"
 
+#include <algorithm>
+
 namespace vismo::detail {
 namespace {
 
@@ -18,6 +20,17 @@ SurveyedBlocks timed_survey(const FramePlan& plan, SurveyCache* surveys, RenderS
   SurveyedBlocks survey = survey_blocks(plan, surveys);
   stats.stages.block_survey = seconds_since(start);
   return survey;
+}
+
+// RenderStats::volume_step: the plan's step, times the whole steps the
+// blocks' lanes may take where the volume absorbs (none where a block's
+// survey left adaptive stepping off or marches the global lattice).
+float longest_volume_step(const FramePlan& plan, const SurveyedBlocks& survey) {
+  if (!plan.scene.volume) return 0.0f;
+  float leap = 0.0f;
+  for (const PreparedBlock& b : survey.blocks)
+    if (b.params.adaptive) leap = std::max(leap, b.params.volume_leap_steps);
+  return plan.step * (1.0f + leap);
 }
 
 }  // namespace
@@ -59,7 +72,7 @@ RenderStats LayerFrame::stats() const {
   stats.pixels = static_cast<std::uint64_t>(plan_.scene.width) * static_cast<std::uint64_t>(plan_.scene.height);
   stats.batch_size = plan_.batch_size;
   stats.step = static_cast<float>(plan_.step);
-  stats.volume_step = static_cast<float>(plan_.volume_step);
+  stats.volume_step = longest_volume_step(plan_, survey_);
   stats.threads = plan_.threads;
   stats.threads_per_rank = {plan_.threads};
   stats.ranks = 1;

@@ -160,7 +160,6 @@ FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, co
   plan.iso = make_iso_params(s, plan.camera);
   plan.marches = plan.iso.count > 0 || plan.mixed;
   plan.step = steps_by_volume_step(s) ? s.options.volume_step : s.options.step;
-  if (s.volume) plan.volume_step = plan.step * (1.0f + volume_leap_steps(s));
   return plan;
 }
 

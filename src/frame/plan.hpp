@@ -92,8 +92,6 @@ struct FramePlan {
   /// Voxels between samples: options.volume_step for a volume without
   /// isosurfaces, else options.step.
   float step = 1.0f;
-  /// The longest step through the volume (RenderStats::volume_step).
-  float volume_step = 0.0f;
   double slice_range_seconds = 0;
   double volume_gradient_seconds = 0;
 };
