@@ -22,6 +22,7 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   frame/march.cpp
   frame/merge.cpp
   frame/output.cpp
+  frame/placed_second.cpp
   frame/plan.cpp
   frame/volume_step.cpp
   frame/normal_turn.cpp

@@ -7,6 +7,7 @@
 #include <limits>
 #include <utility>
 
+#include "frame/placed_second.hpp"
 #include "frame/survey_cache.hpp"
 #include "require.hpp"
 #include "vismo/error.hpp"
@@ -447,6 +448,28 @@ void enter_segment_lattice(const ScenePlan& plan, const std::vector<AnyField>& f
   reach_into_low_ghosts(std::get<FieldView<T>>(fields.front()), frame);
 }
 
+// The placed blocks' near-miss checks (survey_block), the same in every
+// block and the assembled grid: the margin is the frame's, and every macro
+// cell whose values come within it of a level is marched, so that each
+// sample a check reads (a lattice point within the margin, and the one
+// after it) is marched by every block that holds it, however the blocks'
+// macro cells fall. (A sample interpolates its cell's nodes, which lie in
+// the range of any macro cell holding that cell.) The widening takes a
+// margin of rounding on top.
+void mark_cells_within_margin(const BlockTable& table, const IsoParams& iso, float margin, OwnMarks& own_marks) {
+  if (!(margin > 0.0f)) return;
+  const CellMarks& marks = *own_marks.peek();
+  std::vector<std::size_t> added;
+  for (std::size_t m = 0; m < table.size(); ++m) {
+    if (marks[m] != 0) continue;
+    const float widen = 1.0001f * margin + 1e-6f * std::max(std::fabs(table.min[m]), std::fabs(table.max[m]));
+    if (holds_a_level(table.min[m] - widen, table.max[m] + widen, iso.level, iso.count)) added.push_back(m);
+  }
+  if (added.empty()) return;
+  CellMarks& own = *own_marks;
+  for (const std::size_t m : added) own[m] = 1;
+}
+
 }  // namespace
 
 SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options) {
@@ -464,6 +487,9 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   const bool levels_alone = fields.size() == 1 && !p.has_volume && p.slice_count == 0;
   const bool adaptive_alone = levels_alone && options.adaptive_step && p.iso.count > 0;
   const bool near_misses = levels_alone && options.near_misses;
+  // Placed blocks share the frame's margin (placed_near_misses).
+  const bool placed = std::visit([](const auto& v) { return v.placement().has_value(); }, fields.front());
+  const bool placed_near_misses = near_misses && placed && options.placed_correction_bound >= 0.0f;
   SurveyedBlock b;
   OwnMarks own_marks(b);
   bool segment_lattice = false;  // the block marches the global lattice segment by segment
@@ -491,7 +517,8 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
           float field_differences[3] = {};
           float* const first_out =
               field_near_misses ? field_differences : adaptive_alone || near_misses ? differences : nullptr;
-          float* const second_out = field_near_misses ? field_second[k] : near_misses ? second : nullptr;
+          float* const second_out =
+              field_near_misses ? field_second[k] : near_misses && !placed_near_misses ? second : nullptr;
           const FieldSurvey field = survey_levels(view, edge, levels, count, first_out, second_out, options);
           tables.push_back(field.table);
           if (k == 0) {
@@ -565,10 +592,30 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
   // block samples alike: leaps there skip only samples that change nothing.
   if (b.params.lattice) b.params.volume_leap_steps = 0.0f;
   if (b.params.adaptive && !leap_slopes_hold_in_float(b.params, b.frame.spacing)) b.params.adaptive = false;
-  if (near_misses) b.correction_bound = quadratic_correction_bound(second);
+  if (placed_near_misses) {
+    b.correction_bound = options.placed_correction_bound;
+    mark_cells_within_margin(table, p.iso, b.correction_bound, own_marks);
+  } else if (near_misses) {
+    b.correction_bound = quadratic_correction_bound(second);
+  }
   if (mixed_near_misses)
     for (int k = 0; k < p.iso.count; ++k) b.params.near_margin[k] = quadratic_correction_bound(field_second[p.iso_field[k]]);
   return b;
+}
+
+std::array<float, 3> placed_level_second(const AnyField& field, const float* levels, int count,
+                                         const SurveyOptions& options) {
+  return std::visit(
+      [&](const auto& view) {
+        if (!view.placement()) return std::array<float, 3>{0.0f, 0.0f, 0.0f};
+        const Dims3 n = view.dims();
+        const int edge = options.block_size > 0 ? options.block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
+        // The bounds survey_block reads for such a block: first differences, no second ones.
+        float differences[3] = {};
+        const FieldSurvey s = survey_levels(view, edge, levels, count, differences, nullptr, options);
+        return level_cell_second_differences(view, *s.table, *s.marks, levels, count, options.threads);
+      },
+      field);
 }
 
 }  // namespace vismo::detail

@@ -3,6 +3,7 @@
 // reads, and which macro cells it marches. Internal to the renderer.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -82,6 +83,10 @@ struct SurveyOptions {
   /// Second differences of the isosurfaces' fields: the near-miss margins
   /// (ActiveGrid::correction_bound, or SceneParams::near_margin in a mixed scene).
   bool near_misses = false;
+  /// The near-miss margin of blocks with a GridPlacement
+  /// (FramePlan::placed_correction_bound; negative: none), which such
+  /// blocks of isosurfaces of one field take instead of their own bound.
+  float placed_correction_bound = -1.0f;
   int threads = 1;
   /// The backend's survey folds (BackendOps::survey_rows, box_differences).
   SurveyRowsFloat survey_rows = nullptr;
@@ -119,7 +124,17 @@ struct SurveyedBlock {
 /// options.near_misses, the second differences of each isosurface's field
 /// over the cells holding that field's levels: the near-miss margins
 /// (correction_bound for isosurfaces of one field alone, else
-/// SceneParams::near_margin).
+/// SceneParams::near_margin). A placed block of isosurfaces of one field
+/// alone takes options.placed_correction_bound instead, and marks every
+/// macro cell whose values come within it of a level.
 SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options);
+
+/// For isosurfaces of one field (`levels`) over a block with a
+/// GridPlacement: the block's part of the frame's near-miss margin
+/// (level_cell_second_differences over the macro cells its survey marks),
+/// surveyed as survey_block surveys it (with options.surveys, once for
+/// both). Zeros for a block without a placement.
+std::array<float, 3> placed_level_second(const AnyField& field, const float* levels, int count,
+                                         const SurveyOptions& options);
 
 }  // namespace vismo::detail

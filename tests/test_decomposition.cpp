@@ -10,6 +10,7 @@
 #include <random>
 
 #include "decomposition_fixture.hpp"
+#include "frame/placed_second.hpp"
 #include "image_compare.hpp"
 #include "mpi/distributed_fixture.hpp"
 #include "vismo/detail/grid_access.hpp"
@@ -267,19 +268,70 @@ TEST(DisjointDecomposition, LatticeMarchedIsosurfacesWithTwoHighGhostLayersMatch
     }
 }
 
-// The near-miss checks of HitCorrection::quadratic (the default) are not
-// yet the assembled grid's: their margin is each block's own bound of the
-// correction over its active cells, and a check needs the sample before
-// it in the same run, whose runs differ between blocks. Measured on the
-// layouts with two high ghost layers: at most 3 pixels of an image, a
-// grazing ray's silhouette pixel, up to 17/255.
+// The largest second differences at the corners of the cells holding a
+// level (each block's own, in the macro cells its survey marks), over the
+// blocks, are the assembled grid's bit for bit wherever the blocks keep
+// one low and two high ghost layers: each cell rendered by one block, its
+// corners' neighbours read from the ghost layers or across the periodic
+// wrap.
+std::array<float, 3> level_cell_second(const AnyField& field, const float* levels, int count) {
+  const auto& view = std::get<FieldView<float>>(field);
+  vismo::detail::CellMarks marks;
+  const vismo::detail::BlockTable table = vismo::detail::survey_active_cells(view, 4, levels, count, marks, nullptr);
+  return vismo::detail::level_cell_second_differences(view, table, marks, levels, count, 2);
+}
+
+TEST(DisjointDecomposition, LevelCellSecondDifferencesOverTheBlocksAreTheAssembledGrids) {
+  const float levels[] = {0.8f, 1.0f, 1.3f};
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      if (l.ghost_lo < 1 || l.ghost_hi < 2) continue;
+      const DecomposedField f = make_field(l, c);
+      const std::array<float, 3> whole = level_cell_second(f.reference(), levels, 3);
+      std::array<float, 3> blocks{0.0f, 0.0f, 0.0f};
+      for (const AnyField& b : f.blocks()) {
+        const std::array<float, 3> mine = level_cell_second(b, levels, 3);
+        for (std::size_t a = 0; a < 3; ++a) blocks[a] = std::max(blocks[a], mine[a]);
+      }
+      for (std::size_t a = 0; a < 3; ++a) {
+        EXPECT_GT(whole[a], 0.0f) << name_of(l, c) << " axis " << a;
+        EXPECT_EQ(std::memcmp(&blocks[a], &whole[a], sizeof(float)), 0)
+            << name_of(l, c) << " axis " << a << ": blocks " << blocks[a] << ", assembled " << whole[a];
+      }
+    }
+}
+
+// The near-miss checks of HitCorrection::quadratic (the default) take one
+// margin in every block of a frame (the owned second differences over all
+// of them), and every macro cell within it of a level is marched: outside
+// the crossing band the image is the assembled grid's bit for bit. In the
+// band a check's window (kGrazeReach voxels either side of its sample) can
+// reach past a block face, where the block owning the graze has not
+// marched the check. Measured on the layouts with two high ghost layers:
+// one pixel of the band, 14/255 (3-D 2x2x2, cell-centred).
 TEST(DisjointDecomposition, NearMissChecksOfOpaqueIsosurfacesStayWithinMeasuredBounds) {
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
       if (l.ghost_hi < 2) continue;
-      const auto d = compare(make_field(l, c), vismo::testing::test_scene(false, kWidth, kHeight));
-      EXPECT_LE(d.differing, 4u) << name_of(l, c) << ": " << describe(d);
-      EXPECT_LE(d.max_levels, 24) << name_of(l, c) << ": " << describe(d);
+      const DecomposedField f = make_field(l, c);
+      const Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
+      const auto d = compare(f, s);
+      EXPECT_LE(d.band_differing, 2u) << name_of(l, c) << ": " << describe(d);
+      EXPECT_LE(d.max_levels, 20) << name_of(l, c) << ": " << describe(d);
+      EXPECT_EQ(d.differing, d.band_differing) << name_of(l, c) << ": " << describe(d);
+      // Bit for bit, colour and depth, outside the band.
+      const auto band = vismo::testing::crossing_band(*s.camera, s.width, s.height, f.block_boxes());
+      const Image split = render_local(f.blocks(), s).image, whole = render_local({f.reference()}, s).image;
+      std::size_t outside = 0, differing = 0;
+      for (std::size_t p = 0; p < whole.pixel_count(); ++p) {
+        if (band[p]) continue;
+        ++outside;
+        const bool rgba = std::memcmp(split.rgba() + 4 * p, whole.rgba() + 4 * p, 4 * sizeof(float)) == 0;
+        const bool depth = std::memcmp(split.depth() + p, whole.depth() + p, sizeof(float)) == 0;
+        differing += rgba && depth ? 0 : 1;
+      }
+      EXPECT_GT(outside, 1000u) << name_of(l, c);
+      EXPECT_EQ(differing, 0u) << name_of(l, c) << ": of " << outside << " pixels outside the band";
     }
 }
 
@@ -288,8 +340,9 @@ TEST(DisjointDecomposition, NearMissChecksOfOpaqueIsosurfacesStayWithinMeasuredB
 // 100-235/255 over hundreds of pixels) cannot hide in either: one high
 // ghost layer leaves the straddling step's far sample and the gap cell's
 // normals one-sided (opaque: up to 11 % of the band); the near-miss checks
-// above (translucent scenes meet many grazing levels: up to 27 % of the
-// band, up to 61/255).
+// above (translucent scenes meet many grazing levels: up to 16 % of the
+// band, up to 61/255). Outside the band every layout is the assembled
+// grid's.
 // (Volumes march the lattice too: LatticeMarchedVolumesMatchTheAssembledGrid.)
 TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
   for (const Centring c : kCentrings)
@@ -297,11 +350,10 @@ TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
       const DecomposedField f = make_field(l, c);
       const auto opaque = compare(f, vismo::testing::test_scene(false, kWidth, kHeight));
       EXPECT_LE(opaque.band_differing, opaque.band_pixels / 8) << name_of(l, c) << ": " << describe(opaque);
-      EXPECT_LE(opaque.differing - opaque.band_differing, 4u) << name_of(l, c) << ": " << describe(opaque);  // measured: 2
+      EXPECT_EQ(opaque.differing, opaque.band_differing) << name_of(l, c) << ": " << describe(opaque);
       const auto translucent = compare(f, vismo::testing::test_scene(true, kWidth, kHeight));
-      EXPECT_LE(translucent.band_differing, translucent.band_pixels / 2) << name_of(l, c) << ": " << describe(translucent);
-      EXPECT_LE(translucent.differing - translucent.band_differing, (translucent.pixels - translucent.band_pixels) / 16)
-          << name_of(l, c) << ": " << describe(translucent);
+      EXPECT_LE(translucent.band_differing, translucent.band_pixels / 5) << name_of(l, c) << ": " << describe(translucent);
+      EXPECT_EQ(translucent.differing, translucent.band_differing) << name_of(l, c) << ": " << describe(translucent);
       std::printf("%s: opaque %s; translucent %s\n", name_of(l, c).c_str(), describe(opaque).c_str(),
                   describe(translucent).c_str());
     }

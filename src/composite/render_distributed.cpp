@@ -82,7 +82,7 @@ DistributedRenderResult render_distributed_in_bands(Communicator& comm, const de
   std::optional<detail::LayerFrame> frame;
   std::string error;
   try {
-    if (!blocks.empty()) frame.emplace(blocks, agreed.scene, &agreed.slice_domain, surveys);
+    if (!blocks.empty()) frame.emplace(blocks, agreed.scene, &agreed, surveys);
   } catch (...) {
     error = detail::what_of(std::current_exception());
   }
@@ -126,6 +126,13 @@ DistributedRenderResult render_distributed_surveyed(Communicator& comm, const st
                                                     const Scene& scene, const CompositeOptions& options,
                                                     detail::SurveyCache* surveys) {
   const detail::FrameClock::time_point start = detail::FrameClock::now();
+  std::unique_ptr<detail::SurveyCache> own_surveys;
+  try {
+    own_surveys = detail::frame_surveys(blocks, scene, surveys);
+  } catch (...) {
+    // (A block without the scene's field: agree_frame names it on every rank.)
+  }
+  if (own_surveys) surveys = own_surveys.get();
   const detail::AgreedFrame agreed = detail::agree_frame(comm, blocks, scene, options, surveys);
   detail::BandAssembly image;
   DistributedRenderResult result =

@@ -8,6 +8,7 @@
 #include "composite/wire.hpp"
 #include "frame/fingerprint.hpp"
 #include "frame/plan.hpp"
+#include "frame/survey.hpp"
 #include "thread_count.hpp"
 #include "vismo/error.hpp"
 
@@ -40,6 +41,7 @@ ByteBuffer summary_message(const Fingerprint& mine, const FrameSummary& summary,
   out.put<double>(summary.voxel_length);
   out.put<double>(summary.normal_turn);
   out.put<double>(summary.step_reach);
+  out.put<std::uint8_t>(summary.placed ? 1 : 0);
   out.put<std::uint8_t>(scene.output.empty() ? 0 : 1);
   return out.take();
 }
@@ -78,6 +80,7 @@ FrameSummary merge_summaries(Communicator& comm, const Fingerprint& mine, const 
     merged.voxel_length = std::max(merged.voxel_length, in.get<double>());
     merged.normal_turn = std::max(merged.normal_turn, in.get<double>());
     merged.step_reach = std::min(merged.step_reach, in.get<double>());
+    merged.placed = (in.get<std::uint8_t>() != 0) || merged.placed;
     const bool writes = in.get<std::uint8_t>() != 0;
     if (r == 0) agreed.root_writes = writes;
   }
@@ -86,6 +89,32 @@ FrameSummary merge_summaries(Communicator& comm, const Fingerprint& mine, const 
   require_disjoint_rank_blocks(merged.block_boxes, block_rank);
   agreed.slice_domain.boxes = merged.block_boxes;
   return merged;
+}
+
+// FramePlan::placed_correction_bound over every rank's blocks: each rank's
+// placed_blocks_second, gathered (an error on one rank thrown on every
+// rank) and merged.
+float agree_placed_correction_bound(Communicator& comm, const std::vector<FieldSet>& blocks, const Scene& scene,
+                                    SurveyCache* surveys) {
+  std::array<float, 3> mine{0.0f, 0.0f, 0.0f};
+  std::string error;
+  try {
+    const BackendOps* backend = find_backend(scene.options.backend);
+    const SurveyOptions options = frame_survey_options(scene, backend ? *backend : scalar_backend_ops(),
+                                                       resolve_thread_count(scene.options.threads), surveys);
+    mine = placed_blocks_second(select_fields(blocks, scene.isosurfaces.front().field, "scene.isosurfaces[0]"),
+                                scene, options);
+  } catch (...) {
+    error = what_of(std::current_exception());
+  }
+  ByteWriter out;
+  for (const float s : mine) out.put<float>(s);
+  std::array<float, 3> second{0.0f, 0.0f, 0.0f};
+  for (const ByteBuffer& message : agree_and_gather(comm, error, out.take())) {
+    ByteReader in(message, "render_distributed near-miss margin");
+    for (float& s : second) s = std::max(s, in.get<float>());
+  }
+  return placed_correction_bound(second);
 }
 
 }  // namespace
@@ -117,6 +146,8 @@ AgreedFrame agree_frame(Communicator& comm, const std::vector<FieldSet>& blocks,
   const FrameSummary merged = merge_summaries(comm, mine, messages, scene, agreed);
   if (merged.block_boxes.empty()) throw InvalidArgument("render_distributed: no rank has a block to render");
   agreed.scene = resolve_scene(scene, merged);
+  if (checks_placed_near_misses(agreed.scene) && merged.placed)
+    agreed.placed_correction_bound = agree_placed_correction_bound(comm, blocks, agreed.scene, surveys);
   return agreed;
 }
 

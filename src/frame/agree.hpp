@@ -31,6 +31,8 @@ struct AgreedFrame {
   std::optional<Box3> box;
   /// Rank 0's scene names an output.
   bool root_writes = false;
+  /// FramePlan::placed_correction_bound over every rank's blocks.
+  float placed_correction_bound = -1.0f;
   /// Seconds this rank spent on the automatic volume step's gradient.
   double volume_gradient_seconds = 0;
 };

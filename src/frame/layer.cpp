@@ -2,14 +2,15 @@
 #include "frame/layer.hpp"
 
 #include <algorithm>
+#include <variant>
 
 namespace vismo::detail {
 namespace {
 
 // The plan and survey, timed into `stats` (construction order of LayerFrame).
-FramePlan timed_plan(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+FramePlan timed_plan(const std::vector<FieldSet>& blocks, const Scene& scene, const AgreedFrame* agreed,
                      SurveyCache* surveys, RenderStats& stats) {
-  FramePlan plan = plan_frame(blocks, scene, domain, surveys);
+  FramePlan plan = plan_frame(blocks, scene, agreed, surveys);
   stats.stages.slices = plan.slice_range_seconds;
   stats.stages.volume_gradient = plan.volume_gradient_seconds;
   return plan;
@@ -35,11 +36,21 @@ float longest_volume_step(const FramePlan& plan, const SurveyedBlocks& survey) {
 
 }  // namespace
 
-LayerFrame::LayerFrame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+std::unique_ptr<SurveyCache> frame_surveys(const std::vector<FieldSet>& blocks, const Scene& scene,
+                                           SurveyCache* surveys) {
+  if (surveys != nullptr || !checks_placed_near_misses(scene)) return nullptr;
+  for (const AnyField& b : select_fields(blocks, scene.isosurfaces.front().field, "scene.isosurfaces[0]"))
+    if (std::visit([](const auto& v) { return v.placement().has_value(); }, b)) return std::make_unique<SurveyCache>();
+  return nullptr;
+}
+
+LayerFrame::LayerFrame(const std::vector<FieldSet>& blocks, const Scene& scene, const AgreedFrame* agreed,
                        SurveyCache* surveys)
     : blocks_(blocks),
-      plan_(timed_plan(blocks, scene, domain, surveys, stats_)),
-      survey_(timed_survey(plan_, surveys, stats_)),
+      own_surveys_(agreed ? nullptr : frame_surveys(blocks, scene, surveys)),
+      surveys_(own_surveys_ ? own_surveys_.get() : surveys),
+      plan_(timed_plan(blocks, scene, agreed, surveys_, stats_)),
+      survey_(timed_survey(plan_, surveys_, stats_)),
       march_(plan_, survey_) {}
 
 std::vector<FrameBand> LayerFrame::bands() const {
@@ -83,9 +94,9 @@ RenderStats LayerFrame::stats() const {
   return stats;
 }
 
-RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+RenderResult render_layer(const std::vector<FieldSet>& blocks, const Scene& scene, const AgreedFrame* agreed,
                           SurveyCache* surveys) {
-  LayerFrame frame(blocks, scene, domain, surveys);
+  LayerFrame frame(blocks, scene, agreed, surveys);
   BandAssembly image;
   for (const FrameBand& band : frame.bands()) image(band, frame.render_band(band));
   return {image.take(), frame.stats()};

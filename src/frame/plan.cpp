@@ -8,7 +8,9 @@
 #include <variant>
 
 #include "composite/box_overlap.hpp"
+#include "frame/agree.hpp"
 #include "frame/normal_turn.hpp"
+#include "frame/survey.hpp"
 #include "frame/survey_cache.hpp"
 #include "frame/validation.hpp"
 #include "frame/volume_step.hpp"
@@ -90,6 +92,11 @@ void summarize_volume(const std::vector<FieldSet>& blocks, const Scene& scene, i
 
 }  // namespace
 
+bool checks_placed_near_misses(const Scene& scene) {
+  return scene.options.hit_correction == HitCorrection::quadratic && !scene.isosurfaces.empty() &&
+         !needs_scene_marcher(scene);
+}
+
 FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads,
                               SurveyCache* surveys) {
   FrameSummary summary;
@@ -106,6 +113,9 @@ FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& 
   summary.slice_extrema = slice_field_extrema(scene, blocks, threads);
   summary.slice_range_seconds = seconds_since(t_ranges);
   if (chooses_volume_step(scene)) summarize_volume(blocks, scene, threads, surveys, summary);
+  if (checks_placed_near_misses(scene))
+    for (const AnyField& b : select_fields(blocks, iso_field, isosurface_key(0)))
+      summary.placed = summary.placed || std::visit([](const auto& v) { return v.placement().has_value(); }, b);
   return summary;
 }
 
@@ -135,7 +145,7 @@ Scene resolve_scene(const Scene& scene, const FrameSummary& summary) {
   return out;
 }
 
-FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const AgreedFrame* agreed,
                      SurveyCache* surveys) {
   FramePlan plan;
   plan.start = FrameClock::now();
@@ -151,7 +161,7 @@ FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, co
   plan.camera = *s.camera;
   const std::string iso_field = s.isosurfaces.empty() ? std::string() : s.isosurfaces.front().field;
   plan.blocks = select_fields(blocks, iso_field, isosurface_key(0));
-  plan.slice_domain = domain ? *domain : local_slice_domain(blocks);
+  plan.slice_domain = agreed ? agreed->slice_domain : local_slice_domain(blocks);
   plan.backend = find_backend(s.options.backend);
   require(plan.backend != nullptr, std::string("options.backend: '") + backend_name(s.options.backend) +
                                        "' is not compiled into this build");
@@ -160,6 +170,11 @@ FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, co
   plan.iso = make_iso_params(s, plan.camera);
   plan.marches = plan.iso.count > 0 || plan.mixed;
   plan.step = steps_by_volume_step(s) ? s.options.volume_step : s.options.step;
+  if (agreed)
+    plan.placed_correction_bound = agreed->placed_correction_bound;
+  else if (checks_placed_near_misses(s) && summary.placed)
+    plan.placed_correction_bound = placed_correction_bound(
+        placed_blocks_second(plan.blocks, s, frame_survey_options(s, *plan.backend, plan.threads, surveys)));
   return plan;
 }
 

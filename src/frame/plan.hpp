@@ -19,6 +19,7 @@
 namespace vismo::detail {
 
 class SurveyCache;
+struct AgreedFrame;
 
 using FrameClock = std::chrono::steady_clock;
 
@@ -57,6 +58,10 @@ struct FrameSummary {
   /// and whose seams are closed at steps of at most a voxel
   /// (docs/compositing.md): the automatic step stops there.
   double step_reach = std::numeric_limits<double>::infinity();
+  /// With near-miss checks of isosurfaces of one field
+  /// (checks_placed_near_misses): whether a block of their field has a
+  /// GridPlacement (their margin is then the frame's, placed_blocks_second).
+  bool placed = false;
 };
 
 /// The summary of these blocks, its automatic step's gradients taken from
@@ -94,14 +99,26 @@ struct FramePlan {
   float step = 1.0f;
   double slice_range_seconds = 0;
   double volume_gradient_seconds = 0;
+  /// The near-miss margin of blocks with a GridPlacement, which march the
+  /// global lattice (quadratic_correction_bound of placed_blocks_second
+  /// over every block of the frame, of every rank): one margin for every
+  /// block and the assembled grid alike. Negative: none is placed, or the
+  /// scene makes no such checks.
+  float placed_correction_bound = -1.0f;
 };
 
 /// The plan of this process's layer of `scene` over `blocks`: resolved
 /// from these blocks' summary (a scene the distributed renderer resolved
-/// from every rank's leaves nothing to resolve), in `domain` (null: these
-/// blocks'), with the gradients of `surveys` (null: made here). Throws
-/// InvalidArgument naming the key of the first value that cannot be drawn.
-FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const SliceDomain* domain,
+/// from every rank's leaves nothing to resolve), with the slices' domain
+/// and the placed blocks' margin of `agreed` (null: these blocks'), with
+/// the gradients of `surveys` (null: made here). Throws InvalidArgument
+/// naming the key of the first value that cannot be drawn.
+FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, const AgreedFrame* agreed,
                      SurveyCache* surveys);
+
+/// Whether the scene's near-miss checks over placed blocks take the
+/// frame's margin (FramePlan::placed_correction_bound): isosurfaces of one
+/// field alone (the isosurface marcher), with HitCorrection::quadratic.
+bool checks_placed_near_misses(const Scene& scene);
 
 }  // namespace vismo::detail

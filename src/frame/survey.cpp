@@ -71,15 +71,8 @@ SurveyedBlocks survey_blocks(const FramePlan& plan, SurveyCache* surveys) {
     // other blocks' instead of leaving cores idle. Fewer blocks share the
     // threads among a block's macro layers.
     const bool block_per_thread = plan.blocks.size() >= static_cast<std::size_t>(plan.threads);
-    SurveyOptions options;
-    options.block_size = scene.options.block_size;
-    options.adaptive_step =
-        scene.options.stepping == Stepping::adaptive && scene.options.refinement != HitRefinement::exact;
-    options.near_misses = scene.options.hit_correction == HitCorrection::quadratic;
-    options.threads = block_per_thread ? 1 : plan.threads;
-    options.survey_rows = plan.backend->survey_rows;
-    options.box_differences = plan.backend->box_differences;
-    options.surveys = surveys;
+    SurveyOptions options = frame_survey_options(scene, *plan.backend, block_per_thread ? 1 : plan.threads, surveys);
+    options.placed_correction_bound = plan.placed_correction_bound;
     const auto prepare = [&](std::size_t k) {
       out.blocks[k] =
           prepare_block(*out.scene_plan, field_sets[k], options, plan.camera, plan.backend->active_run_search);
@@ -93,6 +86,32 @@ SurveyedBlocks survey_blocks(const FramePlan& plan, SurveyCache* surveys) {
   for (const PreparedBlock& b : out.blocks) boxes.push_back(b.frame.bounds);
   out.order = visibility_order(boxes, plan.camera);
   return out;
+}
+
+SurveyOptions frame_survey_options(const Scene& scene, const BackendOps& backend, int threads, SurveyCache* surveys) {
+  SurveyOptions options;
+  options.block_size = scene.options.block_size;
+  options.adaptive_step =
+      scene.options.stepping == Stepping::adaptive && scene.options.refinement != HitRefinement::exact;
+  options.near_misses = scene.options.hit_correction == HitCorrection::quadratic;
+  options.threads = threads;
+  options.survey_rows = backend.survey_rows;
+  options.box_differences = backend.box_differences;
+  options.surveys = surveys;
+  return options;
+}
+
+std::array<float, 3> placed_blocks_second(const std::vector<AnyField>& blocks, const Scene& scene,
+                                          const SurveyOptions& options) {
+  float levels[kMaxIsosurfaces];
+  const int count = static_cast<int>(std::min<std::size_t>(scene.isosurfaces.size(), kMaxIsosurfaces));
+  for (int k = 0; k < count; ++k) levels[k] = static_cast<float>(scene.isosurfaces[static_cast<std::size_t>(k)].level);
+  std::array<float, 3> second{0.0f, 0.0f, 0.0f};
+  for (const AnyField& b : blocks) {
+    const std::array<float, 3> mine = placed_level_second(b, levels, count, options);
+    for (std::size_t a = 0; a < 3; ++a) second[a] = std::max(second[a], mine[a]);
+  }
+  return second;
 }
 
 }  // namespace vismo::detail

@@ -3,6 +3,7 @@
 // distances and column runs, and the visibility order of the blocks.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -55,5 +56,25 @@ struct SurveyedBlocks {
 /// backend's survey folds; with `surveys`, what the publish surveyed
 /// already is taken from there (the same tables and marks, bit for bit).
 SurveyedBlocks survey_blocks(const FramePlan& plan, SurveyCache* surveys = nullptr);
+
+/// The survey options of a frame of `scene` through `backend`'s folds on
+/// `threads` threads, with the publish's `surveys` (may be null).
+SurveyOptions frame_survey_options(const Scene& scene, const BackendOps& backend, int threads, SurveyCache* surveys);
+
+/// For a scene that checks_placed_near_misses: the largest second
+/// differences over `blocks` (its isosurfaces' field) of those with a
+/// GridPlacement, at the corners of the cells holding a level
+/// (placed_level_second), whose quadratic_correction_bound is
+/// FramePlan::placed_correction_bound. Each block is surveyed as
+/// survey_blocks surveys it: with options.surveys, once for both.
+std::array<float, 3> placed_blocks_second(const std::vector<AnyField>& blocks, const Scene& scene,
+                                          const SurveyOptions& options);
+
+/// quadratic_correction_bound of placed_blocks_second (over every rank's
+/// blocks): FramePlan::placed_correction_bound.
+inline float placed_correction_bound(const std::array<float, 3>& second) {
+  const float s[3] = {second[0], second[1], second[2]};
+  return quadratic_correction_bound(s);
+}
 
 }  // namespace vismo::detail
