@@ -38,7 +38,8 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   render.cpp
   slice_pass.cpp
   thread_count.cpp
-  transfer_function.cpp)
+  transfer_function.cpp
+  volume_cells.cpp)
 add_library(vismo::vismo ALIAS vismo)
 # The scalar backend's kernels: the sanitizer build leaves out use-after-scope here
 # (top-level CMakeLists.txt).

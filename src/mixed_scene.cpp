@@ -10,6 +10,7 @@
 #include "frame/placed_second.hpp"
 #include "frame/survey_cache.hpp"
 #include "require.hpp"
+#include "volume_cells.hpp"
 #include "vismo/error.hpp"
 #include "vismo/detail/float_bits.hpp"
 #include "vismo/detail/global_frame.hpp"
@@ -472,6 +473,12 @@ void mark_cells_within_margin(const BlockTable& table, const IsoParams& iso, flo
 
 }  // namespace
 
+int survey_edge(int block_size, const Dims3& nodes) {
+  constexpr int kAutomaticEdge = 4;
+  if (block_size == kAutomaticBlockSize) return kAutomaticEdge;
+  return block_size > 0 ? block_size : static_cast<int>(std::max({nodes.x, nodes.y, nodes.z}));
+}
+
 SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const SurveyOptions& options) {
   const SceneParams& p = plan.params;
   std::vector<AnyField> fields;
@@ -503,7 +510,7 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
       [&](const auto& first) {
         using T = typename std::decay_t<decltype(first)>::value_type;
         const Dims3 n = first.dims();
-        const int edge = options.block_size > 0 ? options.block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
+        const int edge = survey_edge(options.block_size, n);
         SceneGrids<T> grids;
         grids.count = static_cast<int>(fields.size());
         for (std::size_t k = 0; k < fields.size(); ++k) {
@@ -533,6 +540,15 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
         if (levels_alone && first.placement())
           enter_global_frame(first, p.iso.refinement != kExactRefinement ? GlobalMarch::hits_by_point : GlobalMarch::cell_walk,
                              b.frame, grids.field[0]);
+        // A volume alone may take coarser macro cells (volume_table).
+        if (p.has_volume && fields.size() == 1 && p.iso.count == 0 && p.slice_count == 0 &&
+            takes_coarse_volume_cells(options.coarse_volume_extinction, first.spacing())) {
+          std::shared_ptr<const BlockTable> table = volume_table(tables[0], first.dims(), plan.visible_values);
+          if (table != tables[0]) {
+            tables[0] = table;
+            b.active_cells = std::make_shared<const CellMarks>(table->size(), std::uint8_t{0});
+          }
+        }
         if (p.has_volume) mark_visible_cells(*tables[static_cast<std::size_t>(p.volume_field)], plan.visible_values, *own_marks);
         // Mixed scenes of disjoint blocks segment by segment (blocks that
         // share their faces tile the domain with their boxes, and keep no
@@ -609,7 +625,7 @@ std::array<float, 3> placed_level_second(const AnyField& field, const float* lev
       [&](const auto& view) {
         if (!view.placement()) return std::array<float, 3>{0.0f, 0.0f, 0.0f};
         const Dims3 n = view.dims();
-        const int edge = options.block_size > 0 ? options.block_size : static_cast<int>(std::max({n.x, n.y, n.z}));
+        const int edge = survey_edge(options.block_size, n);
         // The bounds survey_block reads for such a block: first differences, no second ones.
         float differences[3] = {};
         const FieldSurvey s = survey_levels(view, edge, levels, count, differences, nullptr, options);

@@ -78,7 +78,7 @@ using AnySceneGrids = std::variant<SceneGrids<float>, SceneGrids<double>>;
 
 /// What a block survey reads beyond the macro cells' ranges and marks.
 struct SurveyOptions {
-  int block_size = 4;          ///< macro cell edge in cells (0: the whole block)
+  int block_size = kAutomaticBlockSize;  ///< RenderOptions::block_size (0: the whole block)
   bool adaptive_step = false;  ///< the fields' neighbour differences (adaptive stepping)
   /// Second differences of the isosurfaces' fields: the near-miss margins
   /// (ActiveGrid::correction_bound, or SceneParams::near_margin in a mixed scene).
@@ -87,6 +87,12 @@ struct SurveyOptions {
   /// (FramePlan::placed_correction_bound; negative: none), which such
   /// blocks of isosurfaces of one field take instead of their own bound.
   float placed_correction_bound = -1.0f;
+  /// A volume alone may take coarser macro cells than block_size's 4
+  /// (volume_table) with RenderOptions::block_size automatic, at a volume
+  /// step of at least two voxels, where its transfer function's largest
+  /// extinction (this, per world length; negative: not such a scene) takes
+  /// at most kMostCoarseCellDepth of optical depth across a voxel.
+  double coarse_volume_extinction = -1.0;
   int threads = 1;
   /// The backend's survey folds (BackendOps::survey_rows, box_differences).
   SurveyRowsFloat survey_rows = nullptr;
@@ -95,6 +101,11 @@ struct SurveyOptions {
   /// hold each field's survey for these levels once made.
   SurveyCache* surveys = nullptr;
 };
+
+/// The macro cells' edge a survey of a block of `nodes` takes for
+/// RenderOptions::block_size `block_size`: the whole block for 0, 4 for
+/// kAutomaticBlockSize (which a volume alone may coarsen, volume_table).
+int survey_edge(int block_size, const Dims3& nodes);
 
 /// One block as surveyed: its fields, block table, active macro cells and
 /// the SceneParams with its slice planes in the block's index space and,

@@ -93,6 +93,7 @@ target_include_directories(test_survey_cache PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(test_band_pipeline PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(test_automatic_step_rule PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(test_decomposition PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(test_volume PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 file(GLOB VISMO_TEST_SUBDIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${VISMO_TEST_SUBDIRS})

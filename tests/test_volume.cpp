@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "vismo/detail/block_table.hpp"
 #include "vismo/detail/ray_queue.hpp"
+#include "volume_cells.hpp"
 #include "vismo/render.hpp"
 
 namespace {
@@ -641,6 +643,61 @@ TEST(MixedScene, ErrorsNameTheKey) {
   scene.isosurfaces.pop_back();
   scene.isosurfaces.back().field = "nope";
   EXPECT_NE(message(scene).find("no field 'nope'"), std::string::npos) << message(scene);
+}
+
+// A coarser table made from the 4-cell survey holds what a survey at its
+// edge makes, bit for bit, on grids whose node counts leave partial macro
+// cells at every edge.
+TEST(VolumeMacroCells, CoarserTablesAreTheSurveysAtTheirEdge) {
+  const vismo::Dims3 n{37, 29, 23};
+  std::vector<float> v(static_cast<std::size_t>(n.x * n.y * n.z));
+  for (std::size_t k = 0; k < v.size(); ++k) v[k] = static_cast<float>(std::sin(0.37 * static_cast<double>(k)));
+  const vismo::FieldView<float> view(v.data(), n);
+  const vismo::detail::BlockTable fine = vismo::detail::build_block_table(view, 4);
+  vismo::detail::BlockTable coarse = fine;
+  for (const int edge : {8, 16}) {
+    coarse = vismo::detail::coarser_table(coarse, 2);
+    const vismo::detail::BlockTable surveyed = vismo::detail::build_block_table(view, edge);
+    ASSERT_EQ(coarse.block_size, edge);
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(coarse.cells[a], surveyed.cells[a]) << "edge " << edge << " axis " << a;
+    ASSERT_EQ(coarse.size(), surveyed.size());
+    EXPECT_EQ(std::memcmp(coarse.min.data(), surveyed.min.data(), coarse.size() * sizeof(float)), 0) << edge;
+    EXPECT_EQ(std::memcmp(coarse.max.data(), surveyed.max.data(), coarse.size() * sizeof(float)), 0) << edge;
+  }
+}
+
+// RenderOptions::block_size automatic: a volume alone whose visible values
+// fill a thick shell takes coarser macro cells at a step of two voxels or
+// more, drawing what that block size drawn explicitly draws, bit for bit;
+// a thin shell (coarser cells would march many more), a short step and an
+// isosurface keep 4.
+TEST(VolumeMacroCells, AutomaticSizeCoarsensThickVolumesAtLongSteps) {
+  const Blocks blocks = make_blocks(65, 2, {{"f", sphere_field}});
+  for (vismo::Backend backend : vismo::available_backends()) {
+    SCOPED_TRACE(vismo::backend_name(backend));
+    vismo::Scene thick = volume_scene(constant_extinction(0.5, 1.5, 2.0, {0.9f, 0.6f, 0.3f}), backend);
+    thick.volume->field = "f";
+    thick.options.volume_step = 3.0f;
+    const vismo::RenderResult automatic = vismo::render_blocks(blocks.sets, thick);
+    EXPECT_GT(automatic.stats.block_size, 4);
+    vismo::Scene explicit_size = thick;
+    explicit_size.options.block_size = automatic.stats.block_size;
+    const vismo::RenderResult same = vismo::render_blocks(blocks.sets, explicit_size);
+    EXPECT_EQ(same.stats.block_size, automatic.stats.block_size);
+    EXPECT_EQ(same.stats.samples, automatic.stats.samples);
+    EXPECT_EQ(std::memcmp(same.image.rgba(), automatic.image.rgba(), 4 * same.image.pixel_count() * sizeof(float)), 0);
+    vismo::Scene short_step = thick;
+    short_step.options.volume_step = 1.5f;
+    EXPECT_EQ(vismo::render_blocks(blocks.sets, short_step).stats.block_size, 4);
+    vismo::Scene thin = volume_scene(constant_extinction(0.99, 1.01, 50.0, {0.9f, 0.6f, 0.3f}), backend);
+    thin.volume->field = "f";
+    thin.options.volume_step = 3.0f;
+    EXPECT_EQ(vismo::render_blocks(blocks.sets, thin).stats.block_size, 4);
+    vismo::Scene iso = mixed_scene(backend);
+    iso.volume.reset();
+    iso.slices.clear();
+    EXPECT_EQ(vismo::render_blocks(blocks.sets, iso).stats.block_size, 4);
+  }
 }
 
 }  // namespace

@@ -66,7 +66,9 @@ Rendering:
                   near their isosurfaces and slices; where only the volume can change
                   the image they step by up to this (--json: volume_march_step)
   --refine N      hit refinement iterations (default 3)
-  --block N       block-skipping macro cell edge in cells, 0 = no skipping (default 4)
+  --block N       block-skipping macro cell edge in cells, 0 = no skipping, or auto
+                  (default: 4, a volume alone at a step of 2 or more up to 16;
+                  --json block_size says what the frame took)
   --refinement M  hit refinement: linear | illinois | bisection | exact (default
                   illinois; exact solves the interpolant's cubic per cell, ignoring --step)
   --hit-correction M  none | quadratic (default quadratic): moves each first hit one
@@ -252,6 +254,11 @@ const char* arithmetic_name(vismo::HitArithmetic a) {
   return a == vismo::HitArithmetic::float64 ? "double" : "float";
 }
 
+// --block as given, or with auto the macro cells' edge the frame took.
+int block_size_used(const Options& o, const vismo::RenderStats& st) {
+  return o.render.block_size == vismo::kAutomaticBlockSize ? st.block_size : o.render.block_size;
+}
+
 vismo::NormalMode parse_normals(std::string_view v) {
   if (v == "central") return vismo::NormalMode::central;
   if (v == "forward") return vismo::NormalMode::forward;
@@ -308,7 +315,8 @@ Options parse(int argc, char** argv) {
     else if (flag == "--stepping") o.render.stepping = parse_stepping(value);
     else if (flag == "--volume-integration") o.render.volume_integration = parse_volume_integration(value);
     else if (flag == "--refine") o.render.refine_iterations = parse_number<int>(flag, value);
-    else if (flag == "--block") o.render.block_size = parse_number<int>(flag, value);
+    else if (flag == "--block")
+      o.render.block_size = value == "auto" ? vismo::kAutomaticBlockSize : parse_number<int>(flag, value);
     else if (flag == "--refinement") o.render.refinement = parse_refinement(value);
     else if (flag == "--normals") o.render.normals = parse_normals(value);
     else if (flag == "--arithmetic")
@@ -424,7 +432,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << json_string(o.render.stepping == vismo::Stepping::adaptive ? "adaptive" : "fixed")
     << ", \"hit_correction\": "
     << json_string(o.render.hit_correction == vismo::HitCorrection::quadratic ? "quadratic" : "none")
-    << ", \"refine\": " << o.render.refine_iterations << ", \"block_size\": " << o.render.block_size
+    << ", \"refine\": " << o.render.refine_iterations << ", \"block_size\": " << block_size_used(o, st)
     << ", \"arithmetic\": " << json_string(arithmetic_name(o.render.hit_arithmetic))
     << ", \"blocks\": " << st.blocks << ", \"pixels\": " << st.pixels
     << ", \"rays_queued\": " << st.rays_queued << ", \"batch_steps\": " << st.batch_steps
@@ -476,7 +484,7 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
       "backend %s (SIMD target %s), %d thread(s), batch %d, step %g voxels (volume %g), refine %d, block %d, "
       "arithmetic %s\n",
       st.backend.c_str(), st.simd_target.c_str(), st.threads, st.batch_size, o.render.step, o.render.volume_step,
-      o.render.refine_iterations, o.render.block_size, arithmetic_name(o.render.hit_arithmetic));
+      o.render.refine_iterations, block_size_used(o, st), arithmetic_name(o.render.hit_arithmetic));
   if (st.ranks > 1) std::printf("%d MPI ranks (%d blocks), compositing %s\n", st.ranks, st.blocks, o.composite_used.c_str());
   if (o.scene != "isosurface")
     std::printf("scene %s: extinction bump at %g, width %g, peak %g per unit length%s\n", o.scene.c_str(),

@@ -186,6 +186,12 @@ enum class VolumeIntegration {
 /// (docs/accuracy.md, "The automatic step").
 inline constexpr float kAutomaticVolumeStep = 0.0f;
 
+/// RenderOptions::block_size's value for macro cells chosen per block: 4
+/// cells, and for a translucent volume alone at a step of at least two
+/// voxels up to 16 where that marches few more cells (docs/performance.md,
+/// "The macro cells of a volume").
+inline constexpr int kAutomaticBlockSize = -1;
+
 /// Speed/accuracy knobs of the ray caster; each is measured in docs/accuracy.md.
 struct RenderOptions {
   /// Distance between samples along a ray, in voxels (index-space units).
@@ -222,11 +228,17 @@ struct RenderOptions {
   NormalMode normals = NormalMode::central;
   HitArithmetic hit_arithmetic = HitArithmetic::float32;
   /// Edge of the macro cells, in grid cells, whose value ranges decide where
-  /// rays march (block skipping); 0 turns skipping off. [0, 1024]. 4 by
-  /// measurement (docs/performance.md): against 8 it saves most
-  /// where many small features leave gaps, and costs a few percent where
-  /// one or two big ones fill the view.
-  int block_size = 4;
+  /// rays march (block skipping); 0 turns skipping off. [0, 1024], or
+  /// kAutomaticBlockSize (the default): 4 by measurement (docs/performance.md;
+  /// against 8 it saves most where many small features leave gaps, and
+  /// costs a few percent where one or two big ones fill the view), and for
+  /// a volume alone at a volume step of two voxels or more whose densest
+  /// value takes at most 0.1 of optical depth across a voxel, the coarsest
+  /// of 4, 8 and 16 whose visible macro cells hold at most 1.3 times the
+  /// grid cells of 4's (long translucent runs at long steps spend more on
+  /// walking between macro cells than on the samples in the extra cells).
+  /// RenderStats::block_size says what a frame took.
+  int block_size = kAutomaticBlockSize;
   /// A ray stops once its accumulated opacity reaches this. (0, 1].
   float opaque_threshold = 0.998f;
   /// Rays per batch (the paper's vector length). 0 lets the backend choose

@@ -54,6 +54,10 @@ struct RenderStats {
   /// (chosen by the frame when automatic) taken where only the volume can
   /// change the image, at least `step` (0 without a volume).
   float volume_step = 0;
+  /// The macro cells' edge the blocks were surveyed with, in grid cells
+  /// (RenderOptions::block_size, chosen per block when automatic): the
+  /// largest of any block (and rank); 0 when nothing marches.
+  int block_size = 0;
   /// Worker threads the render ran on (the most of any rank when distributed).
   int threads = 0;
   /// Worker threads each rank's render ran on, by rank (one entry for one

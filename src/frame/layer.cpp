@@ -84,6 +84,7 @@ RenderStats LayerFrame::stats() const {
   stats.batch_size = plan_.batch_size;
   stats.step = static_cast<float>(plan_.step);
   stats.volume_step = longest_volume_step(plan_, survey_);
+  for (const PreparedBlock& b : survey_.blocks) stats.block_size = std::max(stats.block_size, b.table().block_size);
   stats.threads = plan_.threads;
   stats.threads_per_rank = {plan_.threads};
   stats.ranks = 1;

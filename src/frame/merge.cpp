@@ -15,7 +15,7 @@ struct WireStats {
   double block_survey, ray_queue, ray_casting, compaction, slices, volume_gradient;
   std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels;
   WalkCounters walk;
-  std::int32_t blocks, threads, batch_size;
+  std::int32_t blocks, threads, batch_size, block_size;
   float step, volume_step;
 };
 
@@ -36,6 +36,7 @@ ByteBuffer stats_message(const RenderStats& ls, std::size_t blocks) {
                        static_cast<std::int32_t>(blocks),
                        ls.threads,
                        ls.batch_size,
+                       ls.block_size,
                        ls.step,
                        ls.volume_step};
   ByteWriter out;
@@ -64,6 +65,7 @@ void add_rank(const WireStats& s, const std::string& backend, const std::string&
   stats.threads = std::max(stats.threads, s.threads);
   stats.step = std::max(stats.step, s.step);
   stats.volume_step = std::max(stats.volume_step, s.volume_step);
+  stats.block_size = std::max(stats.block_size, s.block_size);
   stats.threads_per_rank.push_back(s.threads);
   if (s.blocks > 0 && stats.backend.empty()) {
     stats.backend = backend;

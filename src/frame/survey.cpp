@@ -98,6 +98,12 @@ SurveyOptions frame_survey_options(const Scene& scene, const BackendOps& backend
   options.survey_rows = backend.survey_rows;
   options.box_differences = backend.box_differences;
   options.surveys = surveys;
+  if (scene.options.block_size == kAutomaticBlockSize && steps_by_volume_step(scene) &&
+      scene.options.volume_step >= 2.0f) {
+    double extinction = 0.0;
+    for (const ExtinctionStop& stop : scene.volume->transfer.extinction) extinction = std::max(extinction, stop.extinction);
+    options.coarse_volume_extinction = extinction / scene.volume->transfer.unit_distance;
+  }
   return options;
 }
 

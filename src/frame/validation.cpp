@@ -51,7 +51,8 @@ void validate_scene(const Scene& scene) {
   require(o.refine_iterations >= 0 && o.refine_iterations <= 16, "options.refine_iterations must lie in [0, 16]");
   require(std::isfinite(o.opaque_threshold) && o.opaque_threshold > 0.0f && o.opaque_threshold <= 1.0f, "options.opaque_threshold must lie in (0, 1]");
   require(o.threads >= 0 && o.threads <= 4096, "options.threads must lie in [0, 4096]");
-  require(o.block_size >= 0 && o.block_size <= 1024, "options.block_size must lie in [0, 1024] cells");
+  require(o.block_size == kAutomaticBlockSize || (o.block_size >= 0 && o.block_size <= 1024),
+          "options.block_size must lie in [0, 1024] cells, or be kAutomaticBlockSize (-1)");
   require(o.band_rows >= 0 && o.band_rows <= 65536, "options.band_rows must lie in [0, 65536] rows");
   // Colours and lighting multiply each other and sums of samples: bounded
   // far below float's maximum so no product or sum can overflow.

@@ -218,7 +218,9 @@ struct Builder {
     o.normals = normals == "forward" ? NormalMode::forward : normals == "none" ? NormalMode::none : NormalMode::central;
     o.hit_arithmetic =
         get<std::string>(n, "hit_arithmetic", "float32") == "float64" ? HitArithmetic::float64 : HitArithmetic::float32;
-    o.block_size = get<int>(n, "block_size", o.block_size);
+    o.block_size = n["block_size"] && n["block_size"].IsScalar() && n["block_size"].Scalar() == "auto"
+                       ? kAutomaticBlockSize
+                       : get<int>(n, "block_size", o.block_size);
     o.opaque_threshold = get<float>(n, "opaque_threshold", o.opaque_threshold);
     o.batch_size = get<int>(n, "batch_size", o.batch_size);
     o.threads = get<int>(n, "threads", o.threads);

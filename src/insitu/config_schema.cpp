@@ -137,7 +137,7 @@ SchemaNode render_options() {
               {"hit_correction", choice({"none", "quadratic"})},
               {"normals", choice({"central", "forward", "none"})},
               {"hit_arithmetic", choice({"float32", "float64"})},
-              {"block_size", integer(0, 1024)},
+              {"block_size", or_words(integer(0, 1024), {"auto"})},
               {"opaque_threshold", number(0, 1, true, false)},
               {"batch_size", integer(0, 4096)},
               {"threads", integer(0, 1024)},

@@ -68,7 +68,7 @@ struct Checker {
   }
 
   void whole_number(const YAML::Node& node, const SchemaNode& s, const std::string& path) const {
-    const double v = finite_number(node, path, "a whole number");
+    const double v = finite_number(node, path, s.choices.empty() ? "a whole number" : "a whole number or a listed word");
     if (v != std::floor(v)) fail(node, path, "expected a whole number, got " + node.Scalar());
     in_range(node, s, path, v);
   }
@@ -122,7 +122,11 @@ struct Checker {
         if (node.IsScalar() && std::find(s.choices.begin(), s.choices.end(), node.Scalar()) != s.choices.end()) return;
         in_range(node, s, path, finite_number(node, path, s.choices.empty() ? "a number" : "a number or a listed word"));
         return;
-      case Kind::integer: whole_number(node, s, path); return;
+      case Kind::integer:
+        // A whole number that also takes words (block_size: auto).
+        if (node.IsScalar() && std::find(s.choices.begin(), s.choices.end(), node.Scalar()) != s.choices.end()) return;
+        whole_number(node, s, path);
+        return;
       case Kind::boolean: {
         bool value = false;
         if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value))

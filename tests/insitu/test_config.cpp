@@ -177,6 +177,21 @@ TEST(ConfigParse, VolumeStepTakesANumberOrAuto) {
   EXPECT_NE(std::string(zero.what()).find("volume_step"), std::string::npos) << zero.what();
 }
 
+TEST(ConfigParse, BlockSizeTakesAWholeNumberOrAuto) {
+  const std::string head = "scenes:\n  - name: a\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [0, 0, 5]}]\n";
+  const auto block_size = [&](const std::string& value) {
+    return vismo::detail::parse_config(head + "    options: {block_size: " + value + "}\n", "x").scenes.at(0).scene.options.block_size;
+  };
+  EXPECT_EQ(block_size("auto"), vismo::kAutomaticBlockSize);
+  EXPECT_EQ(block_size("8"), 8);
+  EXPECT_EQ(block_size("0"), 0);
+  EXPECT_EQ(vismo::detail::parse_config(head, "x").scenes.at(0).scene.options.block_size, vismo::kAutomaticBlockSize);
+  for (const char* bad : {"automatic", "-1", "1025", "2.5"}) {
+    const vismo::ConfigError e = parse_error(head + "    options: {block_size: " + bad + "}\n");
+    EXPECT_NE(std::string(e.what()).find("block_size"), std::string::npos) << bad << ": " << e.what();
+  }
+}
+
 // Orbit eyes against their closed form: centre + distance * (cos el (cos az e1
 // + sin az e2) + sin el axis), e1 the axis after `axis`, e2 = axis x e1.
 TEST(Views, OrbitEyesLieWhereAzimuthElevationAndDistanceSay) {
