@@ -114,7 +114,7 @@ void run_sweep(const std::vector<AnyField>& blocks, const Scene& scene, const Pa
     std::printf("| %s | %s | %g | %s %d | %s | %d | %.4f | %.4f | %.4f | %.4f | %.3f | %.4f | %.4f | %.2f |\n",
                 setting.knob.c_str(), setting.value.c_str(), o.step, refinement_name(o.refinement),
                 o.refinement == HitRefinement::linear ? 0 : o.refine_iterations, normals_name(o.normals),
-                last.stats.block_size, rows.back().seconds, 100.0 * acc.coverage_mismatch, acc.depth_rms_h, acc.depth_p99_h,
+                o.block_size == kAutomaticBlockSize ? last.stats.block_size : o.block_size, rows.back().seconds, 100.0 * acc.coverage_mismatch, acc.depth_rms_h, acc.depth_p99_h,
                 acc.depth_max_h, acc.normal_rms_deg, acc.normal_p99_deg, acc.psnr_db);
     std::fflush(stdout);
   }
