@@ -391,13 +391,6 @@ int levels_of_field(const SceneParams& p, int k, float (&levels)[kMaxIsosurfaces
   return count;
 }
 
-// Whether values [lo, hi] meet one the transfer function makes visible.
-bool meets_visible(const std::vector<std::pair<float, float>>& visible_values, float lo, float hi) {
-  for (const auto& [from, to] : visible_values)
-    if (from <= hi && to >= lo) return true;
-  return false;
-}
-
 // Marks the macro cells of the volume's table whose range meets a value
 // the transfer function makes visible.
 void mark_visible_cells(const BlockTable& volume, const std::vector<std::pair<float, float>>& visible_values,

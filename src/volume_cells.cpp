@@ -5,15 +5,6 @@
 #include <limits>
 
 namespace vismo::detail {
-namespace {
-
-bool meets(const std::vector<std::pair<float, float>>& visible, float lo, float hi) {
-  for (const auto& [from, to] : visible)
-    if (from <= hi && to >= lo) return true;
-  return false;
-}
-
-}  // namespace
 
 BlockTable coarser_table(const BlockTable& fine, int factor) {
   BlockTable coarse;
@@ -44,7 +35,7 @@ std::int64_t visible_cell_count(const BlockTable& table, const Dims3& nodes,
     for (int b = 0; b < table.cells[1]; ++b)
       for (int a = 0; a < table.cells[0]; ++a) {
         const std::size_t m = table.index(a, b, c);
-        if (meets(visible, table.min[m], table.max[m])) cells += span(0, a) * span(1, b) * span(2, c);
+        if (meets_visible(visible, table.min[m], table.max[m])) cells += span(0, a) * span(1, b) * span(2, c);
       }
   return cells;
 }
@@ -52,14 +43,12 @@ std::int64_t visible_cell_count(const BlockTable& table, const Dims3& nodes,
 std::shared_ptr<const BlockTable> volume_table(std::shared_ptr<const BlockTable> fine, const Dims3& nodes,
                                                const std::vector<std::pair<float, float>>& visible) {
   const std::int64_t base = visible_cell_count(*fine, nodes, visible);
-  std::shared_ptr<const BlockTable> chosen = fine;
-  BlockTable coarse = *fine;
+  std::shared_ptr<const BlockTable> chosen = std::move(fine);
   for (int coarsenings = 0; coarsenings < 2; ++coarsenings) {  // to 8, then 16
-    BlockTable next = coarser_table(coarse, 2);
+    BlockTable next = coarser_table(*chosen, 2);
     const std::int64_t cells = visible_cell_count(next, nodes, visible);
     if (static_cast<double>(cells) > kVolumeCellGrowth * static_cast<double>(base)) break;
-    coarse = std::move(next);
-    chosen = std::make_shared<const BlockTable>(coarse);
+    chosen = std::make_shared<const BlockTable>(std::move(next));
   }
   return chosen;
 }

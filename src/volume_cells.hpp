@@ -30,6 +30,14 @@ inline bool takes_coarse_volume_cells(double extinction, const Vec3d& spacing) {
   return extinction >= 0.0 && extinction * voxel <= kMostCoarseCellDepth;
 }
 
+/// Whether values [lo, hi] meet one of the `visible` intervals (the values
+/// the transfer function makes visible).
+inline bool meets_visible(const std::vector<std::pair<float, float>>& visible, float lo, float hi) {
+  for (const auto& [from, to] : visible)
+    if (from <= hi && to >= lo) return true;
+  return false;
+}
+
 /// `fine`'s table with macro cells `factor` times as long along each axis:
 /// each takes the ranges of the fine cells it covers, so it holds what a
 /// survey at that edge makes, bit for bit (neighbouring macro cells share

@@ -2,7 +2,6 @@
 #include "frame/layer.hpp"
 
 #include <algorithm>
-#include <variant>
 
 namespace vismo::detail {
 namespace {
@@ -38,10 +37,9 @@ float longest_volume_step(const FramePlan& plan, const SurveyedBlocks& survey) {
 
 std::unique_ptr<SurveyCache> frame_surveys(const std::vector<FieldSet>& blocks, const Scene& scene,
                                            SurveyCache* surveys) {
-  if (surveys != nullptr || !checks_placed_near_misses(scene)) return nullptr;
-  for (const AnyField& b : select_fields(blocks, scene.isosurfaces.front().field, "scene.isosurfaces[0]"))
-    if (std::visit([](const auto& v) { return v.placement().has_value(); }, b)) return std::make_unique<SurveyCache>();
-  return nullptr;
+  if (surveys != nullptr || !checks_placed_near_misses(scene) || !isosurface_field_placed(blocks, scene))
+    return nullptr;
+  return std::make_unique<SurveyCache>();
 }
 
 LayerFrame::LayerFrame(const std::vector<FieldSet>& blocks, const Scene& scene, const AgreedFrame* agreed,

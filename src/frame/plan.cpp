@@ -97,6 +97,12 @@ bool checks_placed_near_misses(const Scene& scene) {
          !needs_scene_marcher(scene);
 }
 
+bool isosurface_field_placed(const std::vector<FieldSet>& blocks, const Scene& scene) {
+  for (const AnyField& b : select_fields(blocks, scene.isosurfaces.front().field, isosurface_key(0)))
+    if (std::visit([](const auto& v) { return v.placement().has_value(); }, b)) return true;
+  return false;
+}
+
 FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& scene, int threads,
                               SurveyCache* surveys) {
   FrameSummary summary;
@@ -113,9 +119,7 @@ FrameSummary summarize_blocks(const std::vector<FieldSet>& blocks, const Scene& 
   summary.slice_extrema = slice_field_extrema(scene, blocks, threads);
   summary.slice_range_seconds = seconds_since(t_ranges);
   if (chooses_volume_step(scene)) summarize_volume(blocks, scene, threads, surveys, summary);
-  if (checks_placed_near_misses(scene))
-    for (const AnyField& b : select_fields(blocks, iso_field, isosurface_key(0)))
-      summary.placed = summary.placed || std::visit([](const auto& v) { return v.placement().has_value(); }, b);
+  summary.placed = checks_placed_near_misses(scene) && isosurface_field_placed(blocks, scene);
   return summary;
 }
 

@@ -121,4 +121,8 @@ FramePlan plan_frame(const std::vector<FieldSet>& blocks, const Scene& scene, co
 /// field alone (the isosurface marcher), with HitCorrection::quadratic.
 bool checks_placed_near_misses(const Scene& scene);
 
+/// Whether a block of the scene's isosurfaces' field has a GridPlacement.
+/// Throws InvalidArgument naming the key if a block lacks the field.
+bool isosurface_field_placed(const std::vector<FieldSet>& blocks, const Scene& scene);
+
 }  // namespace vismo::detail
