@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vismo/detail/marcher.hpp"
+#include "vismo/composite.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -150,6 +151,25 @@ TEST_F(RenderErrors, NonFiniteIsosurfaceLevelThrowsNamingItsIndex) {
     scene_.isosurfaces = {vismo::Isosurface{0.3}, vismo::Isosurface{level}};
     expect_error<vismo::InvalidArgument>([&] { render(); }, "scene.isosurfaces[1].level");
   }
+}
+
+// Placed blocks of isosurfaces take one near-miss margin per frame, which
+// the distributed renderer agrees over the ranks before any rank validates
+// its frame: a level beyond float is refused there too, on every rank, and
+// never converted (an overflow would trap).
+TEST_F(RenderErrors, LevelBeyondFloatOfPlacedBlocksThrowsBeforeTheMarginIsAgreed) {
+  vismo::FieldLayout layout;
+  layout.placement = vismo::GridPlacement{{0, 0, 0}, {kN, kN, kN}, {false, false, false}, vismo::Ownership::disjoint};
+  const vismo::FieldView<float> placed(values_.data(), {kN, kN, kN}, {0, 0, 0}, {0.125, 0.125, 0.125}, layout,
+                                       "sphere");
+  scene_.isosurfaces = {vismo::Isosurface{0.3}, vismo::Isosurface{1e39}};
+  vismo::SerialCommunicator one;
+  // (Errors agreed over the ranks come as a CollectiveError naming the rank.)
+  expect_error<vismo::CollectiveError>(
+      [&] { vismo::render_distributed(one, std::vector<vismo::AnyField>{placed}, scene_, vismo::CompositeOptions{}); },
+      "rank 0 of 1: scene.isosurfaces[1].level");
+  expect_error<vismo::InvalidArgument>([&] { vismo::render_blocks({vismo::AnyField{placed}}, scene_); },
+                                       "scene.isosurfaces[1].level");
 }
 
 TEST_F(RenderErrors, OpacityOrColourOutOfRangeThrows) {

@@ -9,6 +9,7 @@
 #include "frame/fingerprint.hpp"
 #include "frame/plan.hpp"
 #include "frame/survey.hpp"
+#include "frame/validation.hpp"
 #include "thread_count.hpp"
 #include "vismo/error.hpp"
 
@@ -93,12 +94,14 @@ FrameSummary merge_summaries(Communicator& comm, const Fingerprint& mine, const 
 
 // FramePlan::placed_correction_bound over every rank's blocks: each rank's
 // placed_blocks_second, gathered (an error on one rank thrown on every
-// rank) and merged.
+// rank) and merged. The frame is validated first, as plan_frame does
+// before it reads the levels (a level beyond float would overflow).
 float agree_placed_correction_bound(Communicator& comm, const std::vector<FieldSet>& blocks, const Scene& scene,
                                     SurveyCache* surveys) {
   std::array<float, 3> mine{0.0f, 0.0f, 0.0f};
   std::string error;
   try {
+    validate_frame(scene, blocks);
     const BackendOps* backend = find_backend(scene.options.backend);
     const SurveyOptions options = frame_survey_options(scene, backend ? *backend : scalar_backend_ops(),
                                                        resolve_thread_count(scene.options.threads), surveys);
