@@ -17,6 +17,9 @@ add_library(vismo ${VISMO_LIBRARY_TYPE}
   frame/band_pipeline.cpp
   frame/composite.cpp
   frame/fingerprint.cpp
+  frame/ghost_copy.cpp
+  frame/ghost_exchange.cpp
+  frame/ghost_layers.cpp
   frame/layer.cpp
   frame/mark_traversal.cpp
   frame/march.cpp

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "frame/composite.hpp"
+#include "frame/ghost_layers.hpp"
 #include "frame/layer.hpp"
 #include "frame/output.hpp"
 #include "frame/plan.hpp"
@@ -61,7 +62,12 @@ namespace {
 // render_local's layer; with `surveys` null each frame surveys its blocks itself.
 RenderResult render_local_surveyed(const std::vector<FieldSet>& field_sets, const Scene& scene,
                                    SurveyCache* surveys) {
-  return with_memory_errors_named("render_local", [&] { return render_layer(field_sets, scene, nullptr, surveys); });
+  return with_memory_errors_named("render_local", [&] {
+    const CompletedBlocks completed = complete_ghost_layers(field_sets, scene);
+    RenderResult result = render_layer(completed.blocks, scene, nullptr, surveys);
+    add_ghost_stats(result.stats, completed);
+    return result;
+  });
 }
 
 // The frame band by band, each flattened onto the background and handed to
@@ -84,8 +90,11 @@ RenderResult render_blocks_in_bands(const std::vector<FieldSet>& blocks, const S
 
 RenderResult render_blocks_surveyed(const std::vector<FieldSet>& blocks, const Scene& scene, SurveyCache* surveys) {
   const FrameClock::time_point start = FrameClock::now();
+  const CompletedBlocks completed =
+      with_memory_errors_named("render_blocks", [&] { return complete_ghost_layers(blocks, scene); });
   BandAssembly image;
-  RenderResult result = render_blocks_in_bands(blocks, scene, surveys, std::ref(image));
+  RenderResult result = render_blocks_in_bands(completed.blocks, scene, surveys, std::ref(image));
+  add_ghost_stats(result.stats, completed);
   result.image = image.take();
   RenderStats& stats = result.stats;
   stats.stages.output = write_output(result.image, scene);

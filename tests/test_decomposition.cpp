@@ -10,6 +10,7 @@
 #include <random>
 
 #include "decomposition_fixture.hpp"
+#include "frame/ghost_layers.hpp"
 #include "frame/placed_second.hpp"
 #include "image_compare.hpp"
 #include "mpi/distributed_fixture.hpp"
@@ -35,7 +36,12 @@ struct Layout {
 };
 
 // 2, 3, 4 and 8 blocks; 1-D, 2-D and 3-D; uneven splits (37 over 3,
-// 25 over 2); ghost 1, 2 and asymmetric; periodic along x or not.
+// 25 over 2); ghost 1, 2 and asymmetric; periodic along x or not. A block
+// with fewer than two layers on a side facing a neighbour renders with the
+// layers it lacks fetched from the blocks that own those nodes
+// (RenderOptions::fetch_ghost_layers, the default), so the tests of two
+// ghost layers below run every layout; the "WithoutFetchedLayers" tests
+// measure the caller's arrays as they are.
 const std::vector<Layout>& layouts() {
   static const std::vector<Layout> all{
       {"1-D x2 ghost 1", {33, 25, 25}, {2, 1, 1}, 1, 1, false},
@@ -230,7 +236,7 @@ TEST(DisjointDecomposition, GlobalPointMinusNodeOffsetSamplesTheAssembledGridBit
 TEST(DisjointDecomposition, SolvedOpaqueHitsWithTwoGhostLayersMatchWithinOneLevel) {
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
-      if (l.ghost_hi < 2 || l.periodic_x) continue;
+      if (l.periodic_x) continue;
       Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
       s.options.hit_arithmetic = HitArithmetic::float64;
       const auto d = compare(make_field(l, c), s);
@@ -251,7 +257,6 @@ TEST(DisjointDecomposition, SolvedOpaqueHitsWithTwoGhostLayersMatchWithinOneLeve
 TEST(DisjointDecomposition, LatticeMarchedIsosurfacesWithTwoHighGhostLayersMatchTheAssembledGrid) {
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
-      if (l.ghost_hi < 2) continue;
       const DecomposedField f = make_field(l, c);
       for (const bool translucent : {false, true}) {
         Scene s = vismo::testing::test_scene(translucent, kWidth, kHeight);
@@ -268,12 +273,66 @@ TEST(DisjointDecomposition, LatticeMarchedIsosurfacesWithTwoHighGhostLayersMatch
     }
 }
 
+// Completing the blocks' ghost layers (RenderOptions::fetch_ghost_layers):
+// each block lacking layers on a side that faces a neighbour or a periodic
+// wrap is re-held with kCompletedGhostLayers there, and every node it then
+// reads is the assembled grid's node at that global index (across the
+// periodic wrap: the node it wraps to), bit for bit.
+TEST(DisjointDecomposition, CompletedGhostLayersHoldTheAssembledGridsNodes) {
+  for (const Centring c : kCentrings)
+    for (const Layout& l : layouts()) {
+      const DecomposedField f = make_field(l, c);
+      const std::vector<FieldSet> sets = one_field_per_block(f.blocks());
+      const vismo::detail::CompletedBlocks done = vismo::detail::complete_ghost_layers(sets, {""}, 1);
+      const auto& whole = std::get<FieldView<float>>(f.reference());
+      std::uint64_t checked = 0;
+      for (std::size_t b = 0; b < sets.size(); ++b) {
+        const auto& before = std::get<FieldView<float>>(sets[b][0]);
+        const auto& after = std::get<FieldView<float>>(done.blocks[b][0]);
+        const GridPlacement& p = *after.placement();
+        for (int a = 0; a < 3; ++a) {
+          const bool below = p.periodic[a] || p.offset[a] > 0;
+          const bool above = p.periodic[a] || p.offset[a] + after.owned_dims()[a] < p.global[a];
+          EXPECT_EQ(after.ghost_below(a), below ? std::max(2, before.ghost_below(a)) : before.ghost_below(a))
+              << name_of(l, c) << " block " << b << " axis " << a;
+          EXPECT_EQ(after.ghost_above(a) + after.dims()[a] - after.owned_dims()[a],
+                    above ? std::max<std::int64_t>(2, before.ghost_above(a) + before.dims()[a] - before.owned_dims()[a])
+                          : before.ghost_above(a) + before.dims()[a] - before.owned_dims()[a])
+              << name_of(l, c) << " block " << b << " axis " << a;
+        }
+        for (std::int64_t k = -after.ghost_below(2); k < after.dims().z + after.ghost_above(2); ++k)
+          for (std::int64_t j = -after.ghost_below(1); j < after.dims().y + after.ghost_above(1); ++j)
+            for (std::int64_t i = -after.ghost_below(0); i < after.dims().x + after.ghost_above(0); ++i) {
+              std::int64_t g[3] = {i + p.offset.x, j + p.offset.y, k + p.offset.z};
+              bool inside = true;
+              for (int a = 0; a < 3; ++a) {
+                if (p.periodic[a]) g[a] = (g[a] % p.global[a] + p.global[a]) % p.global[a];
+                inside = inside && g[a] >= 0 && g[a] < p.global[a];
+              }
+              const bool held = i >= -before.ghost_below(0) && i < before.dims().x + before.ghost_above(0) &&
+                                j >= -before.ghost_below(1) && j < before.dims().y + before.ghost_above(1) &&
+                                k >= -before.ghost_below(2) && k < before.dims().z + before.ghost_above(2);
+              if (held) {  // the caller's own values stay
+                ASSERT_EQ(after(i, j, k), before(i, j, k)) << name_of(l, c) << " block " << b;
+              } else if (inside) {
+                ASSERT_EQ(after(i, j, k), whole(g[0], g[1], g[2]))
+                    << name_of(l, c) << " block " << b << " node " << i << ", " << j << ", " << k;
+                ++checked;
+              }
+            }
+      }
+      const bool lacks = l.ghost_lo < 2 || l.ghost_hi < 2;
+      EXPECT_EQ(done.fetched_nodes > 0, lacks) << name_of(l, c);
+      EXPECT_EQ(checked > 0, lacks) << name_of(l, c);
+    }
+}
+
 // The largest second differences at the corners of the cells holding a
 // level (each block's own, in the macro cells its survey marks), over the
 // blocks, are the assembled grid's bit for bit wherever the blocks keep
-// one low and two high ghost layers: each cell rendered by one block, its
-// corners' neighbours read from the ghost layers or across the periodic
-// wrap.
+// one low and two high ghost layers (held, or fetched as a frame fetches
+// them: every layout here): each cell rendered by one block, its corners'
+// neighbours read from the ghost layers or across the periodic wrap.
 std::array<float, 3> level_cell_second(const AnyField& field, const float* levels, int count) {
   const auto& view = std::get<FieldView<float>>(field);
   vismo::detail::CellMarks marks;
@@ -285,12 +344,15 @@ TEST(DisjointDecomposition, LevelCellSecondDifferencesOverTheBlocksAreTheAssembl
   const float levels[] = {0.8f, 1.0f, 1.3f};
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
-      if (l.ghost_lo < 1 || l.ghost_hi < 2) continue;
       const DecomposedField f = make_field(l, c);
-      const std::array<float, 3> whole = level_cell_second(f.reference(), levels, 3);
+      const auto completed = [](const std::vector<AnyField>& blocks) {
+        return vismo::detail::complete_ghost_layers(one_field_per_block(blocks), {""}, 1);
+      };
+      const vismo::detail::CompletedBlocks reference = completed({f.reference()}), split = completed(f.blocks());
+      const std::array<float, 3> whole = level_cell_second(reference.blocks[0][0], levels, 3);
       std::array<float, 3> blocks{0.0f, 0.0f, 0.0f};
-      for (const AnyField& b : f.blocks()) {
-        const std::array<float, 3> mine = level_cell_second(b, levels, 3);
+      for (const FieldSet& b : split.blocks) {
+        const std::array<float, 3> mine = level_cell_second(b[0], levels, 3);
         for (std::size_t a = 0; a < 3; ++a) blocks[a] = std::max(blocks[a], mine[a]);
       }
       for (std::size_t a = 0; a < 3; ++a) {
@@ -307,12 +369,11 @@ TEST(DisjointDecomposition, LevelCellSecondDifferencesOverTheBlocksAreTheAssembl
 // the crossing band the image is the assembled grid's bit for bit. In the
 // band a check's window (kGrazeReach voxels either side of its sample) can
 // reach past a block face, where the block owning the graze has not
-// marched the check. Measured on the layouts with two high ghost layers:
-// one pixel of the band, 14/255 (3-D 2x2x2, cell-centred).
+// marched the check. Measured over every layout (two layers held or
+// fetched): one pixel of the band, up to 16/255 (3-D 2x2x2).
 TEST(DisjointDecomposition, NearMissChecksOfOpaqueIsosurfacesStayWithinMeasuredBounds) {
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
-      if (l.ghost_hi < 2) continue;
       const DecomposedField f = make_field(l, c);
       const Scene s = vismo::testing::test_scene(false, kWidth, kHeight);
       const auto d = compare(f, s);
@@ -335,28 +396,36 @@ TEST(DisjointDecomposition, NearMissChecksOfOpaqueIsosurfacesStayWithinMeasuredB
     }
 }
 
-// What the lattice march cannot make equal, measured, the band and the
-// rest each on its own, so that a seam (a missing or doubled cell:
-// 100-235/255 over hundreds of pixels) cannot hide in either: one high
-// ghost layer leaves the straddling step's far sample and the gap cell's
-// normals one-sided (opaque: up to 11 % of the band); the near-miss checks
-// above (translucent scenes meet many grazing levels: up to 16 % of the
-// band, up to 61/255). Outside the band every layout is the assembled
-// grid's.
+// What the lattice march cannot make equal without the ghost layers a
+// block lacks (RenderOptions::fetch_ghost_layers off: the caller's arrays
+// in place), measured, the band and the rest each on its own, so that a
+// seam (a missing or doubled cell: 100-235/255 over hundreds of pixels)
+// cannot hide in either: one high ghost layer leaves the straddling step's
+// far sample and the gap cell's normals one-sided (opaque: up to 11 % of
+// the band); the near-miss checks (translucent scenes meet many grazing
+// levels: up to 16 % of the band, up to 61/255). Outside the band every
+// layout is the assembled grid's.
 // (Volumes march the lattice too: LatticeMarchedVolumesMatchTheAssembledGrid.)
-TEST(DisjointDecomposition, FloatMarchedScenesStayWithinMeasuredBounds) {
+TEST(DisjointDecomposition, FloatMarchedScenesWithoutFetchedLayersStayWithinMeasuredBounds) {
+  std::size_t one_sided = 0;  // band pixels of the layouts with one high ghost layer
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
       const DecomposedField f = make_field(l, c);
-      const auto opaque = compare(f, vismo::testing::test_scene(false, kWidth, kHeight));
+      Scene opaque_scene = vismo::testing::test_scene(false, kWidth, kHeight);
+      Scene translucent_scene = vismo::testing::test_scene(true, kWidth, kHeight);
+      opaque_scene.options.fetch_ghost_layers = translucent_scene.options.fetch_ghost_layers = false;
+      const auto opaque = compare(f, opaque_scene);
       EXPECT_LE(opaque.band_differing, opaque.band_pixels / 8) << name_of(l, c) << ": " << describe(opaque);
       EXPECT_EQ(opaque.differing, opaque.band_differing) << name_of(l, c) << ": " << describe(opaque);
-      const auto translucent = compare(f, vismo::testing::test_scene(true, kWidth, kHeight));
+      const auto translucent = compare(f, translucent_scene);
       EXPECT_LE(translucent.band_differing, translucent.band_pixels / 5) << name_of(l, c) << ": " << describe(translucent);
       EXPECT_EQ(translucent.differing, translucent.band_differing) << name_of(l, c) << ": " << describe(translucent);
+      if (l.ghost_hi < 2) one_sided += opaque.band_differing;
       std::printf("%s: opaque %s; translucent %s\n", name_of(l, c).c_str(), describe(opaque).c_str(),
                   describe(translucent).c_str());
     }
+  // What fetching the layers removes (NearMissChecksOfOpaqueIsosurfacesStayWithinMeasuredBounds).
+  EXPECT_GT(one_sided, 0u);
 }
 
 // " trapezoid" or " pre-integrated", for test messages.
@@ -444,15 +513,13 @@ namespace {
 // do: the segment's owner integrates its volume and shades the surfaces and
 // slices met in it, in ray order, at points up to a voxel below its low
 // faces. Their central normals read one node further: with two low and two
-// high ghost layers (1-D x3, 1-D x8 periodic, 2-D 3x2 periodic, 3-D 2x2x2
-// ghost 2) the image is the assembled grid's but for the compositing of the
+// high ghost layers (held, or fetched: every layout here) the image is the assembled grid's but for the compositing of the
 // layers (measured: at most 3e-7 of a channel, one pixel of 6,144 rounding
 // to the next level; depth bitwise), without the near-miss checks of
 // HitCorrection::quadratic (their margins are each block's own).
 TEST(DisjointDecomposition, LatticeMarchedMixedScenesWithTwoGhostLayersMatchTheAssembledGrid) {
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
-      if (l.ghost_lo < 2 || l.ghost_hi < 2) continue;
       const DecomposedField f = make_field(l, c);
       for (const auto integration : {vismo::VolumeIntegration::trapezoid, vismo::VolumeIntegration::preintegrated}) {
         Scene s = mixed_scene(integration);
@@ -464,12 +531,13 @@ TEST(DisjointDecomposition, LatticeMarchedMixedScenesWithTwoGhostLayersMatchTheA
     }
 }
 
-// What the mixed scenes' lattice march does not make equal, measured: with
+// What the mixed scenes' lattice march does not make equal without the
+// ghost layers a block lacks (fetch_ghost_layers off), measured: with
 // one ghost layer on a side the normals of hits near that face are
 // one-sided (up to 6 % of the band, 4/255); the near-miss checks of
 // HitCorrection::quadratic (the default) add a few grazing pixels (up to
 // 10/255). Outside the crossing band, and in coverage, equal.
-TEST(DisjointDecomposition, LatticeMarchedMixedScenesStayWithinMeasuredBounds) {
+TEST(DisjointDecomposition, LatticeMarchedMixedScenesWithoutFetchedLayersStayWithinMeasuredBounds) {
   for (const Centring c : kCentrings)
     for (const Layout& l : layouts()) {
       const DecomposedField f = make_field(l, c);
@@ -477,6 +545,7 @@ TEST(DisjointDecomposition, LatticeMarchedMixedScenesStayWithinMeasuredBounds) {
         for (const auto correction : {HitCorrection::none, HitCorrection::quadratic}) {
           Scene s = mixed_scene(integration);
           s.options.hit_correction = correction;
+          s.options.fetch_ghost_layers = false;
           const auto d = compare(f, s);
           const std::string what = name_of(l, c) +
                                    integration_name(integration) +

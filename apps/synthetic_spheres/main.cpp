@@ -42,6 +42,9 @@ Dataset (../shared/specs/synthetic-spheres.md):
                   --ghost layers filled from the analytic field, as finite-difference
                   codes hold their data; docs/compositing.md)
   --ghost G       ghost layers of --ownership disjoint (default 1; 0 for shared)
+  --fetch-ghosts on|off  with fewer than 2 ghost layers: fetch the layers a subdomain
+                  lacks from its neighbours for the frame (default on), or render
+                  the arrays as they are (one-sided differences at their faces)
 
 View:
   --view NAME     front | oblique | inside (default front)
@@ -299,6 +302,11 @@ Options parse(int argc, char** argv) {
         throw UsageError("--ownership: expected shared or disjoint, got '" + std::string(value) + "'");
       o.disjoint = value == "disjoint";
     } else if (flag == "--ghost") { o.ghost = parse_number<int>(flag, value); o.ghost_given = true; }
+    else if (flag == "--fetch-ghosts") {
+      if (value != "on" && value != "off")
+        throw UsageError("--fetch-ghosts: expected on or off, got '" + std::string(value) + "'");
+      o.render.fetch_ghost_layers = value == "on";
+    }
     else if (flag == "--view") o.view = value;
     else if (flag == "--eye") o.eye = parse_vec3(flag, value);
     else if (flag == "--target") o.target = parse_vec3(flag, value);
@@ -415,7 +423,7 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
   j << "{\"stages_s\": {\"block_survey\": " << s.block_survey << ", \"ray_queue\": " << s.ray_queue
     << ", \"ray_casting\": " << s.ray_casting << ", \"compaction\": " << s.compaction
     << ", \"compositing\": " << s.compositing << ", \"output\": " << s.output << ", \"slices\": " << s.slices
-    << ", \"volume_gradient\": " << s.volume_gradient << "}"
+    << ", \"volume_gradient\": " << s.volume_gradient << ", \"ghost_layers\": " << s.ghost_layers << "}"
     << ", \"total_s\": " << st.total << ", \"avg_live_lanes\": " << st.avg_live_lanes()
     << ", \"batch_size\": " << st.batch_size << ", \"backend\": " << json_string(st.backend)
     << ", \"simd_target\": " << json_string(st.simd_target) << ", \"threads\": " << st.threads
@@ -443,7 +451,8 @@ void print_json(const Options& o, const vismo::RenderStats& st, double data_s,
     << ", \"png_level\": " << o.output_options.png_compression
     << ", \"composite\": " << json_string(o.composite_used) << ", \"scene\": " << json_string(scene_name(o))
     << ", \"ownership\": " << json_string(o.disjoint ? "disjoint" : "shared") << ", \"ghost\": " << o.ghost
-    << ", \"slice_pixels\": " << st.slice_pixels << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
+    << ", \"slice_pixels\": " << st.slice_pixels << ", \"fetch_ghosts\": " << (o.render.fetch_ghost_layers ? "true" : "false")
+    << ", \"ghost_nodes_fetched\": " << st.ghost_nodes_fetched << ", \"jitter\": " << (o.render.jitter ? "true" : "false");
   if (o.scene != "isosurface")
     j << ", \"tf_centre\": " << tf_centre(o) << ", \"tf_width\": " << o.tf_width << ", \"tf_opacity\": " << o.tf_opacity;
   if (o.slice.plane) {
@@ -499,7 +508,8 @@ void print_table(const Options& o, const vismo::RenderStats& st, double data_s,
   const std::pair<const char*, double> rows[] = {{"block survey", s.block_survey}, {"ray queue", s.ray_queue},
                                                  {"ray casting", s.ray_casting},   {"compaction", s.compaction},
                                                  {"compositing", s.compositing},   {"output", s.output},
-                                                 {"slices", s.slices},             {"volume gradient", s.volume_gradient}};
+                                                 {"slices", s.slices},             {"volume gradient", s.volume_gradient},
+                                                 {"ghost layers", s.ghost_layers}};
   for (const auto& [name, sec] : rows) std::printf("  %-14s %10.4f\n", name, sec);
   std::printf("  %-14s %10.4f%s\n\n", "total", st.total, o.repeat > 1 ? "  (median of repeats)" : "");
   std::printf("rays queued %llu of %llu pixels x %d blocks; avg live lanes %.1f of %d; %llu samples, %llu hits\n",

@@ -17,11 +17,12 @@ namespace vismo {
 //   field or different ones: a call shares no mutable state with another
 //   (each starts its own workers; recycled buffers are per thread or
 //   locked), and each returns the image it would return alone, bit for bit.
-// - A call reads the caller's arrays in place, never copies them, from its
-//   start until it returns (the survey reads them first, the marching again
-//   later). They must not change meanwhile: that is a data race, and a
-//   value written after the survey checked it (a NaN, say) may reach the
-//   image unchecked. Between calls the simulation may write them freely;
+// - A call reads the caller's arrays in place from its start until it
+//   returns (the survey reads them first, the marching again later); it
+//   copies only blocks of disjoint ownership that lack ghost layers
+//   (RenderOptions::fetch_ghost_layers). The arrays must not change
+//   meanwhile: that is a data race, and a value written after the survey
+//   checked it (a NaN, say) may reach the image unchecked. Between calls the simulation may write them freely;
 //   nothing is kept from one call to the next.
 // - On error every call throws a vismo::Error (InvalidArgument for bad
 //   input, IoError for output that cannot be written, Error for memory that

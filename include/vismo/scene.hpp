@@ -267,6 +267,18 @@ struct RenderOptions {
   /// not the default yet, because pre-integration changes which pixels a
   /// decomposed volume covers against the assembled grid (docs/accuracy.md).
   VolumeIntegration volume_integration = VolumeIntegration::trapezoid;
+  /// Blocks of disjoint ownership (GridPlacement) with fewer than two ghost
+  /// layers on a side that faces a neighbour or a periodic wrap: the field
+  /// of each isosurface and of the volume is copied for the frame with the
+  /// layers it lacks taken from the blocks that own those nodes (the other
+  /// blocks of the call, or of every rank in render_distributed, where
+  /// only the missing nodes travel), so that the central normals, hit
+  /// corrections and straddling samples near its faces read what the
+  /// assembled grid reads (docs/compositing.md). It costs a copy of each
+  /// such block per frame (once per publish in the in-situ Renderer);
+  /// false keeps the caller's arrays in place, with one-sided differences
+  /// in the cells along those faces.
+  bool fetch_ghost_layers = true;
 };
 
 /// A complete description of one image.

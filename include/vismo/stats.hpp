@@ -26,6 +26,9 @@ struct StageTimes {
   /// the values its transfer function shows and, shaded, its normals' turn
   /// (0 with a step given).
   double volume_gradient = 0;
+  /// Ghost layers fetched for blocks of disjoint ownership that lack them
+  /// (RenderOptions::fetch_ghost_layers): the copies and the messages.
+  double ghost_layers = 0;
 };
 
 struct RenderStats {
@@ -43,6 +46,9 @@ struct RenderStats {
   /// vector and lane steps are 0 in a build without Highway, whose search is
   /// the scalar reference; with Highway every backend uses the SIMD search.
   WalkCounters walk;
+  /// Nodes fetched into the ghost layers of blocks that lacked them
+  /// (RenderOptions::fetch_ghost_layers), summed over ranks.
+  std::uint64_t ghost_nodes_fetched = 0;
   std::uint64_t slice_pixels = 0; ///< pixels showing an opaque slice point this rank owns
   int batch_size = 0;
   /// The step the rays marched, in voxels: RenderOptions::volume_step for a

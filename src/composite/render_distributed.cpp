@@ -17,6 +17,7 @@
 #include "frame/agree.hpp"
 #include "frame/band_pipeline.hpp"
 #include "frame/composite.hpp"
+#include "frame/ghost_layers.hpp"
 #include "frame/layer.hpp"
 #include "frame/merge.hpp"
 #include "frame/output.hpp"
@@ -72,11 +73,12 @@ LayerContribution band_contribution(Communicator& comm, detail::BandPipeline& la
 // The frame of the `agreed` scene band by band: each band's layers
 // composited over the ranks and, where the image is received, flattened and
 // handed to `consume`. With `surveys` null, each frame surveys its blocks
-// itself.
+// itself. `completed`: the ghost layers this call fetched, for the statistics.
 DistributedRenderResult render_distributed_in_bands(Communicator& comm, const detail::AgreedFrame& agreed,
                                                     const std::vector<FieldSet>& blocks, const Scene& scene,
                                                     const CompositeOptions& options, detail::SurveyCache* surveys,
-                                                    const detail::BandConsumer& consume) {
+                                                    const detail::BandConsumer& consume,
+                                                    const detail::CompletedBlocks* completed = nullptr) {
   const detail::FrameClock::time_point start = detail::FrameClock::now();
 
   std::optional<detail::LayerFrame> frame;
@@ -113,6 +115,7 @@ DistributedRenderResult render_distributed_in_bands(Communicator& comm, const de
   }
   RenderStats local = frame ? frame->stats() : RenderStats{};
   local.stages.volume_gradient = agreed.volume_gradient_seconds;
+  if (completed) detail::add_ghost_stats(local, *completed);
   result.stats = detail::merge_rank_stats(comm, "", local, blocks.size());
   result.stats.pixels = static_cast<std::uint64_t>(scene.width) * static_cast<std::uint64_t>(scene.height);
   result.stats.stages.compositing = compositing_seconds;
@@ -122,10 +125,12 @@ DistributedRenderResult render_distributed_in_bands(Communicator& comm, const de
 
 // render_distributed_in_bands with the bands put together into the image,
 // which its rank writes to scene.output.
-DistributedRenderResult render_distributed_surveyed(Communicator& comm, const std::vector<FieldSet>& blocks,
+DistributedRenderResult render_distributed_surveyed(Communicator& comm, const std::vector<FieldSet>& caller_blocks,
                                                     const Scene& scene, const CompositeOptions& options,
                                                     detail::SurveyCache* surveys) {
   const detail::FrameClock::time_point start = detail::FrameClock::now();
+  const detail::CompletedBlocks completed = detail::complete_ghost_layers(comm, caller_blocks, scene);
+  const std::vector<FieldSet>& blocks = completed.blocks;
   std::unique_ptr<detail::SurveyCache> own_surveys;
   try {
     own_surveys = detail::frame_surveys(blocks, scene, surveys);
@@ -136,7 +141,7 @@ DistributedRenderResult render_distributed_surveyed(Communicator& comm, const st
   const detail::AgreedFrame agreed = detail::agree_frame(comm, blocks, scene, options, surveys);
   detail::BandAssembly image;
   DistributedRenderResult result =
-      render_distributed_in_bands(comm, agreed, blocks, scene, options, surveys, std::ref(image));
+      render_distributed_in_bands(comm, agreed, blocks, scene, options, surveys, std::ref(image), &completed);
   result.image = image.take();
   result.stats.stages.output =
       detail::write_output_on_rank(comm, result.image, scene, options.image_rank, agreed.root_writes);

@@ -46,6 +46,7 @@ Fingerprint fingerprint(const Scene& scene, const CompositeOptions& options) {
   }
   f.add("scene.options.jitter", scene.options.jitter ? 1.0 : 0.0);
   f.add("scene.options.band_rows", scene.options.band_rows);
+  f.add("scene.options.fetch_ghost_layers", scene.options.fetch_ghost_layers ? 1.0 : 0.0);
   f.add("scene.options.volume_step", scene.options.volume_step);
   f.add("scene.options.volume_integration", static_cast<double>(scene.options.volume_integration));
   f.add("scene.slices (count)", static_cast<double>(scene.slices.size()));

@@ -12,8 +12,8 @@ namespace {
 
 // Per-rank render statistics as they travel.
 struct WireStats {
-  double block_survey, ray_queue, ray_casting, compaction, slices, volume_gradient;
-  std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels;
+  double block_survey, ray_queue, ray_casting, compaction, slices, volume_gradient, ghost_layers;
+  std::uint64_t rays_queued, batch_steps, lane_steps, samples, hits, slice_pixels, ghost_nodes_fetched;
   WalkCounters walk;
   std::int32_t blocks, threads, batch_size, block_size;
   float step, volume_step;
@@ -26,12 +26,14 @@ ByteBuffer stats_message(const RenderStats& ls, std::size_t blocks) {
                        ls.stages.compaction,
                        ls.stages.slices,
                        ls.stages.volume_gradient,
+                       ls.stages.ghost_layers,
                        ls.rays_queued,
                        ls.batch_steps,
                        ls.lane_steps,
                        ls.samples,
                        ls.hits,
                        ls.slice_pixels,
+                       ls.ghost_nodes_fetched,
                        ls.walk,
                        static_cast<std::int32_t>(blocks),
                        ls.threads,
@@ -54,7 +56,9 @@ void add_rank(const WireStats& s, const std::string& backend, const std::string&
   stats.stages.compaction = std::max(stats.stages.compaction, s.compaction);
   stats.stages.slices = std::max(stats.stages.slices, s.slices);
   stats.stages.volume_gradient = std::max(stats.stages.volume_gradient, s.volume_gradient);
+  stats.stages.ghost_layers = std::max(stats.stages.ghost_layers, s.ghost_layers);
   stats.slice_pixels += s.slice_pixels;
+  stats.ghost_nodes_fetched += s.ghost_nodes_fetched;
   stats.rays_queued += s.rays_queued;
   stats.batch_steps += s.batch_steps;
   stats.lane_steps += s.lane_steps;

@@ -227,6 +227,7 @@ struct Builder {
     o.backend = parse_backend(get<std::string>(n, "backend", "auto"));
     o.band_rows = get<int>(n, "band_rows", o.band_rows);
     o.jitter = get<bool>(n, "jitter", o.jitter);
+    o.fetch_ghost_layers = get<bool>(n, "fetch_ghost_layers", o.fetch_ghost_layers);
     const std::string integration = get<std::string>(n, "volume_integration", "auto");
     o.volume_integration = integration == "preintegrated" ? VolumeIntegration::preintegrated
                            : integration == "trapezoid"   ? VolumeIntegration::trapezoid

@@ -144,6 +144,7 @@ SchemaNode render_options() {
               {"backend", choice({"auto", "scalar", "highway", "ve"})},
               {"band_rows", integer(0, 65536)},
               {"jitter", node(Kind::boolean)},
+              {"fetch_ghost_layers", node(Kind::boolean)},
               {"volume_integration", choice({"auto", "trapezoid", "preintegrated"})}});
 }
 

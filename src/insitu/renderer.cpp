@@ -19,6 +19,7 @@
 #include "vismo/composite.hpp"
 #include "vismo/detail/block_cache.hpp"
 #include "vismo/detail/image_bytes.hpp"
+#include "vismo/detail/ghost_layers.hpp"
 #include "vismo/detail/shared_surveys.hpp"
 #include "vismo/render.hpp"
 
@@ -348,6 +349,16 @@ struct Renderer::Impl {
     return due;
   }
 
+  // The ghost layers the blocks of the due scenes' fields lack
+  // (RenderOptions::fetch_ghost_layers), fetched once for all of them.
+  detail::CompletedBlocks complete_ghost_layers(const std::vector<FieldSet>& sets,
+                                                const std::vector<std::pair<std::size_t, Scene>>& due) {
+    std::vector<std::string> names;
+    for (const auto& due_scene : due)
+      for (const std::string& name : detail::fields_fetching_ghosts(due_scene.second)) names.push_back(name);
+    return comm ? detail::complete_ghost_layers(*comm, sets, names, true, 0) : detail::complete_ghost_layers(sets, names, 0);
+  }
+
   PublishReport publish(std::int64_t step, double time) {
     const auto start = std::chrono::steady_clock::now();
     reload_if_changed();
@@ -356,6 +367,7 @@ struct Renderer::Impl {
     if (!due.empty()) {
       const Box3 box = domain();
       const std::vector<FieldSet> sets = fields.field_sets();
+      const detail::CompletedBlocks completed = complete_ghost_layers(sets, due);
       detail::SharedStatistics statistics(communicator(), fields);
       // Surveys of this step's arrays: dropped when publish returns, since
       // the simulation may change the arrays before the next one.
@@ -365,7 +377,8 @@ struct Renderer::Impl {
         if (sc.trigger.condition && !condition_holds(*sc.trigger.condition, statistics)) continue;
         detail::record_firing(sc.trigger, trigger_states[i], time);
         const Scene resolved = statistics.resolve(bound, "scenes[" + std::to_string(i) + "]");
-        render_scene(sc, resolved, box, sets, step, time, report, *surveys);
+        render_scene(sc, resolved, box, resolved.options.fetch_ghost_layers ? completed.blocks : sets, step, time,
+                     report, *surveys);
       }
     }
     report.dropped_images = queue->dropped();

@@ -10,7 +10,8 @@ endif()
 set(keys total_s avg_live_lanes batch_size backend simd_target threads threads_used ranks width height P n K s
     spheres view step stepping hit_correction refine block_size arithmetic blocks pixels rays_queued
     batch_steps samples hits walk_queries walk_vector_steps walk_lane_steps repeat data_generation_s
-    out png_level composite scene slice_pixels jitter ownership ghost volume_step volume_integration march_step)
+    out png_level composite scene slice_pixels jitter ownership ghost volume_step volume_integration march_step
+    fetch_ghosts ghost_nodes_fetched)
 foreach(key IN LISTS keys)
   string(JSON value ERROR_VARIABLE missing GET "${out}" ${key})
   if(missing)
@@ -18,7 +19,7 @@ foreach(key IN LISTS keys)
   endif()
   set(json_${key} "${value}")
 endforeach()
-foreach(key block_survey ray_queue ray_casting compaction compositing output slices volume_gradient)
+foreach(key block_survey ray_queue ray_casting compaction compositing output slices volume_gradient ghost_layers)
   string(JSON value ERROR_VARIABLE missing GET "${out}" stages_s ${key})
   if(missing)
     message(FATAL_ERROR "--json has no key 'stages_s.${key}': ${missing}")
@@ -36,7 +37,8 @@ endforeach()
 # had its first run searched for, and a walk step has at least one live lane.
 if(NOT json_width EQUAL 128 OR NOT json_height EQUAL 64 OR NOT json_n EQUAL 40 OR NOT json_K EQUAL 2
    OR NOT json_spheres EQUAL 16 OR NOT json_pixels EQUAL 8192 OR NOT json_png_level EQUAL 0
-   OR NOT json_ownership STREQUAL "shared" OR NOT json_ghost EQUAL 0)
+   OR NOT json_ownership STREQUAL "shared" OR NOT json_ghost EQUAL 0 OR NOT json_fetch_ghosts STREQUAL "ON"
+   OR NOT json_ghost_nodes_fetched EQUAL 0)
   message(FATAL_ERROR "--json does not report the scene asked for:\n${out}")
 endif()
 # --threads 1 in one process: one rank, one worker thread.

@@ -49,14 +49,12 @@ endfunction()
 check_images(blocks)
 
 # The global grid as one periodic block, as one rank of the demo registers it (bitwise equal to
-# `mpirun -np 1`). The pixels covered must be the same. The shading differs where the isosurface
-# crosses a rank face along x (x = 0.5): with one ghost layer the normals of the cell between two
-# ranks' nodes are one-sided differences, central ones within one block (docs/compositing.md; with
-# `options: {normals: none}` these images are bitwise equal). Measured: 32 pixels up to 21/255 and
-# 15 up to 27/255 at 2 and 4 ranks. At 4 ranks the side view of the volume looks across the rank
-# face at y = 0.5, where each block's march starts afresh at its own entry point: 235 pixels by 1/255.
-set(assembled_tolerances "blob:40:32")
-if(RANKS GREATER 2)
-  list(APPEND assembled_tolerances "cloud:300:1")
-endif()
-check_images(assembled ${assembled_tolerances})
+# `mpirun -np 1`). The demo's blocks keep one ghost layer; vismo fetches the second from the
+# neighbouring ranks (RenderOptions::fetch_ghost_layers), so the cells between two ranks' nodes are
+# shaded from the central normals one block has, and every segment of the volume is marched on the
+# global lattice (docs/compositing.md). Measured: bitwise equal at 2 and 4 ranks (with the one
+# ghost layer alone: 32 pixels up to 21/255 and 15 up to 27/255 on the isosurface, and 235 pixels
+# by 1/255 on the volume's side view at 4 ranks). A grazing ray whose near-miss check reaches
+# across a rank face can still differ (docs/compositing.md: at most a pixel or two per image in
+# the tests), so each image may have 4 pixels off.
+check_images(assembled "blob:4:255" "cloud:4:255")

@@ -102,7 +102,8 @@ TEST(ConfigParse, SceneKeysReachTheSceneTheyDescribe) {
       "    volume: {field: h, range: [0, 2], extinction: [[0, 0], [2, 3]], unit_distance: 0.5, shading: true}\n"
       "    options: {step: 0.5, volume_step: 2, stepping: fixed, refinement: bisection, refine_iterations: 5,\n"
       "              hit_correction: none, normals: forward, block_size: 8, opaque_threshold: 0.9,\n"
-      "              batch_size: 128, threads: 3, backend: scalar, band_rows: 32, jitter: true}\n"
+      "              batch_size: 128, threads: 3, backend: scalar, band_rows: 32, jitter: true,\n"
+      "              fetch_ghost_layers: false}\n"
       "    views: [{name: v, eye: [0, 0, 5], fov: 40}]\n",
       "x");
   const vismo::Scene& scene = c.scenes.at(0).scene;
@@ -145,6 +146,7 @@ TEST(ConfigParse, SceneKeysReachTheSceneTheyDescribe) {
   EXPECT_EQ(o.backend, vismo::Backend::scalar);
   EXPECT_EQ(o.band_rows, 32);
   EXPECT_TRUE(o.jitter);
+  EXPECT_FALSE(o.fetch_ghost_layers);
   EXPECT_DOUBLE_EQ(c.scenes[0].views.at(0).fov_deg, 40.0);
 }
 

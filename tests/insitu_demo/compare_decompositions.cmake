@@ -12,14 +12,14 @@
 #   blocks' layers, which a third and fourth rank reassociate. Measured with insitu_demo.yaml's
 #   transfer function: 74 of 8,688 covered pixels (0.85%) at 1/255, no coverage change; stale
 #   ghosts or a missing gap cell give 10-189/255 (and fail the slices and the isosurface too).
-# - isosurface: float marching restarts at each block face, so rays that cross a face differ by
-#   rounding and, on grazing silhouette rays, by a whole hit (the docs measure up to 102/255 on a
-#   few silhouette pixels); with one ghost layer the gap cells' normals are one-sided, so a surface
-#   lying across a face is shaded differently there. The docs bound this at an eighth of the pixels
-#   whose rays cross a face; here nearly every covered pixel's ray crosses one (the faces cut the
-#   domain through its middle), and the bound is a quarter of the covered pixels, at most 2% of them
-#   covered in only one image (measured on this grid: up to 16% and 0.7%). A seam (a missing or
-#   doubled cell, or stale ghosts) changes coverage along whole block faces.
+# - isosurface: the blocks march the global lattice, and the second ghost layer that the demo's
+#   blocks lack is fetched from the neighbouring ranks (RenderOptions::fetch_ghost_layers), so the
+#   gap cells' normals are the central ones of one block. What is left are grazing rays whose
+#   near-miss check reaches across a face (docs/compositing.md: a pixel or two per image in its
+#   tests), a whole hit each: measured on this grid 2 of 6,681 covered pixels (up to 39/255) and 1
+#   in coverage. The bound is 1% of the covered pixels, 0.5% covered in only one image (with the
+#   one ghost layer alone: up to 16% and 0.7%). A seam (a missing or doubled cell, or stale ghosts)
+#   changes coverage along whole block faces.
 foreach(var COMPARE FIRST SECOND)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "compare_decompositions.cmake: -D${var}=... is required")
@@ -33,7 +33,7 @@ foreach(kind slices volume surface)
   elseif(kind STREQUAL "volume")
     set(bounds 0.02 1 0)
   else()
-    set(bounds 0.25 255 0.02)
+    set(bounds 0.01 255 0.005)
   endif()
   set(pairs "")
   foreach(image IN LISTS INSITU_DEMO_IMAGES)

@@ -321,6 +321,42 @@ TEST(DisjointOwnership, GhostLayersAndPeriodicAxisMatchSingleProcessBitwise) {
   }
 }
 
+// Ranks whose blocks keep one ghost layer (cut along x, and along y too
+// at 4 and 8 ranks; periodic along x or not): each rank fetches the layers
+// its block lacks from the ranks that own those nodes
+// (RenderOptions::fetch_ghost_layers), and the opaque isosurface is the
+// assembled grid's bit for bit, as render_blocks of every block makes it.
+TEST(DisjointOwnership, FetchedGhostLayersMatchTheAssembledGridBitwise) {
+  const int along_y = ranks() >= 4 && ranks() % 2 == 0 ? 2 : 1;
+  for (const bool periodic : {false, true}) {
+    vismo::testing::BlockShape shape;
+    shape.cuts = {vismo::testing::even_cuts(37, ranks() / along_y), vismo::testing::even_cuts(25, along_y),
+                  vismo::testing::even_cuts(25, 1)};
+    shape.ghosts = GhostWidths{{1, 1, 1}, {1, 1, 1}};
+    shape.periodic = {periodic, false, false};
+    const vismo::testing::DecomposedField field({37, 25, 25}, shape);
+    const std::vector<AnyField> all = field.blocks();
+    Scene scene = vismo::testing::test_scene(false, 64, 40);
+    scene.options.hit_correction = HitCorrection::none;
+    const DistributedRenderResult got =
+        render_distributed(comm(), {all[static_cast<std::size_t>(rank())]}, scene, CompositeOptions{});
+    const RenderResult one_process = render_blocks(all, scene);
+    const std::string what = periodic ? "periodic along x" : "not periodic";
+    if (ranks() > 1 || periodic) {  // (one block without a wrap lacks nothing)
+      EXPECT_GT(got.stats.ghost_nodes_fetched, 0u) << what;
+    }
+    EXPECT_EQ(got.stats.ghost_nodes_fetched, one_process.stats.ghost_nodes_fetched) << what;
+    if (rank() != 0) continue;
+    const RenderResult assembled = render_blocks({field.reference()}, scene);
+    for (const Image* want : {&one_process.image, &assembled.image}) {
+      const auto diff = compare_images(got.image, *want);
+      EXPECT_TRUE(diff.bitwise()) << what << (want == &assembled.image ? ", assembled grid: " : ", render_blocks: ")
+                                  << diff.rgba_mismatches << " rgba and " << diff.depth_mismatches
+                                  << " depth values differ";
+    }
+  }
+}
+
 // The rank that gets the bad input in the error tests.
 int bad_rank() { return ranks() > 2 ? 2 : ranks() - 1; }
 
@@ -385,6 +421,16 @@ TEST(Errors, DifferentSceneOnOneRankIsNamed) {
   expect_same_error_everywhere([&] { render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene); },
                                "rank " + std::to_string(bad_rank()) + " of " + std::to_string(ranks()) +
                                    " has scene.width = 33 where rank 0 has 32");
+}
+
+TEST(Errors, FetchingGhostLayersOnSomeRanksOnlyIsNamed) {
+  if (ranks() < 2) GTEST_SKIP() << "needs two ranks";
+  const GlobalField field(33, 17, 17);
+  const auto d = decompose(field, ranks(), 1, Deal::one_box_per_rank);
+  Scene scene = vismo::testing::test_scene(false, 32, 16);
+  scene.options.fetch_ghost_layers = rank() != bad_rank();
+  expect_same_error_everywhere([&] { render_distributed(comm(), vismo::testing::blocks_of(field, d, rank()), scene); },
+                               "options.fetch_ghost_layers is on for rank(s) ");
 }
 
 TEST(Errors, OverlappingBlocksOfTwoRanksAreRefusedForOpaqueScenes) {
