@@ -327,6 +327,59 @@ TEST(DisjointDecomposition, CompletedGhostLayersHoldTheAssembledGridsNodes) {
     }
 }
 
+// Double fields: the copy takes a neighbour's values with all their bits
+// (each node here holds a double no float can hold).
+TEST(DisjointDecomposition, CompletedGhostLayersOfDoubleFieldsKeepTheirBits) {
+  const Layout& l = layouts()[6];  // 3-D 2x2x2, ghost 1, periodic along x
+  const DecomposedField f = make_field(l);
+  const auto& whole = std::get<FieldView<float>>(f.reference());
+  const auto value_at = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    const std::int64_t period = f.nodes(0);
+    const std::int64_t gx = (x % period + period) % period;
+    return static_cast<double>(whole(gx, y, z)) + 1e-9 * static_cast<double>(gx + 97 * y + 9973 * z);
+  };
+  std::vector<std::vector<double>> arrays;
+  std::vector<FieldSet> sets;
+  for (const AnyField& block : f.blocks()) {
+    const auto& v = std::get<FieldView<float>>(block);
+    const GridPlacement& p = *v.placement();
+    GhostWidths ghosts;
+    Dims3 alloc;
+    std::int64_t* extent[3] = {&alloc.x, &alloc.y, &alloc.z};
+    for (int a = 0; a < 3; ++a) {
+      ghosts.lo[a] = v.ghost_below(a);
+      ghosts.hi[a] = static_cast<int>(v.dims()[a] - v.owned_dims()[a]) + v.ghost_above(a);
+      *extent[a] = ghosts.lo[a] + v.owned_dims()[a] + ghosts.hi[a];
+    }
+    std::vector<double>& values = arrays.emplace_back();
+    for (std::int64_t k = -ghosts.lo[2]; k < v.owned_dims().z + ghosts.hi[2]; ++k)
+      for (std::int64_t j = -ghosts.lo[1]; j < v.owned_dims().y + ghosts.hi[1]; ++j)
+        for (std::int64_t i = -ghosts.lo[0]; i < v.owned_dims().x + ghosts.hi[0]; ++i)
+          values.push_back(value_at(i + p.offset.x, j + p.offset.y, k + p.offset.z));
+    FieldLayout layout;
+    layout.ghosts = ghosts;
+    layout.allocated = alloc;
+    layout.placement = p;
+    sets.push_back({FieldView<double>(values.data(), v.owned_dims(), v.origin(), v.spacing(), layout, "d")});
+  }
+  const vismo::detail::CompletedBlocks done = vismo::detail::complete_ghost_layers(sets, {""}, 2);
+  EXPECT_GT(done.fetched_nodes, 0u);
+  std::uint64_t checked = 0;
+  for (const FieldSet& set : done.blocks) {
+    const auto& v = std::get<FieldView<double>>(set[0]);
+    const GridPlacement& p = *v.placement();
+    for (std::int64_t k = -v.ghost_below(2); k < v.dims().z + v.ghost_above(2); ++k)
+      for (std::int64_t j = -v.ghost_below(1); j < v.dims().y + v.ghost_above(1); ++j)
+        for (std::int64_t i = -v.ghost_below(0); i < v.dims().x + v.ghost_above(0); ++i) {
+          const std::int64_t y = j + p.offset.y, z = k + p.offset.z;
+          if (y < 0 || y >= p.global.y || z < 0 || z >= p.global.z) continue;
+          ASSERT_EQ(v(i, j, k), value_at(i + p.offset.x, y, z)) << "node " << i << ", " << j << ", " << k;
+          ++checked;
+        }
+  }
+  EXPECT_GT(checked, 0u);
+}
+
 // The largest second differences at the corners of the cells holding a
 // level (each block's own, in the macro cells its survey marks), over the
 // blocks, are the assembled grid's bit for bit wherever the blocks keep

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <new>
+#include <string>
 
 #include "thread_count.hpp"
 
@@ -30,8 +32,15 @@ CompletedArray::CompletedArray(const AnyField& field, const GhostExtent& extent,
     base_[a] = extent.first[a] - target.below[a];
     extent_nodes_[a] = target.below[a] + extent.owned[a] + target.above[a];
   }
-  if (std::holds_alternative<FieldView<double>>(field)) values_ = allocate<Values<double>>(extent_nodes_);
-  else values_ = allocate<Values<float>>(extent_nodes_);
+  try {
+    if (std::holds_alternative<FieldView<double>>(field)) values_ = allocate<Values<double>>(extent_nodes_);
+    else values_ = allocate<Values<float>>(extent_nodes_);
+  } catch (const std::bad_alloc&) {
+    throw Error("field '" + field_name(field) + "': out of memory for the copy with the ghost layers it lacks (" +
+                std::to_string(extent_nodes_[0]) + "x" + std::to_string(extent_nodes_[1]) + "x" +
+                std::to_string(extent_nodes_[2]) +
+                " nodes; RenderOptions::fetch_ghost_layers = false renders the array as it is)");
+  }
 }
 
 std::uint64_t CompletedArray::nodes_not_held(const GhostPiece& p) const {
