@@ -5,9 +5,9 @@ apps/synthetic_spheres.
     /usr/bin/python3 scripts/make_figures.py [--app PATH] [--only NAME ...]
 
 Needs Debian's python3-matplotlib (apt-get install python3-matplotlib). --app names the
-synthetic_spheres binary for the gallery (default: build/rel, then build/release, then
+synthetic_spheres binary for the gallery and ghost_layers (default: build/rel, then build/release, then
 build/ci-release of this checkout); the other figures need no build. NAME is one of
-pipeline, ray_batch, table1, pareto, gallery.
+pipeline, ray_batch, table1, pareto, gallery, ghost_layers.
 """
 import argparse
 import csv
@@ -257,13 +257,43 @@ def draw_gallery(app):
         save(fig, "gallery.png")
 
 
+def draw_ghost_layers(app):
+    """Two subdomains owning disjoint nodes with one ghost layer, rendered with the second layer
+    fetched from the neighbour and without it, each against the same subdomains with two layers."""
+    size = ["--n", "64", "--K", "2", "--s", "1.5", "--width", "640", "--height", "320", "--ownership", "disjoint"]
+    runs = {"two": ["--ghost", "2"], "on": ["--ghost", "1", "--fetch-ghosts", "on"],
+            "off": ["--ghost", "1", "--fetch-ghosts", "off"]}
+    with tempfile.TemporaryDirectory() as tmp:
+        pictures = {}
+        for name, args in runs.items():
+            out = os.path.join(tmp, f"{name}.png")
+            subprocess.run([app, *size, *args, "--out", out], check=True, stdout=subprocess.DEVNULL)
+            pictures[name] = mpimg.imread(out)[:, :, :3]
+    fig, axes = plt.subplots(2, 2, figsize=(10.5, 5.6))
+    for column, name, title in ((0, "off", "one ghost layer, fetching off"),
+                                (1, "on", "one ghost layer, the second fetched (default)")):
+        difference = abs(pictures[name] - pictures["two"]).max(axis=2)
+        axes[0, column].imshow(pictures[name])
+        axes[0, column].set_title(title, fontsize=10)
+        axes[1, column].imshow(difference, cmap="magma", vmin=0, vmax=32 / 255)
+        changed = int((difference > 0).sum())
+        axes[1, column].set_title(f"difference from two ghost layers (0 to 32/255): {changed} pixels", fontsize=10)
+        for row in (0, 1):
+            axes[row, column].axis("off")
+    fig.suptitle("synthetic_spheres --n 64 --K 2 --s 1.5 --ownership disjoint: the spheres cut by the rank face "
+                 "at x = 1", fontsize=11)
+    fig.tight_layout()
+    save(fig, "ghost_layers.png")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--app", help="the synthetic_spheres binary for the gallery")
     parser.add_argument("--only", nargs="*", help="figures to draw (default: all)")
     args = parser.parse_args()
     figures = {"pipeline": draw_pipeline, "ray_batch": draw_ray_batch, "table1": draw_table1,
-               "pareto": draw_pareto, "gallery": lambda: draw_gallery(find_app(args.app))}
+               "pareto": draw_pareto, "gallery": lambda: draw_gallery(find_app(args.app)),
+               "ghost_layers": lambda: draw_ghost_layers(find_app(args.app))}
     os.makedirs(IMAGES, exist_ok=True)
     for name in args.only or figures:
         if name not in figures:

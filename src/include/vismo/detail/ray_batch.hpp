@@ -94,9 +94,16 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   /// arrays are rewritten every step.)
   template <class Visit>
   void for_each_field(Visit&& visit) {
+    for_each_field_but_normals(visit);
+    visit(nx); visit(ny); visit(nz);
+  }
+  /// for_each_field without the first hit's normal, for batches whose
+  /// kernels never set it (SceneBatch: it stays as clear() left it).
+  template <class Visit>
+  void for_each_field_but_normals(Visit&& visit) {
     for_each_queued_field(visit, *this);
     visit(t); visit(f); visit(step_index); visit(state);
-    visit(r); visit(g); visit(b); visit(a); visit(depth); visit(nx); visit(ny); visit(nz);
+    visit(r); visit(g); visit(b); visit(a); visit(depth);
   }
 
   /// Removes the finished lanes, keeping the order of the others; returns

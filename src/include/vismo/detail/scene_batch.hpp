@@ -75,6 +75,10 @@ struct SceneBatch : RayBatch<N> {
   /// on the global lattice, and only then is `lattice_c` read, and moved by
   /// compaction.
   bool lattice = false;
+  /// Set by the marcher before refilling (SceneParams::field_count): only
+  /// fields below it are sampled, and only their f_more arrays are moved by
+  /// compaction.
+  int field_count = kMaxSceneFields;
 
   SceneBatch() { clear(); }
 
@@ -95,10 +99,13 @@ struct SceneBatch : RayBatch<N> {
     for (auto& field : f_more_prev) std::fill(field, field + kPadded, 0.0f);
   }
 
-  /// RayBatch's arrays and this batch's persistent ones: compaction moves them all.
+  /// RayBatch's arrays and this batch's persistent ones: compaction moves
+  /// them all but the normal, which the scene kernels never set (it stays
+  /// zero: write_lane hands zeros to a normals image), and the fields past
+  /// field_count.
   template <class Visit>
   void for_each_field(Visit&& visit) {
-    Base::for_each_field(visit);
+    Base::for_each_field_but_normals(visit);
     for_each_extra(visit);
   }
 
@@ -190,7 +197,7 @@ struct SceneBatch : RayBatch<N> {
   template <class Visit>
   void for_each_extra(Visit&& visit) {
     visit(next_dt);
-    for (auto& field : f_more) visit(field);
+    for (int k = 1; k < field_count; ++k) visit(f_more[k - 1]);
     VolumeSamples& latest = volume(false);  // (the one at t_prev is transient)
     visit(latest.sigma); visit(latest.er); visit(latest.eg); visit(latest.eb);
     if (near_misses) visit(grazed_to);

@@ -683,6 +683,7 @@ class SceneSteps {
     b.near_misses = false;
     for (int k = 0; k < p_.iso.count; ++k) b.near_misses = b.near_misses || p_.near_margin[k] > 0.0f;
     b.lattice = p_.lattice;
+    b.field_count = p_.field_count;
   }
   std::uint64_t samples_per_lane_step() const { return samples_per_step_; }
 
