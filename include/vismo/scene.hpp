@@ -208,7 +208,7 @@ struct RenderOptions {
   /// blocks of disjoint ownership, whose seams close at a voxel
   /// (RenderStats::step says which). It keeps within 2/255 and 0.3/255 RMS
   /// of the converged image wherever a step of 1 voxel does on the cases of
-  /// docs/accuracy.md ("Robustness of the automatic step"), at a fifth of
+  /// docs/accuracy.md ("Robustness of the automatic step"), at a sixth of
   /// its samples on a translucent bump and closer than 1 on sharp opaque
   /// ones. A fixed step trades time ~ 1/step against the integral's error
   /// (second order for smooth transfer functions). Scenes with isosurfaces

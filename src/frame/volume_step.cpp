@@ -146,10 +146,13 @@ float automatic_volume_step(const TransferFunction& tf, const AutomaticStepInput
   const double depth_per_voxel = peak * in.voxel_length / tf.unit_distance;
   const double depth = depth_per_voxel * span;
   // Fitted to the sweeps of docs/accuracy.md: a translucent bump keeps
-  // within the budget up to about its span, an opaque one up to a fifth of
-  // it with the trapezoidal rule and a third of it pre-integrated.
-  const double opacity_share = in.preintegrated ? 2.2 : 5.0;
-  double step = span / (1.0 + opacity_share * std::min(depth, 1.0));
+  // within the budget up to about its span, an opaque one up to a sixth of
+  // it with the trapezoidal rule and a third of it pre-integrated. The
+  // trapezoidal rule's error grows with the square of the optical depth of
+  // a step, so its share falls with the square of the depth; the
+  // pre-integrated one keeps the linear share that its sweeps need.
+  const double opaque = std::min(depth, 1.0);
+  double step = in.preintegrated ? span / (1.0 + 2.2 * opaque) : span / (1.0 + 5.0 * opaque * opaque);
   // Where the ray ends inside the volume, the colour it ends with.
   double lo = 0.0, hi = 0.0;
   extinction_support(tf, lo, hi);

@@ -14,14 +14,17 @@ if(TARGET synthetic_spheres)
   # march the global lattice too, integrating the step that straddles the
   # rank face whole where the shared layout integrates it as two pieces, one
   # per block (measured 532 of 8,603 covered pixels, up to 1/255, coverage
-  # equal, at ghost 1 and 2, in one process and at 2 ranks alike). Bitwise
+  # equal, at ghost 1 and 2, in one process and at 2 ranks alike), at a
+  # fixed step of 0.75 voxels: the automatic step is at most a voxel on
+  # disjoint blocks and may be longer on shared ones. Bitwise
   # for hits solved in double, for slices, and for the unshaded
   # surfaces cut by the face (--s 1.5 --normals none). Shaded,
   # the cut surface's normals differ in the pixel columns straddling the
   # face: there the field has a crease (each lattice cell's own sphere), the
   # shared layout takes one-sided differences and disjoint ghosts central
   # ones. The front view's face is 4 columns of 80 rows wide (320 pixels);
-  # measured 212 at ghost 2, 106 at ghost 1, up to 73/255, coverage equal.
+  # measured 212 at ghost 2 and at ghost 1 (whose second layer is fetched),
+  # up to 77/255, coverage equal.
   add_executable(compare_ppm compare_ppm.cpp)
   target_compile_features(compare_ppm PRIVATE cxx_std_20)
   vismo_set_warnings(compare_ppm)
@@ -36,8 +39,8 @@ if(TARGET synthetic_spheres)
       "cut_unshaded_g2|2|0|0|--s 1.5 --view front --normals none --arithmetic double"
       "cut_unshaded_g1|1|0|0|--s 1.5 --view front --normals none"
       "cut_shaded_g2|2|320|78|--s 1.5 --view front"
-      "volume_g1|1|640|1|--s 1.5 --view oblique --volume"
-      "volume_g2|2|640|1|--s 1.5 --view oblique --volume"
+      "volume_g1|1|640|1|--s 1.5 --view oblique --volume --volume-step 0.75"
+      "volume_g2|2|640|1|--s 1.5 --view oblique --volume --volume-step 0.75"
       "slice_g1|1|0|0|--s 1.5 --view oblique --slice z=0.5")
   foreach(launch IN LISTS launches)
     set(launcher "")
