@@ -11,12 +11,31 @@
 namespace vismo::detail {
 namespace {
 
-// Calls visit(gx, gy, gz, x0, count) for each x row of the piece: the row's
-// first global node and its length.
+// Calls visit(x, y, z, count) for each x row of the piece: the row's first
+// global node and its length.
 template <class F>
 void for_each_row(const GhostPiece& p, F&& visit) {
-  for (std::int64_t z = p.lo[2]; z < p.hi[2]; ++z)
-    for (std::int64_t y = p.lo[1]; y < p.hi[1]; ++y) visit(p.lo[0], y, z, static_cast<std::size_t>(p.hi[0] - p.lo[0]));
+  const NodeBox& b = p.box;
+  for (std::int64_t z = b.lo[2]; z < b.hi[2]; ++z)
+    for (std::int64_t y = b.lo[1]; y < b.hi[1]; ++y) visit(b.lo[0], y, z, static_cast<std::size_t>(b.hi[0] - b.lo[0]));
+}
+
+// The owner's values of the piece's row from global node (x, y, z) on,
+// converted to dst's type.
+template <class View, class D>
+void read_owned_row(const View& view, const GhostPiece& p, const GhostExtent& owner, std::int64_t x, std::int64_t y,
+                    std::int64_t z, std::size_t count, D* dst) {
+  const std::int64_t i = x - p.shift[0] - owner.first[0], j = y - p.shift[1] - owner.first[1],
+                     k = z - p.shift[2] - owner.first[2];
+  for (std::size_t n = 0; n < count; ++n) dst[n] = static_cast<D>(view(i + static_cast<std::int64_t>(n), j, k));
+}
+
+// `count` values of type S from the message, converted to dst's type.
+template <class S, class D>
+void read_message_row(ByteReader& message, std::size_t count, std::vector<S>& scratch, D* dst) {
+  scratch.resize(count);
+  message.get_bytes(scratch.data(), count * sizeof(S));
+  for (std::size_t n = 0; n < count; ++n) dst[n] = static_cast<D>(scratch[n]);
 }
 
 template <class V>
@@ -43,19 +62,9 @@ CompletedArray::CompletedArray(const AnyField& field, const GhostExtent& extent,
   }
 }
 
-std::uint64_t CompletedArray::nodes_not_held(const GhostPiece& p) const {
-  std::uint64_t inside = 1;
-  for (int a = 0; a < 3; ++a) {
-    const std::int64_t lo = std::max(p.lo[a], extent_.first[a] - extent_.below[a]);
-    const std::int64_t hi = std::min(p.hi[a], extent_.first[a] + extent_.owned[a] + extent_.above[a]);
-    inside *= hi > lo ? static_cast<std::uint64_t>(hi - lo) : 0;
-  }
-  return p.nodes() - inside;
-}
-
-// read(gx, gy, gz, count, dst) writes the row's values, converted, to dst.
+// read(x, y, z, count, dst) writes the row's values, converted, to dst.
 template <class V>
-std::uint64_t CompletedArray::fill(const GhostPiece& p, const V& read) {
+void CompletedArray::fill(const GhostPiece& p, const V& read) {
   std::visit(
       [&](auto& values) {
         for_each_row(p, [&](std::int64_t x, std::int64_t y, std::int64_t z, std::size_t count) {
@@ -64,36 +73,24 @@ std::uint64_t CompletedArray::fill(const GhostPiece& p, const V& read) {
         });
       },
       values_);
-  return nodes_not_held(p);
 }
 
-std::uint64_t CompletedArray::fill_from(const GhostPiece& p, const AnyField& owner, const GhostExtent& o) {
-  return std::visit(
+void CompletedArray::fill_from(const GhostPiece& p, const AnyField& owner, const GhostExtent& o) {
+  std::visit(
       [&](const auto& view) {
-        return fill(p, [&](std::int64_t x, std::int64_t y, std::int64_t z, std::size_t count, auto* dst) {
-          const std::int64_t i = x - p.shift[0] - o.first[0], j = y - p.shift[1] - o.first[1],
-                             k = z - p.shift[2] - o.first[2];
-          for (std::size_t n = 0; n < count; ++n)
-            dst[n] = static_cast<std::remove_pointer_t<decltype(dst)>>(view(i + static_cast<std::int64_t>(n), j, k));
+        fill(p, [&](std::int64_t x, std::int64_t y, std::int64_t z, std::size_t count, auto* dst) {
+          read_owned_row(view, p, o, x, y, z, count, dst);
         });
       },
       owner);
 }
 
-std::uint64_t CompletedArray::fill_from(const GhostPiece& p, ByteReader& message, bool owner_double) {
+void CompletedArray::fill_from(const GhostPiece& p, ByteReader& message, bool owner_double) {
   std::vector<double> doubles;
   std::vector<float> floats;
-  return fill(p, [&](std::int64_t, std::int64_t, std::int64_t, std::size_t count, auto* dst) {
-    using T = std::remove_pointer_t<decltype(dst)>;
-    if (owner_double) {
-      doubles.resize(count);
-      message.get_bytes(doubles.data(), count * sizeof(double));
-      for (std::size_t n = 0; n < count; ++n) dst[n] = static_cast<T>(doubles[n]);
-    } else {
-      floats.resize(count);
-      message.get_bytes(floats.data(), count * sizeof(float));
-      for (std::size_t n = 0; n < count; ++n) dst[n] = static_cast<T>(floats[n]);
-    }
+  fill(p, [&](std::int64_t, std::int64_t, std::int64_t, std::size_t count, auto* dst) {
+    if (owner_double) read_message_row(message, count, doubles, dst);
+    else read_message_row(message, count, floats, dst);
   });
 }
 
@@ -139,6 +136,36 @@ std::shared_ptr<const void> CompletedArray::storage() const {
   return std::visit([](const auto& values) -> std::shared_ptr<const void> { return values; }, values_);
 }
 
+RankCompletion::RankCompletion(const GhostPlan& plan, const std::vector<GhostExtent>& extents,
+                               const std::vector<FieldSet>& blocks, int rank)
+    : plan_(plan), extents_(extents), rank_(rank), arrays_(extents.size()) {
+  for (const GhostTarget& t : plan.targets) {
+    const GhostExtent& e = extents[t.extent];
+    if (e.rank == rank) arrays_[t.extent].emplace(blocks[e.block][e.field], e, t);
+  }
+  for (const GhostPiece& p : plan.pieces) {
+    const GhostExtent &target = extents[p.target], &owner = extents[p.owner];
+    if (target.rank != rank || owner.rank != rank) continue;
+    arrays_[p.target]->fill_from(p, blocks[owner.block][owner.field], owner);
+    fetched_ += p.fetched;
+  }
+}
+
+void RankCompletion::fill_from(const GhostPiece& p, ByteReader& message, bool owner_double) {
+  arrays_[p.target]->fill_from(p, message, owner_double);
+  fetched_ += p.fetched;
+}
+
+void RankCompletion::finish(int threads, CompletedBlocks& out) {
+  for (const GhostTarget& t : plan_.targets) {
+    const GhostExtent& e = extents_[t.extent];
+    if (e.rank != rank_) continue;
+    out.blocks[e.block][e.field] = arrays_[t.extent]->finish(threads);
+    out.arrays.push_back(arrays_[t.extent]->storage());
+  }
+  out.fetched_nodes += fetched_;
+}
+
 void pack_piece(const GhostPiece& p, const AnyField& owner, const GhostExtent& o, ByteWriter& out) {
   std::visit(
       [&](const auto& view) {
@@ -146,9 +173,7 @@ void pack_piece(const GhostPiece& p, const AnyField& owner, const GhostExtent& o
         std::vector<T> row;
         for_each_row(p, [&](std::int64_t x, std::int64_t y, std::int64_t z, std::size_t count) {
           row.resize(count);
-          const std::int64_t i = x - p.shift[0] - o.first[0], j = y - p.shift[1] - o.first[1],
-                             k = z - p.shift[2] - o.first[2];
-          for (std::size_t n = 0; n < count; ++n) row[n] = view(i + static_cast<std::int64_t>(n), j, k);
+          read_owned_row(view, p, o, x, y, z, count, row.data());
           out.put_bytes(row.data(), count * sizeof(T));
         });
       },

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <variant>
 #include <vector>
 
@@ -20,10 +21,10 @@ class CompletedArray {
   CompletedArray(const AnyField& field, const GhostExtent& extent, const GhostTarget& target);
 
   /// Fills the piece's nodes from `owner` (a block of this process, its
-  /// extent `owner_extent`); returns how many of them the field did not hold.
-  std::uint64_t fill_from(const GhostPiece& piece, const AnyField& owner, const GhostExtent& owner_extent);
+  /// extent `owner_extent`).
+  void fill_from(const GhostPiece& piece, const AnyField& owner, const GhostExtent& owner_extent);
   /// The same from the owner's values in a message (pack_piece).
-  std::uint64_t fill_from(const GhostPiece& piece, ByteReader& message, bool owner_double);
+  void fill_from(const GhostPiece& piece, ByteReader& message, bool owner_double);
 
   /// Copies the field's own readable nodes over the pieces (where both hold
   /// a node, the caller's value stays), on `threads` threads, and returns
@@ -33,8 +34,7 @@ class CompletedArray {
 
  private:
   template <class V>
-  std::uint64_t fill(const GhostPiece& piece, const V& read);
-  std::uint64_t nodes_not_held(const GhostPiece& piece) const;
+  void fill(const GhostPiece& piece, const V& read);
 
   AnyField field_;
   GhostExtent extent_;
@@ -46,6 +46,27 @@ class CompletedArray {
   template <class T>
   using Values = std::vector<T, UninitializedCachedAllocator<T>>;
   std::variant<std::shared_ptr<Values<float>>, std::shared_ptr<Values<double>>> values_;
+};
+
+/// This rank's copies of a plan's targets, made and filled from the blocks
+/// this rank holds; ghost_exchange.cpp fills the rest from messages.
+class RankCompletion {
+ public:
+  /// Throws vismo::Error naming the field when a copy cannot be allocated.
+  RankCompletion(const GhostPlan& plan, const std::vector<GhostExtent>& extents, const std::vector<FieldSet>& blocks,
+                 int rank);
+  /// Fills the piece of one of this rank's targets from its owner's values in a message.
+  void fill_from(const GhostPiece& piece, ByteReader& message, bool owner_double);
+  /// Re-holds each completed field of `out.blocks` as a view of its copy
+  /// (copying its own nodes on `threads` threads) and adds the nodes fetched.
+  void finish(int threads, CompletedBlocks& out);
+
+ private:
+  const GhostPlan& plan_;
+  const std::vector<GhostExtent>& extents_;
+  int rank_;
+  std::vector<std::optional<CompletedArray>> arrays_;  // by extent: this rank's targets
+  std::uint64_t fetched_ = 0;
 };
 
 /// Appends the owner's values of the piece to `out`, in the owner's type,

@@ -91,18 +91,10 @@ CompletedBlocks complete_ghost_layers(Communicator& comm, const std::vector<Fiel
   const int me = comm.rank();
   // This rank's copies, filled from its own blocks, before any rank sends:
   // a copy that cannot be allocated fails every rank here.
-  std::vector<std::optional<CompletedArray>> arrays(extents.size());
+  std::optional<RankCompletion> copies;
   std::string error;
   try {
-    for (const GhostTarget& t : plan.targets) {
-      const GhostExtent& e = extents[t.extent];
-      if (e.rank == me) arrays[t.extent].emplace(blocks[e.block][e.field], e, t);
-    }
-    for (const GhostPiece& p : plan.pieces) {
-      const GhostExtent &target = extents[p.target], &owner = extents[p.owner];
-      if (target.rank == me && owner.rank == me)
-        out.fetched_nodes += arrays[p.target]->fill_from(p, blocks[owner.block][owner.field], owner);
-    }
+    copies.emplace(plan, extents, blocks, me);
   } catch (...) {
     error = what_of(std::current_exception());
   }
@@ -130,16 +122,11 @@ CompletedBlocks complete_ghost_layers(Communicator& comm, const std::vector<Fiel
         message = comm.receive(from, kTagGhostLayers);
         in.emplace(*message, "ghost layers");
       }
-      out.fetched_nodes += arrays[p.target]->fill_from(p, *in, owner.is_double);
+      copies->fill_from(p, *in, owner.is_double);
     }
   }
   comm.finish_sends();
-  for (const GhostTarget& t : plan.targets) {
-    const GhostExtent& e = extents[t.extent];
-    if (e.rank != me) continue;
-    out.blocks[e.block][e.field] = arrays[t.extent]->finish(resolve_thread_count(threads));
-    out.arrays.push_back(arrays[t.extent]->storage());
-  }
+  copies->finish(resolve_thread_count(threads), out);
   out.seconds = seconds_since(start);
   return out;
 }

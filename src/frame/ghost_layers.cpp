@@ -14,15 +14,6 @@
 namespace vismo::detail {
 namespace {
 
-// Global node indices [lo, hi) along each axis.
-struct NodeBox {
-  std::int64_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  bool empty() const { return hi[0] <= lo[0] || hi[1] <= lo[1] || hi[2] <= lo[2]; }
-  std::uint64_t nodes() const {
-    return empty() ? 0 : static_cast<std::uint64_t>((hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]));
-  }
-};
-
 NodeBox intersection(const NodeBox& a, const NodeBox& b) {
   NodeBox r;
   for (int x = 0; x < 3; ++x) {
@@ -102,17 +93,14 @@ bool fill_pieces(const std::vector<GhostExtent>& extents, const GhostTarget& t, 
             shift[a] = s[a] * e.global[a];
           }
           if (!valid || (o == t.extent && sx == 0 && sy == 0 && sz == 0)) continue;
-          const NodeBox box = intersection(wanted, provided_box(owner, shift));
-          if (box.empty()) continue;
-          found += box.nodes() - intersection(box, held).nodes();
           GhostPiece p;
+          p.box = intersection(wanted, provided_box(owner, shift));
+          if (p.box.empty()) continue;
           p.target = t.extent;
           p.owner = o;
-          for (int a = 0; a < 3; ++a) {
-            p.lo[a] = box.lo[a];
-            p.hi[a] = box.hi[a];
-            p.shift[a] = shift[a];
-          }
+          for (int a = 0; a < 3; ++a) p.shift[a] = shift[a];
+          p.fetched = p.box.nodes() - intersection(p.box, held).nodes();
+          found += p.fetched;
           pieces.push_back(p);
         }
   }
@@ -192,17 +180,7 @@ CompletedBlocks complete_ghost_layers(const std::vector<FieldSet>& blocks, const
   if (fields.empty()) return out;
   const std::vector<GhostExtent> extents = ghost_extents(blocks, fields, 0);
   const GhostPlan plan = plan_ghost_layers(extents);
-  for (const GhostTarget& t : plan.targets) {
-    const GhostExtent& e = extents[t.extent];
-    CompletedArray array(blocks[e.block][e.field], e, t);
-    for (const GhostPiece& p : plan.pieces) {
-      if (p.target != t.extent) continue;
-      const GhostExtent& owner = extents[p.owner];
-      out.fetched_nodes += array.fill_from(p, blocks[owner.block][owner.field], owner);
-    }
-    out.blocks[e.block][e.field] = array.finish(resolve_thread_count(threads));
-    out.arrays.push_back(array.storage());
-  }
+  RankCompletion(plan, extents, blocks, 0).finish(resolve_thread_count(threads), out);
   out.seconds = seconds_since(start);
   return out;
 }

@@ -33,17 +33,24 @@ struct GhostExtent {
   int above[3] = {0, 0, 0};  ///< ... and above the last (the gap node included)
 };
 
+/// Global node indices [lo, hi) along each axis.
+struct NodeBox {
+  std::int64_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool empty() const { return hi[0] <= lo[0] || hi[1] <= lo[1] || hi[2] <= lo[2]; }
+  std::uint64_t nodes() const {
+    return empty() ? 0 : static_cast<std::uint64_t>((hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]));
+  }
+};
+
 /// Nodes `owner` provides (owned, or its ghost layers beyond a face of the
-/// global grid), shifted by whole periods, that fill part of a
-/// completed block `target`: the box [lo, hi) in the target's global
-/// indices; the owner holds them at box - shift.
+/// global grid), shifted by whole periods, that fill part of a completed
+/// block `target`: `box` in the target's global indices; the owner holds
+/// them at box - shift.
 struct GhostPiece {
   std::size_t target = 0, owner = 0;  ///< indices into the extents
-  std::int64_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  NodeBox box;
   std::int64_t shift[3] = {0, 0, 0};
-  std::uint64_t nodes() const {
-    return static_cast<std::uint64_t>((hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]));
-  }
+  std::uint64_t fetched = 0;  ///< nodes of `box` the target did not hold before
 };
 
 /// A block to complete: its extent and the layers it will hold.
