@@ -172,6 +172,38 @@ TEST_F(RenderErrors, LevelBeyondFloatOfPlacedBlocksThrowsBeforeTheMarginIsAgreed
                                        "scene.isosurfaces[1].level");
 }
 
+// A float block whose missing ghost layer a double block of the same
+// field owns (RenderOptions::fetch_ghost_layers) takes the neighbour's
+// values converted to float: a value beyond float, or a NaN, reaches the
+// copy as a NaN, never through a conversion that would trap, and the frame
+// throws naming the field.
+TEST_F(RenderErrors, FetchedGhostNodeBeyondFloatThrowsInsteadOfTrapping) {
+  constexpr std::int64_t kOwned = 8, kSide = 8;
+  std::vector<float> low((kOwned + 2) * (kSide + 2) * (kSide + 2), 0.0f);
+  std::vector<double> high(low.size(), 0.0);
+  const auto layout_of = [&](std::int64_t offset) {
+    vismo::FieldLayout layout;
+    layout.ghost = 1;
+    layout.placement = vismo::GridPlacement{{offset, 0, 0}, {2 * kOwned, kSide, kSide}, {false, false, false},
+                                            vismo::Ownership::disjoint};
+    return layout;
+  };
+  for (const double bad : {1e300, kNaN}) {
+    // The high block's second owned node along x: the low block's second
+    // high ghost layer, which it lacks and fetches.
+    std::fill(high.begin(), high.end(), 0.5);
+    high[static_cast<std::size_t>(((1 + 3) * (kSide + 2) + 1 + 3) * (kOwned + 2) + 1 + 1)] = bad;
+    const std::vector<vismo::AnyField> blocks{
+        vismo::FieldView<float>(low.data(), {kOwned, kSide, kSide}, {0, 0, 0}, {0.125, 0.125, 0.125}, layout_of(0),
+                                "f"),
+        vismo::FieldView<double>(high.data(), {kOwned, kSide, kSide}, {1.0, 0, 0}, {0.125, 0.125, 0.125},
+                                 layout_of(kOwned), "f")};
+    scene_.isosurfaces = {vismo::Isosurface{0.3}};
+    scene_.camera.reset();
+    expect_error<vismo::InvalidArgument>([&] { vismo::render_blocks(blocks, scene_); }, "field 'f'");
+  }
+}
+
 TEST_F(RenderErrors, OpacityOrColourOutOfRangeThrows) {
   for (const float opacity : {-0.1f, 1.5f, kNaNf}) {
     scene_.isosurfaces = {vismo::Isosurface{0.3, {1, 1, 1}, opacity}};

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <string>
 
@@ -20,6 +21,24 @@ void for_each_row(const GhostPiece& p, F&& visit) {
     for (std::int64_t y = b.lo[1]; y < b.hi[1]; ++y) visit(b.lo[0], y, z, static_cast<std::size_t>(b.hi[0] - b.lo[0]));
 }
 
+// `v` as a D. A double beyond float (or a NaN) becomes a float NaN, tested
+// on its bits: the conversion would raise FE_OVERFLOW (FE_INVALID for a
+// signalling NaN), and a host that traps them would die; the NaN makes the
+// frame's check of the copy's ghost nodes throw, naming the field.
+template <class D, class S>
+D converted(S v) {
+  if constexpr (std::is_same_v<D, float> && std::is_same_v<S, double>) {
+    constexpr double largest = std::numeric_limits<float>::max();
+    std::uint64_t bits, largest_bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    std::memcpy(&largest_bits, &largest, sizeof largest_bits);
+    return (bits & ~(std::uint64_t{1} << 63)) <= largest_bits ? static_cast<float>(v)
+                                                              : std::numeric_limits<float>::quiet_NaN();
+  } else {
+    return static_cast<D>(v);
+  }
+}
+
 // The owner's values of the piece's row from global node (x, y, z) on,
 // converted to dst's type.
 template <class View, class D>
@@ -27,7 +46,7 @@ void read_owned_row(const View& view, const GhostPiece& p, const GhostExtent& ow
                     std::int64_t z, std::size_t count, D* dst) {
   const std::int64_t i = x - p.shift[0] - owner.first[0], j = y - p.shift[1] - owner.first[1],
                      k = z - p.shift[2] - owner.first[2];
-  for (std::size_t n = 0; n < count; ++n) dst[n] = static_cast<D>(view(i + static_cast<std::int64_t>(n), j, k));
+  for (std::size_t n = 0; n < count; ++n) dst[n] = converted<D>(view(i + static_cast<std::int64_t>(n), j, k));
 }
 
 // `count` values of type S from the message, converted to dst's type.
@@ -35,7 +54,7 @@ template <class S, class D>
 void read_message_row(ByteReader& message, std::size_t count, std::vector<S>& scratch, D* dst) {
   scratch.resize(count);
   message.get_bytes(scratch.data(), count * sizeof(S));
-  for (std::size_t n = 0; n < count; ++n) dst[n] = static_cast<D>(scratch[n]);
+  for (std::size_t n = 0; n < count; ++n) dst[n] = converted<D>(scratch[n]);
 }
 
 template <class V>
