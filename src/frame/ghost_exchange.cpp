@@ -3,6 +3,8 @@
 // owned nodes the plan's pieces take, one message per pair of ranks.
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "frame/agree.hpp"
 #include "frame/ghost_copy.hpp"
@@ -78,6 +80,24 @@ std::vector<GhostExtent> gather_extents(Communicator& comm, const std::vector<Fi
   return extents;
 }
 
+// Rank `me`'s message to each rank whose targets take nodes it owns (none
+// for the others): the pieces' values in plan order.
+std::vector<std::optional<ByteBuffer>> outgoing_messages(const GhostPlan& plan, const std::vector<GhostExtent>& extents,
+                                                         const std::vector<FieldSet>& blocks, int me, int ranks) {
+  std::vector<std::optional<ByteWriter>> writers(static_cast<std::size_t>(ranks));
+  for (const GhostPiece& p : plan.pieces) {
+    const GhostExtent &target = extents[p.target], &owner = extents[p.owner];
+    if (owner.rank != me || target.rank == me) continue;
+    std::optional<ByteWriter>& writer = writers[static_cast<std::size_t>(target.rank)];
+    if (!writer) writer.emplace();
+    pack_piece(p, blocks[owner.block][owner.field], owner, *writer);
+  }
+  std::vector<std::optional<ByteBuffer>> messages(writers.size());
+  for (std::size_t r = 0; r < writers.size(); ++r)
+    if (writers[r]) messages[r] = writers[r]->take();
+  return messages;
+}
+
 }  // namespace
 
 CompletedBlocks complete_ghost_layers(Communicator& comm, const std::vector<FieldSet>& blocks,
@@ -89,27 +109,21 @@ CompletedBlocks complete_ghost_layers(Communicator& comm, const std::vector<Fiel
   const GhostPlan plan = plan_ghost_layers(extents);
   if (plan.targets.empty()) return out;
   const int me = comm.rank();
-  // This rank's copies, filled from its own blocks, before any rank sends:
-  // a copy that cannot be allocated fails every rank here.
+  // This rank's copies, filled from its own blocks, and its messages,
+  // before any rank sends: memory that cannot be had fails every rank here.
   std::optional<RankCompletion> copies;
+  std::vector<std::optional<ByteBuffer>> messages;
   std::string error;
   try {
     copies.emplace(plan, extents, blocks, me);
+    messages = outgoing_messages(plan, extents, blocks, me, comm.size());
   } catch (...) {
     error = what_of(std::current_exception());
   }
   agree_and_gather(comm, error, {});
   for (int to = 0; to < comm.size(); ++to) {
-    if (to == me) continue;
-    ByteWriter message;
-    bool any = false;
-    for (const GhostPiece& p : plan.pieces) {
-      const GhostExtent &target = extents[p.target], &owner = extents[p.owner];
-      if (target.rank != to || owner.rank != me) continue;
-      pack_piece(p, blocks[owner.block][owner.field], owner, message);
-      any = true;
-    }
-    if (any) comm.start_send(message.take(), to, kTagGhostLayers);
+    std::optional<ByteBuffer>& message = messages[static_cast<std::size_t>(to)];
+    if (message) comm.start_send(std::move(*message), to, kTagGhostLayers);
   }
   for (int from = 0; from < comm.size(); ++from) {
     if (from == me) continue;
