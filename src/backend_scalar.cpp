@@ -20,6 +20,7 @@ const BackendOps& scalar_backend_ops() {
       &setup_row_rays,
       &setup_lattice_rows,
       &next_active_runs,
+      &setup_slice_row,
       kernels::sample_points<ScalarLaneOps, float>,
       kernels::sample_points<ScalarLaneOps, double>,
       [](int batch_size, MarchKind kind) { return kernels::make_any_marcher<ScalarLaneOps>(batch_size, kind); }};

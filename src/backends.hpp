@@ -17,6 +17,7 @@
 #include "vismo/detail/marcher.hpp"
 #include "vismo/detail/normal_turn_row.hpp"
 #include "vismo/detail/ray_queue.hpp"
+#include "vismo/detail/slice_rows.hpp"
 #include "vismo/detail/visible_gradient_row.hpp"
 #include "vismo/scene.hpp"
 
@@ -57,7 +58,10 @@ struct BackendOps {
   LatticeRowSetup lattice_row_setup;
   ActiveRunSearch active_run_search;
 
-  /// Opaque slices: kernels::sample_points over the backend's lane ops.
+  /// Opaque slices: a row's nearest slice points (setup_slice_row, which
+  /// the others must agree with bit for bit) and kernels::sample_points
+  /// over the backend's lane ops.
+  SliceRowSetup slice_row_setup;
   SamplePoints<float> sample_points_float;
   SamplePoints<double> sample_points_double;
 

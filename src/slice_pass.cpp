@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <variant>
@@ -16,6 +17,7 @@
 #include "vismo/error.hpp"
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/detail/ray_batch.hpp"
+#include "vismo/detail/slice_rows.hpp"
 
 namespace vismo::detail {
 namespace {
@@ -71,17 +73,9 @@ struct SliceColoring {
   }
 };
 
-// A slice plane in set-up form: unit normal, and the axis when the normal
-// is axis-aligned (points on the plane then keep its coordinate exactly, so
-// a slice on a face of the domain is not lost to rounding).
-struct PlaneSetup {
-  Vec3d point;
-  Vec3d normal;
-  int axis = -1;
-};
-
-PlaneSetup plane_setup(const Plane& plane) {
-  PlaneSetup s;
+// A slice plane in set-up form (SlicePlane).
+SlicePlane slice_plane(const Plane& plane) {
+  SlicePlane s;
   s.point = plane.point;
   // Scaled by the largest component first: the length can then neither
   // overflow nor underflow.
@@ -96,11 +90,6 @@ PlaneSetup plane_setup(const Plane& plane) {
     }
   if (nonzero != 1) s.axis = -1;
   return s;
-}
-
-bool box_contains(const Box3& box, const Vec3d& p) {
-  return p.x >= box.lo.x && p.x <= box.hi.x && p.y >= box.lo.y && p.y <= box.hi.y && p.z >= box.lo.z &&
-         p.z <= box.hi.z;
 }
 
 template <class T>
@@ -244,7 +233,7 @@ namespace {
 // The opaque slices of a scene in set-up form, in scene order.
 struct OpaqueSet {
   std::vector<std::size_t> index;  // in scene.slices
-  std::vector<PlaneSetup> planes;
+  std::vector<SlicePlane> planes;
   std::vector<SliceColoring> colorings;
 };
 
@@ -256,7 +245,7 @@ OpaqueSet opaque_set(const Scene& scene) {
     if (s.opacity != 1.0f) continue;
     require(s.range.has_value(), slice_key(k) + ".range: unresolved (with_slice_ranges first)");
     set.index.push_back(k);
-    set.planes.push_back(plane_setup(s.plane));
+    set.planes.push_back(slice_plane(s.plane));
     const double span = s.range->hi - s.range->lo;
     set.colorings.push_back(SliceColoring{ColormapLookup(s.colormap), s.range->lo, span > 0.0 ? 1.0 / span : 0.0,
                                           !(span > 0.0)});
@@ -289,40 +278,11 @@ LocalFields local_fields(const Scene& scene, const std::vector<FieldSet>& blocks
   return out;
 }
 
-// The nearest opaque slice point along a ray inside the domain (t = +inf: none).
-struct SlicePoint {
-  double t = kInf;
-  std::size_t slice = 0, box = 0;
-  Vec3d point;
-};
-
-SlicePoint nearest_slice_point(const Ray& ray, const std::vector<PlaneSetup>& planes, const SliceDomain& domain) {
-  SlicePoint best;
-  for (std::size_t k = 0; k < planes.size(); ++k) {
-    const PlaneSetup& plane = planes[k];
-    // A ray in (or parallel to) the plane has denom 0 and meets no
-    // slice; t = 0 (the eye on the plane) is no hit either.
-    const double denom = dot(ray.direction, plane.normal);
-    if (denom == 0.0) continue;
-    const double t = dot(plane.point - ray.origin, plane.normal) / denom;
-    if (!(t > 0.0 && t < best.t)) continue;
-    Vec3d point = ray.origin + ray.direction * t;
-    if (plane.axis >= 0) point[plane.axis] = plane.point[plane.axis];
-    // The owner: the first box in the agreed order that holds it.
-    std::size_t box = 0;
-    while (box < domain.boxes.size() && !box_contains(domain.boxes[box], point)) ++box;
-    if (box == domain.boxes.size()) continue;
-    best = SlicePoint{t, k, box, point};
-  }
-  return best;
-}
-
 // What listing a band's slice points reads.
 struct BandSetup {
-  const Scene& scene;
-  const Camera& camera;
+  const SliceRowScene& rows;
+  SliceRowSetup setup;
   const SliceDomain& domain;
-  const std::vector<PlaneSetup>& planes;
   const std::vector<LocalFields::Frame>& frames;
   std::size_t local_count;
 };
@@ -330,31 +290,48 @@ struct BandSetup {
 // Every pixel of rows [y0, y1) of `frame_band`: its nearest slice point
 // (its depth into `clip`, when given) and, when a local block owns it, the
 // point in that block's index space on the list of its block and slice.
-// Pixels are numbered in the band's layer.
-void list_band_points(const BandSetup& b, const FrameBand& frame_band, int y0, int y1, std::vector<PointList>& lists,
-                      float* clip) {
-  const int width = b.scene.width, height = b.scene.height;
-  const std::size_t slice_count = b.planes.size();
-  for (int y = y0; y < y1; ++y)
+// Pixels are numbered in the band's layer; `row` is room for one row.
+void list_band_points(const BandSetup& b, const FrameBand& frame_band, int y0, int y1, SliceRowPoints& row,
+                      std::vector<PointList>& lists, float* clip) {
+  const int width = b.rows.width;
+  for (int y = y0; y < y1; ++y) {
+    b.setup(b.rows, y, row);
     for (int x = 0; x < width; ++x) {
-      const std::size_t p = static_cast<std::size_t>(y - frame_band.y0) * static_cast<std::size_t>(width) +
-                            static_cast<std::size_t>(x);
-      const SlicePoint best = nearest_slice_point(b.camera.ray(x + 0.5, y + 0.5, width, height), b.planes, b.domain);
-      if (clip != nullptr) clip[p] = static_cast<float>(best.t);
-      if (best.t == kInf || best.box < b.domain.first_local || best.box >= b.domain.first_local + b.local_count)
-        continue;
-      const std::size_t block = best.box - b.domain.first_local;
+      const std::size_t i = static_cast<std::size_t>(x);
+      const std::size_t p = static_cast<std::size_t>(y - frame_band.y0) * static_cast<std::size_t>(width) + i;
+      const double t = row.t[i];
+      if (clip != nullptr) clip[p] = static_cast<float>(t);
+      if (t == kInf) continue;
+      const std::size_t box = static_cast<std::size_t>(row.box[i]);
+      if (box < b.domain.first_local || box >= b.domain.first_local + b.local_count) continue;
+      const std::size_t block = box - b.domain.first_local;
       // Index space of the owner, from the double point: the same
       // precision rule as the ray queue.
-      const Vec3f q = vec_cast<float>(mul(best.point - b.frames[block].origin, b.frames[block].inv_spacing));
-      lists[block * slice_count + best.slice].push(static_cast<std::int32_t>(p), static_cast<float>(best.t), q);
+      const Vec3d point{row.x[i], row.y[i], row.z[i]};
+      const Vec3f q = vec_cast<float>(mul(point - b.frames[block].origin, b.frames[block].inv_spacing));
+      lists[block * b.rows.plane_count + static_cast<std::size_t>(row.slice[i])].push(static_cast<std::int32_t>(p),
+                                                                                       static_cast<float>(t), q);
     }
+  }
 }
+
+// Whether the kernels take node value v: its float within
+// kLargestNodeMagnitude, tested on the bits (raising nothing). For a
+// cell's corners that is extrapolates_in_float of their range, the
+// survey's rule: the bound leaves every width the kernels form inside float.
+static_assert(6.0 * kLargestNodeMagnitude <= std::numeric_limits<float>::max());
+bool interpolable_node(float v) {
+  constexpr float largest = static_cast<float>(kLargestNodeMagnitude);
+  std::uint32_t bits, largest_bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  std::memcpy(&largest_bits, &largest, sizeof largest_bits);
+  return (bits & 0x7fffffffu) <= largest_bits;  // NaN and infinity are larger
+}
+bool interpolable_node(double v) { return holds_in_float(v) && interpolable_node(static_cast<float>(v)); }
 
 // Whether the cell the kernel interpolates at index-space (x, y, z)
 // (kernels/trilinear.hpp: floor(x) clamped to the grid's cells) holds values
-// float arithmetic takes, spread so that no difference leaves float
-// (extrapolates_in_float, the survey's rule). Checked before the backend
+// float arithmetic takes (interpolable_node). Checked before the backend
 // samples: inf - inf or an overflowing difference would raise FE_INVALID or
 // FE_OVERFLOW in a host that traps them.
 template <class T>
@@ -362,17 +339,17 @@ bool cell_interpolates(const GridAccess<T>& g, float x, float y, float z) {
   const float q[3] = {x, y, z};
   const std::int64_t stride[3] = {g.sx, g.sy, g.sz};
   std::int64_t index = 0;
-  for (int a = 0; a < 3; ++a)
-    index += static_cast<std::int64_t>(std::min(std::max(std::floor(q[a]), g.cell_lo[a]), g.cell_hi[a])) * stride[a];
-  double lo = kInf, hi = -kInf;
-  for (const T* corner : g.corner) {
-    const T v = corner[index];
-    if (!holds_in_float(v)) return false;
-    const double f = static_cast<float>(v);
-    lo = std::min(lo, f);
-    hi = std::max(hi, f);
+  for (int a = 0; a < 3; ++a) {
+    // floor(q) clamped to the cells is the floor of q clamped (the bounds
+    // are whole): truncation, one less below a negative fraction (no call
+    // to floorf, which the baseline x86 build makes).
+    const float c = std::min(std::max(q[a], g.cell_lo[a]), g.cell_hi[a]);
+    const auto whole = static_cast<std::int64_t>(c);
+    index += (whole - (c < static_cast<float>(whole) ? 1 : 0)) * stride[a];
   }
-  return extrapolates_in_float(lo, hi);
+  bool all = true;
+  for (const T* corner : g.corner) all &= interpolable_node(corner[index]);  // no branch per corner
+  return all;
 }
 
 // Whether every cell a point list's samples (padding included) read passes
@@ -419,11 +396,15 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
   // A list whose cells hold a value float arithmetic cannot take: with the
   // slices' ranges given nothing else reads the field, so this names it.
   std::atomic<std::size_t> non_finite_list{kNoList};
-  const BandSetup setup{scene, camera, domain, opaque.planes, fields.frames, blocks.size()};
+  const SliceRowScene rows{&camera, scene.width, scene.height, opaque.planes.data(), opaque.planes.size(),
+                           domain.boxes.data(), domain.boxes.size()};
+  const BandSetup setup{rows, backend.slice_row_setup, domain, fields.frames, blocks.size()};
   float* rgba = image.rgba();
   float* image_depth = image.depth();
   run_workers(threads, [&](int thread_index) {
     std::vector<PointList> lists(fields.grids.size());
+    SliceRowPoints row;
+    row.resize(scene.width);
     for (PointList& l : lists) l.reserve(static_cast<std::size_t>(scene.width) * kBandRows);
     auto& out = texels_[static_cast<std::size_t>(thread_index)];
     if (marching) out.reserve(pixels);
@@ -431,7 +412,7 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
     for (int band = next_band++; band < band_count; band = next_band++) {
       for (PointList& l : lists) l.count = 0;
       const int y0 = frame_band.y0 + band * kBandRows;
-      list_band_points(setup, frame_band, y0, std::min(frame_band.y1, y0 + kBandRows), lists,
+      list_band_points(setup, frame_band, y0, std::min(frame_band.y1, y0 + kBandRows), row, lists,
                        marching ? clip_.data() : nullptr);
       for (std::size_t g = 0; g < lists.size(); ++g) {
         PointList& l = lists[g];

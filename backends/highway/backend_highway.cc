@@ -66,6 +66,7 @@ const BackendOps& highway_backend_ops() {
       highway_row_ray_setup(),
       highway_lattice_row_setup(),
       highway_active_run_search(),
+      highway_slice_row_setup(),
       [](const GridAccess<float>& grid, const float* x, const float* y, const float* z, std::size_t count,
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, out); },
       [](const GridAccess<double>& grid, const float* x, const float* y, const float* z, std::size_t count,

@@ -15,6 +15,7 @@ const BackendOps& highway_backend_ops();
 // visible_normal_turn_row.cc and scene_marcher_highway.cc, for highway_backend_ops() alone.
 RowRaySetup highway_row_ray_setup();
 LatticeRowSetup highway_lattice_row_setup();
+SliceRowSetup highway_slice_row_setup();
 ActiveRunSearch highway_active_run_search();
 SurveyRowsFloat highway_survey_rows();
 BoxDifferencesFloat highway_box_differences();

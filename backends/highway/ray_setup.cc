@@ -5,12 +5,14 @@
 // setup_lattice_rows) in the same order, without fused multiply-adds, and
 // IEEE division, square root and conversion round alike in both: the two
 // agree bit for bit.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 
 #include "backends/highway/backend_highway.hpp"
 #include "vismo/detail/ray_queue.hpp"
+#include "vismo/detail/slice_rows.hpp"
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "backends/highway/ray_setup.cc"
@@ -40,9 +42,11 @@ struct RowCamera {
   Vec3d forward, right, up, eye;
 };
 
-// The unit directions of the rays through pixels x[0, Lanes(d)) of the row.
-HWY_INLINE void camera_directions(D d, const RowCamera& c, const std::int32_t* x, V dir[3]) {
-  const V px = hn::Add(hn::PromoteTo(d, hn::LoadU(DI(), x)), hn::Set(d, 0.5));
+// The pixel centres x + 0.5 of columns x[0, Lanes(d)).
+HWY_INLINE V pixel_centres(D d, const std::int32_t* x) { return hn::Add(hn::PromoteTo(d, hn::LoadU(DI(), x)), hn::Set(d, 0.5)); }
+
+// The unit directions of the rays through the row's pixel centres px.
+HWY_INLINE void camera_directions(D d, const RowCamera& c, V px, V dir[3]) {
   const V u = hn::Mul(hn::Mul(hn::Sub(hn::Div(hn::Mul(hn::Set(d, 2.0), px), hn::Set(d, c.w)), hn::Set(d, 1.0)),
                               hn::Set(d, c.half_height)),
                       hn::Set(d, c.aspect));
@@ -123,7 +127,7 @@ void setup_row_rays_simd(const Camera& camera, int width, int height, const Bloc
   float* entry_out[3] = {rows.ox, rows.oy, rows.oz};
   for (std::size_t k = 0; k < count; k += hn::Lanes(d)) {
     V dir[3], t_near, t_far;
-    camera_directions(d, row, rows.x + k, dir);
+    camera_directions(d, row, pixel_centres(d, rows.x + k), dir);
     const M hit = slab_test(d, row.eye, dir, block.box, t_near, t_far);
     hn::StoreU(hn::DemoteTo(DI(), hn::IfThenElseZero(hit, hn::Set(d, 1.0))), DI(), rows.hit + k);
     hn::StoreU(t_near, d, rows.t_enter + k);
@@ -152,7 +156,7 @@ void setup_lattice_rows_simd(const Camera& camera, int width, int height, const 
   float* global_out[3] = {lattice.ox, lattice.oy, lattice.oz};
   for (std::size_t k = 0; k < count; k += hn::Lanes(d)) {
     V dir[3], t0, t1, g0, g1;
-    camera_directions(d, row, rows.x + k, dir);
+    camera_directions(d, row, pixel_centres(d, rows.x + k), dir);
     // Both tests on every lane (the reference skips the domain's after a
     // miss; the hit lanes are the same).
     const M in_box = slab_test(d, row.eye, dir, block.box, t0, t1);
@@ -176,6 +180,78 @@ void setup_lattice_rows_simd(const Camera& camera, int width, int height, const 
   }
 }
 
+// Whether `box` holds the lanes' points p, faces included (box_contains).
+HWY_INLINE M box_holds(D d, const Box3& box, const V p[3]) {
+  M in = hn::FirstN(d, hn::Lanes(d));
+  for (int a = 0; a < 3; ++a)
+    in = hn::And(in, hn::And(hn::Ge(p[a], hn::Set(d, box.lo[a])), hn::Le(p[a], hn::Set(d, box.hi[a]))));
+  return in;
+}
+
+// Per lane of `open`, the first of the boxes that holds p, as a double
+// (`owner`); the lanes no box holds stay in `open`, the others leave it.
+HWY_INLINE void first_boxes_holding(D d, const SliceRowScene& s, const V p[3], M& open, V& owner) {
+  for (std::size_t b = 0; b < s.box_count && !hn::AllFalse(d, open); ++b) {
+    const M holds = hn::And(open, box_holds(d, s.boxes[b], p));
+    owner = hn::IfThenElse(holds, hn::Set(d, static_cast<double>(b)), owner);
+    open = hn::AndNot(holds, open);
+  }
+}
+
+// setup_slice_row over vectors of pixels: the planes in order, each lane
+// taking a nearer point when a box holds it. Lanes outside the boxes'
+// union need no search (a box that holds a point, the union holds).
+void setup_slice_row_simd(const SliceRowScene& s, int y, SliceRowPoints& out) {
+  if (s.camera->projection() != Projection::perspective) {
+    setup_slice_row(s, y, out);
+    return;
+  }
+  const D d;
+  const RowCamera row(*s.camera, s.width, s.height, y);
+  const double inf = std::numeric_limits<double>::infinity();
+  Box3 all{{inf, inf, inf}, {-inf, -inf, -inf}};
+  for (std::size_t b = 0; b < s.box_count; ++b)
+    for (int a = 0; a < 3; ++a) {
+      all.lo[a] = std::min(all.lo[a], s.boxes[b].lo[a]);
+      all.hi[a] = std::max(all.hi[a], s.boxes[b].hi[a]);
+    }
+  const V zero = hn::Zero(d);
+  double* point_out[3] = {out.x.data(), out.y.data(), out.z.data()};
+  for (int x0 = 0; x0 < s.width; x0 += static_cast<int>(hn::Lanes(d))) {
+    V dir[3];
+    camera_directions(d, row, hn::Add(hn::Iota(d, static_cast<double>(x0)), hn::Set(d, 0.5)), dir);
+    V best = hn::Set(d, inf), slice = zero, box = zero;
+    V point[3] = {zero, zero, zero};
+    for (std::size_t k = 0; k < s.plane_count; ++k) {
+      const SlicePlane& plane = s.planes[k];
+      const V denom = hn::Add(hn::Add(hn::Mul(dir[0], hn::Set(d, plane.normal.x)), hn::Mul(dir[1], hn::Set(d, plane.normal.y))),
+                              hn::Mul(dir[2], hn::Set(d, plane.normal.z)));
+      const M crossing = hn::Ne(denom, zero);
+      // Lanes parallel to the plane divide by 1, not 0 (no FE_DIVBYZERO).
+      const V t = hn::Div(hn::Set(d, dot(plane.point - row.eye, plane.normal)), hn::IfThenElse(crossing, denom, hn::Set(d, 1.0)));
+      M open = hn::And(crossing, hn::And(hn::Lt(zero, t), hn::Lt(t, best)));
+      if (hn::AllFalse(d, open)) continue;
+      V p[3];
+      for (int a = 0; a < 3; ++a)
+        p[a] = a == plane.axis ? hn::Set(d, plane.point[a]) : hn::Add(hn::Set(d, row.eye[a]), hn::Mul(dir[a], t));
+      open = hn::And(open, box_holds(d, all, p));
+      const M candidates = open;
+      V owner = zero;
+      first_boxes_holding(d, s, p, open, owner);
+      const M nearer = hn::AndNot(open, candidates);
+      best = hn::IfThenElse(nearer, t, best);
+      slice = hn::IfThenElse(nearer, hn::Set(d, static_cast<double>(k)), slice);
+      box = hn::IfThenElse(nearer, owner, box);
+      for (int a = 0; a < 3; ++a) point[a] = hn::IfThenElse(nearer, p[a], point[a]);
+    }
+    const std::size_t i = static_cast<std::size_t>(x0);
+    hn::StoreU(best, d, out.t.data() + i);
+    for (int a = 0; a < 3; ++a) hn::StoreU(point[a], d, point_out[a] + i);
+    hn::StoreU(hn::DemoteTo(DI(), slice), DI(), out.slice.data() + i);
+    hn::StoreU(hn::DemoteTo(DI(), box), DI(), out.box.data() + i);
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace vismo::detail
 HWY_AFTER_NAMESPACE();
@@ -185,6 +261,7 @@ namespace vismo::detail {
 
 HWY_EXPORT(setup_row_rays_simd);
 HWY_EXPORT(setup_lattice_rows_simd);
+HWY_EXPORT(setup_slice_row_simd);
 
 namespace {
 
@@ -200,10 +277,15 @@ void dispatch_setup_lattice_rows(const Camera& camera, int width, int height, co
   HWY_DYNAMIC_DISPATCH(setup_lattice_rows_simd)(camera, width, height, block, step_voxels, y, count, rows, lattice);
 }
 
+void dispatch_setup_slice_row(const SliceRowScene& scene, int y, SliceRowPoints& out) {
+  HWY_DYNAMIC_DISPATCH(setup_slice_row_simd)(scene, y, out);
+}
+
 }  // namespace
 
 RowRaySetup highway_row_ray_setup() { return &dispatch_setup_row_rays; }
 LatticeRowSetup highway_lattice_row_setup() { return &dispatch_setup_lattice_rows; }
+SliceRowSetup highway_slice_row_setup() { return &dispatch_setup_slice_row; }
 
 }  // namespace vismo::detail
 #endif  // HWY_ONCE

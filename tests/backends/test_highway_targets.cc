@@ -327,6 +327,58 @@ TEST_P(HighwayTargets, LatticeRowSetupEqualsReferenceBitForBit) {
   EXPECT_GT(domain_entries, 0u);  // at the domain's entry (or a camera inside)
 }
 
+// The library's SIMD slice-row set-up gives the reference's bits on every
+// target, for every view of setup_views(): planes along an axis (one on a
+// face the boxes share, one on the domain's face) and oblique, the view's
+// box cut in four boxes (shared faces: the first box owns them), rays that
+// meet no slice, slices met outside the boxes behind nearer ones.
+TEST_P(HighwayTargets, SliceRowSetupEqualsReferenceBitForBit) {
+  const SliceRowSetup simd = highway().slice_row_setup;
+  std::size_t misses = 0, later_boxes = 0, per_slice[4] = {};
+  for (const SetupView& view : setup_views()) {
+    const Box3& b = view.box;
+    const Vec3d mid = (b.lo + b.hi) * 0.5;
+    const std::vector<SlicePlane> planes = {
+        {mid, {0, 0, 1}, 2},
+        {Vec3d{mid.x, b.lo.y, mid.z}, {0, 1, 0}, 1},
+        {Vec3d{b.hi.x, mid.y, mid.z}, {1, 0, 0}, 0},
+        {mid, normalize(Vec3d{0.3, -0.5, 0.8}), -1},
+    };
+    std::vector<Box3> boxes;
+    for (int corner = 0; corner < 4; ++corner) {
+      Box3 q = b;
+      ((corner & 1) ? q.lo.x : q.hi.x) = mid.x;
+      ((corner & 2) ? q.lo.y : q.hi.y) = mid.y;
+      boxes.push_back(q);
+    }
+    const SliceRowScene scene{&view.camera, view.width, view.height, planes.data(), planes.size(), boxes.data(),
+                              boxes.size()};
+    SliceRowPoints ref, got;
+    ref.resize(view.width);
+    got.resize(view.width);
+    for (int y = 0; y < view.height; y += view.height > 256 ? 16 : 1) {
+      setup_slice_row(scene, y, ref);
+      simd(scene, y, got);
+      for (std::size_t x = 0; x < static_cast<std::size_t>(view.width); ++x) {
+        ASSERT_EQ(std::memcmp(&got.t[x], &ref.t[x], sizeof(double)), 0) << "pixel " << x << ", " << y;
+        if (ref.t[x] == std::numeric_limits<double>::infinity()) {
+          ++misses;
+          continue;
+        }
+        ASSERT_EQ(got.slice[x], ref.slice[x]) << "pixel " << x << ", " << y;
+        ASSERT_EQ(got.box[x], ref.box[x]) << "pixel " << x << ", " << y;
+        const double got_p[] = {got.x[x], got.y[x], got.z[x]}, ref_p[] = {ref.x[x], ref.y[x], ref.z[x]};
+        ASSERT_EQ(std::memcmp(got_p, ref_p, sizeof(ref_p)), 0) << "pixel " << x << ", " << y;
+        ++per_slice[ref.slice[x]];
+        later_boxes += ref.box[x] > 0 ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(misses, 0u);
+  EXPECT_GT(later_boxes, 0u);
+  for (std::size_t n : per_slice) EXPECT_GT(n, 0u);
+}
+
 // The library's SIMD survey rows fold gives the reference's bits on every
 // target: row lengths around the vector widths (tails, rows shorter than a
 // vector), 1 to 10 rows, random values with signed zeros and ties; an
