@@ -21,7 +21,7 @@ const BackendOps& scalar_backend_ops() {
       &setup_lattice_rows,
       &next_active_runs,
       &setup_slice_row,
-      kernels::sample_points<ScalarLaneOps, float>,
+      kernels::sample_points_checked<ScalarLaneOps>,
       kernels::sample_points<ScalarLaneOps, double>,
       [](int batch_size, MarchKind kind) { return kernels::make_any_marcher<ScalarLaneOps>(batch_size, kind); }};
   return ops;

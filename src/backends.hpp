@@ -29,6 +29,13 @@ template <class T>
 using SamplePoints = void (*)(const GridAccess<T>& grid, const float* x, const float* y, const float* z,
                               std::size_t count, float* out);
 
+/// SamplePoints for a float grid that checks the cells' values as it reads
+/// them (kernels/slice.hpp, sample_points_checked): false when a corner
+/// lies beyond `largest` in magnitude (or is NaN or infinite), the samples
+/// then meaningless, and nothing raised.
+using CheckedSamplePoints = bool (*)(const GridAccess<float>& grid, const float* x, const float* y, const float* z,
+                                     std::size_t count, float largest, float* out);
+
 /// One backend's operations. Those of the ray queue, the block survey and
 /// the automatic step's gradient and normals' turn must agree bit for bit with the scalar reference (the per-target tests
 /// hold them to it), so every backend builds the same queue and the same
@@ -59,10 +66,11 @@ struct BackendOps {
   ActiveRunSearch active_run_search;
 
   /// Opaque slices: a row's nearest slice points (setup_slice_row, which
-  /// the others must agree with bit for bit) and kernels::sample_points
-  /// over the backend's lane ops.
+  /// the others must agree with bit for bit) and the samples over the
+  /// backend's lane ops (kernels::sample_points_checked for float grids,
+  /// kernels::sample_points for double ones, whose cells are checked first).
   SliceRowSetup slice_row_setup;
-  SamplePoints<float> sample_points_float;
+  CheckedSamplePoints sample_points_float;
   SamplePoints<double> sample_points_double;
 
   /// A marcher for scenes of `kind` at the given batch size (one of

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 #include <variant>
@@ -16,6 +15,7 @@
 #include "vismo/detail/float_bits.hpp"
 #include "vismo/error.hpp"
 #include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/lane_ops_scalar.hpp"
 #include "vismo/detail/ray_batch.hpp"
 #include "vismo/detail/slice_rows.hpp"
 
@@ -315,68 +315,46 @@ void list_band_points(const BandSetup& b, const FrameBand& frame_band, int y0, i
   }
 }
 
-// Whether the kernels take node value v: its float within
-// kLargestNodeMagnitude, tested on the bits (raising nothing). For a
-// cell's corners that is extrapolates_in_float of their range, the
-// survey's rule: the bound leaves every width the kernels form inside float.
+// The magnitude a cell's values may reach for the slice kernels to take
+// them: for a cell's corners, all within it is extrapolates_in_float of
+// their range, the survey's rule (the bound leaves every width the kernels
+// form inside float).
 static_assert(6.0 * kLargestNodeMagnitude <= std::numeric_limits<float>::max());
-bool interpolable_node(float v) {
-  constexpr float largest = static_cast<float>(kLargestNodeMagnitude);
-  std::uint32_t bits, largest_bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  std::memcpy(&largest_bits, &largest, sizeof largest_bits);
-  return (bits & 0x7fffffffu) <= largest_bits;  // NaN and infinity are larger
-}
-bool interpolable_node(double v) { return holds_in_float(v) && interpolable_node(static_cast<float>(v)); }
+constexpr float kLargestSliceNode = static_cast<float>(kLargestNodeMagnitude);
 
 // Whether the cell the kernel interpolates at index-space (x, y, z)
-// (kernels/trilinear.hpp: floor(x) clamped to the grid's cells) holds values
-// float arithmetic takes (interpolable_node). Checked before the backend
-// samples: inf - inf or an overflowing difference would raise FE_INVALID or
-// FE_OVERFLOW in a host that traps them.
-template <class T>
-bool cell_interpolates(const GridAccess<T>& g, float x, float y, float z) {
+// (kernels/trilinear.hpp: floor(x) clamped to the grid's cells) of a double
+// grid holds values whose floats lie within kLargestSliceNode, tested on
+// the bits (raising nothing). Checked before the backend converts them to
+// float: an overflowing conversion, inf - inf or an overflowing difference
+// would raise FE_OVERFLOW or FE_INVALID in a host that traps them. (Float
+// grids are checked by the backend's sample as it reads them.)
+bool cell_interpolates(const GridAccess<double>& g, float x, float y, float z) {
   const float q[3] = {x, y, z};
   const std::int64_t stride[3] = {g.sx, g.sy, g.sz};
   std::int64_t index = 0;
-  for (int a = 0; a < 3; ++a) {
-    // floor(q) clamped to the cells is the floor of q clamped (the bounds
-    // are whole): truncation, one less below a negative fraction (no call
-    // to floorf, which the baseline x86 build makes).
-    const float c = std::min(std::max(q[a], g.cell_lo[a]), g.cell_hi[a]);
-    const auto whole = static_cast<std::int64_t>(c);
-    index += (whole - (c < static_cast<float>(whole) ? 1 : 0)) * stride[a];
-  }
+  for (int a = 0; a < 3; ++a)
+    index += static_cast<std::int64_t>(std::min(std::max(std::floor(q[a]), g.cell_lo[a]), g.cell_hi[a])) * stride[a];
   bool all = true;
-  for (const T* corner : g.corner) all &= interpolable_node(corner[index]);  // no branch per corner
+  for (const double* corner : g.corner) {
+    const double v = corner[index];
+    all &= holds_in_float(v) && ScalarLaneOps::within_magnitude(static_cast<float>(v), kLargestSliceNode);
+  }
   return all;
 }
 
-// Whether every cell a point list's samples (padding included) read passes
-// cell_interpolates.
-bool list_interpolates(const AnyGridAccess& grid, PointList& l) {
+// A point list's field values through the backend (padding included).
+// Returns false, the values then meaningless, when a cell they read holds
+// a value float arithmetic cannot take.
+bool sample_list(const BackendOps& backend, const AnyGridAccess& grid, PointList& l) {
   const std::size_t n = l.padded();
-  return std::visit(
-      [&](const auto& g) {
-        for (std::size_t i = 0; i < n; ++i)
-          if (!cell_interpolates(g, l.x[i], l.y[i], l.z[i])) return false;
-        return true;
-      },
-      grid);
-}
-
-// A point list's field values through the backend.
-void sample_list(const BackendOps& backend, const AnyGridAccess& grid, PointList& l) {
-  const std::size_t n = l.padded();
-  std::visit(
-      [&](const auto& g) {
-        using T = std::remove_cv_t<std::remove_reference_t<decltype(*g.corner[0])>>;
-        if constexpr (std::is_same_v<T, float>)
-          backend.sample_points_float(g, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
-        else
-          backend.sample_points_double(g, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
-      },
-      grid);
+  if (const auto* g = std::get_if<GridAccess<float>>(&grid))
+    return backend.sample_points_float(*g, l.x.data(), l.y.data(), l.z.data(), n, kLargestSliceNode, l.value.data());
+  const GridAccess<double>& g = std::get<GridAccess<double>>(grid);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!cell_interpolates(g, l.x[i], l.y[i], l.z[i])) return false;
+  backend.sample_points_double(g, l.x.data(), l.y.data(), l.z.data(), n, l.value.data());
+  return true;
 }
 
 }  // namespace
@@ -417,11 +395,10 @@ OpaqueSlices::OpaqueSlices(const Scene& scene, const Camera& camera, const std::
       for (std::size_t g = 0; g < lists.size(); ++g) {
         PointList& l = lists[g];
         if (l.count == 0) continue;
-        if (!list_interpolates(fields.grids[g], l)) {
+        if (!sample_list(backend, fields.grids[g], l)) {
           non_finite_list.store(g);
           continue;
         }
-        sample_list(backend, fields.grids[g], l);
         const SliceColoring& coloring = opaque.colorings[g % opaque.planes.size()];
         for (std::size_t i = 0; i < l.count; ++i) {
           const Color c = coloring.at(l.value[i]);

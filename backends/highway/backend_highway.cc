@@ -30,9 +30,9 @@ std::unique_ptr<Marcher> make_highway_iso_marcher(int batch_size) {
 const char* highway_target_name() { return hwy::TargetName(HWY_TARGET); }
 
 // HWY_EXPORT takes named non-template functions (Highway 1.0.3).
-void highway_sample_points_float(const GridAccess<float>& grid, const float* x, const float* y, const float* z,
-                                 std::size_t count, float* out) {
-  sample_points<HighwayLaneOps>(grid, x, y, z, count, out);
+bool highway_sample_points_float(const GridAccess<float>& grid, const float* x, const float* y, const float* z,
+                                 std::size_t count, float largest, float* out) {
+  return sample_points_checked<HighwayLaneOps>(grid, x, y, z, count, largest, out);
 }
 void highway_sample_points_double(const GridAccess<double>& grid, const float* x, const float* y, const float* z,
                                   std::size_t count, float* out) {
@@ -68,7 +68,9 @@ const BackendOps& highway_backend_ops() {
       highway_active_run_search(),
       highway_slice_row_setup(),
       [](const GridAccess<float>& grid, const float* x, const float* y, const float* z, std::size_t count,
-         float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, out); },
+         float largest, float* out) {
+        return HWY_DYNAMIC_DISPATCH(highway_sample_points_float)(grid, x, y, z, count, largest, out);
+      },
       [](const GridAccess<double>& grid, const float* x, const float* y, const float* z, std::size_t count,
          float* out) { HWY_DYNAMIC_DISPATCH(highway_sample_points_double)(grid, x, y, z, count, out); },
       [](int batch_size, MarchKind kind) {

@@ -84,6 +84,13 @@ struct HighwayLaneOps {
   static HWY_INLINE M gt(F a, F b) { return a > b; }
   static HWY_INLINE M ge(F a, F b) { return a >= b; }
   static HWY_INLINE M ne(F a, F b) { return a != b; }
+  /// Lanes whose magnitude is at most `bound` (>= 0), compared as the
+  /// bits of |v| (a mask of the sign bit): NaN and infinity are not, and
+  /// nothing raises.
+  static HWY_INLINE M within_magnitude(F v, float bound) {
+    const DI di;
+    return hn::RebindMask(DF(), hn::Not(hn::Gt(hn::BitCast(di, hn::Abs(v)), hn::BitCast(di, hn::Set(DF(), bound)))));
+  }
   static HWY_INLINE M mask_and(M a, M b) { return hn::And(a, b); }
   static HWY_INLINE M mask_or(M a, M b) { return hn::Or(a, b); }
   static HWY_INLINE M mask_not(M a) { return hn::Not(a); }

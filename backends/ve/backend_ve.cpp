@@ -33,7 +33,7 @@ const BackendOps& ve_backend_ops() {
       &setup_lattice_rows,
       &next_active_runs,
       &setup_slice_row,
-      kernels::sample_points<ve::VeLaneOps, float>,
+      kernels::sample_points_checked<ve::VeLaneOps>,
       kernels::sample_points<ve::VeLaneOps, double>,
       [](int batch_size, MarchKind kind) { return kernels::make_any_marcher<ve::VeLaneOps>(batch_size, kind); }};
   return ops;

@@ -45,6 +45,9 @@ struct VeLaneOps : ScalarLaneOps {
     return static_cast<std::size_t>(m != 0);
   }
   static VISMO_INLINE F select(M m, F yes, F no) { return m != 0 ? yes : no; }
+  static VISMO_INLINE M within_magnitude(F v, float bound) {
+    return static_cast<M>(magnitude_bits(v) <= magnitude_bits(bound));
+  }
 
   template <class Batch>
   static std::size_t remove_finished(Batch& b) {

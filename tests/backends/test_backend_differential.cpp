@@ -4,6 +4,7 @@
 // across lanes against its one-lane-at-a-time path.
 #include <gtest/gtest.h>
 
+#include <cfenv>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <random>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "march_cases.hpp"
@@ -163,9 +165,20 @@ TEST(HitResolution, ListedHitsResolveAsLaneByLaneInEveryMode) {
 // Points inside the grid, on its faces and outside it (samples clamp to the
 // nearest cell), for a float and a double copy of one random field; lists of
 // several lengths so that partial vectors at the end are covered.
+// A backend's samples of a grid of T: the double kernel, or the float one
+// with its check (which these values pass).
 template <class T>
-void expect_samples_match_scalar(const vismo::detail::BackendOps& backend,
-                                 vismo::detail::SamplePoints<T> (vismo::detail::BackendOps::*kernel)) {
+void sample_points(const vismo::detail::BackendOps& backend, const vismo::detail::GridAccess<T>& grid,
+                   const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z,
+                   std::vector<float>& out) {
+  if constexpr (std::is_same_v<T, float>)
+    ASSERT_TRUE(backend.sample_points_float(grid, x.data(), y.data(), z.data(), x.size(), 1e30f, out.data()));
+  else
+    backend.sample_points_double(grid, x.data(), y.data(), z.data(), x.size(), out.data());
+}
+
+template <class T>
+void expect_samples_match_scalar(const vismo::detail::BackendOps& backend) {
   const vismo::Dims3 dims{13, 9, 7};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> value(-2.0, 3.0);
@@ -181,8 +194,8 @@ void expect_samples_match_scalar(const vismo::detail::BackendOps& backend,
       y[i] = coord(rng) * 0.6f;
       z[i] = i % 5 == 0 ? 6.0f : coord(rng) * 0.45f;  // some on the last face
     }
-    (scalar().*kernel)(grid, x.data(), y.data(), z.data(), count, want.data());
-    (backend.*kernel)(grid, x.data(), y.data(), z.data(), count, got.data());
+    sample_points(scalar(), grid, x, y, z, want);
+    sample_points(backend, grid, x, y, z, got);
     for (std::size_t i = 0; i < count; ++i) {
       ASSERT_TRUE(std::isfinite(want[i])) << i;
       // FMA (Highway on AVX2 and up) rounds each of the 7 lerps once.
@@ -196,8 +209,43 @@ class SliceKernelDifferential : public ::testing::TestWithParam<Backend> {};
 TEST_P(SliceKernelDifferential, SamplesMatchScalarLaneByLane) {
   const vismo::detail::BackendOps* backend = vismo::detail::find_backend(GetParam());
   if (backend == nullptr) GTEST_SKIP() << vismo::backend_name(GetParam()) << " is not compiled into this build";
-  expect_samples_match_scalar<float>(*backend, &vismo::detail::BackendOps::sample_points_float);
-  expect_samples_match_scalar<double>(*backend, &vismo::detail::BackendOps::sample_points_double);
+  expect_samples_match_scalar<float>(*backend);
+  expect_samples_match_scalar<double>(*backend);
+}
+
+// The float kernel's check: a NaN, an infinity or a value beyond the bound
+// at one corner of one point's cell fails the list, whichever lane holds
+// it, a value at the bound passes, and nothing raises a floating-point
+// exception either way.
+TEST_P(SliceKernelDifferential, FloatSamplesRefuseCellsBeyondTheBoundRaisingNothing) {
+  const vismo::detail::BackendOps* backend = vismo::detail::find_backend(GetParam());
+  if (backend == nullptr) GTEST_SKIP() << vismo::backend_name(GetParam()) << " is not compiled into this build";
+  const vismo::Dims3 dims{9, 5, 4};
+  constexpr float kBound = 1e30f;
+  constexpr std::size_t kCount = 48;
+  const float bad_values[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity(), std::nextafter(kBound, 2 * kBound), -3e38f};
+  for (float bad : bad_values)
+    for (std::size_t lane : {std::size_t{0}, std::size_t{5}, std::size_t{47}}) {
+      std::vector<float> data(static_cast<std::size_t>(dims.x * dims.y * dims.z), 1.0f);
+      data[static_cast<std::size_t>(3 + dims.x * (2 + dims.y * 1))] = bad;  // node (3, 2, 1)
+      const vismo::FieldView<float> view(data.data(), dims, {0, 0, 0}, {1, 1, 1}, {}, "f");
+      const auto grid = vismo::detail::make_grid_access(view);
+      std::vector<float> x(kCount, 0.5f), y(kCount, 0.5f), z(kCount, 0.5f), out(kCount);
+      // Lane `lane` in cell (2, 1, 1), whose corner (1, 1, 0) is the node.
+      x[lane] = 2.5f;
+      y[lane] = 1.5f;
+      z[lane] = 1.5f;
+      std::feclearexcept(FE_ALL_EXCEPT);
+      EXPECT_FALSE(backend->sample_points_float(grid, x.data(), y.data(), z.data(), kCount, kBound, out.data()))
+          << bad << " at lane " << lane;
+      EXPECT_EQ(std::fetestexcept(FE_INVALID | FE_OVERFLOW | FE_DIVBYZERO), 0) << bad << " at lane " << lane;
+      data[static_cast<std::size_t>(3 + dims.x * (2 + dims.y * 1))] = -kBound;
+      EXPECT_TRUE(backend->sample_points_float(grid, x.data(), y.data(), z.data(), kCount, kBound, out.data()));
+      x[lane] = 0.5f;  // the cell no longer holds the node
+      data[static_cast<std::size_t>(3 + dims.x * (2 + dims.y * 1))] = bad;
+      EXPECT_TRUE(backend->sample_points_float(grid, x.data(), y.data(), z.data(), kCount, kBound, out.data()));
+    }
 }
 
 std::string backend_param_name(const ::testing::TestParamInfo<Backend>& info) {

@@ -32,6 +32,30 @@ void sample_points(const ::vismo::detail::GridAccess<T>& grid, const float* x, c
     O::store(trilinear<O>(g, O::load(x + i), O::load(y + i), O::load(z + i)), out + i);
 }
 
+/// sample_points for a float grid, its values checked as they are read:
+/// returns whether every corner of every cell the points read lies within
+/// `largest` in magnitude (O::within_magnitude, on the bits: NaN and
+/// infinity do not). A corner beyond it is read as 0, so that no difference
+/// of the blend raises a floating-point exception; the samples then do not
+/// stand for the field.
+template <class O>
+bool sample_points_checked(const ::vismo::detail::GridAccess<float>& grid, const float* x, const float* y, const float* z,
+                           std::size_t count, float largest, float* out) noexcept {
+  const ::vismo::detail::GridAccess<float> g = grid;
+  typename O::M all_within = O::first_n(O::kLanes);
+  for (std::size_t i = 0; i < count; i += O::kLanes) {
+    typename O::F corner[8], w[3];
+    trilinear_cell<O>(g, O::load(x + i), O::load(y + i), O::load(z + i), corner, w);
+    for (typename O::F& c : corner) {
+      const typename O::M within = O::within_magnitude(c, largest);
+      all_within = O::mask_and(all_within, within);
+      c = O::select(within, c, O::set(0.0f));
+    }
+    O::store(blend_corners<O>(corner, w), out + i);
+  }
+  return O::count_true(all_within) == O::kLanes;
+}
+
 VISMO_KERNEL_END
 
 #endif  // per-target include guard
