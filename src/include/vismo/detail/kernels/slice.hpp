@@ -43,6 +43,7 @@ bool sample_points_checked(const ::vismo::detail::GridAccess<float>& grid, const
                            std::size_t count, float largest, float* out) noexcept {
   const ::vismo::detail::GridAccess<float> g = grid;
   typename O::M all_within = O::first_n(O::kLanes);
+  VISMO_IVDEP  // (all_within is a reduction, which the vectorisers take as one)
   for (std::size_t i = 0; i < count; i += O::kLanes) {
     typename O::F corner[8], w[3];
     trilinear_cell<O>(g, O::load(x + i), O::load(y + i), O::load(z + i), corner, w);
