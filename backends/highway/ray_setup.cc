@@ -198,16 +198,8 @@ HWY_INLINE void first_boxes_holding(D d, const SliceRowScene& s, const V p[3], M
   }
 }
 
-// setup_slice_row over vectors of pixels: the planes in order, each lane
-// taking a nearer point when a box holds it. Lanes outside the boxes'
-// union need no search (a box that holds a point, the union holds).
-void setup_slice_row_simd(const SliceRowScene& s, int y, SliceRowPoints& out) {
-  if (s.camera->projection() != Projection::perspective) {
-    setup_slice_row(s, y, out);
-    return;
-  }
-  const D d;
-  const RowCamera row(*s.camera, s.width, s.height, y);
+// The box that holds every box of the domain.
+HWY_INLINE Box3 union_of_boxes(const SliceRowScene& s) {
   const double inf = std::numeric_limits<double>::infinity();
   Box3 all{{inf, inf, inf}, {-inf, -inf, -inf}};
   for (std::size_t b = 0; b < s.box_count; ++b)
@@ -215,40 +207,66 @@ void setup_slice_row_simd(const SliceRowScene& s, int y, SliceRowPoints& out) {
       all.lo[a] = std::min(all.lo[a], s.boxes[b].lo[a]);
       all.hi[a] = std::max(all.hi[a], s.boxes[b].hi[a]);
     }
+  return all;
+}
+
+// A vector of rays' nearest slice points so far (setup_slice_row's best):
+// t = +inf for none; slice and box indices as doubles.
+struct NearestPoints {
+  V t, slice, box, point[3];
+};
+
+// Plane k against the rays from the eye along `dir`: the lanes that meet it
+// nearer than their point so far, at a point a box holds, take it. Lanes
+// outside the boxes' union `all` need no search (a box that holds a point,
+// the union holds).
+HWY_INLINE void take_nearer_points(D d, const SliceRowScene& s, const Box3& all, const Vec3d& eye, const V dir[3],
+                                   std::size_t k, NearestPoints& best) {
+  const SlicePlane& plane = s.planes[k];
+  const V zero = hn::Zero(d);
+  const V denom = hn::Add(hn::Add(hn::Mul(dir[0], hn::Set(d, plane.normal.x)), hn::Mul(dir[1], hn::Set(d, plane.normal.y))),
+                          hn::Mul(dir[2], hn::Set(d, plane.normal.z)));
+  const M crossing = hn::Ne(denom, zero);
+  // Lanes parallel to the plane divide by 1, not 0 (no FE_DIVBYZERO).
+  const V t = hn::Div(hn::Set(d, dot(plane.point - eye, plane.normal)), hn::IfThenElse(crossing, denom, hn::Set(d, 1.0)));
+  M open = hn::And(crossing, hn::And(hn::Lt(zero, t), hn::Lt(t, best.t)));
+  if (hn::AllFalse(d, open)) return;
+  V p[3];
+  for (int a = 0; a < 3; ++a)
+    p[a] = a == plane.axis ? hn::Set(d, plane.point[a]) : hn::Add(hn::Set(d, eye[a]), hn::Mul(dir[a], t));
+  open = hn::And(open, box_holds(d, all, p));
+  const M candidates = open;
+  V owner = zero;
+  first_boxes_holding(d, s, p, open, owner);
+  const M nearer = hn::AndNot(open, candidates);
+  best.t = hn::IfThenElse(nearer, t, best.t);
+  best.slice = hn::IfThenElse(nearer, hn::Set(d, static_cast<double>(k)), best.slice);
+  best.box = hn::IfThenElse(nearer, owner, best.box);
+  for (int a = 0; a < 3; ++a) best.point[a] = hn::IfThenElse(nearer, p[a], best.point[a]);
+}
+
+// setup_slice_row over vectors of pixels: the planes in order, each lane
+// taking a nearer point when a box holds it.
+void setup_slice_row_simd(const SliceRowScene& s, int y, SliceRowPoints& out) {
+  if (s.camera->projection() != Projection::perspective) {
+    setup_slice_row(s, y, out);
+    return;
+  }
+  const D d;
+  const RowCamera row(*s.camera, s.width, s.height, y);
+  const Box3 all = union_of_boxes(s);
   const V zero = hn::Zero(d);
   double* point_out[3] = {out.x.data(), out.y.data(), out.z.data()};
   for (int x0 = 0; x0 < s.width; x0 += static_cast<int>(hn::Lanes(d))) {
     V dir[3];
     camera_directions(d, row, hn::Add(hn::Iota(d, static_cast<double>(x0)), hn::Set(d, 0.5)), dir);
-    V best = hn::Set(d, inf), slice = zero, box = zero;
-    V point[3] = {zero, zero, zero};
-    for (std::size_t k = 0; k < s.plane_count; ++k) {
-      const SlicePlane& plane = s.planes[k];
-      const V denom = hn::Add(hn::Add(hn::Mul(dir[0], hn::Set(d, plane.normal.x)), hn::Mul(dir[1], hn::Set(d, plane.normal.y))),
-                              hn::Mul(dir[2], hn::Set(d, plane.normal.z)));
-      const M crossing = hn::Ne(denom, zero);
-      // Lanes parallel to the plane divide by 1, not 0 (no FE_DIVBYZERO).
-      const V t = hn::Div(hn::Set(d, dot(plane.point - row.eye, plane.normal)), hn::IfThenElse(crossing, denom, hn::Set(d, 1.0)));
-      M open = hn::And(crossing, hn::And(hn::Lt(zero, t), hn::Lt(t, best)));
-      if (hn::AllFalse(d, open)) continue;
-      V p[3];
-      for (int a = 0; a < 3; ++a)
-        p[a] = a == plane.axis ? hn::Set(d, plane.point[a]) : hn::Add(hn::Set(d, row.eye[a]), hn::Mul(dir[a], t));
-      open = hn::And(open, box_holds(d, all, p));
-      const M candidates = open;
-      V owner = zero;
-      first_boxes_holding(d, s, p, open, owner);
-      const M nearer = hn::AndNot(open, candidates);
-      best = hn::IfThenElse(nearer, t, best);
-      slice = hn::IfThenElse(nearer, hn::Set(d, static_cast<double>(k)), slice);
-      box = hn::IfThenElse(nearer, owner, box);
-      for (int a = 0; a < 3; ++a) point[a] = hn::IfThenElse(nearer, p[a], point[a]);
-    }
+    NearestPoints best{hn::Set(d, std::numeric_limits<double>::infinity()), zero, zero, {zero, zero, zero}};
+    for (std::size_t k = 0; k < s.plane_count; ++k) take_nearer_points(d, s, all, row.eye, dir, k, best);
     const std::size_t i = static_cast<std::size_t>(x0);
-    hn::StoreU(best, d, out.t.data() + i);
-    for (int a = 0; a < 3; ++a) hn::StoreU(point[a], d, point_out[a] + i);
-    hn::StoreU(hn::DemoteTo(DI(), slice), DI(), out.slice.data() + i);
-    hn::StoreU(hn::DemoteTo(DI(), box), DI(), out.box.data() + i);
+    hn::StoreU(best.t, d, out.t.data() + i);
+    for (int a = 0; a < 3; ++a) hn::StoreU(best.point[a], d, point_out[a] + i);
+    hn::StoreU(hn::DemoteTo(DI(), best.slice), DI(), out.slice.data() + i);
+    hn::StoreU(hn::DemoteTo(DI(), best.box), DI(), out.box.data() + i);
   }
 }
 
