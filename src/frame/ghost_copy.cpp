@@ -8,6 +8,7 @@
 #include <string>
 
 #include "thread_count.hpp"
+#include "vismo/detail/float_bits.hpp"
 
 namespace vismo::detail {
 namespace {
@@ -28,12 +29,7 @@ void for_each_row(const GhostPiece& p, F&& visit) {
 template <class D, class S>
 D converted(S v) {
   if constexpr (std::is_same_v<D, float> && std::is_same_v<S, double>) {
-    constexpr double largest = std::numeric_limits<float>::max();
-    std::uint64_t bits, largest_bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    std::memcpy(&largest_bits, &largest, sizeof largest_bits);
-    return (bits & ~(std::uint64_t{1} << 63)) <= largest_bits ? static_cast<float>(v)
-                                                              : std::numeric_limits<float>::quiet_NaN();
+    return holds_in_float(v) ? static_cast<float>(v) : std::numeric_limits<float>::quiet_NaN();
   } else {
     return static_cast<D>(v);
   }
