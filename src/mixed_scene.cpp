@@ -15,6 +15,7 @@
 #include "vismo/detail/float_bits.hpp"
 #include "vismo/detail/global_frame.hpp"
 #include "vismo/detail/grid_access.hpp"
+#include "vismo/detail/short_gaps.hpp"
 
 namespace vismo::detail {
 namespace {
@@ -464,6 +465,17 @@ void mark_cells_within_margin(const BlockTable& table, const IsoParams& iso, flo
   for (const std::size_t m : added) own[m] = 1;
 }
 
+// A block marching in its own frame marches the short gaps between its
+// features rather than searching across them (short_gaps.hpp). (A lattice
+// march keeps the marks its blocks and the assembled grid agree on,
+// docs/compositing.md; the gaps were measured in own frames only.)
+void mark_short_gaps(const BlockTable& table, OwnMarks& own_marks) {
+  const std::vector<std::size_t> gaps = short_gap_cells(table, *own_marks.peek());
+  if (gaps.empty()) return;
+  CellMarks& own = *own_marks;
+  for (const std::size_t m : gaps) own[m] = 1;
+}
+
 }  // namespace
 
 int survey_edge(int block_size, const Dims3& nodes) {
@@ -588,6 +600,8 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
     // from global node 0, as every block alike.
     if (b.params.lattice) sp.offset = static_cast<float>(dot(plane.normal, plane.point - b.frame.domain.lo));
   }
+  // Before the slope bounds are read: a lane leaps by them in the gaps too.
+  if (!levels_alone && !b.params.lattice) mark_short_gaps(table, own_marks);
   if (adaptive_alone) {
     std::copy(differences, differences + 3, b.params.max_difference[0]);
     b.params.adaptive = true;

@@ -11,6 +11,7 @@
 
 #include "spheres.hpp"
 #include "vismo/detail/block_table.hpp"
+#include "vismo/detail/short_gaps.hpp"
 #include "vismo/vismo.hpp"
 
 namespace {
@@ -108,6 +109,97 @@ TEST(ActiveRuns, SkipDistancesAreChessboardDistancesToActiveCells) {
           ASSERT_EQ(dist[static_cast<std::size_t>(a + cells[0] * (b + cells[1] * c))], best)
               << "trial " << trial << " cell " << a << "," << b << "," << c;
         }
+  }
+}
+
+// short_gap_cells against its definition taken cell by cell: an inactive
+// cell is filled exactly when, along some axis, the nearest active cells on
+// both sides of it leave at most kWidestShortGap cells between them, all
+// with values within their ends' ranges. Random marks and ranges, with
+// the values of the cells between either inside the ends' hull or just past it.
+TEST(ShortGaps, FilledExactlyWhereAnAxisLineHasAShortGapOfValuesBetweenItsEnds) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::size_t filled = 0, refused = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    int cells[3];
+    const std::vector<std::uint8_t> active = random_cells(rng, 9, 0.2f + 0.6f * u(rng), cells);
+    vismo::detail::BlockTable table;
+    for (int a = 0; a < 3; ++a) table.cells[a] = cells[a];
+    table.min.resize(active.size());
+    table.max.resize(active.size());
+    for (std::size_t m = 0; m < active.size(); ++m) {
+      // Active cells span [0, 1] or more; the others mostly lie inside it.
+      const bool wide = active[m] != 0 || u(rng) < 0.2f;
+      table.min[m] = wide ? -0.1f * u(rng) : 0.1f + 0.3f * u(rng);
+      table.max[m] = wide ? 1.0f + 0.1f * u(rng) : 0.5f + 0.4f * u(rng);
+    }
+    const std::vector<std::size_t> got = vismo::detail::short_gap_cells(table, active);
+    ASSERT_TRUE(std::is_sorted(got.begin(), got.end()));
+    ASSERT_TRUE(std::adjacent_find(got.begin(), got.end()) == got.end());
+    std::vector<std::uint8_t> want(active.size(), 0);
+    const auto index = [&](const int (&p)[3]) {
+      return static_cast<std::size_t>(p[0] + cells[0] * (p[1] + cells[1] * p[2]));
+    };
+    for (int z = 0; z < cells[2]; ++z)
+      for (int y = 0; y < cells[1]; ++y)
+        for (int x = 0; x < cells[0]; ++x) {
+          const int at[3] = {x, y, z};
+          if (active[index(at)] != 0) continue;
+          for (int a = 0; a < 3 && want[index(at)] == 0; ++a) {
+            // The nearest active cells before and after along axis a.
+            int before = at[a] - 1, after = at[a] + 1;
+            int p[3] = {x, y, z};
+            while (before >= 0 && (p[a] = before, active[index(p)] == 0)) --before;
+            while (after < cells[a] && (p[a] = after, active[index(p)] == 0)) ++after;
+            if (before < 0 || after >= cells[a] || after - before - 1 > vismo::detail::kWidestShortGap) continue;
+            p[a] = before;
+            const std::size_t lo_end = index(p);
+            p[a] = after;
+            const std::size_t hi_end = index(p);
+            const float lo = std::min(table.min[lo_end], table.min[hi_end]);
+            const float hi = std::max(table.max[lo_end], table.max[hi_end]);
+            bool between = true;
+            for (int k = before + 1; k < after; ++k) {
+              p[a] = k;
+              between = between && table.min[index(p)] >= lo && table.max[index(p)] <= hi;
+            }
+            want[index(at)] = between ? 1 : 0;
+            refused += between ? 0 : 1;
+          }
+        }
+    std::vector<std::size_t> expected;
+    for (std::size_t m = 0; m < want.size(); ++m)
+      if (want[m] != 0) expected.push_back(m);
+    ASSERT_EQ(got, expected) << "trial " << trial;
+    filled += got.size();
+  }
+  // Both outcomes are exercised.
+  EXPECT_GT(filled, 100u);
+  EXPECT_GT(refused, 20u);
+}
+
+// A line of cells along each axis in turn: gaps of one and two cells of
+// values between their ends are filled, three are not, nor one whose value
+// lies beyond both ends (between two separate features), nor the cells
+// before the first active cell or after the last.
+TEST(ShortGaps, LinesAlongEachAxis) {
+  //                     0  1  2  3  4  5  6  7  8  9 10 11 12 13 14 15
+  const int marks[] = {0, 1, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 0};
+  const float high[] = {5, 1, .5f, 1, .5f, .5f, 1, .5f, .5f, .5f, 1, 3, 1, .5f, .5f, .5f};
+  for (int axis = 0; axis < 3; ++axis) {
+    SCOPED_TRACE("axis " + std::to_string(axis));
+    vismo::detail::BlockTable table;
+    table.cells[0] = table.cells[1] = table.cells[2] = 1;
+    table.cells[axis] = 16;
+    std::vector<std::uint8_t> active(16);
+    table.min.assign(16, 0.0f);
+    table.max.resize(16);
+    for (int k = 0; k < 16; ++k) {
+      active[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(marks[k]);
+      table.max[static_cast<std::size_t>(k)] = high[k];
+    }
+    EXPECT_EQ(vismo::detail::short_gap_cells(table, active), (std::vector<std::size_t>{2, 4, 5}));
   }
 }
 

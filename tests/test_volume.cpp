@@ -605,6 +605,43 @@ TEST(MixedScene, VolumeStepSetsTheStepOfVolumesWithoutIsosurfaces) {
   }
 }
 
+// A translucent sphere around a glowing core (the mixed scene's nesting):
+// the macro cells between the isosurface's shell and the core's visible
+// values are marched, not searched across (short_gaps.hpp). A ray through
+// both then takes one run where it took three (3.6 searches per queued ray
+// here with the gaps searched across, 1.7 marched, at fixed steps; 3.8 and
+// 2.1 adaptive), and at fixed steps its samples are those of the block
+// marched everywhere (with the gaps searched across, each restart's sample
+// off the lattice left 4.8e-4 of a channel).
+TEST(MixedScene, RaysMarchTheShortGapsBetweenASphereAndItsCore) {
+  const Blocks blocks = make_blocks(97, 1, {{"f", sphere_field}});
+  vismo::Scene scene;
+  scene.width = 64;
+  scene.height = 64;
+  scene.camera = vismo::Camera::perspective({0.5, 0.5, 2.6}, {0.5, 0.5, 0.5}, {0, 1, 0}, 30);
+  scene.volume = vismo::Volume{"", constant_extinction(0.0, 0.75, 4.0, kColor), false};
+  scene.isosurfaces = {vismo::Isosurface{1.0, {1.0f, 0.8f, 0.3f}, 0.5f}};
+  scene.options.threads = 1;
+  for (vismo::Backend backend : vismo::available_backends())
+    for (vismo::Stepping stepping : {vismo::Stepping::fixed, vismo::Stepping::adaptive}) {
+      const bool fixed = stepping == vismo::Stepping::fixed;
+      SCOPED_TRACE(std::string(vismo::backend_name(backend)) + (fixed ? " fixed" : " adaptive"));
+      scene.options.backend = backend;
+      scene.options.stepping = stepping;
+      const vismo::RenderResult r = vismo::render_blocks(blocks.sets, scene);
+      vismo::Scene everywhere = scene;
+      everywhere.options.block_size = 0;  // one macro cell: no search, no gap
+      const vismo::RenderResult all = vismo::render_blocks(blocks.sets, everywhere);
+      EXPECT_GT(r.stats.rays_queued, 1000u);
+      EXPECT_LT(static_cast<double>(r.stats.walk.queries), 2.5 * static_cast<double>(r.stats.rays_queued));
+      EXPECT_GT(r.stats.hits, 1000u);
+      EXPECT_EQ(r.stats.hits, all.stats.hits);
+      if (fixed) {
+        EXPECT_LE(max_difference(r.image, all.image), 1e-5f);
+      }
+    }
+}
+
 TEST(MixedScene, ErrorsNameTheKey) {
   const Blocks blocks = make_blocks(9, 1, {{"a", sphere_field}, {"b", sphere_field}, {"c", sphere_field},
                                            {"d", sphere_field}, {"e", sphere_field}});
