@@ -20,7 +20,9 @@
 namespace vismo::detail {
 
 /// The widest gap, in macro cells along an axis, that short_gap_cells fills.
-/// (At 3 the mixed scene's rays took no fewer searches and more samples.)
+/// (Three filled nothing more on `--mixed` K = 1 and 4, nor four at K = 4;
+/// wider gaps without the value test cost more samples than they saved
+/// searches: docs/performance.md.)
 inline constexpr int kWidestShortGap = 2;
 
 /// The inactive macro cells of `active` (one mark per cell of `table`)
