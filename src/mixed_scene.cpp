@@ -315,6 +315,12 @@ class OwnMarks {
     }
     return *own_;
   }
+  /// Marks `cells` active, copying the marks only when there is one.
+  void mark(const std::vector<std::size_t>& cells) {
+    if (cells.empty()) return;
+    CellMarks& own = **this;
+    for (const std::size_t m : cells) own[m] = 1;
+  }
 
  private:
   SurveyedBlock& b_;
@@ -460,20 +466,7 @@ void mark_cells_within_margin(const BlockTable& table, const IsoParams& iso, flo
     const float widen = 1.0001f * margin + 1e-6f * std::max(std::fabs(table.min[m]), std::fabs(table.max[m]));
     if (holds_a_level(table.min[m] - widen, table.max[m] + widen, iso.level, iso.count)) added.push_back(m);
   }
-  if (added.empty()) return;
-  CellMarks& own = *own_marks;
-  for (const std::size_t m : added) own[m] = 1;
-}
-
-// A block marching in its own frame marches the short gaps between its
-// features rather than searching across them (short_gaps.hpp). (A lattice
-// march keeps the marks its blocks and the assembled grid agree on,
-// docs/compositing.md; the gaps were measured in own frames only.)
-void mark_short_gaps(const BlockTable& table, OwnMarks& own_marks) {
-  const std::vector<std::size_t> gaps = short_gap_cells(table, *own_marks.peek());
-  if (gaps.empty()) return;
-  CellMarks& own = *own_marks;
-  for (const std::size_t m : gaps) own[m] = 1;
+  own_marks.mark(added);
 }
 
 }  // namespace
@@ -600,8 +593,12 @@ SurveyedBlock survey_block(const ScenePlan& plan, const FieldSet& set, const Sur
     // from global node 0, as every block alike.
     if (b.params.lattice) sp.offset = static_cast<float>(dot(plane.normal, plane.point - b.frame.domain.lo));
   }
-  // Before the slope bounds are read: a lane leaps by them in the gaps too.
-  if (!levels_alone && !b.params.lattice) mark_short_gaps(table, own_marks);
+  // A block marching in its own frame marches the short gaps between its
+  // features rather than searching across them (short_gaps.hpp), marked
+  // before the slope bounds are read: a lane leaps by them in the gaps too.
+  // (A lattice march keeps the marks its blocks and the assembled grid
+  // agree on, docs/compositing.md; the gaps were measured in own frames only.)
+  if (!levels_alone && !b.params.lattice) own_marks.mark(short_gap_cells(table, *own_marks.peek()));
   if (adaptive_alone) {
     std::copy(differences, differences + 3, b.params.max_difference[0]);
     b.params.adaptive = true;
