@@ -15,7 +15,6 @@
 #include "vismo/detail/float_bits.hpp"
 #include "vismo/error.hpp"
 #include "vismo/detail/grid_access.hpp"
-#include "vismo/detail/lane_ops_scalar.hpp"
 #include "vismo/detail/ray_batch.hpp"
 #include "vismo/detail/slice_rows.hpp"
 
@@ -338,7 +337,7 @@ bool cell_interpolates(const GridAccess<double>& g, float x, float y, float z) {
   bool all = true;
   for (const double* corner : g.corner) {
     const double v = corner[index];
-    all &= holds_in_float(v) && ScalarLaneOps::within_magnitude(static_cast<float>(v), kLargestSliceNode);
+    all &= holds_in_float(v) && within_magnitude_bits(static_cast<float>(v), kLargestSliceNode);
   }
   return all;
 }

@@ -46,7 +46,7 @@ struct VeLaneOps : ScalarLaneOps {
   }
   static VISMO_INLINE F select(M m, F yes, F no) { return m != 0 ? yes : no; }
   static VISMO_INLINE M within_magnitude(F v, float bound) {
-    return static_cast<M>(magnitude_bits(v) <= magnitude_bits(bound));
+    return static_cast<M>(within_magnitude_bits(v, bound));
   }
 
   template <class Batch>

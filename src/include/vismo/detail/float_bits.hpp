@@ -24,6 +24,16 @@ inline bool finite_bits(double v) {
   return (bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
 
+/// Whether |v| is at most `bound` (>= 0), tested on the bits: NaN and
+/// infinity are not (magnitudes of non-negative floats, NaN and infinity
+/// above every finite one, order as their bit patterns do).
+inline bool within_magnitude_bits(float v, float bound) {
+  std::uint32_t bits, bound_bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  std::memcpy(&bound_bits, &bound, sizeof bound_bits);
+  return (bits & 0x7fffffffu) <= bound_bits;
+}
+
 /// Whether float arithmetic holds `v`: finite, and no larger in magnitude
 /// than float's largest value (so that its conversion cannot overflow).
 inline bool holds_in_float(float v) { return finite_bits(v); }

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 
+#include "vismo/detail/float_bits.hpp"
 #include "vismo/detail/grid_access.hpp"
 #include "vismo/detail/macros.hpp"
 
@@ -63,12 +63,7 @@ struct ScalarLaneOps {
   static VISMO_INLINE F select(M m, F yes, F no) { return m ? yes : no; }
   /// Lanes whose magnitude is at most `bound` (>= 0), tested on the bits:
   /// NaN and infinity are not, and nothing raises.
-  static VISMO_INLINE M within_magnitude(F v, float bound) { return magnitude_bits(v) <= magnitude_bits(bound); }
-  static VISMO_INLINE std::uint32_t magnitude_bits(float v) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    return bits & 0x7fffffffu;  // magnitudes, NaN and infinity above all finite ones, order as these do
-  }
+  static VISMO_INLINE M within_magnitude(F v, float bound) { return within_magnitude_bits(v, bound); }
 
   /// base[index] converted to float (fields may be double).
   template <class T>
