@@ -73,8 +73,8 @@ struct BackendOps {
   CheckedSamplePoints sample_points_float;
   SamplePoints<double> sample_points_double;
 
-  /// A marcher for scenes of `kind` at the given batch size (one of
-  /// kBatchSizes): isosurfaces of one field, or mixed scenes (volume,
+  /// A marcher for scenes of `kind` at the given batch size (in [1,
+  /// kMaxBatchSize]): isosurfaces of one field, or mixed scenes (volume,
   /// several fields, translucent slices).
   std::unique_ptr<Marcher> (*make_marcher)(int batch_size, MarchKind kind);
 };

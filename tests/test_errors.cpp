@@ -127,13 +127,14 @@ TEST_F(RenderErrors, RefineIterationsOutOfRangeThrows) {
   }
 }
 
-TEST_F(RenderErrors, BatchSizeNotInTheListThrows) {
-  for (const int batch : {-1, 2, 17, 100, 257, 4096, 5000}) {
+TEST_F(RenderErrors, BatchSizeOutOfRangeThrows) {
+  for (const int batch : {-1, vismo::detail::kMaxBatchSize + 1, 4096, 5000}) {
     SCOPED_TRACE("batch " + std::to_string(batch));
     scene_.options.batch_size = batch;
     expect_error<vismo::InvalidArgument>([&] { render(); }, "options.batch_size");
   }
-  for (const int batch : vismo::detail::kBatchSizes) {
+  // Both storages, their ends and sizes between them.
+  for (const int batch : {1, 2, 17, 100, 255, 256, 257, 700, vismo::detail::kMaxBatchSize}) {
     scene_.options.batch_size = batch;
     EXPECT_NO_THROW(render()) << "batch " << batch;
   }

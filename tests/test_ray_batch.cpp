@@ -143,13 +143,18 @@ std::vector<bool> survivor_mask(Survivors pattern, std::size_t size, std::mt1993
   return keep;
 }
 
+// A batch of Size::value rays in storage for Size::storage.
 template <class Size>
 class RayBatchTest : public ::testing::Test {
  protected:
   static constexpr std::size_t kBatchSize = Size::value;
-  using Batch = RayBatch<kBatchSize>;
+  using Batch = RayBatch<Size::storage>;
   // Batches are tens of kilobytes: keep them off the test's stack.
-  std::unique_ptr<Batch> batch_ = std::make_unique<Batch>();
+  std::unique_ptr<Batch> batch_ = [] {
+    auto batch = std::make_unique<Batch>();
+    batch->capacity = kBatchSize;
+    return batch;
+  }();
   std::mt19937 rng_{20240611u + static_cast<unsigned>(kBatchSize)};
 
   // Marks lanes finished per `pattern`, removes them, and checks that the survivors are exactly the
@@ -186,15 +191,22 @@ class RayBatchTest : public ::testing::Test {
   }
 };
 
-template <std::size_t N>
-using SizeT = std::integral_constant<std::size_t, N>;
-using BatchSizes = ::testing::Types<SizeT<1>, SizeT<3>, SizeT<16>, SizeT<255>, SizeT<256>>;
+template <std::size_t kStorage, std::size_t kCapacity = kStorage>
+struct SizeT {
+  static constexpr std::size_t storage = kStorage;
+  static constexpr std::size_t value = kCapacity;
+};
+// Storages of awkward sizes filled whole, and the marchers' storages
+// (vismo::detail::kBatchStorages) filled to fewer lanes, as batch sizes
+// other than theirs fill them.
+using BatchSizes = ::testing::Types<SizeT<1>, SizeT<3>, SizeT<16>, SizeT<255>, SizeT<256>, SizeT<256, 1>,
+                                    SizeT<256, 3>, SizeT<256, 255>, SizeT<1024, 257>>;
 
 class BatchSizeNames {
  public:
   template <class T>
   static std::string GetName(int) {
-    return "N" + std::to_string(T::value);
+    return "N" + std::to_string(T::value) + (T::storage == T::value ? "" : "_of" + std::to_string(T::storage));
   }
 };
 TYPED_TEST_SUITE(RayBatchTest, BatchSizes, BatchSizeNames);

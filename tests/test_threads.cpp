@@ -72,7 +72,7 @@ TEST_F(Determinism, BatchSizesGiveTheSameCoverageAndDepth) {
   // (~1e-6 relative) but coverage may not.
   const vismo::RenderResult reference = render(2, 256);
   ASSERT_EQ(reference.stats.batch_size, 256);
-  for (const int batch : {1, 3, 16, 255, 1024}) {
+  for (const int batch : {1, 3, 16, 100, 255, 257, 1024}) {
     SCOPED_TRACE("batch " + std::to_string(batch));
     const vismo::RenderResult r = render(2, batch);
     EXPECT_EQ(r.stats.batch_size, batch);

@@ -369,7 +369,7 @@ TEST(MixedScene, EveryBackendAgreesWithScalarAtEveryBatchSize) {
       scene.options.batch_size = 1;
       const vismo::Image reference = vismo::render_blocks(blocks.sets, scene).image;
       for (vismo::Backend backend : vismo::available_backends())
-        for (int batch : {1, 3, 16, 255, 256}) {
+        for (int batch : {1, 3, 16, 255, 256, 257}) {
           SCOPED_TRACE(std::string(vismo::backend_name(backend)) + " N " + std::to_string(batch) +
                        (volume_alone ? " volume alone" : " mixed") + integration_name(integration));
           scene.options.backend = backend;

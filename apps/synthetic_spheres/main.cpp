@@ -57,7 +57,7 @@ View:
 Rendering:
   --backend NAME  auto | scalar | highway | ve (default auto: the build's default)
   --threads N     worker threads, 0 = every core this process may use (default 0)
-  --batch N       rays per batch: 1, 3, 16, 64, 255, 256, 1024 (default 256)
+  --batch N       rays per batch, 1 to 1024 (default 256)
   --step X        sampling step in voxels (default 1)
   --stepping M    fixed | adaptive (default adaptive: steps of --step near the level,
                   longer where the field's largest neighbour difference shows no

@@ -242,7 +242,7 @@ struct RenderOptions {
   /// A ray stops once its accumulated opacity reaches this. (0, 1].
   float opaque_threshold = 0.998f;
   /// Rays per batch (the paper's vector length). 0 lets the backend choose
-  /// (256 for every backend). [0, 4096].
+  /// (256 for every backend). [0, 1024].
   int batch_size = 0;
   /// Worker threads of this rank; 0 uses every core the process may run on.
   int threads = 0;

@@ -3,6 +3,8 @@
 
 #include <limits>
 
+#include "vismo/detail/marcher.hpp"
+
 namespace vismo::detail {
 namespace {
 
@@ -139,7 +141,7 @@ SchemaNode render_options() {
               {"hit_arithmetic", choice({"float32", "float64"})},
               {"block_size", or_words(integer(0, 1024), {"auto"})},
               {"opaque_threshold", number(0, 1, true, false)},
-              {"batch_size", integer(0, 4096)},
+              {"batch_size", integer(0, vismo::detail::kMaxBatchSize)},
               {"threads", integer(0, 1024)},
               {"backend", choice({"auto", "scalar", "highway", "ve"})},
               {"band_rows", integer(0, 65536)},

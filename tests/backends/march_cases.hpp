@@ -27,8 +27,10 @@
 
 namespace vismo_test {
 
-/// Batch sizes of the issue: one lane, odd, one AVX-512 vector, N-1, N.
-inline constexpr int kTestBatchSizes[] = {1, 3, 16, 255, 256};
+/// Batch sizes: one lane, odd, one AVX-512 vector, the default N - 1 and N
+/// (all in the default's storage), and the smallest size of the larger
+/// storage (vismo::detail::kBatchStorages).
+inline constexpr int kTestBatchSizes[] = {1, 3, 16, 255, 256, 257};
 
 /// plateau: nodes at 0, 1 or 2 with level 1, so that samples land exactly
 /// on the level. checkerboard: nodes alternate 0 and 2, so the central

@@ -18,6 +18,7 @@
 #include "march_cases.hpp"
 #include "vismo/detail/kernels/isosurface.hpp"
 #include "vismo/detail/lane_ops_scalar.hpp"
+#include "vismo/detail/marcher.hpp"
 #include "vismo/render.hpp"
 #include "vismo/scene.hpp"
 
@@ -87,14 +88,17 @@ TEST_P(BackendDifferential, SameHitsAsScalarOneLaneInEveryMode) {
   vismo_test::expect_modes_match(scalar(), *backend, batch, exact, vismo_test::mode_case_specs(exact));
 }
 
-// Marches every chunk of `problem` step by step with batch size N and
+// Marches every chunk of `problem` step by step with batches of `capacity`
+// rays (in the default storage, as the marchers hold them) and
 // resolves each step's events twice: with resolve_events (single crossings
 // as vectors) and lane by lane with the scalar path (refine and shade each
 // crossing, then finish or advance). Batches, pixels and counters must
 // agree bit for bit, so the vector path is the scalar algorithm, not only
 // the same results on every backend.
-template <std::size_t N, class T>
-void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const vismo::detail::GridAccess<T>& grid) {
+template <class T>
+void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const vismo::detail::GridAccess<T>& grid,
+                                                std::size_t capacity) {
+  constexpr std::size_t N = vismo::detail::kDefaultBatchSize;
   using S = vismo::detail::ScalarLaneOps;
   const std::size_t pixels =
       static_cast<std::size_t>(problem.width) * static_cast<std::size_t>(problem.height);
@@ -110,6 +114,7 @@ void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const 
   auto batch = std::make_unique<vismo::detail::RayBatch<N>>();
   auto copy = std::make_unique<vismo::detail::RayBatch<N>>();
   auto single = std::make_unique<vismo::detail::kernels::HitList<N>>();  // zeroed, as IsoSteps keeps it
+  batch->capacity = capacity;
   for (const vismo::detail::RayQueue& queue : problem.chunks) {
     std::size_t next = 0;
     batch->refill(queue, next);
@@ -154,8 +159,8 @@ TEST(HitResolution, ListedHitsResolveAsLaneByLaneInEveryMode) {
         std::visit(
             [&](const auto& view) {
               const auto grid = vismo::detail::make_grid_access(view);
-              expect_list_resolution_equals_lane_by_lane<3>(problem, grid);
-              expect_list_resolution_equals_lane_by_lane<256>(problem, grid);
+              expect_list_resolution_equals_lane_by_lane(problem, grid, 3);
+              expect_list_resolution_equals_lane_by_lane(problem, grid, 256);
             },
             problem.field);
       }

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstddef>
-#include <string>
 
 #include "vismo/detail/block_table.hpp"
 #include "vismo/detail/kernels/march_types.hpp"
@@ -13,16 +12,17 @@
 
 namespace vismo::detail {
 
-/// Batch sizes (the paper's vector length N) that every backend compiles.
-inline constexpr int kBatchSizes[] = {1, 3, 16, 64, 255, 256, 1024};
+/// Batch sizes (the paper's vector length N): any in [1, kMaxBatchSize].
+/// A batch's size is a run-time capacity (RayBatch::capacity), so every
+/// backend compiles its kernels for two storages only: the default's,
+/// which every size up to it uses, and the largest. Compiled per size,
+/// each size was another instantiation of every kernel per field type and
+/// SIMD target, most of the build; the default keeps a storage of its own
+/// so that its lanes' arrays sit as close as a batch of 256 needs.
 inline constexpr int kDefaultBatchSize = 256;
-
-/// kBatchSizes as text for error messages: "1, 3, ..., 1024".
-inline std::string batch_size_list() {
-  std::string list;
-  for (int n : kBatchSizes) list += (list.empty() ? "" : ", ") + std::to_string(n);
-  return list;
-}
+inline constexpr int kMaxBatchSize = 1024;
+inline constexpr std::size_t kBatchStorages[] = {static_cast<std::size_t>(kDefaultBatchSize),
+                                                 static_cast<std::size_t>(kMaxBatchSize)};
 
 /// What a scene's rays meet, and so which step and batch a marcher has:
 /// isosurfaces of one field only (the isosurface kernel and the plain

@@ -38,14 +38,17 @@ std::size_t remove_finished_lanes_of(Batch& b) {
   return removed;
 }
 
-/// A batch of at most N rays being marched through one block: the queued
-/// rays' fields (QueuedRayFields) and their marching state, per lane.
-/// Positions and directions are in the block's index space (voxels); t is
-/// world distance from the ray's entry into the block.
+/// A batch of up to `capacity` rays being marched through one block, in
+/// storage for N: the queued rays' fields (QueuedRayFields) and their
+/// marching state, per lane. Positions and directions are in the block's
+/// index space (voxels); t is world distance from the ray's entry into the
+/// block. Every loop over lanes runs to `size`, so a batch of capacity n
+/// marches as one compiled for n: the capacity is the batch size, N only
+/// how much it may be (marcher.hpp: one storage per range of sizes).
 template <std::size_t N>
 struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   static_assert(N >= 1, "a batch holds at least one ray");
-  static constexpr std::size_t kCapacity = N;
+  static constexpr std::size_t kMaxCapacity = N;
   static constexpr std::size_t kPadded = padded_lanes(N);
 
   // --- marching state ---
@@ -73,6 +76,8 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   std::size_t event_count = 0;
 
   std::size_t size = 0;  ///< live lanes are [0, size)
+  /// Lanes refill fills, in [1, N]; set while the batch is empty.
+  std::size_t capacity = N;
 
   RayBatch() { clear(); }
 
@@ -110,10 +115,10 @@ struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   /// how many were removed.
   std::size_t remove_finished() { return remove_finished_lanes_of(*this); }
 
-  /// Fills lanes [size, N) with the next rays of the queue, starting at
-  /// `next` (advanced past the rays taken); returns how many were added.
+  /// Fills lanes [size, capacity) with the next rays of the queue, starting
+  /// at `next` (advanced past the rays taken); returns how many were added.
   std::size_t refill(const RayQueue& queue, std::size_t& next) {
-    const std::size_t take = std::min(N - size, queue.size() - next);
+    const std::size_t take = std::min(capacity - size, queue.size() - next);
     if (take == 0) return 0;
     const std::size_t s = size, q = next;
     for_each_queued_field([&](const auto& from, auto* to) { std::copy_n(from.data() + q, take, to + s); }, queue,

@@ -27,7 +27,8 @@ VISMO_KERNEL_BEGIN
 /// batch has room, handing back only live lanes for the caller's next
 /// queue; with `drain`, returns when every ray has finished. Compaction
 /// (the paper's dynamic loop reconstruction: O::remove_finished, then the
-/// batch's refill) runs once at least N/16 lanes finished, or all live ones.
+/// batch's refill) runs once at least capacity/16 lanes finished, or all
+/// live ones.
 ///
 /// `steps` does one step of every lane and resolves its events:
 ///   void start(Batch&)                    before the first refill
@@ -36,8 +37,8 @@ VISMO_KERNEL_BEGIN
 template <class O, class Steps, class Batch>
 void march_block(Steps& steps, const ::vismo::detail::RayQueue& queue, std::size_t& next, Batch& b, bool drain,
                  ::vismo::detail::MarchCounters& counters) noexcept {
-  constexpr std::size_t N = Batch::kCapacity;
-  constexpr std::size_t kCompactAt = N / 16 > 0 ? N / 16 : 1;
+  const std::size_t capacity = b.capacity;
+  const std::size_t compact_at = capacity / 16 > 0 ? capacity / 16 : 1;
   steps.start(b);
   {
     const std::uint64_t t0 = ::vismo::detail::ticks();
@@ -46,7 +47,7 @@ void march_block(Steps& steps, const ::vismo::detail::RayQueue& queue, std::size
   }
   std::size_t finished = 0;  // finished lanes still occupying the batch
   while (b.size > 0) {
-    if (!drain && next == queue.size() && (b.size < N || finished > 0)) {
+    if (!drain && next == queue.size() && (b.size < capacity || finished > 0)) {
       // Hand the lanes back for the caller's next queue, finished ones removed.
       if (finished > 0) {
         const std::uint64_t t0 = ::vismo::detail::ticks();
@@ -60,7 +61,7 @@ void march_block(Steps& steps, const ::vismo::detail::RayQueue& queue, std::size
     counters.lane_steps += b.size - finished;
     counters.samples += (b.size - finished) * steps.samples_per_lane_step();
     finished += steps.step(b, counters);
-    if (finished >= kCompactAt || (finished > 0 && finished == b.size)) {
+    if (finished >= compact_at || (finished > 0 && finished == b.size)) {
       const std::uint64_t t0 = ::vismo::detail::ticks();
       O::remove_finished(b);
       b.refill(queue, next);

@@ -1,4 +1,4 @@
-// Marcher over lane-ops policy O at each compiled batch size, for either
+// Marcher over lane-ops policy O in each batch storage, for either
 // kind of scene (per-target header: see kernel_namespace.hpp). Include the
 // kernel header of each kind instantiated (isosurface.hpp, volume.hpp)
 // before instantiating it.
@@ -12,8 +12,7 @@
 #include <cstddef>
 #include <iterator>
 #include <memory>
-#include <type_traits>
-#include <utility>
+#include <string>
 
 #include "vismo/error.hpp"
 #include "vismo/detail/kernels/kernel_namespace.hpp"
@@ -53,9 +52,12 @@ struct MarchOf<O, ::vismo::detail::MarchKind::mixed_scene, N> {
   }
 };
 
+/// The marcher of one kind and storage N, whose batch holds `batch_size`
+/// rays (at most N).
 template <class O, ::vismo::detail::MarchKind kKind, std::size_t N>
 class MarcherOf final : public ::vismo::detail::Marcher {
  public:
+  explicit MarcherOf(int batch_size) { batch_.capacity = static_cast<std::size_t>(batch_size); }
   void march(const ::vismo::detail::BlockMarch<float>& block, const ::vismo::detail::RayQueue& queue, std::size_t& next,
              const ::vismo::detail::PixelSink& sink, bool drain, ::vismo::detail::MarchCounters& counters) override {
     auto steps = Kind::steps(block, sink);
@@ -67,7 +69,7 @@ class MarcherOf final : public ::vismo::detail::Marcher {
     march_block<O>(steps, queue, next, batch_, drain, counters);
   }
   std::size_t live() const override { return batch_.size; }
-  int batch_size() const override { return static_cast<int>(N); }
+  int batch_size() const override { return static_cast<int>(batch_.capacity); }
   ::vismo::detail::MarchKind kind() const override { return kKind; }
 
  private:
@@ -75,26 +77,19 @@ class MarcherOf final : public ::vismo::detail::Marcher {
   typename Kind::Batch batch_;
 };
 
-/// The marcher of kBatchSizes[I] that equals `batch_size`; null if none does.
-template <class O, ::vismo::detail::MarchKind kKind, std::size_t... I>
-std::unique_ptr<::vismo::detail::Marcher> marcher_of_size(int batch_size, std::index_sequence<I...>) {
-  std::unique_ptr<::vismo::detail::Marcher> marcher;
-  ((batch_size == ::vismo::detail::kBatchSizes[I] &&
-    (marcher = std::make_unique<MarcherOf<O, kKind, static_cast<std::size_t>(::vismo::detail::kBatchSizes[I])>>(), true)) ||
-   ...);
-  return marcher;
-}
-
-/// A marcher of `kKind` for `batch_size`, one of ::vismo::detail::kBatchSizes;
-/// throws InvalidArgument naming the key otherwise.
+/// A marcher of `kKind` for `batch_size` rays, in [1, kMaxBatchSize], in
+/// the smallest of kBatchStorages that holds them; throws InvalidArgument
+/// naming the key otherwise.
 template <class O, ::vismo::detail::MarchKind kKind>
 std::unique_ptr<::vismo::detail::Marcher> make_marcher(int batch_size) {
-  std::unique_ptr<::vismo::detail::Marcher> marcher =
-      marcher_of_size<O, kKind>(batch_size, std::make_index_sequence<std::size(::vismo::detail::kBatchSizes)>{});
-  if (marcher == nullptr)
-    throw ::vismo::InvalidArgument("options.batch_size: " + std::to_string(batch_size) + " is not one of " +
-                                   ::vismo::detail::batch_size_list());
-  return marcher;
+  using ::vismo::detail::kBatchStorages;
+  if (batch_size < 1 || batch_size > ::vismo::detail::kMaxBatchSize)
+    throw ::vismo::InvalidArgument("options.batch_size: " + std::to_string(batch_size) + " is not in [1, " +
+                                   std::to_string(::vismo::detail::kMaxBatchSize) + "]");
+  static_assert(std::size(kBatchStorages) == 2 && kBatchStorages[1] == ::vismo::detail::kMaxBatchSize);
+  if (static_cast<std::size_t>(batch_size) <= kBatchStorages[0])
+    return std::make_unique<MarcherOf<O, kKind, kBatchStorages[0]>>(batch_size);
+  return std::make_unique<MarcherOf<O, kKind, kBatchStorages[1]>>(batch_size);
 }
 
 /// make_marcher for a kind chosen at run time.

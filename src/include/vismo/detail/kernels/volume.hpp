@@ -697,10 +697,10 @@ class SceneSteps {
   }
 
  private:
-  // The unshaded trapezoidal rule's own step at the default batch size
-  // only, the one frames run unless told otherwise: each step is another
-  // instantiation per field type, lattice and SIMD target, most of the
-  // backends' compile time, and the other sizes, which give the same
+  // The unshaded trapezoidal rule's own step in the default batch storage
+  // only (every batch size up to the default's): each step is another
+  // instantiation per field type, lattice and SIMD target, much of the
+  // backends' compile time, and the larger sizes, which give the same
   // images, are there to be measured against it.
   static constexpr bool kOwnUnshadedStep = N == static_cast<std::size_t>(::vismo::detail::kDefaultBatchSize);
 
