@@ -1,5 +1,5 @@
-// RayBatch<N> compaction and refill at awkward batch sizes: survivors keep order and every field,
-// refilled lanes take queue rays in order with the documented initial marching state.
+// RayBatch<N> compaction and refill at awkward batch sizes and storages: survivors keep order and every
+// field, refilled lanes take queue rays in order with the documented initial marching state.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -196,17 +196,18 @@ struct SizeT {
   static constexpr std::size_t storage = kStorage;
   static constexpr std::size_t value = kCapacity;
 };
-// Storages of awkward sizes filled whole, and the marchers' storages
-// (vismo::detail::kBatchStorages) filled to fewer lanes, as batch sizes
-// other than theirs fill them.
-using BatchSizes = ::testing::Types<SizeT<1>, SizeT<3>, SizeT<16>, SizeT<255>, SizeT<256>, SizeT<256, 1>,
-                                    SizeT<256, 3>, SizeT<256, 255>, SizeT<1024, 257>>;
+// The marchers' storages (vismo::detail::kBatchStorages) filled whole and
+// to fewer lanes, as the batch sizes other than theirs fill them, and
+// storages whose lanes are padded (1 to one vector, 255 to 256).
+using BatchSizes = ::testing::Types<SizeT<256>, SizeT<256, 1>, SizeT<256, 3>, SizeT<256, 255>, SizeT<1024>,
+                                    SizeT<1024, 257>, SizeT<1>, SizeT<255>>;
 
 class BatchSizeNames {
  public:
   template <class T>
   static std::string GetName(int) {
-    return "N" + std::to_string(T::value) + (T::storage == T::value ? "" : "_of" + std::to_string(T::storage));
+    return "N" + std::to_string(T::value) +
+           (T::storage == T::value ? "" : "_of" + std::to_string(T::storage));
   }
 };
 TYPED_TEST_SUITE(RayBatchTest, BatchSizes, BatchSizeNames);

@@ -96,7 +96,8 @@ TEST_P(BackendDifferential, SameHitsAsScalarOneLaneInEveryMode) {
 // agree bit for bit, so the vector path is the scalar algorithm, not only
 // the same results on every backend.
 template <class T>
-void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem, const vismo::detail::GridAccess<T>& grid,
+void expect_list_resolution_equals_lane_by_lane(const MarchCase& problem,
+                                                const vismo::detail::GridAccess<T>& grid,
                                                 std::size_t capacity) {
   constexpr std::size_t N = vismo::detail::kDefaultBatchSize;
   using S = vismo::detail::ScalarLaneOps;
