@@ -30,7 +30,7 @@ class IsoSteps;
 template <class O, class T, std::size_t N>
 class SceneSteps;
 
-/// The batch and step of a kind of scene, at batch size N.
+/// The batch and step of a kind of scene, in batch storage N.
 template <class O, ::vismo::detail::MarchKind kKind, std::size_t N>
 struct MarchOf;
 
