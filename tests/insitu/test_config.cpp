@@ -14,6 +14,7 @@
 #include "config_schema.hpp"
 #include "markdown_yaml.hpp"
 #include "views.hpp"
+#include "vismo/detail/marcher.hpp"
 #include "vismo/renderer.hpp"
 
 namespace {
@@ -191,6 +192,26 @@ TEST(ConfigParse, BlockSizeTakesAWholeNumberOrAuto) {
   for (const char* bad : {"automatic", "-1", "1025", "2.5"}) {
     const vismo::ConfigError e = parse_error(head + "    options: {block_size: " + bad + "}\n");
     EXPECT_NE(std::string(e.what()).find("block_size"), std::string::npos) << bad << ": " << e.what();
+  }
+}
+
+// The schema's range is the renderer's (vismo::detail::kMaxBatchSize), so
+// a batch size no marcher takes is refused with the file's line.
+TEST(ConfigParse, BatchSizeTakesTheRenderersRange) {
+  const std::string head =
+      "scenes:\n  - name: a\n    isosurfaces: [{level: 1}]\n    views: [{name: v, eye: [0, 0, 5]}]\n";
+  const auto batch_size = [&](int value) {
+    return vismo::detail::parse_config(head + "    options: {batch_size: " + std::to_string(value) + "}\n",
+                                       "x")
+        .scenes.at(0)
+        .scene.options.batch_size;
+  };
+  for (int ok : {0, 1, 100, vismo::detail::kMaxBatchSize}) EXPECT_EQ(batch_size(ok), ok);
+  for (int bad : {-1, vismo::detail::kMaxBatchSize + 1, 4096}) {
+    const vismo::ConfigError e =
+        parse_error(head + "    options: {batch_size: " + std::to_string(bad) + "}\n");
+    EXPECT_NE(std::string(e.what()).find("batch_size"), std::string::npos) << bad << ": " << e.what();
+    EXPECT_EQ(e.line(), 5) << e.what();
   }
 }
 
