@@ -13,12 +13,12 @@
 namespace vismo::detail {
 
 /// Batch sizes (the paper's vector length N): any in [1, kMaxBatchSize].
-/// A batch's size is a run-time capacity (RayBatch::capacity), so every
-/// backend compiles its kernels for two storages only: the default's,
-/// which every size up to it uses, and the largest. Compiled per size,
-/// each size was another instantiation of every kernel per field type and
-/// SIMD target, most of the build; the default keeps a storage of its own
-/// so that its lanes' arrays sit as close as a batch of 256 needs.
+/// A batch's size is a run-time capacity (RayBatch::capacity) in one of
+/// two storages every backend compiles its kernels for: the default's,
+/// which every size up to it uses, and the largest. Each storage is
+/// another instantiation of every kernel per field type and SIMD target;
+/// the default has one of its own so that its lanes' arrays lie no further
+/// apart than a batch of 256 needs (docs/architecture.md).
 inline constexpr int kDefaultBatchSize = 256;
 inline constexpr int kMaxBatchSize = 1024;
 inline constexpr std::size_t kBatchStorages[] = {static_cast<std::size_t>(kDefaultBatchSize),

@@ -42,13 +42,12 @@ std::size_t remove_finished_lanes_of(Batch& b) {
 /// storage for N: the queued rays' fields (QueuedRayFields) and their
 /// marching state, per lane. Positions and directions are in the block's
 /// index space (voxels); t is world distance from the ray's entry into the
-/// block. Every loop over lanes runs to `size`, so a batch of capacity n
-/// marches as one compiled for n: the capacity is the batch size, N only
-/// how much it may be (marcher.hpp: one storage per range of sizes).
+/// block. Every loop over lanes runs to `size`, so a batch marches alike
+/// in any storage that holds its capacity: the capacity is the batch size,
+/// N only how large it may be (marcher.hpp: kBatchStorages).
 template <std::size_t N>
 struct RayBatch : QueuedRayFields<LaneArrays<padded_lanes(N)>> {
   static_assert(N >= 1, "a batch holds at least one ray");
-  static constexpr std::size_t kMaxCapacity = N;
   static constexpr std::size_t kPadded = padded_lanes(N);
 
   // --- marching state ---
